@@ -1,0 +1,258 @@
+#include "filters/histogram_filter.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <vector>
+
+#include "filters/numeric.h"
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+
+namespace floc::filters {
+namespace {
+
+struct Kernels {
+  int th = 0, rh = 0;              // half sizes
+  std::vector<float> kx, ky;       // [t][O]: normalized 1-D factors per orientation
+  std::vector<double> k2d;         // [O][t][t]: the reference's normalized 2-D kernels
+  std::vector<float> kr;           // [r]: rotation kernel over offsets -rh..rh
+};
+
+void CheckOptions(const MotionModelOptions& o) {
+  if (o.trans_kernel_size < 1 || o.trans_kernel_size % 2 == 0) {
+    throw Error(fmt::format("motion model: trans_kernel_size must be odd and >= 1 (got {})", o.trans_kernel_size));
+  }
+  if (o.rot_kernel_size < 1 || o.rot_kernel_size % 2 == 0) {
+    throw Error(fmt::format("motion model: rot_kernel_size must be odd and >= 1 (got {})", o.rot_kernel_size));
+  }
+  if (!(o.sigma_x_m > 0 && o.sigma_y_m > 0 && o.sigma_yaw_rad > 0 && o.cell_size_m > 0)) {
+    throw Error("motion model: sigmas and cell_size_m must be > 0");
+  }
+}
+
+// exp(-(gx - cx)^2 / sx^2 - (gy - cy)^2 / sy^2) (no factor 1/2, as the reference) factors into
+// an x part and a y part; normalizing each factor normalizes the product.
+Kernels BuildKernels(int O, const geometry::Pose2& m, const MotionModelOptions& opt, bool full) {
+  CheckOptions(opt);
+  Kernels k;
+  const int t = opt.trans_kernel_size, r = opt.rot_kernel_size;
+  k.th = (t - 1) / 2;
+  k.rh = (r - 1) / 2;
+  k.kx.resize(static_cast<size_t>(t) * O);
+  k.ky.resize(static_cast<size_t>(t) * O);
+  if (full) k.k2d.resize(static_cast<size_t>(O) * t * t);
+  for (int o = 0; o < O; ++o) {
+    const double th = o / static_cast<double>(O) * 2 * M_PI;
+    const double cx = m.x_m * std::cos(th) - m.y_m * std::sin(th);
+    const double cy = m.x_m * std::sin(th) + m.y_m * std::cos(th);
+    std::vector<double> ex(t), ey(t);
+    double sx = 0, sy = 0;
+    for (int j = 0; j < t; ++j) {
+      const double g = (j - k.th) * opt.cell_size_m;
+      ex[j] = std::exp(-(g - cx) * (g - cx) / (opt.sigma_x_m * opt.sigma_x_m));
+      ey[j] = std::exp(-(g - cy) * (g - cy) / (opt.sigma_y_m * opt.sigma_y_m));
+      sx += ex[j];
+      sy += ey[j];
+    }
+    if (!(sx > 0 && sy > 0)) {
+      throw Error(fmt::format("motion model: the motion ({}, {}) m lies outside the {}-cell kernel "
+                              "(every weight underflows); enlarge trans_kernel_size", m.x_m, m.y_m, t));
+    }
+    for (int j = 0; j < t; ++j) {
+      k.kx[static_cast<size_t>(j) * O + o] = static_cast<float>(ex[j] / sx);
+      k.ky[static_cast<size_t>(j) * O + o] = static_cast<float>(ey[j] / sy);
+    }
+    if (full) {
+      double s = 0;
+      for (int i = 0; i < t; ++i) for (int j = 0; j < t; ++j) s += ex[j] * ey[i];
+      for (int i = 0; i < t; ++i)
+        for (int j = 0; j < t; ++j) k.k2d[(static_cast<size_t>(o) * t + i) * t + j] = ex[j] * ey[i] / s;
+    }
+  }
+  k.kr.resize(r);
+  for (int i = 0; i < r; ++i) {
+    const double g = (i - k.rh) / static_cast<double>(O) * 2 * M_PI;
+    k.kr[i] = static_cast<float>(std::exp(-(g - m.yaw_rad) * (g - m.yaw_rad) /
+                                          (opt.sigma_yaw_rad * opt.sigma_yaw_rad)));
+  }
+  return k;
+}
+
+void CheckMotion(const geometry::Pose2& m) {
+  if (!std::isfinite(m.x_m) || !std::isfinite(m.y_m) || !std::isfinite(m.yaw_rad)) {
+    throw Error(fmt::format("motion update: motion ({}, {}, {}) is not finite", m.x_m, m.y_m, m.yaw_rad));
+  }
+}
+
+void Normalize(float* v, size_t n, const char* what) {
+  double s = 0;
+#pragma omp simd reduction(+ : s)
+  for (size_t i = 0; i < n; ++i) s += v[i];
+  if (!(s > 0) || !std::isfinite(s)) {
+    throw Error(fmt::format("{}: the volume has no finite positive mass (sum {})", what, s));
+  }
+  const float inv = static_cast<float>(1.0 / s);
+  for (size_t i = 0; i < n; ++i) v[i] *= inv;
+}
+
+}  // namespace
+
+MotionModelOptions TrackingMotionOptions() {
+  MotionModelOptions o;
+  o.sigma_yaw_rad = 0.1;
+  o.sigma_x_m = 0.1;
+  o.sigma_y_m = 0.1;
+  o.trans_kernel_size = 7;
+  o.rot_kernel_size = 7;
+  return o;
+}
+
+MotionModelOptions LoadMotionModelOptions(const ConfigNode& node, MotionModelOptions o) {
+  o.sigma_yaw_rad = node.GetDouble("sigma_yaw_rad", o.sigma_yaw_rad, 1e-6, 10.0);
+  o.sigma_x_m = node.GetDouble("sigma_x_m", o.sigma_x_m, 1e-6, 100.0);
+  o.sigma_y_m = node.GetDouble("sigma_y_m", o.sigma_y_m, 1e-6, 100.0);
+  o.trans_kernel_size = node.GetInt("trans_kernel_size", o.trans_kernel_size, 1, 101);
+  o.rot_kernel_size = node.GetInt("rot_kernel_size", o.rot_kernel_size, 1, 101);
+  o.cell_size_m = node.GetDouble("cell_size_m", o.cell_size_m, 1e-4, 100.0);
+  o.threads = node.GetInt("threads", o.threads, 0, 4096);
+  CheckOptions(o);
+  node.Finish();
+  return o;
+}
+
+void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Pose2& motion,
+                  const MotionModelOptions& options, float* out) {
+  CheckMotion(motion);
+  const Kernels k = BuildKernels(O, motion, options, false);
+  const int th = k.th, rh = k.rh, t = options.trans_kernel_size, r = options.rot_kernel_size;
+  const size_t plane = static_cast<size_t>(cols) * O;
+  std::vector<float> tmp(static_cast<size_t>(rows) * plane);
+  FlushDenormalsScope ftz;
+#pragma omp parallel num_threads(ResolveThreads(options.threads))
+  {
+    FlushDenormalsScope ftz_thread;
+    // Row pass (along columns): tmp(r, c) = sum_dx kx(dx) in(r, c - dx), true convolution.
+#pragma omp for schedule(static)
+    for (int y = 0; y < rows; ++y) {
+      const float* src = in + y * plane;
+      float* dst = tmp.data() + y * plane;
+      for (int x = 0; x < cols; ++x) {
+        float* d = dst + static_cast<size_t>(x) * O;
+        for (int o = 0; o < O; ++o) d[o] = 0.f;
+        for (int j = 0; j < t; ++j) {
+          const int xs = x - (j - th);
+          if (xs < 0 || xs >= cols) continue;
+          const float* s = src + static_cast<size_t>(xs) * O;
+          const float* w = k.kx.data() + static_cast<size_t>(j) * O;
+#pragma omp simd
+          for (int o = 0; o < O; ++o) d[o] += w[o] * s[o];
+        }
+      }
+    }
+    // Column pass into a per-cell buffer, then the circular rotation kernel.
+    std::vector<float> col(O + 2 * rh);
+#pragma omp for schedule(static)
+    for (int y = 0; y < rows; ++y) {
+      float* dst = out + y * plane;
+      for (int x = 0; x < cols; ++x) {
+        float* c = col.data() + rh;
+        for (int o = 0; o < O; ++o) c[o] = 0.f;
+        for (int i = 0; i < t; ++i) {
+          const int ys = y - (i - th);
+          if (ys < 0 || ys >= rows) continue;
+          const float* s = tmp.data() + ys * plane + static_cast<size_t>(x) * O;
+          const float* w = k.ky.data() + static_cast<size_t>(i) * O;
+#pragma omp simd
+          for (int o = 0; o < O; ++o) c[o] += w[o] * s[o];
+        }
+        for (int i = 0; i < rh; ++i) {
+          col[i] = c[((i - rh) % O + O) % O];
+          col[rh + O + i] = c[i % O];
+        }
+        // out(o) = sum_k kr(k) in(o - k), k = -rh..rh: mass at o moves to o + k.
+        float* d = dst + static_cast<size_t>(x) * O;
+        for (int o = 0; o < O; ++o) d[o] = 0.f;
+        for (int i = 0; i < r; ++i) {
+          const float w = k.kr[i];
+          const float* s = c - (i - rh);
+#pragma omp simd
+          for (int o = 0; o < O; ++o) d[o] += w * s[o];
+        }
+      }
+    }
+  }
+  Normalize(out, static_cast<size_t>(rows) * plane, "motion update");
+}
+
+void MotionUpdatePlain(const float* in, int rows, int cols, int O, const geometry::Pose2& motion,
+                       const MotionModelOptions& options, float* out) {
+  CheckMotion(motion);
+  const Kernels k = BuildKernels(O, motion, options, true);
+  const int t = options.trans_kernel_size, th = k.th, rh = k.rh;
+  const size_t n = static_cast<size_t>(rows) * cols * O;
+  std::vector<double> trans(n, 0.0);
+  for (int o = 0; o < O; ++o) {
+    for (int y = 0; y < rows; ++y) {
+      for (int x = 0; x < cols; ++x) {
+        double acc = 0;
+        for (int i = 0; i < t; ++i) {
+          for (int j = 0; j < t; ++j) {
+            const int ys = y - (i - th), xs = x - (j - th);
+            if (ys < 0 || ys >= rows || xs < 0 || xs >= cols) continue;
+            acc += k.k2d[(static_cast<size_t>(o) * t + i) * t + j] *
+                   in[(static_cast<size_t>(ys) * cols + xs) * O + o];
+          }
+        }
+        trans[(static_cast<size_t>(y) * cols + x) * O + o] = acc;
+      }
+    }
+  }
+  double total = 0;
+  std::vector<double> rot(n, 0.0);
+  for (size_t cell = 0; cell < n / O; ++cell) {
+    for (int o = 0; o < O; ++o) {
+      double acc = 0;
+      for (int i = 0; i < options.rot_kernel_size; ++i) {
+        const int src = ((o - (i - rh)) % O + O) % O;
+        acc += k.kr[i] * trans[cell * O + src];
+      }
+      rot[cell * O + o] = acc;
+      total += acc;
+    }
+  }
+  for (size_t i = 0; i < n; ++i) out[i] = static_cast<float>(rot[i] / total);
+}
+
+HistogramFilter::HistogramFilter(int rows, int cols, int orientations, MotionModelOptions options)
+    : rows_(rows), cols_(cols), orientations_(orientations), options_(options) {
+  if (rows <= 0 || cols <= 0 || orientations <= 0) {
+    throw Error(fmt::format("histogram filter: empty volume {}x{}x{}", rows, cols, orientations));
+  }
+  CheckOptions(options_);
+  belief_.resize(static_cast<size_t>(rows) * cols * orientations);
+  scratch_.resize(belief_.size());
+  ResetUniform();
+}
+
+void HistogramFilter::ResetUniform() {
+  std::fill(belief_.begin(), belief_.end(), 1.0f / static_cast<float>(belief_.size()));
+}
+
+void HistogramFilter::Update(const float* likelihood) {
+  FlushDenormalsScope ftz;
+  const size_t n = belief_.size();
+  for (size_t i = 0; i < n; ++i) belief_[i] *= likelihood[i];
+  Normalize(belief_.data(), n, "histogram filter update");
+}
+
+void HistogramFilter::Predict(const geometry::Pose2& motion) {
+  MotionUpdate(belief_.data(), rows_, cols_, orientations_, motion, options_, scratch_.data());
+  belief_.swap(scratch_);
+}
+
+CellPose HistogramFilter::Estimate() const {
+  return ArgmaxPoseOfVolume(belief_.data(), rows_, cols_, orientations_);
+}
+
+}  // namespace floc::filters

@@ -1,0 +1,114 @@
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "floc/cli/commands.h"
+#include "floc/cli/common.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/core/log.h"
+#include "floc/eval/oracle.h"
+#include "floc/eval/report.h"
+
+namespace floc::cli {
+namespace {
+
+struct OracleArgs {
+  std::string dataset, split = "test", out, config, cache, table, method, depth_source, figure;
+  bool json = false;
+  int threads = -1, max_scenes = -1, traj_len = -1;
+};
+
+void AddCommon(CLI::App& app, OracleArgs* a) {
+  app.add_option("--dataset", a->dataset, "Set folder holding split.yaml (e.g. .../gibson_f)")->required();
+  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--out", a->out, "Results JSON (written atomically)");
+  app.add_flag("--json", a->json, "Print the results JSON on stdout");
+  app.add_option("--config", a->config, "Oracle YAML (see experiments/oracle/default.yaml)");
+  app.add_option("--cache", a->cache, "DESDF cache folder (default runs/cache/desdf/<set>-<hash>)");
+  app.add_option("--table", a->table, "Also write the Markdown table here");
+  app.add_option("--method", a->method, "histogram (F3Loc) or mcl; overrides the config")
+      ->check(CLI::IsMember({"histogram", "mcl"}));
+  app.add_option("--depth-source", a->depth_source, "file (depthN.txt) or map (cast on map.png)")
+      ->check(CLI::IsMember({"file", "map"}));
+  app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
+  app.add_option("--max-scenes", a->max_scenes, "Evaluate at most this many scenes (0: all)");
+}
+
+eval::OracleOptions ResolveOptions(const OracleArgs& a) {
+  const ConfigNode cfg = LoadConfigOrDefaults(a.config);
+  eval::OracleOptions o = eval::LoadOracleOptions(cfg);
+  if (!a.method.empty()) o.method = a.method;
+  if (!a.depth_source.empty()) o.depth_source = a.depth_source;
+  if (a.threads >= 0) o.threads = a.threads;
+  if (a.max_scenes >= 0) o.max_scenes = a.max_scenes;
+  if (a.traj_len >= 0) {
+    if (a.traj_len < o.source_frames + 10) throw Error(fmt::format("--traj-len must be >= {}", o.source_frames + 10));
+    o.traj_len = a.traj_len;
+  }
+  return o;
+}
+
+void Emit(const OracleArgs& a, const nlohmann::json& j, const std::string& table) {
+  if (!a.out.empty()) WriteJson(a.out, j);
+  if (!a.table.empty()) WriteFileAtomic(a.table, table);
+  if (a.json) {
+    std::cout << j.dump(2) << std::endl;
+  } else {
+    std::cout << table;
+  }
+}
+
+}  // namespace
+
+Runner AddEvalOracleCommand(CLI::App& app) {
+  auto a = std::make_shared<OracleArgs>();
+  AddCommon(app, a.get());
+  return [a]() {
+    const eval::OracleOptions o = ResolveOptions(*a);
+    const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);
+    const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
+    const auto r = eval::EvaluateOracleObservation(set, a->split, o, cache);
+    nlohmann::json j = eval::RecallJson(r.metrics);
+    j["method"] = "oracle-" + o.method;
+    j["dataset"] = a->dataset;
+    j["split"] = a->split;
+    j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
+    if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
+    const std::string table = eval::RecallTableHeader() + eval::RecallTableRow("Oracle (" + o.method + ")", r.metrics);
+    spdlog::info("eval-oracle: {} frames, likelihood {:.2f} ms/frame", r.metrics.n, r.likelihood_ms_per_frame);
+    Emit(*a, j, table);
+    return 0;
+  };
+}
+
+Runner AddTrackOracleCommand(CLI::App& app) {
+  auto a = std::make_shared<OracleArgs>();
+  AddCommon(app, a.get());
+  app.add_option("--traj-len", a->traj_len, "Frames per trajectory piece (default 100)");
+  app.add_option("--figure", a->figure, "PNG of the likelihood and posterior at the end of the first piece");
+  return [a]() {
+    const eval::OracleOptions o = ResolveOptions(*a);
+    const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);
+    const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
+    const auto r = eval::EvaluateOracleTracking(set, a->split, o, cache, {a->figure});
+    nlohmann::json j = eval::TrackingJson(r.metrics);
+    j["method"] = "oracle-" + o.method;
+    j["dataset"] = a->dataset;
+    j["split"] = a->split;
+    j["traj_len"] = o.traj_len;
+    j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
+    j["filter_ms_per_frame"] = r.filter_ms_per_frame;
+    if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
+    const std::string table =
+        eval::TrackingTableHeader() + eval::TrackingTableRow("Oracle (" + o.method + ")", r.metrics);
+    spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame", r.metrics.n,
+                 r.likelihood_ms_per_frame, r.filter_ms_per_frame);
+    if (!a->figure.empty()) spdlog::info("track-oracle: probability map written to {}", a->figure);
+    Emit(*a, j, table);
+    return 0;
+  };
+}
+
+}  // namespace floc::cli

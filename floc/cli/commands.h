@@ -1,0 +1,16 @@
+#pragma once
+// Each subcommand registers its flags on the app and returns the function that runs it.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace floc::cli {
+
+using Runner = std::function<int()>;
+Runner AddDesdfCommand(CLI::App& app);
+Runner AddEvalOracleCommand(CLI::App& app);
+Runner AddTrackOracleCommand(CLI::App& app);
+Runner AddInfoCommand(CLI::App& app);
+Runner AddBenchCoreCommand(CLI::App& app);
+Runner AddBuiltinDataCommand(CLI::App& app);
+
+}  // namespace floc::cli

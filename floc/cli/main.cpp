@@ -1,0 +1,51 @@
+// The floc executable: thin subcommands that parse flags, load configs and call libraries.
+// Errors are one clear line on stderr and a non-zero exit.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <map>
+
+#include "floc/cli/commands.h"
+#include "floc/core/error.h"
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("floc");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+
+  CLI::App app{"floc: visual floorplan localization (F3Loc + room style knowledge)"};
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Debug logging");
+  std::map<CLI::App*, floc::cli::Runner> runners;
+  auto add = [&](const char* name, const char* help, floc::cli::Runner (*fn)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    runners[sub] = fn(*sub);
+  };
+  add("desdf", "Compute (or load from cache) the DESDF of a map.png", floc::cli::AddDesdfCommand);
+  add("eval-oracle", "Single-frame localization from ground-truth depths over a split", floc::cli::AddEvalOracleCommand);
+  add("track-oracle", "Histogram-filter tracking from ground-truth depths and odometry", floc::cli::AddTrackOracleCommand);
+  add("info", "Describe a dataset folder (Gibson layout)", floc::cli::AddInfoCommand);
+  add("bench-core", "Time the CPU core: DESDF, likelihood, motion update", floc::cli::AddBenchCoreCommand);
+  add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder", floc::cli::AddBuiltinDataCommand);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (verbose) spdlog::set_level(spdlog::level::debug);
+  try {
+    for (auto& [sub, run] : runners) {
+      if (sub->parsed()) return run();
+    }
+  } catch (const floc::Error& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", e.what());
+    return 2;
+  }
+  return 1;
+}

@@ -1,0 +1,138 @@
+#include "floc/core/config.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+namespace floc {
+namespace {
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode()
+    : node_(YAML::NodeType::Map), file_("<defaults>"), used_(std::make_shared<std::set<std::string>>()) {}
+
+ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      used_(std::make_shared<std::set<std::string>>()) {
+  if (node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Map);
+  if (!node_.IsMap()) {
+    throw Error(fmt::format("{}:{}: '{}' must be a map of keys", file_, node_.Mark().line + 1,
+                            path_.empty() ? "<root>" : path_));
+  }
+}
+
+ConfigNode ConfigNode::LoadFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("{}: cannot open config file", path));
+  try {
+    return ConfigNode(YAML::LoadFile(path), path, "");
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
+  }
+}
+
+ConfigNode ConfigNode::FromString(const std::string& yaml_text, const std::string& name) {
+  try {
+    return ConfigNode(YAML::Load(yaml_text), name, "");
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: YAML syntax error: {}", name, e.mark.line + 1, e.msg));
+  }
+}
+
+bool ConfigNode::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+ConfigNode ConfigNode::Child(const std::string& key) const {
+  MarkUsed(key);
+  if (!Has(key)) return ConfigNode(YAML::Node(YAML::NodeType::Map), file_, FullKey(key));
+  if (!node_[key].IsMap() && !node_[key].IsNull()) Fail(key, "must be a map of keys");
+  return ConfigNode(node_[key], file_, FullKey(key));
+}
+
+std::string ConfigNode::FullKey(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string ConfigNode::Where(const std::string& key) const {
+  int line = node_.Mark().line + 1;
+  if (Has(key)) line = node_[key].Mark().line + 1;
+  if (line <= 0) return fmt::format("{}: key '{}'", file_, FullKey(key));
+  return fmt::format("{}:{}: key '{}'", file_, line, FullKey(key));
+}
+
+void ConfigNode::Fail(const std::string& key, const std::string& message) const {
+  throw Error(Where(key) + " " + message);
+}
+
+double ConfigNode::GetDouble(const std::string& key, double default_value, double min_value,
+                             double max_value) const {
+  const double v = Get<double>(key, default_value);
+  if (!std::isfinite(v) || v < min_value || v > max_value) {
+    Fail(key, fmt::format("must be in [{}, {}] (got {})", min_value, max_value, v));
+  }
+  return v;
+}
+
+int ConfigNode::GetInt(const std::string& key, int default_value, int min_value,
+                       int max_value) const {
+  const int v = Get<int>(key, default_value);
+  if (v < min_value || v > max_value) {
+    Fail(key, fmt::format("must be in [{}, {}] (got {})", min_value, max_value, v));
+  }
+  return v;
+}
+
+std::string ConfigNode::GetChoice(const std::string& key, const std::string& default_value,
+                                  const std::vector<std::string>& choices) const {
+  const std::string v = Get<std::string>(key, default_value);
+  if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
+    Fail(key, fmt::format("must be one of [{}] (got '{}')", fmt::join(choices, ", "), v));
+  }
+  return v;
+}
+
+void ConfigNode::Finish() const {
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (used_->count(key)) continue;
+    std::string hint;
+    size_t best = 3;
+    for (const auto& known : *used_) {
+      const size_t d = EditDistance(key, known);
+      if (d < best) {
+        best = d;
+        hint = fmt::format(" (did you mean '{}'?)", known);
+      }
+    }
+    throw Error(fmt::format("{}:{}: unknown key '{}'{}", file_, kv.first.Mark().line + 1,
+                            FullKey(key), hint));
+  }
+}
+
+int ResolveThreads(int requested) {
+  if (requested > 0) return requested;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw == 0 ? 1 : static_cast<int>(hw);
+}
+
+}  // namespace floc

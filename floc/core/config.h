@@ -1,0 +1,80 @@
+#pragma once
+// Strict YAML configuration: every key must be known, typed and in range. A ConfigNode wraps
+// one YAML map; loaders read keys with Get/Require and call Finish(), which rejects every key
+// they did not read (with a "did you mean" hint for misspellings).
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "floc/core/error.h"
+
+namespace floc {
+
+class ConfigNode {
+ public:
+  // An empty map, for callers that use defaults only.
+  ConfigNode();
+  ConfigNode(YAML::Node node, std::string file, std::string path);
+  static ConfigNode LoadFile(const std::string& path);
+  static ConfigNode FromString(const std::string& yaml_text, const std::string& name);
+
+  bool Has(const std::string& key) const;
+  // A nested map; an absent key yields an empty map (all defaults).
+  ConfigNode Child(const std::string& key) const;
+
+  template <typename T>
+  T Get(const std::string& key, const T& default_value) const {
+    if (!Has(key)) {
+      MarkUsed(key);
+      return default_value;
+    }
+    return Require<T>(key);
+  }
+  template <typename T>
+  T Require(const std::string& key) const;
+
+  // Range checks throw an Error naming the key and the file.
+  double GetDouble(const std::string& key, double default_value, double min_value,
+                   double max_value) const;
+  int GetInt(const std::string& key, int default_value, int min_value, int max_value) const;
+  std::string GetChoice(const std::string& key, const std::string& default_value,
+                        const std::vector<std::string>& choices) const;
+
+  // Throws for every key of this map that no Get/Require/Child call read.
+  void Finish() const;
+
+  // "file:line: key 'a.b'" for messages about a key.
+  std::string Where(const std::string& key) const;
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  const std::string& file() const { return file_; }
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  void MarkUsed(const std::string& key) const { used_->insert(key); }
+  std::string FullKey(const std::string& key) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;  // dotted path of this map inside the file, "" at the root
+  std::shared_ptr<std::set<std::string>> used_;
+};
+
+template <typename T>
+T ConfigNode::Require(const std::string& key) const {
+  MarkUsed(key);
+  if (!Has(key)) Fail(key, "is required but missing");
+  try {
+    return node_[key].as<T>();
+  } catch (const YAML::Exception&) {
+    Fail(key, "has the wrong type (value '" + YAML::Dump(node_[key]) + "')");
+  }
+}
+
+// Resolves the thread count: 0 means all hardware threads.
+int ResolveThreads(int requested);
+
+}  // namespace floc

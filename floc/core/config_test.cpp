@@ -1,0 +1,45 @@
+#include "floc/core/config.h"
+
+#include <catch2/catch.hpp>
+
+#include "floc/core/file_io.h"
+#include "tests/testing.h"
+
+using floc::ConfigNode;
+using Catch::Matchers::Contains;
+
+TEST_CASE("config: reads typed keys and defaults", "[config]") {
+  auto c = ConfigNode::FromString("a: 3\nb: 0.5\nsub:\n  name: x\n", "t.yaml");
+  REQUIRE(c.Get<int>("a", 1) == 3);
+  REQUIRE(c.GetDouble("b", 0.0, 0.0, 1.0) == Approx(0.5));
+  REQUIRE(c.Get<int>("absent", 7) == 7);
+  auto sub = c.Child("sub");
+  REQUIRE(sub.Require<std::string>("name") == "x");
+  sub.Finish();
+  c.Finish();
+}
+
+TEST_CASE("config: unknown and misspelled keys name the key, file and line", "[config]") {
+  auto c = ConfigNode::FromString("lambda: 40\nsigma_xx: 1\n", "f.yaml");
+  c.Get<double>("lambda", 40.0);
+  c.Get<double>("sigma_x", 0.1);
+  REQUIRE_THROWS_WITH(c.Finish(), Contains("f.yaml:2") && Contains("unknown key 'sigma_xx'") &&
+                                      Contains("did you mean 'sigma_x'"));
+}
+
+TEST_CASE("config: wrong type, missing required and out of range fail with the key", "[config]") {
+  auto c = ConfigNode::FromString("n: hello\nm: -2\nsub:\n  k: 1\n", "g.yaml");
+  REQUIRE_THROWS_WITH(c.Get<int>("n", 1), Contains("g.yaml:1") && Contains("'n'") && Contains("wrong type"));
+  REQUIRE_THROWS_WITH(c.GetInt("m", 1, 0, 10), Contains("'m'") && Contains("must be in [0, 10]"));
+  REQUIRE_THROWS_WITH(c.Require<int>("req"), Contains("'req'") && Contains("required"));
+  auto sub = c.Child("sub");
+  REQUIRE_THROWS_WITH(sub.GetInt("k", 5, 2, 3), Contains("'sub.k'"));
+  REQUIRE_THROWS_WITH(c.GetChoice("n", "a", {"a", "b"}), Contains("must be one of"));
+}
+
+TEST_CASE("config: a missing file and a syntax error are clear errors", "[config]") {
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile("/nonexistent/x.yaml"), Contains("cannot open"));
+  const std::string dir = floc::testing::TempDir("cfg");
+  floc::WriteFileAtomic(dir + "/bad.yaml", "a: [1, 2\nb: 3\n");
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"), Contains("bad.yaml") && Contains("syntax"));
+}

@@ -1,0 +1,92 @@
+#include "floc/core/file_io.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "floc/core/error.h"
+
+namespace floc {
+namespace fs = std::filesystem;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: cannot open file", path));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  const fs::path target(path);
+  if (target.has_parent_path()) MakeDirs(target.parent_path().string());
+  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(fmt::format("{}: cannot write file", tmp));
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw Error(fmt::format("{}: write failed (disk full?)", tmp));
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
+  }
+}
+
+bool FileExists(const std::string& path) { return fs::is_regular_file(path); }
+bool DirExists(const std::string& path) { return fs::is_directory(path); }
+
+void MakeDirs(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create folder: {}", path, ec.message()));
+}
+
+Image8 ReadPng(const std::string& path) {
+  if (!FileExists(path)) throw Error(fmt::format("{}: image file not found", path));
+  cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw Error(fmt::format("{}: cannot decode image (corrupt or not an image)", path));
+  if (m.depth() != CV_8U) {
+    throw Error(fmt::format("{}: expected an 8-bit image, got depth code {}", path, m.depth()));
+  }
+  Image8 img;
+  img.rows = m.rows;
+  img.cols = m.cols;
+  img.channels = m.channels();
+  if (!m.isContinuous()) m = m.clone();
+  img.data.assign(m.data, m.data + m.total() * m.elemSize());
+  return img;
+}
+
+void WritePngAtomic(const std::string& path, const Image8& image) {
+  const int type = CV_8UC(image.channels);
+  cv::Mat m(image.rows, image.cols, type, const_cast<uint8_t*>(image.data.data()));
+  std::vector<uint8_t> buf;
+  if (!cv::imencode(".png", m, buf)) throw Error(fmt::format("{}: PNG encoding failed", path));
+  WriteFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+uint64_t Fnv1a64(const void* data, size_t size, uint64_t seed) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  uint64_t h = seed;
+  for (size_t i = 0; i < size; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+std::string HexU64(uint64_t v) { return fmt::format("{:016x}", v); }
+
+}  // namespace floc

@@ -1,0 +1,3 @@
+#pragma once
+// Logging goes through spdlog; libraries log at debug level only, callers decide what to show.
+#include <spdlog/spdlog.h>

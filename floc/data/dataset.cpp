@@ -1,0 +1,174 @@
+#include "floc/data/dataset.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/data/text_io.h"
+
+namespace floc::data {
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& Split::Get(const std::string& name) const {
+  if (name == "train") return train;
+  if (name == "val") return val;
+  if (name == "test") return test;
+  throw Error(fmt::format("unknown split '{}' (train, val or test)", name));
+}
+
+Split LoadSplit(const std::string& path) {
+  if (!FileExists(path)) throw Error(fmt::format("{}: split file not found", path));
+  const ConfigNode c = ConfigNode::LoadFile(path);
+  Split s;
+  auto read = [&](const std::string& key, std::vector<std::string>* out) {
+    if (!c.Has(key)) {
+      c.Get<int>(key, 0);  // marks it known
+      return;
+    }
+    const YAML::Node n = c.node()[key];
+    if (!n.IsSequence() && !n.IsNull()) c.Fail(key, "must be a list of scene names");
+    *out = c.Require<std::vector<std::string>>(key);
+  };
+  read("train", &s.train);
+  read("val", &s.val);
+  read("test", &s.test);
+  c.Finish();
+  if (s.train.empty() && s.val.empty() && s.test.empty()) {
+    throw Error(fmt::format("{}: no scenes in train, val or test", path));
+  }
+  return s;
+}
+
+CameraInfo LoadCameraInfo(const std::string& set_dir) {
+  CameraInfo cam;
+  const std::string path = set_dir + "/camera.yaml";
+  if (!FileExists(path)) return cam;
+  const ConfigNode c = ConfigNode::LoadFile(path);
+  cam.f_w = c.GetDouble("F_W", cam.f_w, 1e-3, 100.0);
+  cam.width = c.GetInt("width", cam.width, 1, 100000);
+  cam.height = c.GetInt("height", cam.height, 1, 100000);
+  cam.camera_height_m = c.GetDouble("camera_height_m", 0.0, 0.0, 100.0);
+  c.Finish();
+  cam.from_file = true;
+  return cam;
+}
+
+const char* LayoutName(SetLayout layout) {
+  return layout == SetLayout::kChunks ? "chunks" : "trajectory";
+}
+
+GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout, int source_frames) {
+  if (!DirExists(set_dir)) throw Error(fmt::format("{}: dataset folder not found", set_dir));
+  GibsonSet s;
+  s.dir_ = fs::path(set_dir).lexically_normal().string();
+  if (!s.dir_.empty() && s.dir_.back() == '/') s.dir_.pop_back();
+  s.source_frames_ = source_frames;
+  s.split_ = LoadSplit(s.dir_ + "/split.yaml");
+  s.camera_ = LoadCameraInfo(s.dir_);
+  for (const auto& scene : s.AllScenes()) {
+    const std::string d = s.SceneDir(scene);
+    if (!DirExists(d)) {
+      throw Error(fmt::format("{}/split.yaml: scene '{}' is listed but {} does not exist", s.dir_, scene, d));
+    }
+    if (!FileExists(d + "/poses.txt")) throw Error(fmt::format("{}: scene '{}' has no poses.txt", d, scene));
+    if (!FileExists(d + "/map.png")) throw Error(fmt::format("{}: scene '{}' has no map.png", d, scene));
+  }
+  if (layout == "chunks") {
+    s.layout_ = SetLayout::kChunks;
+  } else if (layout == "trajectory") {
+    s.layout_ = SetLayout::kTrajectory;
+  } else if (layout == "auto") {
+    int votes_chunk = 0, votes_traj = 0;
+    const std::regex chunk_re("[0-9]{5}-[0-9]+\\.png"), step_re("[0-9]{5}\\.png");
+    for (const auto& scene : s.AllScenes()) {
+      const std::string rgb = s.SceneDir(scene) + "/rgb";
+      if (!DirExists(rgb)) continue;
+      for (const auto& e : fs::directory_iterator(rgb)) {
+        const std::string n = e.path().filename().string();
+        if (std::regex_match(n, chunk_re)) ++votes_chunk;
+        else if (std::regex_match(n, step_re)) ++votes_traj;
+        break;
+      }
+      break;
+    }
+    const std::string base = fs::path(s.dir_).filename().string();
+    if (votes_chunk) s.layout_ = SetLayout::kChunks;
+    else if (votes_traj) s.layout_ = SetLayout::kTrajectory;
+    else if (base.size() > 2 && (base.substr(base.size() - 2) == "_f" || base.substr(base.size() - 2) == "_g")) s.layout_ = SetLayout::kChunks;
+    else if (base.size() > 2 && base.substr(base.size() - 2) == "_t") s.layout_ = SetLayout::kTrajectory;
+    else throw Error(fmt::format("{}: cannot tell chunks from trajectories (no rgb/ images, folder name not *_f/_g/_t); pass the layout", s.dir_));
+  } else {
+    throw Error(fmt::format("unknown dataset layout '{}' (auto, chunks or trajectory)", layout));
+  }
+  return s;
+}
+
+std::vector<std::string> GibsonSet::AllScenes() const {
+  std::vector<std::string> all = split_.train;
+  all.insert(all.end(), split_.val.begin(), split_.val.end());
+  all.insert(all.end(), split_.test.begin(), split_.test.end());
+  return all;
+}
+
+SceneData GibsonSet::LoadScene(const std::string& scene, int depth_columns) const {
+  SceneData d;
+  d.name = scene;
+  d.dir = SceneDir(scene);
+  d.poses = LoadPoses(d.dir + "/poses.txt");
+  if (layout_ == SetLayout::kChunks && d.poses.size() % (source_frames_ + 1) != 0) {
+    throw Error(fmt::format("{}/poses.txt: {} poses is not a whole number of {}-view chunks", d.dir,
+                            d.poses.size(), source_frames_ + 1));
+  }
+  if (depth_columns > 0) {
+    const std::string path = fmt::format("{}/depth{}.txt", d.dir, depth_columns);
+    d.depths = LoadDepths(path, depth_columns);
+    if (d.depths.size() != d.poses.size()) {
+      throw Error(fmt::format("{}: {} depth lines for {} poses", path, d.depths.size(), d.poses.size()));
+    }
+    d.depth_columns = depth_columns;
+  }
+  return d;
+}
+
+std::string GibsonSet::ChunkImagePath(const std::string& scene, int chunk, int view) const {
+  return fmt::format("{}/rgb/{:05d}-{}.png", SceneDir(scene), chunk, view);
+}
+
+std::string GibsonSet::StepImagePath(const std::string& scene, int step) const {
+  return fmt::format("{}/rgb/{:05d}.png", SceneDir(scene), step);
+}
+
+bool GibsonSet::HasImages(const std::string& scene) const {
+  return FileExists(layout_ == SetLayout::kChunks ? ChunkImagePath(scene, 0, 0) : StepImagePath(scene, 0));
+}
+
+S3dScene LoadS3dScene(const std::string& scene_dir, int depth_columns) {
+  S3dScene s;
+  s.dir = scene_dir;
+  s.name = fs::path(scene_dir).filename().string();
+  const std::string poses_path = scene_dir + "/poses_map.txt";
+  const auto lines = ReadLines(poses_path);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const auto v = ParseNumbers(lines[i], poses_path, static_cast<int>(i + 1));
+    if (v.size() != 5) {
+      throw Error(fmt::format("{}:{}: expected 5 values 'x_px y_px yaw roll pitch', got {}", poses_path, i + 1, v.size()));
+    }
+    s.frames.push_back({v[0], v[1], v[2], v[3], v[4]});
+  }
+  if (!FileExists(scene_dir + "/map.png")) throw Error(fmt::format("{}: scene has no map.png", scene_dir));
+  if (depth_columns > 0) {
+    const std::string path = fmt::format("{}/depth{}.txt", scene_dir, depth_columns);
+    s.depths = LoadDepths(path, depth_columns);
+    if (s.depths.size() != s.frames.size()) {
+      throw Error(fmt::format("{}: {} depth lines for {} poses", path, s.depths.size(), s.frames.size()));
+    }
+  }
+  return s;
+}
+
+}  // namespace floc::data

@@ -1,0 +1,267 @@
+#include "floc/eval/oracle.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/log.h"
+#include "floc/core/progress.h"
+#include "floc/eval/figures.h"
+
+namespace floc::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+struct SceneContext {
+  geometry::Floorplan floorplan;
+  geometry::Desdf desdf;
+  data::SceneData data;
+};
+
+SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene, const OracleOptions& o,
+                         const std::string& cache_dir) {
+  SceneContext ctx;
+  ctx.floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
+  geometry::DesdfOptions d = o.desdf;
+  d.threads = o.threads;
+  ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, d, cache_dir + "/" + scene);
+  ctx.data = set.LoadScene(scene, o.depth_source == "file" ? o.depth_columns : 0);
+  return ctx;
+}
+
+std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, double f_w, size_t i) {
+  if (o.depth_source == "file") return ctx.data.depths[i];
+  return geometry::ColumnDepths(ctx.floorplan, ctx.data.poses[i], o.depth_columns, f_w, o.max_depth_m);
+}
+
+// Ground-truth pose in continuous desdf cells.
+filters::CellPose TruthCell(const SceneContext& ctx, const geometry::Pose2& p) {
+  filters::CellPose c;
+  c.x_cell = ctx.desdf.ColToCellX(ctx.floorplan.WorldToCol(p.x_m));
+  c.y_cell = ctx.desdf.RowToCellY(ctx.floorplan.WorldToRow(p.y_m));
+  c.yaw_rad = p.yaw_rad;
+  return c;
+}
+
+double CellErrorM(const SceneContext& ctx, const filters::CellPose& a, const filters::CellPose& b) {
+  return std::hypot(a.x_cell - b.x_cell, a.y_cell - b.y_cell) * ctx.desdf.cell_size_m;
+}
+
+std::vector<uint8_t> FreeCells(const SceneContext& ctx) {
+  const auto& d = ctx.desdf;
+  std::vector<uint8_t> m(static_cast<size_t>(d.rows) * d.cols);
+  for (int r = 0; r < d.rows; ++r)
+    for (int c = 0; c < d.cols; ++c) {
+      const int row = static_cast<int>(d.CellYToRow(r)), col = static_cast<int>(d.CellXToCol(c));
+      m[static_cast<size_t>(r) * d.cols + c] = ctx.floorplan.InBounds(row, col) && ctx.floorplan.IsFree(row, col);
+    }
+  return m;
+}
+
+std::vector<std::string> Scenes(const data::GibsonSet& set, const std::string& split, const OracleOptions& o) {
+  std::vector<std::string> s = set.split().Get(split);
+  if (s.empty()) throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
+  if (o.max_scenes > 0 && static_cast<int>(s.size()) > o.max_scenes) s.resize(o.max_scenes);
+  return s;
+}
+
+}  // namespace
+
+OracleOptions LoadOracleOptions(const ConfigNode& n) {
+  OracleOptions o;
+  o.resolution_m_per_px = n.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-5, 10.0);
+  o.layout = n.GetChoice("layout", o.layout, {"auto", "chunks", "trajectory"});
+  o.source_frames = n.GetInt("source_frames", o.source_frames, 0, 100);
+  o.depth_columns = n.GetInt("depth_columns", o.depth_columns, 2, 100000);
+  o.depth_source = n.GetChoice("depth_source", o.depth_source, {"file", "map"});
+  o.max_depth_m = n.GetDouble("max_depth_m", o.max_depth_m, 0.01, 1000.0);
+  o.method = n.GetChoice("method", o.method, {"histogram", "mcl"});
+  o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
+  o.traj_len = n.GetInt("traj_len", o.traj_len, 2, 1000000);
+  o.max_scenes = n.GetInt("max_scenes", o.max_scenes, 0, 1000000);
+  o.threads = n.GetInt("threads", o.threads, 0, 4096);
+  o.desdf = geometry::LoadDesdfOptions(n.Child("desdf"));
+  o.rays = geometry::LoadRayOptions(n.Child("rays"));
+  o.likelihood = filters::LoadLikelihoodOptions(n.Child("likelihood"));
+  o.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.motion);
+  o.mcl = filters::LoadMclOptions(n.Child("mcl"));
+  if (o.traj_len <= o.source_frames + 10 - 1) {
+    n.Fail("traj_len", fmt::format("must exceed source_frames + 9 = {} so that 10 frames are scored", o.source_frames + 9));
+  }
+  n.Finish();
+  return o;
+}
+
+ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
+                                            const OracleOptions& o, const std::string& cache_dir) {
+  if (set.layout() != data::SetLayout::kChunks) {
+    throw Error(fmt::format("{}: single-frame evaluation needs chunked scenes (gibson_f / gibson_g layout)", set.dir()));
+  }
+  geometry::RayOptions rays_opt = o.rays;
+  rays_opt.f_w = set.camera().f_w;
+  filters::LikelihoodOptions lo = o.likelihood;
+  lo.threads = o.threads;
+  const int views = set.source_frames() + 1;
+  ObservationResult result;
+  std::vector<double> pos_err, yaw_err;
+  double like_ms = 0;
+  int like_n = 0;
+  filters::LikelihoodVolume vol;
+  for (const auto& scene : Scenes(set, split, o)) {
+    const SceneContext ctx = LoadContext(set, scene, o, cache_dir);
+    const auto& d = ctx.desdf;
+    const int chunks = static_cast<int>(ctx.data.poses.size()) / views;
+    Progress progress(fmt::format("eval-oracle {}", scene), chunks);
+    std::vector<uint8_t> free_cells;
+    if (o.method == "mcl") free_cells = FreeCells(ctx);
+    for (int k = 0; k < chunks; ++k) {
+      const size_t ref = static_cast<size_t>(k) * views + views - 1;
+      filters::CellPose pred;
+      if (o.method == "histogram") {
+        const auto depth = FrameDepths(ctx, o, rays_opt.f_w, ref);
+        const auto rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+        const auto t0 = Clock::now();
+        filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                                   static_cast<int>(rays.size()), lo, &vol);
+        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols, d.orientations);
+        like_ms += Ms(t0, Clock::now());
+        ++like_n;
+      } else {
+        filters::MclOptions mo = o.mcl;
+        mo.seed = o.mcl.seed + static_cast<uint64_t>(k);
+        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mo);
+        const int first = views - std::min(o.mcl_frames, views);
+        for (int v = first; v < views; ++v) {
+          const size_t i = static_cast<size_t>(k) * views + v;
+          const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
+          const auto rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+          const auto t0 = Clock::now();
+          filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                                     static_cast<int>(rays.size()), lo, &vol);
+          like_ms += Ms(t0, Clock::now());
+          ++like_n;
+          mcl.Update(vol);
+          if (v + 1 < views) mcl.Predict(geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]));
+        }
+        pred = mcl.Estimate();
+        result.mcl_reinitializations += mcl.reinitializations();
+      }
+      const auto truth = TruthCell(ctx, ctx.data.poses[ref]);
+      FrameRecord rec{scene, k, CellErrorM(ctx, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      pos_err.push_back(rec.error_m);
+      yaw_err.push_back(rec.yaw_error_deg);
+      result.frames.push_back(rec);
+      progress.Tick();
+    }
+  }
+  result.metrics = ComputeRecall(pos_err, yaw_err);
+  result.likelihood_ms_per_frame = like_n ? like_ms / like_n : 0.0;
+  return result;
+}
+
+TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
+                                      const OracleOptions& o, const std::string& cache_dir,
+                                      const FigureRequest& figure) {
+  if (set.layout() != data::SetLayout::kTrajectory) {
+    throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
+  }
+  geometry::RayOptions rays_opt = o.rays;
+  rays_opt.f_w = set.camera().f_w;
+  filters::LikelihoodOptions lo = o.likelihood;
+  lo.threads = o.threads;
+  filters::MotionModelOptions mo = o.motion;
+  mo.threads = o.threads;
+  const int L = o.source_frames, window = 10;
+  TrackingResult result;
+  std::vector<PieceErrors> pieces;
+  double like_ms = 0, filt_ms = 0;
+  int steps = 0;
+  bool figure_done = figure.path.empty();
+  filters::LikelihoodVolume vol;
+  for (const auto& scene : Scenes(set, split, o)) {
+    const SceneContext ctx = LoadContext(set, scene, o, cache_dir);
+    const auto& d = ctx.desdf;
+    mo.cell_size_m = d.cell_size_m;
+    const int n_pieces = static_cast<int>(ctx.data.poses.size()) / o.traj_len;
+    if (n_pieces == 0) {
+      spdlog::warn("track-oracle: scene {} has {} frames, fewer than traj_len {}; skipped", scene,
+                   ctx.data.poses.size(), o.traj_len);
+      continue;
+    }
+    Progress progress(fmt::format("track-oracle {}", scene), n_pieces);
+    filters::HistogramFilter hf(d.rows, d.cols, d.orientations, mo);
+    std::vector<uint8_t> free_cells;
+    if (o.method == "mcl") free_cells = FreeCells(ctx);
+    for (int p = 0; p < n_pieces; ++p) {
+      const size_t base = static_cast<size_t>(p) * o.traj_len;
+      hf.ResetUniform();
+      filters::MclOptions mcl_opt = o.mcl;
+      mcl_opt.seed = o.mcl.seed + static_cast<uint64_t>(p);
+      std::unique_ptr<filters::MonteCarloLocalizer> mcl;
+      if (o.method == "mcl") {
+        mcl = std::make_unique<filters::MonteCarloLocalizer>(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mcl_opt);
+      }
+      PieceErrors piece;
+      for (int t = L; t < o.traj_len; ++t) {
+        const size_t i = base + t;
+        const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
+        const auto rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+        const auto t0 = Clock::now();
+        filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                                   static_cast<int>(rays.size()), lo, &vol);
+        const auto t1 = Clock::now();
+        filters::CellPose est;
+        if (mcl) {
+          mcl->Update(vol);
+          est = mcl->Estimate();
+        } else {
+          hf.Update(vol.prob.data());
+          est = hf.Estimate();
+        }
+        const bool last = t + 1 == o.traj_len;
+        if (!last) {
+          const auto motion = geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]);
+          if (mcl) mcl->Predict(motion);
+          else hf.Predict(motion);
+        }
+        const auto t2 = Clock::now();
+        like_ms += Ms(t0, t1);
+        filt_ms += Ms(t1, t2);
+        ++steps;
+        const auto truth = TruthCell(ctx, ctx.data.poses[i]);
+        const double err = CellErrorM(ctx, est, truth);
+        if (t >= o.traj_len - window) piece.last_errors_m.push_back(err);
+        result.frames.push_back({scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
+        if (last && !figure_done && !mcl) {
+          ProbabilityMapFigure fig;
+          fig.desdf = &d;
+          fig.floorplan = &ctx.floorplan;
+          fig.likelihood_2d = vol.prob_2d;
+          fig.posterior = hf.belief();
+          fig.truth = truth;
+          fig.estimate = est;
+          fig.title = fmt::format("{} piece {} frame {}", scene, p, t);
+          WriteProbabilityMapPng(figure.path, fig);
+          figure_done = true;
+        }
+      }
+      if (mcl) result.mcl_reinitializations += mcl->reinitializations();
+      pieces.push_back(std::move(piece));
+      progress.Tick();
+    }
+  }
+  if (pieces.empty()) throw Error(fmt::format("{}: no trajectory of at least traj_len = {} frames", set.dir(), o.traj_len));
+  result.metrics = ComputeTrackingMetrics(pieces);
+  result.likelihood_ms_per_frame = steps ? like_ms / steps : 0.0;
+  result.filter_ms_per_frame = steps ? filt_ms / steps : 0.0;
+  return result;
+}
+
+}  // namespace floc::eval

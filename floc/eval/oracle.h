@@ -1,0 +1,74 @@
+#pragma once
+// Oracle evaluation: ground-truth column depths (from depthN.txt, or cast on the map) turned
+// into rays, matched against the DESDF, localized single-frame or tracked with the histogram
+// filter (or MCL) along trajectories with ground-truth odometry.
+#include <string>
+#include <vector>
+
+#include "filters/histogram_filter.h"
+#include "filters/likelihood.h"
+#include "filters/mcl.h"
+#include "floc/data/dataset.h"
+#include "floc/eval/metrics.h"
+#include "floc/geometry/camera.h"
+#include "floc/geometry/desdf.h"
+
+namespace floc {
+class ConfigNode;
+}
+
+namespace floc::eval {
+
+struct OracleOptions {
+  double resolution_m_per_px = 0.01;  // map.png resolution (Gibson 0.01, Structured3D 0.02)
+  std::string layout = "auto";        // auto, chunks or trajectory
+  int source_frames = 3;              // L: chunks hold L + 1 views, the last is localized
+  int depth_columns = 40;             // which depthN.txt feeds the rays
+  std::string depth_source = "file";  // file: depthN.txt; map: cast on map.png
+  double max_depth_m = 15.0;          // cap for depths cast on the map
+  std::string method = "histogram";   // histogram (F3Loc) or mcl
+  int mcl_frames = 4;                 // single-frame MCL: views of the chunk it integrates
+  int traj_len = 100;                 // tracking: frames per piece
+  int max_scenes = 0;                 // 0: all scenes of the split
+  geometry::DesdfOptions desdf;
+  geometry::RayOptions rays;          // f_w is replaced by the set's camera F_W
+  filters::LikelihoodOptions likelihood;
+  filters::MotionModelOptions motion = filters::TrackingMotionOptions();
+  filters::MclOptions mcl;
+  int threads = 0;                    // 0: all cores (desdf, likelihood, motion)
+};
+OracleOptions LoadOracleOptions(const ConfigNode& node);
+
+struct FrameRecord {
+  std::string scene;
+  int index = 0;  // chunk (single frame) or frame (tracking)
+  double error_m = 0, yaw_error_deg = 0;
+};
+
+struct ObservationResult {
+  RecallMetrics metrics;
+  std::vector<FrameRecord> frames;
+  double likelihood_ms_per_frame = 0;
+  int mcl_reinitializations = 0;
+};
+
+struct TrackingResult {
+  TrackingMetrics metrics;
+  std::vector<FrameRecord> frames;
+  double likelihood_ms_per_frame = 0, filter_ms_per_frame = 0;
+  int mcl_reinitializations = 0;
+};
+
+// Optional picture of one tracked piece: likelihood and posterior of its last frame.
+struct FigureRequest {
+  std::string path;  // empty: none
+};
+
+// cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}).
+ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
+                                            const OracleOptions& options, const std::string& cache_dir);
+TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
+                                      const OracleOptions& options, const std::string& cache_dir,
+                                      const FigureRequest& figure = {});
+
+}  // namespace floc::eval

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs the Debian packages floc needs (idempotent, non-interactive) and
+# configures + builds the project in build/ (Release).
+# Usage: scripts/setup.sh [--deps-only] [--jobs N]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+deps_only=0
+jobs="$(nproc)"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --deps-only) deps_only=1 ;;
+    --jobs) jobs="$2"; shift ;;
+    *) echo "setup.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+packages=(
+  build-essential cmake pkg-config ccache git
+  libtorch-dev
+  libopencv-dev libopencv-contrib-dev
+  libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
+  catch2 libigraph-dev libgloo-dev libcli11-dev nlohmann-json3-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -q
+  $sudo_cmd apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+[ "$deps_only" -eq 1 ] && exit 0
+
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$here/build" -j "$jobs"

@@ -1,0 +1,15 @@
+# Parity against the reference fixtures: the only binary that links LibTorch (to read the
+# torch.save'd fixtures); the libraries under test stay torch-free.
+find_package(Torch REQUIRED)
+add_executable(parity_test parity_test.cpp golden.cpp catch_main.cpp)
+target_link_libraries(parity_test PRIVATE floc_eval floc_filters floc_geometry floc_testing
+                      Catch2::Catch2 "${TORCH_LIBRARIES}")
+catch_discover_tests(parity_test TEST_PREFIX "parity:"
+  PROPERTIES ENVIRONMENT "FLOC_GOLDEN_DIR=${FLOC_GOLDEN_DIR}")
+
+# End-to-end tests of the floc executable (bad input, contracts).
+add_executable(cli_test cli_test.cpp catch_main.cpp)
+target_link_libraries(cli_test PRIVATE floc_data floc_testing Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>")
+add_dependencies(cli_test floc)
+catch_discover_tests(cli_test TEST_PREFIX "cli:")

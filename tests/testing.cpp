@@ -1,0 +1,40 @@
+#include "tests/testing.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+
+#include "floc/core/error.h"
+
+namespace floc::testing {
+namespace fs = std::filesystem;
+
+std::string TempDir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  const fs::path p = fs::temp_directory_path() /
+                     ("floc_test_" + tag + "_" + std::to_string(::getpid()) + "_" +
+                      std::to_string(counter++));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+std::string GoldenDir() {
+  const char* env = std::getenv("FLOC_GOLDEN_DIR");
+  const std::string dir = env ? env : "../shared/golden";
+  if (!fs::is_directory(dir + "/f3loc")) {
+    throw Error("parity fixtures not found: '" + dir + "/f3loc' (set FLOC_GOLDEN_DIR)");
+  }
+  return dir;
+}
+
+int CountEntries(const std::string& dir) {
+  if (!fs::exists(dir)) return 0;
+  int n = 0;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) ++n;
+  return n;
+}
+
+}  // namespace floc::testing
