@@ -1,1 +1,193 @@
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "filters/histogram_filter.h"
+#include "filters/likelihood.h"
+#include "filters/mcl.h"
+#include "floc/core/error.h"
+
+using namespace floc::filters;
+using floc::geometry::Pose2;
+
+namespace {
+
+std::vector<float> RandomVolume(int rows, int cols, int O, uint64_t seed, float lo, float hi) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(lo, hi);
+  std::vector<float> v(static_cast<size_t>(rows) * cols * O);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
+
+double MaxRel(const std::vector<float>& a, const std::vector<float>& b, double floor) {
+  double w = 0;
+  for (size_t i = 0; i < a.size(); ++i) w = std::max(w, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + floor));
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("likelihood: fast path equals plain loops (O = 36 and a generic O)", "[likelihood]") {
+  for (int O : {36, 24}) {
+    for (int V : {11, 7}) {
+      INFO("O " << O << " V " << V);
+      const auto desdf = RandomVolume(13, 17, O, 5 + O + V, 0.1f, 10.f);
+      const auto rays = RandomVolume(1, 1, V, 99, 0.2f, 6.f);
+      LikelihoodVolume fast, plain;
+      ComputeLikelihood(desdf.data(), 13, 17, O, rays.data(), V, {}, &fast);
+      ComputeLikelihoodPlain(desdf.data(), 13, 17, O, rays.data(), V, 40.0, &plain);
+      CHECK(MaxRel(fast.prob, plain.prob, 1e-30) < 1e-5);
+      CHECK(fast.argmax_o == plain.argmax_o);
+    }
+  }
+}
+
+TEST_CASE("likelihood: a cell whose DESDF equals the rays scores 1 at the right orientation", "[likelihood]") {
+  const int O = 36, V = 11;
+  auto desdf = RandomVolume(5, 6, O, 1, 3.f, 9.f);
+  std::vector<float> rays(V);
+  // Rays left to right are clockwise; the reference orientation o = 7 looks at desdf bin 7 in
+  // the middle, bins 7 - 5 .. 7 + 5 counter-clockwise = rays reversed.
+  for (int v = 0; v < V; ++v) rays[V - 1 - v] = desdf[(2 * 6 + 4) * O + (7 + v - V / 2 + O) % O];
+  LikelihoodVolume out;
+  ComputeLikelihood(desdf.data(), 5, 6, O, rays.data(), V, {}, &out);
+  const CellPose p = ArgmaxPose(out.prob_2d.data(), out.argmax_o.data(), 5, 6, O);
+  CHECK(p.x_cell == 4);
+  CHECK(p.y_cell == 2);
+  CHECK(p.yaw_rad == Approx(7 * 2 * M_PI / O));
+  CHECK(p.score == Approx(1.0f));
+}
+
+TEST_CASE("likelihood: NaN rays are rejected", "[likelihood]") {
+  const auto desdf = RandomVolume(3, 3, 36, 1, 1.f, 2.f);
+  std::vector<float> rays(11, 1.f);
+  rays[3] = std::nanf("");
+  LikelihoodVolume out;
+  REQUIRE_THROWS_AS(ComputeLikelihood(desdf.data(), 3, 3, 36, rays.data(), 11, {}, &out), floc::Error);
+}
+
+TEST_CASE("motion update: fast separable path equals the full 2-D kernels", "[histogram]") {
+  struct Case {
+    int O;
+    MotionModelOptions opt;
+    Pose2 motion;
+  };
+  MotionModelOptions def, eval = TrackingMotionOptions();
+  for (const Case& c : {Case{36, def, {0.13, -0.04, 0.2}}, Case{36, eval, {-0.2, 0.1, -0.3}},
+                        Case{20, eval, {0.05, 0.3, 0.05}}, Case{36, eval, {0.0, 0.0, 0.0}}}) {
+    for (int threads : {1, 3}) {
+      MotionModelOptions o = c.opt;
+      o.threads = threads;
+      const auto in = RandomVolume(11, 14, c.O, c.O + threads, 0.f, 1.f);
+      std::vector<float> fast(in.size()), plain(in.size());
+      MotionUpdate(in.data(), 11, 14, c.O, c.motion, o, fast.data());
+      MotionUpdatePlain(in.data(), 11, 14, c.O, c.motion, o, plain.data());
+      CHECK(MaxRel(fast, plain, 1e-12) < 1e-5);
+      const double s = std::accumulate(fast.begin(), fast.end(), 0.0);
+      CHECK(s == Approx(1.0).epsilon(1e-5));
+    }
+  }
+}
+
+TEST_CASE("motion update: mass moves along the motion rotated into the map frame", "[histogram]") {
+  const int rows = 21, cols = 21, O = 36;
+  std::vector<float> in(static_cast<size_t>(rows) * cols * O, 0.f), out(in.size());
+  in[(10 * cols + 10) * O + 9] = 1.f;  // at (10, 10) facing +y (bin 9 = 90 deg)
+  MotionUpdate(in.data(), rows, cols, O, {0.2, 0.0, 0.0}, TrackingMotionOptions(), out.data());
+  const CellPose p = ArgmaxPoseOfVolume(out.data(), rows, cols, O);
+  CHECK(p.x_cell == 10);
+  CHECK(p.y_cell == 12);  // 0.2 m forward along +y = 2 cells down the rows
+  CHECK(p.yaw_rad == Approx(M_PI / 2));
+}
+
+TEST_CASE("histogram filter: 2,000 steps stay normalized, finite and on track", "[histogram]") {
+  const int rows = 30, cols = 30, O = 36;
+  HistogramFilter f(rows, cols, O, TrackingMotionOptions());
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> noise(0.f, 0.05f);
+  std::vector<float> like(static_cast<size_t>(rows) * cols * O);
+  // The robot circles: 0.1 m forward, 10 deg left per step. The likelihood is sharp at the
+  // true pose (exp(-d^2)) on top of a noisy floor, so the belief must follow it for 2,000 steps.
+  double x = 15, y = 10, yaw = 0;
+  int off_track = 0;
+  for (int step = 0; step < 2000; ++step) {
+    const int to = static_cast<int>(std::lround(yaw / (2 * M_PI) * O)) % O;
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        for (int o = 0; o < O; ++o) {
+          const double d2 = (r - y) * (r - y) + (c - x) * (c - x);
+          const int dof = std::min((o - to + O) % O, (to - o + O) % O);
+          like[(static_cast<size_t>(r) * cols + c) * O + o] =
+              static_cast<float>(1e-30 + std::exp(-d2 - dof) + noise(rng) * 1e-3);
+        }
+    f.Update(like.data());
+    const CellPose e = f.Estimate();
+    off_track += std::hypot(e.x_cell - x, e.y_cell - y) > 1.5;
+    const double dyaw = 10 * M_PI / 180;
+    f.Predict({0.1, 0.0, dyaw});
+    x += std::cos(yaw);
+    y += std::sin(yaw);
+    yaw = std::fmod(yaw + dyaw, 2 * M_PI);
+  }
+  const auto& b = f.belief();
+  const double s = std::accumulate(b.begin(), b.end(), 0.0);
+  CHECK(s == Approx(1.0).epsilon(1e-4));
+  CHECK(std::all_of(b.begin(), b.end(), [](float v) { return std::isfinite(v) && v >= 0; }));
+  CHECK(off_track < 20);
+}
+
+TEST_CASE("histogram filter: an all-zero likelihood is an error, not a silent uniform", "[histogram]") {
+  HistogramFilter f(4, 4, 36, {});
+  std::vector<float> zero(4 * 4 * 36, 0.f);
+  REQUIRE_THROWS_WITH(f.Update(zero.data()), Catch::Matchers::Contains("no finite positive mass"));
+}
+
+TEST_CASE("motion update: bad kernel sizes and non-finite motion are errors", "[histogram]") {
+  MotionModelOptions o;
+  o.trans_kernel_size = 4;
+  std::vector<float> v(4 * 4 * 36, 1.f), out(v.size());
+  REQUIRE_THROWS_AS(MotionUpdate(v.data(), 4, 4, 36, {0, 0, 0}, o, out.data()), floc::Error);
+  REQUIRE_THROWS_AS(MotionUpdate(v.data(), 4, 4, 36, {NAN, 0, 0}, {}, out.data()), floc::Error);
+}
+
+TEST_CASE("mcl: same seed same particles; converges on a unique peak", "[mcl]") {
+  const int rows = 20, cols = 25, O = 36;
+  LikelihoodVolume like;
+  like.rows = rows;
+  like.cols = cols;
+  like.orientations = O;
+  like.prob.assign(static_cast<size_t>(rows) * cols * O, 0.f);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      for (int o = 0; o < O; ++o) {
+        const double d2 = (r - 12.0) * (r - 12.0) + (c - 7.0) * (c - 7.0);
+        const int dof = std::min(std::abs(o - 9), O - std::abs(o - 9));
+        like.prob[(static_cast<size_t>(r) * cols + c) * O + o] = static_cast<float>(std::exp(-d2 / 4 - dof) + 1e-3);
+      }
+  MclOptions opt;
+  opt.num_particles = 4000;
+  opt.seed = 42;
+  std::vector<uint8_t> free_cells(static_cast<size_t>(rows) * cols, 1);
+  MonteCarloLocalizer a(rows, cols, O, 0.1, free_cells, opt), b(rows, cols, O, 0.1, free_cells, opt);
+  for (int step = 0; step < 3; ++step) {
+    a.Update(like);
+    b.Update(like);
+    a.Predict({0.0, 0.0, 0.0});
+    b.Predict({0.0, 0.0, 0.0});
+  }
+  a.Update(like);
+  b.Update(like);
+  REQUIRE(a.particles().size() == 4000);
+  CHECK(a.particles()[17].x_cell == b.particles()[17].x_cell);
+  const CellPose e = a.Estimate();
+  CHECK(e.x_cell == Approx(7.0).margin(0.7));
+  CHECK(e.y_cell == Approx(12.0).margin(0.7));
+  CHECK(e.yaw_rad == Approx(M_PI / 2).margin(0.2));
+  CHECK(a.reinitializations() == 0);
+}
+
+TEST_CASE("mcl: a map with no free cell is an error", "[mcl]") {
+  REQUIRE_THROWS_AS(MonteCarloLocalizer(3, 3, 36, 0.1, std::vector<uint8_t>(9, 0), {}), floc::Error);
+}

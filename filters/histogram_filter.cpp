@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -121,68 +124,105 @@ MotionModelOptions LoadMotionModelOptions(const ConfigNode& node, MotionModelOpt
   return o;
 }
 
+namespace {
+
+// Output rows [y0, y1) of the motion update, unnormalized; returns their mass. The row pass
+// (along columns) fills a ring of t rows, so each input row is read once per band and the
+// column pass and the rotation kernel run on data in cache. kO > 0 fixes O at compile time.
+template <int kO>
+double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kernels& k, int t,
+                  int r, int y0, int y1, float* out) {
+  const int O = kO > 0 ? kO : O_runtime;
+  const int th = k.th, rh = k.rh;
+  const size_t plane = static_cast<size_t>(cols) * O;
+  std::vector<float> ring(static_cast<size_t>(t) * plane);
+  std::vector<float> col(O + 2 * rh);
+  std::vector<float> acc_buf(O);
+  auto row_pass = [&](int ys) {
+    // tmp(ys, x) = sum_dx kx(dx) in(ys, x - dx): a true convolution (mass moves by +dx).
+    const float* src = in + ys * plane;
+    float* dst = ring.data() + static_cast<size_t>(ys % t) * plane;
+    for (int x = 0; x < cols; ++x) {
+      float* d = dst + static_cast<size_t>(x) * O;
+      for (int o = 0; o < O; ++o) d[o] = 0.f;
+      const int j0 = std::max(0, x + th - (cols - 1)), j1 = std::min(t - 1, x + th);
+      for (int j = j0; j <= j1; ++j) {
+        const float* sp = src + static_cast<size_t>(x - (j - th)) * O;
+        const float* w = k.kx.data() + static_cast<size_t>(j) * O;
+#pragma omp simd
+        for (int o = 0; o < O; ++o) d[o] += w[o] * sp[o];
+      }
+    }
+  };
+  double mass = 0;
+  int next = std::max(0, y0 - th);
+  for (int y = y0; y < y1; ++y) {
+    for (; next <= std::min(rows - 1, y + th); ++next) row_pass(next);
+    const int i0 = std::max(0, y + th - (rows - 1)), i1 = std::min(t - 1, y + th);
+    float* dst = out + y * plane;
+    for (int x = 0; x < cols; ++x) {
+      float* c = col.data() + rh;
+      for (int o = 0; o < O; ++o) c[o] = 0.f;
+      for (int i = i0; i <= i1; ++i) {
+        const int ys = y - (i - th);
+        const float* sp = ring.data() + static_cast<size_t>(ys % t) * plane + static_cast<size_t>(x) * O;
+        const float* w = k.ky.data() + static_cast<size_t>(i) * O;
+#pragma omp simd
+        for (int o = 0; o < O; ++o) c[o] += w[o] * sp[o];
+      }
+      for (int i = 0; i < rh; ++i) {
+        col[i] = c[O - rh + i];
+        col[rh + O + i] = c[i];
+      }
+      // out(o) = sum_k kr(k) in(o - k), k = -rh..rh: mass at o moves to o + k.
+      float* d = dst + static_cast<size_t>(x) * O;
+      float* a = acc_buf.data();
+      for (int o = 0; o < O; ++o) a[o] = 0.f;
+      for (int i = 0; i < r; ++i) {
+        const float w = k.kr[i];
+        const float* sp = c - (i - rh);
+#pragma omp simd
+        for (int o = 0; o < O; ++o) a[o] += w * sp[o];
+      }
+      float cell_mass = 0.f;
+      for (int o = 0; o < O; ++o) {
+        d[o] = a[o];
+        cell_mass += a[o];
+      }
+      mass += cell_mass;
+    }
+  }
+  return mass;
+}
+
+}  // namespace
+
 void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Pose2& motion,
                   const MotionModelOptions& options, float* out) {
   CheckMotion(motion);
   const Kernels k = BuildKernels(O, motion, options, false);
-  const int th = k.th, rh = k.rh, t = options.trans_kernel_size, r = options.rot_kernel_size;
-  const size_t plane = static_cast<size_t>(cols) * O;
-  std::vector<float> tmp(static_cast<size_t>(rows) * plane);
-  FlushDenormalsScope ftz;
-#pragma omp parallel num_threads(ResolveThreads(options.threads))
+  if (k.rh > O) throw Error(fmt::format("motion model: rot_kernel_size {} exceeds 2 O + 1 for O = {}", options.rot_kernel_size, O));
+  const int t = options.trans_kernel_size, r = options.rot_kernel_size;
+  const int threads = std::max(1, std::min(ResolveThreads(options.threads), rows));
+  const size_t n = static_cast<size_t>(rows) * cols * O;
+  double mass = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : mass)
   {
-    FlushDenormalsScope ftz_thread;
-    // Row pass (along columns): tmp(r, c) = sum_dx kx(dx) in(r, c - dx), true convolution.
-#pragma omp for schedule(static)
-    for (int y = 0; y < rows; ++y) {
-      const float* src = in + y * plane;
-      float* dst = tmp.data() + y * plane;
-      for (int x = 0; x < cols; ++x) {
-        float* d = dst + static_cast<size_t>(x) * O;
-        for (int o = 0; o < O; ++o) d[o] = 0.f;
-        for (int j = 0; j < t; ++j) {
-          const int xs = x - (j - th);
-          if (xs < 0 || xs >= cols) continue;
-          const float* s = src + static_cast<size_t>(xs) * O;
-          const float* w = k.kx.data() + static_cast<size_t>(j) * O;
-#pragma omp simd
-          for (int o = 0; o < O; ++o) d[o] += w[o] * s[o];
-        }
-      }
-    }
-    // Column pass into a per-cell buffer, then the circular rotation kernel.
-    std::vector<float> col(O + 2 * rh);
-#pragma omp for schedule(static)
-    for (int y = 0; y < rows; ++y) {
-      float* dst = out + y * plane;
-      for (int x = 0; x < cols; ++x) {
-        float* c = col.data() + rh;
-        for (int o = 0; o < O; ++o) c[o] = 0.f;
-        for (int i = 0; i < t; ++i) {
-          const int ys = y - (i - th);
-          if (ys < 0 || ys >= rows) continue;
-          const float* s = tmp.data() + ys * plane + static_cast<size_t>(x) * O;
-          const float* w = k.ky.data() + static_cast<size_t>(i) * O;
-#pragma omp simd
-          for (int o = 0; o < O; ++o) c[o] += w[o] * s[o];
-        }
-        for (int i = 0; i < rh; ++i) {
-          col[i] = c[((i - rh) % O + O) % O];
-          col[rh + O + i] = c[i % O];
-        }
-        // out(o) = sum_k kr(k) in(o - k), k = -rh..rh: mass at o moves to o + k.
-        float* d = dst + static_cast<size_t>(x) * O;
-        for (int o = 0; o < O; ++o) d[o] = 0.f;
-        for (int i = 0; i < r; ++i) {
-          const float w = k.kr[i];
-          const float* s = c - (i - rh);
-#pragma omp simd
-          for (int o = 0; o < O; ++o) d[o] += w * s[o];
-        }
-      }
+    FlushDenormalsScope ftz;
+    const int id = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int y0 = static_cast<int>(static_cast<int64_t>(rows) * id / nt);
+    const int y1 = static_cast<int>(static_cast<int64_t>(rows) * (id + 1) / nt);
+    if (y1 > y0) {
+      mass += O == 36 ? MotionBand<36>(in, rows, cols, O, k, t, r, y0, y1, out)
+                      : MotionBand<0>(in, rows, cols, O, k, t, r, y0, y1, out);
     }
   }
-  Normalize(out, static_cast<size_t>(rows) * plane, "motion update");
+  if (!(mass > 0) || !std::isfinite(mass)) {
+    throw Error(fmt::format("motion update: the volume has no finite positive mass (sum {})", mass));
+  }
+  const float inv = static_cast<float>(1.0 / mass);
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+  for (size_t i = 0; i < n; ++i) out[i] *= inv;
 }
 
 void MotionUpdatePlain(const float* in, int rows, int cols, int O, const geometry::Pose2& motion,

@@ -42,6 +42,41 @@ void MaxOverOrientation(const float* p, int O, float* best, int32_t* best_o) {
   *best_o = mo;
 }
 
+// One row of cells. kO > 0 fixes the orientation count at compile time (36, the common case)
+// so that the per-cell cost vector stays in registers; kO == 0 is the generic path.
+template <int kO>
+void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float* rev, int V,
+                   float neg_inv_lambda, float* pad, float* row_prob, float* row_2d, int32_t* row_arg) {
+  const int O = kO > 0 ? kO : O_runtime;
+  const int front = V / 2;
+  for (int c = 0; c < cols; ++c) {
+    const float* cell = desdf_row + static_cast<size_t>(c) * O;
+    // pad[j] = cell[(j - front) mod O], built without a modulo per element.
+    for (int j = 0; j < front; ++j) pad[j] = cell[O - front + j];
+    for (int j = 0; j < O; ++j) pad[front + j] = cell[j];
+    for (int j = 0; j < V - front; ++j) pad[front + O + j] = cell[j % O];
+    float cost[kO > 0 ? kO : 1];
+    float* acc = kO > 0 ? cost : row_prob + static_cast<size_t>(c) * O;
+    for (int o = 0; o < O; ++o) acc[o] = 0.f;
+    for (int v = 0; v < V; ++v) {
+      const float rv = rev[v];
+      const float* p = pad + v;
+#pragma omp simd
+      for (int o = 0; o < O; ++o) acc[o] += std::fabs(p[o] - rv);
+    }
+    float* dst = row_prob + static_cast<size_t>(c) * O;
+    if (kO > 0) {
+      for (int o = 0; o < O; ++o) dst[o] = acc[o] * neg_inv_lambda;
+    } else {
+      for (int o = 0; o < O; ++o) dst[o] *= neg_inv_lambda;
+    }
+  }
+  // Vectorized exp over the whole row (Eigen's packet math).
+  Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * O);
+  row = row.exp();
+  for (int c = 0; c < cols; ++c) MaxOverOrientation(row_prob + static_cast<size_t>(c) * O, O, &row_2d[c], &row_arg[c]);
+}
+
 }  // namespace
 
 LikelihoodOptions LoadLikelihoodOptions(const ConfigNode& node) {
@@ -56,7 +91,6 @@ void ComputeLikelihood(const float* desdf, int rows, int cols, int O, const floa
                        const LikelihoodOptions& options, LikelihoodVolume* out) {
   CheckInputs(rows, cols, O, rays, V);
   Resize(out, rows, cols, O);
-  const int front = V / 2;
   std::vector<float> rev(V);
   for (int v = 0; v < V; ++v) rev[v] = rays[V - 1 - v];
   const float neg_inv_lambda = static_cast<float>(-1.0 / options.lambda);
@@ -65,25 +99,15 @@ void ComputeLikelihood(const float* desdf, int rows, int cols, int O, const floa
     std::vector<float> pad(O + V);
 #pragma omp for schedule(static)
     for (int r = 0; r < rows; ++r) {
-      float* row_prob = out->prob.data() + static_cast<size_t>(r) * cols * O;
-      for (int c = 0; c < cols; ++c) {
-        const float* cell = desdf + (static_cast<size_t>(r) * cols + c) * O;
-        // pad[j] = cell[(j - front) mod O]: the circular window start for o is pad[o].
-        for (int j = 0; j < O + V; ++j) pad[j] = cell[((j - front) % O + O) % O];
-        float* cost = row_prob + static_cast<size_t>(c) * O;
-        for (int o = 0; o < O; ++o) cost[o] = 0.f;
-        for (int v = 0; v < V; ++v) {
-          const float rv = rev[v];
-          const float* p = pad.data() + v;
-          for (int o = 0; o < O; ++o) cost[o] += std::fabs(p[o] - rv);
-        }
-      }
-      // Vectorized exp over the whole row (Eigen's packet math).
-      Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * O);
-      row = (row * neg_inv_lambda).exp();
-      for (int c = 0; c < cols; ++c) {
-        const size_t i = static_cast<size_t>(r) * cols + c;
-        MaxOverOrientation(row_prob + static_cast<size_t>(c) * O, O, &out->prob_2d[i], &out->argmax_o[i]);
+      const size_t cell0 = static_cast<size_t>(r) * cols;
+      const float* drow = desdf + cell0 * O;
+      float* prow = out->prob.data() + cell0 * O;
+      if (O == 36) {
+        LikelihoodRow<36>(drow, cols, O, rev.data(), V, neg_inv_lambda, pad.data(), prow,
+                          &out->prob_2d[cell0], &out->argmax_o[cell0]);
+      } else {
+        LikelihoodRow<0>(drow, cols, O, rev.data(), V, neg_inv_lambda, pad.data(), prow,
+                         &out->prob_2d[cell0], &out->argmax_o[cell0]);
       }
     }
   }

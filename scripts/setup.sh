@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # Installs the Debian packages floc needs (idempotent, non-interactive) and
 # configures + builds the project in build/ (Release).
-# Usage: scripts/setup.sh [--deps-only] [--jobs N]
+# Usage: scripts/setup.sh [--deps-only] [--jobs N] [--target T]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 deps_only=0
 jobs="$(nproc)"
+target=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --deps-only) deps_only=1 ;;
     --jobs) jobs="$2"; shift ;;
+    --target) target="$2"; shift ;;
     *) echo "setup.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -37,5 +39,11 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 [ "$deps_only" -eq 1 ] && exit 0
 
-cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$here/build" -j "$jobs"
+if [ ! -f "$here/build/CMakeCache.txt" ]; then
+  cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
+fi
+if [ -n "$target" ]; then
+  cmake --build "$here/build" -j "$jobs" --target "$target"
+else
+  cmake --build "$here/build" -j "$jobs"
+fi

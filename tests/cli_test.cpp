@@ -1,1 +1,169 @@
+// End-to-end tests of the floc executable: the JSON contracts outside scripts rely on, and bad
+// input failing with one clear message, a non-zero exit and nothing written.
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "floc/core/file_io.h"
+#include "floc/data/builtin_scene.h"
+#include "tests/testing.h"
+
+using Catch::Matchers::Contains;
+using floc::FileExists;
+using floc::ReadFile;
+using floc::WriteFileAtomic;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout (and stderr when merged)
+};
+
+Result Run(const std::string& args, bool merge_stderr = true) {
+  const std::string cmd = std::string(FLOC_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
+}
+
+// A fresh small builtin dataset; returns the chunked set folder.
+std::string MakeSet(const std::string& tag) {
+  const std::string root = floc::testing::TempDir(tag);
+  floc::data::BuiltinSetOptions o;
+  o.num_scenes = 1;
+  o.chunks_per_scene = 4;
+  o.trajectory_frames = 120;
+  o.width_m = 6;
+  o.height_m = 5;
+  floc::data::WriteBuiltinSets(root, o);
+  return root + "/builtin_f";
+}
+
+// Runs eval-oracle expecting failure: exit 1, the message, no results file.
+void ExpectFailure(const std::string& set, const std::string& extra, const std::string& message) {
+  const std::string out = set + "/../results.json";
+  const Result r = Run("eval-oracle --dataset " + set + " --out " + out + " --cache " + set + "/../cache " + extra);
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains(message));
+  CHECK_FALSE(FileExists(out));
+}
+
+}  // namespace
+
+TEST_CASE("eval-oracle: --json and --out carry the contract keys", "[cli]") {
+  const std::string set = MakeSet("cli_ok");
+  const Result r = Run("eval-oracle --dataset " + set + " --split test --json --out " + set + "/../r.json --cache " +
+                           set + "/../cache",
+                       false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.output);
+  for (const char* k : {"n", "recall_0.1m", "recall_0.5m", "recall_1m", "recall_1m_30deg"}) {
+    REQUIRE(j.contains(k));
+  }
+  CHECK(j["n"] == 4);
+  CHECK(j["recall_1m"].get<double>() >= 0.0);
+  CHECK(j["recall_1m"].get<double>() <= 1.0);
+  CHECK(nlohmann::json::parse(ReadFile(set + "/../r.json")) == j);
+  // The DESDF cache lives where it was told, never inside the dataset.
+  CHECK(FileExists(set + "/../cache/scene_000/desdf.npy"));
+  CHECK(floc::testing::CountEntries(set + "/scene_000") == 4);
+}
+
+TEST_CASE("track-oracle: tracking keys and a probability-map PNG", "[cli]") {
+  const std::string set = MakeSet("cli_track");
+  const std::string t = set + "/../builtin_t";
+  const Result r = Run("track-oracle --dataset " + t + " --json --cache " + t + "/../cache --figure " + t +
+                           "/../fig.png",
+                       false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.output);
+  for (const char* k : {"n", "success_1.0m", "success_0.5m", "success_0.3m", "success_0.2m", "rmse_s_m", "rmse_a_m"}) {
+    REQUIRE(j.contains(k));
+  }
+  CHECK(j["n"] == 1);
+  CHECK(FileExists(t + "/../fig.png"));
+}
+
+TEST_CASE("bad input: missing, corrupt and wall-only map.png", "[cli]") {
+  const std::string set = MakeSet("cli_map");
+  const std::string map = set + "/scene_000/map.png";
+  const std::string good = ReadFile(map);
+  std::remove(map.c_str());
+  ExpectFailure(set, "", "has no map.png");
+  WriteFileAtomic(map, "not a png at all");
+  ExpectFailure(set, "", "cannot decode image");
+  floc::geometry::Floorplan(20, 20, std::vector<uint8_t>(400, 0), 0.01).SavePng(map);
+  ExpectFailure(set, "", "no free pixel");
+  WriteFileAtomic(map, good);
+}
+
+TEST_CASE("bad input: poses with a missing column or a non-number, NaN and short depth lines", "[cli]") {
+  const std::string set = MakeSet("cli_text");
+  const std::string poses = set + "/scene_000/poses.txt", depth = set + "/scene_000/depth40.txt";
+  const std::string good_poses = ReadFile(poses), good_depth = ReadFile(depth);
+  WriteFileAtomic(poses, "0 0\n" + good_poses.substr(good_poses.find('\n') + 1));
+  ExpectFailure(set, "", "poses.txt:1: expected 3 values");
+  WriteFileAtomic(poses, "0 0 zero\n" + good_poses.substr(good_poses.find('\n') + 1));
+  ExpectFailure(set, "", "poses.txt:1: 'zero' is not a number");
+  WriteFileAtomic(poses, good_poses);
+  WriteFileAtomic(depth, "nan" + good_depth.substr(good_depth.find(' ')));
+  ExpectFailure(set, "", "depth40.txt:1: value 1 is not finite");
+  WriteFileAtomic(depth, "1 2 3\n" + good_depth.substr(good_depth.find('\n') + 1));
+  ExpectFailure(set, "", "depth40.txt:1: expected 40 depths, got 3");
+}
+
+TEST_CASE("bad input: split.yaml naming a missing scene; a missing dataset", "[cli]") {
+  const std::string set = MakeSet("cli_split");
+  WriteFileAtomic(set + "/split.yaml", "train: []\nval: []\ntest: [scene_000, scene_404]\n");
+  ExpectFailure(set, "", "scene 'scene_404' is listed");
+  const Result r = Run("eval-oracle --dataset /nonexistent/gibson_f --out /tmp/never.json");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("/nonexistent/gibson_f: dataset folder not found"));
+}
+
+TEST_CASE("bad input: unknown and misspelled YAML keys name key, file and line", "[cli]") {
+  const std::string set = MakeSet("cli_yaml");
+  const std::string cfg = set + "/../oracle.yaml";
+  WriteFileAtomic(cfg, "method: histogram\nlikelihood:\n  lamda: 40\n");
+  ExpectFailure(set, "--config " + cfg, "oracle.yaml:3: unknown key 'likelihood.lamda' (did you mean 'lambda'?)");
+  WriteFileAtomic(cfg, "frobnicate: 1\n");
+  ExpectFailure(set, "--config " + cfg, "oracle.yaml:1: unknown key 'frobnicate'");
+  WriteFileAtomic(cfg, "desdf:\n  orientations: -3\n");
+  ExpectFailure(set, "--config " + cfg, "key 'desdf.orientations' must be in [1, 3600] (got -3)");
+}
+
+TEST_CASE("desdf: a cached DESDF is reused, and recomputed when its map changes", "[cli]") {
+  const std::string set = MakeSet("cli_desdf");
+  const std::string map = set + "/scene_000/map.png", out = set + "/../desdf_out";
+  Result r = Run("desdf --map " + map + " --out " + out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("computed"));
+  r = Run("desdf --map " + map + " --out " + out);
+  CHECK_THAT(r.output, Contains("loaded from cache"));
+  auto fp = floc::geometry::Floorplan::LoadPng(map, 0.01);
+  std::vector<uint8_t> v = fp.values();
+  for (int c = 100; c < 200; ++c) v[static_cast<size_t>(150) * fp.cols() + c] = 0;
+  floc::geometry::Floorplan(fp.rows(), fp.cols(), v, 0.01).SavePng(map);
+  r = Run("desdf --map " + map + " --out " + out);
+  CHECK_THAT(r.output, Contains("map changed"));
+  CHECK_THAT(r.output, Contains("computed"));
+}
+
+TEST_CASE("bench-core --json prints the documented keys", "[cli]") {
+  const Result r = Run("bench-core --threads 1 --repeats 1 --json", false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.output);
+  for (const char* k : {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads", "desdf_cells"}) {
+    REQUIRE(j.contains(k));
+  }
+  CHECK(j["threads"] == 1);
+}

@@ -13,14 +13,16 @@ namespace {
 
 constexpr int kScale = 4;
 
-cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d, const std::string& label) {
+// Min-max normalized; `gamma` < 1 stretches the low end so that secondary modes stay visible.
+cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d, const std::string& label,
+              float gamma) {
   const auto& d = *f.desdf;
   cv::Mat gray(d.rows, d.cols, CV_8UC1);
-  const float mx = *std::max_element(p2d.begin(), p2d.end());
+  const auto [lo_it, hi_it] = std::minmax_element(p2d.begin(), p2d.end());
+  const float lo = *lo_it, span = *hi_it - *lo_it;
   for (int r = 0; r < d.rows; ++r)
     for (int c = 0; c < d.cols; ++c) {
-      // sqrt stretches the low end so that secondary modes stay visible.
-      const float v = mx > 0 ? std::sqrt(p2d[static_cast<size_t>(r) * d.cols + c] / mx) : 0.f;
+      const float v = span > 0 ? std::pow((p2d[static_cast<size_t>(r) * d.cols + c] - lo) / span, gamma) : 0.f;
       gray.at<uint8_t>(r, c) = static_cast<uint8_t>(std::clamp(v, 0.f, 1.f) * 255);
     }
   cv::Mat colour;
@@ -62,8 +64,8 @@ std::vector<float> To2d(const std::vector<float>& v, int rows, int cols) {
 void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& f) {
   if (!f.desdf || !f.floorplan) throw Error("figure: desdf and floorplan are required");
   std::vector<cv::Mat> panels;
-  if (!f.likelihood_2d.empty()) panels.push_back(Panel(f, To2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols), "likelihood"));
-  if (!f.posterior.empty()) panels.push_back(Panel(f, To2d(f.posterior, f.desdf->rows, f.desdf->cols), "posterior"));
+  if (!f.likelihood_2d.empty()) panels.push_back(Panel(f, To2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols), "likelihood", 1.0f));
+  if (!f.posterior.empty()) panels.push_back(Panel(f, To2d(f.posterior, f.desdf->rows, f.desdf->cols), "posterior", 0.5f));
   if (panels.empty()) throw Error("figure: nothing to draw");
   cv::Mat row;
   cv::hconcat(panels, row);

@@ -49,7 +49,7 @@ std::vector<float> RaysFromColumnDepths(const float* d, int width, const RayOpti
     if (!(w >= 0.0 && w <= width - 1)) {
       throw Error(fmt::format(
           "rays: the ray at {:.1f} deg falls at column {:.2f}, outside 0..{} of the image "
-          "(F_W {} is too small for {} rays {} deg apart)",
+          "(a camera with F_W {} sees too narrow a field for {} rays {} deg apart)",
           a * 180 / M_PI, w, width - 1, o.f_w, o.num_rays, o.ray_step_deg));
     }
     const int i0 = std::min(static_cast<int>(std::floor(w)), width - 2);

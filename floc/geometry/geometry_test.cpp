@@ -1,1 +1,123 @@
 #include <catch2/catch.hpp>
+#include <cmath>
+
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/geometry/camera.h"
+#include "floc/geometry/floorplan.h"
+#include "floc/geometry/pose.h"
+#include "floc/geometry/raycast.h"
+#include "tests/testing.h"
+
+using namespace floc::geometry;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A closed box room: walls one pixel thick on the border of a rows x cols map.
+Floorplan Box(int rows, int cols, double res) {
+  std::vector<uint8_t> v(static_cast<size_t>(rows) * cols, 255);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      if (r == 0 || c == 0 || r == rows - 1 || c == cols - 1) v[r * cols + c] = 0;
+  return Floorplan(rows, cols, v, res);
+}
+
+}  // namespace
+
+TEST_CASE("pose: WrapAngle maps to [-pi, pi) like a floored modulo", "[geometry]") {
+  CHECK(WrapAngle(0.0) == Approx(0.0));
+  CHECK(WrapAngle(M_PI) == Approx(-M_PI));
+  CHECK(WrapAngle(-M_PI) == Approx(-M_PI));
+  CHECK(WrapAngle(3 * M_PI / 2) == Approx(-M_PI / 2));
+  CHECK(WrapAngle(-7.0) == Approx(-7.0 + 2 * M_PI));
+}
+
+TEST_CASE("pose: RelativePose is the motion in the reference frame", "[geometry]") {
+  const Pose2 a{1.0, 2.0, M_PI / 2}, b{1.0, 3.0, M_PI};
+  const Pose2 r = RelativePose(a, b);
+  CHECK(r.x_m == Approx(1.0));  // one metre straight ahead
+  CHECK(r.y_m == Approx(0.0).margin(1e-12));
+  CHECK(r.yaw_rad == Approx(M_PI / 2));
+}
+
+TEST_CASE("raycast: axis and diagonal rays hit the reference's pixel", "[geometry]") {
+  const Floorplan box = Box(50, 80, 0.01);
+  GridView g{box.values().data(), 50, 80, 80};
+  // From pixel (10, 10): the right wall is column 79 (entered at 79.0: 69 px).
+  CHECK(CastRayPx(g, 10, 10, 0.0, 1000) == Approx(69.0));
+  // Leftwards the wall pixel 0 is tested at its far edge 0.0: 10 px.
+  CHECK(CastRayPx(g, 10, 10, M_PI, 1000) == Approx(10.0));
+  CHECK(CastRayPx(g, 10, 10, M_PI / 2, 1000) == Approx(39.0));
+  CHECK(CastRayPx(g, 10, 10, 3 * M_PI / 2, 1000) == Approx(10.0));
+  // 45 deg toward +row +col: enters row 49 at (49, 49): 39 sqrt(2).
+  CHECK(CastRayPx(g, 10, 10, M_PI / 4, 1000) == Approx(39 * std::sqrt(2.0)).epsilon(1e-9));
+  // Capped by max range.
+  CHECK(CastRayPx(g, 10, 10, 0.0, 20) == Approx(20.0));
+}
+
+TEST_CASE("raycast: a ray leaving an open map returns max range", "[geometry]") {
+  std::vector<uint8_t> v(100, 255);
+  GridView g{v.data(), 10, 10, 10};
+  CHECK(CastRayPx(g, 5, 5, 0.3, 500) == 500);
+}
+
+TEST_CASE("camera: column angles are symmetric and left-positive", "[geometry]") {
+  const auto a = ColumnAnglesRad(40, 3.0 / 8.0);
+  CHECK(a.front() > 0);
+  CHECK(a.front() == Approx(-a.back()));
+  CHECK(a.front() == Approx(std::atan(19.5 / 15.0)));
+}
+
+TEST_CASE("camera: column depths are planar depths to the facing wall", "[geometry]") {
+  // 4 x 3 m room at 0.01 m/px, camera at the centre looking along +x: the wall at column 399
+  // is entered at x = 399 - 200 = 1.99 m ahead; planar depth is the same for every column
+  // that hits that wall.
+  const Floorplan box = Box(300, 400, 0.01);
+  const auto d = ColumnDepths(box, {0.0, 0.0, 0.0}, 40, 3.0 / 8.0, 15.0);
+  for (int i = 12; i < 28; ++i) CHECK(d[i] == Approx(1.99).margin(0.011));
+}
+
+TEST_CASE("camera: rays from constant depth are depth / cos(angle)", "[geometry]") {
+  std::vector<float> d(40, 2.0f);
+  const auto rays = RaysFromColumnDepths(d.data(), 40, {});
+  REQUIRE(rays.size() == 11);
+  for (int i = 0; i < 11; ++i) CHECK(rays[i] == Approx(2.0 / std::cos((i - 5) * 10 * M_PI / 180)).epsilon(1e-6));
+}
+
+TEST_CASE("camera: rays outside the image are an error, not NaN", "[geometry]") {
+  std::vector<float> d(40, 2.0f);
+  RayOptions o;
+  o.f_w = 0.6;  // a narrow camera: the outer rays fall outside the image
+  REQUIRE_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o), Contains("outside"));
+  d[20] = std::nanf("");
+  REQUIRE_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, {}), Contains("not finite"));
+}
+
+TEST_CASE("floorplan: world <-> pixel with the origin at the image centre", "[geometry]") {
+  const Floorplan box = Box(300, 400, 0.01);
+  CHECK(box.WorldToCol(0.0) == 200.0);
+  CHECK(box.WorldToRow(0.5) == 200.0);
+  CHECK(box.ColToWorld(box.WorldToCol(1.234)) == Approx(1.234));
+  CHECK(box.IsFreeWorld(0.0, 0.0));
+  CHECK_FALSE(box.IsFreeWorld(-2.0, 0.0));
+  CHECK_FALSE(box.IsFreeWorld(10.0, 0.0));
+}
+
+TEST_CASE("floorplan: missing, corrupt and wall-only maps fail naming the file", "[geometry]") {
+  const std::string dir = floc::testing::TempDir("fp");
+  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/none.png", 0.01), Contains("none.png") && Contains("not found"));
+  floc::WriteFileAtomic(dir + "/bad.png", "\x89PNG garbage");
+  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/bad.png", 0.01), Contains("bad.png") && Contains("decode"));
+  Floorplan(10, 10, std::vector<uint8_t>(100, 0), 0.01).SavePng(dir + "/walls.png");
+  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/walls.png", 0.01), Contains("no free pixel"));
+}
+
+TEST_CASE("floorplan: checksum changes with one pixel", "[geometry]") {
+  Floorplan a = Box(30, 30, 0.01);
+  std::vector<uint8_t> v = a.values();
+  v[15 * 30 + 15] = 0;
+  Floorplan b(30, 30, v, 0.01);
+  CHECK(a.Checksum() != b.Checksum());
+  CHECK(a.Checksum() == Box(30, 30, 0.01).Checksum());
+}
