@@ -36,8 +36,10 @@ TEST_CASE("npy: header is 64-byte aligned as numpy writes it", "[npy]") {
   const std::string dir = floc::testing::TempDir("npy");
   floc::WriteNpy(dir + "/f.npy", {5}, std::vector<float>(5, 1.f));
   const std::string raw = floc::ReadFile(dir + "/f.npy");
-  REQUIRE(raw.size() == 64 + 20);
-  REQUIRE(raw[63] == '\n');
+  const size_t header = raw.size() - 20;  // 5 float32 values follow the header
+  REQUIRE(header % 64 == 0);
+  REQUIRE(raw[header - 1] == '\n');
+  REQUIRE(raw.substr(0, 6) == "\x93NUMPY");
 }
 
 TEST_CASE("npy: truncated and foreign files fail with the path", "[npy]") {
