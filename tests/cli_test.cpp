@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "floc/core/file_io.h"
-#include "floc/data/builtin_scene.h"
+#include "floc/synth/builtin_scene.h"
 #include "tests/testing.h"
 
 using Catch::Matchers::Contains;
@@ -37,13 +37,13 @@ Result Run(const std::string& args, bool merge_stderr = true) {
 // A fresh small builtin dataset; returns the chunked set folder.
 std::string MakeSet(const std::string& tag) {
   const std::string root = floc::testing::TempDir(tag);
-  floc::data::BuiltinSetOptions o;
+  floc::synth::BuiltinSetOptions o;
   o.num_scenes = 1;
   o.chunks_per_scene = 4;
   o.trajectory_frames = 120;
   o.width_m = 6;
   o.height_m = 5;
-  floc::data::WriteBuiltinSets(root, o);
+  floc::synth::WriteBuiltinSets(root, o);
   return root + "/builtin_f";
 }
 

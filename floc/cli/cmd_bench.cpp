@@ -12,7 +12,7 @@
 #include "filters/likelihood.h"
 #include "floc/cli/commands.h"
 #include "floc/core/config.h"
-#include "floc/data/builtin_scene.h"
+#include "floc/synth/builtin_scene.h"
 #include "floc/geometry/desdf.h"
 
 namespace floc::cli {
@@ -33,7 +33,7 @@ double MedianMs(int repeats, F&& f) {
 }
 
 nlohmann::json RunBench(int threads, int repeats, bool plain) {
-  const auto fp = data::MakeBuiltinFloorplan(11, 20.0, 25.0, 0.01);
+  const auto fp = synth::MakeBuiltinFloorplan(11, 20.0, 25.0, 0.01);
   geometry::DesdfOptions dopt;
   dopt.threads = threads;
   geometry::Desdf d;

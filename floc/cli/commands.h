@@ -12,5 +12,6 @@ Runner AddTrackOracleCommand(CLI::App& app);
 Runner AddInfoCommand(CLI::App& app);
 Runner AddBenchCoreCommand(CLI::App& app);
 Runner AddBuiltinDataCommand(CLI::App& app);
+Runner AddSynthCommand(CLI::App& app);
 
 }  // namespace floc::cli

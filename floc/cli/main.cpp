@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add("track-oracle", "Histogram-filter tracking from ground-truth depths and odometry", floc::cli::AddTrackOracleCommand);
   add("info", "Describe a dataset folder (Gibson layout)", floc::cli::AddInfoCommand);
   add("bench-core", "Time the CPU core: DESDF, likelihood, motion update", floc::cli::AddBenchCoreCommand);
+  add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews", floc::cli::AddSynthCommand);
   add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder", floc::cli::AddBuiltinDataCommand);
   try {
     app.parse(argc, argv);

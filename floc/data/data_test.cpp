@@ -2,13 +2,15 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
-#include "floc/data/builtin_scene.h"
+#include "floc/synth/builtin_scene.h"
 #include "floc/data/dataset.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
 #include "tests/testing.h"
 
 using namespace floc::data;
+using floc::synth::BuiltinSetOptions;
+using floc::synth::WriteBuiltinSets;
 using Catch::Matchers::Contains;
 using floc::WriteFileAtomic;
 

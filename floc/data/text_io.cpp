@@ -16,12 +16,12 @@ std::vector<double> ParseNumbers(const std::string& line, const std::string& fil
   std::vector<double> out;
   const char* p = line.c_str();
   while (true) {
-    while (*p == ' ' || *p == '\t' || *p == '\r' || *p == ',') ++p;
+    while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n' || *p == ',') ++p;
     if (*p == '\0') break;
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(p, &end);
-    if (end == p || (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' && *end != ',')) {
+    if (end == p || (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n' && *end != ',')) {
       const char* q = p;
       while (*q && *q != ' ' && *q != '\t') ++q;
       throw Error(fmt::format("{}:{}: '{}' is not a number", file, line_no, std::string(p, q)));
@@ -74,9 +74,18 @@ std::vector<std::vector<float>> LoadDepths(const std::string& path, int columns)
   return depths;
 }
 
+namespace {
+std::string PoseLine(const geometry::Pose2& p) { return fmt::format("{:.6f} {:.6f} {:.6f}\n", p.x_m, p.y_m, p.yaw_rad); }
+}  // namespace
+
+geometry::Pose2 QuantizePose(const geometry::Pose2& p) {
+  const auto v = ParseNumbers(PoseLine(p), "<pose>", 1);
+  return {v[0], v[1], v[2]};
+}
+
 void SavePoses(const std::string& path, const std::vector<geometry::Pose2>& poses) {
   std::string s;
-  for (const auto& p : poses) s += fmt::format("{:.6f} {:.6f} {:.6f}\n", p.x_m, p.y_m, p.yaw_rad);
+  for (const auto& p : poses) s += PoseLine(p);
   WriteFileAtomic(path, s);
 }
 

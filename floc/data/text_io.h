@@ -17,6 +17,9 @@ std::vector<std::string> ReadLines(const std::string& path);
 std::vector<geometry::Pose2> LoadPoses(const std::string& path);
 // depthN.txt: `columns` values per line (lines may end with a space).
 std::vector<std::vector<float>> LoadDepths(const std::string& path, int columns);
+// The pose as SavePoses writes it and LoadPoses reads it back (6 decimals): writers compute
+// depths and images from this, so that files agree with the poses a reader sees.
+geometry::Pose2 QuantizePose(const geometry::Pose2& pose);
 // Writers matching the reader (atomic).
 void SavePoses(const std::string& path, const std::vector<geometry::Pose2>& poses);
 void SaveDepths(const std::string& path, const std::vector<std::vector<float>>& depths);

@@ -2,7 +2,7 @@
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
-#include "floc/data/builtin_scene.h"
+#include "floc/synth/builtin_scene.h"
 #include "floc/eval/metrics.h"
 #include "floc/eval/oracle.h"
 #include "floc/eval/report.h"
@@ -53,11 +53,11 @@ TEST_CASE("oracle options: unknown nested keys are rejected with their path", "[
 
 TEST_CASE("oracle: map-cast and file depths agree; tracking localizes on the builtin floor", "[eval]") {
   const std::string root = floc::testing::TempDir("oracle");
-  floc::data::BuiltinSetOptions bo;
+  floc::synth::BuiltinSetOptions bo;
   bo.num_scenes = 1;
   bo.chunks_per_scene = 30;
   bo.trajectory_frames = 200;
-  const auto sets = floc::data::WriteBuiltinSets(root, bo);
+  const auto sets = floc::synth::WriteBuiltinSets(root, bo);
   OracleOptions o;
   const auto f = floc::data::GibsonSet::Open(sets[0]);
   const auto from_file = EvaluateOracleObservation(f, "test", o, root + "/cache");

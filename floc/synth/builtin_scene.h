@@ -2,7 +2,8 @@
 // A small built-in benchmark so that the whole pipeline runs without any download: procedural
 // floors of rectangular rooms (guillotine splits, one door per wall, a few pillars), written
 // in the Gibson layout with ground-truth depths from the floorplan. The synthetic benchmark
-// (floc::synth) supersedes it for experiments; this one exists for demos, benchmarks and tests.
+// (no images; `floc synth dataset` writes the rendered benchmark) exists for demos, benchmarks
+// and tests.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,7 +11,7 @@
 #include "floc/geometry/floorplan.h"
 #include "floc/geometry/pose.h"
 
-namespace floc::data {
+namespace floc::synth {
 
 struct BuiltinSetOptions {
   uint64_t seed = 7;
@@ -26,12 +27,9 @@ struct BuiltinSetOptions {
 geometry::Floorplan MakeBuiltinFloorplan(uint64_t seed, double width_m, double height_m,
                                          double resolution_m_per_px);
 
-// Distance to the nearest blocked pixel, in metres, per map pixel.
-std::vector<float> ClearanceMap(const geometry::Floorplan& floorplan);
-
 // Writes <root>/builtin_f (chunks of 4, forward motion) and <root>/builtin_t (one trajectory
 // per scene): map.png, poses.txt, depth40.txt, depth160.txt, split.yaml (every scene in
 // test), camera.yaml. Returns the two set folders.
 std::vector<std::string> WriteBuiltinSets(const std::string& root, const BuiltinSetOptions& options);
 
-}  // namespace floc::data
+}  // namespace floc::synth

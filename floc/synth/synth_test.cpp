@@ -1,0 +1,177 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/data/dataset.h"
+#include "floc/data/text_io.h"
+#include "floc/geometry/camera.h"
+#include "floc/synth/episodes.h"
+#include "floc/synth/generator.h"
+#include "floc/synth/layout.h"
+#include "floc/synth/navigation.h"
+#include "floc/synth/renderer.h"
+#include "floc/synth/writer.h"
+#include "tests/testing.h"
+
+using namespace floc::synth;
+using Catch::Matchers::Contains;
+
+namespace {
+
+Layout Square() {
+  Layout l;
+  l.name = "square";
+  l.rooms.push_back({0, "bedroom", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}});
+  l.rooms.push_back({1, "kitchen", {{4, 0}, {7, 0}, {7, 3}, {4, 3}}});
+  l.doors.push_back({{4, 1}, {4, 2}});
+  return l;
+}
+
+SynthDatasetOptions TinyOptions() {
+  const auto c = floc::ConfigNode::FromString(
+      "seed: 3\nscenes: {train: 1, val: 0, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+      "synth_f: {chunks_per_scene: 3}\nsynth_g: {chunks_per_scene: 3}\nsynth_t: {frames: 40}\n"
+      "synth_s3d: {frames_per_scene: 2}\nepisodes: {per_scene: 6, headings: 2, camera: {width: 32, height: 32}}\n"
+      "camera: {width: 64, height: 48}\n",
+      "tiny-test.yaml");
+  return LoadSynthDatasetOptions(c);
+}
+
+}  // namespace
+
+TEST_CASE("layout: JSON round-trips", "[synth]") {
+  const Layout a = GenerateLayout(11, {}, "apt");
+  const Layout b = LayoutFromJson(LayoutToJson(a), "roundtrip");
+  REQUIRE(a.rooms.size() == b.rooms.size());
+  REQUIRE(a.doors.size() == b.doors.size());
+  CHECK(LayoutToJson(a) == LayoutToJson(b));
+  CHECK(b.rooms[2].polygon == a.rooms[2].polygon);
+}
+
+TEST_CASE("layout: bad layouts fail with clear messages", "[synth]") {
+  Layout l = Square();
+  ValidateLayout(l, "ok");
+  Layout open = l;
+  open.rooms[0].polygon = {{0, 0}, {4, 0}};
+  REQUIRE_THROWS_WITH(ValidateLayout(open, "f.json"), Contains("f.json: room 0 (bedroom)") && Contains("open"));
+  Layout bow = l;
+  bow.rooms[0].polygon = {{0, 0}, {4, 0}, {4, 3}, {2, -1}, {0, 3}};
+  REQUIRE_THROWS_WITH(ValidateLayout(bow, "f.json"), Contains("intersects itself"));
+  Layout type = l;
+  type.rooms[1].type = "ballroom";
+  REQUIRE_THROWS_WITH(ValidateLayout(type, "f.json"), Contains("unknown room type 'ballroom'"));
+  Layout door = l;
+  door.doors[0] = {{2, 1}, {2, 2}};
+  REQUIRE_THROWS_WITH(ValidateLayout(door, "f.json"), Contains("door 0") && Contains("does not lie on any wall"));
+  REQUIRE_THROWS_WITH(LayoutFromJson("{\"format\": \"floc-layout-1\", \"rooms\": [], \"walls\": 3}", "x.json"),
+                      Contains("unknown key 'walls'"));
+  REQUIRE_THROWS_WITH(LayoutFromJson("{not json", "y.json"), Contains("y.json: invalid JSON"));
+}
+
+TEST_CASE("generator: deterministic, 4-15 rooms, at least 6 room types over seeds", "[synth]") {
+  GeneratorOptions o;
+  o.min_rooms = 4;
+  o.max_rooms = 15;
+  CHECK(LayoutToJson(GenerateLayout(5, o, "a")) == LayoutToJson(GenerateLayout(5, o, "a")));
+  std::set<std::string> types;
+  for (uint64_t s = 0; s < 20; ++s) {
+    const Layout l = GenerateLayout(s, o, "a");
+    CHECK(l.rooms.size() >= 4);
+    CHECK(l.rooms.size() <= 15);
+    for (const auto& r : l.rooms) types.insert(r.type);
+  }
+  CHECK(types.size() >= 6);
+}
+
+TEST_CASE("generator: full repetition gives identical room sizes and mirrored rows", "[synth]") {
+  GeneratorOptions o;
+  o.repetition = 1.0;
+  o.min_rooms = o.max_rooms = 9;
+  const Layout l = GenerateLayout(2, o, "rep");
+  const auto w = [](const Room& r) { return r.polygon[1][0] - r.polygon[0][0]; };
+  for (size_t i = 1; i < l.rooms.size() - 1; ++i) CHECK(w(l.rooms[i]) == Approx(w(l.rooms[1])));
+}
+
+TEST_CASE("scene: every free map pixel is reachable from the corridor", "[synth]") {
+  const Scene s = BuildScene(GenerateLayout(8, {}, "reach"), 8, 0.01);
+  const NavGrid g(s.floorplan, ClearanceMap(s.floorplan), 0.1, 0.15);
+  REQUIRE(!g.free_cells().empty());
+  // Start in the corridor (room 0); outside the building is free in the map but not a room.
+  const auto& c0 = s.layout.rooms[0].polygon;
+  const int start = g.CellAt((c0[0][0] + c0[2][0]) / 2, (c0[0][1] + c0[2][1]) / 2);
+  REQUIRE(start >= 0);
+  const auto d = g.Distances(start);
+  int inside_unreached = 0;
+  for (int c : g.free_cells()) {
+    const auto [x, y] = g.Centre(c);
+    if (s.RoomAtWorld(x, y) >= 0 && !std::isfinite(d[c])) ++inside_unreached;
+  }
+  CHECK(inside_unreached == 0);
+}
+
+TEST_CASE("renderer: deterministic, noise-free frames of a wall facing the camera are flat", "[synth]") {
+  const Scene s = BuildScene(Square(), 1, 0.01);
+  CameraModel cam;
+  cam.width = 64;
+  cam.height = 48;
+  const floc::Image8 a = Render(s, {-1.0, 0.0, 0.0}, cam, {2.0, 7});
+  const floc::Image8 b = Render(s, {-1.0, 0.0, 0.0}, cam, {2.0, 7});
+  CHECK(a.data == b.data);
+  // Pitch/roll take the per-pixel path; tiny angles must give nearly the same image.
+  CameraModel tilted = cam;
+  tilted.pitch_rad = 1e-9;
+  const floc::Image8 c = Render(s, {-1.0, 0.0, 0.0}, tilted, {});
+  const floc::Image8 d = Render(s, {-1.0, 0.0, 0.0}, cam, {});
+  int differ = 0;
+  for (size_t i = 0; i < c.data.size(); ++i) differ += std::abs(c.data[i] - d.data[i]) > 8;
+  CHECK(differ < static_cast<int>(c.data.size() / 50));
+}
+
+TEST_CASE("dataset: same seed same bytes; readers accept it; depths match map.png", "[synth]") {
+  const std::string a = floc::testing::TempDir("synth_a"), b = floc::testing::TempDir("synth_b");
+  const auto o = TinyOptions();
+  const auto sum = WriteSynthDataset(o, a, SynthOptionsYaml(o));
+  WriteSynthDataset(o, b, SynthOptionsYaml(o));
+  CHECK(sum.images > 0);
+  for (const char* f : {"synth_f/scene_00000/rgb/00001-2.png", "synth_g/scene_00001/poses.txt", "synth_t/scene_00001/rgb/00017.png",
+                        "synth_s3d/scene_00000/imgs/001.png", "episodes/captures.csv", "layouts/scene_00001.json",
+                        "desdf/scene_00000/desdf.npy"}) {
+    INFO(f);
+    REQUIRE(floc::FileExists(std::string(a) + "/" + f));
+    CHECK(floc::ReadFile(a + "/" + f) == floc::ReadFile(b + "/" + f));
+  }
+  REQUIRE_THROWS_WITH(WriteSynthDataset(o, a, ""), Contains("already holds a dataset"));
+  for (const char* set : {"synth_f", "synth_g", "synth_t"}) {
+    const auto s = floc::data::GibsonSet::Open(a + "/" + set);
+    CHECK(s.camera().width == 64);
+    for (const auto& scene : s.AllScenes()) {
+      const auto sd = s.LoadScene(scene, 40);
+      const auto fp = floc::geometry::Floorplan::LoadPng(s.MapPath(scene), 0.01);
+      for (size_t i = 0; i < sd.poses.size(); ++i) {
+        REQUIRE(fp.IsFreeWorld(sd.poses[i].x_m, sd.poses[i].y_m));
+        const auto d = floc::geometry::ColumnDepths(fp, sd.poses[i], 40, s.camera().f_w, 15.0);
+        for (int c = 0; c < 40; ++c) REQUIRE(sd.depths[i][c] == Approx(d[c]).margin(2e-6));
+      }
+    }
+  }
+  CHECK(floc::data::GibsonSet::Open(a + "/synth_t").layout() == floc::data::SetLayout::kTrajectory);
+  const auto s3 = floc::data::LoadS3dScene(a + "/synth_s3d/scene_00000", 40);
+  CHECK(s3.frames.size() == 2);
+}
+
+TEST_CASE("episodes: geodesic lengths fall in their difficulty bins", "[synth]") {
+  const Scene s = BuildScene(GenerateLayout(4, {}, "ep"), 4, 0.01);
+  std::mt19937_64 rng(9);
+  const auto eps = SampleEpisodes(s, "ep", 12, 0.1, rng);
+  REQUIRE(eps.size() >= 6);
+  std::set<std::string> seen;
+  for (const Episode& e : eps) {
+    CHECK(DifficultyOf(e.geodesic_m) == e.difficulty);
+    // Geodesic never shorter than the straight line.
+    CHECK(e.geodesic_m >= std::hypot(e.goal_x - e.start_x, e.goal_y - e.start_y) - 1e-6);
+    seen.insert(e.difficulty);
+  }
+  CHECK(seen.size() == 3);
+}

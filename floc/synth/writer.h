@@ -1,0 +1,67 @@
+#pragma once
+// `floc synth dataset`: generates floors and writes them in exactly the on-disk format of the
+// Gibson Floorplan Localization Dataset (synth_f, synth_g, synth_t), the Structured3D layout of
+// the reference's helper scripts (synth_s3d), DESDFs, and navigation episodes with captures
+// for pre-training.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "floc/geometry/desdf.h"
+#include "floc/synth/generator.h"
+#include "floc/synth/renderer.h"
+
+namespace floc {
+class ConfigNode;
+}
+
+namespace floc::synth {
+
+struct SynthDatasetOptions {
+  uint64_t seed = 0;
+  int threads = 0;                    // 0: all cores
+  int train_scenes = 4, val_scenes = 1, test_scenes = 1;
+  double resolution_m_per_px = 0.01;  // map.png (Gibson)
+  GeneratorOptions layout;
+  CameraModel camera;                 // synth_f / synth_g / synth_t images
+  double noise_sigma = 2.0;           // pixel noise, 0..255 units
+  int f_chunks_per_scene = 10;        // synth_f
+  int g_chunks_per_scene = 10;        // synth_g
+  int t_frames = 300;                 // synth_t: frames per trajectory
+  std::vector<std::string> t_splits = {"test"};  // splits that get a synth_t trajectory
+  bool s3d_enabled = true;            // synth_s3d
+  int s3d_frames_per_scene = 10;
+  CameraModel s3d_camera;             // 80 deg FOV, 0.02 m maps
+  double s3d_max_roll_pitch_deg = 5.0;
+  int episodes_per_scene = 20;        // training scenes only
+  double robot_radius_m = 0.1;
+  int capture_headings = 4;
+  CameraModel capture_camera;         // 90 deg FOV at 1.5 m
+  geometry::DesdfOptions desdf;
+};
+SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& node);
+// The options as YAML that LoadSynthDatasetOptions reads back (every key explicit).
+std::string SynthOptionsYaml(const SynthDatasetOptions& options);
+
+struct SynthDatasetSummary {
+  std::vector<std::string> scenes;
+  int images = 0, episodes = 0, captures = 0;
+  double seconds = 0;
+};
+
+// Writes everything under out_dir (which must not hold a previous dataset unless overwrite).
+SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& options, const std::string& out_dir,
+                                      const std::string& resolved_config_yaml);
+
+// Scene `index` of a dataset: its name and layout (deterministic from the seed).
+std::string SceneName(int index);
+Layout SceneLayout(const SynthDatasetOptions& options, int index);
+uint64_t SceneSeed(uint64_t seed, int index);
+
+// Writes one Gibson-layout scene folder: map.png, poses.txt, depth40/160.txt, rgb/ images named
+// chunk-view (chunk_views > 0) or step (chunk_views == 0), and the evaluation-only room of each
+// pose. Returns the number of images.
+int WriteGibsonScene(const std::string& dir, const Scene& scene, const std::vector<geometry::Pose2>& poses,
+                     int chunk_views, const CameraModel& camera, double noise_sigma, uint64_t seed, int threads);
+
+}  // namespace floc::synth
