@@ -10,6 +10,6 @@ catch_discover_tests(parity_test TEST_PREFIX "parity:"
 # End-to-end tests of the floc executable (bad input, contracts).
 add_executable(cli_test cli_test.cpp catch_main.cpp)
 target_link_libraries(cli_test PRIVATE floc_synth floc_data floc_testing Catch2::Catch2 nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>")
+target_compile_definitions(cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>" FLOC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cli_test floc)
 catch_discover_tests(cli_test TEST_PREFIX "cli:")

@@ -167,3 +167,41 @@ TEST_CASE("bench-core --json prints the documented keys", "[cli]") {
   }
   CHECK(j["threads"] == 1);
 }
+
+TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle and track-oracle", "[cli]") {
+  const std::string out = floc::testing::TempDir("cli_synth") + "/tiny";
+  Result r = Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR + "/experiments/data/tiny.yaml --out " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  r = Run("info --dataset " + out + "/synth_f");
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("chunks") && Contains("scene_00004"));
+  r = Run("eval-oracle --dataset " + out + "/synth_f --split test --json --cache " + out + "/../cache", false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.output)["n"] == 8);
+  r = Run("track-oracle --dataset " + out + "/synth_t --split test --json --cache " + out + "/../cache", false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.output)["n"] == 1);
+  r = Run("synth preview --dataset " + out + " --out-dir " + out + "/../preview");
+  REQUIRE(r.exit_code == 0);
+  CHECK(FileExists(out + "/../preview/contact_sheet.png"));
+  // A second run into the same folder refuses instead of mixing datasets.
+  r = Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR + "/experiments/data/tiny.yaml --out " + out);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("already holds a dataset"));
+}
+
+TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good one renders", "[cli]") {
+  const std::string dir = floc::testing::TempDir("cli_layout");
+  WriteFileAtomic(dir + "/bad.json",
+                  R"({"format": "floc-layout-1", "rooms": [{"id": 0, "type": "dungeon", "polygon": [[0,0],[3,0],[3,3]]}]})");
+  Result r = Run("synth render-layout --layout " + dir + "/bad.json --out " + dir + "/set");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("bad.json: room 0 (dungeon): unknown room type 'dungeon'"));
+  CHECK_FALSE(floc::DirExists(dir + "/set"));
+  REQUIRE(Run("synth layout --seed 4 --out " + dir + "/good.json").exit_code == 0);
+  r = Run("synth render-layout --layout " + dir + "/good.json --chunks 3 --out " + dir + "/set");
+  REQUIRE(r.exit_code == 0);
+  CHECK(FileExists(dir + "/set/layout/rgb/00002-3.png"));
+  CHECK(Run("eval-oracle --dataset " + dir + "/set --cache " + dir + "/cache").exit_code == 0);
+}

@@ -23,14 +23,16 @@ namespace {
 Runner AddDataset(CLI::App& app) {
   struct Args {
     std::string config, out;
+    std::vector<std::string> set;
     int threads = -1;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--config", a->config, "Preset YAML (experiments/data/tiny.yaml, bench.yaml, paper.yaml)")->required();
+  app.add_option("--set", a->set, "Override a config value: --set layout.repetition=0.9 (repeatable)");
   app.add_option("--out", a->out, "Output folder (synth_f, synth_g, synth_t, synth_s3d, desdf, episodes)")->required();
   app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
   return [a]() {
-    synth::SynthDatasetOptions o = synth::LoadSynthDatasetOptions(ConfigNode::LoadFile(a->config));
+    synth::SynthDatasetOptions o = synth::LoadSynthDatasetOptions(ConfigNode::LoadFile(a->config, a->set));
     if (a->threads >= 0) o.threads = a->threads;
     const auto s = synth::WriteSynthDataset(o, a->out, synth::SynthOptionsYaml(o));
     spdlog::info("synth dataset: {} scenes, {} images, {} episodes, {} captures in {:.1f} s -> {}", s.scenes.size(), s.images,

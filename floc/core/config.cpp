@@ -52,6 +52,39 @@ ConfigNode ConfigNode::LoadFile(const std::string& path) {
   }
 }
 
+ConfigNode ConfigNode::LoadFile(const std::string& path, const std::vector<std::string>& overrides) {
+  ConfigNode c = LoadFile(path);
+  for (const std::string& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error(fmt::format("override '{}': expected key.path=value", o));
+    const std::string key = o.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw Error(fmt::format("override '{}': bad YAML value: {}", o, e.msg));
+    }
+    // Walk (creating maps as needed) to the parent of the last key. yaml-cpp nodes are handles,
+    // so each step must rebind a fresh handle rather than assign through the old one.
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) parts.push_back(key.substr(start, dot - start));
+    parts.push_back(key.substr(start));
+    std::vector<YAML::Node> chain{c.node_};
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = chain.back()[parts[i]];
+      if (!next.IsDefined() || next.IsNull()) {
+        chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        next = chain.back()[parts[i]];
+      }
+      if (!next.IsMap()) throw Error(fmt::format("override '{}': '{}' is not a map", o, parts[i]));
+      chain.push_back(next);
+    }
+    chain.back()[parts.back()] = value;
+  }
+  return c;
+}
+
 ConfigNode ConfigNode::FromString(const std::string& yaml_text, const std::string& name) {
   try {
     return ConfigNode(YAML::Load(yaml_text), name, "");

@@ -20,6 +20,9 @@ class ConfigNode {
   ConfigNode();
   ConfigNode(YAML::Node node, std::string file, std::string path);
   static ConfigNode LoadFile(const std::string& path);
+  // LoadFile, then each "dotted.key=value" override replaces (or adds) one scalar or list value,
+  // parsed as YAML ("layout.repetition=0.9", "synth_t.splits=[val, test]").
+  static ConfigNode LoadFile(const std::string& path, const std::vector<std::string>& overrides);
   static ConfigNode FromString(const std::string& yaml_text, const std::string& name);
 
   bool Has(const std::string& key) const;

@@ -43,3 +43,19 @@ TEST_CASE("config: a missing file and a syntax error are clear errors", "[config
   floc::WriteFileAtomic(dir + "/bad.yaml", "a: [1, 2\nb: 3\n");
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"), Contains("bad.yaml") && Contains("syntax"));
 }
+
+TEST_CASE("config: command-line overrides replace nested values and are still checked", "[config]") {
+  const std::string dir = floc::testing::TempDir("cfg");
+  floc::WriteFileAtomic(dir + "/o.yaml", "a: 1\nsub:\n  b: 2\n");
+  auto c = ConfigNode::LoadFile(dir + "/o.yaml", {"sub.b=5", "sub.new.deep=[1, 2]", "a=3"});
+  REQUIRE(c.Get<int>("a", 0) == 3);
+  auto sub = c.Child("sub");
+  REQUIRE(sub.Get<int>("b", 0) == 5);
+  REQUIRE(sub.Child("new").Get<std::vector<int>>("deep", {}) == std::vector<int>{1, 2});
+  auto typo = ConfigNode::LoadFile(dir + "/o.yaml", {"sub.bb=1"});
+  typo.Get<int>("a", 0);
+  auto tsub = typo.Child("sub");
+  tsub.Get<int>("b", 0);
+  REQUIRE_THROWS_WITH(tsub.Finish(), Contains("unknown key 'sub.bb'"));
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/o.yaml", {"novalue"}), Contains("expected key.path=value"));
+}

@@ -25,7 +25,7 @@ Floorplan Box(int rows, int cols, double res) {
 
 }  // namespace
 
-TEST_CASE("pose: WrapAngle maps to [-pi, pi) like a floored modulo", "[geometry]") {
+TEST_CASE("pose: WrapAngle maps to -pi..pi like a floored modulo", "[geometry]") {
   CHECK(WrapAngle(0.0) == Approx(0.0));
   CHECK(WrapAngle(M_PI) == Approx(-M_PI));
   CHECK(WrapAngle(-M_PI) == Approx(-M_PI));

@@ -92,15 +92,30 @@ Layout GenerateLayout(uint64_t seed, const GeneratorOptions& o, const std::strin
     for (double w : widths) {
       const int id = static_cast<int>(L.rooms.size());
       const double y0 = above ? hc : -hc - depth, y1 = above ? hc + depth : -hc;
-      L.rooms.push_back({id, types[next_type++], {{x, y0}, {x + w, y0}, {x + w, y1}, {x, y1}}});
+      // Rooms drawn independently may get a notch in a far corner (an L-shaped room around a
+      // shaft or closet): structure that tells rooms apart, absent from repeated modules.
+      std::vector<std::array<double, 2>> poly = {{x, y0}, {x + w, y0}, {x + w, y1}, {x, y1}};
+      if (!chance(o.repetition) && chance(0.7) && w > 2.0 && depth > 2.4) {
+        const double nw = snap(uniform(0.6, std::min(1.2, w / 2))), nd = snap(uniform(0.6, 1.1));
+        const bool right = chance(0.5);
+        if (above) {
+          poly = right ? std::vector<std::array<double, 2>>{{x, y0}, {x + w, y0}, {x + w, y1 - nd}, {x + w - nw, y1 - nd}, {x + w - nw, y1}, {x, y1}}
+                       : std::vector<std::array<double, 2>>{{x, y0}, {x + w, y0}, {x + w, y1}, {x + nw, y1}, {x + nw, y1 - nd}, {x, y1 - nd}};
+        } else {
+          poly = right ? std::vector<std::array<double, 2>>{{x, y0}, {x + w - nw, y0}, {x + w - nw, y0 + nd}, {x + w, y0 + nd}, {x + w, y1}, {x, y1}}
+                       : std::vector<std::array<double, 2>>{{x, y0 + nd}, {x + nw, y0 + nd}, {x + nw, y0}, {x + w, y0}, {x + w, y1}, {x, y1}};
+        }
+      }
+      L.rooms.push_back({id, types[next_type++], poly});
       // Corridor door: at the module's regular offset, or anywhere along the wall.
       const double off = chance(o.repetition) && door_offset + o.door_width_m + 0.2 <= w
                              ? door_offset
                              : snap(uniform(0.2, w - o.door_width_m - 0.2));
       const double yd = above ? hc : -hc;
       L.doors.push_back({{x + off, yd}, {x + off + o.door_width_m, yd}});
-      if (prev_id >= 0 && chance(o.internal_door_probability) && depth > o.door_width_m + 0.6) {
-        const double dy = snap(uniform(0.3, depth - o.door_width_m - 0.3));
+      // Internal doors stay within the near 1.3 m-free part of the side walls, clear of notches.
+      if (prev_id >= 0 && chance(o.internal_door_probability) && depth > o.door_width_m + 1.6) {
+        const double dy = snap(uniform(0.3, depth - o.door_width_m - 1.3));
         const double ya = above ? hc + dy : -hc - dy;
         const double yb = above ? ya + o.door_width_m : ya - o.door_width_m;
         L.doors.push_back({{x, ya}, {x, yb}});

@@ -51,7 +51,7 @@ void WriteContactSheet(const std::string& dataset_dir, const std::string& out_pn
       cv::Mat img = cv::imread(p, cv::IMREAD_COLOR);
       if (img.empty()) throw Error(p + ": cannot read image");
       cv::Mat tile;
-      cv::resize(img, tile, cv::Size(240, 180), 0, 0, cv::INTER_NEAREST);
+      cv::resize(img, tile, cv::Size(192, 144), 0, 0, cv::INTER_AREA);
       cv::Mat framed(tile.rows + 22, tile.cols, CV_8UC3, cv::Scalar(255, 255, 255));
       tile.copyTo(framed(cv::Rect(0, 22, tile.cols, tile.rows)));
       cv::rectangle(framed, cv::Rect(0, 0, framed.cols, 22), TypeColour(type), cv::FILLED);
