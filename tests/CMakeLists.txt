@@ -13,3 +13,9 @@ target_link_libraries(cli_test PRIVATE floc_synth floc_data floc_testing Catch2:
 target_compile_definitions(cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>" FLOC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cli_test floc)
 catch_discover_tests(cli_test TEST_PREFIX "cli:")
+
+# Observation networks against the reference fixtures.
+add_executable(models_parity_test models_parity_test.cpp catch_main.cpp)
+target_link_libraries(models_parity_test PRIVATE floc_models floc_testing Catch2::Catch2)
+catch_discover_tests(models_parity_test TEST_PREFIX "models_parity:"
+  PROPERTIES ENVIRONMENT "FLOC_GOLDEN_DIR=${FLOC_GOLDEN_DIR}")

@@ -1,0 +1,4 @@
+find_package(Torch REQUIRED)
+floc_module(floc_models
+  SOURCES blocks.cpp resnet.cpp depth_nets.cpp state_dict.cpp
+  DEPS floc_core "${TORCH_LIBRARIES}")

@@ -1,0 +1,160 @@
+// Parity of the LibTorch observation networks with the F3Loc reference (../shared/golden/f3loc),
+// parameters loaded by name from the fixtures.
+// LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+#include "floc/models/depth_nets.h"
+#include "floc/models/resnet.h"
+#include "floc/models/state_dict.h"
+#include "tests/testing.h"
+
+#include <fstream>
+#include <sstream>
+#undef CHECK
+#include <catch2/catch.hpp>
+
+using namespace floc::models;
+
+namespace {
+
+struct Fixture {
+  TensorDict all;
+  TensorDict params;  // "param." stripped
+  torch::Tensor operator[](const std::string& k) const {
+    auto it = all.find(k);
+    REQUIRE(it != all.end());
+    return it->second;
+  }
+};
+
+Fixture Load(const std::string& name) {
+  Fixture f;
+  f.all = ReadTensorDict(floc::testing::GoldenDir() + "/f3loc/" + name);
+  for (const auto& [k, v] : f.all) {
+    if (k.rfind("param.", 0) == 0) f.params[k.substr(6)] = v;
+  }
+  return f;
+}
+
+// max |a - b| / max |b|: the relative error at the scale of the tensor.
+double RelErr(const torch::Tensor& a, const torch::Tensor& b) {
+  REQUIRE(a.sizes() == b.sizes());
+  const double scale = b.abs().max().item<double>();
+  return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>() / (scale > 0 ? scale : 1.0);
+}
+
+}  // namespace
+
+TEST_CASE("resnet18.pt: torchvision ResNet-18 trunk, every layer", "[parity][models]") {
+  torch::NoGradGuard ng;
+  const Fixture f = Load("resnet18.pt");
+  ResNet net(ResNetOptions{18, {false, false, false}, 4, false});
+  const auto rep = LoadStateDict(*net, f.params, "", true, {"fc."}, "resnet18.pt");
+  CHECK(rep.ok());
+  net->eval();
+  const auto outs = net->ForwardLayers(f["image"]);
+  for (int i = 0; i < 4; ++i) {
+    INFO("layer" << i + 1);
+    CHECK(RelErr(outs[i], f["layer" + std::to_string(i + 1)]) < 1e-4);
+  }
+}
+
+TEST_CASE("bottleneck_dilated.pt: one dilated Bottleneck with a 1x1 downsample", "[parity][models]") {
+  torch::NoGradGuard ng;
+  const Fixture f = Load("bottleneck_dilated.pt");
+  Bottleneck b(64, 16, 1, true, 2);
+  LoadStateDict(*b, f.params, "", true, {}, "bottleneck_dilated.pt");
+  b->eval();
+  CHECK(RelErr(b->forward(f["input"]), f["output"]) < 1e-4);
+}
+
+TEST_CASE("mono_head.pt: single-frame head with and without mask (position-code quirk)", "[parity][models]") {
+  torch::NoGradGuard ng;
+  const Fixture f = Load("mono_head.pt");
+  MonoDepthNet net(MonoNetOptions{});
+  const auto rep = LoadStateDict(*net, f.params, "", false, {}, "mono_head.pt");
+  CHECK(rep.unexpected.empty());
+  CHECK(rep.mismatched.empty());
+  for (const auto& m : rep.missing) REQUIRE(m.rfind("depth_feature.resnet.", 0) == 0);
+  net->eval();
+  const auto p = net->ForwardFeatures(f["feat"]);
+  CHECK(RelErr(p.depth, f["d"]) < 1e-4);
+  CHECK(RelErr(p.attn, f["attn"]) < 1e-4);
+  CHECK(RelErr(p.prob, f["prob"]) < 1e-4);
+  const auto pm = net->ForwardFeatures(f["feat"], f["mask"]);
+  CHECK(RelErr(pm.depth, f["d_masked"]) < 1e-4);
+  CHECK(RelErr(pm.attn, f["attn_masked"]) < 1e-4);
+  CHECK(RelErr(pm.prob, f["prob_masked"]) < 1e-4);
+  // The corrected position order differs when fH != fW (it is a real switch).
+  MonoNetOptions fixed;
+  fixed.position_code_quirk = false;
+  MonoDepthNet net2(fixed);
+  LoadStateDict(*net2, f.params, "", false);
+  net2->eval();
+  const double quirk_effect = RelErr(net2->ForwardFeatures(f["feat"]).attn, f["attn"]);
+  INFO("corrected-order attention differs by " << quirk_effect);
+  CHECK(quirk_effect > 1e-6);
+}
+
+TEST_CASE("mv_head.pt: multi-view net, every intermediate", "[parity][models]") {
+  torch::NoGradGuard ng;
+  const Fixture f = Load("mv_head.pt");
+  MvDepthNet net(MvNetOptions{});
+  const auto rep = LoadStateDict(*net, f.params, "", false, {}, "mv_head.pt");
+  CHECK(rep.unexpected.empty());
+  CHECK(rep.mismatched.empty());
+  for (const auto& m : rep.missing) REQUIRE(m.rfind("depth_feature.resnet.", 0) == 0);
+  net->eval();
+  const auto r = net->ForwardFeatures(f["feats"], f["ref_pose"], f["src_pose"]);
+  CHECK(RelErr(r.column_feat, f["column_feat"]) < 1e-4);
+  CHECK(RelErr(r.feat_vol, f["feat_vol"]) < 1e-4);
+  CHECK(torch::equal(r.valid_vol, f["valid_vol"]));
+  CHECK(RelErr(r.cost_vol, f["cost_vol"]) < 1e-4);
+  CHECK(RelErr(r.cost_filtered, f["cost_filtered"]) < 1e-4);
+  CHECK(RelErr(r.out.prob, f["prob"]) < 1e-4);
+  CHECK(RelErr(r.out.depth, f["d"]) < 1e-4);
+}
+
+TEST_CASE("selector.pt: selection weights, resized mono probabilities, fusion", "[parity][models]") {
+  torch::NoGradGuard ng;
+  const Fixture f = Load("selector.pt");
+  Selector s(3, 64);
+  LoadStateDict(*s, f.params, "", true, {}, "selector.pt");
+  s->eval();
+  const torch::Tensor w = s->forward(f["rel_pose"], f["d_pair"]);
+  CHECK(RelErr(w, f["weights"]) < 1e-4);
+  const auto fused = FuseProbabilities(f["weights"], f["prob_mv"], f["prob_mono"], DepthHypotheses(0.1, 15.0, -0.2, 128));
+  CHECK(RelErr(fused.prob_mono_resized, f["prob_mono_resized"]) < 1e-4);
+  CHECK(RelErr(fused.prob, f["prob_comp"]) < 1e-4);
+  CHECK(RelErr(fused.depth, f["d_comp"]) < 1e-4);
+}
+
+TEST_CASE("loss.pt: L1 + (1 - cosine) shape loss", "[parity][models]") {
+  const Fixture f = Load("loss.pt");
+  const auto l = ComputeDepthLoss(f["pred"], f["gt"], 1.0);
+  CHECK(l.l1.item<double>() == Approx(f["l1"].item<double>()).epsilon(1e-5));
+  CHECK(l.shape.item<double>() == Approx(f["shape"].item<double>()).epsilon(1e-4));
+  CHECK(l.total.item<double>() == Approx(f["total_w1"].item<double>()).epsilon(1e-5));
+}
+
+TEST_CASE("ResNet-50 (dilated layer4) state-dict keys and shapes equal torchvision's", "[parity][models]") {
+  ResNet net(ResNetOptions{50, {false, false, true}, 4, true});
+  std::map<std::string, std::string> ours;
+  for (const auto& [k, t] : StateDict(*net)) {
+    std::string s;
+    for (int64_t i = 0; i < t.dim(); ++i) s += std::to_string(t.size(i)) + " ";
+    ours[k] = s;
+  }
+  std::ifstream in(floc::testing::GoldenDir() + "/f3loc/resnet50_state_dict_keys.txt");
+  REQUIRE(in);
+  std::map<std::string, std::string> ref;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::istringstream ss(line);
+    std::string name, dims, d;
+    ss >> name;
+    while (ss >> d) dims += d + " ";
+    ref[name] = dims;
+  }
+  REQUIRE(ref.size() == 320);
+  CHECK(ours == ref);
+}
