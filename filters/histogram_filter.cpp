@@ -4,6 +4,8 @@
 
 #include <omp.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -129,6 +131,30 @@ namespace {
 // Output rows [y0, y1) of the motion update, unnormalized; returns their mass. The row pass
 // (along columns) fills a ring of t rows, so each input row is read once per band and the
 // column pass and the rotation kernel run on data in cache. kO > 0 fixes O at compile time.
+// Orientation counts up to this use stack accumulators.
+constexpr int kMaxLocal = 512;
+
+// acc += w * x over O contiguous floats, through Eigen maps so that the compiler emits straight
+// SIMD code (plain loops were versioned for aliasing and ran scalar). kO > 0: compile-time size.
+template <int kO>
+inline void Fma(float* acc, const float* w, const float* x, int O) {
+  if constexpr (kO > 0) {
+    using A = Eigen::Array<float, kO, 1>;
+    Eigen::Map<A>(acc) += Eigen::Map<const A>(w) * Eigen::Map<const A>(x);
+  } else {
+    Eigen::Map<Eigen::ArrayXf>(acc, O) += Eigen::Map<const Eigen::ArrayXf>(w, O) * Eigen::Map<const Eigen::ArrayXf>(x, O);
+  }
+}
+template <int kO>
+inline void Fma(float* acc, float w, const float* x, int O) {
+  if constexpr (kO > 0) {
+    using A = Eigen::Array<float, kO, 1>;
+    Eigen::Map<A>(acc) += w * Eigen::Map<const A>(x);
+  } else {
+    Eigen::Map<Eigen::ArrayXf>(acc, O) += w * Eigen::Map<const Eigen::ArrayXf>(x, O);
+  }
+}
+
 template <int kO>
 double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kernels& k, int t,
                   int r, int y0, int y1, float* out) {
@@ -137,21 +163,21 @@ double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kern
   const size_t plane = static_cast<size_t>(cols) * O;
   std::vector<float> ring(static_cast<size_t>(t) * plane);
   std::vector<float> col(O + 2 * rh);
-  std::vector<float> acc_buf(O);
+  std::vector<float> row_mass(O, 0.f);
   auto row_pass = [&](int ys) {
     // tmp(ys, x) = sum_dx kx(dx) in(ys, x - dx): a true convolution (mass moves by +dx).
     const float* src = in + ys * plane;
     float* dst = ring.data() + static_cast<size_t>(ys % t) * plane;
     for (int x = 0; x < cols; ++x) {
-      float* d = dst + static_cast<size_t>(x) * O;
-      for (int o = 0; o < O; ++o) d[o] = 0.f;
+      // A local accumulator (registers for kO = 36) instead of read-modify-write through memory.
+      float acc[kMaxLocal];
+      for (int o = 0; o < O; ++o) acc[o] = 0.f;
       const int j0 = std::max(0, x + th - (cols - 1)), j1 = std::min(t - 1, x + th);
       for (int j = j0; j <= j1; ++j) {
-        const float* sp = src + static_cast<size_t>(x - (j - th)) * O;
-        const float* w = k.kx.data() + static_cast<size_t>(j) * O;
-#pragma omp simd
-        for (int o = 0; o < O; ++o) d[o] += w[o] * sp[o];
+        Fma<kO>(acc, k.kx.data() + static_cast<size_t>(j) * O, src + static_cast<size_t>(x - (j - th)) * O, O);
       }
+      float* __restrict d = dst + static_cast<size_t>(x) * O;
+      for (int o = 0; o < O; ++o) d[o] = acc[o];
     }
   };
   double mass = 0;
@@ -162,34 +188,37 @@ double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kern
     float* dst = out + y * plane;
     for (int x = 0; x < cols; ++x) {
       float* c = col.data() + rh;
-      for (int o = 0; o < O; ++o) c[o] = 0.f;
+      float acc[kMaxLocal];
+      for (int o = 0; o < O; ++o) acc[o] = 0.f;
       for (int i = i0; i <= i1; ++i) {
         const int ys = y - (i - th);
-        const float* sp = ring.data() + static_cast<size_t>(ys % t) * plane + static_cast<size_t>(x) * O;
-        const float* w = k.ky.data() + static_cast<size_t>(i) * O;
-#pragma omp simd
-        for (int o = 0; o < O; ++o) c[o] += w[o] * sp[o];
+        Fma<kO>(acc, k.ky.data() + static_cast<size_t>(i) * O,
+                ring.data() + static_cast<size_t>(ys % t) * plane + static_cast<size_t>(x) * O, O);
       }
+      for (int o = 0; o < O; ++o) c[o] = acc[o];
       for (int i = 0; i < rh; ++i) {
         col[i] = c[O - rh + i];
         col[rh + O + i] = c[i];
       }
       // out(o) = sum_k kr(k) in(o - k), k = -rh..rh: mass at o moves to o + k.
-      float* d = dst + static_cast<size_t>(x) * O;
-      float* a = acc_buf.data();
+      float* __restrict d = dst + static_cast<size_t>(x) * O;
+      float a[kMaxLocal];
       for (int o = 0; o < O; ++o) a[o] = 0.f;
       for (int i = 0; i < r; ++i) {
-        const float w = k.kr[i];
-        const float* sp = c - (i - rh);
-#pragma omp simd
-        for (int o = 0; o < O; ++o) a[o] += w * sp[o];
+        Fma<kO>(a, k.kr[i], c - (i - rh), O);
       }
-      float cell_mass = 0.f;
+      // Per-orientation mass accumulators keep the reduction vectorized (a running scalar sum
+      // would serialize 36 dependent adds per cell).
+      float* m = row_mass.data();
+#pragma omp simd
       for (int o = 0; o < O; ++o) {
         d[o] = a[o];
-        cell_mass += a[o];
+        m[o] += a[o];
       }
-      mass += cell_mass;
+    }
+    for (int o = 0; o < O; ++o) {
+      mass += row_mass[o];
+      row_mass[o] = 0.f;
     }
   }
   return mass;
@@ -201,6 +230,7 @@ void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Po
                   const MotionModelOptions& options, float* out) {
   CheckMotion(motion);
   const Kernels k = BuildKernels(O, motion, options, false);
+  if (O > kMaxLocal) throw Error(fmt::format("motion update: at most {} orientations (got {})", kMaxLocal, O));
   if (k.rh > O) throw Error(fmt::format("motion model: rot_kernel_size {} exceeds 2 O + 1 for O = {}", options.rot_kernel_size, O));
   const int t = options.trans_kernel_size, r = options.rot_kernel_size;
   const int threads = std::max(1, std::min(ResolveThreads(options.threads), rows));

@@ -30,6 +30,7 @@ void CheckInputs(int rows, int cols, int O, const float* rays, int V) {
 }
 
 void MaxOverOrientation(const float* p, int O, float* best, int32_t* best_o) {
+  // First maximum on ties, as torch.max. (An Eigen maxCoeff + scan was measured slower.)
   float m = p[0];
   int32_t mo = 0;
   for (int o = 1; o < O; ++o) {
@@ -58,11 +59,14 @@ void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float*
     float cost[kO > 0 ? kO : 1];
     float* acc = kO > 0 ? cost : row_prob + static_cast<size_t>(c) * O;
     for (int o = 0; o < O; ++o) acc[o] = 0.f;
+    // Eigen maps give straight SIMD code (plain loops were versioned for aliasing).
     for (int v = 0; v < V; ++v) {
-      const float rv = rev[v];
-      const float* p = pad + v;
-#pragma omp simd
-      for (int o = 0; o < O; ++o) acc[o] += std::fabs(p[o] - rv);
+      if constexpr (kO > 0) {
+        using A = Eigen::Array<float, kO, 1>;
+        Eigen::Map<A>(acc) += (Eigen::Map<const A>(pad + v) - rev[v]).abs();
+      } else {
+        Eigen::Map<Eigen::ArrayXf>(acc, O) += (Eigen::Map<const Eigen::ArrayXf>(pad + v, O) - rev[v]).abs();
+      }
     }
     float* dst = row_prob + static_cast<size_t>(c) * O;
     if (kO > 0) {
