@@ -1,6 +1,5 @@
 # Parity against the reference fixtures: the only binary that links LibTorch (to read the
 # torch.save'd fixtures); the libraries under test stay torch-free.
-find_package(Torch REQUIRED)
 add_executable(parity_test parity_test.cpp golden.cpp catch_main.cpp)
 target_link_libraries(parity_test PRIVATE floc_eval floc_filters floc_geometry floc_testing
                       Catch2::Catch2 "${TORCH_LIBRARIES}")

@@ -13,5 +13,9 @@ Runner AddInfoCommand(CLI::App& app);
 Runner AddBenchCoreCommand(CLI::App& app);
 Runner AddBuiltinDataCommand(CLI::App& app);
 Runner AddSynthCommand(CLI::App& app);
+Runner AddTrainCommand(CLI::App& app);
+Runner AddEvalCommand(CLI::App& app);
+Runner AddTrackCommand(CLI::App& app);
+Runner AddBenchModelsCommand(CLI::App& app);
 
 }  // namespace floc::cli

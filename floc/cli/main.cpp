@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   add("track-oracle", "Histogram-filter tracking from ground-truth depths and odometry", floc::cli::AddTrackOracleCommand);
   add("info", "Describe a dataset folder (Gibson layout)", floc::cli::AddInfoCommand);
   add("bench-core", "Time the CPU core: DESDF, likelihood, motion update", floc::cli::AddBenchCoreCommand);
+  add("train", "Train an observation model (mono / mv / comp) from a YAML config", floc::cli::AddTrainCommand);
+  add("eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand);
+  add("track", "Histogram-filter tracking with a trained model along trajectories", floc::cli::AddTrackCommand);
+  add("bench-models", "Forward latency and training throughput of the observation networks", floc::cli::AddBenchModelsCommand);
   add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews", floc::cli::AddSynthCommand);
   add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder", floc::cli::AddBuiltinDataCommand);
   try {

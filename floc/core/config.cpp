@@ -42,15 +42,42 @@ ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
   }
 }
 
-ConfigNode ConfigNode::LoadFile(const std::string& path) {
+namespace {
+
+// Deep merge: maps merge key by key, anything else in `over` replaces `base`.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string k = kv.first.as<std::string>();
+    out[k] = out[k] ? Merge(out[k], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+YAML::Node LoadWithBase(const std::string& path, int depth) {
   std::ifstream in(path);
   if (!in) throw Error(fmt::format("{}: cannot open config file", path));
+  if (depth > 16) throw Error(fmt::format("{}: 'base' chain deeper than 16 (a cycle?)", path));
+  YAML::Node node;
   try {
-    return ConfigNode(YAML::LoadFile(path), path, "");
+    node = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
   }
+  if (!node.IsMap() || !node["base"]) return node;
+  // `base: other.yaml` (relative to this file): this file's keys override the base's.
+  const std::string rel = node["base"].as<std::string>();
+  const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
+  const std::string base_path = !rel.empty() && rel[0] == '/' ? rel : dir + "/" + rel;
+  YAML::Node base = LoadWithBase(base_path, depth + 1);
+  node.remove("base");
+  return Merge(base, node);
 }
+
+}  // namespace
+
+ConfigNode ConfigNode::LoadFile(const std::string& path) { return ConfigNode(LoadWithBase(path, 0), path, ""); }
 
 ConfigNode ConfigNode::LoadFile(const std::string& path, const std::vector<std::string>& overrides) {
   ConfigNode c = LoadFile(path);

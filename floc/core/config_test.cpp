@@ -59,3 +59,19 @@ TEST_CASE("config: command-line overrides replace nested values and are still ch
   REQUIRE_THROWS_WITH(tsub.Finish(), Contains("unknown key 'sub.bb'"));
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/o.yaml", {"novalue"}), Contains("expected key.path=value"));
 }
+
+TEST_CASE("config: 'base' files compose by override, maps merging key by key", "[config]") {
+  const std::string dir = floc::testing::TempDir("cfg");
+  floc::WriteFileAtomic(dir + "/base.yaml", "a: 1\nsub:\n  b: 2\n  c: 3\n");
+  floc::WriteFileAtomic(dir + "/mid.yaml", "base: base.yaml\nsub:\n  c: 30\n");
+  floc::WriteFileAtomic(dir + "/top.yaml", "base: mid.yaml\na: 10\n");
+  auto c = ConfigNode::LoadFile(dir + "/top.yaml");
+  REQUIRE(c.Get<int>("a", 0) == 10);
+  auto sub = c.Child("sub");
+  REQUIRE(sub.Get<int>("b", 0) == 2);
+  REQUIRE(sub.Get<int>("c", 0) == 30);
+  floc::WriteFileAtomic(dir + "/loop.yaml", "base: loop.yaml\n");
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/loop.yaml"), Contains("cycle"));
+  floc::WriteFileAtomic(dir + "/missing.yaml", "base: nowhere.yaml\n");
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/missing.yaml"), Contains("nowhere.yaml: cannot open"));
+}

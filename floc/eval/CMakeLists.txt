@@ -3,3 +3,8 @@ floc_module(floc_eval
   DEPS floc_filters floc_data nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs
   TEST_DEPS floc_synth
   TESTS eval_test.cpp)
+
+# Evaluation of learned observation models (LibTorch); the oracle path above stays torch-free.
+floc_module(floc_eval_models
+  SOURCES model_eval.cpp
+  DEPS floc_eval floc_models floc_data_torch)

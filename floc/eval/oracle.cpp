@@ -26,13 +26,13 @@ struct SceneContext {
 };
 
 SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene, const OracleOptions& o,
-                         const std::string& cache_dir) {
+                         const std::string& cache_dir, bool poses_only = false) {
   SceneContext ctx;
   ctx.floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
   geometry::DesdfOptions d = o.desdf;
   d.threads = o.threads;
   ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, d, cache_dir + "/" + scene);
-  ctx.data = set.LoadScene(scene, o.depth_source == "file" ? o.depth_columns : 0);
+  ctx.data = set.LoadScene(scene, o.depth_source == "file" && !poses_only ? o.depth_columns : 0);
   return ctx;
 }
 
@@ -169,6 +169,11 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
 TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
                                       const OracleOptions& o, const std::string& cache_dir,
                                       const FigureRequest& figure) {
+  return EvaluateTracking(set, split, o, cache_dir, figure, nullptr);
+}
+
+TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split, const OracleOptions& o,
+                                const std::string& cache_dir, const FigureRequest& figure, const RayProvider& provider) {
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
   }
@@ -181,12 +186,12 @@ TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::str
   const int L = o.source_frames, window = 10;
   TrackingResult result;
   std::vector<PieceErrors> pieces;
-  double like_ms = 0, filt_ms = 0;
+  double like_ms = 0, filt_ms = 0, provider_ms = 0;
   int steps = 0;
   bool figure_done = figure.path.empty();
   filters::LikelihoodVolume vol;
   for (const auto& scene : Scenes(set, split, o)) {
-    const SceneContext ctx = LoadContext(set, scene, o, cache_dir);
+    const SceneContext ctx = LoadContext(set, scene, o, cache_dir, static_cast<bool>(provider));
     const auto& d = ctx.desdf;
     mo.cell_size_m = d.cell_size_m;
     const int n_pieces = static_cast<int>(ctx.data.poses.size()) / o.traj_len;
@@ -211,8 +216,15 @@ TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::str
       PieceErrors piece;
       for (int t = L; t < o.traj_len; ++t) {
         const size_t i = base + t;
-        const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
-        const auto rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+        const auto tp = Clock::now();
+        std::vector<float> rays;
+        if (provider) {
+          rays = provider(ctx.data, i);
+        } else {
+          const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
+          rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+        }
+        provider_ms += Ms(tp, Clock::now());
         const auto t0 = Clock::now();
         filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
                                    static_cast<int>(rays.size()), lo, &vol);
@@ -261,6 +273,7 @@ TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::str
   result.metrics = ComputeTrackingMetrics(pieces);
   result.likelihood_ms_per_frame = steps ? like_ms / steps : 0.0;
   result.filter_ms_per_frame = steps ? filt_ms / steps : 0.0;
+  result.provider_ms_per_frame = steps ? provider_ms / steps : 0.0;
   return result;
 }
 

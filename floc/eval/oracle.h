@@ -2,6 +2,7 @@
 // Oracle evaluation: ground-truth column depths (from depthN.txt, or cast on the map) turned
 // into rays, matched against the DESDF, localized single-frame or tracked with the histogram
 // filter (or MCL) along trajectories with ground-truth odometry.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,7 +56,7 @@ struct ObservationResult {
 struct TrackingResult {
   TrackingMetrics metrics;
   std::vector<FrameRecord> frames;
-  double likelihood_ms_per_frame = 0, filter_ms_per_frame = 0;
+  double likelihood_ms_per_frame = 0, filter_ms_per_frame = 0, provider_ms_per_frame = 0;
   int mcl_reinitializations = 0;
 };
 
@@ -64,11 +65,18 @@ struct FigureRequest {
   std::string path;  // empty: none
 };
 
+// Rays (left to right) for frame `index` of a scene; the oracle casts them from ground-truth
+// depths, a model predicts them from images. Returning them may throw floc::Error.
+using RayProvider = std::function<std::vector<float>(const data::SceneData& scene, size_t index)>;
+
 // cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}).
 ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
                                             const OracleOptions& options, const std::string& cache_dir);
 TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
                                       const OracleOptions& options, const std::string& cache_dir,
                                       const FigureRequest& figure = {});
+// The same tracking with rays from `rays` (its time is reported as provider_ms_per_frame).
+TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split, const OracleOptions& options,
+                                const std::string& cache_dir, const FigureRequest& figure, const RayProvider& rays);
 
 }  // namespace floc::eval

@@ -1,4 +1,3 @@
-find_package(Torch REQUIRED)
 floc_module(floc_models
-  SOURCES blocks.cpp resnet.cpp depth_nets.cpp state_dict.cpp
+  SOURCES blocks.cpp resnet.cpp depth_nets.cpp state_dict.cpp observation_model.cpp
   DEPS floc_core "${TORCH_LIBRARIES}")

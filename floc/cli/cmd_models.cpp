@@ -1,0 +1,271 @@
+// floc train / eval / track / bench-models: the learned observation models.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "floc/cli/commands.h"
+#include "floc/cli/common.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/core/log.h"
+#include "floc/eval/model_eval.h"
+#include "floc/eval/report.h"
+#include "floc/train/trainer.h"
+
+namespace floc::cli {
+namespace {
+
+struct ModelArgs {
+  std::string config, checkpoint, dataset, split = "test", out, table, figure, cache;
+  std::vector<std::string> set;
+  bool json = false;
+  int threads = -1, traj_len = -1, max_scenes = -1;
+};
+
+train::TrainOptions Options(const ModelArgs& a) {
+  std::vector<std::string> overrides = a.set;
+  if (!a.dataset.empty()) overrides.push_back("dataset.path=" + a.dataset);
+  if (a.threads >= 0) overrides.push_back("train.threads=" + std::to_string(a.threads));
+  return train::LoadTrainOptions(ConfigNode::LoadFile(a.config, overrides));
+}
+
+std::string ResolvedYaml(const ModelArgs& a) {
+  std::vector<std::string> overrides = a.set;
+  if (!a.dataset.empty()) overrides.push_back("dataset.path=" + a.dataset);
+  return YAML::Dump(ConfigNode::LoadFile(a.config, overrides).node()) + "\n";
+}
+
+std::string MethodName(const models::ModelOptions& m) {
+  if (m.type == "mono") return "F3Loc_s";
+  if (m.type == "mv") return "F3Loc_m";
+  if (m.type == "comp") return "F3Loc_f";
+  return "F3Loc (hard threshold)";
+}
+
+void Emit(const ModelArgs& a, const nlohmann::json& j, const std::string& table) {
+  if (!a.out.empty()) WriteJson(a.out, j);
+  if (!a.table.empty()) WriteFileAtomic(a.table, table);
+  if (a.json) std::cout << j.dump(2) << std::endl;
+  else std::cout << table;
+}
+
+// A model ready for evaluation: comp/hard get their branches from the checkpoints named in the
+// config (hard) or the comp checkpoint itself (comp).
+models::ObservationModel BuildForEval(const train::TrainOptions& o, const std::string& checkpoint) {
+  models::ObservationModel model(o.model);
+  if (o.model.type == "hard") {
+    if (o.model.mono_checkpoint.empty() || o.model.mv_checkpoint.empty()) {
+      throw Error("eval: the hard-threshold selector needs model.mono_checkpoint and model.mv_checkpoint");
+    }
+    models::ModelOptions mo = o.model, vo = o.model;
+    mo.type = "mono";
+    vo.type = "mv";
+    models::ObservationModel mono(mo), mv(vo);
+    models::LoadModelWeights(*mono, o.model.mono_checkpoint);
+    models::LoadModelWeights(*mv, o.model.mv_checkpoint);
+    torch::NoGradGuard ng;
+    models::LoadStateDict(*model->mono, models::StateDict(*mono->mono), "", true);
+    models::LoadStateDict(*model->mv, models::StateDict(*mv->mv), "", true);
+  } else {
+    if (checkpoint.empty()) throw Error("--checkpoint is required");
+    models::LoadModelWeights(*model, checkpoint);
+  }
+  model->eval();
+  return model;
+}
+
+Runner AddTrain(CLI::App& app) {
+  auto a = std::make_shared<ModelArgs>();
+  auto resume = std::make_shared<bool>(false);
+  app.add_option("--config", a->config, "Model config (experiments/models/*.yaml)")->required();
+  app.add_option("--out", a->out, "Run folder (checkpoints, metrics.jsonl/csv, config.yaml)")->required();
+  app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
+  app.add_option("--dataset", a->dataset, "Override dataset.path");
+  app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
+  app.add_option("--threads", a->threads, "Intra-op threads (0: all cores)");
+  return [a, resume]() {
+    const train::TrainOptions o = Options(*a);
+    const auto s = train::Train(o, a->out, *resume, ResolvedYaml(*a));
+    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); best val recall@1m {:.1f} % at epoch {} -> {}/best.pt", s.epochs_run,
+                 s.seconds, s.train_images_per_second, 100 * s.best_val_recall_1m, s.best_epoch + 1, a->out);
+    nlohmann::json j = {{"epochs_run", s.epochs_run}, {"best_epoch", s.best_epoch}, {"best_val_recall_1m", s.best_val_recall_1m},
+                        {"last_train_loss", s.last_train_loss}, {"last_val_loss", s.last_val_loss}, {"seconds", s.seconds},
+                        {"train_images_per_second", s.train_images_per_second}};
+    WriteJson(a->out + "/summary.json", j);
+    return 0;
+  };
+}
+
+Runner AddEval(CLI::App& app) {
+  auto a = std::make_shared<ModelArgs>();
+  app.add_option("--config", a->config, "The model's config")->required();
+  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
+  app.add_option("--dataset", a->dataset, "Evaluate on this set instead of the config's");
+  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--out", a->out, "Results JSON");
+  app.add_option("--table", a->table, "Markdown table row file");
+  app.add_flag("--json", a->json, "Print the JSON on stdout");
+  app.add_option("--cache", a->cache, "DESDF cache folder");
+  app.add_option("--set", a->set, "Override a config value (repeatable)");
+  app.add_option("--threads", a->threads, "Threads (0: all cores)");
+  return [a]() {
+    const train::TrainOptions o = Options(*a);
+    torch::set_num_threads(ResolveThreads(o.threads));
+    models::ObservationModel model = BuildForEval(o, a->checkpoint);
+    const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
+    data::ImageOptions images = o.images;
+    images.max_roll_deg = images.max_pitch_deg = 0;
+    const data::ChunkDataset ds(set, a->split, images, model->OutputColumns(images.width), o.resolution_m_per_px, 0);
+    eval::OracleOptions lo = o.localization;
+    lo.threads = o.threads;
+    const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
+    const auto r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
+    nlohmann::json j = eval::RecallJson(r.observation.metrics);
+    j["method"] = MethodName(o.model);
+    j["architecture"] = model->Architecture();
+    j["dataset"] = o.dataset;
+    j["split"] = a->split;
+    j["loss"] = r.loss;
+    j["network_ms_per_frame"] = r.network_ms_per_frame;
+    j["matching_ms_per_frame"] = r.matching_ms_per_frame;
+    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(MethodName(o.model), r.observation.metrics));
+    return 0;
+  };
+}
+
+Runner AddTrack(CLI::App& app) {
+  auto a = std::make_shared<ModelArgs>();
+  app.add_option("--config", a->config, "The model's config")->required();
+  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
+  app.add_option("--dataset", a->dataset, "Trajectory set (gibson_t / synth_t layout)")->required();
+  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--out", a->out, "Results JSON");
+  app.add_option("--table", a->table, "Markdown table row file");
+  app.add_flag("--json", a->json, "Print the JSON on stdout");
+  app.add_option("--figure", a->figure, "PNG of likelihood and posterior at the end of the first piece");
+  app.add_option("--cache", a->cache, "DESDF cache folder");
+  app.add_option("--traj-len", a->traj_len, "Frames per piece (default 100)");
+  app.add_option("--max-scenes", a->max_scenes, "At most this many scenes");
+  app.add_option("--set", a->set, "Override a config value (repeatable)");
+  app.add_option("--threads", a->threads, "Threads (0: all cores)");
+  return [a]() {
+    const std::string traj = a->dataset;
+    ModelArgs cfg_args = *a;
+    cfg_args.dataset.clear();  // the config's dataset stays the model's; the trajectories come from --dataset
+    const train::TrainOptions o = Options(cfg_args);
+    torch::set_num_threads(ResolveThreads(o.threads));
+    models::ObservationModel model = BuildForEval(o, a->checkpoint);
+    const data::GibsonSet set = data::GibsonSet::Open(traj, "trajectory", o.model.source_frames);
+    eval::OracleOptions lo = o.localization;
+    lo.threads = o.threads;
+    if (a->traj_len > 0) lo.traj_len = a->traj_len;
+    if (a->max_scenes >= 0) lo.max_scenes = a->max_scenes;
+    data::ImageOptions images = o.images;
+    images.max_roll_deg = images.max_pitch_deg = 0;
+    const std::string cache = a->cache.empty() ? DefaultDesdfCache(traj) : a->cache;
+    const auto provider = eval::ModelRayProvider(*model, set, images, lo);
+    const auto r = eval::EvaluateTracking(set, a->split, lo, cache, {a->figure}, provider);
+    nlohmann::json j = eval::TrackingJson(r.metrics);
+    j["method"] = MethodName(o.model);
+    j["dataset"] = traj;
+    j["network_ms_per_frame"] = r.provider_ms_per_frame;
+    j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
+    j["filter_ms_per_frame"] = r.filter_ms_per_frame;
+    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(MethodName(o.model), r.metrics));
+    return 0;
+  };
+}
+
+template <typename F>
+double MedianMs(int n, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < n; ++i) {
+    const auto a = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+Runner AddBenchModels(CLI::App& app) {
+  auto threads = std::make_shared<int>(0);
+  auto json = std::make_shared<bool>(false);
+  auto repeats = std::make_shared<int>(3);
+  app.add_option("--threads", *threads, "Intra-op threads (0: all cores)");
+  app.add_option("--repeats", *repeats, "Timed repetitions (median)")->check(CLI::Range(1, 100));
+  app.add_flag("--json", *json, "Print one JSON object");
+  return [threads, json, repeats]() {
+    torch::set_num_threads(ResolveThreads(*threads));
+    nlohmann::json j = {{"threads", torch::get_num_threads()}};
+    struct Shape {
+      const char* name;
+      int w, h;
+      models::ResNetOptions mono_trunk, mv_trunk;
+    };
+    const Shape shapes[] = {{"cpu", 160, 120, {18, {false, false, false}, 3, false}, {18, {false, false, false}, 1, false}},
+                            {"paper", 640, 480, {50, {false, false, true}, 4, false}, {50, {false, false, false}, 1, false}}};
+    for (const Shape& s : shapes) {
+      for (const char* type : {"mono", "mv"}) {
+        models::ModelOptions mo;
+        mo.type = type;
+        mo.mono.trunk = s.mono_trunk;
+        mo.mv.trunk = s.mv_trunk;
+        models::ObservationModel m(mo);
+        const int L = 3, B = 4;
+        auto inputs = [&](int b) {
+          return std::make_tuple(torch::randn({b, 3, s.h, s.w}), torch::randn({b, L, 3, s.h, s.w}),
+                                 torch::tensor({0.f, 0.f, 0.f}).repeat({b, 1}),
+                                 torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.f, -0.1f, 0.f, 0.f}).reshape({1, L, 3}).repeat({b, 1, 1}));
+        };
+        {
+          torch::NoGradGuard ng;
+          m->eval();
+          auto [r, sr, rp, sp] = inputs(1);
+          m->forward(r, sr, rp, sp);  // warm-up
+          j[fmt::format("{}_forward_ms_{}", type, s.name)] = MedianMs(*repeats, [&] { m->forward(r, sr, rp, sp); });
+        }
+        if (std::string(type) == "mono") {
+          m->train();
+          torch::optim::Adam opt(m->parameters(), torch::optim::AdamOptions(1e-3));
+          auto [r, sr, rp, sp] = inputs(B);
+          const int cols = m->OutputColumns(s.w);
+          const torch::Tensor gt = torch::rand({B, cols}) * 5 + 1;
+          auto step = [&] {
+            opt.zero_grad();
+            auto l = models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0);
+            l.total.backward();
+            opt.step();
+          };
+          step();
+          const double ms = MedianMs(*repeats, step);
+          j[fmt::format("{}_train_img_per_s_{}", type, s.name)] = B * 1000.0 / ms;
+        }
+        spdlog::info("bench-models: {} {} done", s.name, type);
+      }
+    }
+    if (*json) {
+      std::cout << j.dump() << std::endl;
+    } else {
+      std::cout << fmt::format(
+          "threads {}\n  cpu preset (160 x 120, ResNet-18): mono forward {:.1f} ms, mv forward {:.1f} ms (batch 1, L = 3), mono training "
+          "{:.1f} img/s\n  paper shape (640 x 480, ResNet-50): mono forward {:.1f} ms, mv forward {:.1f} ms, mono training {:.2f} img/s\n",
+          j["threads"].get<int>(), j["mono_forward_ms_cpu"].get<double>(), j["mv_forward_ms_cpu"].get<double>(),
+          j["mono_train_img_per_s_cpu"].get<double>(), j["mono_forward_ms_paper"].get<double>(), j["mv_forward_ms_paper"].get<double>(),
+          j["mono_train_img_per_s_paper"].get<double>());
+    }
+    return 0;
+  };
+}
+
+}  // namespace
+
+Runner AddTrainCommand(CLI::App& app) { return AddTrain(app); }
+Runner AddEvalCommand(CLI::App& app) { return AddEval(app); }
+Runner AddTrackCommand(CLI::App& app) { return AddTrack(app); }
+Runner AddBenchModelsCommand(CLI::App& app) { return AddBenchModels(app); }
+
+}  // namespace floc::cli

@@ -1,0 +1,172 @@
+#include "floc/data/torch_dataset.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/geometry/camera.h"
+
+namespace floc::data {
+
+ImageOptions LoadImageOptions(const ConfigNode& n) {
+  ImageOptions o;
+  o.width = n.GetInt("width", o.width, 16, 8192);
+  o.height = n.GetInt("height", o.height, 16, 8192);
+  o.resize = n.Get<bool>("resize", o.resize);
+  o.max_roll_deg = n.GetDouble("max_roll_deg", o.max_roll_deg, 0.0, 45.0);
+  o.max_pitch_deg = n.GetDouble("max_pitch_deg", o.max_pitch_deg, 0.0, 45.0);
+  n.Finish();
+  return o;
+}
+
+namespace {
+
+cv::Mat ReadBgr(const std::string& path, const ImageOptions& o) {
+  cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
+  if (m.empty()) throw Error(fmt::format("{}: cannot read image (missing or corrupt)", path));
+  if (m.cols != o.width || m.rows != o.height) {
+    if (!o.resize) {
+      throw Error(fmt::format("{}: image is {} x {}, the config expects {} x {} (set images.resize: true to resize)",
+                              path, m.cols, m.rows, o.width, o.height));
+    }
+    cv::Mat r;
+    cv::resize(m, r, cv::Size(o.width, o.height), 0, 0, cv::INTER_AREA);
+    m = r;
+  }
+  return m;
+}
+
+// BGR uint8 -> [3, H, W] RGB float, ImageNet-normalized; masked-out pixels are 0 after
+// normalization, as the reference crops them.
+void ToTensor(const cv::Mat& bgr, const uint8_t* mask, float* out) {
+  static const float mean[3] = {0.485f, 0.456f, 0.406f}, stdv[3] = {0.229f, 0.224f, 0.225f};
+  const int H = bgr.rows, W = bgr.cols;
+  for (int c = 0; c < 3; ++c) {
+    float* plane = out + static_cast<size_t>(c) * H * W;
+    for (int y = 0; y < H; ++y) {
+      const uint8_t* row = bgr.ptr<uint8_t>(y);
+      for (int x = 0; x < W; ++x) {
+        const size_t i = static_cast<size_t>(y) * W + x;
+        plane[i] = (mask && !mask[i]) ? 0.f : (row[x * 3 + (2 - c)] / 255.f - mean[c]) / stdv[c];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+torch::Tensor LoadImageTensor(const std::string& path, const ImageOptions& o) {
+  const cv::Mat m = ReadBgr(path, o);
+  torch::Tensor t = torch::empty({3, o.height, o.width});
+  ToTensor(m, nullptr, t.data_ptr<float>());
+  return t;
+}
+
+void RollPitchWarp(const std::vector<uint8_t>& in, int W, int H, double f, double roll, double pitch,
+                   std::vector<uint8_t>* out, std::vector<uint8_t>* mask) {
+  // R_cg = R_z(roll) R_x(-pitch); the image is warped by K R_gc K^-1 (R_gc = R_cg^T).
+  const double p = -pitch, cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(p), sp = std::sin(p);
+  cv::Matx33d Rx(1, 0, 0, 0, cp, sp, 0, -sp, cp), Rz(cr, sr, 0, -sr, cr, 0, 0, 0, 1);
+  cv::Matx33d K(f, 0, W / 2.0, 0, f, H / 2.0, 0, 0, 1);
+  const cv::Matx33d M = K * (Rz * Rx).t() * K.inv();
+  cv::Mat src(H, W, CV_8UC3, const_cast<uint8_t*>(in.data())), dst;
+  cv::warpPerspective(src, dst, cv::Mat(M), cv::Size(W, H), cv::INTER_LINEAR);
+  cv::Mat ones(H, W, CV_8UC1, cv::Scalar(1)), m;
+  cv::warpPerspective(ones, m, cv::Mat(M), cv::Size(W, H), cv::INTER_NEAREST);
+  out->assign(dst.data, dst.data + dst.total() * 3);
+  mask->assign(m.data, m.data + m.total());
+}
+
+ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images, int columns,
+                           double resolution, int max_samples)
+    : set_(&set), images_(images), L_(set.source_frames()) {
+  if (set.layout() != SetLayout::kChunks) throw Error(fmt::format("{}: training needs the chunks layout", set.dir()));
+  scenes_ = set.split().Get(split);
+  if (scenes_.empty()) throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
+  const int views = L_ + 1;
+  for (size_t s = 0; s < scenes_.size(); ++s) {
+    const bool have_file = FileExists(fmt::format("{}/depth{}.txt", set.SceneDir(scenes_[s]), columns));
+    const SceneData d = set.LoadScene(scenes_[s], have_file ? columns : 0);
+    std::unique_ptr<geometry::Floorplan> fp;
+    if (!have_file) fp = std::make_unique<geometry::Floorplan>(geometry::Floorplan::LoadPng(set.MapPath(scenes_[s]), resolution));
+    const int chunks = static_cast<int>(d.poses.size()) / views;
+    for (int k = 0; k < chunks; ++k) {
+      Item it;
+      it.scene = static_cast<int>(s);
+      it.chunk = k;
+      const size_t ref = static_cast<size_t>(k) * views + L_;
+      it.ref = d.poses[ref];
+      for (int v = 0; v < L_; ++v) it.src.push_back(d.poses[static_cast<size_t>(k) * views + v]);
+      it.depth = have_file ? d.depths[ref] : geometry::ColumnDepths(*fp, it.ref, columns, set.camera().f_w, 15.0);
+      items_.push_back(std::move(it));
+      if (max_samples > 0 && static_cast<int>(items_.size()) >= max_samples) return;
+    }
+  }
+}
+
+ChunkBatch ChunkDataset::Get(const std::vector<int>& idx, int threads, int64_t augment_seed) const {
+  const int64_t B = static_cast<int64_t>(idx.size()), H = images_.height, W = images_.width, L = L_;
+  const bool augment = augment_seed >= 0 && (images_.max_roll_deg > 0 || images_.max_pitch_deg > 0);
+  ChunkBatch b;
+  b.index = idx;
+  b.ref_img = torch::empty({B, 3, H, W});
+  b.src_img = torch::empty({B, L, 3, H, W});
+  b.ref_pose = torch::empty({B, 3});
+  b.src_pose = torch::empty({B, L, 3});
+  const int64_t cols = items_.empty() ? 0 : static_cast<int64_t>(items_[0].depth.size());
+  b.ref_depth = torch::empty({B, cols});
+  if (augment) {
+    b.ref_mask = torch::empty({B, H, W}, torch::kUInt8);
+    b.src_mask = torch::empty({B, L, H, W}, torch::kUInt8);
+  }
+  const double f_px = set_->camera().f_w * W;
+  std::vector<std::string> errors(B);
+#pragma omp parallel for schedule(dynamic) num_threads(std::max(1, threads))
+  for (int64_t i = 0; i < B; ++i) {
+    try {
+      const Item& it = items_.at(idx[i]);
+      std::mt19937_64 rng(static_cast<uint64_t>(augment_seed) * 1000003ULL + static_cast<uint64_t>(idx[i]));
+      std::uniform_real_distribution<double> ur(-images_.max_roll_deg, images_.max_roll_deg),
+          up(-images_.max_pitch_deg, images_.max_pitch_deg);
+      for (int64_t v = 0; v <= L; ++v) {
+        const bool is_ref = v == L;
+        const cv::Mat bgr = ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, static_cast<int>(v)), images_);
+        float* dst = is_ref ? b.ref_img[i].data_ptr<float>() : b.src_img[i][v].data_ptr<float>();
+        if (augment) {
+          std::vector<uint8_t> in(bgr.data, bgr.data + bgr.total() * 3), out, mask;
+          RollPitchWarp(in, static_cast<int>(W), static_cast<int>(H), f_px, ur(rng) * M_PI / 180, up(rng) * M_PI / 180, &out, &mask);
+          ToTensor(cv::Mat(static_cast<int>(H), static_cast<int>(W), CV_8UC3, out.data()), mask.data(), dst);
+          uint8_t* m = is_ref ? b.ref_mask[i].data_ptr<uint8_t>() : b.src_mask[i][v].data_ptr<uint8_t>();
+          std::copy(mask.begin(), mask.end(), m);
+        } else {
+          ToTensor(bgr, nullptr, dst);
+        }
+      }
+      float* rp = b.ref_pose[i].data_ptr<float>();
+      rp[0] = static_cast<float>(it.ref.x_m);
+      rp[1] = static_cast<float>(it.ref.y_m);
+      rp[2] = static_cast<float>(it.ref.yaw_rad);
+      for (int64_t v = 0; v < L; ++v) {
+        float* sp = b.src_pose[i][v].data_ptr<float>();
+        sp[0] = static_cast<float>(it.src[v].x_m);
+        sp[1] = static_cast<float>(it.src[v].y_m);
+        sp[2] = static_cast<float>(it.src[v].yaw_rad);
+      }
+      std::copy(it.depth.begin(), it.depth.end(), b.ref_depth[i].data_ptr<float>());
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  }
+  for (const auto& e : errors) {
+    if (!e.empty()) throw Error(e);
+  }
+  return b;
+}
+
+}  // namespace floc::data

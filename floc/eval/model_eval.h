@@ -1,0 +1,31 @@
+#pragma once
+// Evaluation of observation models: predicted column depths -> rays -> DESDF matching, on
+// chunked sets (recall, per-frame network and matching times) and along trajectories with the
+// histogram filter (through the tracking of oracle.h).
+#include <map>
+#include <memory>
+#include <string>
+
+#include "floc/data/torch_dataset.h"
+#include "floc/eval/oracle.h"
+#include "floc/models/observation_model.h"
+
+namespace floc::eval {
+
+struct ModelEvalResult {
+  ObservationResult observation;  // metrics and per-frame errors
+  double loss = 0;                // mean depth loss (L1 + w shape)
+  double network_ms_per_frame = 0, matching_ms_per_frame = 0;
+};
+
+// Batches of `batch_size`; `options` supplies DESDF, rays (F_W from the set) and likelihood.
+ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,
+                              const data::ChunkDataset& dataset, const OracleOptions& options,
+                              const std::string& cache_dir, int batch_size, int data_threads);
+
+// Rays for tracking from a model: frame t of a trajectory is the reference, frames t-L..t-1 the
+// sources (mv / comp / hard). Images are read from the set's rgb/%05d.png.
+RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,
+                             const data::ImageOptions& images, const OracleOptions& options);
+
+}  // namespace floc::eval

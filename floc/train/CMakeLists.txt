@@ -1,0 +1,5 @@
+floc_module(floc_train
+  SOURCES trainer.cpp
+  DEPS floc_eval_models floc_models floc_data_torch nlohmann_json::nlohmann_json
+  TEST_DEPS floc_synth
+  TESTS train_test.cpp)

@@ -1,0 +1,253 @@
+#include "floc/train/trainer.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/core/log.h"
+#include "floc/eval/model_eval.h"
+
+namespace floc::train {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string SerializeOptimizer(torch::optim::Optimizer& opt) {
+  std::ostringstream ss;
+  torch::serialize::OutputArchive a;
+  opt.save(a);
+  a.save_to(ss);
+  return ss.str();
+}
+
+void RestoreOptimizer(torch::optim::Optimizer& opt, const std::string& bytes) {
+  std::istringstream ss(bytes);
+  torch::serialize::InputArchive a;
+  a.load_from(ss);
+  opt.load(a);
+}
+
+double LearningRate(const TrainOptions& o, int epoch) {
+  if (o.lr_schedule == "step") return o.lr * std::pow(o.lr_gamma, epoch / o.lr_step_epochs);
+  if (o.lr_schedule == "cosine") return o.lr * 0.5 * (1 + std::cos(M_PI * epoch / std::max(1, o.epochs)));
+  return o.lr;
+}
+
+void AppendLine(const std::string& path, const std::string& line) {
+  const std::string old = FileExists(path) ? ReadFile(path) : "";
+  WriteFileAtomic(path, old + line + "\n");
+}
+
+std::string TorchRngState() {
+  const torch::Tensor s = at::detail::getDefaultCPUGenerator().get_state();
+  return std::string(reinterpret_cast<const char*>(s.data_ptr<uint8_t>()), static_cast<size_t>(s.numel()));
+}
+
+void SetTorchRngState(const std::string& bytes) {
+  torch::Tensor s = torch::empty({static_cast<int64_t>(bytes.size())}, torch::kUInt8);
+  std::memcpy(s.data_ptr<uint8_t>(), bytes.data(), bytes.size());
+  at::Generator g = at::detail::getDefaultCPUGenerator();
+  g.set_state(s);
+}
+
+// Keeps the frozen branches of comp in eval mode (batch statistics stay those they were trained with).
+void SetTrainMode(models::ObservationModelImpl& m) {
+  m.train();
+  if (m.options().type == "comp") {
+    m.mono->eval();
+    m.mv->eval();
+  }
+}
+
+}  // namespace
+
+TrainOptions LoadTrainOptions(const ConfigNode& n) {
+  TrainOptions o;
+  const ConfigNode d = n.Child("dataset");
+  o.dataset = d.Require<std::string>("path");
+  o.train_split = d.GetChoice("train_split", o.train_split, {"train", "val", "test"});
+  o.val_split = d.GetChoice("val_split", o.val_split, {"train", "val", "test"});
+  o.resolution_m_per_px = d.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-4, 1.0);
+  o.max_train_samples = d.GetInt("max_train_samples", 0, 0, 100000000);
+  o.max_val_samples = d.GetInt("max_val_samples", 0, 0, 100000000);
+  d.Finish();
+  if (!DirExists(o.dataset)) d.Fail("path", fmt::format("'{}' does not exist", o.dataset));
+  o.images = data::LoadImageOptions(n.Child("images"));
+  const data::CameraInfo cam = data::LoadCameraInfo(o.dataset);
+  o.model = models::LoadModelOptions(n.Child("model"), cam.f_w);
+  const ConfigNode op = n.Child("optim");
+  o.lr = op.GetDouble("lr", o.lr, 0.0, 10.0);
+  o.weight_decay = op.GetDouble("weight_decay", o.weight_decay, 0.0, 1.0);
+  o.lr_schedule = op.GetChoice("lr_schedule", o.lr_schedule, {"constant", "step", "cosine"});
+  o.lr_gamma = op.GetDouble("lr_gamma", o.lr_gamma, 0.0, 1.0);
+  o.lr_step_epochs = op.GetInt("lr_step_epochs", o.lr_step_epochs, 1, 100000);
+  op.Finish();
+  const ConfigNode t = n.Child("train");
+  o.epochs = t.GetInt("epochs", o.epochs, 1, 100000);
+  o.batch_size = t.GetInt("batch_size", o.batch_size, 1, 4096);
+  o.threads = t.GetInt("threads", o.threads, 0, 4096);
+  o.data_threads = t.GetInt("data_threads", o.data_threads, 1, 256);
+  o.seed = static_cast<uint64_t>(t.Get<int64_t>("seed", 0));
+  o.log_every = t.GetInt("log_every", o.log_every, 1, 1000000);
+  o.val_recall = t.Get<bool>("val_recall", o.val_recall);
+  o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
+  t.Finish();
+  o.localization = eval::LoadOracleOptions(n.Child("localization"));
+  o.localization.resolution_m_per_px = o.resolution_m_per_px;
+  n.Finish();
+  if (o.model.type == "hard") n.Fail("model", "type 'hard' is a fixed rule: train mono and mv, then evaluate it");
+  if (o.images.width % 1 != 0) n.Fail("images", "bad width");
+  return o;
+}
+
+TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume, const std::string& resolved) {
+  const auto t_start = Clock::now();
+  MakeDirs(run_dir);
+  torch::set_num_threads(ResolveThreads(o.threads));
+  torch::manual_seed(o.seed);
+  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
+  models::ObservationModel model(o.model);
+  const int columns = model->OutputColumns(o.images.width);
+  const data::ChunkDataset train_ds(set, o.train_split, o.images, columns, o.resolution_m_per_px, o.max_train_samples);
+  data::ImageOptions val_images = o.images;
+  val_images.max_roll_deg = val_images.max_pitch_deg = 0;
+  const data::ChunkDataset val_ds(set, o.val_split, val_images, columns, o.resolution_m_per_px, o.max_val_samples);
+  if (!o.model.trunk_init.empty()) {
+    const auto reps = model->InitTrunks(models::ReadTensorDict(o.model.trunk_init), o.model.trunk_init_prefix);
+    for (const auto& r : reps) spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
+  }
+  if (o.model.type == "comp") {
+    if (o.model.mono_checkpoint.empty() || o.model.mv_checkpoint.empty()) {
+      throw Error("train: comp trains only the selector; set model.mono_checkpoint and model.mv_checkpoint");
+    }
+    models::ModelOptions mo = o.model, vo = o.model;
+    mo.type = "mono";
+    vo.type = "mv";
+    models::ObservationModel mono(mo), mv(vo);
+    models::LoadModelWeights(*mono, o.model.mono_checkpoint);
+    models::LoadModelWeights(*mv, o.model.mv_checkpoint);
+    torch::NoGradGuard ng;
+    models::LoadStateDict(*model->mono, models::StateDict(*mono->mono), "", true);
+    models::LoadStateDict(*model->mv, models::StateDict(*mv->mv), "", true);
+  }
+  torch::optim::Adam optimizer(model->TrainableParameters(), torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
+  int first_epoch = 0;
+  double best = -1;
+  int best_epoch = -1;
+  const std::string last_path = run_dir + "/last.pt", best_path = run_dir + "/best.pt";
+  if (resume) {
+    if (!FileExists(last_path)) throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
+    const models::Checkpoint c = models::LoadCheckpoint(last_path);
+    if (c.architecture != model->Architecture()) {
+      throw Error(fmt::format("{}: checkpoint of another architecture ({}); the config builds {}", last_path, c.architecture, model->Architecture()));
+    }
+    models::LoadStateDict(*model, c.model, "", true, {}, last_path);
+    RestoreOptimizer(optimizer, c.optimizer);
+    if (!c.torch_rng.empty()) SetTorchRngState(c.torch_rng);
+    first_epoch = static_cast<int>(c.epoch) + 1;
+    best = c.best_metric;
+    spdlog::info("train: resuming {} after epoch {}", run_dir, c.epoch);
+  } else {
+    if (FileExists(last_path)) throw Error(fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", run_dir));
+    WriteFileAtomic(run_dir + "/config.yaml", resolved);
+    WriteFileAtomic(run_dir + "/metrics.csv", "epoch,lr,train_loss,val_loss,val_recall_0.1m,val_recall_0.5m,val_recall_1m,val_recall_1m_30deg,seconds\n");
+  }
+  spdlog::info("train: {} ({} train / {} val samples, {} columns, {} threads)", model->Architecture(), train_ds.size(), val_ds.size(),
+               columns, torch::get_num_threads());
+  TrainSummary sum;
+  double images = 0, train_seconds = 0;
+  for (int epoch = first_epoch; epoch < o.epochs; ++epoch) {
+    const double lr = LearningRate(o, epoch);
+    for (auto& g : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+    std::vector<int> order(static_cast<size_t>(train_ds.size()));
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 rng(o.seed * 7919ULL + static_cast<uint64_t>(epoch));
+    std::shuffle(order.begin(), order.end(), rng);
+    int steps = static_cast<int>((order.size() + o.batch_size - 1) / o.batch_size);
+    if (o.max_steps_per_epoch > 0) steps = std::min(steps, o.max_steps_per_epoch);
+    const int64_t aug_seed = static_cast<int64_t>(o.seed * 1000ULL + static_cast<uint64_t>(epoch));
+    auto batch_at = [&](int s) {
+      std::vector<int> idx(order.begin() + static_cast<size_t>(s) * o.batch_size,
+                           order.begin() + std::min(order.size(), static_cast<size_t>(s + 1) * o.batch_size));
+      return train_ds.Get(idx, o.data_threads, aug_seed);
+    };
+    SetTrainMode(*model);
+    const auto t_epoch = Clock::now();
+    double loss_sum = 0;
+    int64_t seen = 0;
+    std::future<data::ChunkBatch> next = std::async(std::launch::async, batch_at, 0);
+    for (int s = 0; s < steps; ++s) {
+      data::ChunkBatch b = next.get();
+      if (s + 1 < steps) next = std::async(std::launch::async, batch_at, s + 1);
+      if (b.ref_img.size(0) < 2 && model->options().type == "comp") continue;  // BatchNorm1d needs 2
+      optimizer.zero_grad();
+      const auto out = model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask);
+      const auto loss = models::ComputeDepthLoss(out.depth, b.ref_depth, o.model.loss_shape_weight);
+      if (!std::isfinite(loss.total.item<double>())) throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
+      loss.total.backward();
+      optimizer.step();
+      loss_sum += loss.total.item<double>() * b.ref_img.size(0);
+      seen += b.ref_img.size(0);
+      if ((s + 1) % o.log_every == 0 || s + 1 == steps) {
+        const double sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
+        const double ips = seen / std::max(sec, 1e-9);
+        const double eta = (steps - s - 1) * o.batch_size / std::max(ips, 1e-9) + (o.epochs - epoch - 1) * steps * o.batch_size / std::max(ips, 1e-9);
+        spdlog::info("epoch {}/{} step {}/{} loss {:.4f} (l1 {:.3f}, shape {:.3f}) {:.1f} img/s ETA {:.0f} s", epoch + 1, o.epochs, s + 1,
+                     steps, loss.total.item<double>(), loss.l1.item<double>(), loss.shape.item<double>(), ips, eta);
+      }
+    }
+    const double epoch_sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
+    images += seen;
+    train_seconds += epoch_sec;
+    sum.last_train_loss = seen ? loss_sum / seen : 0;
+    // Validation: loss and localization recall with the predicted rays.
+    eval::OracleOptions lo = o.localization;
+    lo.threads = o.threads;
+    const auto v = eval::EvaluateModel(*model, set, val_ds, lo, run_dir + "/cache/desdf", o.batch_size, o.data_threads);
+    sum.last_val_loss = v.loss;
+    const auto& m = v.observation.metrics;
+    const double metric = o.val_recall ? m.recall_1m : -v.loss;
+    const bool improved = best_epoch < 0 && best < 0 ? true : metric > best;
+    if (improved) {
+      best = metric;
+      best_epoch = epoch;
+    }
+    nlohmann::json j = {{"epoch", epoch},           {"lr", lr},
+                        {"train_loss", sum.last_train_loss}, {"val_loss", v.loss},
+                        {"val_recall_0.1m", m.recall_0_1m}, {"val_recall_0.5m", m.recall_0_5m},
+                        {"val_recall_1m", m.recall_1m},     {"val_recall_1m_30deg", m.recall_1m_30deg},
+                        {"train_seconds", epoch_sec},       {"train_images_per_second", seen / std::max(epoch_sec, 1e-9)}};
+    models::Checkpoint c;
+    c.model = models::StateDict(*model);
+    c.optimizer = SerializeOptimizer(optimizer);
+    c.architecture = model->Architecture();
+    c.epoch = epoch;
+    c.best_metric = best;
+    c.torch_rng = TorchRngState();
+    if (improved) models::SaveCheckpoint(best_path, c);
+    models::SaveCheckpoint(last_path, c);
+    AppendLine(run_dir + "/metrics.jsonl", j.dump());
+    AppendLine(run_dir + "/metrics.csv", fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch, lr, sum.last_train_loss, v.loss,
+                                                     m.recall_0_1m, m.recall_0_5m, m.recall_1m, m.recall_1m_30deg, epoch_sec));
+    spdlog::info("epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: {:.1f}/{:.1f}/{:.1f} %{}", epoch + 1, o.epochs,
+                 sum.last_train_loss, v.loss, 100 * m.recall_0_1m, 100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
+    ++sum.epochs_run;
+  }
+  sum.best_epoch = best_epoch;
+  sum.best_val_recall_1m = best;
+  sum.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
+  return sum;
+}
+
+}  // namespace floc::train

@@ -1,0 +1,53 @@
+#pragma once
+// The training loop for observation models: Adam with weight decay and an epoch schedule,
+// deterministic data order and augmentation from the seed, validation every epoch (loss and
+// localization recall), atomic checkpoints (last.pt, best.pt) with optimizer state, resumable,
+// and metrics.jsonl / metrics.csv beside the resolved config in the run folder.
+#include <string>
+
+#include "floc/data/torch_dataset.h"
+#include "floc/eval/oracle.h"
+#include "floc/models/observation_model.h"
+
+namespace floc {
+class ConfigNode;
+}
+
+namespace floc::train {
+
+struct TrainOptions {
+  std::string dataset;                  // set folder in the chunks layout
+  std::string train_split = "train", val_split = "val";
+  double resolution_m_per_px = 0.01;
+  data::ImageOptions images;
+  models::ModelOptions model;
+  int epochs = 10;
+  int batch_size = 8;
+  double lr = 1e-3, weight_decay = 0.0;
+  std::string lr_schedule = "constant";  // constant | step | cosine
+  double lr_gamma = 0.5;                 // step: factor every lr_step_epochs
+  int lr_step_epochs = 5;
+  int threads = 0;                       // intra-op threads (0: all cores)
+  int data_threads = 2;                  // image decoding threads
+  uint64_t seed = 0;
+  int log_every = 20;                    // steps between log lines
+  int max_train_samples = 0, max_val_samples = 0;  // 0: all
+  bool val_recall = true;                // localization recall on val each epoch
+  int max_steps_per_epoch = 0;           // 0: the whole epoch (tests cut epochs short)
+  eval::OracleOptions localization;      // DESDF, rays, likelihood for the recall
+};
+// Reads `dataset`, `images`, `model`, `optim`, `train` sections (see experiments/models/).
+TrainOptions LoadTrainOptions(const ConfigNode& node);
+
+struct TrainSummary {
+  int epochs_run = 0, best_epoch = -1;
+  double best_val_recall_1m = -1, last_train_loss = 0, last_val_loss = 0;
+  double seconds = 0, train_images_per_second = 0;
+};
+
+// Trains into run_dir (created). With resume, continues from run_dir/last.pt: the data order,
+// augmentation and optimizer state make the result equal to an uninterrupted run.
+TrainSummary Train(const TrainOptions& options, const std::string& run_dir, bool resume,
+                   const std::string& resolved_config_yaml);
+
+}  // namespace floc::train
