@@ -57,18 +57,7 @@ void Emit(const ModelArgs& a, const nlohmann::json& j, const std::string& table)
 models::ObservationModel BuildForEval(const train::TrainOptions& o, const std::string& checkpoint) {
   models::ObservationModel model(o.model);
   if (o.model.type == "hard") {
-    if (o.model.mono_checkpoint.empty() || o.model.mv_checkpoint.empty()) {
-      throw Error("eval: the hard-threshold selector needs model.mono_checkpoint and model.mv_checkpoint");
-    }
-    models::ModelOptions mo = o.model, vo = o.model;
-    mo.type = "mono";
-    vo.type = "mv";
-    models::ObservationModel mono(mo), mv(vo);
-    models::LoadModelWeights(*mono, o.model.mono_checkpoint);
-    models::LoadModelWeights(*mv, o.model.mv_checkpoint);
-    torch::NoGradGuard ng;
-    models::LoadStateDict(*model->mono, models::StateDict(*mono->mono), "", true);
-    models::LoadStateDict(*model->mv, models::StateDict(*mv->mv), "", true);
+    models::LoadBranchCheckpoints(*model);
   } else {
     if (checkpoint.empty()) throw Error("--checkpoint is required");
     models::LoadModelWeights(*model, checkpoint);

@@ -37,15 +37,24 @@ TEST_CASE("depthN.txt: wrong length and NaN name file and line", "[data]") {
   REQUIRE_THROWS_WITH(LoadDepths(dir + "/nan.txt", 4), Contains("nan.txt:2") && Contains("not finite"));
 }
 
-TEST_CASE("split.yaml: a listed scene that does not exist, and unknown keys", "[data]") {
-  const std::string root = floc::testing::TempDir("split");
+namespace {
+
+// One small floor: builtin_f with 3 chunks, builtin_t with 30 frames.
+std::vector<std::string> SmallSets(const std::string& tag) {
   BuiltinSetOptions o;
   o.num_scenes = 1;
   o.chunks_per_scene = 3;
   o.trajectory_frames = 30;
   o.width_m = 5;
   o.height_m = 4;
-  const auto sets = WriteBuiltinSets(root, o);
+  return WriteBuiltinSets(floc::testing::TempDir(tag), o);
+}
+
+}  // namespace
+
+TEST_CASE("split.yaml: a listed scene that does not exist, and unknown keys", "[data]") {
+  const auto sets = SmallSets("split");
+  const std::string root = sets[0] + "/..";
   const auto ok = GibsonSet::Open(sets[0]);
   CHECK(ok.layout() == SetLayout::kChunks);
   CHECK(GibsonSet::Open(sets[1]).layout() == SetLayout::kTrajectory);
@@ -60,14 +69,7 @@ TEST_CASE("split.yaml: a listed scene that does not exist, and unknown keys", "[
 }
 
 TEST_CASE("scene: depth lines must match the poses, chunks must be whole", "[data]") {
-  const std::string root = floc::testing::TempDir("scene");
-  BuiltinSetOptions o;
-  o.num_scenes = 1;
-  o.chunks_per_scene = 3;
-  o.trajectory_frames = 30;
-  o.width_m = 5;
-  o.height_m = 4;
-  const auto sets = WriteBuiltinSets(root, o);
+  const auto sets = SmallSets("scene");
   const auto set = GibsonSet::Open(sets[0]);
   const auto s = set.LoadScene("scene_000", 40);
   CHECK(s.poses.size() == 12);

@@ -212,4 +212,20 @@ void LoadModelWeights(ObservationModelImpl& model, const std::string& path) {
   LoadStateDict(model, c.model, "", true, {}, path);
 }
 
+void LoadBranchCheckpoints(ObservationModelImpl& model) {
+  const ModelOptions& o = model.options();
+  if (!model.mono || !model.mv) throw Error("only comp and hard models have mono and mv branches");
+  if (o.mono_checkpoint.empty() || o.mv_checkpoint.empty()) {
+    throw Error(fmt::format("model type {} needs model.mono_checkpoint and model.mv_checkpoint", o.type));
+  }
+  ModelOptions mo = o, vo = o;
+  mo.type = "mono";
+  vo.type = "mv";
+  ObservationModel mono(mo), mv(vo);
+  LoadModelWeights(*mono, o.mono_checkpoint);
+  LoadModelWeights(*mv, o.mv_checkpoint);
+  LoadStateDict(*model.mono, StateDict(*mono->mono), "", true, {}, o.mono_checkpoint);
+  LoadStateDict(*model.mv, StateDict(*mv->mv), "", true, {}, o.mv_checkpoint);
+}
+
 }  // namespace floc::models

@@ -76,5 +76,8 @@ void SaveCheckpoint(const std::string& path, const Checkpoint& c);
 Checkpoint LoadCheckpoint(const std::string& path);
 // Loads a checkpoint's weights into the model, refusing another architecture or missing keys.
 void LoadModelWeights(ObservationModelImpl& model, const std::string& path);
+// comp / hard: fills the mono and mv branches from options().mono_checkpoint / mv_checkpoint
+// (runs of the single-frame and multi-view configs).
+void LoadBranchCheckpoints(ObservationModelImpl& model);
 
 }  // namespace floc::models

@@ -126,20 +126,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     const auto reps = model->InitTrunks(models::ReadTensorDict(o.model.trunk_init), o.model.trunk_init_prefix);
     for (const auto& r : reps) spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
   }
-  if (o.model.type == "comp") {
-    if (o.model.mono_checkpoint.empty() || o.model.mv_checkpoint.empty()) {
-      throw Error("train: comp trains only the selector; set model.mono_checkpoint and model.mv_checkpoint");
-    }
-    models::ModelOptions mo = o.model, vo = o.model;
-    mo.type = "mono";
-    vo.type = "mv";
-    models::ObservationModel mono(mo), mv(vo);
-    models::LoadModelWeights(*mono, o.model.mono_checkpoint);
-    models::LoadModelWeights(*mv, o.model.mv_checkpoint);
-    torch::NoGradGuard ng;
-    models::LoadStateDict(*model->mono, models::StateDict(*mono->mono), "", true);
-    models::LoadStateDict(*model->mv, models::StateDict(*mv->mv), "", true);
-  }
+  if (o.model.type == "comp") models::LoadBranchCheckpoints(*model);  // the selector trains on top of them
   torch::optim::Adam optimizer(model->TrainableParameters(), torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   int first_epoch = 0;
   double best = -1;
