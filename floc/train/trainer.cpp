@@ -105,12 +105,11 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.localization = eval::LoadOracleOptions(n.Child("localization"));
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
   n.Finish();
-  if (o.model.type == "hard") n.Fail("model", "type 'hard' is a fixed rule: train mono and mv, then evaluate it");
-  if (o.images.width % 1 != 0) n.Fail("images", "bad width");
   return o;
 }
 
 TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume, const std::string& resolved) {
+  if (o.model.type == "hard") throw Error("train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then evaluate it");
   const auto t_start = Clock::now();
   MakeDirs(run_dir);
   torch::set_num_threads(ResolveThreads(o.threads));
