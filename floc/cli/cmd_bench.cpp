@@ -11,26 +11,13 @@
 #include "filters/histogram_filter.h"
 #include "filters/likelihood.h"
 #include "floc/cli/commands.h"
+#include "floc/cli/common.h"
 #include "floc/core/config.h"
 #include "floc/synth/builtin_scene.h"
 #include "floc/geometry/desdf.h"
 
 namespace floc::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-template <typename F>
-double MedianMs(int repeats, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto a = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
 
 nlohmann::json RunBench(int threads, int repeats, bool plain) {
   const auto fp = synth::MakeBuiltinFloorplan(11, 20.0, 25.0, 0.01);

@@ -46,10 +46,20 @@ std::string MethodName(const models::ModelOptions& m) {
 }
 
 void Emit(const ModelArgs& a, const nlohmann::json& j, const std::string& table) {
-  if (!a.out.empty()) WriteJson(a.out, j);
-  if (!a.table.empty()) WriteFileAtomic(a.table, table);
-  if (a.json) std::cout << j.dump(2) << std::endl;
-  else std::cout << table;
+  EmitResults(a.out, a.table, a.json, j, table);
+}
+
+// Flags shared by eval and track.
+void AddEvaluationFlags(CLI::App& app, ModelArgs* a) {
+  app.add_option("--config", a->config, "The model's config")->required();
+  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
+  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--out", a->out, "Results JSON");
+  app.add_option("--table", a->table, "Markdown table row file");
+  app.add_flag("--json", a->json, "Print the JSON on stdout");
+  app.add_option("--cache", a->cache, "DESDF cache folder");
+  app.add_option("--set", a->set, "Override a config value (repeatable)");
+  app.add_option("--threads", a->threads, "Threads (0: all cores)");
 }
 
 // A model ready for evaluation: comp/hard get their branches from the checkpoints named in the
@@ -90,16 +100,8 @@ Runner AddTrain(CLI::App& app) {
 
 Runner AddEval(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
-  app.add_option("--config", a->config, "The model's config")->required();
-  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
+  AddEvaluationFlags(app, a.get());
   app.add_option("--dataset", a->dataset, "Evaluate on this set instead of the config's");
-  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
-  app.add_option("--out", a->out, "Results JSON");
-  app.add_option("--table", a->table, "Markdown table row file");
-  app.add_flag("--json", a->json, "Print the JSON on stdout");
-  app.add_option("--cache", a->cache, "DESDF cache folder");
-  app.add_option("--set", a->set, "Override a config value (repeatable)");
-  app.add_option("--threads", a->threads, "Threads (0: all cores)");
   return [a]() {
     const train::TrainOptions o = Options(*a);
     torch::set_num_threads(ResolveThreads(o.threads));
@@ -127,19 +129,11 @@ Runner AddEval(CLI::App& app) {
 
 Runner AddTrack(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
-  app.add_option("--config", a->config, "The model's config")->required();
-  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
+  AddEvaluationFlags(app, a.get());
   app.add_option("--dataset", a->dataset, "Trajectory set (gibson_t / synth_t layout)")->required();
-  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
-  app.add_option("--out", a->out, "Results JSON");
-  app.add_option("--table", a->table, "Markdown table row file");
-  app.add_flag("--json", a->json, "Print the JSON on stdout");
   app.add_option("--figure", a->figure, "PNG of likelihood and posterior at the end of the first piece");
-  app.add_option("--cache", a->cache, "DESDF cache folder");
   app.add_option("--traj-len", a->traj_len, "Frames per piece (default 100)");
   app.add_option("--max-scenes", a->max_scenes, "At most this many scenes");
-  app.add_option("--set", a->set, "Override a config value (repeatable)");
-  app.add_option("--threads", a->threads, "Threads (0: all cores)");
   return [a]() {
     const std::string traj = a->dataset;
     ModelArgs cfg_args = *a;
@@ -166,18 +160,6 @@ Runner AddTrack(CLI::App& app) {
     Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(MethodName(o.model), r.metrics));
     return 0;
   };
-}
-
-template <typename F>
-double MedianMs(int n, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < n; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
 }
 
 Runner AddBenchModels(CLI::App& app) {

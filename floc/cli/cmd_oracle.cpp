@@ -51,13 +51,7 @@ eval::OracleOptions ResolveOptions(const OracleArgs& a) {
 }
 
 void Emit(const OracleArgs& a, const nlohmann::json& j, const std::string& table) {
-  if (!a.out.empty()) WriteJson(a.out, j);
-  if (!a.table.empty()) WriteFileAtomic(a.table, table);
-  if (a.json) {
-    std::cout << j.dump(2) << std::endl;
-  } else {
-    std::cout << table;
-  }
+  EmitResults(a.out, a.table, a.json, j, table);
 }
 
 }  // namespace

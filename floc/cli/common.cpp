@@ -1,6 +1,7 @@
 #include "floc/cli/common.h"
 
 #include <filesystem>
+#include <iostream>
 
 #include "floc/core/file_io.h"
 
@@ -19,6 +20,17 @@ std::string DefaultDesdfCache(const std::string& set_dir) {
 
 void WriteJson(const std::string& path, const nlohmann::json& j) {
   WriteFileAtomic(path, j.dump(2) + "\n");
+}
+
+void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json, const nlohmann::json& j,
+                 const std::string& table) {
+  if (!json_path.empty()) WriteJson(json_path, j);
+  if (!table_path.empty()) WriteFileAtomic(table_path, table);
+  if (print_json) {
+    std::cout << j.dump(2) << std::endl;
+  } else {
+    std::cout << table;
+  }
 }
 
 }  // namespace floc::cli

@@ -1,7 +1,10 @@
 #pragma once
 // Helpers shared by subcommands.
+#include <algorithm>
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "floc/core/config.h"
 
@@ -13,5 +16,22 @@ ConfigNode LoadConfigOrDefaults(const std::string& path);
 std::string DefaultDesdfCache(const std::string& set_dir);
 // Writes JSON atomically with a trailing newline.
 void WriteJson(const std::string& path, const nlohmann::json& j);
+// Results of an evaluation: JSON to json_path and the Markdown table to table_path (each when
+// not empty), and on stdout the JSON (print_json) or the table.
+void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json, const nlohmann::json& j,
+                 const std::string& table);
+
+// Median wall time of `repeats` calls, in milliseconds.
+template <typename F>
+double MedianMs(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < repeats; ++i) {
+    const auto a = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
 
 }  // namespace floc::cli
