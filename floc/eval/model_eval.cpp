@@ -66,9 +66,8 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
       const auto pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols, d.orientations);
       match_ms += Ms(t1, Clock::now());
       const float* rp = b.ref_pose[static_cast<int64_t>(k)].data_ptr<float>();
-      const double tx = d.ColToCellX(m->floorplan.WorldToCol(rp[0])), ty = d.RowToCellY(m->floorplan.WorldToRow(rp[1]));
-      FrameRecord rec{scene, ds.chunk_of(idx[k]), std::hypot(pred.x_cell - tx, pred.y_cell - ty) * d.cell_size_m,
-                      YawErrorDeg(pred.yaw_rad, rp[2])};
+      const auto truth = TruthCell(d, m->floorplan, {rp[0], rp[1], rp[2]});
+      FrameRecord rec{scene, ds.chunk_of(idx[k]), CellErrorM(d, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos.push_back(rec.error_m);
       yaw.push_back(rec.yaw_error_deg);
       r.observation.frames.push_back(rec);

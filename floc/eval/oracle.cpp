@@ -41,19 +41,6 @@ std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, 
   return geometry::ColumnDepths(ctx.floorplan, ctx.data.poses[i], o.depth_columns, f_w, o.max_depth_m);
 }
 
-// Ground-truth pose in continuous desdf cells.
-filters::CellPose TruthCell(const SceneContext& ctx, const geometry::Pose2& p) {
-  filters::CellPose c;
-  c.x_cell = ctx.desdf.ColToCellX(ctx.floorplan.WorldToCol(p.x_m));
-  c.y_cell = ctx.desdf.RowToCellY(ctx.floorplan.WorldToRow(p.y_m));
-  c.yaw_rad = p.yaw_rad;
-  return c;
-}
-
-double CellErrorM(const SceneContext& ctx, const filters::CellPose& a, const filters::CellPose& b) {
-  return std::hypot(a.x_cell - b.x_cell, a.y_cell - b.y_cell) * ctx.desdf.cell_size_m;
-}
-
 std::vector<uint8_t> FreeCells(const SceneContext& ctx) {
   const auto& d = ctx.desdf;
   std::vector<uint8_t> m(static_cast<size_t>(d.rows) * d.cols);
@@ -73,6 +60,18 @@ std::vector<std::string> Scenes(const data::GibsonSet& set, const std::string& s
 }
 
 }  // namespace
+
+filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan& fp, const geometry::Pose2& p) {
+  filters::CellPose c;
+  c.x_cell = d.ColToCellX(fp.WorldToCol(p.x_m));
+  c.y_cell = d.RowToCellY(fp.WorldToRow(p.y_m));
+  c.yaw_rad = p.yaw_rad;
+  return c;
+}
+
+double CellErrorM(const geometry::Desdf& d, const filters::CellPose& a, const filters::CellPose& b) {
+  return std::hypot(a.x_cell - b.x_cell, a.y_cell - b.y_cell) * d.cell_size_m;
+}
 
 OracleOptions LoadOracleOptions(const ConfigNode& n) {
   OracleOptions o;
@@ -153,8 +152,8 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
         pred = mcl.Estimate();
         result.mcl_reinitializations += mcl.reinitializations();
       }
-      const auto truth = TruthCell(ctx, ctx.data.poses[ref]);
-      FrameRecord rec{scene, k, CellErrorM(ctx, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      const auto truth = TruthCell(ctx.desdf, ctx.floorplan, ctx.data.poses[ref]);
+      FrameRecord rec{scene, k, CellErrorM(ctx.desdf, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos_err.push_back(rec.error_m);
       yaw_err.push_back(rec.yaw_error_deg);
       result.frames.push_back(rec);
@@ -247,8 +246,8 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
         like_ms += Ms(t0, t1);
         filt_ms += Ms(t1, t2);
         ++steps;
-        const auto truth = TruthCell(ctx, ctx.data.poses[i]);
-        const double err = CellErrorM(ctx, est, truth);
+        const auto truth = TruthCell(ctx.desdf, ctx.floorplan, ctx.data.poses[i]);
+        const double err = CellErrorM(ctx.desdf, est, truth);
         if (t >= o.traj_len - window) piece.last_errors_m.push_back(err);
         result.frames.push_back({scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
         if (last && !figure_done && !mcl) {

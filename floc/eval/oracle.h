@@ -65,6 +65,12 @@ struct FigureRequest {
   std::string path;  // empty: none
 };
 
+// Ground-truth pose in continuous DESDF cells (x along columns, y along rows).
+filters::CellPose TruthCell(const geometry::Desdf& desdf, const geometry::Floorplan& floorplan,
+                            const geometry::Pose2& world_pose);
+// Position error in metres between two cell poses.
+double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a, const filters::CellPose& b);
+
 // Rays (left to right) for frame `index` of a scene; the oracle casts them from ground-truth
 // depths, a model predicts them from images. Returning them may throw floc::Error.
 using RayProvider = std::function<std::vector<float>(const data::SceneData& scene, size_t index)>;

@@ -96,10 +96,7 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
 
 ObservationModelImpl::ObservationModelImpl(const ModelOptions& o) : options_(o) {
   if (o.type == "mono" || o.type == "comp" || o.type == "hard") mono = register_module("mono", MonoDepthNet(o.mono));
-  if (o.type == "mv" || o.type == "comp" || o.type == "hard") {
-    mv = register_module("mv", MvDepthNet(o.mv));
-    if (o.mv.feature_channels != 0 && mv->depth_feature->resnet->OutChannels() <= 0) throw Error("mv: bad trunk");
-  }
+  if (o.type == "mv" || o.type == "comp" || o.type == "hard") mv = register_module("mv", MvDepthNet(o.mv));
   if (o.type == "comp") {
     selector = register_module("selector", Selector(o.source_frames, o.selector_channels));
     // The branches stay frozen while the selector trains (F3Loc).
@@ -147,7 +144,6 @@ std::vector<StateDictReport> ObservationModelImpl::InitTrunks(const TensorDict& 
 
 ModelOutput ObservationModelImpl::forward(const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
                                           const torch::Tensor& src_pose, const torch::Tensor& ref_mask, const torch::Tensor& src_mask) {
-  ModelOutput out;
   if (options_.type == "mono") {
     const auto p = mono->forward(ref_img, ref_mask);
     return {p.depth, p.prob};

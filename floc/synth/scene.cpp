@@ -111,12 +111,6 @@ int Scene::RoomAtWorld(double x, double y) const {
   return RoomAtPixel(static_cast<int>(std::floor(floorplan.WorldToRow(y))), static_cast<int>(std::floor(floorplan.WorldToCol(x))));
 }
 
-double Scene::ClearanceAt(double x, double y) const {
-  const int r = static_cast<int>(std::floor(floorplan.WorldToRow(y))), c = static_cast<int>(std::floor(floorplan.WorldToCol(x)));
-  if (!floorplan.InBounds(r, c)) return 0.0;
-  return clearance_m[static_cast<size_t>(r) * floorplan.cols() + c];
-}
-
 Scene BuildScene(const Layout& input, uint64_t seed, double res) {
   ValidateLayout(input, "scene " + input.name);
   Scene s;

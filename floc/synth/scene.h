@@ -23,7 +23,6 @@ struct Scene {
     return room_px[static_cast<size_t>(row) * floorplan.cols() + col];
   }
   int RoomAtWorld(double x_m, double y_m) const;
-  double ClearanceAt(double x_m, double y_m) const;  // 0 outside the map
 };
 
 // Rasterizes at `resolution_m_per_px` (walls black, doors cut, free 255, outside the building
