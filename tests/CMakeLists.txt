@@ -18,3 +18,9 @@ add_executable(models_parity_test models_parity_test.cpp catch_main.cpp)
 target_link_libraries(models_parity_test PRIVATE floc_models floc_testing Catch2::Catch2)
 catch_discover_tests(models_parity_test TEST_PREFIX "models_parity:"
   PROPERTIES ENVIRONMENT "FLOC_GOLDEN_DIR=${FLOC_GOLDEN_DIR}")
+
+# Every config under experiments/ loads with its loader.
+add_executable(configs_test configs_test.cpp catch_main.cpp)
+target_link_libraries(configs_test PRIVATE floc_train floc_pretrain floc_synth floc_testing Catch2::Catch2)
+target_compile_definitions(configs_test PRIVATE FLOC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+catch_discover_tests(configs_test TEST_PREFIX "configs:")

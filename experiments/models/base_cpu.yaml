@@ -1,7 +1,7 @@
 # CPU preset shared by the F3Loc baselines on the synthetic bench data (160 x 120 images,
 # ResNet-18 trunks). Run from the repository root: paths are relative to it.
 dataset:
-  path: runs/data/bench/synth_f
+  path: runs/bench/data/synth_f
   train_split: train
   val_split: val
   resolution_m_per_px: 0.01
@@ -19,5 +19,5 @@ model:
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 64
 optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: cosine}
-train: {epochs: 8, batch_size: 8, threads: 0, data_threads: 2, seed: 0, log_every: 20, val_recall: true}
+train: {epochs: 6, batch_size: 8, threads: 0, data_threads: 2, seed: 0, log_every: 20, val_recall: true}
 localization: {}

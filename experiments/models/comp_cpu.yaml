@@ -2,6 +2,6 @@
 base: base_cpu.yaml
 model:
   type: comp
-  mono_checkpoint: runs/bench/f3loc_s/best.pt
-  mv_checkpoint: runs/bench/f3loc_m/best.pt
-train: {epochs: 3, batch_size: 8}
+  mono_checkpoint: runs/bench/models/f3loc_s/best.pt
+  mv_checkpoint: runs/bench/models/f3loc_m/best.pt
+train: {epochs: 2, batch_size: 8}

@@ -2,7 +2,7 @@
 base: base_paper.yaml
 model:
   type: comp
-  mono_checkpoint: runs/paper/f3loc_s/best.pt
-  mv_checkpoint: runs/paper/f3loc_m/best.pt
+  mono_checkpoint: runs/paper/models/f3loc_s/best.pt
+  mv_checkpoint: runs/paper/models/f3loc_m/best.pt
   trunk_init: ""
 train: {epochs: 10, batch_size: 8}

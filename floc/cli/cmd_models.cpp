@@ -38,7 +38,9 @@ std::string ResolvedYaml(const ModelArgs& a) {
   return YAML::Dump(ConfigNode::LoadFile(a.config, overrides).node()) + "\n";
 }
 
-std::string MethodName(const models::ModelOptions& m) {
+std::string MethodName(const train::TrainOptions& o) {
+  if (!o.method.empty()) return o.method;
+  const models::ModelOptions& m = o.model;
   if (m.type == "mono") return "F3Loc_s";
   if (m.type == "mv") return "F3Loc_m";
   if (m.type == "comp") return "F3Loc_f";
@@ -115,14 +117,14 @@ Runner AddEval(CLI::App& app) {
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     const auto r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
     nlohmann::json j = eval::RecallJson(r.observation.metrics);
-    j["method"] = MethodName(o.model);
+    j["method"] = MethodName(o);
     j["architecture"] = model->Architecture();
     j["dataset"] = o.dataset;
     j["split"] = a->split;
     j["loss"] = r.loss;
     j["network_ms_per_frame"] = r.network_ms_per_frame;
     j["matching_ms_per_frame"] = r.matching_ms_per_frame;
-    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(MethodName(o.model), r.observation.metrics));
+    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(MethodName(o), r.observation.metrics));
     return 0;
   };
 }
@@ -152,12 +154,12 @@ Runner AddTrack(CLI::App& app) {
     const auto provider = eval::ModelRayProvider(*model, set, images, lo);
     const auto r = eval::EvaluateTracking(set, a->split, lo, cache, {a->figure}, provider);
     nlohmann::json j = eval::TrackingJson(r.metrics);
-    j["method"] = MethodName(o.model);
+    j["method"] = MethodName(o);
     j["dataset"] = traj;
     j["network_ms_per_frame"] = r.provider_ms_per_frame;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
-    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(MethodName(o.model), r.metrics));
+    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(MethodName(o), r.metrics));
     return 0;
   };
 }

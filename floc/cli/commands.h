@@ -17,5 +17,8 @@ Runner AddTrainCommand(CLI::App& app);
 Runner AddEvalCommand(CLI::App& app);
 Runner AddTrackCommand(CLI::App& app);
 Runner AddBenchModelsCommand(CLI::App& app);
+Runner AddPretrainCommand(CLI::App& app);
+Runner AddBenchClusterCommand(CLI::App& app);
+Runner AddTablesCommand(CLI::App& app);
 
 }  // namespace floc::cli

@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   add("eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand);
   add("track", "Histogram-filter tracking with a trained model along trajectories", floc::cli::AddTrackCommand);
   add("bench-models", "Forward latency and training throughput of the observation networks", floc::cli::AddBenchModelsCommand);
+  add("pretrain", "Room style pre-training (or SimCLR) of the trunk encoder from a YAML config", floc::cli::AddPretrainCommand);
+  add("bench-cluster", "Time the pre-training clustering step (kNN + InfoMap) and its peak memory", floc::cli::AddBenchClusterCommand);
+  add("tables", "Write the paper's tables (Markdown + CSV) from a run folder's results", floc::cli::AddTablesCommand);
   add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews", floc::cli::AddSynthCommand);
   add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder", floc::cli::AddBuiltinDataCommand);
   try {

@@ -9,9 +9,7 @@
 #include "floc/core/error.h"
 
 namespace floc::models {
-namespace {
-
-ResNetOptions LoadTrunk(const ConfigNode& n, ResNetOptions o) {
+ResNetOptions LoadResNetOptions(const ConfigNode& n, ResNetOptions o) {
   o.depth = n.GetInt("depth", o.depth, 18, 50);
   const auto dil = n.Get<std::vector<bool>>("dilate", {o.dilate[0], o.dilate[1], o.dilate[2]});
   if (dil.size() != 3) n.Fail("dilate", "must list 3 booleans (layer2, layer3, layer4)");
@@ -24,6 +22,8 @@ ResNetOptions LoadTrunk(const ConfigNode& n, ResNetOptions o) {
   }
   return o;
 }
+
+namespace {
 
 DepthRange LoadRange(const ConfigNode& n) {
   DepthRange r;
@@ -65,7 +65,7 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   o.type = n.GetChoice("type", o.type, {"mono", "mv", "comp", "hard"});
   o.source_frames = n.GetInt("source_frames", o.source_frames, 1, 16);
   const ConfigNode m = n.Child("mono");
-  o.mono.trunk = LoadTrunk(m.Child("trunk"), o.mono.trunk);
+  o.mono.trunk = LoadResNetOptions(m.Child("trunk"), o.mono.trunk);
   o.mono.depth = LoadRange(m.Child("depth"));
   o.mono.feature_channels = m.GetInt("feature_channels", static_cast<int>(o.mono.depth.num_hypotheses), 1, 4096);
   o.mono.position_code_quirk = m.Get<bool>("position_code_quirk", o.mono.position_code_quirk);
@@ -75,7 +75,7 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   }
   m.Finish();
   const ConfigNode v = n.Child("mv");
-  o.mv.trunk = LoadTrunk(v.Child("trunk"), o.mv.trunk);
+  o.mv.trunk = LoadResNetOptions(v.Child("trunk"), o.mv.trunk);
   o.mv.depth = LoadRange(v.Child("depth"));
   o.mv.feature_channels = v.GetInt("feature_channels", o.mv.feature_channels, 1, 4096);
   v.Finish();

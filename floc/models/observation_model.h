@@ -27,6 +27,8 @@ struct ModelOptions {
   std::string trunk_init_prefix;  // key prefix inside that file ("" for a torchvision state dict)
   double loss_shape_weight = 1.0; // L1 + w (1 - cosine)
 };
+// A `trunk` section ({depth, dilate, last_layer}) over the given defaults.
+ResNetOptions LoadResNetOptions(const ConfigNode& node, ResNetOptions defaults);
 // f_w: the dataset camera's focal / width (the multi-view geometry needs it).
 ModelOptions LoadModelOptions(const ConfigNode& node, double f_w);
 

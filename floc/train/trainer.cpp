@@ -73,6 +73,7 @@ void SetTrainMode(models::ObservationModelImpl& m) {
 
 TrainOptions LoadTrainOptions(const ConfigNode& n) {
   TrainOptions o;
+  o.method = n.Get<std::string>("method", "");
   const ConfigNode d = n.Child("dataset");
   o.dataset = d.Require<std::string>("path");
   o.train_split = d.GetChoice("train_split", o.train_split, {"train", "val", "test"});

@@ -16,6 +16,7 @@ class ConfigNode;
 namespace floc::train {
 
 struct TrainOptions {
+  std::string method;                   // the name in result tables (default from the model type: F3Loc_s, ...)
   std::string dataset;                  // set folder in the chunks layout
   std::string train_split = "train", val_split = "val";
   double resolution_m_per_px = 0.01;

@@ -1,0 +1,66 @@
+# The paper's Tables 1, 2, 3, 5 and 6: rows, the numbers the paper reports (Gibson / Structured3D,
+# in %, RMSE in m) and where `floc tables` finds the measured ones, relative to the run folder
+# (runs/<preset>); "{set}" is each column group's key. A row without `result` says why in `note`.
+# scripts/reproduce.sh writes the result files; paper numbers are copied from the paper's tables.
+table1:
+  title: "Table 1: single-frame, multi-frame and adaptive localization"
+  kind: recall
+  sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
+  rows:
+    - {method: PF-net, paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, note: "not implemented (PF-net)"}
+    - {method: MCL, paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_{set}.json"}
+    - {method: LASER, paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, note: "not implemented (LASER)"}
+    - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
+    - {method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m_{set}.json"}
+    - {method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f_{set}.json"}
+    - {method: 3DP_s, paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP pre-training)"}
+    - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP pre-training)"}
+    - {method: 3DP_f, paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, note: "not implemented (3DP pre-training)"}
+    - {method: SimCLR_s, paper: {}, result: "eval/simclr_s_{set}.json"}
+    - {method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
+    - {method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m_{set}.json"}
+    - {method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f_{set}.json"}
+table2:
+  title: "Table 2: long-sequence tracking with the histogram filter"
+  kind: tracking
+  sets: {t: "synth_t (paper: Gibson(t))"}
+  rows:
+    - {method: LASER, paper: {t: [null, 59.5, 0.39, 1.96]}, note: "not implemented (LASER)"}
+    - {method: F3Loc_s, paper: {t: [35.1, 89.2, 0.18, 0.88]}, result: "eval/track_f3loc_s.json"}
+    - {method: 3DP_s, paper: {t: [54.1, 89.2, 0.16, 0.75]}, note: "not implemented (3DP pre-training)"}
+    - {method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s.json"}
+    - {method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
+table3:
+  title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"
+  kind: recall
+  sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
+  rows:
+    - {method: PF-net, paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, note: "not implemented (PF-net)"}
+    - {method: MCL, paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, note: "not implemented (S3D scene layout in eval-oracle)"}
+    - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}
+    - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, note: "not implemented (training on the S3D scene layout)"}
+    - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP pre-training)"}
+    - {method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, note: "not implemented (training on the S3D scene layout)"}
+    - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, note: "not implemented (S3D scene layout in eval-oracle)"}
+table5:
+  title: "Table 5: data cleaning x distance refinement (Ours_s)"
+  kind: recall
+  sets: {g: "synth_g (paper: Gibson(g))"}
+  rows:
+    - {method: "cleaning - / refinement -", paper: {}, result: "eval/ours_s_neither_{set}.json"}
+    - {method: "cleaning + / refinement -", paper: {g: [9.4, 34.7, 42.1, 39.5]}, result: "eval/ours_s_clean_only_{set}.json"}
+    - {method: "cleaning - / refinement +", paper: {g: [9.8, 36.8, 43.0, 41.2]}, result: "eval/ours_s_refine_only_{set}.json"}
+    - {method: "cleaning + / refinement +", paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
+table6:
+  title: "Table 6: FLoc fine-tuning from other unsupervised pre-trainings (single-frame)"
+  kind: recall
+  sets: {g: "synth_g (paper: Gibson(g))"}
+  rows:
+    - {method: "none (F3Loc_s)", paper: {g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
+    - {method: SimCLR, paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s_{set}.json"}
+    - {method: CRL, paper: {g: [5.0, 29.7, 37.2, 35.8]}, note: "not implemented (CRL)"}
+    - {method: Ego2-Map, paper: {g: [5.7, 30.6, 36.9, 35.2]}, note: "not implemented (Ego2-Map)"}
+    - {method: ECL, paper: {g: [7.1, 34.8, 40.5, 38.7]}, note: "not implemented (ECL)"}
+    - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
+    - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP)"}
+    - {method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}

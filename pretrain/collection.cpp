@@ -1,0 +1,168 @@
+#include "pretrain/collection.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/data/dataset.h"
+
+namespace floc::pretrain {
+namespace {
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// Data lines of a CSV file (comments '#' and blank lines skipped) with their line numbers.
+struct CsvRows {
+  std::vector<std::string> header;
+  std::vector<std::pair<int, std::vector<std::string>>> rows;
+};
+CsvRows ReadCsv(const std::string& path) {
+  if (!FileExists(path)) throw Error(fmt::format("{}: no such file", path));
+  std::stringstream in(ReadFile(path));
+  CsvRows csv;
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (csv.header.empty()) {
+      csv.header = SplitCsv(line);
+      continue;
+    }
+    auto f = SplitCsv(line);
+    if (f.size() != csv.header.size()) {
+      throw Error(fmt::format("{}:{}: {} fields, the header has {}", path, no, f.size(), csv.header.size()));
+    }
+    csv.rows.emplace_back(no, std::move(f));
+  }
+  if (csv.header.empty()) throw Error(fmt::format("{}: empty file (no header)", path));
+  return csv;
+}
+
+int Column(const CsvRows& csv, const std::string& name, const std::string& path) {
+  for (size_t i = 0; i < csv.header.size(); ++i) {
+    if (csv.header[i] == name) return static_cast<int>(i);
+  }
+  throw Error(fmt::format("{}: header has no column '{}'", path, name));
+}
+
+int ParseInt(const std::string& s, const std::string& where) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size()) throw Error(fmt::format("{}: '{}' is not an integer", where, s));
+  return v;
+}
+
+}  // namespace
+
+Difficulty ParseDifficulty(const std::string& s, const std::string& where) {
+  if (s == "easy") return Difficulty::kEasy;
+  if (s == "medium") return Difficulty::kMedium;
+  if (s == "hard") return Difficulty::kHard;
+  throw Error(fmt::format("{}: unknown difficulty '{}' (easy, medium or hard)", where, s));
+}
+
+Collection ReadCollection(const CollectionOptions& o) {
+  const std::string path = o.episodes_dir + "/captures.csv";
+  const CsvRows csv = ReadCsv(path);
+  const int c_img = Column(csv, "image", path), c_scene = Column(csv, "scene", path), c_ep = Column(csv, "episode", path),
+            c_diff = Column(csv, "difficulty", path), c_pos = Column(csv, "position_id", path);
+  std::set<std::string> allowed;
+  if (!o.split_file.empty()) {
+    const data::Split split = data::LoadSplit(o.split_file);
+    allowed.insert(split.train.begin(), split.train.end());
+  }
+  Collection c;
+  c.dir = o.episodes_dir;
+  std::map<std::string, int> scene_id;
+  std::map<std::pair<int, int>, int> episode_id, position_id;
+  std::map<int, Difficulty> episode_difficulty;
+  int skipped = 0;
+  for (const auto& [no, f] : csv.rows) {
+    const std::string where = fmt::format("{}:{}", path, no);
+    const std::string& scene = f[c_scene];
+    if (scene.empty()) throw Error(where + ": empty scene");
+    if (!allowed.empty() && !allowed.count(scene)) {
+      ++skipped;  // not a training scene: never used for pre-training
+      continue;
+    }
+    const Difficulty d = ParseDifficulty(f[c_diff], where);
+    const int ep = ParseInt(f[c_ep], where + " (episode)"), pos = ParseInt(f[c_pos], where + " (position_id)");
+    if (o.check_images && !FileExists(o.episodes_dir + "/" + f[c_img])) {
+      throw Error(fmt::format("{}: image {} does not exist (in {})", where, f[c_img], o.episodes_dir));
+    }
+    const int s = scene_id.emplace(scene, static_cast<int>(scene_id.size())).first->second;
+    if (s == static_cast<int>(c.scene_names.size())) c.scene_names.push_back(scene);
+    ImageMeta m;
+    m.scene = s;
+    m.episode = episode_id.emplace(std::make_pair(s, ep), static_cast<int>(episode_id.size())).first->second;
+    m.position = position_id.emplace(std::make_pair(s, pos), static_cast<int>(position_id.size())).first->second;
+    m.difficulty = d;
+    const auto [it, fresh] = episode_difficulty.emplace(m.episode, d);
+    if (!fresh && it->second != d) throw Error(fmt::format("{}: episode {} of {} changes difficulty", where, ep, scene));
+    if (o.max_images > 0 && static_cast<int>(c.size()) >= o.max_images) break;
+    c.images.push_back(f[c_img]);
+    c.meta.push_back(m);
+  }
+  if (c.images.empty()) throw Error(fmt::format("{}: no images{}", path, skipped ? " of training scenes" : ""));
+  if (skipped) spdlog::info("pretrain: {} captures of non-training scenes skipped ({})", skipped, o.split_file);
+  c.episodes = static_cast<int>(episode_id.size());
+  c.positions = static_cast<int>(position_id.size());
+  return c;
+}
+
+Collection Subset(const Collection& c, const std::vector<bool>& keep) {
+  Collection out;
+  out.dir = c.dir;
+  out.scene_names = c.scene_names;
+  std::map<int, int> ep, pos;
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (!keep[i]) continue;
+    ImageMeta m = c.meta[i];
+    m.episode = ep.emplace(m.episode, static_cast<int>(ep.size())).first->second;
+    m.position = pos.emplace(m.position, static_cast<int>(pos.size())).first->second;
+    out.images.push_back(c.images[i]);
+    out.meta.push_back(m);
+  }
+  out.episodes = static_cast<int>(ep.size());
+  out.positions = static_cast<int>(pos.size());
+  return out;
+}
+
+std::vector<int> ReadEvalRooms(const Collection& c) {
+  const std::string path = c.dir + "/captures_eval_only.csv";
+  if (!FileExists(path)) return {};
+  const CsvRows csv = ReadCsv(path);
+  const int c_img = Column(csv, "image", path), c_room = Column(csv, "room_id", path);
+  std::map<std::string, int> room_of;
+  for (const auto& [no, f] : csv.rows) room_of[f[c_img]] = ParseInt(f[c_room], fmt::format("{}:{}", path, no));
+  std::map<std::pair<int, int>, int> dense;
+  std::vector<int> rooms(c.size(), -1);
+  for (size_t i = 0; i < c.size(); ++i) {
+    const auto it = room_of.find(c.images[i]);
+    if (it == room_of.end()) throw Error(fmt::format("{}: no room for image {}", path, c.images[i]));
+    if (it->second < 0) continue;
+    rooms[i] = dense.emplace(std::make_pair(c.meta[i].scene, it->second), static_cast<int>(dense.size())).first->second;
+  }
+  return rooms;
+}
+
+}  // namespace floc::pretrain

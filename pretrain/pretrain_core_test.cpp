@@ -1,0 +1,256 @@
+// The torch-free parts of the pre-training: constraint rules, refined distances, the kNN graph
+// (fast against plain), InfoMap on planted clusters, cluster quality, lambda calibration,
+// cleaning, and the collection reader's errors.
+#include <catch2/catch.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "pretrain/cleaning.h"
+#include "pretrain/clustering.h"
+#include "pretrain/collection.h"
+#include "pretrain/constraints.h"
+#include "tests/testing.h"
+
+using Catch::Matchers::Contains;
+using namespace floc;
+using namespace floc::pretrain;
+
+namespace {
+
+ImageMeta Meta(int scene, int episode, int position, Difficulty d) {
+  ImageMeta m;
+  m.scene = scene;
+  m.episode = episode;
+  m.position = position;
+  m.difficulty = d;
+  return m;
+}
+
+Embeddings RandomEmbeddings(int n, int d, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> g;
+  Embeddings f(n, d);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < d; ++k) f(i, k) = g(rng);
+    f.row(i).normalize();
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("constraint rules: each rule and their precedence") {
+  const auto E = Difficulty::kEasy, M = Difficulty::kMedium, H = Difficulty::kHard;
+  // Rule 1: different scenes, even when every other field agrees.
+  CHECK(ConstraintValue(Meta(0, 3, 7, E), Meta(1, 3, 7, E)) == -1.0f);
+  // Rule 2: same capture position (and so the same episode), before the difficulty rules.
+  CHECK(ConstraintValue(Meta(0, 3, 7, E), Meta(0, 3, 7, E)) == 1.0f);
+  CHECK(ConstraintValue(Meta(0, 3, 7, H), Meta(0, 3, 7, H)) == 1.0f);
+  // Rule 3: same episode, both easy, other position.
+  CHECK(ConstraintValue(Meta(0, 3, 7, E), Meta(0, 3, 8, E)) == 0.5f);
+  // Rule 4: same episode, both hard.
+  CHECK(ConstraintValue(Meta(0, 3, 7, H), Meta(0, 3, 8, H)) == -0.5f);
+  // Otherwise 0: medium episodes, other episodes of the same scene, mixed difficulties.
+  CHECK(ConstraintValue(Meta(0, 3, 7, M), Meta(0, 3, 8, M)) == 0.0f);
+  CHECK(ConstraintValue(Meta(0, 3, 7, E), Meta(0, 4, 9, E)) == 0.0f);
+  CHECK(ConstraintValue(Meta(0, 3, 7, E), Meta(0, 3, 8, H)) == 0.0f);
+}
+
+TEST_CASE("refined distance on a tiny example equals D - lambda M by hand") {
+  Embeddings f(3, 2);
+  f << 1, 0, 0, 1, std::sqrt(0.5f), std::sqrt(0.5f);
+  const std::vector<ImageMeta> meta = {Meta(0, 0, 0, Difficulty::kEasy), Meta(0, 0, 1, Difficulty::kEasy),
+                                       Meta(1, 1, 2, Difficulty::kHard)};
+  const Eigen::MatrixXf r = RefinedDistanceDense(f, meta, 0.25);
+  // (0,1): cos 0, D 1, M +0.5 (same easy episode) -> 0.875; (0,2): cos .7071, D .2929, M -1 -> .5429.
+  CHECK(r(0, 1) == Approx(1.0 - 0.25 * 0.5).margin(1e-6));
+  CHECK(r(0, 2) == Approx(1.0 - std::sqrt(0.5) + 0.25).margin(1e-6));
+  CHECK(r(1, 2) == Approx(1.0 - std::sqrt(0.5) + 0.25).margin(1e-6));
+  CHECK(r(2, 2) == Approx(0.0 - 0.25).margin(1e-6));  // same position with itself: M = +1
+  CHECK(r(1, 0) == Approx(r(0, 1)).margin(1e-7));
+}
+
+TEST_CASE("blocked kNN under R equals the kNN of the dense R") {
+  const int n = 300;
+  const Embeddings f = RandomEmbeddings(n, 16, 3);
+  std::vector<ImageMeta> meta(n);
+  for (int i = 0; i < n; ++i) meta[i] = Meta(i % 3, i / 10, i / 5, static_cast<Difficulty>((i / 10) % 3));
+  for (double lambda : {0.0, 0.4}) {
+    KnnOptions o;
+    o.k = 7;
+    o.lambda = lambda;
+    o.min_similarity = -10.0f;
+    o.block_rows = 37;  // blocks that do not divide n
+    const SparseGraph fast = RefinedKnn(f, meta, o);
+    const SparseGraph plain = KnnFromDense(RefinedDistanceDense(f, meta, lambda), o);
+    REQUIRE(fast.edges() == plain.edges());
+    for (size_t e = 0; e < fast.edges(); ++e) {
+      REQUIRE(fast.src[e] == plain.src[e]);
+      REQUIRE(fast.dst[e] == plain.dst[e]);
+      REQUIRE(fast.weight[e] == Approx(plain.weight[e]).margin(1e-5));
+    }
+  }
+}
+
+TEST_CASE("refinement moves neighbours: a different-scene twin drops out, a same-position image comes in") {
+  // 3 is 1's twin in scene 1, so that 1's own nearest neighbour stays in its scene.
+  Embeddings f(4, 2);
+  f << 1, 0, 0.99f, std::sqrt(1 - 0.99f * 0.99f), 0.9f, std::sqrt(1 - 0.81f), 0.99f, std::sqrt(1 - 0.99f * 0.99f);
+  const std::vector<ImageMeta> meta = {Meta(0, 0, 0, Difficulty::kMedium), Meta(1, 1, 1, Difficulty::kMedium),
+                                       Meta(0, 0, 0, Difficulty::kMedium), Meta(1, 1, 1, Difficulty::kMedium)};
+  KnnOptions o;
+  o.k = 1;
+  o.min_similarity = -10.0f;
+  const SparseGraph plain = RefinedKnn(f, meta, o);  // 0's nearest is 1 (cos .99)
+  REQUIRE(plain.edges() >= 1);
+  CHECK(plain.src[0] == 0);
+  CHECK(plain.dst[0] == 1);
+  o.lambda = 0.5;
+  const SparseGraph refined = RefinedKnn(f, meta, o);  // now 2 (same position), and 1 is pushed away
+  bool has02 = false, has01 = false;
+  for (size_t e = 0; e < refined.edges(); ++e) {
+    has02 |= refined.src[e] == 0 && refined.dst[e] == 2;
+    has01 |= refined.src[e] == 0 && refined.dst[e] == 1;
+  }
+  CHECK(has02);
+  CHECK_FALSE(has01);
+}
+
+TEST_CASE("InfoMap recovers planted clusters and marks small ones as outliers") {
+  // 6 dense groups of 12 with weak links between consecutive groups, plus 2 isolated pairs.
+  SparseGraph g;
+  const int groups = 6, size = 12;
+  g.nodes = groups * size + 4;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<float> u(0.6f, 1.0f);
+  auto add = [&](int a, int b, float w) {
+    g.src.push_back(std::min(a, b));
+    g.dst.push_back(std::max(a, b));
+    g.weight.push_back(w);
+  };
+  for (int c = 0; c < groups; ++c) {
+    for (int i = 0; i < size; ++i) {
+      for (int j = i + 1; j < size; ++j) add(c * size + i, c * size + j, u(rng));
+    }
+    add(c * size, ((c + 1) % groups) * size + 1, 0.05f);
+  }
+  add(groups * size, groups * size + 1, 1.0f);
+  add(groups * size + 2, groups * size + 3, 1.0f);
+  ClusterOptions o;
+  o.min_cluster_size = 4;
+  const Clustering c = InfoMapClusters(g, o);
+  CHECK(c.clusters == groups);
+  CHECK(c.outliers == 4);
+  std::vector<int> truth(g.nodes, -1);
+  for (int i = 0; i < groups * size; ++i) truth[i] = i / size;
+  const ClusterQuality q = EvaluateClusters(c.labels, truth);
+  CHECK(q.purity == Approx(1.0));
+  CHECK(q.nmi == Approx(1.0));
+  for (int i = groups * size; i < g.nodes; ++i) CHECK(c.labels[i] == -1);
+  // Same seed, same partition.
+  CHECK(InfoMapClusters(g, o).labels == c.labels);
+}
+
+TEST_CASE("cluster purity and NMI equal a hand computation") {
+  // Clusters {0,0,1} and {1,1}: purity (2 + 2) / 5.
+  const std::vector<int> labels = {0, 0, 0, 1, 1, -1}, rooms = {5, 5, 6, 6, 6, 5};
+  const ClusterQuality q = EvaluateClusters(labels, rooms);
+  CHECK(q.images == 5);
+  CHECK(q.purity == Approx(0.8));
+  // MI = sum p(l,r) log(p(l,r) / p(l) p(r)); H(L) = H(R) = H(3/5, 2/5).
+  const double p = 0.2, mi = 2 * p * std::log(2 * p / (0.6 * 0.4)) + p * std::log(p / (0.6 * 0.6)) + 2 * p * std::log(2 * p / (0.4 * 0.6));
+  const double h = -(0.6 * std::log(0.6) + 0.4 * std::log(0.4));
+  CHECK(q.nmi == Approx(mi / h).epsilon(1e-9));
+  CHECK(EvaluateClusters({0, 1, 2}, {7, 7, 7}).purity == Approx(1.0));
+}
+
+TEST_CASE("lambda calibration: constraints that predict the clusters get a positive lambda") {
+  // Two scenes with identical appearance: appearance alone cannot separate them, the scene
+  // constraint (-1 across scenes) can, so the fitted lambda is positive and large.
+  const int n = 200;
+  Embeddings f = RandomEmbeddings(n, 8, 9);
+  std::vector<ImageMeta> meta(n);
+  std::vector<int> labels(n);
+  for (int i = 0; i < n; ++i) {
+    meta[i] = Meta(i % 2, i, i, Difficulty::kMedium);
+    labels[i] = i % 2;
+  }
+  for (int i = 0; i < n; ++i) f.row(i) = f.row(i % 20);  // appearance repeats every 20 images
+  KnnOptions o;
+  o.k = 10;
+  o.min_similarity = -10.0f;
+  const SparseGraph g = RefinedKnn(f, meta, o);
+  const LambdaFit fit = FitLambda(f, meta, labels, g, 1.0);
+  REQUIRE(fit.ok);
+  CHECK(fit.lambda > 0.5);
+  // Labels unrelated to the scenes: no reason for refinement.
+  for (int i = 0; i < n; ++i) labels[i] = (i / 2) % 2;
+  const LambdaFit none = FitLambda(f, meta, labels, g, 1.0);
+  CHECK((!none.ok || none.lambda < 0.1));
+}
+
+TEST_CASE("cleaning rejects a flat image and keeps a textured one") {
+  CleaningOptions o;
+  const cv::Mat flat(96, 96, CV_8UC3, cv::Scalar(120, 130, 140));
+  CHECK(CountSegments(flat, o) == 1);
+  cv::Mat textured(96, 96, CV_8UC3, cv::Scalar(200, 200, 200));
+  std::mt19937_64 rng(2);
+  std::uniform_int_distribution<int> c(0, 255);
+  for (int by = 0; by < 4; ++by) {
+    for (int bx = 0; bx < 4; ++bx) {
+      cv::rectangle(textured, cv::Rect(bx * 24, by * 24, 24, 24), cv::Scalar(c(rng), c(rng), c(rng)), cv::FILLED);
+    }
+  }
+  CHECK(CountSegments(textured, o) >= o.min_segments);
+  // Through the collection: one blank and one textured capture.
+  const std::string dir = testing::TempDir("clean");
+  cv::imwrite(dir + "/a.png", flat);
+  cv::imwrite(dir + "/b.png", textured);
+  WriteFileAtomic(dir + "/captures.csv",
+                  "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n"
+                  "a.png,s0,0,easy,start,0,0,0,0,0\nb.png,s0,0,easy,start,0,1,0,0,0\n");
+  CollectionOptions co;
+  co.episodes_dir = dir;
+  const Collection col = ReadCollection(co);
+  const CleaningResult r = CleanCollection(col, o);
+  CHECK(r.dropped == 1);
+  CHECK_FALSE(r.keep[0]);
+  CHECK(r.keep[1]);
+  WriteCleaningSheet(dir + "/sheet.png", col, r);
+  CHECK(FileExists(dir + "/sheet.png"));
+}
+
+TEST_CASE("collection: ids, training scenes only, and clear errors for bad metadata") {
+  const std::string dir = testing::TempDir("collect");
+  const cv::Mat img(8, 8, CV_8UC3, cv::Scalar(1, 2, 3));
+  for (const char* n : {"a.png", "b.png", "c.png"}) cv::imwrite(dir + "/" + n, img);
+  const std::string head = "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n";
+  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,0,hard,goal,1,0,0,0,0\n"
+                                                "c.png,s1,0,easy,start,0,0,0,0,0\n");
+  WriteFileAtomic(dir + "/split.yaml", "train: [s0]\nval: [s1]\ntest: []\n");
+  CollectionOptions o;
+  o.episodes_dir = dir;
+  const Collection all = ReadCollection(o);
+  REQUIRE(all.size() == 3);
+  CHECK(all.meta[0].episode == all.meta[1].episode);
+  CHECK(all.meta[0].position != all.meta[1].position);
+  CHECK(all.meta[2].episode != all.meta[0].episode);  // episode 0 of another scene
+  CHECK(all.meta[2].position != all.meta[0].position);
+  o.split_file = dir + "/split.yaml";
+  CHECK(ReadCollection(o).size() == 2);
+  o.split_file.clear();
+
+  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,1,tricky,start,1,0,0,0,0\n");
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:3") && Contains("unknown difficulty 'tricky'"));
+  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nmissing.png,s0,1,easy,start,1,0,0,0,0\n");
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:3") && Contains("missing.png does not exist"));
+  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,zero,hard,start,0,0,0,0,0\n");
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:2") && Contains("not an integer"));
+  WriteFileAtomic(dir + "/captures.csv", "image,scene\na.png,s0\n");
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("no column 'episode'"));
+  o.episodes_dir = dir + "/nowhere";
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("no such file"));
+}

@@ -1,0 +1,154 @@
+// The torch parts of the pre-training: the losses against hand computations, balanced pair
+// sampling, gradients reaching the encoder, the encoder's transfer into the observation
+// models (and the error for one that does not fit), and a tiny end-to-end run.
+// LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/models/observation_model.h"
+#include "floc/synth/writer.h"
+#include "pretrain/networks.h"
+#include "pretrain/pretrainer.h"
+#include "tests/testing.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#undef CHECK
+#include <catch2/catch.hpp>
+
+using Catch::Matchers::Contains;
+using namespace floc;
+using namespace floc::pretrain;
+
+TEST_CASE("cluster contrastive loss equals a hand computation") {
+  const torch::Tensor f = torch::tensor({{1.0f, 0.0f}, {0.6f, 0.8f}});
+  const torch::Tensor memory = torch::tensor({{1.0f, 0.0f}, {0.0f, 1.0f}, {-1.0f, 0.0f}});
+  const torch::Tensor labels = torch::tensor({0L, 1L});
+  const double tau = 0.5;
+  // Sample 0: logits (2, 0, -2), label 0. Sample 1: logits (1.2, 1.6, -1.2), label 1.
+  auto nll = [](std::vector<double> z, int y) {
+    double s = 0;
+    for (double v : z) s += std::exp(v);
+    return -(z[y] - std::log(s));
+  };
+  const double expect = 0.5 * (nll({2, 0, -2}, 0) + nll({1.2, 1.6, -1.2}, 1));
+  CHECK(ClusterContrastLoss(f, labels, memory, tau).item<double>() == Approx(expect).epsilon(1e-6));
+}
+
+TEST_CASE("centroid memory: momentum update of the clusters in the batch only") {
+  torch::Tensor memory = torch::tensor({{1.0f, 0.0f}, {0.0f, 1.0f}});
+  const torch::Tensor f = torch::tensor({{0.0f, 1.0f}, {0.0f, 1.0f}});
+  UpdateMemory(memory, f, torch::tensor({0L, 0L}), 0.5);
+  const float s = 1.0f / std::sqrt(2.0f);
+  CHECK(memory[0][0].item<float>() == Approx(s));
+  CHECK(memory[0][1].item<float>() == Approx(s));
+  CHECK(memory[1][1].item<float>() == Approx(1.0f));  // untouched
+}
+
+TEST_CASE("style network pairs are balanced") {
+  std::mt19937_64 rng(4);
+  const std::vector<int> labels = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3};
+  const PairSample p = SampleBalancedPairs(labels, 64, rng);
+  REQUIRE(p.target.size() == 48);  // 24 same-label pairs exist; as many different-label ones
+  CHECK(p.positives() == 24);
+  for (size_t k = 0; k < p.a.size(); ++k) CHECK((labels[p.a[k]] == labels[p.b[k]]) == (p.target[k] > 0.5f));
+  const PairSample small = SampleBalancedPairs(labels, 10, rng);
+  CHECK(small.target.size() == 10);
+  CHECK(small.positives() == 5);
+  CHECK(SampleBalancedPairs({1, 1, 1}, 10, rng).target.empty());  // no negatives: no pairs
+}
+
+TEST_CASE("NT-Xent equals a hand computation") {
+  const torch::Tensor z1 = torch::tensor({{1.0f, 0.0f}, {0.0f, 1.0f}});
+  const torch::Tensor z2 = torch::tensor({{1.0f, 0.0f}, {1.0f, 0.0f}});
+  const double tau = 1.0;
+  // z = [e1, e2, e1, e1]; row 0 positive is 2: sims to (1, 2, 3) = (0, 1, 1).
+  auto nll = [](std::vector<double> z, int y) {
+    double s = 0;
+    for (double v : z) s += std::exp(v);
+    return -(z[y] - std::log(s));
+  };
+  const double l0 = nll({0, 1, 1}, 1), l1 = nll({0, 0, 0}, 2), l2 = nll({1, 0, 1}, 0), l3 = nll({1, 0, 1}, 1);
+  CHECK(NtXentLoss(z1, z2, tau).item<double>() == Approx((l0 + l1 + l2 + l3) / 4).epsilon(1e-6));
+}
+
+TEST_CASE("gradients of L_C + gamma L_pred reach the encoder") {
+  torch::manual_seed(0);
+  StyleEncoder enc(models::ResNetOptions{18, {false, false, false}, 4, false});
+  StyleNet net(enc->dim(), 32);
+  const torch::Tensor x = torch::randn({4, 3, 32, 32});
+  const torch::Tensor f = enc->forward(x);
+  CHECK(f.norm(2, 1).sub(1).abs().max().item<float>() < 1e-5);
+  const torch::Tensor memory = torch::nn::functional::normalize(torch::randn({2, enc->dim()}),
+                                                                torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const torch::Tensor labels = torch::tensor({0L, 0L, 1L, 1L});
+  const torch::Tensor lp = torch::nn::functional::binary_cross_entropy_with_logits(
+      net->forward(f.index_select(0, torch::tensor({0L, 0L})), f.index_select(0, torch::tensor({1L, 2L}))), torch::tensor({1.0f, 0.0f}));
+  (ClusterContrastLoss(f, labels, memory, 0.05) + lp).backward();
+  CHECK(enc->trunk->conv1->weight.grad().abs().sum().item<double>() > 0);
+  CHECK(enc->trunk->layers[3]->parameters().front().grad().abs().sum().item<double>() > 0);
+  CHECK(net->fc1->weight.grad().abs().sum().item<double>() > 0);
+}
+
+TEST_CASE("an encoder initializes the observation trunks by name; one that does not fit is refused") {
+  const std::string dir = testing::TempDir("transfer");
+  StyleEncoder enc(models::ResNetOptions{18, {false, false, false}, 4, false});
+  models::WriteTensorDict(dir + "/encoder.pt", models::StateDict(*enc->trunk));
+  models::ModelOptions mo;
+  mo.type = "mono";
+  mo.mono.trunk = {18, {false, false, false}, 3, false};
+  mo.mono.depth.num_hypotheses = 16;
+  mo.mono.feature_channels = 16;
+  models::ObservationModel model(mo);
+  const auto reps = model->InitTrunks(models::ReadTensorDict(dir + "/encoder.pt"), "");
+  REQUIRE(reps.size() == 1);
+  CHECK(reps[0].loaded > 0);
+  CHECK(torch::equal(model->mono->depth_feature->trunk->conv1->weight, enc->trunk->conv1->weight));
+  // A ResNet-34 encoder into a ResNet-18 trunk: a clear error naming the source.
+  StyleEncoder big(models::ResNetOptions{34, {false, false, false}, 4, false});
+  models::WriteTensorDict(dir + "/encoder34.pt", models::StateDict(*big->trunk));
+  CHECK_THROWS_WITH(model->InitTrunks(models::ReadTensorDict(dir + "/encoder34.pt"), ""),
+                    Contains("trunk_init") && Contains("unexpected"));
+}
+
+TEST_CASE("a tiny room style pre-training runs end to end and writes its logs and encoder") {
+  const std::string root = testing::TempDir("pretrain_data") + "/data";
+  const auto c = ConfigNode::FromString(
+      "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, splits: []}\n"
+      "synth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: {width: 48, height: 48, fov_deg: 90}}\n",
+      "pretrain-test.yaml");
+  synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+  const std::string cfg = testing::TempDir("pretrain_cfg") + "/tiny-pretrain.yaml";
+  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes, split_file: " + root + "/synth_f/split.yaml}\n"
+                       "images: {width: 32, height: 32}\n"
+                       "cleaning: {enabled: true, min_segments: 2}\n"
+                       "encoder: {trunk: {depth: 18}}\n"
+                       "clustering: {min_cluster_size: 2}\n"
+                       "train: {epochs: 2, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n");
+  const std::string run = testing::TempDir("pretrain_run");
+  const auto o = LoadPretrainOptions(ConfigNode::LoadFile(cfg));
+  CHECK(o.lambda_learnable);
+  const auto s = Pretrain(o, run, "");
+  CHECK(s.epochs == 2);
+  std::ifstream in(run + "/metrics.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    for (const char* k : {"epoch", "purity", "nmi", "clusters", "loss", "lambda", "outliers"}) CHECK(j.contains(k));
+    CHECK(j["epoch"] == ++lines);
+    CHECK(std::isfinite(j["loss"].get<double>()));
+  }
+  CHECK(lines == 2);
+  for (const char* f : {"encoder.pt", "style_net.pt", "metrics.csv", "summary.json", "config.yaml"}) CHECK(FileExists(run + "/" + f));
+  CHECK(models::ReadTensorDict(run + "/encoder.pt").count("layer4.1.bn2.running_var") == 1);
+
+  // Unknown keys and bad values are refused with the key named.
+  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lamda: 0.5}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lamda"));
+  WriteFileAtomic(cfg, "data: {episodes: " + root + "/nowhere}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("does not exist"));
+  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lambda: 0.0, lambda_init: 0.3}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lambda_init"));
+}

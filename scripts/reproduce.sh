@@ -1,0 +1,188 @@
+#!/usr/bin/env bash
+# Reproduces the paper's Tables 1, 2, 3, 5 and 6 from the YAML configs: data generation (or
+# your data), room style pre-trainings and ablations, F3Loc / Ours fine-tunings, evaluations,
+# tracking, then runs/<preset>/tables/table*.md + .csv beside the paper's numbers.
+# Work whose output exists is skipped (each stage's output is written atomically, and training
+# resumes from last.pt), so an interrupted run continues where it stopped.
+#
+# Usage: scripts/reproduce.sh [--preset tiny|bench|paper] [--only table1,table2,...]
+#                             [--data DIR] [--runs DIR]
+#   --preset  tiny: CI smoke (minutes); bench: this 2-core machine (< 2 h); paper: the paper's settings
+#   --only    a comma-separated subset of table1,table2,table3,table5,table6 (default: all)
+#   --data    an existing data folder (gibson_f/g/t or synth_f/g/t, episodes/); default: generate
+#   --runs    where runs go (default runs/); outputs in <runs>/<preset>
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+preset=bench only=table1,table2,table3,table5,table6 data="" runs=runs
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --preset) preset="$2"; shift 2 ;;
+    --only) only="$2"; shift 2 ;;
+    --data) data="$2"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+preset_file="experiments/presets/$preset.sh"
+[ -f "$preset_file" ] || { echo "reproduce.sh: unknown preset '$preset' (no $preset_file)" >&2; exit 2; }
+for t in ${only//,/ }; do
+  case "$t" in table1|table2|table3|table5|table6) ;; *) echo "reproduce.sh: unknown table '$t' in --only" >&2; exit 2 ;; esac
+done
+if [ -n "$data" ] && [ ! -d "$data" ]; then
+  echo "reproduce.sh: data folder '$data' does not exist" >&2
+  exit 2
+fi
+# shellcheck source=/dev/null
+source "$preset_file"
+R="$runs/$preset"
+mkdir -p "$R/eval" "$R/figures" "$R/logs"
+# FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
+if [ -n "${FLOC_BIN:-}" ]; then
+  floc="$FLOC_BIN"
+else
+  "$here/scripts/setup.sh" --target floc
+  floc="$here/build/floc/cli/floc"
+fi
+start=$(date +%s)
+stages="$R/stages.tsv"
+[ -f "$stages" ] || printf 'stage\tseconds\n' > "$stages"
+
+# stage NAME OUTPUT CMD...: runs CMD unless OUTPUT exists; logs to logs/NAME.log and times it.
+declare -A seen=()
+stage() {
+  local name="$1" out="$2"
+  shift 2
+  if [ -e "$out" ]; then
+    [ -n "${seen[$name]:-}" ] || echo "[skip] $name (have $out)"
+    seen[$name]=1
+    return 0
+  fi
+  echo "[run ] $name"
+  local t0
+  t0=$(date +%s)
+  if ! "$@" > "$R/logs/$name.log" 2>&1; then
+    echo "reproduce.sh: stage '$name' failed; last lines of $R/logs/$name.log:" >&2
+    tail -n 15 "$R/logs/$name.log" >&2
+    exit 1
+  fi
+  local dt=$(( $(date +%s) - t0 ))
+  printf '%s\t%s\n' "$name" "$dt" >> "$stages"
+  echo "       $name: ${dt} s"
+}
+
+config() {  # config KIND NAME -> the preset's file, or an error naming it
+  local f="experiments/$1/$2$SUFFIX.yaml"
+  [ -f "$f" ] || { echo "reproduce.sh: preset '$preset' has no config $f" >&2; exit 2; }
+  echo "$f"
+}
+
+# Data: generated for synthetic presets, or the given folder.
+if [ -z "$data" ]; then
+  D="$R/data"
+  stage data "$D/dataset.yaml" "$floc" synth dataset --config "$DATA_CONFIG" --out "$D"
+else
+  D="$data"
+fi
+prefix=synth
+[ -d "$D/gibson_f" ] && prefix=gibson
+SF="$D/${prefix}_f" SG="$D/${prefix}_g" ST="$D/${prefix}_t" SS="$D/${prefix}_s3d"
+for s in "$SF" "$SG"; do [ -d "$s" ] || { echo "reproduce.sh: $s does not exist" >&2; exit 2; }; done
+
+pretrain() {  # pretrain NAME
+  local cfg
+  cfg=$(config pretrain "$1")
+  [ -f "$D/episodes/captures.csv" ] || { echo "reproduce.sh: $D/episodes/captures.csv does not exist (pre-training images)" >&2; exit 2; }
+  stage "pretrain_$1" "$R/pretrain/$1/summary.json" "$floc" pretrain --config "$cfg" --out "$R/pretrain/$1" \
+    --set "data.episodes=$D/episodes" --set "data.split_file=$SF/split.yaml" "${PRETRAIN_SET[@]}"
+}
+
+# The --set overrides that point a model config at this run's data, encoder and branches.
+model_sets() {  # model_sets NAME
+  local s=(--set "dataset.path=$SF")
+  case "$1" in
+    ours_s|ours_m) s+=(--set "model.trunk_init=$R/pretrain/room_style/encoder.pt") ;;
+    ours_s_*) s+=(--set "model.trunk_init=$R/pretrain/${1#ours_s_}/encoder.pt") ;;
+    simclr_s) s+=(--set "model.trunk_init=$R/pretrain/simclr/encoder.pt") ;;
+    f3loc_f) s+=(--set "model.mono_checkpoint=$R/models/f3loc_s/best.pt" --set "model.mv_checkpoint=$R/models/f3loc_m/best.pt") ;;
+    ours_f) s+=(--set "model.mono_checkpoint=$R/models/ours_s/best.pt" --set "model.mv_checkpoint=$R/models/ours_m/best.pt") ;;
+  esac
+  echo "${s[@]}"
+}
+model_config() {  # model_config NAME
+  case "$1" in
+    f3loc_s) config models mono ;; f3loc_m) config models mv ;; f3loc_f) config models comp ;;
+    *) config models "$1" ;;
+  esac
+}
+train() {  # train NAME (after what it needs)
+  local cfg sets resume=()
+  case "$1" in
+    ours_*|simclr_s) local p="room_style"
+      case "$1" in ours_s_*) p="${1#ours_s_}" ;; simclr_s) p=simclr ;; esac
+      [ "$1" = ours_f ] || pretrain "$p" ;;
+  esac
+  case "$1" in f3loc_f) train f3loc_s; train f3loc_m ;; ours_f) train ours_s; train ours_m ;; esac
+  cfg=$(model_config "$1")
+  read -r -a sets <<< "$(model_sets "$1")"
+  [ -f "$R/models/$1/last.pt" ] && resume=(--resume)
+  stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
+    "${sets[@]}" "${TRAIN_SET[@]}" "${resume[@]}"
+}
+evaluate() {  # evaluate NAME f|g
+  local cfg sets set_dir
+  train "$1"
+  cfg=$(model_config "$1")
+  read -r -a sets <<< "$(model_sets "$1")"
+  if [ "$2" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
+  stage "eval_$1_$2" "$R/eval/$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
+    --split test --dataset "$set_dir" --out "$R/eval/$1_$2.json" "${sets[@]}"
+}
+track() {  # track NAME
+  local cfg sets
+  train "$1"
+  cfg=$(model_config "$1")
+  read -r -a sets <<< "$(model_sets "$1")"
+  stage "track_$1" "$R/eval/track_$1.json" "$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
+    --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${sets[@]}" "${TRACK_SET[@]}"
+}
+oracle() {  # oracle NAME SET_DIR [flags]: ground-truth-depth localization
+  local name="$1" dir="$2"
+  shift 2
+  stage "$name" "$R/eval/$name.json" "$floc" eval-oracle --config experiments/oracle/default.yaml --dataset "$dir" \
+    --split test --out "$R/eval/$name.json" "$@"
+}
+
+want() { [[ ",$only," == *",$1,"* ]]; }
+if want table1; then
+  oracle mcl_f "$SF" --method mcl
+  oracle mcl_g "$SG" --method mcl
+  for m in f3loc_s ours_s f3loc_m ours_m f3loc_f ours_f simclr_s; do evaluate "$m" f; evaluate "$m" g; done
+fi
+if want table2; then
+  [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; }
+  stage track_oracle "$R/eval/track_oracle.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
+    --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}"
+  track f3loc_s
+  track ours_s
+fi
+if want table3; then
+  echo "[note] Table 3: eval-oracle and training do not read the S3D scene layout yet; its rows say so"
+fi
+if want table5; then
+  for m in ours_s ours_s_clean_only ours_s_refine_only ours_s_neither; do evaluate "$m" g; done
+fi
+if want table6; then
+  for m in f3loc_s simclr_s ours_s; do evaluate "$m" g; done
+fi
+
+strict=()
+[ "$preset" = tiny ] && strict=(--strict)
+"$floc" tables --run "$R" "${strict[@]}"
+for p in "$R"/pretrain/*/purity.png; do [ -f "$p" ] && cp "$p" "$R/figures/purity_$(basename "$(dirname "$p")").png"; done
+echo
+echo "wall time per stage (s), this and earlier invocations: $stages"
+column -t -s $'\t' "$stages" 2>/dev/null || cat "$stages"
+echo "tables: $R/tables/table{1,2,3,5,6}.md (.csv); figures: $R/figures/"
+echo "reproduce.sh --preset $preset finished in $(( $(date +%s) - start )) s"
