@@ -6,7 +6,7 @@ floc_module(floc_pretrain_core
   TESTS pretrain_core_test.cpp)
 floc_module(floc_pretrain
   SOURCES networks.cpp pretrainer.cpp
-  DEPS floc_pretrain_core floc_models nlohmann_json::nlohmann_json
+  DEPS floc_pretrain_core floc_train floc_models nlohmann_json::nlohmann_json
   TEST_DEPS floc_synth
   TESTS pretrain_test.cpp)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 GEMM kernels.

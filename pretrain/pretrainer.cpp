@@ -19,6 +19,7 @@
 #include "floc/core/progress.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/state_dict.h"
+#include "floc/train/distributed.h"
 #include "pretrain/networks.h"
 
 namespace floc::pretrain {
@@ -109,6 +110,28 @@ Embeddings Embed(StyleEncoder& enc, const torch::Tensor& bank, const std::vector
     const torch::Tensor idx = torch::from_blob(const_cast<int64_t*>(rows.data() + s), {static_cast<int64_t>(e - s)}, torch::kLong);
     const torch::Tensor f = enc->forward(Normalize(bank.index_select(0, idx))).contiguous();
     std::memcpy(out.row(static_cast<Eigen::Index>(s)).data(), f.data_ptr<float>(), sizeof(float) * f.numel());
+  }
+  return out;
+}
+
+torch::Tensor ToTensor(const Embeddings& e);
+
+// Embed with the rows shared out over the ranks (rank r takes rows r, r + W, ...) and gathered
+// back, so that every rank holds all embeddings in the original order.
+Embeddings EmbedAll(StyleEncoder& enc, const torch::Tensor& bank, const std::vector<int64_t>& rows, int batch,
+                    train::Distributed& dd) {
+  if (!dd.active()) return Embed(enc, bank, rows, batch);
+  const int w = dd.world();
+  std::vector<int64_t> mine;
+  for (size_t i = static_cast<size_t>(dd.rank()); i < rows.size(); i += w) mine.push_back(rows[i]);
+  Embeddings part = mine.empty() ? Embeddings(0, enc->dim()) : Embed(enc, bank, mine, batch);
+  const torch::Tensor g = dd.AllGatherRows(ToTensor(part)).contiguous();
+  Embeddings out(static_cast<Eigen::Index>(rows.size()), enc->dim());
+  int64_t off = 0;
+  for (int r = 0; r < w; ++r) {
+    for (size_t i = static_cast<size_t>(r); i < rows.size(); i += w, ++off) {
+      std::memcpy(out.row(static_cast<Eigen::Index>(i)).data(), g[off].data_ptr<float>(), sizeof(float) * enc->dim());
+    }
   }
   return out;
 }
@@ -266,17 +289,22 @@ PretrainOptions LoadPretrainOptions(const ConfigNode& n) {
   return o;
 }
 
-PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, const std::string& resolved) {
+PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, const std::string& resolved,
+                         const train::DistOptions& dist) {
   const auto t0 = Clock::now();
   MakeDirs(run_dir);
+  train::Distributed dd(dist);
+  const bool main_rank = dd.main();
   const int threads = ResolveThreads(o.threads);
   torch::set_num_threads(threads);
   torch::manual_seed(o.seed);
   std::mt19937_64 rng(o.seed);
-  WriteFileAtomic(run_dir + "/config.yaml", resolved);
   const std::string metrics_path = run_dir + "/metrics.jsonl", csv_path = run_dir + "/metrics.csv";
-  for (const auto& p : {metrics_path, csv_path}) {
-    if (FileExists(p)) std::remove(p.c_str());
+  if (main_rank) {
+    WriteFileAtomic(run_dir + "/config.yaml", resolved);
+    for (const auto& p : {metrics_path, csv_path}) {
+      if (FileExists(p)) std::remove(p.c_str());
+    }
   }
 
   // Stage 1: collection and cleaning.
@@ -284,11 +312,11 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
   spdlog::info("pretrain: {} images, {} scenes, {} episodes, {} capture positions from {}", all.size(), all.scene_names.size(),
                all.episodes, all.positions, o.data.episodes_dir);
   const CleaningResult cleaned = CleanCollection(all, o.cleaning);
-  if (o.cleaning.enabled) {
+  if (o.cleaning.enabled && main_rank) {
     WriteCleaningSheet(run_dir + "/cleaning.png", all, cleaned);
     spdlog::info("pretrain: cleaning dropped {} of {} images as blank (< {} segments) -> {}/cleaning.png", cleaned.dropped,
                  all.size(), o.cleaning.min_segments, run_dir);
-  } else {
+  } else if (!o.cleaning.enabled) {
     spdlog::info("pretrain: cleaning off");
   }
   const Collection col = Subset(all, cleaned.keep);
@@ -327,6 +355,24 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
   std::vector<torch::Tensor> params = enc->parameters();
   for (const auto& p : (o.method == "simclr" ? proj->parameters() : style->parameters())) params.push_back(p);
   torch::optim::Adam opt(params, torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
+  // Data parallel: every rank starts from rank 0's weights. Each rank computes everything
+  // (embedding shards gathered, clustering, sampling, augmentation of the global batch) the same
+  // way and only the forward/backward of its slice of the global batch differs; gradients are
+  // summed weighted by slice share. BatchNorm: per-rank batch statistics while training, running
+  // statistics averaged over the ranks after every epoch.
+  std::vector<torch::Tensor> float_buffers;
+  for (auto* m : {static_cast<torch::nn::Module*>(enc.get()), static_cast<torch::nn::Module*>(style.get()),
+                  static_cast<torch::nn::Module*>(proj.ptr().get())}) {
+    for (const auto& b : m->buffers()) {
+      if (b.is_floating_point()) float_buffers.push_back(b);
+    }
+  }
+  if (dd.active()) {
+    std::vector<torch::Tensor> state = params;
+    for (const auto& b : enc->buffers()) state.push_back(b);
+    dd.Broadcast(state);
+  }
+  const int world = dd.world();
 
   double lambda = o.lambda;
   PretrainSummary sum;
@@ -338,15 +384,31 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
     *graph = RefinedKnn(f, meta, k);
     return InfoMapClusters(*graph, o.clustering);
   };
+  auto reduce_grads = [&](int64_t local_n, int64_t global_n) {
+    if (!dd.active()) return;
+    std::vector<torch::Tensor> grads;
+    for (const auto& p : params) {
+      torch::Tensor& g = const_cast<torch::Tensor&>(p).mutable_grad();
+      if (!g.defined()) g = torch::zeros_like(p);
+      g.mul_(static_cast<double>(local_n) / static_cast<double>(global_n));
+      grads.push_back(g);
+    }
+    dd.AllReduceSum(grads);
+  };
   std::vector<double> purity_log, nmi_log;
   const std::string header = "epoch,clusters,outliers,purity,nmi,lambda,loss,loss_contrast,loss_pred,style_acc_train,style_acc_heldout,seconds";
   for (int epoch = 0; epoch <= o.epochs; ++epoch) {
     const auto te = Clock::now();
     // Embed, refine, cluster.
-    const Embeddings f = Embed(enc, bank, train_rows, o.embed_batch);
+    const Embeddings f = EmbedAll(enc, bank, train_rows, o.embed_batch, dd);
     const auto tc = Clock::now();
     SparseGraph graph;
-    const Clustering cl = cluster(f, o.method == "room_style" ? lambda : 0.0, &graph);
+    Clustering cl = cluster(f, o.method == "room_style" ? lambda : 0.0, &graph);
+    if (dd.active()) {  // one set of pseudo-labels: rank 0's
+      torch::Tensor lab = torch::tensor(std::vector<int64_t>(cl.labels.begin(), cl.labels.end()));
+      dd.Broadcast({lab});
+      for (size_t i = 0; i < cl.labels.size(); ++i) cl.labels[i] = static_cast<int>(lab[i].item<int64_t>());
+    }
     const double cluster_s = Since(tc);
     const ClusterQuality q = EvaluateClusters(cl.labels, train_rooms);
     const double lambda_used = o.method == "room_style" ? lambda : 0.0;
@@ -385,7 +447,8 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
                               "graph.k", epoch + 1, cl.clusters, o.clustering.min_cluster_size));
     }
     const int64_t pool = o.method == "room_style" ? clustered : static_cast<int64_t>(train_rows.size());
-    const int steps = o.steps_per_epoch > 0 ? o.steps_per_epoch : static_cast<int>(std::max<int64_t>(1, pool / o.batch_size));
+    const int global_batch = o.batch_size * world;
+    const int steps = o.steps_per_epoch > 0 ? o.steps_per_epoch : static_cast<int>(std::max<int64_t>(1, pool / global_batch));
     std::vector<int64_t> order(train_rows.size());
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
@@ -398,7 +461,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
       std::vector<int> labels;
       if (o.method == "room_style") {
         // P clusters x K instances (cluster-contrast's sampler); clusters visited in a shuffled cycle.
-        const int per = o.instances_per_cluster, clusters_per_batch = std::min<int>(o.batch_size / per, cl.clusters);
+        const int per = o.instances_per_cluster, clusters_per_batch = std::min<int>(global_batch / per, cl.clusters);
         for (int p = 0; p < clusters_per_batch; ++p) {
           if (next_cluster >= cluster_order.size()) {
             std::shuffle(cluster_order.begin(), cluster_order.end(), rng);
@@ -412,7 +475,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
           }
         }
       } else {
-        for (int k = 0; k < o.batch_size; ++k) {
+        for (int k = 0; k < global_batch; ++k) {
           if (next_image >= order.size()) {
             std::shuffle(order.begin(), order.end(), rng);
             next_image = 0;
@@ -423,13 +486,23 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
       std::vector<int64_t> rows;
       for (int64_t l : local) rows.push_back(train_rows[l]);
       const torch::Tensor u8 = bank.index_select(0, torch::tensor(rows));
+      // This rank's slice [a, b) of the global batch.
+      const int64_t gn = static_cast<int64_t>(rows.size()), share = (gn + world - 1) / world;
+      const int64_t a = std::min(gn, dd.rank() * share), b = std::min(gn, a + share), ln = b - a;
       opt.zero_grad();
       torch::Tensor loss;
       if (o.method == "room_style") {
-        const torch::Tensor fb = enc->forward(Augment(u8, o, rng));
-        const torch::Tensor lt = torch::tensor(std::vector<int64_t>(labels.begin(), labels.end()));
+        const torch::Tensor fb = enc->forward(Augment(u8, o, rng).narrow(0, a, ln));
+        const std::vector<int> local_labels(labels.begin() + a, labels.begin() + b);
+        const torch::Tensor lt = torch::tensor(std::vector<int64_t>(local_labels.begin(), local_labels.end()));
         const torch::Tensor lc = ClusterContrastLoss(fb, lt, memory, o.tau);
-        const PairSample ps = SampleBalancedPairs(labels, o.pairs_per_batch, rng);
+        // Pairs inside each slice, drawn for every slice on every rank (the draws stay in step).
+        PairSample ps;
+        for (int r = 0; r < world; ++r) {
+          const int64_t ra = std::min(gn, r * share), rb = std::min(gn, ra + share);
+          PairSample p = SampleBalancedPairs(std::vector<int>(labels.begin() + ra, labels.begin() + rb), o.pairs_per_batch, rng);
+          if (r == dd.rank()) ps = std::move(p);
+        }
         torch::Tensor lp = torch::zeros({});
         if (!ps.a.empty()) {
           const torch::Tensor logits = style->forward(fb.index_select(0, torch::tensor(ps.a)), fb.index_select(0, torch::tensor(ps.b)));
@@ -439,15 +512,23 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
         }
         loss = lc + o.gamma * lp;
         loss.backward();
+        reduce_grads(ln, gn);
         opt.step();
-        UpdateMemory(memory, fb, lt, o.momentum);
+        if (dd.active()) {
+          UpdateMemory(memory, dd.AllGatherRows(fb.detach()), torch::tensor(std::vector<int64_t>(labels.begin(), labels.end())),
+                       o.momentum);
+        } else {
+          UpdateMemory(memory, fb, lt, o.momentum);
+        }
         lc_sum += lc.item<double>();
         lp_sum += lp.item<double>();
       } else {
-        const torch::Tensor z1 = proj->forward(enc->forward(Augment(u8, o, rng)));
-        const torch::Tensor z2 = proj->forward(enc->forward(Augment(u8, o, rng)));
+        // NT-Xent over this rank's slice (its negatives are the slice's other images).
+        const torch::Tensor z1 = proj->forward(enc->forward(Augment(u8, o, rng).narrow(0, a, ln)));
+        const torch::Tensor z2 = proj->forward(enc->forward(Augment(u8, o, rng).narrow(0, a, ln)));
         loss = NtXentLoss(z1, z2, o.tau);
         loss.backward();
+        reduce_grads(ln, gn);
         opt.step();
       }
       const double lv = loss.item<double>();
@@ -457,9 +538,18 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
       progress.Tick();
     }
     progress.Done();
+    if (dd.active()) {
+      dd.AllReduceSum(float_buffers);
+      for (auto& bf : float_buffers) bf.detach().div_(world);
+      const auto r = dd.AllReduceSum({loss_sum, lc_sum, lp_sum, acc_sum});
+      loss_sum = r[0] / world;
+      lc_sum = r[1] / world;
+      lp_sum = r[2] / world;
+      acc_sum = r[3] / world;
+    }
     double held_acc = -1;
     if (o.method == "room_style" && !held_rows.empty() && !rooms.empty()) {
-      held_acc = HeldOutStyleAccuracy(style, Embed(enc, bank, held_rows, o.embed_batch), held_rooms, held_scenes, rng);
+      held_acc = HeldOutStyleAccuracy(style, EmbedAll(enc, bank, held_rows, o.embed_batch, dd), held_rooms, held_scenes, rng);
     }
     const double sd = std::max(1, steps_done);
     nlohmann::json j = {{"epoch", epoch + 1},
@@ -477,9 +567,9 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
                         {"style_acc_train", o.method == "room_style" ? Finite(acc_sum / sd) : nullptr},
                         {"style_acc_heldout", held_acc >= 0 ? Finite(held_acc) : nullptr},
                         {"seconds", Since(te)}};
-    AppendLine(metrics_path, j.dump());
+    if (main_rank) AppendLine(metrics_path, j.dump());
     auto cell = [&](const char* k) { return j[k].is_null() ? std::string("") : j[k].dump(); };
-    AppendLine(csv_path, (epoch == 0 ? header + "\n" : std::string()) +
+    if (main_rank) AppendLine(csv_path, (epoch == 0 ? header + "\n" : std::string()) +
                              fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", epoch + 1, cl.clusters, cl.outliers, q.purity, q.nmi,
                                          lambda_used, cell("loss"), cell("loss_contrast"), cell("loss_pred"),
                                          cell("style_acc_train"), cell("style_acc_heldout"), cell("seconds")));
@@ -487,11 +577,11 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
                  "E_s held-out acc {}, clustering {:.1f} s, epoch {:.1f} s",
                  epoch + 1, o.epochs, cl.clusters, cl.outliers, q.purity, q.nmi, lambda_used, loss_sum / sd,
                  held_acc >= 0 ? fmt::format("{:.3f}", held_acc) : "-", cluster_s, Since(te));
-    models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
-    if (o.method == "room_style") models::WriteTensorDict(run_dir + "/style_net.pt", models::StateDict(*style));
+    if (main_rank) models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
+    if (main_rank && o.method == "room_style") models::WriteTensorDict(run_dir + "/style_net.pt", models::StateDict(*style));
     sum.epochs = epoch + 1;
   }
-  if (!rooms.empty()) WritePurityPlot(run_dir + "/purity.png", purity_log, nmi_log);
+  if (!rooms.empty() && main_rank) WritePurityPlot(run_dir + "/purity.png", purity_log, nmi_log);
   sum.lambda = o.method == "room_style" ? lambda : 0.0;
   sum.seconds = Since(t0);
   const nlohmann::json s = {{"method", o.method},         {"images", sum.images},       {"dropped", sum.dropped},
@@ -499,7 +589,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
                             {"final_nmi", sum.final_nmi},  {"final_clusters", sum.final_clusters},
                             {"lambda", sum.lambda},        {"seconds", sum.seconds},
                             {"encoder", run_dir + "/encoder.pt"}};
-  WriteFileAtomic(run_dir + "/summary.json", s.dump(2) + "\n");
+  if (main_rank) WriteFileAtomic(run_dir + "/summary.json", s.dump(2) + "\n");
   return sum;
 }
 

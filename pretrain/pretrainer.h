@@ -11,6 +11,7 @@
 #include <string>
 
 #include "floc/models/resnet.h"
+#include "floc/train/dist_options.h"
 #include "pretrain/cleaning.h"
 #include "pretrain/clustering.h"
 #include "pretrain/collection.h"
@@ -58,6 +59,9 @@ struct PretrainSummary {
   int final_clusters = 0;
 };
 
-PretrainSummary Pretrain(const PretrainOptions& options, const std::string& run_dir, const std::string& resolved_yaml);
+// Data parallel with dist.world_size > 1 (train.batch_size is per rank; see the loop for what
+// is shared): one clustering for all ranks (embeddings gathered, rank 0's labels broadcast).
+PretrainSummary Pretrain(const PretrainOptions& options, const std::string& run_dir, const std::string& resolved_yaml,
+                         const train::DistOptions& dist = {});
 
 }  // namespace floc::pretrain

@@ -87,9 +87,13 @@ Runner AddTrain(CLI::App& app) {
   app.add_option("--dataset", a->dataset, "Override dataset.path");
   app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
   app.add_option("--threads", a->threads, "Intra-op threads (0: all cores)");
-  return [a, resume]() {
+  auto dist = std::make_shared<DistFlags>();
+  AddDistFlags(app, dist.get());
+  return [a, resume, dist]() {
     const train::TrainOptions o = Options(*a);
-    const auto s = train::Train(o, a->out, *resume, ResolvedYaml(*a));
+    const train::DistOptions d = ResolveDist(*dist);
+    const auto s = train::Train(o, a->out, *resume, ResolvedYaml(*a), d);
+    if (d.rank != 0) return 0;  // rank 0 reports and writes
     spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); best val recall@1m {:.1f} % at epoch {} -> {}/best.pt", s.epochs_run,
                  s.seconds, s.train_images_per_second, 100 * s.best_val_recall_1m, s.best_epoch + 1, a->out);
     nlohmann::json j = {{"epochs_run", s.epochs_run}, {"best_epoch", s.best_epoch}, {"best_val_recall_1m", s.best_val_recall_1m},

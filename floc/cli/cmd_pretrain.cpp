@@ -35,12 +35,16 @@ Runner AddPretrain(CLI::App& app) {
   app.add_option("--out", a->out, "Run folder (encoder.pt, metrics.jsonl/csv, cleaning.png, summary.json)")->required();
   app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
   app.add_option("--threads", a->threads, "Threads (0: all cores)");
-  return [a]() {
+  auto dist = std::make_shared<DistFlags>();
+  AddDistFlags(app, dist.get());
+  return [a, dist]() {
+    const train::DistOptions d = ResolveDist(*dist);
     std::vector<std::string> overrides = a->set;
     if (a->threads >= 0) overrides.push_back("train.threads=" + std::to_string(a->threads));
     const ConfigNode node = ConfigNode::LoadFile(a->config, overrides);
     const pretrain::PretrainOptions o = pretrain::LoadPretrainOptions(node);
-    const auto s = pretrain::Pretrain(o, a->out, YAML::Dump(node.node()) + "\n");
+    const auto s = pretrain::Pretrain(o, a->out, YAML::Dump(node.node()) + "\n", d);
+    if (d.rank != 0) return 0;
     spdlog::info("pretrain: {} epochs in {:.1f} s; final purity {:.3f}, NMI {:.3f}, {} clusters -> {}/encoder.pt", s.epochs,
                  s.seconds, s.final_purity, s.final_nmi, s.final_clusters, a->out);
     return 0;

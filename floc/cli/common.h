@@ -7,6 +7,11 @@
 #include <vector>
 
 #include "floc/core/config.h"
+#include "floc/train/dist_options.h"
+
+namespace CLI {
+class App;
+}
 
 namespace floc::cli {
 
@@ -20,6 +25,16 @@ void WriteJson(const std::string& path, const nlohmann::json& j);
 // not empty), and on stdout the JSON (print_json) or the table.
 void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json, const nlohmann::json& j,
                  const std::string& table);
+
+// Data-parallel flags (--rank, --world-size, --master-addr, --master-port); unset flags take
+// the launcher environment (RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT).
+struct DistFlags {
+  int rank = -1, world_size = -1, master_port = -1;
+  std::string master_addr;
+};
+void AddDistFlags(CLI::App& app, DistFlags* flags);
+// Also tags this process's log lines with its rank when there are several.
+train::DistOptions ResolveDist(const DistFlags& flags);
 
 // Median wall time of `repeats` calls, in milliseconds.
 template <typename F>

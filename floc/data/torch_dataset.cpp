@@ -83,6 +83,13 @@ void RollPitchWarp(const std::vector<uint8_t>& in, int W, int H, double f, doubl
   mask->assign(m.data, m.data + m.total());
 }
 
+ChunkDataset ChunkDataset::Shard(int rank, int world) const {
+  ChunkDataset c = *this;
+  c.items_.clear();
+  for (size_t i = static_cast<size_t>(rank); i < items_.size(); i += static_cast<size_t>(world)) c.items_.push_back(items_[i]);
+  return c;
+}
+
 ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images, int columns,
                            double resolution, int max_samples)
     : set_(&set), images_(images), L_(set.source_frames()) {

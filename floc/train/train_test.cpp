@@ -7,7 +7,13 @@
 #include "floc/synth/writer.h"
 #include "tests/testing.h"
 
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -115,4 +121,71 @@ TEST_CASE("train: gradients reach the trunk; comp trains only the selector", "[t
   size_t selector = comp->selector->parameters().size();
   CHECK(comp->TrainableParameters().size() == selector);
   for (const auto& p : comp->mono->parameters()) REQUIRE_FALSE(p.requires_grad());
+}
+
+namespace {
+
+// Runs a shell command line; returns its exit status.
+int Shell(const std::string& cmd) {
+  const int s = std::system(("bash -c '" + cmd + "'").c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : 128;
+}
+
+std::string TrainArgs(const std::string& out, int batch) {
+  return fmt::format("train --config {}/experiments/models/tiny_mono.yaml --out {} --threads 1 --set dataset.path={} "
+                     "--set train.freeze_batchnorm=true --set train.val_recall=false --set train.epochs=2 "
+                     "--set dataset.max_train_samples=8 --set dataset.max_val_samples=2 --set train.batch_size={}",
+                     FLOC_SOURCE_DIR, out, TinySet(), batch);
+}
+
+}  // namespace
+
+TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c10d Gloo, loopback)") {
+  const std::string dir = testing::TempDir("ddp");
+  const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
+  // 8 samples, global batch 4: 2 steps per epoch, 2 epochs -> K = 4 optimizer steps.
+  const std::string two = dir + "/two", one = dir + "/one", bin = FLOC_BINARY;
+  const std::string env = fmt::format("WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT={}", port);
+  REQUIRE(Shell(fmt::format("{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > {3}/r1.log 2>&1 & b=$!; "
+                            "wait $a && wait $b", env, bin, TrainArgs(two, 2), dir)) == 0);
+  REQUIRE(Shell(fmt::format("{} {} > {}/one.log 2>&1", bin, TrainArgs(one, 4), dir)) == 0);
+  const auto a = models::LoadCheckpoint(one + "/last.pt").model, b = models::LoadCheckpoint(two + "/last.pt").model;
+  REQUIRE(a.size() == b.size());
+  double worst = 0;
+  for (const auto& [k, t] : a) {
+    REQUIRE(b.count(k));
+    if (!t.is_floating_point()) continue;
+    worst = std::max(worst, (t - b.at(k)).abs().max().item<double>());
+  }
+  INFO("largest parameter difference " << worst);
+  CHECK(worst < 1e-5);
+  // The per-epoch training losses (all-reduced over the ranks) agree too.
+  std::istringstream la(ReadFile(one + "/metrics.jsonl")), lb(ReadFile(two + "/metrics.jsonl"));
+  std::string x, y;
+  int epochs = 0;
+  while (std::getline(la, x) && std::getline(lb, y)) {
+    CHECK(nlohmann::json::parse(x)["train_loss"].get<double>() == Approx(nlohmann::json::parse(y)["train_loss"].get<double>()).epsilon(1e-5));
+    ++epochs;
+  }
+  CHECK(epochs == 2);
+}
+
+TEST_CASE("data parallel: killing one rank makes the other exit non-zero within 60 s naming it") {
+  const std::string dir = testing::TempDir("ddp_kill");
+  const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
+  const std::string env = fmt::format("WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT={}", port);
+  const std::string args = TrainArgs(dir + "/run", 2) + " --set train.epochs=1000";
+  const int rc = Shell(fmt::format(
+      "{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > {3}/r1.log 2>&1 & b=$!; "
+      "for i in $(seq 600); do grep -q \"epoch 1/1000\" {3}/r0.log && break; sleep 0.1; done; "
+      "kill -9 $b; t0=$(date +%s); wait $a; rc=$?; echo $rc $(( $(date +%s) - t0 )) > {3}/result",
+      env, FLOC_BINARY, args, dir));
+  (void)rc;
+  const std::string result = ReadFile(dir + "/result"), log = ReadFile(dir + "/r0.log");
+  INFO(result << "\n" << log.substr(log.size() > 2000 ? log.size() - 2000 : 0));
+  int code = 0, seconds = 0;
+  REQUIRE(std::sscanf(result.c_str(), "%d %d", &code, &seconds) == 2);
+  CHECK(code != 0);
+  CHECK(seconds < 60);
+  CHECK_THAT(log, Contains("lost rank 1"));
 }

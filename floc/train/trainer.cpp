@@ -60,13 +60,34 @@ void SetTorchRngState(const std::string& bytes) {
   g.set_state(s);
 }
 
-// Keeps the frozen branches of comp in eval mode (batch statistics stay those they were trained with).
-void SetTrainMode(models::ObservationModelImpl& m) {
+// Keeps the frozen branches of comp in eval mode (batch statistics stay those they were trained
+// with), and every BatchNorm with freeze_batchnorm.
+void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm) {
   m.train();
   if (m.options().type == "comp") {
     m.mono->eval();
     m.mv->eval();
   }
+  if (freeze_batchnorm) {
+    for (const auto& sub : m.modules(/*include_self=*/false)) {
+      if (sub->as<torch::nn::BatchNorm2d>() || sub->as<torch::nn::BatchNorm1d>()) sub->eval();
+    }
+  }
+}
+
+// What every rank contributes to one step: the gradient of its slice's mean loss, weighted by
+// its share of the global batch, summed over ranks (one process: weight 1, nothing to sum).
+void ReduceGradients(Distributed& dd, const std::vector<torch::Tensor>& params, int64_t local_n, int64_t global_n) {
+  if (!dd.active()) return;
+  std::vector<torch::Tensor> grads;
+  for (const auto& p : params) {
+    torch::Tensor& g = const_cast<torch::Tensor&>(p).mutable_grad();
+    if (!g.defined()) g = torch::zeros_like(p);
+    if (local_n == 0) g.zero_();
+    g.mul_(static_cast<double>(local_n) / static_cast<double>(global_n));
+    grads.push_back(g);
+  }
+  dd.AllReduceSum(grads);
 }
 
 }  // namespace
@@ -102,6 +123,7 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.log_every = t.GetInt("log_every", o.log_every, 1, 1000000);
   o.val_recall = t.Get<bool>("val_recall", o.val_recall);
   o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
+  o.freeze_batchnorm = t.Get<bool>("freeze_batchnorm", o.freeze_batchnorm);
   t.Finish();
   o.localization = eval::LoadOracleOptions(n.Child("localization"));
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
@@ -109,10 +131,13 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   return o;
 }
 
-TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume, const std::string& resolved) {
+TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume, const std::string& resolved,
+                   const DistOptions& dist) {
   if (o.model.type == "hard") throw Error("train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then evaluate it");
   const auto t_start = Clock::now();
   MakeDirs(run_dir);
+  Distributed dd(dist);
+  const bool main_rank = dd.main();
   torch::set_num_threads(ResolveThreads(o.threads));
   torch::manual_seed(o.seed);
   const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
@@ -127,6 +152,12 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     for (const auto& r : reps) spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
   }
   if (o.model.type == "comp") models::LoadBranchCheckpoints(*model);  // the selector trains on top of them
+  if (dd.active()) {
+    std::vector<torch::Tensor> state = model->parameters();
+    for (const auto& b : model->buffers()) state.push_back(b);
+    dd.Broadcast(state);  // every rank starts from rank 0's weights
+  }
+  const std::vector<torch::Tensor> trainable = model->TrainableParameters();
   torch::optim::Adam optimizer(model->TrainableParameters(), torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   int first_epoch = 0;
   double best = -1;
@@ -146,6 +177,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     spdlog::info("train: resuming {} after epoch {}", run_dir, c.epoch);
   } else {
     if (FileExists(last_path)) throw Error(fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", run_dir));
+  }
+  if (!resume && main_rank) {
     WriteFileAtomic(run_dir + "/config.yaml", resolved);
     WriteFileAtomic(run_dir + "/metrics.csv", "epoch,lr,train_loss,val_loss,val_recall_0.1m,val_recall_0.5m,val_recall_1m,val_recall_1m_30deg,seconds\n");
   }
@@ -160,15 +193,19 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 rng(o.seed * 7919ULL + static_cast<uint64_t>(epoch));
     std::shuffle(order.begin(), order.end(), rng);
-    int steps = static_cast<int>((order.size() + o.batch_size - 1) / o.batch_size);
+    const size_t global_batch = static_cast<size_t>(o.batch_size) * dd.world();
+    int steps = static_cast<int>((order.size() + global_batch - 1) / global_batch);
     if (o.max_steps_per_epoch > 0) steps = std::min(steps, o.max_steps_per_epoch);
     const int64_t aug_seed = static_cast<int64_t>(o.seed * 1000ULL + static_cast<uint64_t>(epoch));
+    // Step s: the global batch order[s * G, (s + 1) * G), of which this rank takes its slice.
+    auto global_size = [&](int s) { return std::min(order.size(), (s + 1) * global_batch) - s * global_batch; };
     auto batch_at = [&](int s) {
-      std::vector<int> idx(order.begin() + static_cast<size_t>(s) * o.batch_size,
-                           order.begin() + std::min(order.size(), static_cast<size_t>(s + 1) * o.batch_size));
-      return train_ds.Get(idx, o.data_threads, aug_seed);
+      const size_t g0 = static_cast<size_t>(s) * global_batch, end = std::min(order.size(), g0 + global_batch);
+      const size_t a = std::min(end, g0 + static_cast<size_t>(dd.rank()) * o.batch_size), b = std::min(end, a + o.batch_size);
+      std::vector<int> idx(order.begin() + a, order.begin() + b);
+      return idx.empty() ? data::ChunkBatch{} : train_ds.Get(idx, o.data_threads, aug_seed);
     };
-    SetTrainMode(*model);
+    SetTrainMode(*model, o.freeze_batchnorm);
     const auto t_epoch = Clock::now();
     double loss_sum = 0;
     int64_t seen = 0;
@@ -176,16 +213,22 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     for (int s = 0; s < steps; ++s) {
       data::ChunkBatch b = next.get();
       if (s + 1 < steps) next = std::async(std::launch::async, batch_at, s + 1);
-      if (b.ref_img.size(0) < 2 && model->options().type == "comp") continue;  // BatchNorm1d needs 2
+      int64_t local_n = b.ref_img.defined() ? b.ref_img.size(0) : 0;
+      if (local_n < 2 && model->options().type == "comp") local_n = 0;  // BatchNorm1d needs 2
+      if (local_n == 0 && !dd.active()) continue;
       optimizer.zero_grad();
-      const auto out = model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask);
-      const auto loss = models::ComputeDepthLoss(out.depth, b.ref_depth, o.model.loss_shape_weight);
-      if (!std::isfinite(loss.total.item<double>())) throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
-      loss.total.backward();
+      models::DepthLoss loss;
+      if (local_n > 0) {
+        const auto out = model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask);
+        loss = models::ComputeDepthLoss(out.depth, b.ref_depth, o.model.loss_shape_weight);
+        if (!std::isfinite(loss.total.item<double>())) throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
+        loss.total.backward();
+        loss_sum += loss.total.item<double>() * local_n;
+        seen += local_n;
+      }
+      ReduceGradients(dd, trainable, local_n, static_cast<int64_t>(global_size(s)));
       optimizer.step();
-      loss_sum += loss.total.item<double>() * b.ref_img.size(0);
-      seen += b.ref_img.size(0);
-      if ((s + 1) % o.log_every == 0 || s + 1 == steps) {
+      if (main_rank && local_n > 0 && ((s + 1) % o.log_every == 0 || s + 1 == steps)) {
         const double sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
         const double ips = seen / std::max(sec, 1e-9);
         const double eta = (steps - s - 1) * o.batch_size / std::max(ips, 1e-9) + (o.epochs - epoch - 1) * steps * o.batch_size / std::max(ips, 1e-9);
@@ -194,13 +237,29 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       }
     }
     const double epoch_sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
+    const std::vector<double> tl = dd.AllReduceSum({loss_sum, static_cast<double>(seen)});
+    loss_sum = tl[0];
+    seen = static_cast<int64_t>(tl[1]);
     images += seen;
     train_seconds += epoch_sec;
     sum.last_train_loss = seen ? loss_sum / seen : 0;
-    // Validation: loss and localization recall with the predicted rays.
+    // Validation: loss and localization recall with the predicted rays (sharded over ranks).
     eval::OracleOptions lo = o.localization;
     lo.threads = o.threads;
-    const auto v = eval::EvaluateModel(*model, set, val_ds, lo, run_dir + "/cache/desdf", o.batch_size, o.data_threads);
+    const data::ChunkDataset val_shard = val_ds.Shard(dd.rank(), dd.world());
+    auto v = eval::EvaluateModel(*model, set, val_shard, lo, run_dir + "/cache/desdf", o.batch_size, o.data_threads);
+    if (dd.active()) {
+      auto& vm = v.observation.metrics;
+      const double n = vm.n;
+      const auto r = dd.AllReduceSum({n, n * v.loss, n * vm.recall_0_1m, n * vm.recall_0_5m, n * vm.recall_1m, n * vm.recall_1m_30deg});
+      const double total = std::max(r[0], 1.0);
+      vm.n = static_cast<int>(r[0]);
+      v.loss = r[1] / total;
+      vm.recall_0_1m = r[2] / total;
+      vm.recall_0_5m = r[3] / total;
+      vm.recall_1m = r[4] / total;
+      vm.recall_1m_30deg = r[5] / total;
+    }
     sum.last_val_loss = v.loss;
     const auto& m = v.observation.metrics;
     const double metric = o.val_recall ? m.recall_1m : -v.loss;
@@ -221,12 +280,15 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     c.epoch = epoch;
     c.best_metric = best;
     c.torch_rng = TorchRngState();
-    if (improved) models::SaveCheckpoint(best_path, c);
-    models::SaveCheckpoint(last_path, c);
-    AppendLine(run_dir + "/metrics.jsonl", j.dump());
-    AppendLine(run_dir + "/metrics.csv", fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch, lr, sum.last_train_loss, v.loss,
+    if (main_rank) {
+      if (improved) models::SaveCheckpoint(best_path, c);
+      models::SaveCheckpoint(last_path, c);
+      AppendLine(run_dir + "/metrics.jsonl", j.dump());
+      AppendLine(run_dir + "/metrics.csv", fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch, lr, sum.last_train_loss, v.loss,
                                                      m.recall_0_1m, m.recall_0_5m, m.recall_1m, m.recall_1m_30deg, epoch_sec));
-    spdlog::info("epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: {:.1f}/{:.1f}/{:.1f} %{}", epoch + 1, o.epochs,
+    }
+    dd.Barrier();  // checkpoints are on disk before any rank moves on
+    if (main_rank) spdlog::info("epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: {:.1f}/{:.1f}/{:.1f} %{}", epoch + 1, o.epochs,
                  sum.last_train_loss, v.loss, 100 * m.recall_0_1m, 100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
     ++sum.epochs_run;
   }

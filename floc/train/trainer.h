@@ -8,6 +8,7 @@
 #include "floc/data/torch_dataset.h"
 #include "floc/eval/oracle.h"
 #include "floc/models/observation_model.h"
+#include "floc/train/distributed.h"
 
 namespace floc {
 class ConfigNode;
@@ -35,6 +36,7 @@ struct TrainOptions {
   int max_train_samples = 0, max_val_samples = 0;  // 0: all
   bool val_recall = true;                // localization recall on val each epoch
   int max_steps_per_epoch = 0;           // 0: the whole epoch (tests cut epochs short)
+  bool freeze_batchnorm = false;         // BatchNorm layers keep their statistics (eval mode) while training
   eval::OracleOptions localization;      // DESDF, rays, likelihood for the recall
 };
 // Reads `dataset`, `images`, `model`, `optim`, `train` sections (see experiments/models/).
@@ -48,7 +50,15 @@ struct TrainSummary {
 
 // Trains into run_dir (created). With resume, continues from run_dir/last.pt: the data order,
 // augmentation and optimizer state make the result equal to an uninterrupted run.
+//
+// Data parallel (dist.world_size > 1, see distributed.h): train.batch_size is per rank; each
+// step takes one global batch of world x batch_size from the epoch's seeded order and rank r
+// its r-th slice, so the samples seen equal one process with the global batch. Gradients are
+// weighted by each rank's share of the global batch and summed (bucketed all-reduce), which
+// equals that process's gradient. BatchNorm uses per-rank batch statistics (as PyTorch DDP
+// without SyncBatchNorm; train.freeze_batchnorm keeps them fixed). Validation is sharded and
+// its metrics all-reduced; only rank 0 writes checkpoints and logs.
 TrainSummary Train(const TrainOptions& options, const std::string& run_dir, bool resume,
-                   const std::string& resolved_config_yaml);
+                   const std::string& resolved_config_yaml, const DistOptions& dist = {});
 
 }  // namespace floc::train
