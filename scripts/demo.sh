@@ -1,36 +1,51 @@
 #!/usr/bin/env bash
-# The main job end to end on the built-in default: writes the small built-in benchmark (two
-# floors with rooms, Gibson layout), computes each floor's DESDF, localizes ground-truth-depth
-# observations single-frame (histogram argmax and MCL) and tracks trajectories with the
-# histogram filter, prints the metrics tables and writes a probability-map PNG.
+# The method end to end on the tiny synthetic preset: generate floors with styled rooms and
+# navigation episodes, pre-train the room style encoder (cleaning, constraints, InfoMap
+# pseudo-labels), fine-tune the single-frame localizer from it (Ours_s) and from scratch
+# (F3Loc_s) with the same budget and seed, evaluate both, track one trajectory with each, and
+# print the tables and the figures' paths. Sizes are a smoke demo (minutes on 2 cores), not the
+# benchmark: scripts/reproduce.sh --preset bench gives the numbers of the README.
 # Usage: scripts/demo.sh [RUN_DIR]   (default runs/demo)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 run="${1:-$here/runs/demo}"
+cd "$here"
 "$here/scripts/setup.sh" --target floc
 floc="$here/build/floc/cli/floc"
-cfg="$here/experiments/oracle/default.yaml"
 mkdir -p "$run"
 start=$(date +%s)
+data="$run/data"
+[ -f "$data/dataset.yaml" ] || "$floc" synth dataset --config experiments/data/tiny.yaml --out "$data"
 
-"$floc" builtin-data --out "$run/data" --scenes 2 --chunks 100 --frames 400
-"$floc" info --dataset "$run/data/builtin_f"
-"$floc" eval-oracle --config "$cfg" --dataset "$run/data/builtin_f" --split test \
-  --cache "$run/cache" --out "$run/eval_oracle.json" --table "$run/eval_oracle.md" > /dev/null
-"$floc" eval-oracle --config "$cfg" --dataset "$run/data/builtin_f" --split test --method mcl \
-  --cache "$run/cache" --out "$run/eval_mcl.json" --table "$run/eval_mcl.md" > /dev/null
-"$floc" track-oracle --config "$cfg" --dataset "$run/data/builtin_t" --split test \
-  --cache "$run/cache" --out "$run/track_oracle.json" --table "$run/track_oracle.md" \
-  --figure "$run/prob_map.png" > /dev/null
+echo "== room style pre-training"
+[ -f "$run/pretrain/summary.json" ] || "$floc" pretrain --config experiments/pretrain/tiny_pretrain.yaml --out "$run/pretrain" \
+  --set "data.episodes=$data/episodes" --set "data.split_file=$data/synth_f/split.yaml" --set train.epochs=4
+
+budget=(--set "dataset.path=$data/synth_f" --set train.epochs=3 --set train.val_recall=false)
+for m in f3loc_s ours_s; do
+  cfg=experiments/models/mono_cpu.yaml
+  extra=()
+  [ "$m" = ours_s ] && cfg=experiments/models/ours_s_cpu.yaml && extra=(--set "model.trunk_init=$run/pretrain/encoder.pt")
+  echo "== fine-tune $m"
+  [ -f "$run/$m/summary.json" ] || "$floc" train --config "$cfg" --out "$run/$m" "${budget[@]}" "${extra[@]}"
+  "$floc" eval --config "$cfg" --checkpoint "$run/$m/best.pt" --split test --dataset "$data/synth_g" \
+    --out "$run/eval_$m.json" --table "$run/eval_$m.md" "${budget[@]}" "${extra[@]}" > /dev/null
+  "$floc" track --config "$cfg" --checkpoint "$run/$m/best.pt" --split test --dataset "$data/synth_t" --traj-len 50 \
+    --out "$run/track_$m.json" --table "$run/track_$m.md" --figure "$run/track_$m.png" "${budget[@]}" "${extra[@]}" > /dev/null
+done
 
 echo
-echo "Single-frame localization from ground-truth depths (builtin_f, test split, recall in %):"
-cat "$run/eval_oracle.md"
-tail -n 1 "$run/eval_mcl.md"
+echo "Room style pre-training (cluster purity and NMI against the hidden rooms, per epoch):"
+cut -d, -f1-6 "$run/pretrain/metrics.csv" | column -t -s,
 echo
-echo "Tracking with the histogram filter and ground-truth odometry (builtin_t, pieces of 100 frames, %):"
-cat "$run/track_oracle.md"
+echo "Single-frame localization on synth_g (test split, recall in %):"
+cat "$run/eval_f3loc_s.md"
+tail -n 1 "$run/eval_ours_s.md"
 echo
-echo "results:         $run/{eval_oracle,eval_mcl,track_oracle}.json"
-echo "probability map: $run/prob_map.png"
+echo "Tracking with the histogram filter on synth_t (pieces of 50 frames, %):"
+cat "$run/track_f3loc_s.md"
+tail -n 1 "$run/track_ours_s.md"
+echo
+echo "figures: $run/pretrain/purity.png (purity per epoch), $run/pretrain/cleaning.png (dropped / kept),"
+echo "         $run/track_f3loc_s.png and $run/track_ours_s.png (likelihood and posterior, F3Loc_s vs Ours_s)"
 echo "demo finished in $(( $(date +%s) - start )) s (after the build)"

@@ -147,17 +147,17 @@ track() {  # track NAME
   stage "track_$1" "$R/eval/track_$1.json" "$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
     --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${sets[@]}" "${TRACK_SET[@]}"
 }
-oracle() {  # oracle NAME SET_DIR [flags]: ground-truth-depth localization
-  local name="$1" dir="$2"
-  shift 2
-  stage "$name" "$R/eval/$name.json" "$floc" eval-oracle --config experiments/oracle/default.yaml --dataset "$dir" \
+oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
+  local name="$1" dir="$2" cfg="$3"
+  shift 3
+  stage "$name" "$R/eval/$name.json" "$floc" eval-oracle --config "$cfg" --dataset "$dir" \
     --split test --out "$R/eval/$name.json" "$@"
 }
 
 want() { [[ ",$only," == *",$1,"* ]]; }
 if want table1; then
-  oracle mcl_f "$SF" --method mcl
-  oracle mcl_g "$SG" --method mcl
+  oracle mcl_f "$SF" experiments/oracle/default.yaml --method mcl
+  oracle mcl_g "$SG" experiments/oracle/default.yaml --method mcl
   for m in f3loc_s ours_s f3loc_m ours_m f3loc_f ours_f simclr_s; do evaluate "$m" f; evaluate "$m" g; done
 fi
 if want table2; then
@@ -168,7 +168,12 @@ if want table2; then
   track ours_s
 fi
 if want table3; then
-  echo "[note] Table 3: eval-oracle and training do not read the S3D scene layout yet; its rows say so"
+  if [ -d "$SS" ]; then
+    oracle oracle_s3d "$SS" experiments/oracle/s3d.yaml
+    oracle mcl_s3d "$SS" experiments/oracle/s3d.yaml --method mcl
+  else
+    echo "[note] $SS does not exist: Table 3 rows say 'not run'"
+  fi
 fi
 if want table5; then
   for m in ours_s ours_s_clean_only ours_s_refine_only ours_s_neither; do evaluate "$m" g; done

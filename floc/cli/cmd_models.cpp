@@ -94,8 +94,10 @@ Runner AddTrain(CLI::App& app) {
     const train::DistOptions d = ResolveDist(*dist);
     const auto s = train::Train(o, a->out, *resume, ResolvedYaml(*a), d);
     if (d.rank != 0) return 0;  // rank 0 reports and writes
-    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); best val recall@1m {:.1f} % at epoch {} -> {}/best.pt", s.epochs_run,
-                 s.seconds, s.train_images_per_second, 100 * s.best_val_recall_1m, s.best_epoch + 1, a->out);
+    const std::string best = o.val_recall ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_val_recall_1m)
+                                          : fmt::format("best val loss {:.4f}", -s.best_val_recall_1m);
+    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} -> {}/best.pt", s.epochs_run, s.seconds,
+                 s.train_images_per_second, best, s.best_epoch + 1, a->out);
     nlohmann::json j = {{"epochs_run", s.epochs_run}, {"best_epoch", s.best_epoch}, {"best_val_recall_1m", s.best_val_recall_1m},
                         {"last_train_loss", s.last_train_loss}, {"last_val_loss", s.last_val_loss}, {"seconds", s.seconds},
                         {"train_images_per_second", s.train_images_per_second}};

@@ -61,9 +61,11 @@ Runner AddEvalOracleCommand(CLI::App& app) {
   AddCommon(app, a.get());
   return [a]() {
     const eval::OracleOptions o = ResolveOptions(*a);
-    const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
-    const auto r = eval::EvaluateOracleObservation(set, a->split, o, cache);
+    // A Structured3D-layout set (poses_map.txt) is localized frame by frame.
+    const bool s3d = DirExists(a->dataset) && eval::IsS3dSet(a->dataset);
+    const auto r = s3d ? eval::EvaluateOracleS3d(a->dataset, a->split, o, cache)
+                       : eval::EvaluateOracleObservation(data::GibsonSet::Open(a->dataset, o.layout, o.source_frames), a->split, o, cache);
     nlohmann::json j = eval::RecallJson(r.metrics);
     j["method"] = "oracle-" + o.method;
     j["dataset"] = a->dataset;

@@ -7,6 +7,7 @@
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
+#include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/core/progress.h"
 #include "floc/eval/figures.h"
@@ -96,6 +97,77 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   }
   n.Finish();
   return o;
+}
+
+bool IsS3dSet(const std::string& dir) {
+  if (!FileExists(dir + "/split.yaml")) return false;
+  const data::Split split = data::LoadSplit(dir + "/split.yaml");
+  for (const auto* v : {&split.train, &split.val, &split.test}) {
+    if (!v->empty()) return FileExists(dir + "/" + v->front() + "/poses_map.txt");
+  }
+  return false;
+}
+
+ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& split_name, const OracleOptions& o,
+                                    const std::string& cache_dir) {
+  if (o.depth_source != "file") throw Error(fmt::format("{}: Structured3D sets are evaluated from depth{}.txt (depth_source: file)", dir, o.depth_columns));
+  const data::Split split = data::LoadSplit(dir + "/split.yaml");
+  std::vector<std::string> scenes = split.Get(split_name);
+  if (scenes.empty()) throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", dir, split_name));
+  if (o.max_scenes > 0 && static_cast<int>(scenes.size()) > o.max_scenes) scenes.resize(o.max_scenes);
+  geometry::RayOptions rays_opt = o.rays;
+  rays_opt.f_w = data::LoadCameraInfo(dir).f_w;
+  filters::LikelihoodOptions lo = o.likelihood;
+  lo.threads = o.threads;
+  ObservationResult result;
+  std::vector<double> pos_err, yaw_err;
+  double like_ms = 0;
+  int like_n = 0;
+  filters::LikelihoodVolume vol;
+  for (const auto& scene : scenes) {
+    SceneContext ctx;
+    ctx.floorplan = geometry::Floorplan::LoadPng(dir + "/" + scene + "/map.png", o.resolution_m_per_px);
+    geometry::DesdfOptions dopt = o.desdf;
+    dopt.threads = o.threads;
+    ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, dopt, cache_dir + "/" + scene);
+    const data::S3dScene s3 = data::LoadS3dScene(dir + "/" + scene, o.depth_columns);
+    const auto& d = ctx.desdf;
+    std::vector<uint8_t> free_cells;
+    if (o.method == "mcl") free_cells = FreeCells(ctx);
+    Progress progress(fmt::format("eval-oracle {}", scene), static_cast<int64_t>(s3.frames.size()));
+    for (size_t k = 0; k < s3.frames.size(); ++k) {
+      const auto rays = geometry::RaysFromColumnDepths(s3.depths[k].data(), static_cast<int>(s3.depths[k].size()), rays_opt);
+      const auto t0 = Clock::now();
+      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(), static_cast<int>(rays.size()), lo, &vol);
+      like_ms += Ms(t0, Clock::now());
+      ++like_n;
+      filters::CellPose pred;
+      if (o.method == "histogram") {
+        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols, d.orientations);
+      } else {
+        filters::MclOptions mo = o.mcl;
+        mo.seed = o.mcl.seed + static_cast<uint64_t>(k);
+        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mo);
+        mcl.Update(vol);
+        pred = mcl.Estimate();
+        result.mcl_reinitializations += mcl.reinitializations();
+      }
+      const auto& f = s3.frames[k];
+      filters::CellPose truth;
+      truth.x_cell = d.ColToCellX(f.x_px);
+      truth.y_cell = d.RowToCellY(f.y_px);
+      truth.yaw_rad = f.yaw_rad;
+      FrameRecord rec{scene, static_cast<int>(k), CellErrorM(d, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      pos_err.push_back(rec.error_m);
+      yaw_err.push_back(rec.yaw_error_deg);
+      result.frames.push_back(rec);
+      progress.Tick();
+    }
+    progress.Done();
+  }
+  result.metrics = ComputeRecall(pos_err, yaw_err);
+  result.likelihood_ms_per_frame = like_n ? like_ms / like_n : 0;
+  return result;
 }
 
 ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,

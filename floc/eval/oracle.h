@@ -78,6 +78,13 @@ using RayProvider = std::function<std::vector<float>(const data::SceneData& scen
 // cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}).
 ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
                                             const OracleOptions& options, const std::string& cache_dir);
+// The same single-frame evaluation on a Structured3D-layout set (<set>/<scene>/poses_map.txt in
+// map pixels, depth<N>.txt, map.png at options.resolution_m_per_px, Structured3D: 0.02): every
+// frame is localized on its own (MCL: one update of the particle set).
+ObservationResult EvaluateOracleS3d(const std::string& set_dir, const std::string& split, const OracleOptions& options,
+                                    const std::string& cache_dir);
+// True when a set folder is in the Structured3D layout (its first scene has poses_map.txt).
+bool IsS3dSet(const std::string& set_dir);
 TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
                                       const OracleOptions& options, const std::string& cache_dir,
                                       const FigureRequest& figure = {});

@@ -45,7 +45,11 @@ std::vector<float> RaysFromColumnDepths(const float* d, int width, const RayOpti
   const double mean = (o.num_rays - 1) / 2.0;
   for (int i = 0; i < o.num_rays; ++i) {
     const double a = (i - mean) * o.ray_step_deg / 180.0 * M_PI;
-    const double w = std::tan(a) * width * o.f_w + (width - 1) / 2.0;
+    double w = std::tan(a) * width * o.f_w + (width - 1) / 2.0;
+    // The edge columns cover half a column beyond their centres, up to the image border: a ray
+    // at the border (S3D's 9 rays over an 80 deg FOV end exactly there) takes the edge column.
+    if (w >= -0.5 - 1e-9 && w < 0.0) w = 0.0;
+    if (w > width - 1 && w <= width - 0.5 + 1e-9) w = width - 1;
     if (!(w >= 0.0 && w <= width - 1)) {
       throw Error(fmt::format(
           "rays: the ray at {:.1f} deg falls at column {:.2f}, outside 0..{} of the image "

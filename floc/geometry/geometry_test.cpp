@@ -121,3 +121,18 @@ TEST_CASE("floorplan: checksum changes with one pixel", "[geometry]") {
   CHECK(a.Checksum() != b.Checksum());
   CHECK(a.Checksum() == Box(30, 30, 0.01).Checksum());
 }
+
+TEST_CASE("rays at the image border take the edge column; beyond it they are refused") {
+  // Structured3D: 9 rays 10 deg apart over an 80 deg FOV end exactly at the border.
+  RayOptions o;
+  o.num_rays = 9;
+  o.f_w = 1.0 / (2.0 * std::tan(40.0 * M_PI / 180.0));
+  std::vector<float> d(40);
+  for (int i = 0; i < 40; ++i) d[i] = 1.0f + 0.1f * i;
+  const auto rays = RaysFromColumnDepths(d.data(), 40, o);
+  REQUIRE(rays.size() == 9);
+  CHECK(rays[0] == Approx(d[0] / std::cos(40.0 * M_PI / 180.0)));
+  CHECK(rays[8] == Approx(d[39] / std::cos(40.0 * M_PI / 180.0)));
+  o.num_rays = 11;  // 50 deg: a whole column outside
+  CHECK_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o), Contains("outside 0..39"));
+}
