@@ -205,3 +205,43 @@ TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good on
   CHECK(FileExists(dir + "/set/layout/rgb/00002-3.png"));
   CHECK(Run("eval-oracle --dataset " + dir + "/set --cache " + dir + "/cache").exit_code == 0);
 }
+
+TEST_CASE("reproduce.sh: a data path that does not exist, an unknown preset or table fail at once", "[cli]") {
+  const std::string runs = floc::testing::TempDir("cli_repro");
+  auto run = [&](const std::string& args) {
+    const std::string cmd = std::string("bash ") + FLOC_SOURCE_DIR + "/scripts/reproduce.sh " + args + " --runs " + runs + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    std::string out;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
+    const int status = pclose(p);
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
+  };
+  Result r = run("--preset tiny --data /nonexistent/gibson");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("data folder '/nonexistent/gibson' does not exist"));
+  r = run("--preset huge");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("unknown preset 'huge'"));
+  r = run("--preset tiny --only table4");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("unknown table 'table4'"));
+  CHECK(floc::testing::CountEntries(runs) == 0);  // nothing written
+}
+
+TEST_CASE("pretrain: bad configs and bad metadata fail with one clear line", "[cli]") {
+  const std::string dir = floc::testing::TempDir("cli_pretrain");
+  WriteFileAtomic(dir + "/captures.csv", "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n"
+                                         "a.png,s0,0,easy,start,0,0,0,0,0\n");
+  WriteFileAtomic(dir + "/cfg.yaml", "data: {episodes: " + dir + "}\n");
+  Result r = Run("pretrain --config " + dir + "/cfg.yaml --out " + dir + "/run");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("captures.csv:2") && Contains("a.png does not exist"));
+  WriteFileAtomic(dir + "/cfg.yaml", "data: {episodes: " + dir + "}\ntrain: {epochs: 0}\n");
+  r = Run("pretrain --config " + dir + "/cfg.yaml --out " + dir + "/run");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("train.epochs"));
+  CHECK_FALSE(FileExists(dir + "/run/encoder.pt"));
+}
