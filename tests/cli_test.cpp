@@ -22,8 +22,8 @@ struct Result {
   std::string output;  // stdout (and stderr when merged)
 };
 
-Result Run(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(FLOC_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+// Runs a shell command line, capturing its stdout.
+Result RunShell(const std::string& cmd) {
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
@@ -32,6 +32,10 @@ Result Run(const std::string& args, bool merge_stderr = true) {
   while ((n = fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
+}
+
+Result Run(const std::string& args, bool merge_stderr = true) {
+  return RunShell(std::string(FLOC_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 // A fresh small builtin dataset; returns the chunked set folder.
@@ -209,15 +213,7 @@ TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good on
 TEST_CASE("reproduce.sh: a data path that does not exist, an unknown preset or table fail at once", "[cli]") {
   const std::string runs = floc::testing::TempDir("cli_repro");
   auto run = [&](const std::string& args) {
-    const std::string cmd = std::string("bash ") + FLOC_SOURCE_DIR + "/scripts/reproduce.sh " + args + " --runs " + runs + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string out;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
-    const int status = pclose(p);
-    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
+    return RunShell(std::string("bash ") + FLOC_SOURCE_DIR + "/scripts/reproduce.sh " + args + " --runs " + runs + " 2>&1");
   };
   Result r = run("--preset tiny --data /nonexistent/gibson");
   CHECK(r.exit_code == 2);
