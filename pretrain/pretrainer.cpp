@@ -384,17 +384,6 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
     *graph = RefinedKnn(f, meta, k);
     return InfoMapClusters(*graph, o.clustering);
   };
-  auto reduce_grads = [&](int64_t local_n, int64_t global_n) {
-    if (!dd.active()) return;
-    std::vector<torch::Tensor> grads;
-    for (const auto& p : params) {
-      torch::Tensor& g = const_cast<torch::Tensor&>(p).mutable_grad();
-      if (!g.defined()) g = torch::zeros_like(p);
-      g.mul_(static_cast<double>(local_n) / static_cast<double>(global_n));
-      grads.push_back(g);
-    }
-    dd.AllReduceSum(grads);
-  };
   std::vector<double> purity_log, nmi_log;
   const std::string header = "epoch,clusters,outliers,purity,nmi,lambda,loss,loss_contrast,loss_pred,style_acc_train,style_acc_heldout,seconds";
   for (int epoch = 0; epoch <= o.epochs; ++epoch) {
@@ -512,7 +501,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
         }
         loss = lc + o.gamma * lp;
         loss.backward();
-        reduce_grads(ln, gn);
+        dd.ReduceGradients(params, ln, gn);
         opt.step();
         if (dd.active()) {
           UpdateMemory(memory, dd.AllGatherRows(fb.detach()), torch::tensor(std::vector<int64_t>(labels.begin(), labels.end())),
@@ -528,7 +517,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
         const torch::Tensor z2 = proj->forward(enc->forward(Augment(u8, o, rng).narrow(0, a, ln)));
         loss = NtXentLoss(z1, z2, o.tau);
         loss.backward();
-        reduce_grads(ln, gn);
+        dd.ReduceGradients(params, ln, gn);
         opt.step();
       }
       const double lv = loss.item<double>();

@@ -160,6 +160,19 @@ std::vector<double> Distributed::AllReduceSum(const std::vector<double>& values)
   return std::vector<double>(t.data_ptr<double>(), t.data_ptr<double>() + t.numel());
 }
 
+void Distributed::ReduceGradients(const std::vector<torch::Tensor>& params, int64_t local_n, int64_t global_n) {
+  if (!active()) return;
+  std::vector<torch::Tensor> grads;
+  for (const auto& p : params) {
+    torch::Tensor& g = const_cast<torch::Tensor&>(p).mutable_grad();
+    if (!g.defined()) g = torch::zeros_like(p);
+    if (local_n == 0) g.zero_();
+    g.mul_(static_cast<double>(local_n) / static_cast<double>(global_n));
+    grads.push_back(g);
+  }
+  AllReduceSum(grads);
+}
+
 torch::Tensor Distributed::AllGatherRows(const torch::Tensor& rows) {
   if (!active()) return rows;
   try {

@@ -43,6 +43,10 @@ class Distributed {
   // Sums the tensors over ranks in place, in flat buckets of at most bucket_bytes.
   void AllReduceSum(const std::vector<torch::Tensor>& tensors, size_t bucket_bytes = 25u << 20);
   std::vector<double> AllReduceSum(const std::vector<double>& values);
+  // One data-parallel step's gradients: each rank's gradient of its slice's mean loss, weighted
+  // by its share local_n / global_n of the global batch, summed over the ranks (undefined
+  // gradients become zeros so that every rank sends the same tensors). No-op on one process.
+  void ReduceGradients(const std::vector<torch::Tensor>& params, int64_t local_n, int64_t global_n);
   // Concatenates every rank's rows (dim 0; sizes may differ) in rank order.
   torch::Tensor AllGatherRows(const torch::Tensor& rows);
   void Barrier();

@@ -75,21 +75,6 @@ void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm) {
   }
 }
 
-// What every rank contributes to one step: the gradient of its slice's mean loss, weighted by
-// its share of the global batch, summed over ranks (one process: weight 1, nothing to sum).
-void ReduceGradients(Distributed& dd, const std::vector<torch::Tensor>& params, int64_t local_n, int64_t global_n) {
-  if (!dd.active()) return;
-  std::vector<torch::Tensor> grads;
-  for (const auto& p : params) {
-    torch::Tensor& g = const_cast<torch::Tensor&>(p).mutable_grad();
-    if (!g.defined()) g = torch::zeros_like(p);
-    if (local_n == 0) g.zero_();
-    g.mul_(static_cast<double>(local_n) / static_cast<double>(global_n));
-    grads.push_back(g);
-  }
-  dd.AllReduceSum(grads);
-}
-
 }  // namespace
 
 TrainOptions LoadTrainOptions(const ConfigNode& n) {
@@ -226,7 +211,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
         loss_sum += loss.total.item<double>() * local_n;
         seen += local_n;
       }
-      ReduceGradients(dd, trainable, local_n, static_cast<int64_t>(global_size(s)));
+      dd.ReduceGradients(trainable, local_n, static_cast<int64_t>(global_size(s)));
       optimizer.step();
       if (main_rank && local_n > 0 && ((s + 1) % o.log_every == 0 || s + 1 == steps)) {
         const double sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
