@@ -17,6 +17,7 @@ table1:
     - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP pre-training)"}
     - {method: 3DP_f, paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, note: "not implemented (3DP pre-training)"}
     - {method: SimCLR_s, paper: {}, result: "eval/simclr_s_{set}.json"}
+    - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s_{set}.json"}
     - {method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
     - {method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m_{set}.json"}
     - {method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f_{set}.json"}
@@ -62,5 +63,6 @@ table6:
     - {method: Ego2-Map, paper: {g: [5.7, 30.6, 36.9, 35.2]}, note: "not implemented (Ego2-Map)"}
     - {method: ECL, paper: {g: [7.1, 34.8, 40.5, 38.7]}, note: "not implemented (ECL)"}
     - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
-    - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP)"}
+    - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; see the image-depth alignment row)"}
+    - {method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s_{set}.json"}
     - {method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}

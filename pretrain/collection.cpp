@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -71,6 +72,25 @@ int ParseInt(const std::string& s, const std::string& where) {
   return v;
 }
 
+double ParseFinite(const std::string& s, const std::string& where) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(v)) throw Error(fmt::format("{}: '{}' is not a finite number", where, s));
+  return v;
+}
+
+int OptionalColumn(const CsvRows& csv, const std::string& name) {
+  for (size_t i = 0; i < csv.header.size(); ++i) {
+    if (csv.header[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 }  // namespace
 
 Difficulty ParseDifficulty(const std::string& s, const std::string& where) {
@@ -85,6 +105,9 @@ Collection ReadCollection(const CollectionOptions& o) {
   const CsvRows csv = ReadCsv(path);
   const int c_img = Column(csv, "image", path), c_scene = Column(csv, "scene", path), c_ep = Column(csv, "episode", path),
             c_diff = Column(csv, "difficulty", path), c_pos = Column(csv, "position_id", path);
+  const int c_x = OptionalColumn(csv, "x"), c_y = OptionalColumn(csv, "y"), c_yaw = OptionalColumn(csv, "yaw");
+  const int pose_columns = (c_x >= 0) + (c_y >= 0) + (c_yaw >= 0);
+  if (pose_columns != 0 && pose_columns != 3) throw Error(fmt::format("{}: header has some of x, y, yaw but not all three", path));
   std::set<std::string> allowed;
   if (!o.split_file.empty()) {
     const data::Split split = data::LoadSplit(o.split_file);
@@ -121,6 +144,9 @@ Collection ReadCollection(const CollectionOptions& o) {
     if (o.max_images > 0 && static_cast<int>(c.size()) >= o.max_images) break;
     c.images.push_back(f[c_img]);
     c.meta.push_back(m);
+    if (pose_columns == 3) {
+      c.poses.push_back({ParseFinite(f[c_x], where + " (x)"), ParseFinite(f[c_y], where + " (y)"), ParseFinite(f[c_yaw], where + " (yaw)")});
+    }
   }
   if (c.images.empty()) throw Error(fmt::format("{}: no images{}", path, skipped ? " of training scenes" : ""));
   if (skipped) spdlog::info("pretrain: {} captures of non-training scenes skipped ({})", skipped, o.split_file);
@@ -141,6 +167,7 @@ Collection Subset(const Collection& c, const std::vector<bool>& keep) {
     m.position = pos.emplace(m.position, static_cast<int>(pos.size())).first->second;
     out.images.push_back(c.images[i]);
     out.meta.push_back(m);
+    if (!c.poses.empty()) out.poses.push_back(c.poses[i]);
   }
   out.episodes = static_cast<int>(ep.size());
   out.positions = static_cast<int>(pos.size());

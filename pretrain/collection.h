@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "floc/geometry/pose.h"
+
 namespace floc::pretrain {
 
 enum class Difficulty : int8_t { kEasy = 0, kMedium = 1, kHard = 2 };
@@ -25,6 +27,9 @@ struct Collection {
   std::string dir;                       // the episodes folder
   std::vector<std::string> images;       // paths relative to dir
   std::vector<ImageMeta> meta;
+  // World-frame capture poses from the optional x, y, yaw columns (all three or none); empty
+  // when captures.csv has none. Only the cross-modal pre-training (depth_align) reads them.
+  std::vector<geometry::Pose2> poses;
   std::vector<std::string> scene_names;
   int episodes = 0, positions = 0;
   size_t size() const { return images.size(); }

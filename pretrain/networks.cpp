@@ -81,4 +81,32 @@ torch::Tensor NtXentLoss(const torch::Tensor& z1, const torch::Tensor& z2, doubl
   return torch::nn::functional::cross_entropy(sim, target);
 }
 
+torch::Tensor AlignInfoNceLoss(const torch::Tensor& a, const torch::Tensor& b, double tau) {
+  const auto norm = torch::nn::functional::NormalizeFuncOptions().dim(1).eps(1e-8);
+  const torch::Tensor logits =
+      torch::matmul(torch::nn::functional::normalize(a, norm), torch::nn::functional::normalize(b, norm).t()) / tau;
+  const torch::Tensor target = torch::arange(a.size(0), torch::kLong);
+  return 0.5 * (torch::nn::functional::cross_entropy(logits, target) + torch::nn::functional::cross_entropy(logits.t(), target));
+}
+
+torch::Tensor ResampleColumns(const torch::Tensor& depth, const torch::Tensor& theta) {
+  const int64_t b = depth.size(0), c = depth.size(1);
+  const torch::Tensor x_out = (2 * torch::arange(c, torch::kFloat) + 1) / c - 1;
+  const torch::Tensor x_in = theta.select(1, 0).select(1, 0).unsqueeze(1) * x_out.unsqueeze(0) +
+                             theta.select(1, 0).select(1, 2).unsqueeze(1);  // [B, C]
+  const torch::Tensor grid = torch::stack({x_in, torch::zeros_like(x_in)}, 2).unsqueeze(1);  // [B, 1, C, 2]
+  namespace F = torch::nn::functional;
+  return F::grid_sample(depth.view({b, 1, 1, c}), grid,
+                        F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(false))
+      .view({b, c});
+}
+
+DepthNetImpl::DepthNetImpl(int columns, int hidden, int out) {
+  net = register_module("net", torch::nn::Sequential(torch::nn::Linear(columns, hidden), torch::nn::ReLU(),
+                                                      torch::nn::Linear(hidden, hidden), torch::nn::ReLU(),
+                                                      torch::nn::Linear(hidden, out)));
+}
+
+torch::Tensor DepthNetImpl::forward(const torch::Tensor& log_depth) { return net->forward(log_depth); }
+
 }  // namespace floc::pretrain

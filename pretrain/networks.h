@@ -2,7 +2,8 @@
 // The trainable parts of the pre-training: the room style encoder F_theta (ResNet trunk, global
 // average pool, L2 norm), the style network E_s ("same room?" from two embeddings), the
 // cluster-level contrastive loss against a centroid memory (paper eq. 4), the balanced pair
-// sampling for E_s (eq. 5), and NT-Xent for the SimCLR alternative.
+// sampling for E_s (eq. 5), NT-Xent for the SimCLR alternative, and the image-depth alignment
+// loss of the cross-modal (3DP-style) alternative.
 #include <torch/torch.h>
 
 #include <random>
@@ -50,5 +51,26 @@ PairSample SampleBalancedPairs(const std::vector<int>& labels, int max_pairs, st
 
 // SimCLR's NT-Xent over two views z1, z2 [B,d] (normalized inside), temperature tau.
 torch::Tensor NtXentLoss(const torch::Tensor& z1, const torch::Tensor& z2, double tau);
+
+// Cross-modal InfoNCE between paired embeddings a[i] (images) and b[i] (their depth profiles),
+// both [B,d] (normalized inside): the mean of the image->depth and depth->image cross-entropies
+// of the logits a b^T / tau with the diagonal as targets.
+torch::Tensor AlignInfoNceLoss(const torch::Tensor& a, const torch::Tensor& b, double tau);
+
+// Per-image column profiles [B,C] (e.g. planar depths) under each image's crop / flip affine
+// theta [B,2,3] (output -> input, normalized coordinates, align_corners = false, as
+// affine_grid uses it): row b, column j reads the input at x = theta[b,0,0] x_j + theta[b,0,2],
+// linearly interpolated, clamped at the borders. Planar depth belongs to the image column, so
+// cropping the image only moves it.
+torch::Tensor ResampleColumns(const torch::Tensor& columns, const torch::Tensor& theta);
+
+// The depth branch of the alignment: log planar depths [B,C] -> [B,out] (three linear layers).
+class DepthNetImpl : public torch::nn::Module {
+ public:
+  DepthNetImpl(int columns, int hidden, int out);
+  torch::Tensor forward(const torch::Tensor& log_depth);
+  torch::nn::Sequential net{nullptr};
+};
+TORCH_MODULE(DepthNet);
 
 }  // namespace floc::pretrain

@@ -239,9 +239,20 @@ TEST_CASE("collection: ids, training scenes only, and clear errors for bad metad
   CHECK(all.meta[0].position != all.meta[1].position);
   CHECK(all.meta[2].episode != all.meta[0].episode);  // episode 0 of another scene
   CHECK(all.meta[2].position != all.meta[0].position);
+  REQUIRE(all.poses.size() == 3);  // x, y, yaw: the capture poses (for depth_align)
   o.split_file = dir + "/split.yaml";
-  CHECK(ReadCollection(o).size() == 2);
+  const Collection train = ReadCollection(o);
+  CHECK(train.size() == 2);
+  CHECK(train.poses.size() == 2);
+  CHECK(Subset(all, {false, true, true}).poses.size() == 2);
   o.split_file.clear();
+  // Poses are optional, but all three columns or none; present ones must be numbers.
+  WriteFileAtomic(dir + "/captures.csv", "image,scene,episode,difficulty,position_id\na.png,s0,0,hard,0\n");
+  CHECK(ReadCollection(o).poses.empty());
+  WriteFileAtomic(dir + "/captures.csv", "image,scene,episode,difficulty,position_id,x,y\na.png,s0,0,hard,0,1,2\n");
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("x, y, yaw"));
+  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,nan,0\n");
+  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:2 (y)") && Contains("not a finite number"));
 
   WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,1,tricky,start,1,0,0,0,0\n");
   CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:3") && Contains("unknown difficulty 'tricky'"));

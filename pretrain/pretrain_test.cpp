@@ -11,6 +11,8 @@
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #undef CHECK
@@ -70,6 +72,44 @@ TEST_CASE("NT-Xent equals a hand computation") {
   };
   const double l0 = nll({0, 1, 1}, 1), l1 = nll({0, 0, 0}, 2), l2 = nll({1, 0, 1}, 0), l3 = nll({1, 0, 1}, 1);
   CHECK(NtXentLoss(z1, z2, tau).item<double>() == Approx((l0 + l1 + l2 + l3) / 4).epsilon(1e-6));
+}
+
+TEST_CASE("image-depth InfoNCE equals a hand computation") {
+  const torch::Tensor a = torch::tensor({{2.0f, 0.0f}, {0.0f, 1.0f}});  // normalized: e1, e2
+  const torch::Tensor b = torch::tensor({{1.0f, 1.0f}, {0.0f, 3.0f}});  // normalized: (1,1)/sqrt2, e2
+  const double tau = 0.5, r = 1 / std::sqrt(2.0);
+  // logits = a b^T / tau = [[r, 0], [r, 1]] / tau; targets the diagonal.
+  auto nll = [](std::vector<double> z, int y) {
+    double s = 0;
+    for (double v : z) s += std::exp(v);
+    return -(z[y] - std::log(s));
+  };
+  const double rows = (nll({r / tau, 0}, 0) + nll({r / tau, 1 / tau}, 1)) / 2;
+  const double cols = (nll({r / tau, r / tau}, 0) + nll({0, 1 / tau}, 1)) / 2;
+  CHECK(AlignInfoNceLoss(a, b, tau).item<double>() == Approx((rows + cols) / 2).epsilon(1e-6));
+}
+
+TEST_CASE("column profiles follow the crop and flip of their images (fast = plain)") {
+  const int64_t B = 5, C = 9;
+  torch::manual_seed(4);
+  const torch::Tensor d = torch::rand({B, C}) + 0.5;
+  std::vector<float> th = {1, 0, 0, 0, 1, 0,  -1, 0, 0, 0, 1, 0,  0.6f, 0, 0.3f, 0, 0.6f, -0.1f,
+                           -0.7f, 0, -0.2f, 0, 0.7f, 0,  0.5f, 0, 0.9f, 0, 0.5f, 0};
+  const torch::Tensor theta = torch::from_blob(th.data(), {B, 2, 3}).clone();
+  const torch::Tensor fast = ResampleColumns(d, theta);
+  CHECK(torch::allclose(fast[0], d[0]));           // identity
+  CHECK(torch::allclose(fast[1], d[1].flip({0})));  // flip reverses the columns
+  for (int64_t b = 0; b < B; ++b) {
+    for (int64_t j = 0; j < C; ++j) {
+      // Plain: input x in [-1, 1] -> continuous column u = ((x + 1) C - 1) / 2, clamped, linear.
+      const double x = th[6 * b] * ((2.0 * j + 1) / C - 1) + th[6 * b + 2];
+      const double u = std::clamp(((x + 1) * C - 1) / 2, 0.0, static_cast<double>(C - 1));
+      const int64_t i0 = static_cast<int64_t>(std::floor(u)), i1 = std::min<int64_t>(i0 + 1, C - 1);
+      const double w = u - i0, want = (1 - w) * d[b][i0].item<double>() + w * d[b][i1].item<double>();
+      INFO("b " << b << " j " << j);
+      CHECK(fast[b][j].item<double>() == Approx(want).margin(1e-5));
+    }
+  }
 }
 
 TEST_CASE("gradients of L_C + gamma L_pred reach the encoder") {
@@ -143,6 +183,32 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
   CHECK(lines == 2);
   for (const char* f : {"encoder.pt", "style_net.pt", "metrics.csv", "summary.json", "config.yaml"}) CHECK(FileExists(run + "/" + f));
   CHECK(models::ReadTensorDict(run + "/encoder.pt").count("layer4.1.bn2.running_var") == 1);
+
+  // The cross-modal alternative: images aligned with the depths cast on the maps at their poses.
+  const std::string dcfg = testing::TempDir("pretrain_cfg") + "/tiny-depth.yaml";
+  const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root + "/synth_f/split.yaml}\n"
+                             "images: {width: 32, height: 32, min_crop_scale: 0.8}\nencoder: {trunk: {depth: 18}}\n"
+                             "clustering: {min_cluster_size: 2}\n"
+                             "train: {epochs: 1, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n";
+  WriteFileAtomic(dcfg, common + "method: depth_align\ncleaning: {enabled: false}\nloss: {tau: 0.1}\n"
+                                 "depth: {maps: " + root + "/synth_f, columns: 16}\n");
+  const std::string drun = testing::TempDir("pretrain_depth_run");
+  const auto ds = Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, "");
+  CHECK(ds.epochs == 1);
+  const auto dj = nlohmann::json::parse(ReadFile(drun + "/metrics.jsonl"));
+  CHECK(dj["align_top1"].get<double>() >= 0.0);
+  CHECK(dj["align_top1"].get<double>() <= 1.0);
+  CHECK(std::isfinite(dj["loss"].get<double>()));
+  CHECK(models::ReadTensorDict(drun + "/encoder.pt").count("conv1.weight") == 1);
+  CHECK(nlohmann::json::parse(ReadFile(drun + "/summary.json"))["method"] == "depth_align");
+  // depth: belongs to depth_align only; its maps must exist and hold every scene.
+  WriteFileAtomic(dcfg, common + "depth: {maps: " + root + "/synth_f}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), Contains("depth") && Contains("depth_align"));
+  WriteFileAtomic(dcfg, common + "method: depth_align\ndepth: {maps: " + root + "/nowhere}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), Contains("maps") && Contains("does not exist"));
+  const std::string empty_maps = testing::TempDir("pretrain_no_maps");
+  WriteFileAtomic(dcfg, common + "method: depth_align\ncleaning: {enabled: false}\ndepth: {maps: " + empty_maps + "}\n");
+  CHECK_THROWS_WITH(Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, ""), Contains("map.png"));
 
   // Unknown keys and bad values are refused with the key named.
   WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lamda: 0.5}\n");

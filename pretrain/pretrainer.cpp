@@ -17,6 +17,9 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/progress.h"
+#include "floc/data/dataset.h"
+#include "floc/geometry/camera.h"
+#include "floc/geometry/floorplan.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/state_dict.h"
 #include "floc/train/distributed.h"
@@ -70,7 +73,9 @@ torch::Tensor Normalize(const torch::Tensor& u8) {
 
 // Batched augmentation (one affine_grid + grid_sample for the batch): random resized crop
 // (square, scale in [min_scale, 1]), horizontal flip, brightness / contrast jitter.
-torch::Tensor Augment(const torch::Tensor& u8, const PretrainOptions& o, std::mt19937_64& rng) {
+// theta_out (optional): the [B,2,3] affine of each sample (output -> input, normalized coords).
+torch::Tensor Augment(const torch::Tensor& u8, const PretrainOptions& o, std::mt19937_64& rng,
+                      torch::Tensor* theta_out = nullptr) {
   const int64_t b = u8.size(0);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   std::vector<float> theta(b * 6), bright(b), contrast(b);
@@ -85,6 +90,7 @@ torch::Tensor Augment(const torch::Tensor& u8, const PretrainOptions& o, std::mt
   }
   torch::Tensor x = u8.to(torch::kFloat) / 255.0f;
   const torch::Tensor th = torch::from_blob(theta.data(), {b, 2, 3}).clone();
+  if (theta_out) *theta_out = th;
   namespace F = torch::nn::functional;
   const torch::Tensor grid = F::affine_grid(th, {b, 3, x.size(2), x.size(3)}, false);
   x = F::grid_sample(x, grid, F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kReflection).align_corners(false));
@@ -98,6 +104,37 @@ torch::Tensor Augment(const torch::Tensor& u8, const PretrainOptions& o, std::mt
   const torch::Tensor mean = torch::tensor({0.485f, 0.456f, 0.406f}).view({1, 3, 1, 1});
   const torch::Tensor std = torch::tensor({0.229f, 0.224f, 0.225f}).view({1, 3, 1, 1});
   return (x - mean) / std;
+}
+
+// Planar column depths [N, C] (metres) of every image of `c` from its scene's floorplan at its
+// capture pose: depth_align's targets.
+torch::Tensor DepthTargets(const Collection& c, const DepthAlignOptions& d, double f_w, int threads) {
+  if (c.poses.size() != c.size()) {
+    throw Error(fmt::format("{}/captures.csv: method depth_align needs the capture poses (columns x, y, yaw)", c.dir));
+  }
+  const int64_t n = static_cast<int64_t>(c.size());
+  torch::Tensor out = torch::empty({n, d.columns});
+  float* dst = out.data_ptr<float>();
+  std::map<int, geometry::Floorplan> maps;
+  for (const ImageMeta& m : c.meta) {
+    if (maps.count(m.scene)) continue;
+    const std::string path = d.maps + "/" + c.scene_names[m.scene] + "/map.png";
+    if (!FileExists(path)) throw Error(fmt::format("depth.maps: {} does not exist (scene {})", path, c.scene_names[m.scene]));
+    maps.emplace(m.scene, geometry::Floorplan::LoadPng(path, d.resolution_m_per_px));
+  }
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int64_t i = 0; i < n; ++i) {
+    const std::vector<float> v = geometry::ColumnDepths(maps.at(c.meta[i].scene), c.poses[i], d.columns, f_w, d.max_range_m);
+    std::copy(v.begin(), v.end(), dst + i * d.columns);
+  }
+  for (int64_t i = 0; i < n * d.columns; ++i) {
+    if (!(dst[i] > 0.0f) || !std::isfinite(dst[i])) {
+      const int64_t k = i / d.columns;
+      throw Error(fmt::format("{}: depth {} at column {} of image {} (pose {:.3f}, {:.3f}): is the capture inside the map {}?",
+                              c.dir, dst[i], i % d.columns, c.images[k], c.poses[k].x_m, c.poses[k].y_m, d.maps));
+    }
+  }
+  return out;
 }
 
 // Embeddings of bank rows `rows` (eval mode, no autograd), as an Eigen matrix.
@@ -214,7 +251,7 @@ void AppendLine(const std::string& path, const std::string& line) {
 
 PretrainOptions LoadPretrainOptions(const ConfigNode& n) {
   PretrainOptions o;
-  o.method = n.GetChoice("method", o.method, {"room_style", "simclr"});
+  o.method = n.GetChoice("method", o.method, {"room_style", "simclr", "depth_align"});
   const ConfigNode d = n.Child("data");
   o.data.episodes_dir = d.Require<std::string>("episodes");
   o.data.split_file = d.Get<std::string>("split_file", "");
@@ -267,6 +304,19 @@ PretrainOptions LoadPretrainOptions(const ConfigNode& n) {
   o.style_hidden = l.GetInt("style_hidden", o.style_hidden, 1, 100000);
   o.projection_dim = l.GetInt("projection_dim", o.projection_dim, 1, 100000);
   l.Finish();
+  if (o.method == "depth_align") {
+    const ConfigNode dp = n.Child("depth");
+    o.depth.maps = dp.Require<std::string>("maps");
+    o.depth.resolution_m_per_px = dp.GetDouble("resolution_m_per_px", o.depth.resolution_m_per_px, 1e-4, 1.0);
+    o.depth.columns = dp.GetInt("columns", o.depth.columns, 2, 4096);
+    o.depth.max_range_m = dp.GetDouble("max_range_m", o.depth.max_range_m, 0.1, 1000.0);
+    o.depth.f_w = dp.GetDouble("f_w", o.depth.f_w, 0.0, 100.0);
+    o.depth.hidden = dp.GetInt("hidden", o.depth.hidden, 1, 100000);
+    dp.Finish();
+    if (!DirExists(o.depth.maps)) dp.Fail("maps", fmt::format("'{}' does not exist", o.depth.maps));
+  } else if (n.Has("depth")) {
+    n.Fail("depth", "only applies to method: depth_align");
+  }
   const ConfigNode op = n.Child("optim");
   o.lr = op.GetDouble("lr", o.lr, 0.0, 10.0);
   o.weight_decay = op.GetDouble("weight_decay", o.weight_decay, 0.0, 1.0);
@@ -343,6 +393,22 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
   }
   if (train_rows.size() < 2) throw Error("pretrain: fewer than 2 training images after cleaning");
   const torch::Tensor bank = LoadBank(col, o.width, o.height, threads);
+  torch::Tensor depth_targets;  // depth_align: [N, C] planar depths of the bank's images
+  if (o.method == "depth_align") {
+    double f_w = o.depth.f_w;
+    if (f_w == 0.0) {
+      const data::CameraInfo cam = data::LoadCameraInfo(o.data.episodes_dir);
+      if (!cam.from_file) {
+        throw Error(fmt::format("{}/camera.yaml does not exist: depth_align needs the capture camera's F_W (or depth.f_w)",
+                                o.data.episodes_dir));
+      }
+      f_w = cam.f_w;
+    }
+    depth_targets = DepthTargets(col, o.depth, f_w, threads);
+    spdlog::info("pretrain: depth_align targets: {} columns per image (F_W {:.3f}, max {:.1f} m) from the maps in {}, "
+                 "median depth {:.2f} m",
+                 o.depth.columns, f_w, o.depth.max_range_m, o.depth.maps, depth_targets.median().item<float>());
+  }
 
   StyleEncoder enc(o.trunk);
   if (!o.init.empty()) {
@@ -352,8 +418,12 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
   const int dim = enc->dim();
   StyleNet style(dim, o.style_hidden);
   torch::nn::Sequential proj(torch::nn::Linear(dim, dim), torch::nn::ReLU(), torch::nn::Linear(dim, o.projection_dim));
+  DepthNet depth_net(o.depth.columns, o.depth.hidden, o.projection_dim);
   std::vector<torch::Tensor> params = enc->parameters();
-  for (const auto& p : (o.method == "simclr" ? proj->parameters() : style->parameters())) params.push_back(p);
+  for (const auto& p : (o.method == "room_style" ? style->parameters() : proj->parameters())) params.push_back(p);
+  if (o.method == "depth_align") {
+    for (const auto& p : depth_net->parameters()) params.push_back(p);
+  }
   torch::optim::Adam opt(params, torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   // Data parallel: every rank starts from rank 0's weights. Each rank computes everything
   // (embedding shards gathered, clustering, sampling, augmentation of the global batch) the same
@@ -385,7 +455,8 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
     return InfoMapClusters(*graph, o.clustering);
   };
   std::vector<double> purity_log, nmi_log;
-  const std::string header = "epoch,clusters,outliers,purity,nmi,lambda,loss,loss_contrast,loss_pred,style_acc_train,style_acc_heldout,seconds";
+  const std::string header =
+      "epoch,clusters,outliers,purity,nmi,lambda,loss,loss_contrast,loss_pred,style_acc_train,style_acc_heldout,align_top1,seconds";
   for (int epoch = 0; epoch <= o.epochs; ++epoch) {
     const auto te = Clock::now();
     // Embed, refine, cluster.
@@ -511,6 +582,19 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
         }
         lc_sum += lc.item<double>();
         lp_sum += lp.item<double>();
+      } else if (o.method == "depth_align") {
+        // Image <-> depth InfoNCE over this rank's slice; the depths follow each image's crop / flip.
+        torch::Tensor theta;
+        const torch::Tensor img = Augment(u8, o, rng, &theta).narrow(0, a, ln);
+        const torch::Tensor dep = ResampleColumns(depth_targets.index_select(0, torch::tensor(rows)), theta).narrow(0, a, ln);
+        const torch::Tensor za = proj->forward(enc->forward(img)), zb = depth_net->forward(dep.log());
+        loss = AlignInfoNceLoss(za, zb, o.tau);
+        loss.backward();
+        dd.ReduceGradients(params, ln, gn);
+        opt.step();
+        // Retrieval top-1 inside the slice: does each image pick its own depth profile?
+        const torch::Tensor pick = torch::matmul(za.detach(), zb.detach().t()).argmax(1);
+        acc_sum += (pick == torch::arange(ln, torch::kLong)).to(torch::kFloat).mean().item<double>();
       } else {
         // NT-Xent over this rank's slice (its negatives are the slice's other images).
         const torch::Tensor z1 = proj->forward(enc->forward(Augment(u8, o, rng).narrow(0, a, ln)));
@@ -555,17 +639,20 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
                         {"loss_pred", o.method == "room_style" ? Finite(lp_sum / sd) : nullptr},
                         {"style_acc_train", o.method == "room_style" ? Finite(acc_sum / sd) : nullptr},
                         {"style_acc_heldout", held_acc >= 0 ? Finite(held_acc) : nullptr},
+                        {"align_top1", o.method == "depth_align" ? Finite(acc_sum / sd) : nullptr},
                         {"seconds", Since(te)}};
     if (main_rank) AppendLine(metrics_path, j.dump());
     auto cell = [&](const char* k) { return j[k].is_null() ? std::string("") : j[k].dump(); };
     if (main_rank) AppendLine(csv_path, (epoch == 0 ? header + "\n" : std::string()) +
-                             fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", epoch + 1, cl.clusters, cl.outliers, q.purity, q.nmi,
-                                         lambda_used, cell("loss"), cell("loss_contrast"), cell("loss_pred"),
-                                         cell("style_acc_train"), cell("style_acc_heldout"), cell("seconds")));
+                             fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", epoch + 1, cl.clusters, cl.outliers, q.purity,
+                                         q.nmi, lambda_used, cell("loss"), cell("loss_contrast"), cell("loss_pred"),
+                                         cell("style_acc_train"), cell("style_acc_heldout"), cell("align_top1"),
+                                         cell("seconds")));
     spdlog::info("pretrain: epoch {}/{}: {} clusters ({} outliers), purity {:.3f}, NMI {:.3f}, lambda {:.3f}, loss {:.4f}, "
-                 "E_s held-out acc {}, clustering {:.1f} s, epoch {:.1f} s",
+                 "E_s held-out acc {}{}, clustering {:.1f} s, epoch {:.1f} s",
                  epoch + 1, o.epochs, cl.clusters, cl.outliers, q.purity, q.nmi, lambda_used, loss_sum / sd,
-                 held_acc >= 0 ? fmt::format("{:.3f}", held_acc) : "-", cluster_s, Since(te));
+                 held_acc >= 0 ? fmt::format("{:.3f}", held_acc) : "-",
+                 o.method == "depth_align" ? fmt::format(", image->depth top-1 {:.3f}", acc_sum / sd) : "", cluster_s, Since(te));
     if (main_rank) models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
     if (main_rank && o.method == "room_style") models::WriteTensorDict(run_dir + "/style_net.pt", models::StateDict(*style));
     sum.epochs = epoch + 1;

@@ -34,6 +34,10 @@ for m in f3loc_s ours_s; do
     --out "$run/track_$m.json" --table "$run/track_$m.md" --figure "$run/track_$m.png" "${budget[@]}" "${extra[@]}" > /dev/null
 done
 
+"$floc" figure-compare --image "$run/track_f3loc_s.png" --label F3Loc_s --image "$run/track_ours_s.png" --label Ours_s \
+  --out "$run/maps_f3loc_vs_ours.png" > /dev/null
+"$floc" figure-history --track "$run/track_f3loc_s.json" --track "$run/track_ours_s.json" --out "$run/history_recall.png" > /dev/null
+
 echo
 echo "Room style pre-training (cluster purity and NMI against the hidden rooms, per epoch):"
 cut -d, -f1-6 "$run/pretrain/metrics.csv" | column -t -s,
@@ -47,5 +51,6 @@ cat "$run/track_f3loc_s.md"
 tail -n 1 "$run/track_ours_s.md"
 echo
 echo "figures: $run/pretrain/purity.png (purity per epoch), $run/pretrain/cleaning.png (dropped / kept),"
-echo "         $run/track_f3loc_s.png and $run/track_ours_s.png (likelihood and posterior, F3Loc_s vs Ours_s)"
+echo "         $run/maps_f3loc_vs_ours.png (likelihood and posterior after 1, 10, 20 and 47 frames, F3Loc_s beside Ours_s),"
+echo "         $run/history_recall.png (tracking recall vs accuracy threshold after 1, 5, 10, 20 frames)"
 echo "demo finished in $(( $(date +%s) - start )) s (after the build)"

@@ -94,8 +94,10 @@ pretrain() {  # pretrain NAME
   local cfg
   cfg=$(config pretrain "$1")
   [ -f "$D/episodes/captures.csv" ] || { echo "reproduce.sh: $D/episodes/captures.csv does not exist (pre-training images)" >&2; exit 2; }
+  local extra=()
+  [ "$1" = depth_align ] && extra=(--set "depth.maps=$SF")  # the maps its depth targets are cast on
   stage "pretrain_$1" "$R/pretrain/$1/summary.json" "$floc" pretrain --config "$cfg" --out "$R/pretrain/$1" \
-    --set "data.episodes=$D/episodes" --set "data.split_file=$SF/split.yaml" "${PRETRAIN_SET[@]}"
+    --set "data.episodes=$D/episodes" --set "data.split_file=$SF/split.yaml" "${extra[@]}" "${PRETRAIN_SET[@]}"
 }
 
 # The --set overrides that point a model config at this run's data, encoder and branches.
@@ -105,6 +107,7 @@ model_sets() {  # model_sets NAME
     ours_s|ours_m) s+=(--set "model.trunk_init=$R/pretrain/room_style/encoder.pt") ;;
     ours_s_*) s+=(--set "model.trunk_init=$R/pretrain/${1#ours_s_}/encoder.pt") ;;
     simclr_s) s+=(--set "model.trunk_init=$R/pretrain/simclr/encoder.pt") ;;
+    depth_align_s) s+=(--set "model.trunk_init=$R/pretrain/depth_align/encoder.pt") ;;
     f3loc_f) s+=(--set "model.mono_checkpoint=$R/models/f3loc_s/best.pt" --set "model.mv_checkpoint=$R/models/f3loc_m/best.pt") ;;
     ours_f) s+=(--set "model.mono_checkpoint=$R/models/ours_s/best.pt" --set "model.mv_checkpoint=$R/models/ours_m/best.pt") ;;
   esac
@@ -119,8 +122,8 @@ model_config() {  # model_config NAME
 train() {  # train NAME (after what it needs)
   local cfg sets resume=()
   case "$1" in
-    ours_*|simclr_s) local p="room_style"
-      case "$1" in ours_s_*) p="${1#ours_s_}" ;; simclr_s) p=simclr ;; esac
+    ours_*|simclr_s|depth_align_s) local p="room_style"
+      case "$1" in ours_s_*) p="${1#ours_s_}" ;; simclr_s) p=simclr ;; depth_align_s) p=depth_align ;; esac
       [ "$1" = ours_f ] || pretrain "$p" ;;
   esac
   case "$1" in f3loc_f) train f3loc_s; train f3loc_m ;; ours_f) train ours_s; train ours_m ;; esac
@@ -158,7 +161,7 @@ want() { [[ ",$only," == *",$1,"* ]]; }
 if want table1; then
   oracle mcl_f "$SF" experiments/oracle/default.yaml --method mcl
   oracle mcl_g "$SG" experiments/oracle/default.yaml --method mcl
-  for m in f3loc_s ours_s f3loc_m ours_m f3loc_f ours_f simclr_s; do evaluate "$m" f; evaluate "$m" g; done
+  for m in f3loc_s ours_s f3loc_m ours_m f3loc_f ours_f simclr_s depth_align_s; do evaluate "$m" f; evaluate "$m" g; done
 fi
 if want table2; then
   [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; }
@@ -166,6 +169,11 @@ if want table2; then
     --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}"
   track f3loc_s
   track ours_s
+  # Figure 3 (recall vs threshold per history length) and Figures 1 / 5 (F3Loc beside Ours).
+  "$floc" figure-history --track "$R/eval/track_f3loc_s.json" --track "$R/eval/track_ours_s.json" \
+    --track "$R/eval/track_oracle.json" --out "$R/figures/figure3_history.png"
+  "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
+    --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
 fi
 if want table3; then
   if [ -d "$SS" ]; then
@@ -179,7 +187,7 @@ if want table5; then
   for m in ours_s ours_s_clean_only ours_s_refine_only ours_s_neither; do evaluate "$m" g; done
 fi
 if want table6; then
-  for m in f3loc_s simclr_s ours_s; do evaluate "$m" g; done
+  for m in f3loc_s simclr_s depth_align_s ours_s; do evaluate "$m" g; done
 fi
 
 strict=()

@@ -46,6 +46,20 @@ block="$(mktemp)"
     echo "Cleaning dropped $(key dropped) captures as blank; $(key images) were kept."
   fi
   echo
+  echo "### Pre-training runs (\`$run/pretrain/*/summary.json\`)"
+  echo
+  echo "Final clustering of each encoder's embeddings against the hidden rooms (for simclr and"
+  echo "depth_align the clustering only scores the embeddings; it does not train them)."
+  echo
+  echo "| run | method | images kept | dropped | final purity | final NMI | seconds |"
+  echo "|---|---|---:|---:|---:|---:|---:|"
+  for summary in "$run"/pretrain/*/summary.json; do
+    [ -f "$summary" ] || continue
+    key() { sed -n "s/.*\"$1\": \"\{0,1\}\([-0-9.e_a-z]*\)\"\{0,1\},\{0,1\}$/\1/p" "$summary" | head -n 1; }
+    printf '| %s | %s | %s | %s | %.3f | %.3f | %.0f |\n' "$(basename "$(dirname "$summary")")" "$(key method)" "$(key images)" \
+      "$(key dropped)" "$(key final_purity)" "$(key final_nmi)" "$(key seconds)"
+  done
+  echo
   echo "### Wall time per stage (s)"
   echo
   echo "| stage | seconds |"
@@ -54,7 +68,7 @@ block="$(mktemp)"
   echo
   echo "### Figures"
   echo
-  for f in purity_room_style.png cleaning.png track_f3loc_s.png track_ours_s.png; do
+  for f in purity_room_style.png cleaning.png figure3_history.png figure5_maps.png; do
     [ -f "$here/docs/results/$f" ] && echo "![${f%.png}](docs/results/$f)"
   done
   echo

@@ -62,9 +62,11 @@ TEST_CASE("every experiments/ config loads") {
   }
   for (const auto& f : Yamls("pretrain")) {
     INFO(f);
-    CHECK_NOTHROW(pretrain::LoadPretrainOptions(ConfigNode::LoadFile(
-        f, {"data.episodes=" + TinyData() + "/episodes", "data.split_file=" + TinyData() + "/synth_f/split.yaml", "encoder.init=\"\""})));
+    std::vector<std::string> sets = {"data.episodes=" + TinyData() + "/episodes",
+                                     "data.split_file=" + TinyData() + "/synth_f/split.yaml", "encoder.init=\"\""};
+    if (f.find("depth_align") != std::string::npos) sets.push_back("depth.maps=" + TinyData() + "/synth_f");
+    CHECK_NOTHROW(pretrain::LoadPretrainOptions(ConfigNode::LoadFile(f, sets)));
     ++loaded;
   }
-  CHECK(loaded >= 30);
+  CHECK(loaded >= 40);
 }

@@ -139,10 +139,16 @@ Runner AddTrack(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   AddEvaluationFlags(app, a.get());
   app.add_option("--dataset", a->dataset, "Trajectory set (gibson_t / synth_t layout)")->required();
-  app.add_option("--figure", a->figure, "PNG of likelihood and posterior at the end of the first piece");
+  app.add_option("--figure", a->figure, "PNG of likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
+  auto steps = std::make_shared<std::vector<int>>(std::vector<int>{1, 10, 20});
+  app.add_option("--figure-steps", *steps, "Filter updates after which the figure gets a row (default 1 10 20)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  auto batch = std::make_shared<int>(16);
+  app.add_option("--batch", *batch, "Single-frame models: frames per forward pass (default 16)")->check(CLI::Range(1, 4096));
   app.add_option("--traj-len", a->traj_len, "Frames per piece (default 100)");
   app.add_option("--max-scenes", a->max_scenes, "At most this many scenes");
-  return [a]() {
+  return [a, steps, batch]() {
     const std::string traj = a->dataset;
     ModelArgs cfg_args = *a;
     cfg_args.dataset.clear();  // the config's dataset stays the model's; the trajectories come from --dataset
@@ -157,9 +163,10 @@ Runner AddTrack(CLI::App& app) {
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(traj) : a->cache;
-    const auto provider = eval::ModelRayProvider(*model, set, images, lo);
-    const auto r = eval::EvaluateTracking(set, a->split, lo, cache, {a->figure}, provider);
+    const auto provider = eval::ModelRayProvider(*model, set, images, lo, *batch);
+    const auto r = eval::EvaluateTracking(set, a->split, lo, cache, {a->figure, *steps}, provider);
     nlohmann::json j = eval::TrackingJson(r.metrics);
+    j.update(eval::HistoryJson(r.piece_errors_m));
     j["method"] = MethodName(o);
     j["dataset"] = traj;
     j["network_ms_per_frame"] = r.provider_ms_per_frame;

@@ -83,13 +83,18 @@ Runner AddTrackOracleCommand(CLI::App& app) {
   auto a = std::make_shared<OracleArgs>();
   AddCommon(app, a.get());
   app.add_option("--traj-len", a->traj_len, "Frames per trajectory piece (default 100)");
-  app.add_option("--figure", a->figure, "PNG of the likelihood and posterior at the end of the first piece");
-  return [a]() {
+  app.add_option("--figure", a->figure, "PNG of the likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
+  auto steps = std::make_shared<std::vector<int>>(std::vector<int>{1, 10, 20});
+  app.add_option("--figure-steps", *steps, "Filter updates after which the figure gets a row (default 1 10 20)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  return [a, steps]() {
     const eval::OracleOptions o = ResolveOptions(*a);
     const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
-    const auto r = eval::EvaluateOracleTracking(set, a->split, o, cache, {a->figure});
+    const auto r = eval::EvaluateOracleTracking(set, a->split, o, cache, {a->figure, *steps});
     nlohmann::json j = eval::TrackingJson(r.metrics);
+    j.update(eval::HistoryJson(r.piece_errors_m));
     j["method"] = "oracle-" + o.method;
     j["dataset"] = a->dataset;
     j["split"] = a->split;

@@ -33,9 +33,11 @@ int main(int argc, char** argv) {
   add("eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand);
   add("track", "Histogram-filter tracking with a trained model along trajectories", floc::cli::AddTrackCommand);
   add("bench-models", "Forward latency and training throughput of the observation networks", floc::cli::AddBenchModelsCommand);
-  add("pretrain", "Room style pre-training (or SimCLR) of the trunk encoder from a YAML config", floc::cli::AddPretrainCommand);
+  add("pretrain", "Room style pre-training (or SimCLR, depth alignment) of the trunk encoder from a YAML config", floc::cli::AddPretrainCommand);
   add("bench-cluster", "Time the pre-training clustering step (kNN + InfoMap) and its peak memory", floc::cli::AddBenchClusterCommand);
   add("tables", "Write the paper's tables (Markdown + CSV) from a run folder's results", floc::cli::AddTablesCommand);
+  add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length", floc::cli::AddFigureHistoryCommand);
+  add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)", floc::cli::AddFigureCompareCommand);
   add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews", floc::cli::AddSynthCommand);
   add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder", floc::cli::AddBuiltinDataCommand);
   try {

@@ -5,6 +5,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fmt/format.h>
+
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 
@@ -59,9 +61,7 @@ std::vector<float> To2d(const std::vector<float>& v, int rows, int cols) {
   return out;
 }
 
-}  // namespace
-
-void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& f) {
+cv::Mat ProbabilityRow(const ProbabilityMapFigure& f) {
   if (!f.desdf || !f.floorplan) throw Error("figure: desdf and floorplan are required");
   std::vector<cv::Mat> panels;
   if (!f.likelihood_2d.empty()) panels.push_back(Panel(f, To2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols), "likelihood", 1.0f));
@@ -73,9 +73,114 @@ void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure&
   row.copyTo(canvas(cv::Rect(0, 28, row.cols, row.rows)));
   cv::putText(canvas, f.title + "   green: truth, red: estimate", cv::Point(6, 19), cv::FONT_HERSHEY_SIMPLEX, 0.5,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return canvas;
+}
+
+void WritePng(const std::string& path, const cv::Mat& img) {
   std::vector<uint8_t> buf;
-  if (!cv::imencode(".png", canvas, buf)) throw Error(path + ": PNG encoding failed");
+  if (!cv::imencode(".png", img, buf)) throw Error(path + ": PNG encoding failed");
   WriteFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+// Pads to width x height with white on the right and below.
+cv::Mat PadTo(const cv::Mat& m, int width, int height) {
+  cv::Mat out(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  m.copyTo(out(cv::Rect(0, 0, m.cols, m.rows)));
+  return out;
+}
+
+}  // namespace
+
+void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& f) { WritePng(path, ProbabilityRow(f)); }
+
+void WriteProbabilityMapPng(const std::string& path, const std::vector<ProbabilityMapFigure>& figures) {
+  if (figures.empty()) throw Error("figure: no rows to draw");
+  std::vector<cv::Mat> rows;
+  int width = 0;
+  for (const auto& f : figures) {
+    rows.push_back(ProbabilityRow(f));
+    width = std::max(width, rows.back().cols);
+  }
+  for (auto& r : rows) r = PadTo(r, width, r.rows);
+  cv::Mat all;
+  cv::vconcat(rows, all);
+  WritePng(path, all);
+}
+
+void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods, double max_t) {
+  if (methods.empty()) throw Error("figure: no methods to draw");
+  const std::vector<int>& hist = methods[0].history;
+  for (const auto& m : methods) {
+    if (m.history != hist || m.errors.size() != hist.size()) {
+      throw Error(fmt::format("figure: method {} has other history lengths than {}", m.method, methods[0].method));
+    }
+  }
+  const cv::Scalar colours[] = {{200, 80, 0}, {0, 120, 230}, {40, 160, 40}, {160, 40, 160}, {0, 0, 0}, {120, 120, 0}};
+  const int pw = 300, ph = 240, l = 44, r = 10, t = 26, b = 36;
+  std::vector<cv::Mat> panels;
+  for (size_t k = 0; k < hist.size(); ++k) {
+    cv::Mat img(ph, pw, CV_8UC3, cv::Scalar(255, 255, 255));
+    auto px = [&](double v) { return static_cast<int>(l + v / max_t * (pw - l - r)); };
+    auto py = [&](double v) { return static_cast<int>(ph - b - v * (ph - t - b)); };
+    for (int g = 0; g <= 4; ++g) {
+      cv::line(img, {l, py(g / 4.0)}, {pw - r, py(g / 4.0)}, {225, 225, 225}, 1);
+      cv::putText(img, fmt::format("{:.2f}", g / 4.0), {4, py(g / 4.0) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
+      cv::putText(img, fmt::format("{:.1f}", max_t * g / 4), {px(max_t * g / 4) - 8, ph - b + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                  {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    cv::rectangle(img, {l, t}, {pw - r, ph - b}, {0, 0, 0}, 1);
+    cv::putText(img, fmt::format("{} frame{} of history", hist[k], hist[k] == 1 ? "" : "s"), {l, 18}, cv::FONT_HERSHEY_SIMPLEX,
+                0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, "accuracy threshold (m)", {pw / 2 - 60, ph - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1, cv::LINE_AA);
+    for (size_t m = 0; m < methods.size(); ++m) {
+      std::vector<double> e = methods[m].errors[k];
+      if (e.empty()) continue;
+      std::sort(e.begin(), e.end());
+      cv::Point prev;
+      const int steps = 200;
+      for (int s = 0; s <= steps; ++s) {
+        const double th = max_t * s / steps;
+        const double rec = static_cast<double>(std::lower_bound(e.begin(), e.end(), th) - e.begin()) / e.size();  // error < th
+        const cv::Point p(px(th), py(rec));
+        if (s > 0) cv::line(img, prev, p, colours[m % 6], 2, cv::LINE_AA);
+        prev = p;
+      }
+    }
+    panels.push_back(img);
+  }
+  cv::Mat row;
+  cv::hconcat(panels, row);
+  cv::Mat canvas(row.rows + 26, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  row.copyTo(canvas(cv::Rect(0, 26, row.cols, row.rows)));
+  int x = 8;
+  cv::putText(canvas, "recall vs accuracy threshold (tracking):", {x, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  x += 310;
+  for (size_t m = 0; m < methods.size(); ++m) {
+    cv::line(canvas, {x, 14}, {x + 24, 14}, colours[m % 6], 3, cv::LINE_AA);
+    const std::string label = fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size());
+    cv::putText(canvas, label, {x + 30, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    x += 40 + 9 * static_cast<int>(label.size());
+  }
+  WritePng(path, canvas);
+}
+
+void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images, const std::vector<std::string>& labels) {
+  if (images.empty() || images.size() != labels.size()) throw Error("figure: give one label per image");
+  std::vector<cv::Mat> cols;
+  int height = 0;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const cv::Mat m = cv::imread(images[i], cv::IMREAD_COLOR);
+    if (m.empty()) throw Error(fmt::format("{}: cannot read the image", images[i]));
+    cv::Mat c(m.rows + 30, m.cols + 8, CV_8UC3, cv::Scalar(255, 255, 255));
+    m.copyTo(c(cv::Rect(4, 30, m.cols, m.rows)));
+    cv::putText(c, labels[i], {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.65, {0, 0, 0}, 2, cv::LINE_AA);
+    height = std::max(height, c.rows);
+    cols.push_back(c);
+  }
+  for (auto& c : cols) c = PadTo(c, c.cols, height);
+  cv::Mat all;
+  cv::hconcat(cols, all);
+  WritePng(path, all);
 }
 
 }  // namespace floc::eval

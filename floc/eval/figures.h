@@ -22,5 +22,20 @@ struct ProbabilityMapFigure {
 // Side-by-side panels (likelihood | posterior), each the map at cell resolution scaled up,
 // walls dark, probability as a colour map. Written atomically.
 void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& figure);
+// One such row per figure (e.g. the steps of one trajectory), top to bottom.
+void WriteProbabilityMapPng(const std::string& path, const std::vector<ProbabilityMapFigure>& rows);
+
+// Figure 3: recall (fraction of pieces with position error < threshold) versus the threshold,
+// one panel per history length, one curve per method.
+struct HistoryCurves {
+  std::string method;
+  std::vector<int> history;                 // frames of history, e.g. 1, 5, 10, 20
+  std::vector<std::vector<double>> errors;  // per history length: the pieces' position errors (m)
+};
+void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods, double max_threshold_m);
+
+// PNG images side by side (top-aligned, white padding), each under its label. Errors name the
+// file that cannot be read.
+void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images, const std::vector<std::string>& labels);
 
 }  // namespace floc::eval

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 
 #include "floc/core/error.h"
@@ -84,13 +86,41 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
 }
 
 RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set, const data::ImageOptions& images,
-                             const OracleOptions& o) {
+                             const OracleOptions& o, int batch) {
+  if (batch < 1) throw Error(fmt::format("tracking: batch {} < 1", batch));
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;
   const int L = model.options().source_frames;
-  return [&model, &set, images, rays_opt, L](const data::SceneData& scene, size_t i) {
+  // Single-frame models: rays of frames [first, first + rays.size()) of scene `name`.
+  struct Cache {
+    std::string name;
+    size_t first = 0;
+    std::vector<std::vector<float>> rays;
+  };
+  auto cache = std::make_shared<Cache>();
+  return [&model, &set, images, rays_opt, L, batch, cache](const data::SceneData& scene, size_t i) {
     torch::NoGradGuard no_grad;
     model.eval();
+    if (!model.uses_sources()) {
+      if (cache->name != scene.name || i < cache->first || i >= cache->first + cache->rays.size()) {
+        const size_t end = std::min(scene.poses.size(), i + static_cast<size_t>(batch));
+        std::vector<torch::Tensor> imgs, poses;
+        for (size_t k = i; k < end; ++k) {
+          imgs.push_back(data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
+          const auto& p = scene.poses[k];
+          poses.push_back(torch::tensor({static_cast<float>(p.x_m), static_cast<float>(p.y_m), static_cast<float>(p.yaw_rad)}));
+        }
+        const auto out = model.forward(torch::stack(imgs), torch::Tensor(), torch::stack(poses), torch::Tensor());
+        const torch::Tensor d = out.depth.contiguous();
+        cache->name = scene.name;
+        cache->first = i;
+        cache->rays.clear();
+        for (int64_t k = 0; k < d.size(0); ++k) {
+          cache->rays.push_back(geometry::RaysFromColumnDepths(d[k].data_ptr<float>(), static_cast<int>(d.size(1)), rays_opt));
+        }
+      }
+      return cache->rays[i - cache->first];
+    }
     torch::Tensor ref = data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(i)), images).unsqueeze(0);
     auto pose = [&](size_t k) {
       const auto& p = scene.poses[k];

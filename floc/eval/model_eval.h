@@ -24,8 +24,10 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
                               const std::string& cache_dir, int batch_size, int data_threads);
 
 // Rays for tracking from a model: frame t of a trajectory is the reference, frames t-L..t-1 the
-// sources (mv / comp / hard). Images are read from the set's rgb/%05d.png.
+// sources (mv / comp / hard). Images are read from the set's rgb/%05d.png. A single-frame model
+// runs `batch` consecutive frames in one forward pass and serves the next calls from them
+// (batch 1: one pass per frame; the rays are the same up to float rounding, see eval_test).
 RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,
-                             const data::ImageOptions& images, const OracleOptions& options);
+                             const data::ImageOptions& images, const OracleOptions& options, int batch = 16);
 
 }  // namespace floc::eval

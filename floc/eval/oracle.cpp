@@ -285,6 +285,8 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
         mcl = std::make_unique<filters::MonteCarloLocalizer>(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mcl_opt);
       }
       PieceErrors piece;
+      std::vector<double> errors;
+      std::vector<ProbabilityMapFigure> rows;  // the figure's rows (first piece only)
       for (int t = L; t < o.traj_len; ++t) {
         const size_t i = base + t;
         const auto tp = Clock::now();
@@ -321,8 +323,11 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
         const auto truth = TruthCell(ctx.desdf, ctx.floorplan, ctx.data.poses[i]);
         const double err = CellErrorM(ctx.desdf, est, truth);
         if (t >= o.traj_len - window) piece.last_errors_m.push_back(err);
+        errors.push_back(err);
         result.frames.push_back({scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
-        if (last && !figure_done && !mcl) {
+        const int history = t - L + 1;
+        if (!figure_done && !mcl &&
+            (last || std::find(figure.steps.begin(), figure.steps.end(), history) != figure.steps.end())) {
           ProbabilityMapFigure fig;
           fig.desdf = &d;
           fig.floorplan = &ctx.floorplan;
@@ -330,13 +335,17 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
           fig.posterior = hf.belief();
           fig.truth = truth;
           fig.estimate = est;
-          fig.title = fmt::format("{} piece {} frame {}", scene, p, t);
-          WriteProbabilityMapPng(figure.path, fig);
-          figure_done = true;
+          fig.title = fmt::format("{} piece {}: after {} frame{} (error {:.2f} m)", scene, p, history, history == 1 ? "" : "s", err);
+          rows.push_back(std::move(fig));
+          if (last) {
+            WriteProbabilityMapPng(figure.path, rows);
+            figure_done = true;
+          }
         }
       }
       if (mcl) result.mcl_reinitializations += mcl->reinitializations();
       pieces.push_back(std::move(piece));
+      result.piece_errors_m.push_back(std::move(errors));
       progress.Tick();
     }
   }

@@ -56,13 +56,19 @@ struct ObservationResult {
 struct TrackingResult {
   TrackingMetrics metrics;
   std::vector<FrameRecord> frames;
+  // Per piece, the position error after each filter update (element h - 1: after h frames of
+  // history), the data of the recall-versus-threshold curves per history length (Figure 3).
+  std::vector<std::vector<double>> piece_errors_m;
   double likelihood_ms_per_frame = 0, filter_ms_per_frame = 0, provider_ms_per_frame = 0;
   int mcl_reinitializations = 0;
 };
 
-// Optional picture of one tracked piece: likelihood and posterior of its last frame.
+// Optional picture of the first tracked piece: likelihood (the prior of the frame) and posterior
+// after `steps` filter updates (one row each, a step past the piece is dropped) and at its last
+// frame.
 struct FigureRequest {
   std::string path;  // empty: none
+  std::vector<int> steps;
 };
 
 // Ground-truth pose in continuous DESDF cells (x along columns, y along rows).

@@ -1,5 +1,7 @@
 #include "floc/eval/report.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace floc::eval {
@@ -21,6 +23,20 @@ nlohmann::json TrackingJson(const TrackingMetrics& m) {
                       {"rmse_a_m", m.rmse_a_m}};
   j["rmse_s_m"] = m.rmse_s_m ? nlohmann::json(*m.rmse_s_m) : nlohmann::json(nullptr);
   return j;
+}
+
+nlohmann::json HistoryJson(const std::vector<std::vector<double>>& pieces, const std::vector<int>& history) {
+  size_t shortest = pieces.empty() ? 0 : pieces[0].size();
+  for (const auto& p : pieces) shortest = std::min(shortest, p.size());
+  nlohmann::json frames = nlohmann::json::array(), errors = nlohmann::json::object();
+  for (int h : history) {
+    if (h < 1 || static_cast<size_t>(h) > shortest) continue;
+    frames.push_back(h);
+    nlohmann::json e = nlohmann::json::array();
+    for (const auto& p : pieces) e.push_back(p[h - 1]);
+    errors[std::to_string(h)] = e;
+  }
+  return {{"history_frames", frames}, {"history_errors_m", errors}};
 }
 
 std::string RecallTableHeader() {

@@ -2,6 +2,7 @@
 // Results as JSON (the contract outside scripts rely on) and Markdown table rows.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "floc/eval/metrics.h"
 
@@ -12,6 +13,9 @@ nlohmann::json RecallJson(const RecallMetrics& m);
 // Keys: n, success_1.0m, success_0.5m, success_0.3m, success_0.2m, rmse_s_m (null when no
 // piece succeeded at 1 m), rmse_a_m.
 nlohmann::json TrackingJson(const TrackingMetrics& m);
+// Keys history_frames (those of `history` that every piece reaches) and history_errors_m: for
+// each of them (as a string), every piece's position error after that many filter updates.
+nlohmann::json HistoryJson(const std::vector<std::vector<double>>& piece_errors_m, const std::vector<int>& history = {1, 5, 10, 20});
 
 std::string RecallTableHeader();
 std::string RecallTableRow(const std::string& method, const RecallMetrics& m);

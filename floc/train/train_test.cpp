@@ -1,6 +1,9 @@
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include "floc/train/trainer.h"
 
+#include "floc/eval/model_eval.h"
+#include "floc/models/observation_model.h"
+
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -12,6 +15,7 @@
 
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
 #undef CHECK
@@ -52,6 +56,41 @@ train::TrainOptions TinyOptions(const std::vector<std::string>& overrides = {}) 
 }
 
 }  // namespace
+
+TEST_CASE("tracking with a model: batched rays equal one frame at a time, history errors and figure rows", "[train]") {
+  const std::string root = testing::TempDir("track_data") + "/data";
+  const auto c = ConfigNode::FromString(
+      "seed: 3\nscenes: {train: 1, val: 0, test: 1}\nlayout: {min_rooms: 4, max_rooms: 4}\n"
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, splits: [test]}\n"
+      "synth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
+      "track-test.yaml");
+  synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+  const train::TrainOptions o = TinyOptions();
+  torch::manual_seed(2);
+  models::ObservationModel model(o.model);
+  const data::GibsonSet set = data::GibsonSet::Open(root + "/synth_t", "trajectory", o.model.source_frames);
+  eval::OracleOptions lo = o.localization;
+  lo.threads = 1;
+  lo.traj_len = 15;
+  const data::SceneData scene = set.LoadScene(set.split().Get("test")[0], 0);
+  const auto plain = eval::ModelRayProvider(*model, set, o.images, lo, 1);
+  const auto fast = eval::ModelRayProvider(*model, set, o.images, lo, 8);
+  for (size_t i = 0; i < scene.poses.size(); ++i) {
+    const auto a = plain(scene, i), b = fast(scene, i);
+    REQUIRE(a.size() == b.size());
+    for (size_t k = 0; k < a.size(); ++k) CHECK(b[k] == Approx(a[k]).margin(1e-4));
+  }
+  const std::string fig = testing::TempDir("track_fig") + "/track.png";
+  const auto r = eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"), {fig, {1, 5, 99}}, fast);
+  REQUIRE(r.piece_errors_m.size() == 2);  // 30 frames / 15
+  CHECK(r.piece_errors_m[0].size() == static_cast<size_t>(lo.traj_len - lo.source_frames));
+  CHECK(r.piece_errors_m[1][0] == r.frames[r.piece_errors_m[0].size()].error_m);
+  // Three rows (after 1 and 5 frames, and the last; 99 is past the piece) of likelihood | posterior.
+  const cv::Mat png = cv::imread(fig);
+  REQUIRE(!png.empty());
+  eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"), {fig, {}}, fast);
+  CHECK(png.rows == 3 * cv::imread(fig).rows);
+}
 
 TEST_CASE("train: a killed and resumed run ends with the weights of an uninterrupted run", "[train]") {
   const std::string a = testing::TempDir("run_a"), b = testing::TempDir("run_b");

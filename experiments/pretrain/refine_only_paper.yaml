@@ -1,0 +1,3 @@
+# Table 5 ablation at the paper's settings: room_style_paper.yaml with the change of refine_only_cpu.yaml.
+base: room_style_paper.yaml
+cleaning: {enabled: false}

@@ -1,0 +1,71 @@
+// floc figure-history / figure-compare: the paper's pictures from result files.
+//   figure-history: Figure 3, recall versus accuracy threshold after 1, 5, 10, 20 frames of
+//     history, from the history_errors_m of `floc track` / `track-oracle` JSON files.
+//   figure-compare: PNGs side by side under labels (Figures 1 and 5: F3Loc's probability maps
+//     beside Ours for the same trajectory).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
+
+#include "floc/cli/commands.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/eval/figures.h"
+
+namespace floc::cli {
+
+Runner AddFigureHistoryCommand(CLI::App& app) {
+  auto tracks = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto max_t = std::make_shared<double>(2.0);
+  app.add_option("--track", *tracks, "Tracking result JSON (floc track --out), one per method")->required();
+  app.add_option("--out", *out, "PNG to write")->required();
+  app.add_option("--max-threshold", *max_t, "Largest accuracy threshold on the x axis (m)")->check(CLI::Range(0.01, 100.0));
+  return [tracks, out, max_t]() {
+    std::vector<eval::HistoryCurves> curves;
+    for (const std::string& path : *tracks) {
+      if (!FileExists(path)) throw Error(fmt::format("{}: no such file", path));
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(ReadFile(path));
+      } catch (const nlohmann::json::exception& e) {
+        throw Error(fmt::format("{}: not JSON ({})", path, e.what()));
+      }
+      if (!j.contains("history_frames") || !j.contains("history_errors_m")) {
+        throw Error(fmt::format("{}: no history_frames / history_errors_m (written by floc track and track-oracle)", path));
+      }
+      eval::HistoryCurves c;
+      c.method = j.value("method", path);
+      for (const auto& h : j["history_frames"]) {
+        c.history.push_back(h.get<int>());
+        const auto& e = j["history_errors_m"][std::to_string(c.history.back())];
+        c.errors.push_back(e.get<std::vector<double>>());
+      }
+      if (c.history.empty()) throw Error(fmt::format("{}: history_frames is empty (pieces too short)", path));
+      curves.push_back(std::move(c));
+    }
+    eval::WriteHistoryRecallPng(*out, curves, *max_t);
+    spdlog::info("figure-history: {} method(s), history {} -> {}", curves.size(), fmt::join(curves[0].history, ", "), *out);
+    return 0;
+  };
+}
+
+Runner AddFigureCompareCommand(CLI::App& app) {
+  auto images = std::make_shared<std::vector<std::string>>();
+  auto labels = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  app.add_option("--image", *images, "PNG, one per column")->required();
+  app.add_option("--label", *labels, "Label above each image, in the same order")->required();
+  app.add_option("--out", *out, "PNG to write")->required();
+  return [images, labels, out]() {
+    if (images->size() != labels->size()) {
+      throw Error(fmt::format("figure-compare: {} --image but {} --label", images->size(), labels->size()));
+    }
+    eval::WriteSideBySidePng(*out, *images, *labels);
+    spdlog::info("figure-compare: {} images -> {}", images->size(), *out);
+    return 0;
+  };
+}
+
+}  // namespace floc::cli
