@@ -69,10 +69,12 @@ cv::Mat ProbabilityRow(const ProbabilityMapFigure& f) {
   if (panels.empty()) throw Error("figure: nothing to draw");
   cv::Mat row;
   cv::hconcat(panels, row);
-  cv::Mat canvas(row.rows + 28, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
-  row.copyTo(canvas(cv::Rect(0, 28, row.cols, row.rows)));
-  cv::putText(canvas, f.title + "   green: truth, red: estimate", cv::Point(6, 19), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  // Two lines above the panels: the title, then the legend (they fit maps of 100 cells across).
+  cv::Mat canvas(row.rows + 40, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  row.copyTo(canvas(cv::Rect(0, 40, row.cols, row.rows)));
+  cv::putText(canvas, f.title, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(canvas, "green: truth, red: estimate", cv::Point(6, 34), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   return canvas;
 }
 
