@@ -13,9 +13,9 @@ table1:
     - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
     - {method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m_{set}.json"}
     - {method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f_{set}.json"}
-    - {method: 3DP_s, paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP pre-training)"}
-    - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP pre-training)"}
-    - {method: 3DP_f, paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, note: "not implemented (3DP pre-training)"}
+    - {method: 3DP_s, paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
+    - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
+    - {method: 3DP_f, paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: SimCLR_s, paper: {}, result: "eval/simclr_s_{set}.json"}
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s_{set}.json"}
     - {method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
@@ -28,7 +28,8 @@ table2:
   rows:
     - {method: LASER, paper: {t: [null, 59.5, 0.39, 1.96]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {t: [35.1, 89.2, 0.18, 0.88]}, result: "eval/track_f3loc_s.json"}
-    - {method: 3DP_s, paper: {t: [54.1, 89.2, 0.16, 0.75]}, note: "not implemented (3DP pre-training)"}
+    - {method: 3DP_s, paper: {t: [54.1, 89.2, 0.16, 0.75]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
+    - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/track_depth_align_s.json"}
     - {method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s.json"}
     - {method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
 table3:
@@ -40,7 +41,7 @@ table3:
     - {method: MCL, paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d.json"}
     - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
-    - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP pre-training)"}
+    - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
     - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_s3d.json"}
 table5:

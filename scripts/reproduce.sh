@@ -169,9 +169,10 @@ if want table2; then
     --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}"
   track f3loc_s
   track ours_s
+  track depth_align_s
   # Figure 3 (recall vs threshold per history length) and Figures 1 / 5 (F3Loc beside Ours).
   "$floc" figure-history --track "$R/eval/track_f3loc_s.json" --track "$R/eval/track_ours_s.json" \
-    --track "$R/eval/track_oracle.json" --out "$R/figures/figure3_history.png"
+    --track "$R/eval/track_depth_align_s.json" --track "$R/eval/track_oracle.json" --out "$R/figures/figure3_history.png"
   "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
     --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
 fi

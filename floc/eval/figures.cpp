@@ -152,16 +152,28 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
   }
   cv::Mat row;
   cv::hconcat(panels, row);
-  cv::Mat canvas(row.rows + 26, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
-  row.copyTo(canvas(cv::Rect(0, 26, row.cols, row.rows)));
-  int x = 8;
-  cv::putText(canvas, "recall vs accuracy threshold (tracking):", {x, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  x += 310;
+  // Header: the title, then the legend wrapped to the figure's width.
+  std::vector<std::pair<cv::Point, size_t>> items;
+  int x = 8, line = 1;
   for (size_t m = 0; m < methods.size(); ++m) {
-    cv::line(canvas, {x, 14}, {x + 24, 14}, colours[m % 6], 3, cv::LINE_AA);
     const std::string label = fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size());
-    cv::putText(canvas, label, {x + 30, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-    x += 40 + 9 * static_cast<int>(label.size());
+    const int w = 36 + cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, nullptr).width + 18;
+    if (x + w > row.cols && x > 8) {
+      x = 8;
+      ++line;
+    }
+    items.push_back({{x, 18 + 22 * line}, m});
+    x += w;
+  }
+  const int header = 26 + 22 * line;
+  cv::Mat canvas(row.rows + header, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  row.copyTo(canvas(cv::Rect(0, header, row.cols, row.rows)));
+  cv::putText(canvas, "tracking: recall (share of pieces with position error < threshold) vs accuracy threshold, per history length",
+              {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  for (const auto& [p, m] : items) {
+    cv::line(canvas, {p.x, p.y - 4}, {p.x + 28, p.y - 4}, colours[m % 6], 3, cv::LINE_AA);
+    cv::putText(canvas, fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size()), {p.x + 36, p.y},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   }
   WritePng(path, canvas);
 }
