@@ -13,9 +13,12 @@ done
 grep -q '<!-- results:begin -->' "$readme" && grep -q '<!-- results:end -->' "$readme" \
   || { echo "update_readme_results.sh: README.md has no results markers" >&2; exit 2; }
 mkdir -p "$here/docs/results"
-for f in "$run"/figures/*.png "$run"/pretrain/room_style/cleaning.png; do
-  [ -f "$f" ] && cp "$f" "$here/docs/results/$(basename "$f")"
+# Only the figures the section shows (the rest stay in the run folder).
+shown=(purity_room_style.png figure3_history.png figure5_maps.png)
+for f in "${shown[@]}"; do
+  [ -f "$run/figures/$f" ] && cp "$run/figures/$f" "$here/docs/results/$f"
 done
+[ -f "$run/pretrain/room_style/cleaning.png" ] && cp "$run/pretrain/room_style/cleaning.png" "$here/docs/results/cleaning.png"
 block="$(mktemp)"
 {
   echo "<!-- results:begin -->"
@@ -24,6 +27,13 @@ block="$(mktemp)"
   echo
   echo "Preset \`$(basename "$run")\`, this 2-core machine: the stages took $total s of wall time in all"
   echo "(per stage: \`$run/stages.tsv\`, summarized below)."
+  if [ -f "$run/stages_as_logged.tsv" ]; then
+    logged=$(awk -F'\t' 'NR > 1 { s += $2 } END { print s }' "$run/stages_as_logged.tsv")
+    retimed=$(awk -F'\t' 'NR == FNR { t[$1] = $2; next } FNR > 1 && ($1 in t) && t[$1] != $2 { printf "%s%s %s -> %s s", sep, $1, $2, t[$1]; sep = ", " }' \
+      "$run/stages.tsv" "$run/stages_as_logged.tsv")
+    echo "Stages re-run alone (same outputs) replace their logged times: $retimed; as logged, with"
+    echo "other work running beside them, the stages took $logged s (\`$run/stages_as_logged.tsv\`)."
+  fi
   for t in table1 table2 table3 table5 table6; do
     echo
     sed -e '1s/^# /### /' "$run/tables/$t.md"
