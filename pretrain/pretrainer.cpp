@@ -122,11 +122,18 @@ torch::Tensor DepthTargets(const Collection& c, const DepthAlignOptions& d, doub
     if (!FileExists(path)) throw Error(fmt::format("depth.maps: {} does not exist (scene {})", path, c.scene_names[m.scene]));
     maps.emplace(m.scene, geometry::Floorplan::LoadPng(path, d.resolution_m_per_px));
   }
+  std::string failure;  // an exception must not leave the parallel region: the first one is rethrown
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int64_t i = 0; i < n; ++i) {
-    const std::vector<float> v = geometry::ColumnDepths(maps.at(c.meta[i].scene), c.poses[i], d.columns, f_w, d.max_range_m);
-    std::copy(v.begin(), v.end(), dst + i * d.columns);
+    try {
+      const std::vector<float> v = geometry::ColumnDepths(maps.at(c.meta[i].scene), c.poses[i], d.columns, f_w, d.max_range_m);
+      std::copy(v.begin(), v.end(), dst + i * d.columns);
+    } catch (const std::exception& e) {
+#pragma omp critical
+      if (failure.empty()) failure = fmt::format("{}: depth targets of image {}: {}", c.dir, c.images[i], e.what());
+    }
   }
+  if (!failure.empty()) throw Error(failure);
   for (int64_t i = 0; i < n * d.columns; ++i) {
     if (!(dst[i] > 0.0f) || !std::isfinite(dst[i])) {
       const int64_t k = i / d.columns;
