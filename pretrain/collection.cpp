@@ -53,11 +53,18 @@ CsvRows ReadCsv(const std::string& path) {
   return csv;
 }
 
-int Column(const CsvRows& csv, const std::string& name, const std::string& path) {
+// The index of a header column; -1 when there is none.
+int OptionalColumn(const CsvRows& csv, const std::string& name) {
   for (size_t i = 0; i < csv.header.size(); ++i) {
     if (csv.header[i] == name) return static_cast<int>(i);
   }
-  throw Error(fmt::format("{}: header has no column '{}'", path, name));
+  return -1;
+}
+
+int Column(const CsvRows& csv, const std::string& name, const std::string& path) {
+  const int c = OptionalColumn(csv, name);
+  if (c < 0) throw Error(fmt::format("{}: header has no column '{}'", path, name));
+  return c;
 }
 
 int ParseInt(const std::string& s, const std::string& where) {
@@ -82,13 +89,6 @@ double ParseFinite(const std::string& s, const std::string& where) {
   }
   if (used == 0 || used != s.size() || !std::isfinite(v)) throw Error(fmt::format("{}: '{}' is not a finite number", where, s));
   return v;
-}
-
-int OptionalColumn(const CsvRows& csv, const std::string& name) {
-  for (size_t i = 0; i < csv.header.size(); ++i) {
-    if (csv.header[i] == name) return static_cast<int>(i);
-  }
-  return -1;
 }
 
 }  // namespace

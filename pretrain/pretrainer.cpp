@@ -158,7 +158,9 @@ Embeddings Embed(StyleEncoder& enc, const torch::Tensor& bank, const std::vector
   return out;
 }
 
-torch::Tensor ToTensor(const Embeddings& e);
+torch::Tensor ToTensor(const Embeddings& e) {
+  return torch::from_blob(const_cast<float*>(e.data()), {e.rows(), e.cols()}).clone();
+}
 
 // Embed with the rows shared out over the ranks (rank r takes rows r, r + W, ...) and gathered
 // back, so that every rank holds all embeddings in the original order.
@@ -180,9 +182,6 @@ Embeddings EmbedAll(StyleEncoder& enc, const torch::Tensor& bank, const std::vec
   return out;
 }
 
-torch::Tensor ToTensor(const Embeddings& e) {
-  return torch::from_blob(const_cast<float*>(e.data()), {e.rows(), e.cols()}).clone();
-}
 
 // E_s on held-out images against the true rooms (EVALUATION ONLY): balanced same-room /
 // different-room pairs inside each scene; returns accuracy at 0.5 (or -1 without pairs).
@@ -552,7 +551,8 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
       }
       std::vector<int64_t> rows;
       for (int64_t l : local) rows.push_back(train_rows[l]);
-      const torch::Tensor u8 = bank.index_select(0, torch::tensor(rows));
+      const torch::Tensor row_index = torch::tensor(rows);
+      const torch::Tensor u8 = bank.index_select(0, row_index);
       // This rank's slice [a, b) of the global batch.
       const int64_t gn = static_cast<int64_t>(rows.size()), share = (gn + world - 1) / world;
       const int64_t a = std::min(gn, dd.rank() * share), b = std::min(gn, a + share), ln = b - a;
@@ -593,7 +593,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir, c
         // Image <-> depth InfoNCE over this rank's slice; the depths follow each image's crop / flip.
         torch::Tensor theta;
         const torch::Tensor img = Augment(u8, o, rng, &theta).narrow(0, a, ln);
-        const torch::Tensor dep = ResampleColumns(depth_targets.index_select(0, torch::tensor(rows)), theta).narrow(0, a, ln);
+        const torch::Tensor dep = ResampleColumns(depth_targets.index_select(0, row_index), theta).narrow(0, a, ln);
         const torch::Tensor za = proj->forward(enc->forward(img)), zb = depth_net->forward(dep.log());
         loss = AlignInfoNceLoss(za, zb, o.tau);
         loss.backward();

@@ -100,14 +100,22 @@ pretrain() {  # pretrain NAME
     --set "data.episodes=$D/episodes" --set "data.split_file=$SF/split.yaml" "${extra[@]}" "${PRETRAIN_SET[@]}"
 }
 
+# The pre-training whose encoder initializes model NAME's trunk (nothing for the others).
+pretraining_of() {  # pretraining_of NAME
+  case "$1" in
+    ours_s|ours_m) echo room_style ;;
+    ours_s_*) echo "${1#ours_s_}" ;;
+    simclr_s) echo simclr ;;
+    depth_align_s) echo depth_align ;;
+  esac
+}
+
 # The --set overrides that point a model config at this run's data, encoder and branches.
 model_sets() {  # model_sets NAME
-  local s=(--set "dataset.path=$SF")
+  local s=(--set "dataset.path=$SF") p
+  p=$(pretraining_of "$1")
+  if [ -n "$p" ]; then s+=(--set "model.trunk_init=$R/pretrain/$p/encoder.pt"); fi
   case "$1" in
-    ours_s|ours_m) s+=(--set "model.trunk_init=$R/pretrain/room_style/encoder.pt") ;;
-    ours_s_*) s+=(--set "model.trunk_init=$R/pretrain/${1#ours_s_}/encoder.pt") ;;
-    simclr_s) s+=(--set "model.trunk_init=$R/pretrain/simclr/encoder.pt") ;;
-    depth_align_s) s+=(--set "model.trunk_init=$R/pretrain/depth_align/encoder.pt") ;;
     f3loc_f) s+=(--set "model.mono_checkpoint=$R/models/f3loc_s/best.pt" --set "model.mv_checkpoint=$R/models/f3loc_m/best.pt") ;;
     ours_f) s+=(--set "model.mono_checkpoint=$R/models/ours_s/best.pt" --set "model.mv_checkpoint=$R/models/ours_m/best.pt") ;;
   esac
@@ -120,12 +128,9 @@ model_config() {  # model_config NAME
   esac
 }
 train() {  # train NAME (after what it needs)
-  local cfg sets resume=()
-  case "$1" in
-    ours_*|simclr_s|depth_align_s) local p="room_style"
-      case "$1" in ours_s_*) p="${1#ours_s_}" ;; simclr_s) p=simclr ;; depth_align_s) p=depth_align ;; esac
-      [ "$1" = ours_f ] || pretrain "$p" ;;
-  esac
+  local cfg sets resume=() p
+  p=$(pretraining_of "$1")
+  if [ -n "$p" ]; then pretrain "$p"; fi
   case "$1" in f3loc_f) train f3loc_s; train f3loc_m ;; ours_f) train ours_s; train ours_m ;; esac
   cfg=$(model_config "$1")
   read -r -a sets <<< "$(model_sets "$1")"

@@ -140,10 +140,7 @@ Runner AddTrack(CLI::App& app) {
   AddEvaluationFlags(app, a.get());
   app.add_option("--dataset", a->dataset, "Trajectory set (gibson_t / synth_t layout)")->required();
   app.add_option("--figure", a->figure, "PNG of likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
-  auto steps = std::make_shared<std::vector<int>>(std::vector<int>{1, 10, 20});
-  app.add_option("--figure-steps", *steps, "Filter updates after which the figure gets a row (default 1 10 20)")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+  const auto steps = AddFigureStepsFlag(app);
   auto batch = std::make_shared<int>(16);
   app.add_option("--batch", *batch, "Single-frame models: frames per forward pass (default 16)")->check(CLI::Range(1, 4096));
   app.add_option("--traj-len", a->traj_len, "Frames per piece (default 100)");

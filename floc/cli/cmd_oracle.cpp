@@ -84,10 +84,7 @@ Runner AddTrackOracleCommand(CLI::App& app) {
   AddCommon(app, a.get());
   app.add_option("--traj-len", a->traj_len, "Frames per trajectory piece (default 100)");
   app.add_option("--figure", a->figure, "PNG of the likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
-  auto steps = std::make_shared<std::vector<int>>(std::vector<int>{1, 10, 20});
-  app.add_option("--figure-steps", *steps, "Filter updates after which the figure gets a row (default 1 10 20)")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+  const auto steps = AddFigureStepsFlag(app);
   return [a, steps]() {
     const eval::OracleOptions o = ResolveOptions(*a);
     const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);

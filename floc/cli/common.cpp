@@ -31,6 +31,14 @@ train::DistOptions ResolveDist(const DistFlags& f) {
   return d;
 }
 
+std::shared_ptr<std::vector<int>> AddFigureStepsFlag(CLI::App& app) {
+  auto steps = std::make_shared<std::vector<int>>(std::vector<int>{1, 10, 20});
+  app.add_option("--figure-steps", *steps, "Filter updates after which the figure gets a row (default 1 10 20)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  return steps;
+}
+
 namespace fs = std::filesystem;
 
 ConfigNode LoadConfigOrDefaults(const std::string& path) {

@@ -2,6 +2,7 @@
 // Helpers shared by subcommands.
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,6 +36,10 @@ struct DistFlags {
 void AddDistFlags(CLI::App& app, DistFlags* flags);
 // Also tags this process's log lines with its rank when there are several.
 train::DistOptions ResolveDist(const DistFlags& flags);
+
+// --figure-steps of track / track-oracle: the filter updates after which the tracking figure
+// gets a row (default 1, 10, 20).
+std::shared_ptr<std::vector<int>> AddFigureStepsFlag(CLI::App& app);
 
 // Median wall time of `repeats` calls, in milliseconds.
 template <typename F>

@@ -51,21 +51,12 @@ cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d, cons
   return big;
 }
 
-std::vector<float> To2d(const std::vector<float>& v, int rows, int cols) {
-  const size_t cells = static_cast<size_t>(rows) * cols;
-  if (v.size() == cells) return v;
-  if (v.empty() || v.size() % cells != 0) throw Error("figure: probability map does not match the desdf grid");
-  const size_t O = v.size() / cells;
-  std::vector<float> out(cells);
-  for (size_t i = 0; i < cells; ++i) out[i] = *std::max_element(v.begin() + i * O, v.begin() + (i + 1) * O);
-  return out;
-}
 
 cv::Mat ProbabilityRow(const ProbabilityMapFigure& f) {
   if (!f.desdf || !f.floorplan) throw Error("figure: desdf and floorplan are required");
   std::vector<cv::Mat> panels;
-  if (!f.likelihood_2d.empty()) panels.push_back(Panel(f, To2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols), "likelihood", 1.0f));
-  if (!f.posterior.empty()) panels.push_back(Panel(f, To2d(f.posterior, f.desdf->rows, f.desdf->cols), "posterior", 0.5f));
+  if (!f.likelihood_2d.empty()) panels.push_back(Panel(f, MaxOverOrientation2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols), "likelihood", 1.0f));
+  if (!f.posterior.empty()) panels.push_back(Panel(f, MaxOverOrientation2d(f.posterior, f.desdf->rows, f.desdf->cols), "posterior", 0.5f));
   if (panels.empty()) throw Error("figure: nothing to draw");
   cv::Mat row;
   cv::hconcat(panels, row);
@@ -92,6 +83,16 @@ cv::Mat PadTo(const cv::Mat& m, int width, int height) {
 }
 
 }  // namespace
+
+std::vector<float> MaxOverOrientation2d(const std::vector<float>& v, int rows, int cols) {
+  const size_t cells = static_cast<size_t>(rows) * cols;
+  if (v.size() == cells) return v;
+  if (v.empty() || v.size() % cells != 0) throw Error("figure: probability map does not match the desdf grid");
+  const size_t O = v.size() / cells;
+  std::vector<float> out(cells);
+  for (size_t i = 0; i < cells; ++i) out[i] = *std::max_element(v.begin() + i * O, v.begin() + (i + 1) * O);
+  return out;
+}
 
 void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& f) { WritePng(path, ProbabilityRow(f)); }
 

@@ -19,6 +19,9 @@ struct ProbabilityMapFigure {
   std::string title;
 };
 
+// [rows, cols, O] -> [rows, cols], the maximum over orientation; [rows, cols] is returned as is.
+std::vector<float> MaxOverOrientation2d(const std::vector<float>& values, int rows, int cols);
+
 // Side-by-side panels (likelihood | posterior), each the map at cell resolution scaled up,
 // walls dark, probability as a colour map. Written atomically.
 void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& figure);

@@ -101,14 +101,17 @@ RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::Gi
   return [&model, &set, images, rays_opt, L, batch, cache](const data::SceneData& scene, size_t i) {
     torch::NoGradGuard no_grad;
     model.eval();
+    auto pose = [&](size_t k) {
+      const auto& p = scene.poses[k];
+      return torch::tensor({static_cast<float>(p.x_m), static_cast<float>(p.y_m), static_cast<float>(p.yaw_rad)});
+    };
     if (!model.uses_sources()) {
       if (cache->name != scene.name || i < cache->first || i >= cache->first + cache->rays.size()) {
         const size_t end = std::min(scene.poses.size(), i + static_cast<size_t>(batch));
         std::vector<torch::Tensor> imgs, poses;
         for (size_t k = i; k < end; ++k) {
           imgs.push_back(data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
-          const auto& p = scene.poses[k];
-          poses.push_back(torch::tensor({static_cast<float>(p.x_m), static_cast<float>(p.y_m), static_cast<float>(p.yaw_rad)}));
+          poses.push_back(pose(k));
         }
         const auto out = model.forward(torch::stack(imgs), torch::Tensor(), torch::stack(poses), torch::Tensor());
         const torch::Tensor d = out.depth.contiguous();
@@ -122,10 +125,6 @@ RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::Gi
       return cache->rays[i - cache->first];
     }
     torch::Tensor ref = data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(i)), images).unsqueeze(0);
-    auto pose = [&](size_t k) {
-      const auto& p = scene.poses[k];
-      return torch::tensor({static_cast<float>(p.x_m), static_cast<float>(p.y_m), static_cast<float>(p.yaw_rad)});
-    };
     torch::Tensor src, src_pose;
     if (model.uses_sources()) {
       if (i < static_cast<size_t>(L)) throw Error("tracking: a multi-view model needs L frames before the first estimate");

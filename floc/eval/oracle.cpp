@@ -333,12 +333,8 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
           fig.desdf = &d;
           fig.floorplan = &ctx.floorplan;
           fig.likelihood_2d = vol.prob_2d;
-          {  // kept as [rows, cols] (max over orientation): a row per step must not hold the whole belief
-            const std::vector<float>& b = hf.belief();
-            const size_t cells = static_cast<size_t>(d.rows) * d.cols, O = b.size() / cells;
-            fig.posterior.resize(cells);
-            for (size_t c = 0; c < cells; ++c) fig.posterior[c] = *std::max_element(b.begin() + c * O, b.begin() + (c + 1) * O);
-          }
+          // Kept as [rows, cols]: a row per step must not hold the whole belief.
+          fig.posterior = MaxOverOrientation2d(hf.belief(), d.rows, d.cols);
           fig.truth = truth;
           fig.estimate = est;
           fig.title = fmt::format("{} piece {}, {} frame{}: error {:.2f} m", scene, p, history, history == 1 ? "" : "s", err);

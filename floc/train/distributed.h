@@ -24,8 +24,6 @@ class ProcessGroupGloo;
 
 namespace floc::train {
 
-
-
 class Distributed {
  public:
   explicit Distributed(const DistOptions& options);

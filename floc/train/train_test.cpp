@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
@@ -26,13 +27,14 @@ using namespace floc;
 
 namespace {
 
-// A tiny synthetic set at 160 x 120, written once per test binary run.
+// A tiny synthetic set at 160 x 120 (synth_f, and a 30-frame trajectory of the test scene in
+// synth_t), written once per test binary run.
 const std::string& TinySet() {
   static const std::string dir = [] {
     const std::string root = testing::TempDir("train_data") + "/data";
     const auto c = ConfigNode::FromString(
         "seed: 1\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 40, splits: []}\n"
+        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, splits: [test]}\n"
         "synth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
         "train-test.yaml");
     const auto o = synth::LoadSynthDatasetOptions(c);
@@ -58,13 +60,7 @@ train::TrainOptions TinyOptions(const std::vector<std::string>& overrides = {}) 
 }  // namespace
 
 TEST_CASE("tracking with a model: batched rays equal one frame at a time, history errors and figure rows", "[train]") {
-  const std::string root = testing::TempDir("track_data") + "/data";
-  const auto c = ConfigNode::FromString(
-      "seed: 3\nscenes: {train: 1, val: 0, test: 1}\nlayout: {min_rooms: 4, max_rooms: 4}\n"
-      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, splits: [test]}\n"
-      "synth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
-      "track-test.yaml");
-  synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+  const std::string root = std::filesystem::path(TinySet()).parent_path().string();
   const train::TrainOptions o = TinyOptions();
   torch::manual_seed(2);
   models::ObservationModel model(o.model);

@@ -16,6 +16,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/eval/model_eval.h"
+#include "floc/train/distributed.h"
 
 namespace floc::train {
 namespace {
@@ -143,7 +144,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     dd.Broadcast(state);  // every rank starts from rank 0's weights
   }
   const std::vector<torch::Tensor> trainable = model->TrainableParameters();
-  torch::optim::Adam optimizer(model->TrainableParameters(), torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
+  torch::optim::Adam optimizer(trainable, torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   int first_epoch = 0;
   double best = -1;
   int best_epoch = -1;

@@ -8,7 +8,7 @@
 #include "floc/data/torch_dataset.h"
 #include "floc/eval/oracle.h"
 #include "floc/models/observation_model.h"
-#include "floc/train/distributed.h"
+#include "floc/train/dist_options.h"
 
 namespace floc {
 class ConfigNode;
