@@ -23,7 +23,8 @@ std::vector<float> RandomVolume(int rows, int cols, int O, uint64_t seed, float 
 
 double MaxRel(const std::vector<float>& a, const std::vector<float>& b, double floor) {
   double w = 0;
-  for (size_t i = 0; i < a.size(); ++i) w = std::max(w, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + floor));
+  for (size_t i = 0; i < a.size(); ++i)
+    w = std::max(w, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + floor));
   return w;
 }
 
@@ -44,7 +45,8 @@ TEST_CASE("likelihood: fast path equals plain loops (O = 36 and a generic O)", "
   }
 }
 
-TEST_CASE("likelihood: a cell whose DESDF equals the rays scores 1 at the right orientation", "[likelihood]") {
+TEST_CASE("likelihood: a cell whose DESDF equals the rays scores 1 at the right orientation",
+          "[likelihood]") {
   const int O = 36, V = 11;
   auto desdf = RandomVolume(5, 6, O, 1, 3.f, 9.f);
   std::vector<float> rays(V);
@@ -65,7 +67,8 @@ TEST_CASE("likelihood: NaN rays are rejected", "[likelihood]") {
   std::vector<float> rays(11, 1.f);
   rays[3] = std::nanf("");
   LikelihoodVolume out;
-  REQUIRE_THROWS_AS(ComputeLikelihood(desdf.data(), 3, 3, 36, rays.data(), 11, {}, &out), floc::Error);
+  REQUIRE_THROWS_AS(ComputeLikelihood(desdf.data(), 3, 3, 36, rays.data(), 11, {}, &out),
+                    floc::Error);
 }
 
 TEST_CASE("motion update: fast separable path equals the full 2-D kernels", "[histogram]") {
@@ -138,7 +141,8 @@ TEST_CASE("histogram filter: 2,000 steps stay normalized, finite and on track", 
   CHECK(off_track < 20);
 }
 
-TEST_CASE("histogram filter: an all-zero likelihood is an error, not a silent uniform", "[histogram]") {
+TEST_CASE("histogram filter: an all-zero likelihood is an error, not a silent uniform",
+          "[histogram]") {
   HistogramFilter f(4, 4, 36, {});
   std::vector<float> zero(4 * 4 * 36, 0.f);
   REQUIRE_THROWS_WITH(f.Update(zero.data()), Catch::Matchers::Contains("no finite positive mass"));
@@ -164,13 +168,15 @@ TEST_CASE("mcl: same seed same particles; converges on a unique peak", "[mcl]") 
       for (int o = 0; o < O; ++o) {
         const double d2 = (r - 12.0) * (r - 12.0) + (c - 7.0) * (c - 7.0);
         const int dof = std::min(std::abs(o - 9), O - std::abs(o - 9));
-        like.prob[(static_cast<size_t>(r) * cols + c) * O + o] = static_cast<float>(std::exp(-d2 / 4 - dof) + 1e-3);
+        like.prob[(static_cast<size_t>(r) * cols + c) * O + o] =
+            static_cast<float>(std::exp(-d2 / 4 - dof) + 1e-3);
       }
   MclOptions opt;
   opt.num_particles = 4000;
   opt.seed = 42;
   std::vector<uint8_t> free_cells(static_cast<size_t>(rows) * cols, 1);
-  MonteCarloLocalizer a(rows, cols, O, 0.1, free_cells, opt), b(rows, cols, O, 0.1, free_cells, opt);
+  MonteCarloLocalizer a(rows, cols, O, 0.1, free_cells, opt),
+      b(rows, cols, O, 0.1, free_cells, opt);
   for (int step = 0; step < 3; ++step) {
     a.Update(like);
     b.Update(like);
@@ -189,5 +195,6 @@ TEST_CASE("mcl: same seed same particles; converges on a unique peak", "[mcl]") 
 }
 
 TEST_CASE("mcl: a map with no free cell is an error", "[mcl]") {
-  REQUIRE_THROWS_AS(MonteCarloLocalizer(3, 3, 36, 0.1, std::vector<uint8_t>(9, 0), {}), floc::Error);
+  REQUIRE_THROWS_AS(MonteCarloLocalizer(3, 3, 36, 0.1, std::vector<uint8_t>(9, 0), {}),
+                    floc::Error);
 }

@@ -1,11 +1,9 @@
 #include "filters/histogram_filter.h"
 
 #include <fmt/format.h>
-
 #include <omp.h>
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -18,18 +16,20 @@ namespace floc::filters {
 namespace {
 
 struct Kernels {
-  int th = 0, rh = 0;              // half sizes
-  std::vector<float> kx, ky;       // [t][O]: normalized 1-D factors per orientation
-  std::vector<double> k2d;         // [O][t][t]: the reference's normalized 2-D kernels
-  std::vector<float> kr;           // [r]: rotation kernel over offsets -rh..rh
+  int th = 0, rh = 0;         // half sizes
+  std::vector<float> kx, ky;  // [t][O]: normalized 1-D factors per orientation
+  std::vector<double> k2d;    // [O][t][t]: the reference's normalized 2-D kernels
+  std::vector<float> kr;      // [r]: rotation kernel over offsets -rh..rh
 };
 
 void CheckOptions(const MotionModelOptions& o) {
   if (o.trans_kernel_size < 1 || o.trans_kernel_size % 2 == 0) {
-    throw Error(fmt::format("motion model: trans_kernel_size must be odd and >= 1 (got {})", o.trans_kernel_size));
+    throw Error(fmt::format("motion model: trans_kernel_size must be odd and >= 1 (got {})",
+                            o.trans_kernel_size));
   }
   if (o.rot_kernel_size < 1 || o.rot_kernel_size % 2 == 0) {
-    throw Error(fmt::format("motion model: rot_kernel_size must be odd and >= 1 (got {})", o.rot_kernel_size));
+    throw Error(fmt::format("motion model: rot_kernel_size must be odd and >= 1 (got {})",
+                            o.rot_kernel_size));
   }
   if (!(o.sigma_x_m > 0 && o.sigma_y_m > 0 && o.sigma_yaw_rad > 0 && o.cell_size_m > 0)) {
     throw Error("motion model: sigmas and cell_size_m must be > 0");
@@ -61,8 +61,10 @@ Kernels BuildKernels(int O, const geometry::Pose2& m, const MotionModelOptions& 
       sy += ey[j];
     }
     if (!(sx > 0 && sy > 0)) {
-      throw Error(fmt::format("motion model: the motion ({}, {}) m lies outside the {}-cell kernel "
-                              "(every weight underflows); enlarge trans_kernel_size", m.x_m, m.y_m, t));
+      throw Error(
+          fmt::format("motion model: the motion ({}, {}) m lies outside the {}-cell kernel "
+                      "(every weight underflows); enlarge trans_kernel_size",
+                      m.x_m, m.y_m, t));
     }
     for (int j = 0; j < t; ++j) {
       k.kx[static_cast<size_t>(j) * O + o] = static_cast<float>(ex[j] / sx);
@@ -70,23 +72,26 @@ Kernels BuildKernels(int O, const geometry::Pose2& m, const MotionModelOptions& 
     }
     if (full) {
       double s = 0;
-      for (int i = 0; i < t; ++i) for (int j = 0; j < t; ++j) s += ex[j] * ey[i];
       for (int i = 0; i < t; ++i)
-        for (int j = 0; j < t; ++j) k.k2d[(static_cast<size_t>(o) * t + i) * t + j] = ex[j] * ey[i] / s;
+        for (int j = 0; j < t; ++j) s += ex[j] * ey[i];
+      for (int i = 0; i < t; ++i)
+        for (int j = 0; j < t; ++j)
+          k.k2d[(static_cast<size_t>(o) * t + i) * t + j] = ex[j] * ey[i] / s;
     }
   }
   k.kr.resize(r);
   for (int i = 0; i < r; ++i) {
     const double g = (i - k.rh) / static_cast<double>(O) * 2 * M_PI;
-    k.kr[i] = static_cast<float>(std::exp(-(g - m.yaw_rad) * (g - m.yaw_rad) /
-                                          (opt.sigma_yaw_rad * opt.sigma_yaw_rad)));
+    k.kr[i] = static_cast<float>(
+        std::exp(-(g - m.yaw_rad) * (g - m.yaw_rad) / (opt.sigma_yaw_rad * opt.sigma_yaw_rad)));
   }
   return k;
 }
 
 void CheckMotion(const geometry::Pose2& m) {
   if (!std::isfinite(m.x_m) || !std::isfinite(m.y_m) || !std::isfinite(m.yaw_rad)) {
-    throw Error(fmt::format("motion update: motion ({}, {}, {}) is not finite", m.x_m, m.y_m, m.yaw_rad));
+    throw Error(
+        fmt::format("motion update: motion ({}, {}, {}) is not finite", m.x_m, m.y_m, m.yaw_rad));
   }
 }
 
@@ -142,7 +147,8 @@ inline void Fma(float* acc, const float* w, const float* x, int O) {
     using A = Eigen::Array<float, kO, 1>;
     Eigen::Map<A>(acc) += Eigen::Map<const A>(w) * Eigen::Map<const A>(x);
   } else {
-    Eigen::Map<Eigen::ArrayXf>(acc, O) += Eigen::Map<const Eigen::ArrayXf>(w, O) * Eigen::Map<const Eigen::ArrayXf>(x, O);
+    Eigen::Map<Eigen::ArrayXf>(acc, O) +=
+        Eigen::Map<const Eigen::ArrayXf>(w, O) * Eigen::Map<const Eigen::ArrayXf>(x, O);
   }
 }
 template <int kO>
@@ -174,7 +180,8 @@ double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kern
       for (int o = 0; o < O; ++o) acc[o] = 0.f;
       const int j0 = std::max(0, x + th - (cols - 1)), j1 = std::min(t - 1, x + th);
       for (int j = j0; j <= j1; ++j) {
-        Fma<kO>(acc, k.kx.data() + static_cast<size_t>(j) * O, src + static_cast<size_t>(x - (j - th)) * O, O);
+        Fma<kO>(acc, k.kx.data() + static_cast<size_t>(j) * O,
+                src + static_cast<size_t>(x - (j - th)) * O, O);
       }
       float* __restrict d = dst + static_cast<size_t>(x) * O;
       for (int o = 0; o < O; ++o) d[o] = acc[o];
@@ -230,8 +237,11 @@ void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Po
                   const MotionModelOptions& options, float* out) {
   CheckMotion(motion);
   const Kernels k = BuildKernels(O, motion, options, false);
-  if (O > kMaxLocal) throw Error(fmt::format("motion update: at most {} orientations (got {})", kMaxLocal, O));
-  if (k.rh > O) throw Error(fmt::format("motion model: rot_kernel_size {} exceeds 2 O + 1 for O = {}", options.rot_kernel_size, O));
+  if (O > kMaxLocal)
+    throw Error(fmt::format("motion update: at most {} orientations (got {})", kMaxLocal, O));
+  if (k.rh > O)
+    throw Error(fmt::format("motion model: rot_kernel_size {} exceeds 2 O + 1 for O = {}",
+                            options.rot_kernel_size, O));
   const int t = options.trans_kernel_size, r = options.rot_kernel_size;
   const int threads = std::max(1, std::min(ResolveThreads(options.threads), rows));
   const size_t n = static_cast<size_t>(rows) * cols * O;
@@ -248,7 +258,8 @@ void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Po
     }
   }
   if (!(mass > 0) || !std::isfinite(mass)) {
-    throw Error(fmt::format("motion update: the volume has no finite positive mass (sum {})", mass));
+    throw Error(
+        fmt::format("motion update: the volume has no finite positive mass (sum {})", mass));
   }
   const float inv = static_cast<float>(1.0 / mass);
 #pragma omp parallel for simd num_threads(threads) schedule(static)

@@ -15,13 +15,13 @@ class ConfigNode;
 namespace floc::filters {
 
 struct MotionModelOptions {
-  double sigma_yaw_rad = 0.1;   // sig_o
-  double sigma_x_m = 0.05;      // sig_x
-  double sigma_y_m = 0.05;      // sig_y
-  int trans_kernel_size = 5;    // tsize (odd), cells
-  int rot_kernel_size = 5;      // rsize (odd), orientation bins
-  double cell_size_m = 0.1;     // resolution of the grid
-  int threads = 0;              // 0: all cores
+  double sigma_yaw_rad = 0.1;  // sig_o
+  double sigma_x_m = 0.05;     // sig_x
+  double sigma_y_m = 0.05;     // sig_y
+  int trans_kernel_size = 5;   // tsize (odd), cells
+  int rot_kernel_size = 5;     // rsize (odd), orientation bins
+  double cell_size_m = 0.1;    // resolution of the grid
+  int threads = 0;             // 0: all cores
 };
 // The values F3Loc's gibson_t evaluation uses: 0.1 / 0.1 / 0.1, 7 x 7, 7.
 MotionModelOptions TrackingMotionOptions();

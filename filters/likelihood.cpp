@@ -22,10 +22,12 @@ void Resize(LikelihoodVolume* out, int rows, int cols, int O) {
 }
 
 void CheckInputs(int rows, int cols, int O, const float* rays, int V) {
-  if (rows <= 0 || cols <= 0 || O <= 0) throw Error(fmt::format("likelihood: empty desdf {}x{}x{}", rows, cols, O));
+  if (rows <= 0 || cols <= 0 || O <= 0)
+    throw Error(fmt::format("likelihood: empty desdf {}x{}x{}", rows, cols, O));
   if (V <= 0 || V > O) throw Error(fmt::format("likelihood: need 1..{} rays (got {})", O, V));
   for (int v = 0; v < V; ++v) {
-    if (!std::isfinite(rays[v])) throw Error(fmt::format("likelihood: ray {} is not finite ({})", v, rays[v]));
+    if (!std::isfinite(rays[v]))
+      throw Error(fmt::format("likelihood: ray {} is not finite ({})", v, rays[v]));
   }
 }
 
@@ -47,7 +49,8 @@ void MaxOverOrientation(const float* p, int O, float* best, int32_t* best_o) {
 // so that the per-cell cost vector stays in registers; kO == 0 is the generic path.
 template <int kO>
 void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float* rev, int V,
-                   float neg_inv_lambda, float* pad, float* row_prob, float* row_2d, int32_t* row_arg) {
+                   float neg_inv_lambda, float* pad, float* row_prob, float* row_2d,
+                   int32_t* row_arg) {
   const int O = kO > 0 ? kO : O_runtime;
   const int front = V / 2;
   for (int c = 0; c < cols; ++c) {
@@ -65,7 +68,8 @@ void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float*
         using A = Eigen::Array<float, kO, 1>;
         Eigen::Map<A>(acc) += (Eigen::Map<const A>(pad + v) - rev[v]).abs();
       } else {
-        Eigen::Map<Eigen::ArrayXf>(acc, O) += (Eigen::Map<const Eigen::ArrayXf>(pad + v, O) - rev[v]).abs();
+        Eigen::Map<Eigen::ArrayXf>(acc, O) +=
+            (Eigen::Map<const Eigen::ArrayXf>(pad + v, O) - rev[v]).abs();
       }
     }
     float* dst = row_prob + static_cast<size_t>(c) * O;
@@ -78,7 +82,8 @@ void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float*
   // Vectorized exp over the whole row (Eigen's packet math).
   Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * O);
   row = row.exp();
-  for (int c = 0; c < cols; ++c) MaxOverOrientation(row_prob + static_cast<size_t>(c) * O, O, &row_2d[c], &row_arg[c]);
+  for (int c = 0; c < cols; ++c)
+    MaxOverOrientation(row_prob + static_cast<size_t>(c) * O, O, &row_2d[c], &row_arg[c]);
 }
 
 }  // namespace
@@ -117,8 +122,8 @@ void ComputeLikelihood(const float* desdf, int rows, int cols, int O, const floa
   }
 }
 
-void ComputeLikelihoodPlain(const float* desdf, int rows, int cols, int O, const float* rays,
-                            int V, double lambda, LikelihoodVolume* out) {
+void ComputeLikelihoodPlain(const float* desdf, int rows, int cols, int O, const float* rays, int V,
+                            double lambda, LikelihoodVolume* out) {
   CheckInputs(rows, cols, O, rays, V);
   Resize(out, rows, cols, O);
   for (int r = 0; r < rows; ++r) {

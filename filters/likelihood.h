@@ -32,9 +32,8 @@ struct LikelihoodVolume {
 };
 
 // desdf: [rows, cols, O]; rays: V values left to right (clockwise). Reuses `out`'s buffers.
-void ComputeLikelihood(const float* desdf, int rows, int cols, int orientations,
-                       const float* rays, int num_rays, const LikelihoodOptions& options,
-                       LikelihoodVolume* out);
+void ComputeLikelihood(const float* desdf, int rows, int cols, int orientations, const float* rays,
+                       int num_rays, const LikelihoodOptions& options, LikelihoodVolume* out);
 // Plain loops, for tests.
 void ComputeLikelihoodPlain(const float* desdf, int rows, int cols, int orientations,
                             const float* rays, int num_rays, double lambda, LikelihoodVolume* out);

@@ -14,7 +14,8 @@ MclOptions LoadMclOptions(const ConfigNode& node) {
   MclOptions o;
   o.num_particles = node.GetInt("num_particles", o.num_particles, 1, 100000000);
   o.motion_noise_xy_m = node.GetDouble("motion_noise_xy_m", o.motion_noise_xy_m, 0.0, 10.0);
-  o.motion_noise_yaw_rad = node.GetDouble("motion_noise_yaw_rad", o.motion_noise_yaw_rad, 0.0, 10.0);
+  o.motion_noise_yaw_rad =
+      node.GetDouble("motion_noise_yaw_rad", o.motion_noise_yaw_rad, 0.0, 10.0);
   o.resample_min_ess = node.GetDouble("resample_min_ess", o.resample_min_ess, 0.0, 1.0);
   o.estimate_radius_m = node.GetDouble("estimate_radius_m", o.estimate_radius_m, 0.0, 1000.0);
   o.seed = static_cast<uint64_t>(node.Get<int64_t>("seed", 0));
@@ -56,11 +57,13 @@ void MonteCarloLocalizer::InitUniform() {
 }
 
 double MonteCarloLocalizer::Lookup(const LikelihoodVolume& l, const Particle& p) const {
-  const double x = std::clamp(p.x_cell, 0.0, cols_ - 1.0), y = std::clamp(p.y_cell, 0.0, rows_ - 1.0);
+  const double x = std::clamp(p.x_cell, 0.0, cols_ - 1.0),
+               y = std::clamp(p.y_cell, 0.0, rows_ - 1.0);
   double a = std::fmod(p.yaw_rad, 2 * M_PI);
   if (a < 0) a += 2 * M_PI;
   const double ob = a / (2 * M_PI) * orientations_;
-  const int x0 = std::min(static_cast<int>(x), cols_ - 1), y0 = std::min(static_cast<int>(y), rows_ - 1);
+  const int x0 = std::min(static_cast<int>(x), cols_ - 1),
+            y0 = std::min(static_cast<int>(y), rows_ - 1);
   const int x1 = std::min(x0 + 1, cols_ - 1), y1 = std::min(y0 + 1, rows_ - 1);
   const int o0 = static_cast<int>(ob) % orientations_, o1 = (o0 + 1) % orientations_;
   const double fx = x - x0, fy = y - y0, fo = ob - std::floor(ob);
@@ -83,7 +86,8 @@ void MonteCarloLocalizer::Update(const LikelihoodVolume& l) {
   }
   double sum = 0;
   for (auto& p : particles_) {
-    const bool inside = p.x_cell >= -0.5 && p.y_cell >= -0.5 && p.x_cell <= cols_ - 0.5 && p.y_cell <= rows_ - 0.5;
+    const bool inside =
+        p.x_cell >= -0.5 && p.y_cell >= -0.5 && p.x_cell <= cols_ - 0.5 && p.y_cell <= rows_ - 0.5;
     p.weight *= inside ? Lookup(l, p) : 0.0;
     sum += p.weight;
   }

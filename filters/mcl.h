@@ -21,7 +21,7 @@ struct MclOptions {
   double motion_noise_xy_m = 0.05;     // std-dev added to each translation, per step
   double motion_noise_yaw_rad = 0.05;  // std-dev added to each rotation, per step
   double resample_min_ess = 0.5;       // resample when ESS / N falls below this
-  double estimate_radius_m = 0.5;      // estimate: weighted mean of particles this close to the best
+  double estimate_radius_m = 0.5;  // estimate: weighted mean of particles this close to the best
   uint64_t seed = 0;
 };
 MclOptions LoadMclOptions(const ConfigNode& node);

@@ -2,8 +2,8 @@
 // Flush-to-zero / denormals-are-zero for the current thread while in scope. Beliefs that decay
 // far from the mode reach the denormal range over long runs, where every multiply costs ~100x.
 #if defined(__SSE__) || defined(__x86_64__)
-#include <xmmintrin.h>
 #include <pmmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 namespace floc::filters {

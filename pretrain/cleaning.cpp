@@ -30,8 +30,10 @@ CleaningOptions LoadCleaningOptions(const ConfigNode& n) {
 }
 
 int CountSegments(const cv::Mat& bgr, const CleaningOptions& o) {
-  if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("CountSegments: needs an 8-bit 3-channel image");
-  auto seg = cv::ximgproc::segmentation::createGraphSegmentation(o.sigma, static_cast<float>(o.k), o.min_size);
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw Error("CountSegments: needs an 8-bit 3-channel image");
+  auto seg = cv::ximgproc::segmentation::createGraphSegmentation(o.sigma, static_cast<float>(o.k),
+                                                                 o.min_size);
   cv::Mat labels;
   seg->processImage(bgr, labels);
   double lo = 0, hi = 0;
@@ -55,7 +57,8 @@ CleaningResult CleanCollection(const Collection& c, const CleaningOptions& o) {
   if (!o.enabled) return r;
   Progress progress("clean", n);
   std::atomic<int> failed{-1};
-#pragma omp parallel for schedule(dynamic, 16) num_threads(o.threads > 0 ? o.threads : omp_get_max_threads())
+#pragma omp parallel for schedule(dynamic, 16) \
+    num_threads(o.threads > 0 ? o.threads : omp_get_max_threads())
   for (int i = 0; i < n; ++i) {
     const cv::Mat img = cv::imread(c.ImagePath(i), cv::IMREAD_COLOR);
     if (img.empty()) {
@@ -73,7 +76,8 @@ CleaningResult CleanCollection(const Collection& c, const CleaningOptions& o) {
   return r;
 }
 
-void WriteCleaningSheet(const std::string& path, const Collection& c, const CleaningResult& r, int per_row) {
+void WriteCleaningSheet(const std::string& path, const Collection& c, const CleaningResult& r,
+                        int per_row) {
   std::vector<int> dropped, kept;
   // Evenly spread examples, so the sheet shows the whole range rather than the first scene.
   std::vector<int> all_d, all_k;
@@ -87,14 +91,16 @@ void WriteCleaningSheet(const std::string& path, const Collection& c, const Clea
   const int tile = 96, label_h = 16;
   cv::Mat sheet(2 * (tile + label_h) + 2 * 20, per_row * tile, CV_8UC3, cv::Scalar(255, 255, 255));
   auto row = [&](const std::vector<int>& ids, int y0, const std::string& title) {
-    cv::putText(sheet, title, {4, y0 + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(sheet, title, {4, y0 + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+                cv::LINE_AA);
     for (size_t k = 0; k < ids.size(); ++k) {
       cv::Mat img = cv::imread(c.ImagePath(ids[k]), cv::IMREAD_COLOR), small;
       if (img.empty()) continue;
       cv::resize(img, small, {tile, tile}, 0, 0, cv::INTER_AREA);
       small.copyTo(sheet(cv::Rect(static_cast<int>(k) * tile, y0 + 20, tile, tile)));
-      cv::putText(sheet, fmt::format("{} seg", r.segments[ids[k]]), {static_cast<int>(k) * tile + 4, y0 + 20 + tile + 12},
-                  cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+      cv::putText(sheet, fmt::format("{} seg", r.segments[ids[k]]),
+                  {static_cast<int>(k) * tile + 4, y0 + 20 + tile + 12}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.4, {0, 0, 0}, 1, cv::LINE_AA);
     }
   };
   row(dropped, 0, fmt::format("dropped (blank): {} of {}", r.dropped, c.size()));

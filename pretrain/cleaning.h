@@ -20,12 +20,12 @@ namespace floc::pretrain {
 
 struct CleaningOptions {
   bool enabled = true;
-  double sigma = 0.5;               // graph segmentation: Gaussian smoothing
-  double k = 300;                   // graph segmentation: scale of the merge threshold
-  int min_size = 20;                // graph segmentation: smallest segment it outputs (pixels)
-  double min_segment_area = 0.01;   // a segment counts when it covers this fraction of the image
-  int min_segments = 3;             // fewer counted segments: blank
-  int threads = 0;                  // 0: all cores
+  double sigma = 0.5;              // graph segmentation: Gaussian smoothing
+  double k = 300;                  // graph segmentation: scale of the merge threshold
+  int min_size = 20;               // graph segmentation: smallest segment it outputs (pixels)
+  double min_segment_area = 0.01;  // a segment counts when it covers this fraction of the image
+  int min_segments = 3;            // fewer counted segments: blank
+  int threads = 0;                 // 0: all cores
 };
 CleaningOptions LoadCleaningOptions(const ConfigNode& node);
 
@@ -42,6 +42,7 @@ CleaningResult CleanCollection(const Collection& c, const CleaningOptions& optio
 
 // A contact sheet: up to `per_row` dropped images (top rows) and as many kept ones, each
 // labelled with its segment count. Written atomically as PNG.
-void WriteCleaningSheet(const std::string& path, const Collection& c, const CleaningResult& r, int per_row = 12);
+void WriteCleaningSheet(const std::string& path, const Collection& c, const CleaningResult& r,
+                        int per_row = 12);
 
 }  // namespace floc::pretrain

@@ -14,7 +14,8 @@ namespace floc::pretrain {
 namespace {
 
 void Check(igraph_error_t e, const char* what) {
-  if (e != IGRAPH_SUCCESS) throw Error(fmt::format("igraph: {} failed: {}", what, igraph_strerror(e)));
+  if (e != IGRAPH_SUCCESS)
+    throw Error(fmt::format("igraph: {} failed: {}", what, igraph_strerror(e)));
 }
 
 // RAII holders for the igraph objects.
@@ -42,7 +43,8 @@ Clustering InfoMapClusters(const SparseGraph& sg, const ClusterOptions& o) {
   if (sg.nodes <= 0) throw Error("InfoMapClusters: empty graph");
   for (size_t e = 0; e < sg.edges(); ++e) {
     if (!(sg.weight[e] > 0) || !std::isfinite(sg.weight[e])) {
-      throw Error(fmt::format("InfoMapClusters: edge {} has weight {} (must be positive)", e, sg.weight[e]));
+      throw Error(fmt::format("InfoMapClusters: edge {} has weight {} (must be positive)", e,
+                              sg.weight[e]));
     }
   }
   // igraph's error handler aborts by default; errors become return codes we turn into floc::Error.
@@ -60,7 +62,9 @@ Clustering InfoMapClusters(const SparseGraph& sg, const ClusterOptions& o) {
   for (size_t e = 0; e < sg.edges(); ++e) VECTOR(w.v)[e] = sg.weight[e];
   IntVec membership(0);
   igraph_real_t codelength = 0;
-  Check(igraph_community_infomap(&g.g, &w.v, nullptr, std::max(1, o.trials), &membership.v, &codelength), "community_infomap");
+  Check(igraph_community_infomap(&g.g, &w.v, nullptr, std::max(1, o.trials), &membership.v,
+                                 &codelength),
+        "community_infomap");
 
   const int n = sg.nodes;
   std::map<int, int> size;
@@ -98,7 +102,8 @@ Embeddings Centroids(const Embeddings& f, const Clustering& c) {
 }
 
 ClusterQuality EvaluateClusters(const std::vector<int>& labels, const std::vector<int>& rooms) {
-  if (labels.size() != rooms.size()) throw Error("EvaluateClusters: labels and rooms differ in count");
+  if (labels.size() != rooms.size())
+    throw Error("EvaluateClusters: labels and rooms differ in count");
   std::map<std::pair<int, int>, int> joint;
   std::map<int, int> per_label, per_room;
   int n = 0;
@@ -124,7 +129,8 @@ ClusterQuality EvaluateClusters(const std::vector<int>& labels, const std::vecto
   };
   double mi = 0;
   for (const auto& [key, c] : joint) {
-    const double pxy = double(c) / n, px = double(per_label[key.first]) / n, py = double(per_room[key.second]) / n;
+    const double pxy = double(c) / n, px = double(per_label[key.first]) / n,
+                 py = double(per_room[key.second]) / n;
     mi += pxy * std::log(pxy / (px * py));
   }
   const double hl = entropy(per_label), hr = entropy(per_room);

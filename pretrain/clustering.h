@@ -10,13 +10,13 @@
 namespace floc::pretrain {
 
 struct ClusterOptions {
-  int trials = 2;             // InfoMap restarts (igraph nb_trials)
-  int min_cluster_size = 4;   // smaller clusters are outliers
-  uint64_t seed = 0;          // igraph's RNG, for reproducible partitions
+  int trials = 2;            // InfoMap restarts (igraph nb_trials)
+  int min_cluster_size = 4;  // smaller clusters are outliers
+  uint64_t seed = 0;         // igraph's RNG, for reproducible partitions
 };
 
 struct Clustering {
-  std::vector<int> labels;    // per node: 0..clusters-1 (largest first), or -1 for outliers
+  std::vector<int> labels;  // per node: 0..clusters-1 (largest first), or -1 for outliers
   int clusters = 0;
   int outliers = 0;
   double codelength = 0;

@@ -45,7 +45,8 @@ CsvRows ReadCsv(const std::string& path) {
     }
     auto f = SplitCsv(line);
     if (f.size() != csv.header.size()) {
-      throw Error(fmt::format("{}:{}: {} fields, the header has {}", path, no, f.size(), csv.header.size()));
+      throw Error(fmt::format("{}:{}: {} fields, the header has {}", path, no, f.size(),
+                              csv.header.size()));
     }
     csv.rows.emplace_back(no, std::move(f));
   }
@@ -75,7 +76,8 @@ int ParseInt(const std::string& s, const std::string& where) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != s.size()) throw Error(fmt::format("{}: '{}' is not an integer", where, s));
+  if (used == 0 || used != s.size())
+    throw Error(fmt::format("{}: '{}' is not an integer", where, s));
   return v;
 }
 
@@ -87,7 +89,8 @@ double ParseFinite(const std::string& s, const std::string& where) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != s.size() || !std::isfinite(v)) throw Error(fmt::format("{}: '{}' is not a finite number", where, s));
+  if (used == 0 || used != s.size() || !std::isfinite(v))
+    throw Error(fmt::format("{}: '{}' is not a finite number", where, s));
   return v;
 }
 
@@ -103,11 +106,14 @@ Difficulty ParseDifficulty(const std::string& s, const std::string& where) {
 Collection ReadCollection(const CollectionOptions& o) {
   const std::string path = o.episodes_dir + "/captures.csv";
   const CsvRows csv = ReadCsv(path);
-  const int c_img = Column(csv, "image", path), c_scene = Column(csv, "scene", path), c_ep = Column(csv, "episode", path),
-            c_diff = Column(csv, "difficulty", path), c_pos = Column(csv, "position_id", path);
-  const int c_x = OptionalColumn(csv, "x"), c_y = OptionalColumn(csv, "y"), c_yaw = OptionalColumn(csv, "yaw");
+  const int c_img = Column(csv, "image", path), c_scene = Column(csv, "scene", path),
+            c_ep = Column(csv, "episode", path), c_diff = Column(csv, "difficulty", path),
+            c_pos = Column(csv, "position_id", path);
+  const int c_x = OptionalColumn(csv, "x"), c_y = OptionalColumn(csv, "y"),
+            c_yaw = OptionalColumn(csv, "yaw");
   const int pose_columns = (c_x >= 0) + (c_y >= 0) + (c_yaw >= 0);
-  if (pose_columns != 0 && pose_columns != 3) throw Error(fmt::format("{}: header has some of x, y, yaw but not all three", path));
+  if (pose_columns != 0 && pose_columns != 3)
+    throw Error(fmt::format("{}: header has some of x, y, yaw but not all three", path));
   std::set<std::string> allowed;
   if (!o.split_file.empty()) {
     const data::Split split = data::LoadSplit(o.split_file);
@@ -128,28 +134,37 @@ Collection ReadCollection(const CollectionOptions& o) {
       continue;
     }
     const Difficulty d = ParseDifficulty(f[c_diff], where);
-    const int ep = ParseInt(f[c_ep], where + " (episode)"), pos = ParseInt(f[c_pos], where + " (position_id)");
+    const int ep = ParseInt(f[c_ep], where + " (episode)"),
+              pos = ParseInt(f[c_pos], where + " (position_id)");
     if (o.check_images && !FileExists(o.episodes_dir + "/" + f[c_img])) {
-      throw Error(fmt::format("{}: image {} does not exist (in {})", where, f[c_img], o.episodes_dir));
+      throw Error(
+          fmt::format("{}: image {} does not exist (in {})", where, f[c_img], o.episodes_dir));
     }
     const int s = scene_id.emplace(scene, static_cast<int>(scene_id.size())).first->second;
     if (s == static_cast<int>(c.scene_names.size())) c.scene_names.push_back(scene);
     ImageMeta m;
     m.scene = s;
-    m.episode = episode_id.emplace(std::make_pair(s, ep), static_cast<int>(episode_id.size())).first->second;
-    m.position = position_id.emplace(std::make_pair(s, pos), static_cast<int>(position_id.size())).first->second;
+    m.episode = episode_id.emplace(std::make_pair(s, ep), static_cast<int>(episode_id.size()))
+                    .first->second;
+    m.position = position_id.emplace(std::make_pair(s, pos), static_cast<int>(position_id.size()))
+                     .first->second;
     m.difficulty = d;
     const auto [it, fresh] = episode_difficulty.emplace(m.episode, d);
-    if (!fresh && it->second != d) throw Error(fmt::format("{}: episode {} of {} changes difficulty", where, ep, scene));
+    if (!fresh && it->second != d)
+      throw Error(fmt::format("{}: episode {} of {} changes difficulty", where, ep, scene));
     if (o.max_images > 0 && static_cast<int>(c.size()) >= o.max_images) break;
     c.images.push_back(f[c_img]);
     c.meta.push_back(m);
     if (pose_columns == 3) {
-      c.poses.push_back({ParseFinite(f[c_x], where + " (x)"), ParseFinite(f[c_y], where + " (y)"), ParseFinite(f[c_yaw], where + " (yaw)")});
+      c.poses.push_back({ParseFinite(f[c_x], where + " (x)"), ParseFinite(f[c_y], where + " (y)"),
+                         ParseFinite(f[c_yaw], where + " (yaw)")});
     }
   }
-  if (c.images.empty()) throw Error(fmt::format("{}: no images{}", path, skipped ? " of training scenes" : ""));
-  if (skipped) spdlog::info("pretrain: {} captures of non-training scenes skipped ({})", skipped, o.split_file);
+  if (c.images.empty())
+    throw Error(fmt::format("{}: no images{}", path, skipped ? " of training scenes" : ""));
+  if (skipped)
+    spdlog::info("pretrain: {} captures of non-training scenes skipped ({})", skipped,
+                 o.split_file);
   c.episodes = static_cast<int>(episode_id.size());
   c.positions = static_cast<int>(position_id.size());
   return c;
@@ -180,14 +195,18 @@ std::vector<int> ReadEvalRooms(const Collection& c) {
   const CsvRows csv = ReadCsv(path);
   const int c_img = Column(csv, "image", path), c_room = Column(csv, "room_id", path);
   std::map<std::string, int> room_of;
-  for (const auto& [no, f] : csv.rows) room_of[f[c_img]] = ParseInt(f[c_room], fmt::format("{}:{}", path, no));
+  for (const auto& [no, f] : csv.rows)
+    room_of[f[c_img]] = ParseInt(f[c_room], fmt::format("{}:{}", path, no));
   std::map<std::pair<int, int>, int> dense;
   std::vector<int> rooms(c.size(), -1);
   for (size_t i = 0; i < c.size(); ++i) {
     const auto it = room_of.find(c.images[i]);
-    if (it == room_of.end()) throw Error(fmt::format("{}: no room for image {}", path, c.images[i]));
+    if (it == room_of.end())
+      throw Error(fmt::format("{}: no room for image {}", path, c.images[i]));
     if (it->second < 0) continue;
-    rooms[i] = dense.emplace(std::make_pair(c.meta[i].scene, it->second), static_cast<int>(dense.size())).first->second;
+    rooms[i] =
+        dense.emplace(std::make_pair(c.meta[i].scene, it->second), static_cast<int>(dense.size()))
+            .first->second;
   }
   return rooms;
 }

@@ -18,14 +18,15 @@ Difficulty ParseDifficulty(const std::string& s, const std::string& where);
 // What training may know about an image. Ids are dense indices into Collection's name tables.
 struct ImageMeta {
   int32_t scene = 0;
-  int32_t episode = 0;   // unique over the whole collection (scene and episode number)
-  int32_t position = 0;  // unique over the whole collection: images of one capture position share it
+  int32_t episode = 0;  // unique over the whole collection (scene and episode number)
+  int32_t position =
+      0;  // unique over the whole collection: images of one capture position share it
   Difficulty difficulty = Difficulty::kEasy;
 };
 
 struct Collection {
-  std::string dir;                       // the episodes folder
-  std::vector<std::string> images;       // paths relative to dir
+  std::string dir;                  // the episodes folder
+  std::vector<std::string> images;  // paths relative to dir
   std::vector<ImageMeta> meta;
   // World-frame capture poses from the optional x, y, yaw columns (all three or none); empty
   // when captures.csv has none. Only the cross-modal pre-training (depth_align) reads them.
@@ -37,10 +38,10 @@ struct Collection {
 };
 
 struct CollectionOptions {
-  std::string episodes_dir;   // holds captures.csv
-  std::string split_file;     // optional split.yaml: keep only its `train` scenes
-  int max_images = 0;         // 0: all (a deterministic prefix of the scenes otherwise)
-  bool check_images = true;   // every listed image must exist
+  std::string episodes_dir;  // holds captures.csv
+  std::string split_file;    // optional split.yaml: keep only its `train` scenes
+  int max_images = 0;        // 0: all (a deterministic prefix of the scenes otherwise)
+  bool check_images = true;  // every listed image must exist
 };
 
 // Reads captures.csv strictly: every error names the file and line (missing column, unknown

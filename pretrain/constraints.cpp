@@ -35,27 +35,32 @@ SparseGraph Symmetrize(int n, const std::vector<std::vector<std::pair<float, int
 }
 
 // Keeps the k largest similarities (excluding self) above the threshold; `buf` is reused.
-void TopK(const float* sim, int n, int self, const KnnOptions& o, std::vector<std::pair<float, int32_t>>* buf,
+void TopK(const float* sim, int n, int self, const KnnOptions& o,
+          std::vector<std::pair<float, int32_t>>* buf,
           std::vector<std::pair<float, int32_t>>* out) {
   buf->clear();
   for (int j = 0; j < n; ++j) {
     if (j != self && sim[j] > o.min_similarity) buf->emplace_back(sim[j], j);
   }
-  const auto greater = [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); };
+  const auto greater = [](const auto& x, const auto& y) {
+    return x.first > y.first || (x.first == y.first && x.second < y.second);
+  };
   const size_t k = std::min<size_t>(o.k, buf->size());
   std::partial_sort(buf->begin(), buf->begin() + k, buf->end(), greater);
   out->assign(buf->begin(), buf->begin() + k);
 }
 
 void CheckInputs(const Embeddings& f, const std::vector<ImageMeta>& meta, const KnnOptions& o) {
-  if (static_cast<size_t>(f.rows()) != meta.size()) throw Error("RefinedKnn: embeddings and metadata differ in count");
+  if (static_cast<size_t>(f.rows()) != meta.size())
+    throw Error("RefinedKnn: embeddings and metadata differ in count");
   if (o.k < 1) throw Error("RefinedKnn: k must be at least 1");
   if (!f.allFinite()) throw Error("RefinedKnn: embeddings contain NaN or Inf");
 }
 
 }  // namespace
 
-SparseGraph RefinedKnn(const Embeddings& f, const std::vector<ImageMeta>& meta, const KnnOptions& o) {
+SparseGraph RefinedKnn(const Embeddings& f, const std::vector<ImageMeta>& meta,
+                       const KnnOptions& o) {
   CheckInputs(f, meta, o);
   const int n = static_cast<int>(f.rows());
   const int block = std::max(1, o.block_rows);
@@ -74,7 +79,8 @@ SparseGraph RefinedKnn(const Embeddings& f, const std::vector<ImageMeta>& meta, 
       for (int i = r0; i < r1; ++i) {
         float* row = s.row(i - r0).data();
         if (lam != 0.0f) {
-          for (int j = 0; j < n; ++j) row[j] += lam * ConstraintValue(meta[i], meta[j]);  // 1 - R = cos + lambda M
+          for (int j = 0; j < n; ++j)
+            row[j] += lam * ConstraintValue(meta[i], meta[j]);  // 1 - R = cos + lambda M
         }
         TopK(row, n, i, o, &buf, &rows[i]);
       }
@@ -83,7 +89,8 @@ SparseGraph RefinedKnn(const Embeddings& f, const std::vector<ImageMeta>& meta, 
   return Symmetrize(n, rows);
 }
 
-Eigen::MatrixXf RefinedDistanceDense(const Embeddings& f, const std::vector<ImageMeta>& meta, double lambda) {
+Eigen::MatrixXf RefinedDistanceDense(const Embeddings& f, const std::vector<ImageMeta>& meta,
+                                     double lambda) {
   const int n = static_cast<int>(f.rows());
   Eigen::MatrixXf r(n, n);
   for (int i = 0; i < n; ++i) {
@@ -107,15 +114,16 @@ SparseGraph KnnFromDense(const Eigen::MatrixXf& r, const KnnOptions& o) {
   return Symmetrize(n, rows);
 }
 
-LambdaFit FitLambda(const Embeddings& f, const std::vector<ImageMeta>& meta, const std::vector<int>& labels,
-                    const SparseGraph& g, double max_lambda) {
+LambdaFit FitLambda(const Embeddings& f, const std::vector<ImageMeta>& meta,
+                    const std::vector<int>& labels, const SparseGraph& g, double max_lambda) {
   struct Pair {
     double cos, m, y;
   };
   std::vector<Pair> pairs;
   auto add = [&](int i, int j) {
     if (labels[i] < 0 || labels[j] < 0 || i == j) return;
-    pairs.push_back({f.row(i).dot(f.row(j)), ConstraintValue(meta[i], meta[j]), labels[i] == labels[j] ? 1.0 : 0.0});
+    pairs.push_back({f.row(i).dot(f.row(j)), ConstraintValue(meta[i], meta[j]),
+                     labels[i] == labels[j] ? 1.0 : 0.0});
   };
   // The graph's edges are the decisions the clustering makes: far pairs are separated by
   // appearance alone whatever lambda is, and would only inflate a.
@@ -133,7 +141,8 @@ LambdaFit FitLambda(const Embeddings& f, const std::vector<ImageMeta>& meta, con
     Eigen::Matrix3d hess = -ridge * Eigen::Matrix3d::Identity();
     for (const auto& p : pairs) {
       const Eigen::Vector3d x(p.cos, p.m, 1.0);
-      const double z = std::clamp(theta.dot(x), -40.0, 40.0), s = 1.0 / (1.0 + std::exp(-z)), w = p.y > 0 ? wp : wn;
+      const double z = std::clamp(theta.dot(x), -40.0, 40.0), s = 1.0 / (1.0 + std::exp(-z)),
+                   w = p.y > 0 ? wp : wn;
       grad += w * (p.y - s) * x;
       hess -= w * s * (1 - s) * x * x.transpose();
     }

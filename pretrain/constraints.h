@@ -12,7 +12,8 @@
 
 namespace floc::pretrain {
 
-using Embeddings = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;  // N x d, rows L2-normalized
+using Embeddings = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic,
+                                 Eigen::RowMajor>;  // N x d, rows L2-normalized
 
 // Rule values (paper): different scenes -1; same capture position +1; same episode and both
 // easy +0.5; same episode and both hard -0.5; otherwise 0.
@@ -35,19 +36,21 @@ struct SparseGraph {
 };
 
 struct KnnOptions {
-  int k = 10;                  // neighbours per image under R
-  float min_similarity = 0.0f; // an edge needs similarity 1 - R above this
-  double lambda = 0.0;         // refinement strength; 0 is plain cosine distance
-  int threads = 0;             // 0: all cores
-  int block_rows = 256;        // rows per GEMM block (memory: block_rows x N floats per thread)
+  int k = 10;                   // neighbours per image under R
+  float min_similarity = 0.0f;  // an edge needs similarity 1 - R above this
+  double lambda = 0.0;          // refinement strength; 0 is plain cosine distance
+  int threads = 0;              // 0: all cores
+  int block_rows = 256;         // rows per GEMM block (memory: block_rows x N floats per thread)
 };
 
 // The kNN graph under R with edge weight 1 - R_ij (= cos_ij + lambda M_ij), symmetrized (an
 // edge when either end lists the other).
-SparseGraph RefinedKnn(const Embeddings& f, const std::vector<ImageMeta>& meta, const KnnOptions& options);
+SparseGraph RefinedKnn(const Embeddings& f, const std::vector<ImageMeta>& meta,
+                       const KnnOptions& options);
 
 // Plain versions for tests and small N: the dense R, and the kNN graph taken from it.
-Eigen::MatrixXf RefinedDistanceDense(const Embeddings& f, const std::vector<ImageMeta>& meta, double lambda);
+Eigen::MatrixXf RefinedDistanceDense(const Embeddings& f, const std::vector<ImageMeta>& meta,
+                                     double lambda);
 SparseGraph KnnFromDense(const Eigen::MatrixXf& r, const KnnOptions& options);
 
 // "Learnable" lambda (ours; the paper gives no mechanism). A pairwise calibration
@@ -61,7 +64,7 @@ struct LambdaFit {
   int pairs = 0;
   bool ok = false;  // false when the pairs hold one class only or a <= 0 (lambda then unchanged)
 };
-LambdaFit FitLambda(const Embeddings& f, const std::vector<ImageMeta>& meta, const std::vector<int>& labels,
-                    const SparseGraph& graph, double max_lambda);
+LambdaFit FitLambda(const Embeddings& f, const std::vector<ImageMeta>& meta,
+                    const std::vector<int>& labels, const SparseGraph& graph, double max_lambda);
 
 }  // namespace floc::pretrain

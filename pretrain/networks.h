@@ -34,11 +34,12 @@ TORCH_MODULE(StyleNet);
 
 // L_C = mean_i -log softmax_k(f_i . phi_k / tau)[label_i]; f [B,d], labels [B] (int64, >= 0),
 // memory [K,d].
-torch::Tensor ClusterContrastLoss(const torch::Tensor& f, const torch::Tensor& labels, const torch::Tensor& memory,
-                                  double tau);
+torch::Tensor ClusterContrastLoss(const torch::Tensor& f, const torch::Tensor& labels,
+                                  const torch::Tensor& memory, double tau);
 // Momentum update of the centroid memory with a batch (no autograd): for each cluster in the
 // batch, phi_k <- normalize(m phi_k + (1 - m) mean of its batch embeddings).
-void UpdateMemory(torch::Tensor& memory, const torch::Tensor& f, const torch::Tensor& labels, double momentum);
+void UpdateMemory(torch::Tensor& memory, const torch::Tensor& f, const torch::Tensor& labels,
+                  double momentum);
 
 struct PairSample {
   std::vector<int64_t> a, b;

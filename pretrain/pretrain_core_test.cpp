@@ -62,10 +62,12 @@ TEST_CASE("constraint rules: each rule and their precedence") {
 TEST_CASE("refined distance on a tiny example equals D - lambda M by hand") {
   Embeddings f(3, 2);
   f << 1, 0, 0, 1, std::sqrt(0.5f), std::sqrt(0.5f);
-  const std::vector<ImageMeta> meta = {Meta(0, 0, 0, Difficulty::kEasy), Meta(0, 0, 1, Difficulty::kEasy),
+  const std::vector<ImageMeta> meta = {Meta(0, 0, 0, Difficulty::kEasy),
+                                       Meta(0, 0, 1, Difficulty::kEasy),
                                        Meta(1, 1, 2, Difficulty::kHard)};
   const Eigen::MatrixXf r = RefinedDistanceDense(f, meta, 0.25);
-  // (0,1): cos 0, D 1, M +0.5 (same easy episode) -> 0.875; (0,2): cos .7071, D .2929, M -1 -> .5429.
+  // (0,1): cos 0, D 1, M +0.5 (same easy episode) -> 0.875; (0,2): cos .7071, D .2929, M -1 ->
+  // .5429.
   CHECK(r(0, 1) == Approx(1.0 - 0.25 * 0.5).margin(1e-6));
   CHECK(r(0, 2) == Approx(1.0 - std::sqrt(0.5) + 0.25).margin(1e-6));
   CHECK(r(1, 2) == Approx(1.0 - std::sqrt(0.5) + 0.25).margin(1e-6));
@@ -77,7 +79,8 @@ TEST_CASE("blocked kNN under R equals the kNN of the dense R") {
   const int n = 300;
   const Embeddings f = RandomEmbeddings(n, 16, 3);
   std::vector<ImageMeta> meta(n);
-  for (int i = 0; i < n; ++i) meta[i] = Meta(i % 3, i / 10, i / 5, static_cast<Difficulty>((i / 10) % 3));
+  for (int i = 0; i < n; ++i)
+    meta[i] = Meta(i % 3, i / 10, i / 5, static_cast<Difficulty>((i / 10) % 3));
   for (double lambda : {0.0, 0.4}) {
     KnnOptions o;
     o.k = 7;
@@ -95,12 +98,16 @@ TEST_CASE("blocked kNN under R equals the kNN of the dense R") {
   }
 }
 
-TEST_CASE("refinement moves neighbours: a different-scene twin drops out, a same-position image comes in") {
+TEST_CASE(
+    "refinement moves neighbours: a different-scene twin drops out, a same-position image comes "
+    "in") {
   // 3 is 1's twin in scene 1, so that 1's own nearest neighbour stays in its scene.
   Embeddings f(4, 2);
-  f << 1, 0, 0.99f, std::sqrt(1 - 0.99f * 0.99f), 0.9f, std::sqrt(1 - 0.81f), 0.99f, std::sqrt(1 - 0.99f * 0.99f);
-  const std::vector<ImageMeta> meta = {Meta(0, 0, 0, Difficulty::kMedium), Meta(1, 1, 1, Difficulty::kMedium),
-                                       Meta(0, 0, 0, Difficulty::kMedium), Meta(1, 1, 1, Difficulty::kMedium)};
+  f << 1, 0, 0.99f, std::sqrt(1 - 0.99f * 0.99f), 0.9f, std::sqrt(1 - 0.81f), 0.99f,
+      std::sqrt(1 - 0.99f * 0.99f);
+  const std::vector<ImageMeta> meta = {
+      Meta(0, 0, 0, Difficulty::kMedium), Meta(1, 1, 1, Difficulty::kMedium),
+      Meta(0, 0, 0, Difficulty::kMedium), Meta(1, 1, 1, Difficulty::kMedium)};
   KnnOptions o;
   o.k = 1;
   o.min_similarity = -10.0f;
@@ -109,7 +116,8 @@ TEST_CASE("refinement moves neighbours: a different-scene twin drops out, a same
   CHECK(plain.src[0] == 0);
   CHECK(plain.dst[0] == 1);
   o.lambda = 0.5;
-  const SparseGraph refined = RefinedKnn(f, meta, o);  // now 2 (same position), and 1 is pushed away
+  const SparseGraph refined =
+      RefinedKnn(f, meta, o);  // now 2 (same position), and 1 is pushed away
   bool has02 = false, has01 = false;
   for (size_t e = 0; e < refined.edges(); ++e) {
     has02 |= refined.src[e] == 0 && refined.dst[e] == 2;
@@ -161,7 +169,8 @@ TEST_CASE("cluster purity and NMI equal a hand computation") {
   CHECK(q.images == 5);
   CHECK(q.purity == Approx(0.8));
   // MI = sum p(l,r) log(p(l,r) / p(l) p(r)); H(L) = H(R) = H(3/5, 2/5).
-  const double p = 0.2, mi = 2 * p * std::log(2 * p / (0.6 * 0.4)) + p * std::log(p / (0.6 * 0.6)) + 2 * p * std::log(2 * p / (0.4 * 0.6));
+  const double p = 0.2, mi = 2 * p * std::log(2 * p / (0.6 * 0.4)) + p * std::log(p / (0.6 * 0.6)) +
+                             2 * p * std::log(2 * p / (0.4 * 0.6));
   const double h = -(0.6 * std::log(0.6) + 0.4 * std::log(0.4));
   CHECK(q.nmi == Approx(mi / h).epsilon(1e-9));
   CHECK(EvaluateClusters({0, 1, 2}, {7, 7, 7}).purity == Approx(1.0));
@@ -201,7 +210,8 @@ TEST_CASE("cleaning rejects a flat image and keeps a textured one") {
   std::uniform_int_distribution<int> c(0, 255);
   for (int by = 0; by < 4; ++by) {
     for (int bx = 0; bx < 4; ++bx) {
-      cv::rectangle(textured, cv::Rect(bx * 24, by * 24, 24, 24), cv::Scalar(c(rng), c(rng), c(rng)), cv::FILLED);
+      cv::rectangle(textured, cv::Rect(bx * 24, by * 24, 24, 24),
+                    cv::Scalar(c(rng), c(rng), c(rng)), cv::FILLED);
     }
   }
   CHECK(CountSegments(textured, o) >= o.min_segments);
@@ -228,8 +238,10 @@ TEST_CASE("collection: ids, training scenes only, and clear errors for bad metad
   const cv::Mat img(8, 8, CV_8UC3, cv::Scalar(1, 2, 3));
   for (const char* n : {"a.png", "b.png", "c.png"}) cv::imwrite(dir + "/" + n, img);
   const std::string head = "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n";
-  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,0,hard,goal,1,0,0,0,0\n"
-                                                "c.png,s1,0,easy,start,0,0,0,0,0\n");
+  WriteFileAtomic(dir + "/captures.csv",
+                  head +
+                      "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,0,hard,goal,1,0,0,0,0\n"
+                      "c.png,s1,0,easy,start,0,0,0,0,0\n");
   WriteFileAtomic(dir + "/split.yaml", "train: [s0]\nval: [s1]\ntest: []\n");
   CollectionOptions o;
   o.episodes_dir = dir;
@@ -247,17 +259,25 @@ TEST_CASE("collection: ids, training scenes only, and clear errors for bad metad
   CHECK(Subset(all, {false, true, true}).poses.size() == 2);
   o.split_file.clear();
   // Poses are optional, but all three columns or none; present ones must be numbers.
-  WriteFileAtomic(dir + "/captures.csv", "image,scene,episode,difficulty,position_id\na.png,s0,0,hard,0\n");
+  WriteFileAtomic(dir + "/captures.csv",
+                  "image,scene,episode,difficulty,position_id\na.png,s0,0,hard,0\n");
   CHECK(ReadCollection(o).poses.empty());
-  WriteFileAtomic(dir + "/captures.csv", "image,scene,episode,difficulty,position_id,x,y\na.png,s0,0,hard,0,1,2\n");
+  WriteFileAtomic(dir + "/captures.csv",
+                  "image,scene,episode,difficulty,position_id,x,y\na.png,s0,0,hard,0,1,2\n");
   CHECK_THROWS_WITH(ReadCollection(o), Contains("x, y, yaw"));
   WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,nan,0\n");
-  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:2 (y)") && Contains("not a finite number"));
+  CHECK_THROWS_WITH(ReadCollection(o),
+                    Contains("captures.csv:2 (y)") && Contains("not a finite number"));
 
-  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,1,tricky,start,1,0,0,0,0\n");
-  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:3") && Contains("unknown difficulty 'tricky'"));
-  WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,0,hard,start,0,0,0,0,0\nmissing.png,s0,1,easy,start,1,0,0,0,0\n");
-  CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:3") && Contains("missing.png does not exist"));
+  WriteFileAtomic(dir + "/captures.csv",
+                  head + "a.png,s0,0,hard,start,0,0,0,0,0\nb.png,s0,1,tricky,start,1,0,0,0,0\n");
+  CHECK_THROWS_WITH(ReadCollection(o),
+                    Contains("captures.csv:3") && Contains("unknown difficulty 'tricky'"));
+  WriteFileAtomic(
+      dir + "/captures.csv",
+      head + "a.png,s0,0,hard,start,0,0,0,0,0\nmissing.png,s0,1,easy,start,1,0,0,0,0\n");
+  CHECK_THROWS_WITH(ReadCollection(o),
+                    Contains("captures.csv:3") && Contains("missing.png does not exist"));
   WriteFileAtomic(dir + "/captures.csv", head + "a.png,s0,zero,hard,start,0,0,0,0,0\n");
   CHECK_THROWS_WITH(ReadCollection(o), Contains("captures.csv:2") && Contains("not an integer"));
   WriteFileAtomic(dir + "/captures.csv", "image,scene\na.png,s0\n");

@@ -2,6 +2,11 @@
 // sampling, gradients reaching the encoder, the encoder's transfer into the observation
 // models (and the error for one that does not fit), and a tiny end-to-end run.
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -10,11 +15,6 @@
 #include "pretrain/networks.h"
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
-
-#include <algorithm>
-#include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -53,7 +53,8 @@ TEST_CASE("style network pairs are balanced") {
   const PairSample p = SampleBalancedPairs(labels, 64, rng);
   REQUIRE(p.target.size() == 48);  // 24 same-label pairs exist; as many different-label ones
   CHECK(p.positives() == 24);
-  for (size_t k = 0; k < p.a.size(); ++k) CHECK((labels[p.a[k]] == labels[p.b[k]]) == (p.target[k] > 0.5f));
+  for (size_t k = 0; k < p.a.size(); ++k)
+    CHECK((labels[p.a[k]] == labels[p.b[k]]) == (p.target[k] > 0.5f));
   const PairSample small = SampleBalancedPairs(labels, 10, rng);
   CHECK(small.target.size() == 10);
   CHECK(small.positives() == 5);
@@ -70,13 +71,15 @@ TEST_CASE("NT-Xent equals a hand computation") {
     for (double v : z) s += std::exp(v);
     return -(z[y] - std::log(s));
   };
-  const double l0 = nll({0, 1, 1}, 1), l1 = nll({0, 0, 0}, 2), l2 = nll({1, 0, 1}, 0), l3 = nll({1, 0, 1}, 1);
+  const double l0 = nll({0, 1, 1}, 1), l1 = nll({0, 0, 0}, 2), l2 = nll({1, 0, 1}, 0),
+               l3 = nll({1, 0, 1}, 1);
   CHECK(NtXentLoss(z1, z2, tau).item<double>() == Approx((l0 + l1 + l2 + l3) / 4).epsilon(1e-6));
 }
 
 TEST_CASE("image-depth InfoNCE equals a hand computation") {
   const torch::Tensor a = torch::tensor({{2.0f, 0.0f}, {0.0f, 1.0f}});  // normalized: e1, e2
-  const torch::Tensor b = torch::tensor({{1.0f, 1.0f}, {0.0f, 3.0f}});  // normalized: (1,1)/sqrt2, e2
+  const torch::Tensor b =
+      torch::tensor({{1.0f, 1.0f}, {0.0f, 3.0f}});  // normalized: (1,1)/sqrt2, e2
   const double tau = 0.5, r = 1 / std::sqrt(2.0);
   // logits = a b^T / tau = [[r, 0], [r, 1]] / tau; targets the diagonal.
   auto nll = [](std::vector<double> z, int y) {
@@ -93,11 +96,12 @@ TEST_CASE("column profiles follow the crop and flip of their images (fast = plai
   const int64_t B = 5, C = 9;
   torch::manual_seed(4);
   const torch::Tensor d = torch::rand({B, C}) + 0.5;
-  std::vector<float> th = {1, 0, 0, 0, 1, 0,  -1, 0, 0, 0, 1, 0,  0.6f, 0, 0.3f, 0, 0.6f, -0.1f,
-                           -0.7f, 0, -0.2f, 0, 0.7f, 0,  0.5f, 0, 0.9f, 0, 0.5f, 0};
+  std::vector<float> th = {1,     0, 0,    0, 1,    0, -1,   0,     0,     0,
+                           1,     0, 0.6f, 0, 0.3f, 0, 0.6f, -0.1f, -0.7f, 0,
+                           -0.2f, 0, 0.7f, 0, 0.5f, 0, 0.9f, 0,     0.5f,  0};
   const torch::Tensor theta = torch::from_blob(th.data(), {B, 2, 3}).clone();
   const torch::Tensor fast = ResampleColumns(d, theta);
-  CHECK(torch::allclose(fast[0], d[0]));           // identity
+  CHECK(torch::allclose(fast[0], d[0]));            // identity
   CHECK(torch::allclose(fast[1], d[1].flip({0})));  // flip reverses the columns
   for (int64_t b = 0; b < B; ++b) {
     for (int64_t j = 0; j < C; ++j) {
@@ -105,7 +109,8 @@ TEST_CASE("column profiles follow the crop and flip of their images (fast = plai
       const double x = th[6 * b] * ((2.0 * j + 1) / C - 1) + th[6 * b + 2];
       const double u = std::clamp(((x + 1) * C - 1) / 2, 0.0, static_cast<double>(C - 1));
       const int64_t i0 = static_cast<int64_t>(std::floor(u)), i1 = std::min<int64_t>(i0 + 1, C - 1);
-      const double w = u - i0, want = (1 - w) * d[b][i0].item<double>() + w * d[b][i1].item<double>();
+      const double w = u - i0,
+                   want = (1 - w) * d[b][i0].item<double>() + w * d[b][i1].item<double>();
       INFO("b " << b << " j " << j);
       CHECK(fast[b][j].item<double>() == Approx(want).margin(1e-5));
     }
@@ -119,18 +124,21 @@ TEST_CASE("gradients of L_C + gamma L_pred reach the encoder") {
   const torch::Tensor x = torch::randn({4, 3, 32, 32});
   const torch::Tensor f = enc->forward(x);
   CHECK(f.norm(2, 1).sub(1).abs().max().item<float>() < 1e-5);
-  const torch::Tensor memory = torch::nn::functional::normalize(torch::randn({2, enc->dim()}),
-                                                                torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const torch::Tensor memory = torch::nn::functional::normalize(
+      torch::randn({2, enc->dim()}), torch::nn::functional::NormalizeFuncOptions().dim(1));
   const torch::Tensor labels = torch::tensor({0L, 0L, 1L, 1L});
   const torch::Tensor lp = torch::nn::functional::binary_cross_entropy_with_logits(
-      net->forward(f.index_select(0, torch::tensor({0L, 0L})), f.index_select(0, torch::tensor({1L, 2L}))), torch::tensor({1.0f, 0.0f}));
+      net->forward(f.index_select(0, torch::tensor({0L, 0L})),
+                   f.index_select(0, torch::tensor({1L, 2L}))),
+      torch::tensor({1.0f, 0.0f}));
   (ClusterContrastLoss(f, labels, memory, 0.05) + lp).backward();
   CHECK(enc->trunk->conv1->weight.grad().abs().sum().item<double>() > 0);
   CHECK(enc->trunk->layers[3]->parameters().front().grad().abs().sum().item<double>() > 0);
   CHECK(net->fc1->weight.grad().abs().sum().item<double>() > 0);
 }
 
-TEST_CASE("an encoder initializes the observation trunks by name; one that does not fit is refused") {
+TEST_CASE(
+    "an encoder initializes the observation trunks by name; one that does not fit is refused") {
   const std::string dir = testing::TempDir("transfer");
   StyleEncoder enc(models::ResNetOptions{18, {false, false, false}, 4, false});
   models::WriteTensorDict(dir + "/encoder.pt", models::StateDict(*enc->trunk));
@@ -155,17 +163,22 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
   const std::string root = testing::TempDir("pretrain_data") + "/data";
   const auto c = ConfigNode::FromString(
       "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, splits: []}\n"
-      "synth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: {width: 48, height: 48, fov_deg: 90}}\n",
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
+      "splits: []}\n"
+      "synth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: {width: 48, "
+      "height: 48, fov_deg: 90}}\n",
       "pretrain-test.yaml");
   synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
   const std::string cfg = testing::TempDir("pretrain_cfg") + "/tiny-pretrain.yaml";
-  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes, split_file: " + root + "/synth_f/split.yaml}\n"
-                       "images: {width: 32, height: 32}\n"
-                       "cleaning: {enabled: true, min_segments: 2}\n"
-                       "encoder: {trunk: {depth: 18}}\n"
-                       "clustering: {min_cluster_size: 2}\n"
-                       "train: {epochs: 2, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n");
+  WriteFileAtomic(
+      cfg,
+      "data: {episodes: " + root + "/episodes, split_file: " + root +
+          "/synth_f/split.yaml}\n"
+          "images: {width: 32, height: 32}\n"
+          "cleaning: {enabled: true, min_segments: 2}\n"
+          "encoder: {trunk: {depth: 18}}\n"
+          "clustering: {min_cluster_size: 2}\n"
+          "train: {epochs: 2, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n");
   const std::string run = testing::TempDir("pretrain_run");
   const auto o = LoadPretrainOptions(ConfigNode::LoadFile(cfg));
   CHECK(o.lambda_learnable);
@@ -176,22 +189,28 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
   int lines = 0;
   while (std::getline(in, line)) {
     const auto j = nlohmann::json::parse(line);
-    for (const char* k : {"epoch", "purity", "nmi", "clusters", "loss", "lambda", "outliers"}) CHECK(j.contains(k));
+    for (const char* k : {"epoch", "purity", "nmi", "clusters", "loss", "lambda", "outliers"})
+      CHECK(j.contains(k));
     CHECK(j["epoch"] == ++lines);
     CHECK(std::isfinite(j["loss"].get<double>()));
   }
   CHECK(lines == 2);
-  for (const char* f : {"encoder.pt", "style_net.pt", "metrics.csv", "summary.json", "config.yaml"}) CHECK(FileExists(run + "/" + f));
+  for (const char* f : {"encoder.pt", "style_net.pt", "metrics.csv", "summary.json", "config.yaml"})
+    CHECK(FileExists(run + "/" + f));
   CHECK(models::ReadTensorDict(run + "/encoder.pt").count("layer4.1.bn2.running_var") == 1);
 
   // The cross-modal alternative: images aligned with the depths cast on the maps at their poses.
   const std::string dcfg = testing::TempDir("pretrain_cfg") + "/tiny-depth.yaml";
-  const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root + "/synth_f/split.yaml}\n"
-                             "images: {width: 32, height: 32, min_crop_scale: 0.8}\nencoder: {trunk: {depth: 18}}\n"
-                             "clustering: {min_cluster_size: 2}\n"
-                             "train: {epochs: 1, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n";
-  WriteFileAtomic(dcfg, common + "method: depth_align\ncleaning: {enabled: false}\nloss: {tau: 0.1}\n"
-                                 "depth: {maps: " + root + "/synth_f, columns: 16}\n");
+  const std::string common =
+      "data: {episodes: " + root + "/episodes, split_file: " + root +
+      "/synth_f/split.yaml}\n"
+      "images: {width: 32, height: 32, min_crop_scale: 0.8}\nencoder: {trunk: {depth: 18}}\n"
+      "clustering: {min_cluster_size: 2}\n"
+      "train: {epochs: 1, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n";
+  WriteFileAtomic(dcfg, common +
+                            "method: depth_align\ncleaning: {enabled: false}\nloss: {tau: 0.1}\n"
+                            "depth: {maps: " +
+                            root + "/synth_f, columns: 16}\n");
   const std::string drun = testing::TempDir("pretrain_depth_run");
   const auto ds = Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, "");
   CHECK(ds.epochs == 1);
@@ -203,18 +222,23 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
   CHECK(nlohmann::json::parse(ReadFile(drun + "/summary.json"))["method"] == "depth_align");
   // depth: belongs to depth_align only; its maps must exist and hold every scene.
   WriteFileAtomic(dcfg, common + "depth: {maps: " + root + "/synth_f}\n");
-  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), Contains("depth") && Contains("depth_align"));
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
+                    Contains("depth") && Contains("depth_align"));
   WriteFileAtomic(dcfg, common + "method: depth_align\ndepth: {maps: " + root + "/nowhere}\n");
-  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), Contains("maps") && Contains("does not exist"));
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
+                    Contains("maps") && Contains("does not exist"));
   const std::string empty_maps = testing::TempDir("pretrain_no_maps");
-  WriteFileAtomic(dcfg, common + "method: depth_align\ncleaning: {enabled: false}\ndepth: {maps: " + empty_maps + "}\n");
-  CHECK_THROWS_WITH(Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, ""), Contains("map.png"));
+  WriteFileAtomic(dcfg, common + "method: depth_align\ncleaning: {enabled: false}\ndepth: {maps: " +
+                            empty_maps + "}\n");
+  CHECK_THROWS_WITH(Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, ""),
+                    Contains("map.png"));
 
   // Unknown keys and bad values are refused with the key named.
   WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lamda: 0.5}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lamda"));
   WriteFileAtomic(cfg, "data: {episodes: " + root + "/nowhere}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("does not exist"));
-  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lambda: 0.0, lambda_init: 0.3}\n");
+  WriteFileAtomic(cfg, "data: {episodes: " + root +
+                           "/episodes}\nrefinement: {lambda: 0.0, lambda_init: 0.3}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lambda_init"));
 }

@@ -42,11 +42,11 @@ struct DepthAlignOptions {
 struct PretrainOptions {
   std::string method = "room_style";  // room_style (the paper) | simclr | depth_align
   CollectionOptions data;
-  double holdout_fraction = 0.1;      // capture positions kept out of training (E_s accuracy)
-  int width = 64, height = 64;        // network input (images are resized)
+  double holdout_fraction = 0.1;  // capture positions kept out of training (E_s accuracy)
+  int width = 64, height = 64;    // network input (images are resized)
   CleaningOptions cleaning;
   models::ResNetOptions trunk{18, {false, false, false}, 4, false};
-  std::string init;                   // optional trunk weights (torchvision names), e.g. ImageNet
+  std::string init;  // optional trunk weights (torchvision names), e.g. ImageNet
   std::string init_prefix;
   // Refinement: lambda fixed (>= 0; 0 = no refinement) or learnable (FitLambda, starting at
   // lambda_init, re-fitted every epoch and used at the next clustering).
@@ -57,14 +57,15 @@ struct PretrainOptions {
   double tau = 0.05, momentum = 0.2, gamma = 1.0;
   int pairs_per_batch = 64;
   int style_hidden = 256;
-  int projection_dim = 128;           // simclr, depth_align: projection head output
+  int projection_dim = 128;  // simclr, depth_align: projection head output
   DepthAlignOptions depth;
   double lr = 3.5e-4, weight_decay = 5e-4;
-  int epochs = 20, batch_size = 64, instances_per_cluster = 4, steps_per_epoch = 0;  // 0: clustered images / batch
+  int epochs = 20, batch_size = 64, instances_per_cluster = 4,
+      steps_per_epoch = 0;  // 0: clustered images / batch
   int embed_batch = 128;
-  double min_crop_scale = 0.6;        // augmentation: random resized crop
+  double min_crop_scale = 0.6;  // augmentation: random resized crop
   bool flip = true;
-  double color_jitter = 0.0;          // brightness / contrast jitter (simclr uses 0.4)
+  double color_jitter = 0.0;  // brightness / contrast jitter (simclr uses 0.4)
   int threads = 0;
   uint64_t seed = 0;
 };
@@ -78,7 +79,7 @@ struct PretrainSummary {
 
 // Data parallel with dist.world_size > 1 (train.batch_size is per rank; see the loop for what
 // is shared): one clustering for all ranks (embeddings gathered, rank 0's labels broadcast).
-PretrainSummary Pretrain(const PretrainOptions& options, const std::string& run_dir, const std::string& resolved_yaml,
-                         const train::DistOptions& dist = {});
+PretrainSummary Pretrain(const PretrainOptions& options, const std::string& run_dir,
+                         const std::string& resolved_yaml, const train::DistOptions& dist = {});
 
 }  // namespace floc::pretrain

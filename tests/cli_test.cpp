@@ -35,7 +35,8 @@ Result RunShell(const std::string& cmd) {
 }
 
 Result Run(const std::string& args, bool merge_stderr = true) {
-  return RunShell(std::string(FLOC_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null"));
+  return RunShell(std::string(FLOC_BINARY) + " " + args +
+                  (merge_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 // A fresh small builtin dataset; returns the chunked set folder.
@@ -54,7 +55,8 @@ std::string MakeSet(const std::string& tag) {
 // Runs eval-oracle expecting failure: exit 1, the message, no results file.
 void ExpectFailure(const std::string& set, const std::string& extra, const std::string& message) {
   const std::string out = set + "/../results.json";
-  const Result r = Run("eval-oracle --dataset " + set + " --out " + out + " --cache " + set + "/../cache " + extra);
+  const Result r = Run("eval-oracle --dataset " + set + " --out " + out + " --cache " + set +
+                       "/../cache " + extra);
   INFO(r.output);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains(message));
@@ -65,8 +67,8 @@ void ExpectFailure(const std::string& set, const std::string& extra, const std::
 
 TEST_CASE("eval-oracle: --json and --out carry the contract keys", "[cli]") {
   const std::string set = MakeSet("cli_ok");
-  const Result r = Run("eval-oracle --dataset " + set + " --split test --json --out " + set + "/../r.json --cache " +
-                           set + "/../cache",
+  const Result r = Run("eval-oracle --dataset " + set + " --split test --json --out " + set +
+                           "/../r.json --cache " + set + "/../cache",
                        false);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
@@ -85,12 +87,13 @@ TEST_CASE("eval-oracle: --json and --out carry the contract keys", "[cli]") {
 TEST_CASE("track-oracle: tracking keys and a probability-map PNG", "[cli]") {
   const std::string set = MakeSet("cli_track");
   const std::string t = set + "/../builtin_t";
-  const Result r = Run("track-oracle --dataset " + t + " --json --cache " + t + "/../cache --figure " + t +
-                           "/../fig.png",
+  const Result r = Run("track-oracle --dataset " + t + " --json --cache " + t +
+                           "/../cache --figure " + t + "/../fig.png",
                        false);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
-  for (const char* k : {"n", "success_1.0m", "success_0.5m", "success_0.3m", "success_0.2m", "rmse_s_m", "rmse_a_m"}) {
+  for (const char* k : {"n", "success_1.0m", "success_0.5m", "success_0.3m", "success_0.2m",
+                        "rmse_s_m", "rmse_a_m"}) {
     REQUIRE(j.contains(k));
   }
   CHECK(j["n"] == 1);
@@ -110,7 +113,8 @@ TEST_CASE("bad input: missing, corrupt and wall-only map.png", "[cli]") {
   WriteFileAtomic(map, good);
 }
 
-TEST_CASE("bad input: poses with a missing column or a non-number, NaN and short depth lines", "[cli]") {
+TEST_CASE("bad input: poses with a missing column or a non-number, NaN and short depth lines",
+          "[cli]") {
   const std::string set = MakeSet("cli_text");
   const std::string poses = set + "/scene_000/poses.txt", depth = set + "/scene_000/depth40.txt";
   const std::string good_poses = ReadFile(poses), good_depth = ReadFile(depth);
@@ -138,7 +142,8 @@ TEST_CASE("bad input: unknown and misspelled YAML keys name key, file and line",
   const std::string set = MakeSet("cli_yaml");
   const std::string cfg = set + "/../oracle.yaml";
   WriteFileAtomic(cfg, "method: histogram\nlikelihood:\n  lamda: 40\n");
-  ExpectFailure(set, "--config " + cfg, "oracle.yaml:3: unknown key 'likelihood.lamda' (did you mean 'lambda'?)");
+  ExpectFailure(set, "--config " + cfg,
+                "oracle.yaml:3: unknown key 'likelihood.lamda' (did you mean 'lambda'?)");
   WriteFileAtomic(cfg, "frobnicate: 1\n");
   ExpectFailure(set, "--config " + cfg, "oracle.yaml:1: unknown key 'frobnicate'");
   WriteFileAtomic(cfg, "desdf:\n  orientations: -3\n");
@@ -166,39 +171,49 @@ TEST_CASE("bench-core --json prints the documented keys", "[cli]") {
   const Result r = Run("bench-core --threads 1 --repeats 1 --json", false);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
-  for (const char* k : {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads", "desdf_cells"}) {
+  for (const char* k :
+       {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads", "desdf_cells"}) {
     REQUIRE(j.contains(k));
   }
   CHECK(j["threads"] == 1);
 }
 
-TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle and track-oracle", "[cli]") {
+TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle and track-oracle",
+          "[cli]") {
   const std::string out = floc::testing::TempDir("cli_synth") + "/tiny";
-  Result r = Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR + "/experiments/data/tiny.yaml --out " + out);
+  Result r = Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR +
+                 "/experiments/data/tiny.yaml --out " + out);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   r = Run("info --dataset " + out + "/synth_f");
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.output, Contains("chunks") && Contains("scene_00004"));
-  r = Run("eval-oracle --dataset " + out + "/synth_f --split test --json --cache " + out + "/../cache", false);
+  r = Run(
+      "eval-oracle --dataset " + out + "/synth_f --split test --json --cache " + out + "/../cache",
+      false);
   REQUIRE(r.exit_code == 0);
   CHECK(nlohmann::json::parse(r.output)["n"] == 8);
-  r = Run("track-oracle --dataset " + out + "/synth_t --split test --json --cache " + out + "/../cache", false);
+  r = Run(
+      "track-oracle --dataset " + out + "/synth_t --split test --json --cache " + out + "/../cache",
+      false);
   REQUIRE(r.exit_code == 0);
   CHECK(nlohmann::json::parse(r.output)["n"] == 1);
   r = Run("synth preview --dataset " + out + " --out-dir " + out + "/../preview");
   REQUIRE(r.exit_code == 0);
   CHECK(FileExists(out + "/../preview/contact_sheet.png"));
   // A second run into the same folder refuses instead of mixing datasets.
-  r = Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR + "/experiments/data/tiny.yaml --out " + out);
+  r = Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR +
+          "/experiments/data/tiny.yaml --out " + out);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("already holds a dataset"));
 }
 
-TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good one renders", "[cli]") {
+TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good one renders",
+          "[cli]") {
   const std::string dir = floc::testing::TempDir("cli_layout");
-  WriteFileAtomic(dir + "/bad.json",
-                  R"({"format": "floc-layout-1", "rooms": [{"id": 0, "type": "dungeon", "polygon": [[0,0],[3,0],[3,3]]}]})");
+  WriteFileAtomic(
+      dir + "/bad.json",
+      R"({"format": "floc-layout-1", "rooms": [{"id": 0, "type": "dungeon", "polygon": [[0,0],[3,0],[3,3]]}]})");
   Result r = Run("synth render-layout --layout " + dir + "/bad.json --out " + dir + "/set");
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("bad.json: room 0 (dungeon): unknown room type 'dungeon'"));
@@ -210,10 +225,12 @@ TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good on
   CHECK(Run("eval-oracle --dataset " + dir + "/set --cache " + dir + "/cache").exit_code == 0);
 }
 
-TEST_CASE("reproduce.sh: a data path that does not exist, an unknown preset or table fail at once", "[cli]") {
+TEST_CASE("reproduce.sh: a data path that does not exist, an unknown preset or table fail at once",
+          "[cli]") {
   const std::string runs = floc::testing::TempDir("cli_repro");
   auto run = [&](const std::string& args) {
-    return RunShell(std::string("bash ") + FLOC_SOURCE_DIR + "/scripts/reproduce.sh " + args + " --runs " + runs + " 2>&1");
+    return RunShell(std::string("bash ") + FLOC_SOURCE_DIR + "/scripts/reproduce.sh " + args +
+                    " --runs " + runs + " 2>&1");
   };
   Result r = run("--preset tiny --data /nonexistent/gibson");
   CHECK(r.exit_code == 2);
@@ -229,8 +246,9 @@ TEST_CASE("reproduce.sh: a data path that does not exist, an unknown preset or t
 
 TEST_CASE("pretrain: bad configs and bad metadata fail with one clear line", "[cli]") {
   const std::string dir = floc::testing::TempDir("cli_pretrain");
-  WriteFileAtomic(dir + "/captures.csv", "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n"
-                                         "a.png,s0,0,easy,start,0,0,0,0,0\n");
+  WriteFileAtomic(dir + "/captures.csv",
+                  "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n"
+                  "a.png,s0,0,easy,start,0,0,0,0,0\n");
   WriteFileAtomic(dir + "/cfg.yaml", "data: {episodes: " + dir + "}\n");
   Result r = Run("pretrain --config " + dir + "/cfg.yaml --out " + dir + "/run");
   CHECK(r.exit_code == 1);

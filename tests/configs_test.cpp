@@ -20,7 +20,8 @@ namespace {
 
 std::vector<std::string> Yamls(const std::string& sub) {
   std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(std::string(FLOC_SOURCE_DIR) + "/experiments/" + sub)) {
+  for (const auto& e :
+       fs::directory_iterator(std::string(FLOC_SOURCE_DIR) + "/experiments/" + sub)) {
     if (e.path().extension() == ".yaml") out.push_back(e.path().string());
   }
   std::sort(out.begin(), out.end());
@@ -32,7 +33,8 @@ const std::string& TinyData() {
     const std::string r = testing::TempDir("configs_data") + "/data";
     const auto c = ConfigNode::FromString(
         "seed: 1\nscenes: {train: 1, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 4}\n"
-        "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, splits: []}\n"
+        "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
+        "splits: []}\n"
         "synth_s3d: {enabled: false}\nepisodes: {per_scene: 1}\n",
         "configs-test.yaml");
     synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), r, "");
@@ -57,14 +59,17 @@ TEST_CASE("every experiments/ config loads") {
   }
   for (const auto& f : Yamls("models")) {
     INFO(f);
-    CHECK_NOTHROW(train::LoadTrainOptions(ConfigNode::LoadFile(f, {"dataset.path=" + TinyData() + "/synth_f"})));
+    CHECK_NOTHROW(train::LoadTrainOptions(
+        ConfigNode::LoadFile(f, {"dataset.path=" + TinyData() + "/synth_f"})));
     ++loaded;
   }
   for (const auto& f : Yamls("pretrain")) {
     INFO(f);
     std::vector<std::string> sets = {"data.episodes=" + TinyData() + "/episodes",
-                                     "data.split_file=" + TinyData() + "/synth_f/split.yaml", "encoder.init=\"\""};
-    if (f.find("depth_align") != std::string::npos) sets.push_back("depth.maps=" + TinyData() + "/synth_f");
+                                     "data.split_file=" + TinyData() + "/synth_f/split.yaml",
+                                     "encoder.init=\"\""};
+    if (f.find("depth_align") != std::string::npos)
+      sets.push_back("depth.maps=" + TinyData() + "/synth_f");
     CHECK_NOTHROW(pretrain::LoadPretrainOptions(ConfigNode::LoadFile(f, sets)));
     ++loaded;
   }

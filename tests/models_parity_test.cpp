@@ -1,13 +1,13 @@
 // Parity of the LibTorch observation networks with the F3Loc reference (../shared/golden/f3loc),
 // parameters loaded by name from the fixtures.
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+#include <fstream>
+#include <sstream>
+
 #include "floc/models/depth_nets.h"
 #include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
 #include "tests/testing.h"
-
-#include <fstream>
-#include <sstream>
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -38,7 +38,8 @@ Fixture Load(const std::string& name) {
 double RelErr(const torch::Tensor& a, const torch::Tensor& b) {
   REQUIRE(a.sizes() == b.sizes());
   const double scale = b.abs().max().item<double>();
-  return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>() / (scale > 0 ? scale : 1.0);
+  return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>() /
+         (scale > 0 ? scale : 1.0);
 }
 
 }  // namespace
@@ -57,7 +58,8 @@ TEST_CASE("resnet18.pt: torchvision ResNet-18 trunk, every layer", "[parity][mod
   }
 }
 
-TEST_CASE("bottleneck_dilated.pt: one dilated Bottleneck with a 1x1 downsample", "[parity][models]") {
+TEST_CASE("bottleneck_dilated.pt: one dilated Bottleneck with a 1x1 downsample",
+          "[parity][models]") {
   torch::NoGradGuard ng;
   const Fixture f = Load("bottleneck_dilated.pt");
   Bottleneck b(64, 16, 1, true, 2);
@@ -66,7 +68,8 @@ TEST_CASE("bottleneck_dilated.pt: one dilated Bottleneck with a 1x1 downsample",
   CHECK(RelErr(b->forward(f["input"]), f["output"]) < 1e-4);
 }
 
-TEST_CASE("mono_head.pt: single-frame head with and without mask (position-code quirk)", "[parity][models]") {
+TEST_CASE("mono_head.pt: single-frame head with and without mask (position-code quirk)",
+          "[parity][models]") {
   torch::NoGradGuard ng;
   const Fixture f = Load("mono_head.pt");
   MonoDepthNet net(MonoNetOptions{});
@@ -113,7 +116,8 @@ TEST_CASE("mv_head.pt: multi-view net, every intermediate", "[parity][models]") 
   CHECK(RelErr(r.out.depth, f["d"]) < 1e-4);
 }
 
-TEST_CASE("selector.pt: selection weights, resized mono probabilities, fusion", "[parity][models]") {
+TEST_CASE("selector.pt: selection weights, resized mono probabilities, fusion",
+          "[parity][models]") {
   torch::NoGradGuard ng;
   const Fixture f = Load("selector.pt");
   Selector s(3, 64);
@@ -121,7 +125,8 @@ TEST_CASE("selector.pt: selection weights, resized mono probabilities, fusion", 
   s->eval();
   const torch::Tensor w = s->forward(f["rel_pose"], f["d_pair"]);
   CHECK(RelErr(w, f["weights"]) < 1e-4);
-  const auto fused = FuseProbabilities(f["weights"], f["prob_mv"], f["prob_mono"], DepthHypotheses(0.1, 15.0, -0.2, 128));
+  const auto fused = FuseProbabilities(f["weights"], f["prob_mv"], f["prob_mono"],
+                                       DepthHypotheses(0.1, 15.0, -0.2, 128));
   CHECK(RelErr(fused.prob_mono_resized, f["prob_mono_resized"]) < 1e-4);
   CHECK(RelErr(fused.prob, f["prob_comp"]) < 1e-4);
   CHECK(RelErr(fused.depth, f["d_comp"]) < 1e-4);
@@ -135,7 +140,8 @@ TEST_CASE("loss.pt: L1 + (1 - cosine) shape loss", "[parity][models]") {
   CHECK(l.total.item<double>() == Approx(f["total_w1"].item<double>()).epsilon(1e-5));
 }
 
-TEST_CASE("ResNet-50 (dilated layer4) state-dict keys and shapes equal torchvision's", "[parity][models]") {
+TEST_CASE("ResNet-50 (dilated layer4) state-dict keys and shapes equal torchvision's",
+          "[parity][models]") {
   ResNet net(ResNetOptions{50, {false, false, true}, 4, true});
   std::map<std::string, std::string> ours;
   for (const auto& [k, t] : StateDict(*net)) {

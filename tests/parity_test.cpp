@@ -19,13 +19,15 @@ namespace {
 double MaxRelError(const std::vector<float>& a, const std::vector<double>& b, double atol) {
   REQUIRE(a.size() == b.size());
   double worst = 0;
-  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + atol));
+  for (size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + atol));
   return worst;
 }
 
 }  // namespace
 
-TEST_CASE("raycast_desdf.pt: fast and plain DESDF equal the reference within one map pixel", "[parity]") {
+TEST_CASE("raycast_desdf.pt: fast and plain DESDF equal the reference within one map pixel",
+          "[parity]") {
   auto g = LoadGolden("raycast_desdf.pt");
   const auto& occ = g.at("occ");
   REQUIRE(occ.shape == std::vector<int64_t>{150, 200});
@@ -85,7 +87,8 @@ TEST_CASE("localize.pt: likelihood volume, 2-D map, orientations and pose", "[pa
   CHECK(MaxRelError(fast.prob_2d, g.at("prob_dist").values, 1e-30) < 1e-5);
   const auto& orn = g.at("orientations").values;
   for (size_t i = 0; i < orn.size(); ++i) REQUIRE(fast.argmax_o[i] == static_cast<int>(orn[i]));
-  const auto pose = floc::filters::ArgmaxPose(fast.prob_2d.data(), fast.argmax_o.data(), rows, cols, O);
+  const auto pose =
+      floc::filters::ArgmaxPose(fast.prob_2d.data(), fast.argmax_o.data(), rows, cols, O);
   const auto& pred = g.at("pred").values;
   CHECK(pose.x_cell == pred[0]);
   CHECK(pose.y_cell == pred[1]);

@@ -13,9 +13,9 @@ namespace fs = std::filesystem;
 
 std::string TempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  const fs::path p = fs::temp_directory_path() /
-                     ("floc_test_" + tag + "_" + std::to_string(::getpid()) + "_" +
-                      std::to_string(counter++));
+  const fs::path p =
+      fs::temp_directory_path() /
+      ("floc_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
@@ -33,7 +33,9 @@ std::string GoldenDir() {
 int CountEntries(const std::string& dir) {
   if (!fs::exists(dir)) return 0;
   int n = 0;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) ++n;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it)
+    ++n;
   return n;
 }
 

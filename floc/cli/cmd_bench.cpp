@@ -13,8 +13,8 @@
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
 #include "floc/core/config.h"
-#include "floc/synth/builtin_scene.h"
 #include "floc/geometry/desdf.h"
+#include "floc/synth/builtin_scene.h"
 
 namespace floc::cli {
 namespace {
@@ -24,7 +24,8 @@ nlohmann::json RunBench(int threads, int repeats, bool plain) {
   geometry::DesdfOptions dopt;
   dopt.threads = threads;
   geometry::Desdf d;
-  const double desdf_ms = MedianMs(std::max(1, repeats / 4), [&] { d = geometry::ComputeDesdf(fp, dopt); });
+  const double desdf_ms =
+      MedianMs(std::max(1, repeats / 4), [&] { d = geometry::ComputeDesdf(fp, dopt); });
   const double rays = static_cast<double>(d.rows) * d.cols * d.orientations;
 
   std::vector<float> ray(11);
@@ -35,7 +36,8 @@ nlohmann::json RunBench(int threads, int repeats, bool plain) {
   lopt.threads = threads;
   filters::LikelihoodVolume vol;
   const double like_ms = MedianMs(repeats, [&] {
-    filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, ray.data(), 11, lopt, &vol);
+    filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, ray.data(), 11,
+                               lopt, &vol);
   });
 
   filters::MotionModelOptions mopt = filters::TrackingMotionOptions();
@@ -64,14 +66,18 @@ nlohmann::json RunBench(int threads, int repeats, bool plain) {
     geometry::GridView g{fp.values().data() + static_cast<int64_t>(box.t) * fp.cols() + box.l, 100,
                          box.r - box.l, fp.cols()};
     geometry::Desdf dp;
-    const double plain_desdf_ms = MedianMs(1, [&] { dp = geometry::ComputeDesdfOnGridPlain(g, 0.01, 10, p); });
+    const double plain_desdf_ms =
+        MedianMs(1, [&] { dp = geometry::ComputeDesdfOnGridPlain(g, 0.01, 10, p); });
     const double plain_like_ms = MedianMs(1, [&] {
-      filters::ComputeLikelihoodPlain(d.values.data(), d.rows, d.cols, d.orientations, ray.data(), 11, 40.0, &vol);
+      filters::ComputeLikelihoodPlain(d.values.data(), d.rows, d.cols, d.orientations, ray.data(),
+                                      11, 40.0, &vol);
     });
     const double plain_motion_ms = MedianMs(1, [&] {
-      filters::MotionUpdatePlain(in.data(), d.rows, d.cols, d.orientations, motion, mopt, out.data());
+      filters::MotionUpdatePlain(in.data(), d.rows, d.cols, d.orientations, motion, mopt,
+                                 out.data());
     });
-    j["plain_desdf_us_per_ray"] = plain_desdf_ms * 1000.0 / (static_cast<double>(dp.rows) * dp.cols * dp.orientations);
+    j["plain_desdf_us_per_ray"] =
+        plain_desdf_ms * 1000.0 / (static_cast<double>(dp.rows) * dp.cols * dp.orientations);
     j["plain_likelihood_ms"] = plain_like_ms;
     j["plain_motion_update_ms"] = plain_motion_ms;
   }
@@ -87,13 +93,16 @@ Runner AddBenchCoreCommand(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("--threads", a->threads, "Thread count (default: 1 and all cores)");
-  app.add_option("--repeats", a->repeats, "Timed repetitions (median reported)")->check(CLI::Range(1, 1000));
+  app.add_option("--repeats", a->repeats, "Timed repetitions (median reported)")
+      ->check(CLI::Range(1, 1000));
   app.add_flag("--json", a->json, "Print one JSON object per thread setting");
   app.add_flag("--plain", a->plain, "Also time the plain reference implementations (slow)");
   return [a]() {
     std::vector<int> settings;
-    if (a->threads >= 0) settings = {ResolveThreads(a->threads)};
-    else settings = {1, ResolveThreads(0)};
+    if (a->threads >= 0)
+      settings = {ResolveThreads(a->threads)};
+    else
+      settings = {1, ResolveThreads(0)};
     if (settings.size() == 2 && settings[0] == settings[1]) settings.pop_back();
     for (int t : settings) {
       const auto j = RunBench(t, a->repeats, a->plain);
@@ -102,16 +111,21 @@ Runner AddBenchCoreCommand(CLI::App& app) {
         continue;
       }
       std::cout << fmt::format(
-          "threads {}: DESDF {} x {} x {} from a {} x {} px map: {:.3f} us/ray ({:.0f} ms); likelihood {:.2f} ms; "
+          "threads {}: DESDF {} x {} x {} from a {} x {} px map: {:.3f} us/ray ({:.0f} ms); "
+          "likelihood {:.2f} ms; "
           "motion update ({}x{}, {}) {:.2f} ms\n",
-          t, j["desdf_cells"][0].get<int>(), j["desdf_cells"][1].get<int>(), j["orientations"].get<int>(),
-          j["map_px"][0].get<int>(), j["map_px"][1].get<int>(), j["desdf_us_per_ray"].get<double>(),
-          j["desdf_total_ms"].get<double>(), j["likelihood_ms"].get<double>(), j["motion_kernel"][0].get<int>(),
-          j["motion_kernel"][0].get<int>(), j["motion_kernel"][1].get<int>(), j["motion_update_ms"].get<double>());
+          t, j["desdf_cells"][0].get<int>(), j["desdf_cells"][1].get<int>(),
+          j["orientations"].get<int>(), j["map_px"][0].get<int>(), j["map_px"][1].get<int>(),
+          j["desdf_us_per_ray"].get<double>(), j["desdf_total_ms"].get<double>(),
+          j["likelihood_ms"].get<double>(), j["motion_kernel"][0].get<int>(),
+          j["motion_kernel"][0].get<int>(), j["motion_kernel"][1].get<int>(),
+          j["motion_update_ms"].get<double>());
       if (a->plain) {
-        std::cout << fmt::format("  plain reference implementations: DESDF {:.3f} us/ray; likelihood {:.1f} ms; motion update {:.1f} ms\n",
-                                 j["plain_desdf_us_per_ray"].get<double>(), j["plain_likelihood_ms"].get<double>(),
-                                 j["plain_motion_update_ms"].get<double>());
+        std::cout << fmt::format(
+            "  plain reference implementations: DESDF {:.3f} us/ray; likelihood {:.1f} ms; motion "
+            "update {:.1f} ms\n",
+            j["plain_desdf_us_per_ray"].get<double>(), j["plain_likelihood_ms"].get<double>(),
+            j["plain_motion_update_ms"].get<double>());
       }
     }
     return 0;

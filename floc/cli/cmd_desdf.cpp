@@ -17,9 +17,12 @@ Runner AddDesdfCommand(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("--map", a->map, "map.png (255 free)")->required();
-  app.add_option("--out", a->out, "Folder for desdf.npy + desdf.yaml (reused when up to date)")->required();
-  app.add_option("--resolution", a->resolution, "Map resolution, metres per pixel")->check(CLI::PositiveNumber);
-  app.add_option("--config", a->config, "YAML with desdf options (orientations, cell_size_m, max_range_m, threads)");
+  app.add_option("--out", a->out, "Folder for desdf.npy + desdf.yaml (reused when up to date)")
+      ->required();
+  app.add_option("--resolution", a->resolution, "Map resolution, metres per pixel")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--config", a->config,
+                 "YAML with desdf options (orientations, cell_size_m, max_range_m, threads)");
   app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
   return [a]() {
     const ConfigNode cfg = LoadConfigOrDefaults(a->config);
@@ -30,8 +33,9 @@ Runner AddDesdfCommand(CLI::App& app) {
     bool recomputed = false;
     const auto d = geometry::LoadOrComputeDesdf(fp, opt, a->out, &recomputed);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    spdlog::info("desdf {} x {} x {} (l {}, t {}) {} in {:.2f} s -> {}", d.rows, d.cols, d.orientations, d.l_px,
-                 d.t_px, recomputed ? "computed" : "loaded from cache", s, a->out);
+    spdlog::info("desdf {} x {} x {} (l {}, t {}) {} in {:.2f} s -> {}", d.rows, d.cols,
+                 d.orientations, d.l_px, d.t_px, recomputed ? "computed" : "loaded from cache", s,
+                 a->out);
     return 0;
   };
 }

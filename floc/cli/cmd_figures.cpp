@@ -19,9 +19,11 @@ Runner AddFigureHistoryCommand(CLI::App& app) {
   auto tracks = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   auto max_t = std::make_shared<double>(2.0);
-  app.add_option("--track", *tracks, "Tracking result JSON (floc track --out), one per method")->required();
+  app.add_option("--track", *tracks, "Tracking result JSON (floc track --out), one per method")
+      ->required();
   app.add_option("--out", *out, "PNG to write")->required();
-  app.add_option("--max-threshold", *max_t, "Largest accuracy threshold on the x axis (m)")->check(CLI::Range(0.01, 100.0));
+  app.add_option("--max-threshold", *max_t, "Largest accuracy threshold on the x axis (m)")
+      ->check(CLI::Range(0.01, 100.0));
   return [tracks, out, max_t]() {
     std::vector<eval::HistoryCurves> curves;
     for (const std::string& path : *tracks) {
@@ -33,7 +35,9 @@ Runner AddFigureHistoryCommand(CLI::App& app) {
         throw Error(fmt::format("{}: not JSON ({})", path, e.what()));
       }
       if (!j.contains("history_frames") || !j.contains("history_errors_m")) {
-        throw Error(fmt::format("{}: no history_frames / history_errors_m (written by floc track and track-oracle)", path));
+        throw Error(fmt::format(
+            "{}: no history_frames / history_errors_m (written by floc track and track-oracle)",
+            path));
       }
       eval::HistoryCurves c;
       c.method = j.value("method", path);
@@ -42,11 +46,13 @@ Runner AddFigureHistoryCommand(CLI::App& app) {
         const auto& e = j["history_errors_m"][std::to_string(c.history.back())];
         c.errors.push_back(e.get<std::vector<double>>());
       }
-      if (c.history.empty()) throw Error(fmt::format("{}: history_frames is empty (pieces too short)", path));
+      if (c.history.empty())
+        throw Error(fmt::format("{}: history_frames is empty (pieces too short)", path));
       curves.push_back(std::move(c));
     }
     eval::WriteHistoryRecallPng(*out, curves, *max_t);
-    spdlog::info("figure-history: {} method(s), history {} -> {}", curves.size(), fmt::join(curves[0].history, ", "), *out);
+    spdlog::info("figure-history: {} method(s), history {} -> {}", curves.size(),
+                 fmt::join(curves[0].history, ", "), *out);
     return 0;
   };
 }
@@ -60,7 +66,8 @@ Runner AddFigureCompareCommand(CLI::App& app) {
   app.add_option("--out", *out, "PNG to write")->required();
   return [images, labels, out]() {
     if (images->size() != labels->size()) {
-      throw Error(fmt::format("figure-compare: {} --image but {} --label", images->size(), labels->size()));
+      throw Error(
+          fmt::format("figure-compare: {} --image but {} --label", images->size(), labels->size()));
     }
     eval::WriteSideBySidePng(*out, *images, *labels);
     spdlog::info("figure-compare: {} images -> {}", images->size(), *out);

@@ -1,10 +1,10 @@
 // floc train / eval / track / bench-models: the learned observation models.
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
@@ -55,7 +55,8 @@ void Emit(const ModelArgs& a, const nlohmann::json& j, const std::string& table)
 void AddEvaluationFlags(CLI::App& app, ModelArgs* a) {
   app.add_option("--config", a->config, "The model's config")->required();
   app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
-  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--split", a->split, "train, val or test")
+      ->check(CLI::IsMember({"train", "val", "test"}));
   app.add_option("--out", a->out, "Results JSON");
   app.add_option("--table", a->table, "Markdown table row file");
   app.add_flag("--json", a->json, "Print the JSON on stdout");
@@ -82,7 +83,8 @@ Runner AddTrain(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   auto resume = std::make_shared<bool>(false);
   app.add_option("--config", a->config, "Model config (experiments/models/*.yaml)")->required();
-  app.add_option("--out", a->out, "Run folder (checkpoints, metrics.jsonl/csv, config.yaml)")->required();
+  app.add_option("--out", a->out, "Run folder (checkpoints, metrics.jsonl/csv, config.yaml)")
+      ->required();
   app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
   app.add_option("--dataset", a->dataset, "Override dataset.path");
   app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
@@ -94,12 +96,18 @@ Runner AddTrain(CLI::App& app) {
     const train::DistOptions d = ResolveDist(*dist);
     const auto s = train::Train(o, a->out, *resume, ResolvedYaml(*a), d);
     if (d.rank != 0) return 0;  // rank 0 reports and writes
-    const std::string best = o.val_recall ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_val_recall_1m)
-                                          : fmt::format("best val loss {:.4f}", -s.best_val_recall_1m);
-    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} -> {}/best.pt", s.epochs_run, s.seconds,
-                 s.train_images_per_second, best, s.best_epoch + 1, a->out);
-    nlohmann::json j = {{"epochs_run", s.epochs_run}, {"best_epoch", s.best_epoch}, {"best_val_recall_1m", s.best_val_recall_1m},
-                        {"last_train_loss", s.last_train_loss}, {"last_val_loss", s.last_val_loss}, {"seconds", s.seconds},
+    const std::string best =
+        o.val_recall ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_val_recall_1m)
+                     : fmt::format("best val loss {:.4f}", -s.best_val_recall_1m);
+    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} -> {}/best.pt",
+                 s.epochs_run, s.seconds, s.train_images_per_second, best, s.best_epoch + 1,
+                 a->out);
+    nlohmann::json j = {{"epochs_run", s.epochs_run},
+                        {"best_epoch", s.best_epoch},
+                        {"best_val_recall_1m", s.best_val_recall_1m},
+                        {"last_train_loss", s.last_train_loss},
+                        {"last_val_loss", s.last_val_loss},
+                        {"seconds", s.seconds},
                         {"train_images_per_second", s.train_images_per_second}};
     WriteJson(a->out + "/summary.json", j);
     return 0;
@@ -117,7 +125,8 @@ Runner AddEval(CLI::App& app) {
     const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
-    const data::ChunkDataset ds(set, a->split, images, model->OutputColumns(images.width), o.resolution_m_per_px, 0);
+    const data::ChunkDataset ds(set, a->split, images, model->OutputColumns(images.width),
+                                o.resolution_m_per_px, 0);
     eval::OracleOptions lo = o.localization;
     lo.threads = o.threads;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
@@ -130,7 +139,8 @@ Runner AddEval(CLI::App& app) {
     j["loss"] = r.loss;
     j["network_ms_per_frame"] = r.network_ms_per_frame;
     j["matching_ms_per_frame"] = r.matching_ms_per_frame;
-    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(MethodName(o), r.observation.metrics));
+    Emit(*a, j,
+         eval::RecallTableHeader() + eval::RecallTableRow(MethodName(o), r.observation.metrics));
     return 0;
   };
 }
@@ -139,16 +149,20 @@ Runner AddTrack(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   AddEvaluationFlags(app, a.get());
   app.add_option("--dataset", a->dataset, "Trajectory set (gibson_t / synth_t layout)")->required();
-  app.add_option("--figure", a->figure, "PNG of likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
+  app.add_option(
+      "--figure", a->figure,
+      "PNG of likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
   const auto steps = AddFigureStepsFlag(app);
   auto batch = std::make_shared<int>(16);
-  app.add_option("--batch", *batch, "Single-frame models: frames per forward pass (default 16)")->check(CLI::Range(1, 4096));
+  app.add_option("--batch", *batch, "Single-frame models: frames per forward pass (default 16)")
+      ->check(CLI::Range(1, 4096));
   app.add_option("--traj-len", a->traj_len, "Frames per piece (default 100)");
   app.add_option("--max-scenes", a->max_scenes, "At most this many scenes");
   return [a, steps, batch]() {
     const std::string traj = a->dataset;
     ModelArgs cfg_args = *a;
-    cfg_args.dataset.clear();  // the config's dataset stays the model's; the trajectories come from --dataset
+    cfg_args.dataset
+        .clear();  // the config's dataset stays the model's; the trajectories come from --dataset
     const train::TrainOptions o = Options(cfg_args);
     torch::set_num_threads(ResolveThreads(o.threads));
     models::ObservationModel model = BuildForEval(o, a->checkpoint);
@@ -189,8 +203,16 @@ Runner AddBenchModels(CLI::App& app) {
       int w, h;
       models::ResNetOptions mono_trunk, mv_trunk;
     };
-    const Shape shapes[] = {{"cpu", 160, 120, {18, {false, false, false}, 3, false}, {18, {false, false, false}, 1, false}},
-                            {"paper", 640, 480, {50, {false, false, true}, 4, false}, {50, {false, false, false}, 1, false}}};
+    const Shape shapes[] = {{"cpu",
+                             160,
+                             120,
+                             {18, {false, false, false}, 3, false},
+                             {18, {false, false, false}, 1, false}},
+                            {"paper",
+                             640,
+                             480,
+                             {50, {false, false, true}, 4, false},
+                             {50, {false, false, false}, 1, false}}};
     for (const Shape& s : shapes) {
       for (const char* type : {"mono", "mv"}) {
         models::ModelOptions mo;
@@ -202,14 +224,17 @@ Runner AddBenchModels(CLI::App& app) {
         auto inputs = [&](int b) {
           return std::make_tuple(torch::randn({b, 3, s.h, s.w}), torch::randn({b, L, 3, s.h, s.w}),
                                  torch::tensor({0.f, 0.f, 0.f}).repeat({b, 1}),
-                                 torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.f, -0.1f, 0.f, 0.f}).reshape({1, L, 3}).repeat({b, 1, 1}));
+                                 torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.f, -0.1f, 0.f, 0.f})
+                                     .reshape({1, L, 3})
+                                     .repeat({b, 1, 1}));
         };
         {
           torch::NoGradGuard ng;
           m->eval();
           auto [r, sr, rp, sp] = inputs(1);
           m->forward(r, sr, rp, sp);  // warm-up
-          j[fmt::format("{}_forward_ms_{}", type, s.name)] = MedianMs(*repeats, [&] { m->forward(r, sr, rp, sp); });
+          j[fmt::format("{}_forward_ms_{}", type, s.name)] =
+              MedianMs(*repeats, [&] { m->forward(r, sr, rp, sp); });
         }
         if (std::string(type) == "mono") {
           m->train();
@@ -234,10 +259,13 @@ Runner AddBenchModels(CLI::App& app) {
       std::cout << j.dump() << std::endl;
     } else {
       std::cout << fmt::format(
-          "threads {}\n  cpu preset (160 x 120, ResNet-18): mono forward {:.1f} ms, mv forward {:.1f} ms (batch 1, L = 3), mono training "
-          "{:.1f} img/s\n  paper shape (640 x 480, ResNet-50): mono forward {:.1f} ms, mv forward {:.1f} ms, mono training {:.2f} img/s\n",
-          j["threads"].get<int>(), j["mono_forward_ms_cpu"].get<double>(), j["mv_forward_ms_cpu"].get<double>(),
-          j["mono_train_img_per_s_cpu"].get<double>(), j["mono_forward_ms_paper"].get<double>(), j["mv_forward_ms_paper"].get<double>(),
+          "threads {}\n  cpu preset (160 x 120, ResNet-18): mono forward {:.1f} ms, mv forward "
+          "{:.1f} ms (batch 1, L = 3), mono training "
+          "{:.1f} img/s\n  paper shape (640 x 480, ResNet-50): mono forward {:.1f} ms, mv forward "
+          "{:.1f} ms, mono training {:.2f} img/s\n",
+          j["threads"].get<int>(), j["mono_forward_ms_cpu"].get<double>(),
+          j["mv_forward_ms_cpu"].get<double>(), j["mono_train_img_per_s_cpu"].get<double>(),
+          j["mono_forward_ms_paper"].get<double>(), j["mv_forward_ms_paper"].get<double>(),
           j["mono_train_img_per_s_paper"].get<double>());
     }
     return 0;

@@ -21,8 +21,10 @@ struct OracleArgs {
 };
 
 void AddCommon(CLI::App& app, OracleArgs* a) {
-  app.add_option("--dataset", a->dataset, "Set folder holding split.yaml (e.g. .../gibson_f)")->required();
-  app.add_option("--split", a->split, "train, val or test")->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--dataset", a->dataset, "Set folder holding split.yaml (e.g. .../gibson_f)")
+      ->required();
+  app.add_option("--split", a->split, "train, val or test")
+      ->check(CLI::IsMember({"train", "val", "test"}));
   app.add_option("--out", a->out, "Results JSON (written atomically)");
   app.add_flag("--json", a->json, "Print the results JSON on stdout");
   app.add_option("--config", a->config, "Oracle YAML (see experiments/oracle/default.yaml)");
@@ -44,7 +46,8 @@ eval::OracleOptions ResolveOptions(const OracleArgs& a) {
   if (a.threads >= 0) o.threads = a.threads;
   if (a.max_scenes >= 0) o.max_scenes = a.max_scenes;
   if (a.traj_len >= 0) {
-    if (a.traj_len < o.source_frames + 10) throw Error(fmt::format("--traj-len must be >= {}", o.source_frames + 10));
+    if (a.traj_len < o.source_frames + 10)
+      throw Error(fmt::format("--traj-len must be >= {}", o.source_frames + 10));
     o.traj_len = a.traj_len;
   }
   return o;
@@ -64,16 +67,20 @@ Runner AddEvalOracleCommand(CLI::App& app) {
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
     // A Structured3D-layout set (poses_map.txt) is localized frame by frame.
     const bool s3d = DirExists(a->dataset) && eval::IsS3dSet(a->dataset);
-    const auto r = s3d ? eval::EvaluateOracleS3d(a->dataset, a->split, o, cache)
-                       : eval::EvaluateOracleObservation(data::GibsonSet::Open(a->dataset, o.layout, o.source_frames), a->split, o, cache);
+    const auto r =
+        s3d ? eval::EvaluateOracleS3d(a->dataset, a->split, o, cache)
+            : eval::EvaluateOracleObservation(
+                  data::GibsonSet::Open(a->dataset, o.layout, o.source_frames), a->split, o, cache);
     nlohmann::json j = eval::RecallJson(r.metrics);
     j["method"] = "oracle-" + o.method;
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
-    const std::string table = eval::RecallTableHeader() + eval::RecallTableRow("Oracle (" + o.method + ")", r.metrics);
-    spdlog::info("eval-oracle: {} frames, likelihood {:.2f} ms/frame", r.metrics.n, r.likelihood_ms_per_frame);
+    const std::string table =
+        eval::RecallTableHeader() + eval::RecallTableRow("Oracle (" + o.method + ")", r.metrics);
+    spdlog::info("eval-oracle: {} frames, likelihood {:.2f} ms/frame", r.metrics.n,
+                 r.likelihood_ms_per_frame);
     Emit(*a, j, table);
     return 0;
   };
@@ -83,7 +90,9 @@ Runner AddTrackOracleCommand(CLI::App& app) {
   auto a = std::make_shared<OracleArgs>();
   AddCommon(app, a.get());
   app.add_option("--traj-len", a->traj_len, "Frames per trajectory piece (default 100)");
-  app.add_option("--figure", a->figure, "PNG of the likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
+  app.add_option(
+      "--figure", a->figure,
+      "PNG of the likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
   const auto steps = AddFigureStepsFlag(app);
   return [a, steps]() {
     const eval::OracleOptions o = ResolveOptions(*a);
@@ -99,10 +108,10 @@ Runner AddTrackOracleCommand(CLI::App& app) {
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
     if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
-    const std::string table =
-        eval::TrackingTableHeader() + eval::TrackingTableRow("Oracle (" + o.method + ")", r.metrics);
-    spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame", r.metrics.n,
-                 r.likelihood_ms_per_frame, r.filter_ms_per_frame);
+    const std::string table = eval::TrackingTableHeader() +
+                              eval::TrackingTableRow("Oracle (" + o.method + ")", r.metrics);
+    spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame",
+                 r.metrics.n, r.likelihood_ms_per_frame, r.filter_ms_per_frame);
     if (!a->figure.empty()) spdlog::info("track-oracle: probability map written to {}", a->figure);
     Emit(*a, j, table);
     return 0;

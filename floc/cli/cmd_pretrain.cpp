@@ -31,8 +31,11 @@ Runner AddPretrain(CLI::App& app) {
     int threads = -1;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--config", a->config, "Pre-training config (experiments/pretrain/*.yaml)")->required();
-  app.add_option("--out", a->out, "Run folder (encoder.pt, metrics.jsonl/csv, cleaning.png, summary.json)")->required();
+  app.add_option("--config", a->config, "Pre-training config (experiments/pretrain/*.yaml)")
+      ->required();
+  app.add_option("--out", a->out,
+                 "Run folder (encoder.pt, metrics.jsonl/csv, cleaning.png, summary.json)")
+      ->required();
   app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
   app.add_option("--threads", a->threads, "Threads (0: all cores)");
   auto dist = std::make_shared<DistFlags>();
@@ -45,8 +48,10 @@ Runner AddPretrain(CLI::App& app) {
     const pretrain::PretrainOptions o = pretrain::LoadPretrainOptions(node);
     const auto s = pretrain::Pretrain(o, a->out, YAML::Dump(node.node()) + "\n", d);
     if (d.rank != 0) return 0;
-    spdlog::info("pretrain: {} epochs in {:.1f} s; final purity {:.3f}, NMI {:.3f}, {} clusters -> {}/encoder.pt", s.epochs,
-                 s.seconds, s.final_purity, s.final_nmi, s.final_clusters, a->out);
+    spdlog::info(
+        "pretrain: {} epochs in {:.1f} s; final purity {:.3f}, NMI {:.3f}, {} clusters -> "
+        "{}/encoder.pt",
+        s.epochs, s.seconds, s.final_purity, s.final_nmi, s.final_clusters, a->out);
     return 0;
   };
 }
@@ -61,7 +66,8 @@ Runner AddBenchCluster(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("--images", a->n, "Number of embeddings")->check(CLI::Range(2, 10000000));
-  app.add_option("--dim", a->dim, "Embedding size (ResNet-18: 512, ResNet-50: 2048)")->check(CLI::Range(1, 100000));
+  app.add_option("--dim", a->dim, "Embedding size (ResNet-18: 512, ResNet-50: 2048)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--clusters", a->clusters, "Planted clusters")->check(CLI::Range(1, 10000000));
   app.add_option("--noise", a->noise, "Noise scale around each cluster direction");
   app.add_option("--k", a->k, "Neighbours per image")->check(CLI::Range(1, 1000));
@@ -98,19 +104,32 @@ Runner AddBenchCluster(CLI::App& app) {
     const auto cl = pretrain::InfoMapClusters(graph, {});
     const auto t2 = std::chrono::steady_clock::now();
     const auto q = pretrain::EvaluateClusters(cl.labels, truth);
-    const double knn_s = std::chrono::duration<double>(t1 - t0).count(), info_s = std::chrono::duration<double>(t2 - t1).count();
-    nlohmann::json j = {{"images", a->n}, {"dim", a->dim}, {"k", a->k}, {"edges", static_cast<int64_t>(graph.edges())},
-                        {"knn_seconds", knn_s}, {"infomap_seconds", info_s}, {"clustering_seconds", knn_s + info_s},
-                        {"clusters", cl.clusters}, {"planted", a->clusters}, {"purity", q.purity}, {"nmi", q.nmi},
-                        {"peak_rss_mib", PeakRssMiB()}, {"rss_before_clustering_mib", rss_before},
+    const double knn_s = std::chrono::duration<double>(t1 - t0).count(),
+                 info_s = std::chrono::duration<double>(t2 - t1).count();
+    nlohmann::json j = {{"images", a->n},
+                        {"dim", a->dim},
+                        {"k", a->k},
+                        {"edges", static_cast<int64_t>(graph.edges())},
+                        {"knn_seconds", knn_s},
+                        {"infomap_seconds", info_s},
+                        {"clustering_seconds", knn_s + info_s},
+                        {"clusters", cl.clusters},
+                        {"planted", a->clusters},
+                        {"purity", q.purity},
+                        {"nmi", q.nmi},
+                        {"peak_rss_mib", PeakRssMiB()},
+                        {"rss_before_clustering_mib", rss_before},
                         {"threads", ResolveThreads(a->threads)}};
     if (a->json) {
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << fmt::format("clustering {} embeddings (dim {}, k {}): kNN {:.2f} s, InfoMap {:.2f} s, total {:.2f} s; "
-                               "{} clusters ({} planted), purity {:.3f}, NMI {:.3f}; peak RSS {:.0f} MiB ({:.0f} MiB before)\n",
-                               a->n, a->dim, a->k, knn_s, info_s, knn_s + info_s, cl.clusters, a->clusters, q.purity, q.nmi,
-                               PeakRssMiB(), rss_before);
+      std::cout << fmt::format(
+          "clustering {} embeddings (dim {}, k {}): kNN {:.2f} s, InfoMap {:.2f} s, total {:.2f} "
+          "s; "
+          "{} clusters ({} planted), purity {:.3f}, NMI {:.3f}; peak RSS {:.0f} MiB ({:.0f} MiB "
+          "before)\n",
+          a->n, a->dim, a->k, knn_s, info_s, knn_s + info_s, cl.clusters, a->clusters, q.purity,
+          q.nmi, PeakRssMiB(), rss_before);
     }
     return 0;
   };

@@ -27,16 +27,22 @@ Runner AddDataset(CLI::App& app) {
     int threads = -1;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--config", a->config, "Preset YAML (experiments/data/tiny.yaml, bench.yaml, paper.yaml)")->required();
-  app.add_option("--set", a->set, "Override a config value: --set layout.repetition=0.9 (repeatable)");
-  app.add_option("--out", a->out, "Output folder (synth_f, synth_g, synth_t, synth_s3d, desdf, episodes)")->required();
+  app.add_option("--config", a->config,
+                 "Preset YAML (experiments/data/tiny.yaml, bench.yaml, paper.yaml)")
+      ->required();
+  app.add_option("--set", a->set,
+                 "Override a config value: --set layout.repetition=0.9 (repeatable)");
+  app.add_option("--out", a->out,
+                 "Output folder (synth_f, synth_g, synth_t, synth_s3d, desdf, episodes)")
+      ->required();
   app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
   return [a]() {
-    synth::SynthDatasetOptions o = synth::LoadSynthDatasetOptions(ConfigNode::LoadFile(a->config, a->set));
+    synth::SynthDatasetOptions o =
+        synth::LoadSynthDatasetOptions(ConfigNode::LoadFile(a->config, a->set));
     if (a->threads >= 0) o.threads = a->threads;
     const auto s = synth::WriteSynthDataset(o, a->out, synth::SynthOptionsYaml(o));
-    spdlog::info("synth dataset: {} scenes, {} images, {} episodes, {} captures in {:.1f} s -> {}", s.scenes.size(), s.images,
-                 s.episodes, s.captures, s.seconds, a->out);
+    spdlog::info("synth dataset: {} scenes, {} images, {} episodes, {} captures in {:.1f} s -> {}",
+                 s.scenes.size(), s.images, s.episodes, s.captures, s.seconds, a->out);
     return 0;
   };
 }
@@ -50,12 +56,14 @@ Runner AddLayout(CLI::App& app) {
   app.add_option("--out", a->out, "Layout JSON to write")->required();
   app.add_option("--seed", a->seed, "Random seed");
   app.add_option("--name", a->name, "Layout name");
-  app.add_option("--config", a->config, "YAML with generator options (the 'layout' map of a preset)");
+  app.add_option("--config", a->config,
+                 "YAML with generator options (the 'layout' map of a preset)");
   return [a]() {
     const synth::GeneratorOptions g = synth::LoadGeneratorOptions(LoadConfigOrDefaults(a->config));
     const synth::Layout l = synth::GenerateLayout(a->seed, g, a->name);
     synth::SaveLayout(a->out, l);
-    spdlog::info("layout {}: {} rooms, {} doors -> {}", l.name, l.rooms.size(), l.doors.size(), a->out);
+    spdlog::info("layout {}: {} rooms, {} doors -> {}", l.name, l.rooms.size(), l.doors.size(),
+                 a->out);
     return 0;
   };
 }
@@ -69,7 +77,9 @@ Runner AddRenderLayout(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("--layout", a->layout, "Layout JSON (format floc-layout-1)")->required();
-  app.add_option("--out", a->out, "Set folder to write (Gibson layout: split.yaml, camera.yaml, <name>/...)")->required();
+  app.add_option("--out", a->out,
+                 "Set folder to write (Gibson layout: split.yaml, camera.yaml, <name>/...)")
+      ->required();
   app.add_option("--chunks", a->chunks, "Chunks of 4 views")->check(CLI::Range(1, 1000000));
   app.add_option("--width", a->width, "Image width")->check(CLI::Range(8, 8192));
   app.add_option("--height", a->height, "Image height")->check(CLI::Range(8, 8192));
@@ -87,12 +97,15 @@ Runner AddRenderLayout(CLI::App& app) {
     std::mt19937_64 rng(a->seed);
     const auto poses = synth::SampleChunks(scene.floorplan, scene.clearance_m, a->chunks, {}, rng);
     const std::string name = layout.name;
-    const int n = synth::WriteGibsonScene(a->out + "/" + name, scene, poses, 4, cam, a->noise, a->seed, a->threads);
+    const int n = synth::WriteGibsonScene(a->out + "/" + name, scene, poses, 4, cam, a->noise,
+                                          a->seed, a->threads);
     synth::SaveLayout(a->out + "/" + name + "/layout.json", scene.layout);
     WriteFileAtomic(a->out + "/split.yaml", "train: []\nval: []\ntest:\n  - " + name + "\n");
-    WriteFileAtomic(a->out + "/camera.yaml", fmt::format("F_W: {}\nwidth: {}\nheight: {}\ncamera_height_m: {}\n", cam.f_w,
-                                                         cam.width, cam.height, cam.height_m));
-    spdlog::info("render-layout: {} images of '{}' (layout recentred on its bounds) -> {}", n, name, a->out);
+    WriteFileAtomic(a->out + "/camera.yaml",
+                    fmt::format("F_W: {}\nwidth: {}\nheight: {}\ncamera_height_m: {}\n", cam.f_w,
+                                cam.width, cam.height, cam.height_m));
+    spdlog::info("render-layout: {} images of '{}' (layout recentred on its bounds) -> {}", n, name,
+                 a->out);
     return 0;
   };
 }
@@ -103,12 +116,15 @@ Runner AddPreview(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("--dataset", a->dataset, "Folder written by 'floc synth dataset'")->required();
-  app.add_option("--out-dir", a->out_dir, "Where contact_sheet.png and floorplan_<scene>.png go")->required();
+  app.add_option("--out-dir", a->out_dir, "Where contact_sheet.png and floorplan_<scene>.png go")
+      ->required();
   app.add_option("--scene", a->scene, "Scene for the floorplan picture");
   return [a]() {
     synth::WriteContactSheet(a->dataset, a->out_dir + "/contact_sheet.png");
-    synth::WriteFloorplanPreview(a->dataset, a->scene, a->out_dir + "/floorplan_" + a->scene + ".png");
-    spdlog::info("preview: {}/contact_sheet.png, {}/floorplan_{}.png", a->out_dir, a->out_dir, a->scene);
+    synth::WriteFloorplanPreview(a->dataset, a->scene,
+                                 a->out_dir + "/floorplan_" + a->scene + ".png");
+    spdlog::info("preview: {}/contact_sheet.png, {}/floorplan_{}.png", a->out_dir, a->out_dir,
+                 a->scene);
     return 0;
   };
 }
@@ -128,7 +144,8 @@ Runner AddBench(CLI::App& app) {
     g.min_rooms = g.max_rooms = 10;
     const synth::Scene scene = synth::BuildScene(synth::GenerateLayout(5, g, "bench"), 5, 0.01);
     std::mt19937_64 rng(1);
-    const auto poses = synth::SampleChunks(scene.floorplan, scene.clearance_m, (a->frames + 3) / 4, {}, rng);
+    const auto poses =
+        synth::SampleChunks(scene.floorplan, scene.clearance_m, (a->frames + 3) / 4, {}, rng);
     synth::CameraModel cam;
     cam.width = a->width;
     cam.height = a->height;
@@ -141,13 +158,18 @@ Runner AddBench(CLI::App& app) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double ips = a->frames / s;
     if (a->json) {
-      std::cout << nlohmann::json({{"images_per_second_per_core", ips}, {"width", a->width}, {"height", a->height},
-                                   {"frames", a->frames}, {"boxes", scene.boxes.size()}})
+      std::cout << nlohmann::json({{"images_per_second_per_core", ips},
+                                   {"width", a->width},
+                                   {"height", a->height},
+                                   {"frames", a->frames},
+                                   {"boxes", scene.boxes.size()}})
                        .dump()
                 << std::endl;
     } else {
-      std::cout << fmt::format("renderer: {} x {} px, {} rooms, {} furniture boxes, one core: {:.0f} images/s ({:.2f} ms each)\n",
-                               a->width, a->height, scene.layout.rooms.size(), scene.boxes.size(), ips, 1000.0 / ips);
+      std::cout << fmt::format(
+          "renderer: {} x {} px, {} rooms, {} furniture boxes, one core: {:.0f} images/s ({:.2f} "
+          "ms each)\n",
+          a->width, a->height, scene.layout.rooms.size(), scene.boxes.size(), ips, 1000.0 / ips);
     }
     return checksum == 0 ? 1 : 0;
   };
@@ -162,7 +184,9 @@ Runner AddSynthCommand(CLI::App& app) {
     CLI::App* s = app.add_subcommand(name, help);
     subs.emplace_back(s, fn(*s));
   };
-  add("dataset", "Write a synthetic benchmark from a preset (Gibson + Structured3D layouts, episodes)", AddDataset);
+  add("dataset",
+      "Write a synthetic benchmark from a preset (Gibson + Structured3D layouts, episodes)",
+      AddDataset);
   add("layout", "Generate a procedural layout JSON", AddLayout);
   add("render-layout", "Render a layout JSON into a Gibson-layout set", AddRenderLayout);
   add("preview", "Contact sheet and coloured floorplan of a synthetic dataset", AddPreview);

@@ -24,8 +24,8 @@ std::string DefaultDesdfCache(const std::string& set_dir);
 void WriteJson(const std::string& path, const nlohmann::json& j);
 // Results of an evaluation: JSON to json_path and the Markdown table to table_path (each when
 // not empty), and on stdout the JSON (print_json) or the table.
-void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json, const nlohmann::json& j,
-                 const std::string& table);
+void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json,
+                 const nlohmann::json& j, const std::string& table);
 
 // Data-parallel flags (--rank, --world-size, --master-addr, --master-port); unset flags take
 // the launcher environment (RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT).
@@ -48,7 +48,8 @@ double MedianMs(int repeats, F&& f) {
   for (int i = 0; i < repeats; ++i) {
     const auto a = std::chrono::steady_clock::now();
     f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    t.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];

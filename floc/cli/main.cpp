@@ -25,21 +25,36 @@ int main(int argc, char** argv) {
     runners[sub] = fn(*sub);
   };
   add("desdf", "Compute (or load from cache) the DESDF of a map.png", floc::cli::AddDesdfCommand);
-  add("eval-oracle", "Single-frame localization from ground-truth depths over a split", floc::cli::AddEvalOracleCommand);
-  add("track-oracle", "Histogram-filter tracking from ground-truth depths and odometry", floc::cli::AddTrackOracleCommand);
+  add("eval-oracle", "Single-frame localization from ground-truth depths over a split",
+      floc::cli::AddEvalOracleCommand);
+  add("track-oracle", "Histogram-filter tracking from ground-truth depths and odometry",
+      floc::cli::AddTrackOracleCommand);
   add("info", "Describe a dataset folder (Gibson layout)", floc::cli::AddInfoCommand);
-  add("bench-core", "Time the CPU core: DESDF, likelihood, motion update", floc::cli::AddBenchCoreCommand);
-  add("train", "Train an observation model (mono / mv / comp) from a YAML config", floc::cli::AddTrainCommand);
+  add("bench-core", "Time the CPU core: DESDF, likelihood, motion update",
+      floc::cli::AddBenchCoreCommand);
+  add("train", "Train an observation model (mono / mv / comp) from a YAML config",
+      floc::cli::AddTrainCommand);
   add("eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand);
-  add("track", "Histogram-filter tracking with a trained model along trajectories", floc::cli::AddTrackCommand);
-  add("bench-models", "Forward latency and training throughput of the observation networks", floc::cli::AddBenchModelsCommand);
-  add("pretrain", "Room style pre-training (or SimCLR, depth alignment) of the trunk encoder from a YAML config", floc::cli::AddPretrainCommand);
-  add("bench-cluster", "Time the pre-training clustering step (kNN + InfoMap) and its peak memory", floc::cli::AddBenchClusterCommand);
-  add("tables", "Write the paper's tables (Markdown + CSV) from a run folder's results", floc::cli::AddTablesCommand);
-  add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length", floc::cli::AddFigureHistoryCommand);
-  add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)", floc::cli::AddFigureCompareCommand);
-  add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews", floc::cli::AddSynthCommand);
-  add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder", floc::cli::AddBuiltinDataCommand);
+  add("track", "Histogram-filter tracking with a trained model along trajectories",
+      floc::cli::AddTrackCommand);
+  add("bench-models", "Forward latency and training throughput of the observation networks",
+      floc::cli::AddBenchModelsCommand);
+  add("pretrain",
+      "Room style pre-training (or SimCLR, depth alignment) of the trunk encoder from a YAML "
+      "config",
+      floc::cli::AddPretrainCommand);
+  add("bench-cluster", "Time the pre-training clustering step (kNN + InfoMap) and its peak memory",
+      floc::cli::AddBenchClusterCommand);
+  add("tables", "Write the paper's tables (Markdown + CSV) from a run folder's results",
+      floc::cli::AddTablesCommand);
+  add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
+      floc::cli::AddFigureHistoryCommand);
+  add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",
+      floc::cli::AddFigureCompareCommand);
+  add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews",
+      floc::cli::AddSynthCommand);
+  add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder",
+      floc::cli::AddBuiltinDataCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -28,7 +28,9 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 }  // namespace
 
 ConfigNode::ConfigNode()
-    : node_(YAML::NodeType::Map), file_("<defaults>"), used_(std::make_shared<std::set<std::string>>()) {}
+    : node_(YAML::NodeType::Map),
+      file_("<defaults>"),
+      used_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)),
@@ -68,7 +70,8 @@ YAML::Node LoadWithBase(const std::string& path, int depth) {
   if (!node.IsMap() || !node["base"]) return node;
   // `base: other.yaml` (relative to this file): this file's keys override the base's.
   const std::string rel = node["base"].as<std::string>();
-  const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
+  const std::string dir =
+      path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
   const std::string base_path = !rel.empty() && rel[0] == '/' ? rel : dir + "/" + rel;
   YAML::Node base = LoadWithBase(base_path, depth + 1);
   node.remove("base");
@@ -77,13 +80,17 @@ YAML::Node LoadWithBase(const std::string& path, int depth) {
 
 }  // namespace
 
-ConfigNode ConfigNode::LoadFile(const std::string& path) { return ConfigNode(LoadWithBase(path, 0), path, ""); }
+ConfigNode ConfigNode::LoadFile(const std::string& path) {
+  return ConfigNode(LoadWithBase(path, 0), path, "");
+}
 
-ConfigNode ConfigNode::LoadFile(const std::string& path, const std::vector<std::string>& overrides) {
+ConfigNode ConfigNode::LoadFile(const std::string& path,
+                                const std::vector<std::string>& overrides) {
   ConfigNode c = LoadFile(path);
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) throw Error(fmt::format("override '{}': expected key.path=value", o));
+    if (eq == std::string::npos || eq == 0)
+      throw Error(fmt::format("override '{}': expected key.path=value", o));
     const std::string key = o.substr(0, eq);
     YAML::Node value;
     try {
@@ -95,7 +102,8 @@ ConfigNode ConfigNode::LoadFile(const std::string& path, const std::vector<std::
     // so each step must rebind a fresh handle rather than assign through the old one.
     std::vector<std::string> parts;
     size_t start = 0;
-    for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) parts.push_back(key.substr(start, dot - start));
+    for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1)
+      parts.push_back(key.substr(start, dot - start));
     parts.push_back(key.substr(start));
     std::vector<YAML::Node> chain{c.node_};
     for (size_t i = 0; i + 1 < parts.size(); ++i) {

@@ -5,8 +5,8 @@
 #include "floc/core/file_io.h"
 #include "tests/testing.h"
 
-using floc::ConfigNode;
 using Catch::Matchers::Contains;
+using floc::ConfigNode;
 
 TEST_CASE("config: reads typed keys and defaults", "[config]") {
   auto c = ConfigNode::FromString("a: 3\nb: 0.5\nsub:\n  name: x\n", "t.yaml");
@@ -29,7 +29,8 @@ TEST_CASE("config: unknown and misspelled keys name the key, file and line", "[c
 
 TEST_CASE("config: wrong type, missing required and out of range fail with the key", "[config]") {
   auto c = ConfigNode::FromString("n: hello\nm: -2\nsub:\n  k: 1\n", "g.yaml");
-  REQUIRE_THROWS_WITH(c.Get<int>("n", 1), Contains("g.yaml:1") && Contains("'n'") && Contains("wrong type"));
+  REQUIRE_THROWS_WITH(c.Get<int>("n", 1),
+                      Contains("g.yaml:1") && Contains("'n'") && Contains("wrong type"));
   REQUIRE_THROWS_WITH(c.GetInt("m", 1, 0, 10), Contains("'m'") && Contains("must be in [0, 10]"));
   REQUIRE_THROWS_WITH(c.Require<int>("req"), Contains("'req'") && Contains("required"));
   auto sub = c.Child("sub");
@@ -41,10 +42,12 @@ TEST_CASE("config: a missing file and a syntax error are clear errors", "[config
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile("/nonexistent/x.yaml"), Contains("cannot open"));
   const std::string dir = floc::testing::TempDir("cfg");
   floc::WriteFileAtomic(dir + "/bad.yaml", "a: [1, 2\nb: 3\n");
-  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"), Contains("bad.yaml") && Contains("syntax"));
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"),
+                      Contains("bad.yaml") && Contains("syntax"));
 }
 
-TEST_CASE("config: command-line overrides replace nested values and are still checked", "[config]") {
+TEST_CASE("config: command-line overrides replace nested values and are still checked",
+          "[config]") {
   const std::string dir = floc::testing::TempDir("cfg");
   floc::WriteFileAtomic(dir + "/o.yaml", "a: 1\nsub:\n  b: 2\n");
   auto c = ConfigNode::LoadFile(dir + "/o.yaml", {"sub.b=5", "sub.new.deep=[1, 2]", "a=3"});
@@ -57,7 +60,8 @@ TEST_CASE("config: command-line overrides replace nested values and are still ch
   auto tsub = typo.Child("sub");
   tsub.Get<int>("b", 0);
   REQUIRE_THROWS_WITH(tsub.Finish(), Contains("unknown key 'sub.bb'"));
-  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/o.yaml", {"novalue"}), Contains("expected key.path=value"));
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/o.yaml", {"novalue"}),
+                      Contains("expected key.path=value"));
 }
 
 TEST_CASE("config: 'base' files compose by override, maps merging key by key", "[config]") {
@@ -73,5 +77,6 @@ TEST_CASE("config: 'base' files compose by override, maps merging key by key", "
   floc::WriteFileAtomic(dir + "/loop.yaml", "base: loop.yaml\n");
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/loop.yaml"), Contains("cycle"));
   floc::WriteFileAtomic(dir + "/missing.yaml", "base: nowhere.yaml\n");
-  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/missing.yaml"), Contains("nowhere.yaml: cannot open"));
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/missing.yaml"),
+                      Contains("nowhere.yaml: cannot open"));
 }

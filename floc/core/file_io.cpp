@@ -56,7 +56,8 @@ void MakeDirs(const std::string& path) {
 Image8 ReadPng(const std::string& path) {
   if (!FileExists(path)) throw Error(fmt::format("{}: image file not found", path));
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw Error(fmt::format("{}: cannot decode image (corrupt or not an image)", path));
+  if (m.empty())
+    throw Error(fmt::format("{}: cannot decode image (corrupt or not an image)", path));
   if (m.depth() != CV_8U) {
     throw Error(fmt::format("{}: expected an 8-bit image, got depth code {}", path, m.depth()));
   }

@@ -14,20 +14,28 @@ namespace {
 
 size_t ItemSize(NpyType t) {
   switch (t) {
-    case NpyType::kFloat32: return 4;
-    case NpyType::kFloat64: return 8;
-    case NpyType::kInt64: return 8;
-    case NpyType::kUint8: return 1;
+    case NpyType::kFloat32:
+      return 4;
+    case NpyType::kFloat64:
+      return 8;
+    case NpyType::kInt64:
+      return 8;
+    case NpyType::kUint8:
+      return 1;
   }
   return 0;
 }
 
 const char* Descr(NpyType t) {
   switch (t) {
-    case NpyType::kFloat32: return "<f4";
-    case NpyType::kFloat64: return "<f8";
-    case NpyType::kInt64: return "<i8";
-    case NpyType::kUint8: return "|u1";
+    case NpyType::kFloat32:
+      return "<f4";
+    case NpyType::kFloat64:
+      return "<f8";
+    case NpyType::kInt64:
+      return "<i8";
+    case NpyType::kUint8:
+      return "|u1";
   }
   return "";
 }
@@ -44,10 +52,18 @@ std::vector<float> NpyArray::ToFloat32() const {
   std::vector<float> out(static_cast<size_t>(size()));
   for (size_t i = 0; i < out.size(); ++i) {
     switch (type) {
-      case NpyType::kFloat32: out[i] = data<float>()[i]; break;
-      case NpyType::kFloat64: out[i] = static_cast<float>(data<double>()[i]); break;
-      case NpyType::kInt64: out[i] = static_cast<float>(data<int64_t>()[i]); break;
-      case NpyType::kUint8: out[i] = data<uint8_t>()[i]; break;
+      case NpyType::kFloat32:
+        out[i] = data<float>()[i];
+        break;
+      case NpyType::kFloat64:
+        out[i] = static_cast<float>(data<double>()[i]);
+        break;
+      case NpyType::kInt64:
+        out[i] = static_cast<float>(data<int64_t>()[i]);
+        break;
+      case NpyType::kUint8:
+        out[i] = data<uint8_t>()[i];
+        break;
     }
   }
   return out;
@@ -72,7 +88,8 @@ NpyArray ReadNpy(const std::string& path) {
     throw Error(fmt::format("{}: unsupported .npy version {}", path, major));
   }
   std::string header(header_len, '\0');
-  if (!in.read(header.data(), header_len)) throw Error(fmt::format("{}: truncated .npy header", path));
+  if (!in.read(header.data(), header_len))
+    throw Error(fmt::format("{}: truncated .npy header", path));
 
   std::smatch m;
   if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([^']+)'"))) {
@@ -80,11 +97,17 @@ NpyArray ReadNpy(const std::string& path) {
   }
   NpyArray a;
   const std::string descr = m[1];
-  if (descr == "<f4") a.type = NpyType::kFloat32;
-  else if (descr == "<f8") a.type = NpyType::kFloat64;
-  else if (descr == "<i8") a.type = NpyType::kInt64;
-  else if (descr == "|u1" || descr == "<u1") a.type = NpyType::kUint8;
-  else throw Error(fmt::format("{}: unsupported .npy dtype '{}' (float32, float64, int64, uint8 are read)", path, descr));
+  if (descr == "<f4")
+    a.type = NpyType::kFloat32;
+  else if (descr == "<f8")
+    a.type = NpyType::kFloat64;
+  else if (descr == "<i8")
+    a.type = NpyType::kInt64;
+  else if (descr == "|u1" || descr == "<u1")
+    a.type = NpyType::kUint8;
+  else
+    throw Error(fmt::format(
+        "{}: unsupported .npy dtype '{}' (float32, float64, int64, uint8 are read)", path, descr));
   if (std::regex_search(header, m, std::regex("'fortran_order'\\s*:\\s*True"))) {
     throw Error(fmt::format("{}: Fortran-order .npy arrays are not supported", path));
   }
@@ -93,11 +116,13 @@ NpyArray ReadNpy(const std::string& path) {
   }
   const std::string dims = m[1];
   std::regex num("[0-9]+");
-  for (auto it = std::sregex_iterator(dims.begin(), dims.end(), num); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(dims.begin(), dims.end(), num); it != std::sregex_iterator();
+       ++it) {
     a.shape.push_back(std::stoll(it->str()));
   }
   a.bytes.resize(static_cast<size_t>(a.size()) * ItemSize(a.type));
-  if (!in.read(reinterpret_cast<char*>(a.bytes.data()), static_cast<std::streamsize>(a.bytes.size()))) {
+  if (!in.read(reinterpret_cast<char*>(a.bytes.data()),
+               static_cast<std::streamsize>(a.bytes.size()))) {
     throw Error(fmt::format("{}: truncated .npy data (expected {} bytes)", path, a.bytes.size()));
   }
   return a;
@@ -113,8 +138,8 @@ void WriteNpy(const std::string& path, NpyType type, const std::vector<int64_t>&
   }
   if (shape.size() > 1) dims.resize(dims.size() - 2);
   if (shape.size() == 1) dims.resize(dims.size() - 1);
-  std::string header = fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': ({}), }}",
-                                   Descr(type), dims);
+  std::string header =
+      fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': ({}), }}", Descr(type), dims);
   // Pad so that magic + len + header is a multiple of 64, ending in '\n'.
   const size_t total = 10 + header.size() + 1;
   header.append((64 - total % 64) % 64, ' ');

@@ -17,7 +17,9 @@ struct NpyArray {
 
   int64_t size() const;
   template <typename T>
-  const T* data() const { return reinterpret_cast<const T*>(bytes.data()); }
+  const T* data() const {
+    return reinterpret_cast<const T*>(bytes.data());
+  }
   // A copy as float32, converting from any stored type.
   std::vector<float> ToFloat32() const;
 };

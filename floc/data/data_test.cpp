@@ -2,17 +2,17 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
-#include "floc/synth/builtin_scene.h"
 #include "floc/data/dataset.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
+#include "floc/synth/builtin_scene.h"
 #include "tests/testing.h"
 
 using namespace floc::data;
-using floc::synth::BuiltinSetOptions;
-using floc::synth::WriteBuiltinSets;
 using Catch::Matchers::Contains;
 using floc::WriteFileAtomic;
+using floc::synth::BuiltinSetOptions;
+using floc::synth::WriteBuiltinSets;
 
 TEST_CASE("poses.txt: values, a missing column and a non-number name file and line", "[data]") {
   const std::string dir = floc::testing::TempDir("poses");
@@ -22,19 +22,24 @@ TEST_CASE("poses.txt: values, a missing column and a non-number name file and li
   CHECK(p[1].x_m == -3.5);
   CHECK(p[1].y_m == Approx(0.4));
   WriteFileAtomic(dir + "/short.txt", "1 2 0.5\n1 2\n");
-  REQUIRE_THROWS_WITH(LoadPoses(dir + "/short.txt"), Contains("short.txt:2") && Contains("expected 3"));
+  REQUIRE_THROWS_WITH(LoadPoses(dir + "/short.txt"),
+                      Contains("short.txt:2") && Contains("expected 3"));
   WriteFileAtomic(dir + "/word.txt", "1 2 0.5\n1 x2 0\n");
-  REQUIRE_THROWS_WITH(LoadPoses(dir + "/word.txt"), Contains("word.txt:2") && Contains("'x2' is not a number"));
-  REQUIRE_THROWS_WITH(LoadPoses(dir + "/missing.txt"), Contains("missing.txt") && Contains("not found"));
+  REQUIRE_THROWS_WITH(LoadPoses(dir + "/word.txt"),
+                      Contains("word.txt:2") && Contains("'x2' is not a number"));
+  REQUIRE_THROWS_WITH(LoadPoses(dir + "/missing.txt"),
+                      Contains("missing.txt") && Contains("not found"));
 }
 
 TEST_CASE("depthN.txt: wrong length and NaN name file and line", "[data]") {
   const std::string dir = floc::testing::TempDir("depth");
   WriteFileAtomic(dir + "/d.txt", "1 2 3 4 \n5 6 7 8\n");
   CHECK(LoadDepths(dir + "/d.txt", 4).size() == 2);
-  REQUIRE_THROWS_WITH(LoadDepths(dir + "/d.txt", 5), Contains("d.txt:1") && Contains("expected 5 depths, got 4"));
+  REQUIRE_THROWS_WITH(LoadDepths(dir + "/d.txt", 5),
+                      Contains("d.txt:1") && Contains("expected 5 depths, got 4"));
   WriteFileAtomic(dir + "/nan.txt", "1 2 3 4\n5 nan 7 8\n");
-  REQUIRE_THROWS_WITH(LoadDepths(dir + "/nan.txt", 4), Contains("nan.txt:2") && Contains("not finite"));
+  REQUIRE_THROWS_WITH(LoadDepths(dir + "/nan.txt", 4),
+                      Contains("nan.txt:2") && Contains("not finite"));
 }
 
 namespace {
@@ -62,9 +67,11 @@ TEST_CASE("split.yaml: a listed scene that does not exist, and unknown keys", "[
   CHECK(ok.camera().from_file);
 
   WriteFileAtomic(sets[0] + "/split.yaml", "train: []\nval: []\ntest: [scene_000, scene_999]\n");
-  REQUIRE_THROWS_WITH(GibsonSet::Open(sets[0]), Contains("scene_999") && Contains("does not exist"));
+  REQUIRE_THROWS_WITH(GibsonSet::Open(sets[0]),
+                      Contains("scene_999") && Contains("does not exist"));
   WriteFileAtomic(sets[0] + "/split.yaml", "train: []\ntset: [scene_000]\n");
-  REQUIRE_THROWS_WITH(GibsonSet::Open(sets[0]), Contains("unknown key 'tset'") && Contains("did you mean 'test'"));
+  REQUIRE_THROWS_WITH(GibsonSet::Open(sets[0]),
+                      Contains("unknown key 'tset'") && Contains("did you mean 'test'"));
   REQUIRE_THROWS_WITH(GibsonSet::Open(root + "/nope"), Contains("not found"));
 }
 
@@ -75,7 +82,8 @@ TEST_CASE("scene: depth lines must match the poses, chunks must be whole", "[dat
   CHECK(s.poses.size() == 12);
   CHECK(s.depths.size() == 12);
   const std::string d = set.SceneDir("scene_000");
-  WriteFileAtomic(d + "/depth40.txt", floc::ReadFile(d + "/depth40.txt") + std::string(40 * 2, ' ') + "1\n");
+  WriteFileAtomic(d + "/depth40.txt",
+                  floc::ReadFile(d + "/depth40.txt") + std::string(40 * 2, ' ') + "1\n");
   REQUIRE_THROWS_WITH(set.LoadScene("scene_000", 40), Contains("depth40.txt:13"));
   WriteFileAtomic(d + "/poses.txt", floc::ReadFile(d + "/poses.txt") + "0 0 0\n");
   REQUIRE_THROWS_WITH(set.LoadScene("scene_000", 0), Contains("whole number of 4-view chunks"));
@@ -89,8 +97,10 @@ TEST_CASE("builtin sets: deterministic, poses in free space, depths agree with t
   const std::string a = floc::testing::TempDir("b1"), b = floc::testing::TempDir("b2");
   const auto sa = WriteBuiltinSets(a, o);
   WriteBuiltinSets(b, o);
-  CHECK(floc::ReadFile(sa[0] + "/scene_000/poses.txt") == floc::ReadFile(b + "/builtin_f/scene_000/poses.txt"));
-  CHECK(floc::ReadFile(sa[1] + "/scene_000/map.png") == floc::ReadFile(b + "/builtin_t/scene_000/map.png"));
+  CHECK(floc::ReadFile(sa[0] + "/scene_000/poses.txt") ==
+        floc::ReadFile(b + "/builtin_f/scene_000/poses.txt"));
+  CHECK(floc::ReadFile(sa[1] + "/scene_000/map.png") ==
+        floc::ReadFile(b + "/builtin_t/scene_000/map.png"));
   for (const auto& set_dir : sa) {
     const auto set = GibsonSet::Open(set_dir);
     const auto s = set.LoadScene("scene_000", 160);

@@ -62,7 +62,8 @@ const char* LayoutName(SetLayout layout) {
   return layout == SetLayout::kChunks ? "chunks" : "trajectory";
 }
 
-GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout, int source_frames) {
+GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout,
+                          int source_frames) {
   if (!DirExists(set_dir)) throw Error(fmt::format("{}: dataset folder not found", set_dir));
   GibsonSet s;
   s.dir_ = fs::path(set_dir).lexically_normal().string();
@@ -73,10 +74,13 @@ GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout,
   for (const auto& scene : s.AllScenes()) {
     const std::string d = s.SceneDir(scene);
     if (!DirExists(d)) {
-      throw Error(fmt::format("{}/split.yaml: scene '{}' is listed but {} does not exist", s.dir_, scene, d));
+      throw Error(fmt::format("{}/split.yaml: scene '{}' is listed but {} does not exist", s.dir_,
+                              scene, d));
     }
-    if (!FileExists(d + "/poses.txt")) throw Error(fmt::format("{}: scene '{}' has no poses.txt", d, scene));
-    if (!FileExists(d + "/map.png")) throw Error(fmt::format("{}: scene '{}' has no map.png", d, scene));
+    if (!FileExists(d + "/poses.txt"))
+      throw Error(fmt::format("{}: scene '{}' has no poses.txt", d, scene));
+    if (!FileExists(d + "/map.png"))
+      throw Error(fmt::format("{}: scene '{}' has no map.png", d, scene));
   }
   if (layout == "chunks") {
     s.layout_ = SetLayout::kChunks;
@@ -90,18 +94,29 @@ GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout,
       if (!DirExists(rgb)) continue;
       for (const auto& e : fs::directory_iterator(rgb)) {
         const std::string n = e.path().filename().string();
-        if (std::regex_match(n, chunk_re)) ++votes_chunk;
-        else if (std::regex_match(n, step_re)) ++votes_traj;
+        if (std::regex_match(n, chunk_re))
+          ++votes_chunk;
+        else if (std::regex_match(n, step_re))
+          ++votes_traj;
         break;
       }
       break;
     }
     const std::string base = fs::path(s.dir_).filename().string();
-    if (votes_chunk) s.layout_ = SetLayout::kChunks;
-    else if (votes_traj) s.layout_ = SetLayout::kTrajectory;
-    else if (base.size() > 2 && (base.substr(base.size() - 2) == "_f" || base.substr(base.size() - 2) == "_g")) s.layout_ = SetLayout::kChunks;
-    else if (base.size() > 2 && base.substr(base.size() - 2) == "_t") s.layout_ = SetLayout::kTrajectory;
-    else throw Error(fmt::format("{}: cannot tell chunks from trajectories (no rgb/ images, folder name not *_f/_g/_t); pass the layout", s.dir_));
+    if (votes_chunk)
+      s.layout_ = SetLayout::kChunks;
+    else if (votes_traj)
+      s.layout_ = SetLayout::kTrajectory;
+    else if (base.size() > 2 &&
+             (base.substr(base.size() - 2) == "_f" || base.substr(base.size() - 2) == "_g"))
+      s.layout_ = SetLayout::kChunks;
+    else if (base.size() > 2 && base.substr(base.size() - 2) == "_t")
+      s.layout_ = SetLayout::kTrajectory;
+    else
+      throw Error(
+          fmt::format("{}: cannot tell chunks from trajectories (no rgb/ images, folder name not "
+                      "*_f/_g/_t); pass the layout",
+                      s.dir_));
   } else {
     throw Error(fmt::format("unknown dataset layout '{}' (auto, chunks or trajectory)", layout));
   }
@@ -128,7 +143,8 @@ SceneData GibsonSet::LoadScene(const std::string& scene, int depth_columns) cons
     const std::string path = fmt::format("{}/depth{}.txt", d.dir, depth_columns);
     d.depths = LoadDepths(path, depth_columns);
     if (d.depths.size() != d.poses.size()) {
-      throw Error(fmt::format("{}: {} depth lines for {} poses", path, d.depths.size(), d.poses.size()));
+      throw Error(
+          fmt::format("{}: {} depth lines for {} poses", path, d.depths.size(), d.poses.size()));
     }
     d.depth_columns = depth_columns;
   }
@@ -144,7 +160,8 @@ std::string GibsonSet::StepImagePath(const std::string& scene, int step) const {
 }
 
 bool GibsonSet::HasImages(const std::string& scene) const {
-  return FileExists(layout_ == SetLayout::kChunks ? ChunkImagePath(scene, 0, 0) : StepImagePath(scene, 0));
+  return FileExists(layout_ == SetLayout::kChunks ? ChunkImagePath(scene, 0, 0)
+                                                  : StepImagePath(scene, 0));
 }
 
 S3dScene LoadS3dScene(const std::string& scene_dir, int depth_columns) {
@@ -156,16 +173,19 @@ S3dScene LoadS3dScene(const std::string& scene_dir, int depth_columns) {
   for (size_t i = 0; i < lines.size(); ++i) {
     const auto v = ParseNumbers(lines[i], poses_path, static_cast<int>(i + 1));
     if (v.size() != 5) {
-      throw Error(fmt::format("{}:{}: expected 5 values 'x_px y_px yaw roll pitch', got {}", poses_path, i + 1, v.size()));
+      throw Error(fmt::format("{}:{}: expected 5 values 'x_px y_px yaw roll pitch', got {}",
+                              poses_path, i + 1, v.size()));
     }
     s.frames.push_back({v[0], v[1], v[2], v[3], v[4]});
   }
-  if (!FileExists(scene_dir + "/map.png")) throw Error(fmt::format("{}: scene has no map.png", scene_dir));
+  if (!FileExists(scene_dir + "/map.png"))
+    throw Error(fmt::format("{}: scene has no map.png", scene_dir));
   if (depth_columns > 0) {
     const std::string path = fmt::format("{}/depth{}.txt", scene_dir, depth_columns);
     s.depths = LoadDepths(path, depth_columns);
     if (s.depths.size() != s.frames.size()) {
-      throw Error(fmt::format("{}: {} depth lines for {} poses", path, s.depths.size(), s.frames.size()));
+      throw Error(
+          fmt::format("{}: {} depth lines for {} poses", path, s.depths.size(), s.frames.size()));
     }
   }
   return s;

@@ -21,7 +21,8 @@ std::vector<double> ParseNumbers(const std::string& line, const std::string& fil
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(p, &end);
-    if (end == p || (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n' && *end != ',')) {
+    if (end == p || (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n' &&
+                     *end != ',')) {
       const char* q = p;
       while (*q && *q != ' ' && *q != '\t') ++q;
       throw Error(fmt::format("{}:{}: '{}' is not a number", file, line_no, std::string(p, q)));
@@ -41,7 +42,8 @@ std::vector<std::string> ReadLines(const std::string& path) {
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) lines.push_back(line);
-  while (!lines.empty() && lines.back().find_first_not_of(" \t\r") == std::string::npos) lines.pop_back();
+  while (!lines.empty() && lines.back().find_first_not_of(" \t\r") == std::string::npos)
+    lines.pop_back();
   return lines;
 }
 
@@ -75,7 +77,9 @@ std::vector<std::vector<float>> LoadDepths(const std::string& path, int columns)
 }
 
 namespace {
-std::string PoseLine(const geometry::Pose2& p) { return fmt::format("{:.6f} {:.6f} {:.6f}\n", p.x_m, p.y_m, p.yaw_rad); }
+std::string PoseLine(const geometry::Pose2& p) {
+  return fmt::format("{:.6f} {:.6f} {:.6f}\n", p.x_m, p.y_m, p.yaw_rad);
+}
 }  // namespace
 
 geometry::Pose2 QuantizePose(const geometry::Pose2& p) {

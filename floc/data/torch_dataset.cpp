@@ -32,8 +32,9 @@ cv::Mat ReadBgr(const std::string& path, const ImageOptions& o) {
   if (m.empty()) throw Error(fmt::format("{}: cannot read image (missing or corrupt)", path));
   if (m.cols != o.width || m.rows != o.height) {
     if (!o.resize) {
-      throw Error(fmt::format("{}: image is {} x {}, the config expects {} x {} (set images.resize: true to resize)",
-                              path, m.cols, m.rows, o.width, o.height));
+      throw Error(fmt::format(
+          "{}: image is {} x {}, the config expects {} x {} (set images.resize: true to resize)",
+          path, m.cols, m.rows, o.width, o.height));
     }
     cv::Mat r;
     cv::resize(m, r, cv::Size(o.width, o.height), 0, 0, cv::INTER_AREA);
@@ -68,10 +69,11 @@ torch::Tensor LoadImageTensor(const std::string& path, const ImageOptions& o) {
   return t;
 }
 
-void RollPitchWarp(const std::vector<uint8_t>& in, int W, int H, double f, double roll, double pitch,
-                   std::vector<uint8_t>* out, std::vector<uint8_t>* mask) {
+void RollPitchWarp(const std::vector<uint8_t>& in, int W, int H, double f, double roll,
+                   double pitch, std::vector<uint8_t>* out, std::vector<uint8_t>* mask) {
   // R_cg = R_z(roll) R_x(-pitch); the image is warped by K R_gc K^-1 (R_gc = R_cg^T).
-  const double p = -pitch, cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(p), sp = std::sin(p);
+  const double p = -pitch, cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(p),
+               sp = std::sin(p);
   cv::Matx33d Rx(1, 0, 0, 0, cp, sp, 0, -sp, cp), Rz(cr, sr, 0, -sr, cr, 0, 0, 0, 1);
   cv::Matx33d K(f, 0, W / 2.0, 0, f, H / 2.0, 0, 0, 1);
   const cv::Matx33d M = K * (Rz * Rx).t() * K.inv();
@@ -86,22 +88,29 @@ void RollPitchWarp(const std::vector<uint8_t>& in, int W, int H, double f, doubl
 ChunkDataset ChunkDataset::Shard(int rank, int world) const {
   ChunkDataset c = *this;
   c.items_.clear();
-  for (size_t i = static_cast<size_t>(rank); i < items_.size(); i += static_cast<size_t>(world)) c.items_.push_back(items_[i]);
+  for (size_t i = static_cast<size_t>(rank); i < items_.size(); i += static_cast<size_t>(world))
+    c.items_.push_back(items_[i]);
   return c;
 }
 
-ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images, int columns,
-                           double resolution, int max_samples)
+ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split,
+                           const ImageOptions& images, int columns, double resolution,
+                           int max_samples)
     : set_(&set), images_(images), L_(set.source_frames()) {
-  if (set.layout() != SetLayout::kChunks) throw Error(fmt::format("{}: training needs the chunks layout", set.dir()));
+  if (set.layout() != SetLayout::kChunks)
+    throw Error(fmt::format("{}: training needs the chunks layout", set.dir()));
   scenes_ = set.split().Get(split);
-  if (scenes_.empty()) throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
+  if (scenes_.empty())
+    throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
   const int views = L_ + 1;
   for (size_t s = 0; s < scenes_.size(); ++s) {
-    const bool have_file = FileExists(fmt::format("{}/depth{}.txt", set.SceneDir(scenes_[s]), columns));
+    const bool have_file =
+        FileExists(fmt::format("{}/depth{}.txt", set.SceneDir(scenes_[s]), columns));
     const SceneData d = set.LoadScene(scenes_[s], have_file ? columns : 0);
     std::unique_ptr<geometry::Floorplan> fp;
-    if (!have_file) fp = std::make_unique<geometry::Floorplan>(geometry::Floorplan::LoadPng(set.MapPath(scenes_[s]), resolution));
+    if (!have_file)
+      fp = std::make_unique<geometry::Floorplan>(
+          geometry::Floorplan::LoadPng(set.MapPath(scenes_[s]), resolution));
     const int chunks = static_cast<int>(d.poses.size()) / views;
     for (int k = 0; k < chunks; ++k) {
       Item it;
@@ -110,7 +119,8 @@ ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split, const
       const size_t ref = static_cast<size_t>(k) * views + L_;
       it.ref = d.poses[ref];
       for (int v = 0; v < L_; ++v) it.src.push_back(d.poses[static_cast<size_t>(k) * views + v]);
-      it.depth = have_file ? d.depths[ref] : geometry::ColumnDepths(*fp, it.ref, columns, set.camera().f_w, 15.0);
+      it.depth = have_file ? d.depths[ref]
+                           : geometry::ColumnDepths(*fp, it.ref, columns, set.camera().f_w, 15.0);
       items_.push_back(std::move(it));
       if (max_samples > 0 && static_cast<int>(items_.size()) >= max_samples) return;
     }
@@ -138,18 +148,23 @@ ChunkBatch ChunkDataset::Get(const std::vector<int>& idx, int threads, int64_t a
   for (int64_t i = 0; i < B; ++i) {
     try {
       const Item& it = items_.at(idx[i]);
-      std::mt19937_64 rng(static_cast<uint64_t>(augment_seed) * 1000003ULL + static_cast<uint64_t>(idx[i]));
+      std::mt19937_64 rng(static_cast<uint64_t>(augment_seed) * 1000003ULL +
+                          static_cast<uint64_t>(idx[i]));
       std::uniform_real_distribution<double> ur(-images_.max_roll_deg, images_.max_roll_deg),
           up(-images_.max_pitch_deg, images_.max_pitch_deg);
       for (int64_t v = 0; v <= L; ++v) {
         const bool is_ref = v == L;
-        const cv::Mat bgr = ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, static_cast<int>(v)), images_);
+        const cv::Mat bgr = ReadBgr(
+            set_->ChunkImagePath(scenes_[it.scene], it.chunk, static_cast<int>(v)), images_);
         float* dst = is_ref ? b.ref_img[i].data_ptr<float>() : b.src_img[i][v].data_ptr<float>();
         if (augment) {
           std::vector<uint8_t> in(bgr.data, bgr.data + bgr.total() * 3), out, mask;
-          RollPitchWarp(in, static_cast<int>(W), static_cast<int>(H), f_px, ur(rng) * M_PI / 180, up(rng) * M_PI / 180, &out, &mask);
-          ToTensor(cv::Mat(static_cast<int>(H), static_cast<int>(W), CV_8UC3, out.data()), mask.data(), dst);
-          uint8_t* m = is_ref ? b.ref_mask[i].data_ptr<uint8_t>() : b.src_mask[i][v].data_ptr<uint8_t>();
+          RollPitchWarp(in, static_cast<int>(W), static_cast<int>(H), f_px, ur(rng) * M_PI / 180,
+                        up(rng) * M_PI / 180, &out, &mask);
+          ToTensor(cv::Mat(static_cast<int>(H), static_cast<int>(W), CV_8UC3, out.data()),
+                   mask.data(), dst);
+          uint8_t* m =
+              is_ref ? b.ref_mask[i].data_ptr<uint8_t>() : b.src_mask[i][v].data_ptr<uint8_t>();
           std::copy(mask.begin(), mask.end(), m);
         } else {
           ToTensor(bgr, nullptr, dst);

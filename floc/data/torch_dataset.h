@@ -32,13 +32,13 @@ ImageOptions LoadImageOptions(const ConfigNode& node);
 torch::Tensor LoadImageTensor(const std::string& path, const ImageOptions& options);
 
 struct ChunkBatch {
-  torch::Tensor ref_img;    // [B, 3, H, W]
-  torch::Tensor src_img;    // [B, L, 3, H, W]
-  torch::Tensor ref_pose;   // [B, 3] world (x, y, yaw)
-  torch::Tensor src_pose;   // [B, L, 3]
-  torch::Tensor ref_depth;  // [B, columns] ground-truth planar depth of the reference view
+  torch::Tensor ref_img;             // [B, 3, H, W]
+  torch::Tensor src_img;             // [B, L, 3, H, W]
+  torch::Tensor ref_pose;            // [B, 3] world (x, y, yaw)
+  torch::Tensor src_pose;            // [B, L, 3]
+  torch::Tensor ref_depth;           // [B, columns] ground-truth planar depth of the reference view
   torch::Tensor ref_mask, src_mask;  // [B, H, W] / [B, L, H, W] uint8 (only with augmentation)
-  std::vector<int> index;   // sample indices
+  std::vector<int> index;            // sample indices
 };
 
 // One sample per chunk of a set in the chunks layout (gibson_f / gibson_g): views 0..L-1 are
@@ -47,8 +47,8 @@ class ChunkDataset {
  public:
   // depth_columns: the network's output columns. depth<N>.txt is used when present, else the
   // depths are cast on map.png (same code as the dataset writers). max_samples 0: all.
-  ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images, int depth_columns,
-               double resolution_m_per_px, int max_samples = 0);
+  ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images,
+               int depth_columns, double resolution_m_per_px, int max_samples = 0);
   int64_t size() const { return static_cast<int64_t>(items_.size()); }
   int source_frames() const { return L_; }
   // Decodes the samples on `threads` threads. augment_seed >= 0 draws roll/pitch per sample
@@ -76,7 +76,8 @@ class ChunkDataset {
 
 // Warps an image as if the camera had the given roll and pitch and then was gravity-aligned
 // (the reference's homography K R K^-1), returning the valid-pixel mask. f_px: focal in pixels.
-void RollPitchWarp(const std::vector<uint8_t>& bgr_in, int width, int height, double f_px, double roll_rad,
-                   double pitch_rad, std::vector<uint8_t>* bgr_out, std::vector<uint8_t>* mask);
+void RollPitchWarp(const std::vector<uint8_t>& bgr_in, int width, int height, double f_px,
+                   double roll_rad, double pitch_rad, std::vector<uint8_t>* bgr_out,
+                   std::vector<uint8_t>* mask);
 
 }  // namespace floc::data

@@ -2,10 +2,10 @@
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
-#include "floc/synth/builtin_scene.h"
 #include "floc/eval/metrics.h"
 #include "floc/eval/oracle.h"
 #include "floc/eval/report.h"
+#include "floc/synth/builtin_scene.h"
 #include "tests/testing.h"
 
 using namespace floc::eval;
@@ -51,7 +51,8 @@ TEST_CASE("oracle options: unknown nested keys are rejected with their path", "[
   REQUIRE_THROWS_WITH(LoadOracleOptions(d), Catch::Matchers::Contains("traj_len"));
 }
 
-TEST_CASE("oracle: map-cast and file depths agree; tracking localizes on the builtin floor", "[eval]") {
+TEST_CASE("oracle: map-cast and file depths agree; tracking localizes on the builtin floor",
+          "[eval]") {
   const std::string root = floc::testing::TempDir("oracle");
   floc::synth::BuiltinSetOptions bo;
   bo.num_scenes = 1;

@@ -1,11 +1,11 @@
 #include "floc/eval/figures.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <fmt/format.h>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -16,15 +16,16 @@ namespace {
 constexpr int kScale = 4;
 
 // Min-max normalized; `gamma` < 1 stretches the low end so that secondary modes stay visible.
-cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d, const std::string& label,
-              float gamma) {
+cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d,
+              const std::string& label, float gamma) {
   const auto& d = *f.desdf;
   cv::Mat gray(d.rows, d.cols, CV_8UC1);
   const auto [lo_it, hi_it] = std::minmax_element(p2d.begin(), p2d.end());
   const float lo = *lo_it, span = *hi_it - *lo_it;
   for (int r = 0; r < d.rows; ++r)
     for (int c = 0; c < d.cols; ++c) {
-      const float v = span > 0 ? std::pow((p2d[static_cast<size_t>(r) * d.cols + c] - lo) / span, gamma) : 0.f;
+      const float v =
+          span > 0 ? std::pow((p2d[static_cast<size_t>(r) * d.cols + c] - lo) / span, gamma) : 0.f;
       gray.at<uint8_t>(r, c) = static_cast<uint8_t>(std::clamp(v, 0.f, 1.f) * 255);
     }
   cv::Mat colour;
@@ -47,25 +48,30 @@ cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d, cons
   };
   arrow(f.truth, cv::Scalar(0, 220, 0));
   arrow(f.estimate, cv::Scalar(0, 0, 255));
-  cv::putText(big, label, cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(big, label, cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   return big;
 }
-
 
 cv::Mat ProbabilityRow(const ProbabilityMapFigure& f) {
   if (!f.desdf || !f.floorplan) throw Error("figure: desdf and floorplan are required");
   std::vector<cv::Mat> panels;
-  if (!f.likelihood_2d.empty()) panels.push_back(Panel(f, MaxOverOrientation2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols), "likelihood", 1.0f));
-  if (!f.posterior.empty()) panels.push_back(Panel(f, MaxOverOrientation2d(f.posterior, f.desdf->rows, f.desdf->cols), "posterior", 0.5f));
+  if (!f.likelihood_2d.empty())
+    panels.push_back(Panel(f, MaxOverOrientation2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols),
+                           "likelihood", 1.0f));
+  if (!f.posterior.empty())
+    panels.push_back(Panel(f, MaxOverOrientation2d(f.posterior, f.desdf->rows, f.desdf->cols),
+                           "posterior", 0.5f));
   if (panels.empty()) throw Error("figure: nothing to draw");
   cv::Mat row;
   cv::hconcat(panels, row);
   // Two lines above the panels: the title, then the legend (they fit maps of 100 cells across).
   cv::Mat canvas(row.rows + 40, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
   row.copyTo(canvas(cv::Rect(0, 40, row.cols, row.rows)));
-  cv::putText(canvas, f.title, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(canvas, "green: truth, red: estimate", cv::Point(6, 34), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  cv::putText(canvas, f.title, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(canvas, "green: truth, red: estimate", cv::Point(6, 34), cv::FONT_HERSHEY_SIMPLEX,
+              0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return canvas;
 }
 
@@ -87,16 +93,21 @@ cv::Mat PadTo(const cv::Mat& m, int width, int height) {
 std::vector<float> MaxOverOrientation2d(const std::vector<float>& v, int rows, int cols) {
   const size_t cells = static_cast<size_t>(rows) * cols;
   if (v.size() == cells) return v;
-  if (v.empty() || v.size() % cells != 0) throw Error("figure: probability map does not match the desdf grid");
+  if (v.empty() || v.size() % cells != 0)
+    throw Error("figure: probability map does not match the desdf grid");
   const size_t O = v.size() / cells;
   std::vector<float> out(cells);
-  for (size_t i = 0; i < cells; ++i) out[i] = *std::max_element(v.begin() + i * O, v.begin() + (i + 1) * O);
+  for (size_t i = 0; i < cells; ++i)
+    out[i] = *std::max_element(v.begin() + i * O, v.begin() + (i + 1) * O);
   return out;
 }
 
-void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& f) { WritePng(path, ProbabilityRow(f)); }
+void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure& f) {
+  WritePng(path, ProbabilityRow(f));
+}
 
-void WriteProbabilityMapPng(const std::string& path, const std::vector<ProbabilityMapFigure>& figures) {
+void WriteProbabilityMapPng(const std::string& path,
+                            const std::vector<ProbabilityMapFigure>& figures) {
   if (figures.empty()) throw Error("figure: no rows to draw");
   std::vector<cv::Mat> rows;
   int width = 0;
@@ -110,15 +121,18 @@ void WriteProbabilityMapPng(const std::string& path, const std::vector<Probabili
   WritePng(path, all);
 }
 
-void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods, double max_t) {
+void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods,
+                           double max_t) {
   if (methods.empty()) throw Error("figure: no methods to draw");
   const std::vector<int>& hist = methods[0].history;
   for (const auto& m : methods) {
     if (m.history != hist || m.errors.size() != hist.size()) {
-      throw Error(fmt::format("figure: method {} has other history lengths than {}", m.method, methods[0].method));
+      throw Error(fmt::format("figure: method {} has other history lengths than {}", m.method,
+                              methods[0].method));
     }
   }
-  const cv::Scalar colours[] = {{200, 80, 0}, {0, 120, 230}, {40, 160, 40}, {160, 40, 160}, {0, 0, 0}, {120, 120, 0}};
+  const cv::Scalar colours[] = {{200, 80, 0},   {0, 120, 230}, {40, 160, 40},
+                                {160, 40, 160}, {0, 0, 0},     {120, 120, 0}};
   const int pw = 300, ph = 240, l = 44, r = 10, t = 26, b = 36;
   std::vector<cv::Mat> panels;
   for (size_t k = 0; k < hist.size(); ++k) {
@@ -127,14 +141,16 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
     auto py = [&](double v) { return static_cast<int>(ph - b - v * (ph - t - b)); };
     for (int g = 0; g <= 4; ++g) {
       cv::line(img, {l, py(g / 4.0)}, {pw - r, py(g / 4.0)}, {225, 225, 225}, 1);
-      cv::putText(img, fmt::format("{:.2f}", g / 4.0), {4, py(g / 4.0) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
-      cv::putText(img, fmt::format("{:.1f}", max_t * g / 4), {px(max_t * g / 4) - 8, ph - b + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
-                  {0, 0, 0}, 1, cv::LINE_AA);
+      cv::putText(img, fmt::format("{:.2f}", g / 4.0), {4, py(g / 4.0) + 4},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
+      cv::putText(img, fmt::format("{:.1f}", max_t * g / 4), {px(max_t * g / 4) - 8, ph - b + 14},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
     }
     cv::rectangle(img, {l, t}, {pw - r, ph - b}, {0, 0, 0}, 1);
-    cv::putText(img, fmt::format("{} frame{} of history", hist[k], hist[k] == 1 ? "" : "s"), {l, 18}, cv::FONT_HERSHEY_SIMPLEX,
-                0.45, {0, 0, 0}, 1, cv::LINE_AA);
-    cv::putText(img, "accuracy threshold (m)", {pw / 2 - 60, ph - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, fmt::format("{} frame{} of history", hist[k], hist[k] == 1 ? "" : "s"),
+                {l, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, "accuracy threshold (m)", {pw / 2 - 60, ph - 8}, cv::FONT_HERSHEY_SIMPLEX,
+                0.38, {0, 0, 0}, 1, cv::LINE_AA);
     for (size_t m = 0; m < methods.size(); ++m) {
       std::vector<double> e = methods[m].errors[k];
       if (e.empty()) continue;
@@ -143,7 +159,9 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
       const int steps = 200;
       for (int s = 0; s <= steps; ++s) {
         const double th = max_t * s / steps;
-        const double rec = static_cast<double>(std::lower_bound(e.begin(), e.end(), th) - e.begin()) / e.size();  // error < th
+        const double rec =
+            static_cast<double>(std::lower_bound(e.begin(), e.end(), th) - e.begin()) /
+            e.size();  // error < th
         const cv::Point p(px(th), py(rec));
         if (s > 0) cv::line(img, prev, p, colours[m % 6], 2, cv::LINE_AA);
         prev = p;
@@ -157,8 +175,10 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
   std::vector<std::pair<cv::Point, size_t>> items;
   int x = 8, line = 1;
   for (size_t m = 0; m < methods.size(); ++m) {
-    const std::string label = fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size());
-    const int w = 36 + cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, nullptr).width + 18;
+    const std::string label =
+        fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size());
+    const int w =
+        36 + cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, nullptr).width + 18;
     if (x + w > row.cols && x > 8) {
       x = 8;
       ++line;
@@ -169,18 +189,23 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
   const int header = 26 + 22 * line;
   cv::Mat canvas(row.rows + header, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
   row.copyTo(canvas(cv::Rect(0, header, row.cols, row.rows)));
-  cv::putText(canvas, "tracking: recall (share of pieces with position error < threshold) vs accuracy threshold, per history length",
+  cv::putText(canvas,
+              "tracking: recall (share of pieces with position error < threshold) vs accuracy "
+              "threshold, per history length",
               {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   for (const auto& [p, m] : items) {
     cv::line(canvas, {p.x, p.y - 4}, {p.x + 28, p.y - 4}, colours[m % 6], 3, cv::LINE_AA);
-    cv::putText(canvas, fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size()), {p.x + 36, p.y},
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(canvas,
+                fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size()),
+                {p.x + 36, p.y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   }
   WritePng(path, canvas);
 }
 
-void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images, const std::vector<std::string>& labels) {
-  if (images.empty() || images.size() != labels.size()) throw Error("figure: give one label per image");
+void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images,
+                        const std::vector<std::string>& labels) {
+  if (images.empty() || images.size() != labels.size())
+    throw Error("figure: give one label per image");
   std::vector<cv::Mat> cols;
   int height = 0;
   for (size_t i = 0; i < images.size(); ++i) {

@@ -35,10 +35,12 @@ struct HistoryCurves {
   std::vector<int> history;                 // frames of history, e.g. 1, 5, 10, 20
   std::vector<std::vector<double>> errors;  // per history length: the pieces' position errors (m)
 };
-void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods, double max_threshold_m);
+void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods,
+                           double max_threshold_m);
 
 // PNG images side by side (top-aligned, white padding), each under its label. Errors name the
 // file that cannot be read.
-void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images, const std::vector<std::string>& labels);
+void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images,
+                        const std::vector<std::string>& labels);
 
 }  // namespace floc::eval

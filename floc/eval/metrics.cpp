@@ -8,7 +8,8 @@
 namespace floc::eval {
 
 RecallMetrics ComputeRecall(const std::vector<double>& pos, const std::vector<double>& yaw) {
-  if (pos.size() != yaw.size()) throw Error("recall: position and orientation errors differ in count");
+  if (pos.size() != yaw.size())
+    throw Error("recall: position and orientation errors differ in count");
   RecallMetrics m;
   m.n = static_cast<int>(pos.size());
   if (m.n == 0) return m;

@@ -4,18 +4,20 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <memory>
 
+#include "filters/likelihood.h"
 #include "floc/core/error.h"
 #include "floc/core/progress.h"
-#include "filters/likelihood.h"
 
 namespace floc::eval {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 struct SceneMaps {
   geometry::Floorplan floorplan;
@@ -24,8 +26,9 @@ struct SceneMaps {
 
 }  // namespace
 
-ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set, const data::ChunkDataset& ds,
-                              const OracleOptions& o, const std::string& cache_dir, int batch_size, int data_threads) {
+ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,
+                              const data::ChunkDataset& ds, const OracleOptions& o,
+                              const std::string& cache_dir, int batch_size, int data_threads) {
   torch::NoGradGuard no_grad;
   model.eval();
   geometry::RayOptions rays_opt = o.rays;
@@ -40,15 +43,19 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
   Progress progress("eval", ds.size());
   for (int64_t start = 0; start < ds.size(); start += batch_size) {
     std::vector<int> idx;
-    for (int64_t i = start; i < std::min<int64_t>(ds.size(), start + batch_size); ++i) idx.push_back(static_cast<int>(i));
+    for (int64_t i = start; i < std::min<int64_t>(ds.size(), start + batch_size); ++i)
+      idx.push_back(static_cast<int>(i));
     const data::ChunkBatch b = ds.Get(idx, data_threads);
     const auto t0 = Clock::now();
     const models::ModelOutput out = model.forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose);
     net_ms += Ms(t0, Clock::now());
     if (out.depth.size(1) != b.ref_depth.size(1)) {
-      throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}", out.depth.size(1), b.ref_depth.size(1)));
+      throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}",
+                              out.depth.size(1), b.ref_depth.size(1)));
     }
-    loss_sum += models::ComputeDepthLoss(out.depth, b.ref_depth, model.options().loss_shape_weight).total.item<double>() * idx.size();
+    loss_sum += models::ComputeDepthLoss(out.depth, b.ref_depth, model.options().loss_shape_weight)
+                    .total.item<double>() *
+                idx.size();
     const torch::Tensor depth = out.depth.contiguous();
     for (size_t k = 0; k < idx.size(); ++k) {
       const std::string& scene = ds.scene_of(idx[k]);
@@ -62,14 +69,18 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
       }
       const auto t1 = Clock::now();
       const float* dp = depth[static_cast<int64_t>(k)].data_ptr<float>();
-      const auto rays = geometry::RaysFromColumnDepths(dp, static_cast<int>(depth.size(1)), rays_opt);
+      const auto rays =
+          geometry::RaysFromColumnDepths(dp, static_cast<int>(depth.size(1)), rays_opt);
       const auto& d = m->desdf;
-      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(), static_cast<int>(rays.size()), lo, &vol);
-      const auto pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols, d.orientations);
+      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                                 static_cast<int>(rays.size()), lo, &vol);
+      const auto pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
+                                            d.orientations);
       match_ms += Ms(t1, Clock::now());
       const float* rp = b.ref_pose[static_cast<int64_t>(k)].data_ptr<float>();
       const auto truth = TruthCell(d, m->floorplan, {rp[0], rp[1], rp[2]});
-      FrameRecord rec{scene, ds.chunk_of(idx[k]), CellErrorM(d, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      FrameRecord rec{scene, ds.chunk_of(idx[k]), CellErrorM(d, pred, truth),
+                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos.push_back(rec.error_m);
       yaw.push_back(rec.yaw_error_deg);
       r.observation.frames.push_back(rec);
@@ -85,8 +96,8 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
   return r;
 }
 
-RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set, const data::ImageOptions& images,
-                             const OracleOptions& o, int batch) {
+RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,
+                             const data::ImageOptions& images, const OracleOptions& o, int batch) {
   if (batch < 1) throw Error(fmt::format("tracking: batch {} < 1", batch));
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;
@@ -103,34 +114,42 @@ RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::Gi
     model.eval();
     auto pose = [&](size_t k) {
       const auto& p = scene.poses[k];
-      return torch::tensor({static_cast<float>(p.x_m), static_cast<float>(p.y_m), static_cast<float>(p.yaw_rad)});
+      return torch::tensor(
+          {static_cast<float>(p.x_m), static_cast<float>(p.y_m), static_cast<float>(p.yaw_rad)});
     };
     if (!model.uses_sources()) {
       if (cache->name != scene.name || i < cache->first || i >= cache->first + cache->rays.size()) {
         const size_t end = std::min(scene.poses.size(), i + static_cast<size_t>(batch));
         std::vector<torch::Tensor> imgs, poses;
         for (size_t k = i; k < end; ++k) {
-          imgs.push_back(data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
+          imgs.push_back(
+              data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
           poses.push_back(pose(k));
         }
-        const auto out = model.forward(torch::stack(imgs), torch::Tensor(), torch::stack(poses), torch::Tensor());
+        const auto out = model.forward(torch::stack(imgs), torch::Tensor(), torch::stack(poses),
+                                       torch::Tensor());
         const torch::Tensor d = out.depth.contiguous();
         cache->name = scene.name;
         cache->first = i;
         cache->rays.clear();
         for (int64_t k = 0; k < d.size(0); ++k) {
-          cache->rays.push_back(geometry::RaysFromColumnDepths(d[k].data_ptr<float>(), static_cast<int>(d.size(1)), rays_opt));
+          cache->rays.push_back(geometry::RaysFromColumnDepths(
+              d[k].data_ptr<float>(), static_cast<int>(d.size(1)), rays_opt));
         }
       }
       return cache->rays[i - cache->first];
     }
-    torch::Tensor ref = data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(i)), images).unsqueeze(0);
+    torch::Tensor ref =
+        data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(i)), images)
+            .unsqueeze(0);
     torch::Tensor src, src_pose;
     if (model.uses_sources()) {
-      if (i < static_cast<size_t>(L)) throw Error("tracking: a multi-view model needs L frames before the first estimate");
+      if (i < static_cast<size_t>(L))
+        throw Error("tracking: a multi-view model needs L frames before the first estimate");
       std::vector<torch::Tensor> imgs, poses;
       for (size_t k = i - L; k < i; ++k) {
-        imgs.push_back(data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
+        imgs.push_back(
+            data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
         poses.push_back(pose(k));
       }
       src = torch::stack(imgs).unsqueeze(0);
@@ -138,7 +157,8 @@ RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::Gi
     }
     const auto out = model.forward(ref, src, pose(i).unsqueeze(0), src_pose);
     const torch::Tensor d = out.depth[0].contiguous();
-    return geometry::RaysFromColumnDepths(d.data_ptr<float>(), static_cast<int>(d.size(0)), rays_opt);
+    return geometry::RaysFromColumnDepths(d.data_ptr<float>(), static_cast<int>(d.size(0)),
+                                          rays_opt);
   };
 }
 

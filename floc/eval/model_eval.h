@@ -28,6 +28,7 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
 // runs `batch` consecutive frames in one forward pass and serves the next calls from them
 // (batch 1: one pass per frame; the rays are the same up to float rounding, see eval_test).
 RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,
-                             const data::ImageOptions& images, const OracleOptions& options, int batch = 16);
+                             const data::ImageOptions& images, const OracleOptions& options,
+                             int batch = 16);
 
 }  // namespace floc::eval

@@ -27,8 +27,9 @@ struct SceneContext {
   data::SceneData data;
 };
 
-SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene, const OracleOptions& o,
-                         const std::string& cache_dir, bool poses_only = false) {
+SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene,
+                         const OracleOptions& o, const std::string& cache_dir,
+                         bool poses_only = false) {
   SceneContext ctx;
   ctx.floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
   geometry::DesdfOptions d = o.desdf;
@@ -38,9 +39,11 @@ SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene, c
   return ctx;
 }
 
-std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, double f_w, size_t i) {
+std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, double f_w,
+                               size_t i) {
   if (o.depth_source == "file") return ctx.data.depths[i];
-  return geometry::ColumnDepths(ctx.floorplan, ctx.data.poses[i], o.depth_columns, f_w, o.max_depth_m);
+  return geometry::ColumnDepths(ctx.floorplan, ctx.data.poses[i], o.depth_columns, f_w,
+                                o.max_depth_m);
 }
 
 std::vector<uint8_t> FreeCells(const SceneContext& ctx) {
@@ -49,21 +52,25 @@ std::vector<uint8_t> FreeCells(const SceneContext& ctx) {
   for (int r = 0; r < d.rows; ++r)
     for (int c = 0; c < d.cols; ++c) {
       const int row = static_cast<int>(d.CellYToRow(r)), col = static_cast<int>(d.CellXToCol(c));
-      m[static_cast<size_t>(r) * d.cols + c] = ctx.floorplan.InBounds(row, col) && ctx.floorplan.IsFree(row, col);
+      m[static_cast<size_t>(r) * d.cols + c] =
+          ctx.floorplan.InBounds(row, col) && ctx.floorplan.IsFree(row, col);
     }
   return m;
 }
 
-std::vector<std::string> Scenes(const data::GibsonSet& set, const std::string& split, const OracleOptions& o) {
+std::vector<std::string> Scenes(const data::GibsonSet& set, const std::string& split,
+                                const OracleOptions& o) {
   std::vector<std::string> s = set.split().Get(split);
-  if (s.empty()) throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
+  if (s.empty())
+    throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
   if (o.max_scenes > 0 && static_cast<int>(s.size()) > o.max_scenes) s.resize(o.max_scenes);
   return s;
 }
 
 }  // namespace
 
-filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan& fp, const geometry::Pose2& p) {
+filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan& fp,
+                            const geometry::Pose2& p) {
   filters::CellPose c;
   c.x_cell = d.ColToCellX(fp.WorldToCol(p.x_m));
   c.y_cell = d.RowToCellY(fp.WorldToRow(p.y_m));
@@ -71,7 +78,8 @@ filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan&
   return c;
 }
 
-double CellErrorM(const geometry::Desdf& d, const filters::CellPose& a, const filters::CellPose& b) {
+double CellErrorM(const geometry::Desdf& d, const filters::CellPose& a,
+                  const filters::CellPose& b) {
   return std::hypot(a.x_cell - b.x_cell, a.y_cell - b.y_cell) * d.cell_size_m;
 }
 
@@ -94,7 +102,9 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   o.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.motion);
   o.mcl = filters::LoadMclOptions(n.Child("mcl"));
   if (o.traj_len <= o.source_frames + 10 - 1) {
-    n.Fail("traj_len", fmt::format("must exceed source_frames + 9 = {} so that 10 frames are scored", o.source_frames + 9));
+    n.Fail("traj_len",
+           fmt::format("must exceed source_frames + 9 = {} so that 10 frames are scored",
+                       o.source_frames + 9));
   }
   n.Finish();
   return o;
@@ -109,13 +119,18 @@ bool IsS3dSet(const std::string& dir) {
   return false;
 }
 
-ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& split_name, const OracleOptions& o,
-                                    const std::string& cache_dir) {
-  if (o.depth_source != "file") throw Error(fmt::format("{}: Structured3D sets are evaluated from depth{}.txt (depth_source: file)", dir, o.depth_columns));
+ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& split_name,
+                                    const OracleOptions& o, const std::string& cache_dir) {
+  if (o.depth_source != "file")
+    throw Error(
+        fmt::format("{}: Structured3D sets are evaluated from depth{}.txt (depth_source: file)",
+                    dir, o.depth_columns));
   const data::Split split = data::LoadSplit(dir + "/split.yaml");
   std::vector<std::string> scenes = split.Get(split_name);
-  if (scenes.empty()) throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", dir, split_name));
-  if (o.max_scenes > 0 && static_cast<int>(scenes.size()) > o.max_scenes) scenes.resize(o.max_scenes);
+  if (scenes.empty())
+    throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", dir, split_name));
+  if (o.max_scenes > 0 && static_cast<int>(scenes.size()) > o.max_scenes)
+    scenes.resize(o.max_scenes);
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = data::LoadCameraInfo(dir).f_w;
   filters::LikelihoodOptions lo = o.likelihood;
@@ -127,7 +142,8 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
   filters::LikelihoodVolume vol;
   for (const auto& scene : scenes) {
     SceneContext ctx;
-    ctx.floorplan = geometry::Floorplan::LoadPng(dir + "/" + scene + "/map.png", o.resolution_m_per_px);
+    ctx.floorplan =
+        geometry::Floorplan::LoadPng(dir + "/" + scene + "/map.png", o.resolution_m_per_px);
     geometry::DesdfOptions dopt = o.desdf;
     dopt.threads = o.threads;
     ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, dopt, cache_dir + "/" + scene);
@@ -137,18 +153,22 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
     if (o.method == "mcl") free_cells = FreeCells(ctx);
     Progress progress(fmt::format("eval-oracle {}", scene), static_cast<int64_t>(s3.frames.size()));
     for (size_t k = 0; k < s3.frames.size(); ++k) {
-      const auto rays = geometry::RaysFromColumnDepths(s3.depths[k].data(), static_cast<int>(s3.depths[k].size()), rays_opt);
+      const auto rays = geometry::RaysFromColumnDepths(
+          s3.depths[k].data(), static_cast<int>(s3.depths[k].size()), rays_opt);
       const auto t0 = Clock::now();
-      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(), static_cast<int>(rays.size()), lo, &vol);
+      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                                 static_cast<int>(rays.size()), lo, &vol);
       like_ms += Ms(t0, Clock::now());
       ++like_n;
       filters::CellPose pred;
       if (o.method == "histogram") {
-        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols, d.orientations);
+        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
+                                   d.orientations);
       } else {
         filters::MclOptions mo = o.mcl;
         mo.seed = o.mcl.seed + static_cast<uint64_t>(k);
-        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mo);
+        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells,
+                                         mo);
         mcl.Update(vol);
         pred = mcl.Estimate();
         result.mcl_reinitializations += mcl.reinitializations();
@@ -158,7 +178,8 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
       truth.x_cell = d.ColToCellX(f.x_px);
       truth.y_cell = d.RowToCellY(f.y_px);
       truth.yaw_rad = f.yaw_rad;
-      FrameRecord rec{scene, static_cast<int>(k), CellErrorM(d, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      FrameRecord rec{scene, static_cast<int>(k), CellErrorM(d, pred, truth),
+                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos_err.push_back(rec.error_m);
       yaw_err.push_back(rec.yaw_error_deg);
       result.frames.push_back(rec);
@@ -174,7 +195,9 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
 ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
                                             const OracleOptions& o, const std::string& cache_dir) {
   if (set.layout() != data::SetLayout::kChunks) {
-    throw Error(fmt::format("{}: single-frame evaluation needs chunked scenes (gibson_f / gibson_g layout)", set.dir()));
+    throw Error(
+        fmt::format("{}: single-frame evaluation needs chunked scenes (gibson_f / gibson_g layout)",
+                    set.dir()));
   }
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;
@@ -198,35 +221,41 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
       filters::CellPose pred;
       if (o.method == "histogram") {
         const auto depth = FrameDepths(ctx, o, rays_opt.f_w, ref);
-        const auto rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+        const auto rays =
+            geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
         const auto t0 = Clock::now();
         filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
                                    static_cast<int>(rays.size()), lo, &vol);
-        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols, d.orientations);
+        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
+                                   d.orientations);
         like_ms += Ms(t0, Clock::now());
         ++like_n;
       } else {
         filters::MclOptions mo = o.mcl;
         mo.seed = o.mcl.seed + static_cast<uint64_t>(k);
-        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mo);
+        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells,
+                                         mo);
         const int first = views - std::min(o.mcl_frames, views);
         for (int v = first; v < views; ++v) {
           const size_t i = static_cast<size_t>(k) * views + v;
           const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
-          const auto rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+          const auto rays = geometry::RaysFromColumnDepths(
+              depth.data(), static_cast<int>(depth.size()), rays_opt);
           const auto t0 = Clock::now();
           filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
                                      static_cast<int>(rays.size()), lo, &vol);
           like_ms += Ms(t0, Clock::now());
           ++like_n;
           mcl.Update(vol);
-          if (v + 1 < views) mcl.Predict(geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]));
+          if (v + 1 < views)
+            mcl.Predict(geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]));
         }
         pred = mcl.Estimate();
         result.mcl_reinitializations += mcl.reinitializations();
       }
       const auto truth = TruthCell(ctx.desdf, ctx.floorplan, ctx.data.poses[ref]);
-      FrameRecord rec{scene, k, CellErrorM(ctx.desdf, pred, truth), YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      FrameRecord rec{scene, k, CellErrorM(ctx.desdf, pred, truth),
+                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos_err.push_back(rec.error_m);
       yaw_err.push_back(rec.yaw_error_deg);
       result.frames.push_back(rec);
@@ -244,8 +273,9 @@ TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::str
   return EvaluateTracking(set, split, o, cache_dir, figure, nullptr);
 }
 
-TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split, const OracleOptions& o,
-                                const std::string& cache_dir, const FigureRequest& figure, const RayProvider& provider) {
+TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split,
+                                const OracleOptions& o, const std::string& cache_dir,
+                                const FigureRequest& figure, const RayProvider& provider) {
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
   }
@@ -283,7 +313,8 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
       mcl_opt.seed = o.mcl.seed + static_cast<uint64_t>(p);
       std::unique_ptr<filters::MonteCarloLocalizer> mcl;
       if (o.method == "mcl") {
-        mcl = std::make_unique<filters::MonteCarloLocalizer>(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells, mcl_opt);
+        mcl = std::make_unique<filters::MonteCarloLocalizer>(d.rows, d.cols, d.orientations,
+                                                             d.cell_size_m, free_cells, mcl_opt);
       }
       PieceErrors piece;
       std::vector<double> errors;
@@ -296,7 +327,8 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
           rays = provider(ctx.data, i);
         } else {
           const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
-          rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
+          rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()),
+                                                rays_opt);
         }
         provider_ms += Ms(tp, Clock::now());
         const auto t0 = Clock::now();
@@ -314,8 +346,10 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
         const bool last = t + 1 == o.traj_len;
         if (!last) {
           const auto motion = geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]);
-          if (mcl) mcl->Predict(motion);
-          else hf.Predict(motion);
+          if (mcl)
+            mcl->Predict(motion);
+          else
+            hf.Predict(motion);
         }
         const auto t2 = Clock::now();
         like_ms += Ms(t0, t1);
@@ -325,10 +359,12 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
         const double err = CellErrorM(ctx.desdf, est, truth);
         if (t >= o.traj_len - window) piece.last_errors_m.push_back(err);
         errors.push_back(err);
-        result.frames.push_back({scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
+        result.frames.push_back(
+            {scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
         const int history = t - L + 1;
         if (!figure_done && !mcl &&
-            (last || std::find(figure.steps.begin(), figure.steps.end(), history) != figure.steps.end())) {
+            (last ||
+             std::find(figure.steps.begin(), figure.steps.end(), history) != figure.steps.end())) {
           ProbabilityMapFigure fig;
           fig.desdf = &d;
           fig.floorplan = &ctx.floorplan;
@@ -337,7 +373,8 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
           fig.posterior = MaxOverOrientation2d(hf.belief(), d.rows, d.cols);
           fig.truth = truth;
           fig.estimate = est;
-          fig.title = fmt::format("{} piece {}, {} frame{}: error {:.2f} m", scene, p, history, history == 1 ? "" : "s", err);
+          fig.title = fmt::format("{} piece {}, {} frame{}: error {:.2f} m", scene, p, history,
+                                  history == 1 ? "" : "s", err);
           rows.push_back(std::move(fig));
           if (last) {
             WriteProbabilityMapPng(figure.path, rows);
@@ -351,7 +388,9 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
       progress.Tick();
     }
   }
-  if (pieces.empty()) throw Error(fmt::format("{}: no trajectory of at least traj_len = {} frames", set.dir(), o.traj_len));
+  if (pieces.empty())
+    throw Error(
+        fmt::format("{}: no trajectory of at least traj_len = {} frames", set.dir(), o.traj_len));
   result.metrics = ComputeTrackingMetrics(pieces);
   result.likelihood_ms_per_frame = steps ? like_ms / steps : 0.0;
   result.filter_ms_per_frame = steps ? filt_ms / steps : 0.0;

@@ -32,11 +32,11 @@ struct OracleOptions {
   int traj_len = 100;                 // tracking: frames per piece
   int max_scenes = 0;                 // 0: all scenes of the split
   geometry::DesdfOptions desdf;
-  geometry::RayOptions rays;          // f_w is replaced by the set's camera F_W
+  geometry::RayOptions rays;  // f_w is replaced by the set's camera F_W
   filters::LikelihoodOptions likelihood;
   filters::MotionModelOptions motion = filters::TrackingMotionOptions();
   filters::MclOptions mcl;
-  int threads = 0;                    // 0: all cores (desdf, likelihood, motion)
+  int threads = 0;  // 0: all cores (desdf, likelihood, motion)
 };
 OracleOptions LoadOracleOptions(const ConfigNode& node);
 
@@ -75,7 +75,8 @@ struct FigureRequest {
 filters::CellPose TruthCell(const geometry::Desdf& desdf, const geometry::Floorplan& floorplan,
                             const geometry::Pose2& world_pose);
 // Position error in metres between two cell poses.
-double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a, const filters::CellPose& b);
+double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a,
+                  const filters::CellPose& b);
 
 // Rays (left to right) for frame `index` of a scene; the oracle casts them from ground-truth
 // depths, a model predicts them from images. Returning them may throw floc::Error.
@@ -83,19 +84,21 @@ using RayProvider = std::function<std::vector<float>(const data::SceneData& scen
 
 // cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}).
 ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
-                                            const OracleOptions& options, const std::string& cache_dir);
+                                            const OracleOptions& options,
+                                            const std::string& cache_dir);
 // The same single-frame evaluation on a Structured3D-layout set (<set>/<scene>/poses_map.txt in
 // map pixels, depth<N>.txt, map.png at options.resolution_m_per_px, Structured3D: 0.02): every
 // frame is localized on its own (MCL: one update of the particle set).
-ObservationResult EvaluateOracleS3d(const std::string& set_dir, const std::string& split, const OracleOptions& options,
-                                    const std::string& cache_dir);
+ObservationResult EvaluateOracleS3d(const std::string& set_dir, const std::string& split,
+                                    const OracleOptions& options, const std::string& cache_dir);
 // True when a set folder is in the Structured3D layout (its first scene has poses_map.txt).
 bool IsS3dSet(const std::string& set_dir);
 TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
                                       const OracleOptions& options, const std::string& cache_dir,
                                       const FigureRequest& figure = {});
 // The same tracking with rays from `rays` (its time is reported as provider_ms_per_frame).
-TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split, const OracleOptions& options,
-                                const std::string& cache_dir, const FigureRequest& figure, const RayProvider& rays);
+TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split,
+                                const OracleOptions& options, const std::string& cache_dir,
+                                const FigureRequest& figure, const RayProvider& rays);
 
 }  // namespace floc::eval

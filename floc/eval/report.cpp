@@ -1,8 +1,8 @@
 #include "floc/eval/report.h"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace floc::eval {
 
@@ -25,7 +25,8 @@ nlohmann::json TrackingJson(const TrackingMetrics& m) {
   return j;
 }
 
-nlohmann::json HistoryJson(const std::vector<std::vector<double>>& pieces, const std::vector<int>& history) {
+nlohmann::json HistoryJson(const std::vector<std::vector<double>>& pieces,
+                           const std::vector<int>& history) {
   size_t shortest = pieces.empty() ? 0 : pieces[0].size();
   for (const auto& p : pieces) shortest = std::min(shortest, p.size());
   nlohmann::json frames = nlohmann::json::array(), errors = nlohmann::json::object();
@@ -44,8 +45,9 @@ std::string RecallTableHeader() {
 }
 
 std::string RecallTableRow(const std::string& method, const RecallMetrics& m) {
-  return fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", method, m.n, 100 * m.recall_0_1m,
-                     100 * m.recall_0_5m, 100 * m.recall_1m, 100 * m.recall_1m_30deg);
+  return fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", method, m.n,
+                     100 * m.recall_0_1m, 100 * m.recall_0_5m, 100 * m.recall_1m,
+                     100 * m.recall_1m_30deg);
 }
 
 std::string TrackingTableHeader() {
@@ -54,10 +56,11 @@ std::string TrackingTableHeader() {
 }
 
 std::string TrackingTableRow(const std::string& method, const TrackingMetrics& m) {
-  return fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {} | {:.2f} |\n", method, m.n,
-                     100 * m.success_1m, 100 * m.success_0_5m, 100 * m.success_0_3m, 100 * m.success_0_2m,
-                     m.rmse_s_m ? fmt::format("{:.2f}", *m.rmse_s_m) : std::string("n/a (none succeeded)"),
-                     m.rmse_a_m);
+  return fmt::format(
+      "| {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {} | {:.2f} |\n", method, m.n,
+      100 * m.success_1m, 100 * m.success_0_5m, 100 * m.success_0_3m, 100 * m.success_0_2m,
+      m.rmse_s_m ? fmt::format("{:.2f}", *m.rmse_s_m) : std::string("n/a (none succeeded)"),
+      m.rmse_a_m);
 }
 
 }  // namespace floc::eval

@@ -15,7 +15,8 @@ nlohmann::json RecallJson(const RecallMetrics& m);
 nlohmann::json TrackingJson(const TrackingMetrics& m);
 // Keys history_frames (those of `history` that every piece reaches) and history_errors_m: for
 // each of them (as a string), every piece's position error after that many filter updates.
-nlohmann::json HistoryJson(const std::vector<std::vector<double>>& piece_errors_m, const std::vector<int>& history = {1, 5, 10, 20});
+nlohmann::json HistoryJson(const std::vector<std::vector<double>>& piece_errors_m,
+                           const std::vector<int>& history = {1, 5, 10, 20});
 
 std::string RecallTableHeader();
 std::string RecallTableRow(const std::string& method, const RecallMetrics& m);

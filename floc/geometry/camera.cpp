@@ -59,7 +59,8 @@ std::vector<float> RaysFromColumnDepths(const float* d, int width, const RayOpti
     const int i0 = std::min(static_cast<int>(std::floor(w)), width - 2);
     const double frac = w - i0;
     const double di = d[i0] * (1.0 - frac) + d[i0 + 1] * frac;
-    if (!std::isfinite(di)) throw Error(fmt::format("rays: column depth near column {} is not finite", i0));
+    if (!std::isfinite(di))
+      throw Error(fmt::format("rays: column depth near column {} is not finite", i0));
     rays[i] = static_cast<float>(di / std::cos(a));
   }
   return rays;

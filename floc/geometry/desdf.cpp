@@ -48,15 +48,20 @@ StepTable BuildStepTable(double angle, double max_px, double resolution, int64_t
 // First step index at which start + d[k] leaves [0, n); d is monotone.
 size_t FirstExit(const std::vector<int>& d, bool increasing, int start, int n) {
   if (increasing) {
-    return std::partition_point(d.begin(), d.end(), [&](int v) { return start + v < n; }) - d.begin();
+    return std::partition_point(d.begin(), d.end(), [&](int v) { return start + v < n; }) -
+           d.begin();
   }
-  return std::partition_point(d.begin(), d.end(), [&](int v) { return start + v >= 0; }) - d.begin();
+  return std::partition_point(d.begin(), d.end(), [&](int v) { return start + v >= 0; }) -
+         d.begin();
 }
 
 void CheckOptions(const DesdfOptions& o) {
-  if (o.orientations < 1) throw Error(fmt::format("desdf: orientations must be >= 1 (got {})", o.orientations));
-  if (!(o.cell_size_m > 0)) throw Error(fmt::format("desdf: cell_size_m must be > 0 (got {})", o.cell_size_m));
-  if (!(o.max_range_m > 0)) throw Error(fmt::format("desdf: max_range_m must be > 0 (got {})", o.max_range_m));
+  if (o.orientations < 1)
+    throw Error(fmt::format("desdf: orientations must be >= 1 (got {})", o.orientations));
+  if (!(o.cell_size_m > 0))
+    throw Error(fmt::format("desdf: cell_size_m must be > 0 (got {})", o.cell_size_m));
+  if (!(o.max_range_m > 0))
+    throw Error(fmt::format("desdf: max_range_m must be > 0 (got {})", o.max_range_m));
 }
 
 Desdf EmptyDesdf(const GridView& grid, int stride_px, const DesdfOptions& options,
@@ -70,7 +75,8 @@ Desdf EmptyDesdf(const GridView& grid, int stride_px, const DesdfOptions& option
   d.cell_size_m = stride_px * resolution;
   d.max_range_m = options.max_range_m;
   if (d.rows == 0 || d.cols == 0) {
-    throw Error(fmt::format("desdf: a {} x {} px grid holds no {}-px cell", grid.rows, grid.cols, stride_px));
+    throw Error(fmt::format("desdf: a {} x {} px grid holds no {}-px cell", grid.rows, grid.cols,
+                            stride_px));
   }
   d.values.assign(static_cast<size_t>(d.rows) * d.cols * d.orientations, 0.f);
   return d;
@@ -128,7 +134,8 @@ Desdf ComputeDesdfOnGrid(const GridView& grid, double resolution, int stride_px,
   const double max_px = options.max_range_m / resolution;
   std::vector<StepTable> tables(O);
   for (int o = 0; o < O; ++o) {
-    tables[o] = BuildStepTable(o / static_cast<double>(O) * M_PI * 2, max_px, resolution, grid.stride);
+    tables[o] =
+        BuildStepTable(o / static_cast<double>(O) * M_PI * 2, max_px, resolution, grid.stride);
   }
   const float max_m = static_cast<float>(options.max_range_m);
   const int64_t jobs = static_cast<int64_t>(O) * d.rows;
@@ -200,7 +207,8 @@ void SaveDesdf(const std::string& dir, const Desdf& d, uint64_t map_checksum, do
   e << YAML::Key << "resolution_m_per_px" << YAML::Value << resolution;
   e << YAML::Key << "map_checksum" << YAML::Value << HexU64(map_checksum);
   e << YAML::Key << "comment" << YAML::Value
-    << "desdf.npy [rows, cols, orientations] metres; cell (r, c) at map pixel (t + stride r, l + stride c)";
+    << "desdf.npy [rows, cols, orientations] metres; cell (r, c) at map pixel (t + stride r, l + "
+       "stride c)";
   e << YAML::EndMap;
   // The sidecar is written last: a cache without it is never trusted.
   WriteFileAtomic(dir + "/desdf.yaml", std::string(e.c_str()) + "\n");
@@ -215,12 +223,15 @@ Desdf LoadOrComputeDesdf(const Floorplan& fp, const DesdfOptions& options,
     std::string why;
     try {
       const YAML::Node m = YAML::LoadFile(meta_path);
-      if (m["format"].as<int>() != kCacheFormat) why = "format changed";
-      else if (m["map_checksum"].as<std::string>() != HexU64(checksum)) why = "map changed";
+      if (m["format"].as<int>() != kCacheFormat)
+        why = "format changed";
+      else if (m["map_checksum"].as<std::string>() != HexU64(checksum))
+        why = "map changed";
       else if (m["orientations"].as<int>() != options.orientations ||
                m["stride_px"].as<int>() != stride ||
                std::fabs(m["max_range_m"].as<double>() - options.max_range_m) > 1e-9 ||
-               std::fabs(m["resolution_m_per_px"].as<double>() - fp.resolution_m_per_px()) > 1e-12) {
+               std::fabs(m["resolution_m_per_px"].as<double>() - fp.resolution_m_per_px()) >
+                   1e-12) {
         why = "options changed";
       } else {
         NpyArray a = ReadNpy(npy_path);

@@ -1,10 +1,11 @@
+#include "floc/geometry/desdf.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
-#include "floc/geometry/desdf.h"
 #include "tests/testing.h"
 
 using namespace floc::geometry;
@@ -43,7 +44,8 @@ TEST_CASE("desdf: fast step tables equal one raycast per ray", "[desdf]") {
     const Desdf plain = ComputeDesdfOnGridPlain(g, 0.01, 10, o);
     REQUIRE(fast.values.size() == plain.values.size());
     int differ = 0;
-    for (size_t i = 0; i < fast.values.size(); ++i) differ += std::fabs(fast.values[i] - plain.values[i]) > 1e-5;
+    for (size_t i = 0; i < fast.values.size(); ++i)
+      differ += std::fabs(fast.values[i] - plain.values[i]) > 1e-5;
     CHECK(differ == 0);
   }
 }

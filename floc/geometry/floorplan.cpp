@@ -13,7 +13,8 @@ namespace floc::geometry {
 Floorplan::Floorplan(int rows, int cols, std::vector<uint8_t> values, double resolution)
     : rows_(rows), cols_(cols), resolution_(resolution), values_(std::move(values)) {
   if (rows <= 0 || cols <= 0 || values_.size() != static_cast<size_t>(rows) * cols) {
-    throw Error(fmt::format("floorplan: {} values do not fill {} x {}", values_.size(), rows, cols));
+    throw Error(
+        fmt::format("floorplan: {} values do not fill {} x {}", values_.size(), rows, cols));
   }
   if (!(resolution > 0) || !std::isfinite(resolution)) {
     throw Error(fmt::format("floorplan: resolution must be > 0 m/px (got {})", resolution));

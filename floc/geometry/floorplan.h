@@ -21,8 +21,12 @@ class Floorplan {
   int cols() const { return cols_; }
   double resolution_m_per_px() const { return resolution_; }
   const std::vector<uint8_t>& values() const { return values_; }
-  bool InBounds(int row, int col) const { return row >= 0 && col >= 0 && row < rows_ && col < cols_; }
-  bool IsFree(int row, int col) const { return values_[static_cast<size_t>(row) * cols_ + col] == 255; }
+  bool InBounds(int row, int col) const {
+    return row >= 0 && col >= 0 && row < rows_ && col < cols_;
+  }
+  bool IsFree(int row, int col) const {
+    return values_[static_cast<size_t>(row) * cols_ + col] == 255;
+  }
   // Free at the world point; false outside the map.
   bool IsFreeWorld(double x_m, double y_m) const;
 

@@ -82,7 +82,8 @@ TEST_CASE("camera: rays from constant depth are depth / cos(angle)", "[geometry]
   std::vector<float> d(40, 2.0f);
   const auto rays = RaysFromColumnDepths(d.data(), 40, {});
   REQUIRE(rays.size() == 11);
-  for (int i = 0; i < 11; ++i) CHECK(rays[i] == Approx(2.0 / std::cos((i - 5) * 10 * M_PI / 180)).epsilon(1e-6));
+  for (int i = 0; i < 11; ++i)
+    CHECK(rays[i] == Approx(2.0 / std::cos((i - 5) * 10 * M_PI / 180)).epsilon(1e-6));
 }
 
 TEST_CASE("camera: rays outside the image are an error, not NaN", "[geometry]") {
@@ -106,9 +107,11 @@ TEST_CASE("floorplan: world <-> pixel with the origin at the image centre", "[ge
 
 TEST_CASE("floorplan: missing, corrupt and wall-only maps fail naming the file", "[geometry]") {
   const std::string dir = floc::testing::TempDir("fp");
-  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/none.png", 0.01), Contains("none.png") && Contains("not found"));
+  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/none.png", 0.01),
+                      Contains("none.png") && Contains("not found"));
   floc::WriteFileAtomic(dir + "/bad.png", "\x89PNG garbage");
-  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/bad.png", 0.01), Contains("bad.png") && Contains("decode"));
+  REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/bad.png", 0.01),
+                      Contains("bad.png") && Contains("decode"));
   Floorplan(10, 10, std::vector<uint8_t>(100, 0), 0.01).SavePng(dir + "/walls.png");
   REQUIRE_THROWS_WITH(Floorplan::LoadPng(dir + "/walls.png", 0.01), Contains("no free pixel"));
 }

@@ -4,30 +4,38 @@ namespace floc::models {
 namespace nn = torch::nn;
 
 ConvBnImpl::ConvBnImpl(int in, int out, int kernel, int stride, int padding) {
-  convbn = register_module("convbn", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(padding)),
-                                                    nn::BatchNorm2d(out)));
+  convbn = register_module(
+      "convbn",
+      nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(padding)),
+                     nn::BatchNorm2d(out)));
 }
 
 ConvBnReLUImpl::ConvBnReLUImpl(int in, int out, int kernel, int stride, int padding) {
   convbn = register_module("convbn", ConvBn(in, out, kernel, stride, padding));
 }
 
-ConvTransBnImpl::ConvTransBnImpl(int in, int out, int kernel, int stride, int padding, int output_padding) {
+ConvTransBnImpl::ConvTransBnImpl(int in, int out, int kernel, int stride, int padding,
+                                 int output_padding) {
   convtransbn = register_module(
-      "convtransbn",
-      nn::Sequential(nn::ConvTranspose2d(nn::ConvTranspose2dOptions(in, out, kernel).stride(stride).padding(padding).output_padding(output_padding)),
-                     nn::BatchNorm2d(out)));
+      "convtransbn", nn::Sequential(nn::ConvTranspose2d(nn::ConvTranspose2dOptions(in, out, kernel)
+                                                            .stride(stride)
+                                                            .padding(padding)
+                                                            .output_padding(output_padding)),
+                                    nn::BatchNorm2d(out)));
 }
 
-ConvTransBnReLUImpl::ConvTransBnReLUImpl(int in, int out, int kernel, int stride, int padding, int output_padding) {
-  convtransbn = register_module("convtransbn", ConvTransBn(in, out, kernel, stride, padding, output_padding));
+ConvTransBnReLUImpl::ConvTransBnReLUImpl(int in, int out, int kernel, int stride, int padding,
+                                         int output_padding) {
+  convtransbn =
+      register_module("convtransbn", ConvTransBn(in, out, kernel, stride, padding, output_padding));
 }
 
 nn::Sequential PositionMlp(int in, int hidden) {
   return nn::Sequential(nn::Linear(in, hidden), nn::Tanh(), nn::Linear(hidden, hidden), nn::Tanh());
 }
 
-std::pair<torch::Tensor, torch::Tensor> Attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
+std::pair<torch::Tensor, torch::Tensor> Attention(const torch::Tensor& q, const torch::Tensor& k,
+                                                  const torch::Tensor& v,
                                                   const torch::Tensor& attn_mask) {
   torch::Tensor qk = torch::einsum("nld,nsd->nls", {q, k});  // [N, L, S]
   if (attn_mask.defined()) qk = qk.masked_fill(attn_mask, -std::numeric_limits<float>::infinity());

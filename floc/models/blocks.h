@@ -45,7 +45,8 @@ torch::nn::Sequential PositionMlp(int in, int hidden);
 // Q [N, L, D], K [N, S, D], V [N, S, D], attn_mask [N, L, S] bool or undefined.
 // Returns {values [N, L, D], weights [N, L, S]}.
 std::pair<torch::Tensor, torch::Tensor> Attention(const torch::Tensor& q, const torch::Tensor& k,
-                                                  const torch::Tensor& v, const torch::Tensor& attn_mask);
+                                                  const torch::Tensor& v,
+                                                  const torch::Tensor& attn_mask);
 
 // linspace(d_min^h, d_max^h, D)^(1/h): depth hypotheses, denser near the camera for h < 0.
 torch::Tensor DepthHypotheses(double d_min, double d_max, double d_hyp, int64_t D);

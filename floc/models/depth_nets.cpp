@@ -14,7 +14,8 @@ namespace {
 // Nearest-neighbour resize of an image mask [N, H, W] to the feature grid, true where valid.
 torch::Tensor ResizeMask(const torch::Tensor& mask, int64_t fH, int64_t fW) {
   torch::Tensor m = mask.to(torch::kFloat).unsqueeze(1);
-  m = F::interpolate(m, F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest));
+  m = F::interpolate(
+      m, F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest));
   return m.squeeze(1) > 0.5;
 }
 
@@ -24,18 +25,23 @@ MonoHeadImpl::MonoHeadImpl(int in_channels, int channels, bool quirk) : quirk_(q
   conv = register_module("conv", ConvBnReLU(in_channels, channels, 3, 1, 1));
   pos_mlp_2d = register_module("pos_mlp_2d", PositionMlp(2, 32));
   pos_mlp_1d = register_module("pos_mlp_1d", PositionMlp(1, 32));
-  q_proj = register_module("q_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
-  k_proj = register_module("k_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
-  v_proj = register_module("v_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
+  q_proj =
+      register_module("q_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
+  k_proj =
+      register_module("k_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
+  v_proj =
+      register_module("v_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
 }
 
-std::pair<torch::Tensor, torch::Tensor> MonoHeadImpl::forward(const torch::Tensor& feat, const torch::Tensor& mask) {
+std::pair<torch::Tensor, torch::Tensor> MonoHeadImpl::forward(const torch::Tensor& feat,
+                                                              const torch::Tensor& mask) {
   torch::Tensor x = conv->forward(feat);  // [N, C, fH, fW]
   const int64_t N = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
-  torch::Tensor query = x.mean(2).permute({0, 2, 1});     // [N, fW, C]
-  x = x.reshape({N, C, fH * fW}).permute({0, 2, 1});       // [N, fH*fW, C], row-major (h, w)
+  torch::Tensor query = x.mean(2).permute({0, 2, 1});  // [N, fW, C]
+  x = x.reshape({N, C, fH * fW}).permute({0, 2, 1});   // [N, fH*fW, C], row-major (h, w)
   const auto opts = x.options();
-  torch::Tensor pos_x = torch::linspace(0, 1, fW, opts) - 0.5, pos_y = torch::linspace(0, 1, fH, opts) - 0.5;
+  torch::Tensor pos_x = torch::linspace(0, 1, fW, opts) - 0.5,
+                pos_y = torch::linspace(0, 1, fH, opts) - 0.5;
   torch::Tensor grid;
   if (quirk_) {
     // F3Loc: meshgrid(pos_x, pos_y) (ij) is (fW, fH) and is flattened w-major, while the features
@@ -48,12 +54,15 @@ std::pair<torch::Tensor, torch::Tensor> MonoHeadImpl::forward(const torch::Tenso
   }
   torch::Tensor pos2d = pos_mlp_2d->forward(grid).unsqueeze(0).expand({N, fH * fW, 32});
   x = torch::cat({x, pos2d}, -1);
-  torch::Tensor pos1d = pos_mlp_1d->forward(pos_x.reshape({fW, 1})).unsqueeze(0).expand({N, fW, 32});
+  torch::Tensor pos1d =
+      pos_mlp_1d->forward(pos_x.reshape({fW, 1})).unsqueeze(0).expand({N, fW, 32});
   query = torch::cat({query, pos1d}, -1);
   torch::Tensor q = q_proj->forward(query), k = k_proj->forward(x), v = v_proj->forward(x);
   torch::Tensor attn_mask;
   if (mask.defined()) {
-    attn_mask = torch::logical_not(ResizeMask(mask, fH, fW)).reshape({N, 1, fH * fW}).expand({N, fW, fH * fW});
+    attn_mask = torch::logical_not(ResizeMask(mask, fH, fW))
+                    .reshape({N, 1, fH * fW})
+                    .expand({N, fW, fH * fW});
   }
   return Attention(q, k, v, attn_mask);
 }
@@ -71,15 +80,17 @@ MonoFeatureImpl::MonoFeatureImpl(const MonoNetOptions& o) {
   register_module("v_proj", head->v_proj);
 }
 
-std::pair<torch::Tensor, torch::Tensor> MonoFeatureImpl::forward(const torch::Tensor& image, const torch::Tensor& mask) {
+std::pair<torch::Tensor, torch::Tensor> MonoFeatureImpl::forward(const torch::Tensor& image,
+                                                                 const torch::Tensor& mask) {
   return head->forward(trunk->forward(image), mask);
 }
 
 MonoDepthNetImpl::MonoDepthNetImpl(const MonoNetOptions& o) : options_(o) {
   if (o.feature_channels != o.depth.num_hypotheses) {
-    throw Error(fmt::format("mono net: feature_channels ({}) must equal the number of depth hypotheses ({}): the "
-                            "attention outputs are the logits over them",
-                            o.feature_channels, o.depth.num_hypotheses));
+    throw Error(fmt::format(
+        "mono net: feature_channels ({}) must equal the number of depth hypotheses ({}): the "
+        "attention outputs are the logits over them",
+        o.feature_channels, o.depth.num_hypotheses));
   }
   depth_feature = register_module("depth_feature", MonoFeature(o));
   // Not a buffer: F3Loc's state dicts have no such key.
@@ -99,7 +110,8 @@ DepthPrediction MonoDepthNetImpl::forward(const torch::Tensor& image, const torc
   return Finish(logits, attn);
 }
 
-DepthPrediction MonoDepthNetImpl::ForwardFeatures(const torch::Tensor& feat, const torch::Tensor& mask) {
+DepthPrediction MonoDepthNetImpl::ForwardFeatures(const torch::Tensor& feat,
+                                                  const torch::Tensor& mask) {
   auto [logits, attn] = depth_feature->head->forward(feat, mask);
   return Finish(logits, attn);
 }
@@ -108,11 +120,14 @@ MvHeadImpl::MvHeadImpl(int in_channels, int channels) : channels_(channels) {
   conv = register_module("conv", ConvBnReLU(in_channels, channels, 3, 1, 1));
   pos_mlp_1d = register_module("pos_mlp_1d", PositionMlp(1, 32));
   q_proj = register_module("q_proj", nn::Linear(nn::LinearOptions(channels, channels).bias(false)));
-  k_proj = register_module("k_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
-  v_proj = register_module("v_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
+  k_proj =
+      register_module("k_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
+  v_proj =
+      register_module("v_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
 }
 
-std::pair<torch::Tensor, torch::Tensor> MvHeadImpl::forward(const torch::Tensor& feat, const torch::Tensor& mask) {
+std::pair<torch::Tensor, torch::Tensor> MvHeadImpl::forward(const torch::Tensor& feat,
+                                                            const torch::Tensor& mask) {
   torch::Tensor x = conv->forward(feat);  // [B, C, fH, fW]
   const int64_t B = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
   torch::Tensor query, attn_mask;
@@ -127,7 +142,10 @@ std::pair<torch::Tensor, torch::Tensor> MvHeadImpl::forward(const torch::Tensor&
   query = query.permute({0, 2, 1});                   // [B, fW, C]
   x = x.reshape({B, C, fH * fW}).permute({0, 2, 1});  // [B, fH*fW, C]
   torch::Tensor pos_y = torch::linspace(0, 1, fH, x.options()) - 0.5;
-  torch::Tensor pos = pos_mlp_1d->forward(pos_y.unsqueeze(1)).unsqueeze(1).expand({fH, fW, 32}).reshape({fH * fW, 32});
+  torch::Tensor pos = pos_mlp_1d->forward(pos_y.unsqueeze(1))
+                          .unsqueeze(1)
+                          .expand({fH, fW, 32})
+                          .reshape({fH * fW, 32});
   x = torch::cat({x, pos.unsqueeze(0).expand({B, fH * fW, 32})}, -1);
   torch::Tensor q = q_proj->forward(query).reshape({B * fW, 1, channels_});
   auto columns = [&](const torch::Tensor& t) {
@@ -148,15 +166,19 @@ MvFeatureImpl::MvFeatureImpl(const MvNetOptions& o) {
   register_module("v_proj", head->v_proj);
 }
 
-std::pair<torch::Tensor, torch::Tensor> MvFeatureImpl::forward(const torch::Tensor& image, const torch::Tensor& mask) {
+std::pair<torch::Tensor, torch::Tensor> MvFeatureImpl::forward(const torch::Tensor& image,
+                                                               const torch::Tensor& mask) {
   return head->forward(resnet->forward(image), mask);
 }
 
 CostFilterImpl::CostFilterImpl(int c) {
   cbr1 = register_module("cbr1", ConvBnReLU(c, 8, 3, 1, 1));
-  down1 = register_module("down1", nn::Sequential(ConvBnReLU(8, 16, 3, 2, 1), ConvBnReLU(16, 16, 3, 1, 1)));
-  down2 = register_module("down2", nn::Sequential(ConvBnReLU(16, 32, 3, 2, 1), ConvBnReLU(32, 32, 3, 1, 1)));
-  down3 = register_module("down3", nn::Sequential(ConvBnReLU(32, 64, 3, 2, 1), ConvBnReLU(64, 64, 3, 1, 1)));
+  down1 = register_module("down1",
+                          nn::Sequential(ConvBnReLU(8, 16, 3, 2, 1), ConvBnReLU(16, 16, 3, 1, 1)));
+  down2 = register_module("down2",
+                          nn::Sequential(ConvBnReLU(16, 32, 3, 2, 1), ConvBnReLU(32, 32, 3, 1, 1)));
+  down3 = register_module("down3",
+                          nn::Sequential(ConvBnReLU(32, 64, 3, 2, 1), ConvBnReLU(64, 64, 3, 1, 1)));
   up1 = register_module("up1", ConvTransBnReLU(64, 32, 3, 2, 1, 1));
   up2 = register_module("up2", ConvTransBnReLU(32, 16, 3, 2, 1, 1));
   up3 = register_module("up3", ConvTransBnReLU(16, 8, 3, 2, 1, 1));
@@ -176,24 +198,30 @@ torch::Tensor CostFilterImpl::forward(const torch::Tensor& x) {
 
 torch::Tensor RelativePoses(const torch::Tensor& ref, const torch::Tensor& src) {
   torch::Tensor rel = src - ref.unsqueeze(1);  // [N, L, 3]
-  torch::Tensor c = torch::cos(ref.index({Slice(), 2})).unsqueeze(-1), s = torch::sin(ref.index({Slice(), 2})).unsqueeze(-1);
+  torch::Tensor c = torch::cos(ref.index({Slice(), 2})).unsqueeze(-1),
+                s = torch::sin(ref.index({Slice(), 2})).unsqueeze(-1);
   torch::Tensor dx = rel.index({Slice(), Slice(), 0}), dy = rel.index({Slice(), Slice(), 1});
   torch::Tensor yaw = torch::remainder(rel.index({Slice(), Slice(), 2}) + M_PI, 2 * M_PI) - M_PI;
   return torch::stack({c * dx + s * dy, -s * dx + c * dy, yaw}, -1);
 }
 
-torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tensor& src_pose, const torch::Tensor& d_vals,
-                               int64_t W, double f_w) {
+torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tensor& src_pose,
+                               const torch::Tensor& d_vals, int64_t W, double f_w) {
   const double focal = W * f_w, centre = (W - 1) / 2.0;
   const auto opts = d_vals.options();
-  torch::Tensor w = torch::arange(W, opts).view({1, 1, W, 1});   // reference column
-  torch::Tensor d = d_vals.view({1, 1, 1, -1});                   // depth
-  torch::Tensor x_ref = d, y_ref = -(w - centre) / focal * d;     // [1, 1, W, D]
+  torch::Tensor w = torch::arange(W, opts).view({1, 1, W, 1});  // reference column
+  torch::Tensor d = d_vals.view({1, 1, 1, -1});                 // depth
+  torch::Tensor x_ref = d, y_ref = -(w - centre) / focal * d;   // [1, 1, W, D]
   auto col = [](const torch::Tensor& p, int i) { return p.index({"...", i}); };
-  torch::Tensor cr = torch::cos(col(ref_pose, 2)).view({-1, 1, 1, 1}), sr = torch::sin(col(ref_pose, 2)).view({-1, 1, 1, 1});
-  torch::Tensor cs = torch::cos(col(src_pose, 2)).unsqueeze(-1).unsqueeze(-1), ss = torch::sin(col(src_pose, 2)).unsqueeze(-1).unsqueeze(-1);
-  torch::Tensor dxp = (col(ref_pose, 0).unsqueeze(1) - col(src_pose, 0)).unsqueeze(-1).unsqueeze(-1);  // [N, L, 1, 1]
-  torch::Tensor dyp = (col(ref_pose, 1).unsqueeze(1) - col(src_pose, 1)).unsqueeze(-1).unsqueeze(-1);
+  torch::Tensor cr = torch::cos(col(ref_pose, 2)).view({-1, 1, 1, 1}),
+                sr = torch::sin(col(ref_pose, 2)).view({-1, 1, 1, 1});
+  torch::Tensor cs = torch::cos(col(src_pose, 2)).unsqueeze(-1).unsqueeze(-1),
+                ss = torch::sin(col(src_pose, 2)).unsqueeze(-1).unsqueeze(-1);
+  torch::Tensor dxp = (col(ref_pose, 0).unsqueeze(1) - col(src_pose, 0))
+                          .unsqueeze(-1)
+                          .unsqueeze(-1);  // [N, L, 1, 1]
+  torch::Tensor dyp =
+      (col(ref_pose, 1).unsqueeze(1) - col(src_pose, 1)).unsqueeze(-1).unsqueeze(-1);
   torch::Tensor x_w = x_ref * cr - y_ref * sr + dxp, y_w = x_ref * sr + y_ref * cr + dyp;
   torch::Tensor x_src = x_w * cs + y_w * ss, y_src = -x_w * ss + y_w * cs;
   return -y_src / x_src * focal + centre;  // [N, L, W, D]
@@ -205,35 +233,47 @@ MvDepthNetImpl::MvDepthNetImpl(const MvNetOptions& o) : options_(o) {
   d_vals_ = DepthHypotheses(o.depth.d_min, o.depth.d_max, o.depth.d_hyp, o.depth.num_hypotheses);
 }
 
-MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats, const torch::Tensor& ref_pose,
-                                                const torch::Tensor& src_pose, const torch::Tensor& masks) {
+MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats,
+                                                const torch::Tensor& ref_pose,
+                                                const torch::Tensor& src_pose,
+                                                const torch::Tensor& masks) {
   const int64_t N = ref_pose.size(0), L = src_pose.size(1), C = options_.feature_channels;
   if (feats.size(0) != N * (L + 1)) {
-    throw Error(fmt::format("mv net: {} feature maps for {} samples of {} views", feats.size(0), N, L + 1));
+    throw Error(
+        fmt::format("mv net: {} feature maps for {} samples of {} views", feats.size(0), N, L + 1));
   }
   MvIntermediates r;
   auto [col, attn] = depth_feature->head->forward(feats, masks);  // [N(L+1), fW, C]
   const int64_t fW = col.size(1), D = d_vals_.size(0);
   const torch::Tensor d_vals = d_vals_.to(feats.device());
   r.column_feat = col.permute({0, 2, 1}).reshape({N, L + 1, C, fW});
-  torch::Tensor ref_feat = r.column_feat.index({Slice(), 0});       // [N, C, fW]
+  torch::Tensor ref_feat = r.column_feat.index({Slice(), 0});         // [N, C, fW]
   torch::Tensor src_feat = r.column_feat.index({Slice(), Slice(1)});  // [N, L, C, fW]
-  torch::Tensor w_src = ProjectToSources(ref_pose, src_pose, d_vals, fW, options_.f_w);  // [N, L, fW, D]
+  torch::Tensor w_src =
+      ProjectToSources(ref_pose, src_pose, d_vals, fW, options_.f_w);  // [N, L, fW, D]
   // F3Loc normalizes by W (not W - 1) and samples with align_corners = false: kept for parity.
   torch::Tensor g = w_src / static_cast<double>(fW) * 2 - 1;
   torch::Tensor valid_src = torch::logical_and(g > -1, g < 1);
   torch::Tensor grid = torch::stack({torch::zeros_like(g), g}, -1).reshape({N * L, fW, D, 2});
   torch::Tensor sampled = F::grid_sample(src_feat.reshape({N * L, C, fW, 1}), grid,
-                                         F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
+                                         F::GridSampleFuncOptions()
+                                             .mode(torch::kBilinear)
+                                             .padding_mode(torch::kZeros)
+                                             .align_corners(false));
   sampled = sampled.reshape({N, L, C, fW, D});
-  r.feat_vol = torch::cat({ref_feat.unsqueeze(1).unsqueeze(-1).expand({N, 1, C, fW, D}), sampled}, 1);
-  r.valid_vol = torch::cat({torch::ones({N, 1, fW, D}, torch::TensorOptions().dtype(torch::kBool).device(feats.device())), valid_src}, 1);
+  r.feat_vol =
+      torch::cat({ref_feat.unsqueeze(1).unsqueeze(-1).expand({N, 1, C, fW, D}), sampled}, 1);
+  r.valid_vol =
+      torch::cat({torch::ones({N, 1, fW, D},
+                              torch::TensorOptions().dtype(torch::kBool).device(feats.device())),
+                  valid_src},
+                 1);
   // Variance over the valid views.
   torch::Tensor vm = r.valid_vol.unsqueeze(2).to(r.feat_vol.dtype());  // [N, L+1, 1, fW, D]
   torch::Tensor count = r.valid_vol.sum(1).unsqueeze(1).to(r.feat_vol.dtype());  // [N, 1, fW, D]
   torch::Tensor fv = r.feat_vol * vm;
   torch::Tensor mean = (fv.sum(1) / count).unsqueeze(1);
-  r.cost_vol = ((fv - mean).pow(2) * vm).sum(1) / count;  // [N, C, fW, D]
+  r.cost_vol = ((fv - mean).pow(2) * vm).sum(1) / count;          // [N, C, fW, D]
   r.cost_filtered = cost_filter->forward(r.cost_vol).squeeze(1);  // [N, fW, D]
   r.out.prob = torch::softmax(-r.cost_filtered, -1);
   r.out.depth = (r.out.prob * d_vals).sum(-1);
@@ -241,37 +281,47 @@ MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats, cons
   return r;
 }
 
-DepthPrediction MvDepthNetImpl::forward(const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
-                                        const torch::Tensor& src_pose, const torch::Tensor& ref_mask, const torch::Tensor& src_mask) {
+DepthPrediction MvDepthNetImpl::forward(const torch::Tensor& ref_img, const torch::Tensor& src_img,
+                                        const torch::Tensor& ref_pose,
+                                        const torch::Tensor& src_pose,
+                                        const torch::Tensor& ref_mask,
+                                        const torch::Tensor& src_mask) {
   const int64_t N = src_img.size(0), L = src_img.size(1), H = src_img.size(3), W = src_img.size(4);
-  torch::Tensor images = torch::cat({ref_img.unsqueeze(1), src_img}, 1).reshape({N * (L + 1), 3, H, W});
+  torch::Tensor images =
+      torch::cat({ref_img.unsqueeze(1), src_img}, 1).reshape({N * (L + 1), 3, H, W});
   torch::Tensor masks;
-  if (ref_mask.defined()) masks = torch::cat({ref_mask.unsqueeze(1), src_mask}, 1).reshape({N * (L + 1), H, W});
+  if (ref_mask.defined())
+    masks = torch::cat({ref_mask.unsqueeze(1), src_mask}, 1).reshape({N * (L + 1), H, W});
   return ForwardFeatures(depth_feature->resnet->forward(images), ref_pose, src_pose, masks).out;
 }
 
 SelectorImpl::SelectorImpl(int L, int c) : L_(L) {
-  mlp = register_module("mlp", nn::Sequential(nn::Linear(3 * L + 2, c), nn::BatchNorm1d(c), nn::ReLU(), nn::Linear(c, c),
-                                              nn::BatchNorm1d(c), nn::ReLU(), nn::Linear(c, 2), nn::Softmax(-1)));
+  mlp = register_module("mlp", nn::Sequential(nn::Linear(3 * L + 2, c), nn::BatchNorm1d(c),
+                                              nn::ReLU(), nn::Linear(c, c), nn::BatchNorm1d(c),
+                                              nn::ReLU(), nn::Linear(c, 2), nn::Softmax(-1)));
 }
 
 torch::Tensor SelectorImpl::forward(const torch::Tensor& rel_pose, const torch::Tensor& d_pair) {
   return mlp->forward(torch::cat({rel_pose.reshape({-1, 3 * L_}), d_pair}, -1));
 }
 
-FusedPrediction FuseProbabilities(const torch::Tensor& weights, const torch::Tensor& prob_mv, const torch::Tensor& prob_mono,
-                                  const torch::Tensor& d_vals) {
+FusedPrediction FuseProbabilities(const torch::Tensor& weights, const torch::Tensor& prob_mv,
+                                  const torch::Tensor& prob_mono, const torch::Tensor& d_vals) {
   FusedPrediction f;
   f.weights = weights;
   const int64_t fW = prob_mv.size(2), D = prob_mv.size(3);
-  f.prob_mono_resized = F::interpolate(
-      prob_mono, F::InterpolateFuncOptions().size(std::vector<int64_t>{fW, D}).mode(torch::kBilinear).align_corners(false));
-  f.prob = (torch::cat({prob_mv, f.prob_mono_resized}, 1) * weights.unsqueeze(-1).unsqueeze(-1)).sum(1);
+  f.prob_mono_resized = F::interpolate(prob_mono, F::InterpolateFuncOptions()
+                                                      .size(std::vector<int64_t>{fW, D})
+                                                      .mode(torch::kBilinear)
+                                                      .align_corners(false));
+  f.prob =
+      (torch::cat({prob_mv, f.prob_mono_resized}, 1) * weights.unsqueeze(-1).unsqueeze(-1)).sum(1);
   f.depth = (f.prob * d_vals).sum(-1);
   return f;
 }
 
-DepthLoss ComputeDepthLoss(const torch::Tensor& pred, const torch::Tensor& gt, double shape_weight) {
+DepthLoss ComputeDepthLoss(const torch::Tensor& pred, const torch::Tensor& gt,
+                           double shape_weight) {
   DepthLoss l;
   l.l1 = (pred - gt).abs().mean();
   l.shape = 1 - F::cosine_similarity(pred, gt, F::CosineSimilarityFuncOptions().dim(-1)).mean();

@@ -27,7 +27,7 @@ struct MonoNetOptions {
 
 struct MvNetOptions {
   ResNetOptions trunk{50, {false, false, false}, 1, false};  // output stride 4
-  int feature_channels = 64;  // C
+  int feature_channels = 64;                                 // C
   DepthRange depth;
   double f_w = 3.0 / 8.0;
 };
@@ -38,7 +38,8 @@ class MonoHeadImpl : public torch::nn::Module {
   MonoHeadImpl(int in_channels, int channels, bool quirk);
   // feat [N, Cin, fH, fW], mask [N, H, W] (nonzero = valid) or undefined.
   // Returns {logits [N, fW, channels], attention [N, fW, fH*fW]}.
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& feat, const torch::Tensor& mask);
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& feat,
+                                                  const torch::Tensor& mask);
   ConvBnReLU conv{nullptr};
   torch::nn::Sequential pos_mlp_2d{nullptr}, pos_mlp_1d{nullptr};
   torch::nn::Linear q_proj{nullptr}, k_proj{nullptr}, v_proj{nullptr};
@@ -52,7 +53,8 @@ TORCH_MODULE(MonoHead);
 class MonoFeatureImpl : public torch::nn::Module {
  public:
   explicit MonoFeatureImpl(const MonoNetOptions& o);
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& image, const torch::Tensor& mask);
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& image,
+                                                  const torch::Tensor& mask);
   torch::nn::Sequential resnet{nullptr};
   ResNet trunk{nullptr};  // the same module as resnet[0]
   MonoHead head{nullptr};
@@ -87,7 +89,8 @@ class MvHeadImpl : public torch::nn::Module {
  public:
   MvHeadImpl(int in_channels, int channels);
   // feat [B, Cin, fH, fW], mask [B, H, W] or undefined -> {[B, fW, C], attention [B, fW, fH]}.
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& feat, const torch::Tensor& mask);
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& feat,
+                                                  const torch::Tensor& mask);
   ConvBnReLU conv{nullptr};
   torch::nn::Sequential pos_mlp_1d{nullptr};
   torch::nn::Linear q_proj{nullptr}, k_proj{nullptr}, v_proj{nullptr};
@@ -100,7 +103,8 @@ TORCH_MODULE(MvHead);
 class MvFeatureImpl : public torch::nn::Module {
  public:
   explicit MvFeatureImpl(const MvNetOptions& o);
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& image, const torch::Tensor& mask);
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& image,
+                                                  const torch::Tensor& mask);
   ResNet resnet{nullptr};  // "resnet.*" as F3Loc's IntermediateLayerGetter
   MvHead head{nullptr};
 };
@@ -120,10 +124,10 @@ TORCH_MODULE(CostFilter);
 
 // Every intermediate of the multi-view net, for tests and inspection.
 struct MvIntermediates {
-  torch::Tensor column_feat;  // [N, L+1, C, fW]
-  torch::Tensor feat_vol;     // [N, L+1, C, fW, D]
-  torch::Tensor valid_vol;    // [N, L+1, fW, D] bool
-  torch::Tensor cost_vol;     // [N, C, fW, D]
+  torch::Tensor column_feat;    // [N, L+1, C, fW]
+  torch::Tensor feat_vol;       // [N, L+1, C, fW, D]
+  torch::Tensor valid_vol;      // [N, L+1, fW, D] bool
+  torch::Tensor cost_vol;       // [N, C, fW, D]
   torch::Tensor cost_filtered;  // [N, fW, D]
   DepthPrediction out;
 };
@@ -132,9 +136,9 @@ class MvDepthNetImpl : public torch::nn::Module {
  public:
   explicit MvDepthNetImpl(const MvNetOptions& o);
   // ref_img [N, 3, H, W], src_img [N, L, 3, H, W], poses [N, 3] / [N, L, 3] (x, y, yaw; metres).
-  DepthPrediction forward(const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
-                          const torch::Tensor& src_pose, const torch::Tensor& ref_mask = {},
-                          const torch::Tensor& src_mask = {});
+  DepthPrediction forward(const torch::Tensor& ref_img, const torch::Tensor& src_img,
+                          const torch::Tensor& ref_pose, const torch::Tensor& src_pose,
+                          const torch::Tensor& ref_mask = {}, const torch::Tensor& src_mask = {});
   // From trunk features of ref then sources per sample: feats [N * (L+1), Cin, fH, fW].
   MvIntermediates ForwardFeatures(const torch::Tensor& feats, const torch::Tensor& ref_pose,
                                   const torch::Tensor& src_pose, const torch::Tensor& masks = {});
@@ -149,8 +153,8 @@ class MvDepthNetImpl : public torch::nn::Module {
 TORCH_MODULE(MvDepthNet);
 
 // Reference-frame points (column w, depth d) seen from each source frame: [N, L, W, D] columns.
-torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tensor& src_pose, const torch::Tensor& d_vals,
-                               int64_t width, double f_w);
+torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tensor& src_pose,
+                               const torch::Tensor& d_vals, int64_t width, double f_w);
 // get_rel_pose: sources relative to the reference, yaw wrapped to [-pi, pi). [N, L, 3]
 torch::Tensor RelativePoses(const torch::Tensor& ref_pose, const torch::Tensor& src_pose);
 

@@ -18,7 +18,8 @@ ResNetOptions LoadResNetOptions(const ConfigNode& n, ResNetOptions o) {
   n.Finish();
   if (o.depth != 18 && o.depth != 34 && o.depth != 50) n.Fail("depth", "must be 18, 34 or 50");
   if (o.depth != 50 && (o.dilate[0] || o.dilate[1] || o.dilate[2])) {
-    n.Fail("dilate", fmt::format("ResNet-{} (BasicBlock) cannot replace stride with dilation", o.depth));
+    n.Fail("dilate",
+           fmt::format("ResNet-{} (BasicBlock) cannot replace stride with dilation", o.depth));
   }
   return o;
 }
@@ -49,7 +50,8 @@ int TrunkColumns(const ResNetOptions& t, int w) {
 
 std::string Bytes(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous().to(torch::kUInt8);
-  return std::string(reinterpret_cast<const char*>(c.data_ptr<uint8_t>()), static_cast<size_t>(c.numel()));
+  return std::string(reinterpret_cast<const char*>(c.data_ptr<uint8_t>()),
+                     static_cast<size_t>(c.numel()));
 }
 
 torch::Tensor FromBytes(const std::string& s) {
@@ -67,11 +69,14 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   const ConfigNode m = n.Child("mono");
   o.mono.trunk = LoadResNetOptions(m.Child("trunk"), o.mono.trunk);
   o.mono.depth = LoadRange(m.Child("depth"));
-  o.mono.feature_channels = m.GetInt("feature_channels", static_cast<int>(o.mono.depth.num_hypotheses), 1, 4096);
+  o.mono.feature_channels =
+      m.GetInt("feature_channels", static_cast<int>(o.mono.depth.num_hypotheses), 1, 4096);
   o.mono.position_code_quirk = m.Get<bool>("position_code_quirk", o.mono.position_code_quirk);
   if (o.mono.feature_channels != o.mono.depth.num_hypotheses) {
-    m.Fail("feature_channels", fmt::format("must equal depth.num_hypotheses ({}): the head's outputs are the logits over them",
-                                           o.mono.depth.num_hypotheses));
+    m.Fail("feature_channels",
+           fmt::format(
+               "must equal depth.num_hypotheses ({}): the head's outputs are the logits over them",
+               o.mono.depth.num_hypotheses));
   }
   m.Finish();
   const ConfigNode v = n.Child("mv");
@@ -87,7 +92,8 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   o.trunk_init = n.Get<std::string>("trunk_init", "");
   o.trunk_init_prefix = n.Get<std::string>("trunk_init_prefix", "");
   o.loss_shape_weight = n.GetDouble("loss_shape_weight", o.loss_shape_weight, 0.0, 1e3);
-  if ((o.type == "comp" || o.type == "hard") && o.mono.depth.num_hypotheses != o.mv.depth.num_hypotheses) {
+  if ((o.type == "comp" || o.type == "hard") &&
+      o.mono.depth.num_hypotheses != o.mv.depth.num_hypotheses) {
     n.Fail("type", "comp / hard fuse probabilities: mono and mv need the same num_hypotheses");
   }
   n.Finish();
@@ -95,8 +101,10 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
 }
 
 ObservationModelImpl::ObservationModelImpl(const ModelOptions& o) : options_(o) {
-  if (o.type == "mono" || o.type == "comp" || o.type == "hard") mono = register_module("mono", MonoDepthNet(o.mono));
-  if (o.type == "mv" || o.type == "comp" || o.type == "hard") mv = register_module("mv", MvDepthNet(o.mv));
+  if (o.type == "mono" || o.type == "comp" || o.type == "hard")
+    mono = register_module("mono", MonoDepthNet(o.mono));
+  if (o.type == "mv" || o.type == "comp" || o.type == "hard")
+    mv = register_module("mv", MvDepthNet(o.mv));
   if (o.type == "comp") {
     selector = register_module("selector", Selector(o.source_frames, o.selector_channels));
     // The branches stay frozen while the selector trains (F3Loc).
@@ -108,27 +116,36 @@ ObservationModelImpl::ObservationModelImpl(const ModelOptions& o) : options_(o) 
 }
 
 int ObservationModelImpl::OutputColumns(int w) const {
-  return options_.type == "mono" ? TrunkColumns(options_.mono.trunk, w) : TrunkColumns(options_.mv.trunk, w);
+  return options_.type == "mono" ? TrunkColumns(options_.mono.trunk, w)
+                                 : TrunkColumns(options_.mv.trunk, w);
 }
 
 std::string ObservationModelImpl::Architecture() const {
   auto trunk = [](const ResNetOptions& t) {
-    return fmt::format("resnet{}[dil {}{}{}, to layer{}]", t.depth, int(t.dilate[0]), int(t.dilate[1]), int(t.dilate[2]), t.last_layer);
+    return fmt::format("resnet{}[dil {}{}{}, to layer{}]", t.depth, int(t.dilate[0]),
+                       int(t.dilate[1]), int(t.dilate[2]), t.last_layer);
   };
   std::string s = "type " + options_.type;
-  if (mono) s += fmt::format("; mono {} C{} D{}", trunk(options_.mono.trunk), options_.mono.feature_channels, options_.mono.depth.num_hypotheses);
-  if (mv) s += fmt::format("; mv {} C{} D{}", trunk(options_.mv.trunk), options_.mv.feature_channels, options_.mv.depth.num_hypotheses);
-  if (selector) s += fmt::format("; selector L{} C{}", options_.source_frames, options_.selector_channels);
+  if (mono)
+    s += fmt::format("; mono {} C{} D{}", trunk(options_.mono.trunk),
+                     options_.mono.feature_channels, options_.mono.depth.num_hypotheses);
+  if (mv)
+    s += fmt::format("; mv {} C{} D{}", trunk(options_.mv.trunk), options_.mv.feature_channels,
+                     options_.mv.depth.num_hypotheses);
+  if (selector)
+    s += fmt::format("; selector L{} C{}", options_.source_frames, options_.selector_channels);
   return s;
 }
 
 std::vector<torch::Tensor> ObservationModelImpl::TrainableParameters() {
-  if (options_.type == "hard") throw Error("the hard-threshold selector has nothing to train; train mono and mv");
+  if (options_.type == "hard")
+    throw Error("the hard-threshold selector has nothing to train; train mono and mv");
   if (selector) return selector->parameters();
   return parameters();
 }
 
-std::vector<StateDictReport> ObservationModelImpl::InitTrunks(const TensorDict& w, const std::string& prefix) {
+std::vector<StateDictReport> ObservationModelImpl::InitTrunks(const TensorDict& w,
+                                                              const std::string& prefix) {
   std::vector<StateDictReport> reps;
   // A trunk keeps only the layers it uses, so later layers and the classifier are ignored.
   std::vector<std::string> ignore = {"fc."};
@@ -142,8 +159,9 @@ std::vector<StateDictReport> ObservationModelImpl::InitTrunks(const TensorDict& 
   return reps;
 }
 
-ModelOutput ObservationModelImpl::forward(const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
-                                          const torch::Tensor& src_pose, const torch::Tensor& ref_mask, const torch::Tensor& src_mask) {
+ModelOutput ObservationModelImpl::forward(
+    const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
+    const torch::Tensor& src_pose, const torch::Tensor& ref_mask, const torch::Tensor& src_mask) {
   if (options_.type == "mono") {
     const auto p = mono->forward(ref_img, ref_mask);
     return {p.depth, p.prob};
@@ -160,12 +178,15 @@ ModelOutput ObservationModelImpl::forward(const torch::Tensor& ref_img, const to
     weights = selector->forward(rel, torch::stack({pm.depth.mean(-1), po.depth.mean(-1)}, -1));
   } else {
     // Hard threshold: variance over the L + 1 positions (x and y summed), mono when small.
-    const torch::Tensor pos = torch::cat({ref_pose.unsqueeze(1), src_pose}, 1).index({torch::indexing::Slice(), torch::indexing::Slice(), torch::indexing::Slice(0, 2)});
+    const torch::Tensor pos = torch::cat({ref_pose.unsqueeze(1), src_pose}, 1)
+                                  .index({torch::indexing::Slice(), torch::indexing::Slice(),
+                                          torch::indexing::Slice(0, 2)});
     const torch::Tensor var = pos.var(1, /*unbiased=*/true).sum(-1);
     const torch::Tensor use_mono = (var < options_.hard_threshold).to(torch::kFloat);
     weights = torch::stack({1 - use_mono, use_mono}, -1);
   }
-  const auto f = FuseProbabilities(weights, pm.prob.unsqueeze(1), po.prob.unsqueeze(1), d_vals_.to(pm.prob.device()));
+  const auto f = FuseProbabilities(weights, pm.prob.unsqueeze(1), po.prob.unsqueeze(1),
+                                   d_vals_.to(pm.prob.device()));
   return {f.depth, f.prob};
 }
 
@@ -202,8 +223,8 @@ Checkpoint LoadCheckpoint(const std::string& path) {
 void LoadModelWeights(ObservationModelImpl& model, const std::string& path) {
   const Checkpoint c = LoadCheckpoint(path);
   if (c.architecture != model.Architecture()) {
-    throw Error(fmt::format("{}: checkpoint of another architecture ({}); the config builds {}", path, c.architecture,
-                            model.Architecture()));
+    throw Error(fmt::format("{}: checkpoint of another architecture ({}); the config builds {}",
+                            path, c.architecture, model.Architecture()));
   }
   LoadStateDict(model, c.model, "", true, {}, path);
 }
@@ -212,7 +233,8 @@ void LoadBranchCheckpoints(ObservationModelImpl& model) {
   const ModelOptions& o = model.options();
   if (!model.mono || !model.mv) throw Error("only comp and hard models have mono and mv branches");
   if (o.mono_checkpoint.empty() || o.mv_checkpoint.empty()) {
-    throw Error(fmt::format("model type {} needs model.mono_checkpoint and model.mv_checkpoint", o.type));
+    throw Error(
+        fmt::format("model type {} needs model.mono_checkpoint and model.mv_checkpoint", o.type));
   }
   ModelOptions mo = o, vo = o;
   mo.type = "mono";

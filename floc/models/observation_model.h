@@ -16,16 +16,16 @@ class ConfigNode;
 namespace floc::models {
 
 struct ModelOptions {
-  std::string type = "mono";      // mono | mv | comp | hard
+  std::string type = "mono";  // mono | mv | comp | hard
   MonoNetOptions mono;
   MvNetOptions mv;
   int selector_channels = 64;
   double hard_threshold = 0.005;  // hard: mono when the variance of the L+1 positions is below
   int source_frames = 3;          // L
   std::string mono_checkpoint, mv_checkpoint;  // comp / hard: trained branches (frozen)
-  std::string trunk_init;         // optional: weights for the trunk(s) (torchvision names)
-  std::string trunk_init_prefix;  // key prefix inside that file ("" for a torchvision state dict)
-  double loss_shape_weight = 1.0; // L1 + w (1 - cosine)
+  std::string trunk_init;          // optional: weights for the trunk(s) (torchvision names)
+  std::string trunk_init_prefix;   // key prefix inside that file ("" for a torchvision state dict)
+  double loss_shape_weight = 1.0;  // L1 + w (1 - cosine)
 };
 // A `trunk` section ({depth, dilate, last_layer}) over the given defaults.
 ResNetOptions LoadResNetOptions(const ConfigNode& node, ResNetOptions defaults);
@@ -41,8 +41,9 @@ class ObservationModelImpl : public torch::nn::Module {
  public:
   explicit ObservationModelImpl(const ModelOptions& options);
   // ref_img [B,3,H,W]; src_img [B,L,3,H,W] and poses are used by mv / comp / hard.
-  ModelOutput forward(const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
-                      const torch::Tensor& src_pose, const torch::Tensor& ref_mask = {}, const torch::Tensor& src_mask = {});
+  ModelOutput forward(const torch::Tensor& ref_img, const torch::Tensor& src_img,
+                      const torch::Tensor& ref_pose, const torch::Tensor& src_pose,
+                      const torch::Tensor& ref_mask = {}, const torch::Tensor& src_mask = {});
   // Output columns for an image width (the trunk's output stride).
   int OutputColumns(int image_width) const;
   // A one-line description stored in checkpoints; a checkpoint of another architecture is refused.

@@ -10,7 +10,8 @@ namespace nn = torch::nn;
 namespace {
 
 nn::Conv2d Conv(int in, int out, int k, int stride, int padding, int dilation) {
-  return nn::Conv2d(nn::Conv2dOptions(in, out, k).stride(stride).padding(padding).dilation(dilation).bias(false));
+  return nn::Conv2d(
+      nn::Conv2dOptions(in, out, k).stride(stride).padding(padding).dilation(dilation).bias(false));
 }
 
 nn::Sequential Downsample(int in, int out, int stride) {
@@ -20,7 +21,8 @@ nn::Sequential Downsample(int in, int out, int stride) {
 }  // namespace
 
 BasicBlockImpl::BasicBlockImpl(int inplanes, int planes, int stride, bool ds, int dilation) {
-  if (dilation > 1) throw Error("resnet: BasicBlock (ResNet-18/34) does not support dilation, as in torchvision");
+  if (dilation > 1)
+    throw Error("resnet: BasicBlock (ResNet-18/34) does not support dilation, as in torchvision");
   conv1 = register_module("conv1", Conv(inplanes, planes, 3, stride, 1, 1));
   bn1 = register_module("bn1", nn::BatchNorm2d(planes));
   conv2 = register_module("conv2", Conv(planes, planes, 3, 1, 1, 1));
@@ -41,7 +43,8 @@ BottleneckImpl::BottleneckImpl(int inplanes, int planes, int stride, bool ds, in
   bn2 = register_module("bn2", nn::BatchNorm2d(planes));
   conv3 = register_module("conv3", Conv(planes, planes * kExpansion, 1, 1, 0, 1));
   bn3 = register_module("bn3", nn::BatchNorm2d(planes * kExpansion));
-  if (ds) downsample = register_module("downsample", Downsample(inplanes, planes * kExpansion, stride));
+  if (ds)
+    downsample = register_module("downsample", Downsample(inplanes, planes * kExpansion, stride));
 }
 
 torch::Tensor BottleneckImpl::forward(const torch::Tensor& x) {
@@ -55,14 +58,24 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
   std::array<int, 4> blocks;
   bool bottleneck = false;
   switch (o.depth) {
-    case 18: blocks = {2, 2, 2, 2}; break;
-    case 34: blocks = {3, 4, 6, 3}; break;
-    case 50: blocks = {3, 4, 6, 3}; bottleneck = true; break;
-    default: throw Error(fmt::format("resnet: depth must be 18, 34 or 50 (got {})", o.depth));
+    case 18:
+      blocks = {2, 2, 2, 2};
+      break;
+    case 34:
+      blocks = {3, 4, 6, 3};
+      break;
+    case 50:
+      blocks = {3, 4, 6, 3};
+      bottleneck = true;
+      break;
+    default:
+      throw Error(fmt::format("resnet: depth must be 18, 34 or 50 (got {})", o.depth));
   }
-  if (o.last_layer < 1 || o.last_layer > 4) throw Error(fmt::format("resnet: last_layer must be 1..4 (got {})", o.last_layer));
+  if (o.last_layer < 1 || o.last_layer > 4)
+    throw Error(fmt::format("resnet: last_layer must be 1..4 (got {})", o.last_layer));
   if (!bottleneck && (o.dilate[0] || o.dilate[1] || o.dilate[2])) {
-    throw Error(fmt::format("resnet: ResNet-{} cannot replace stride with dilation (BasicBlock)", o.depth));
+    throw Error(
+        fmt::format("resnet: ResNet-{} cannot replace stride with dilation (BasicBlock)", o.depth));
   }
   conv1 = register_module("conv1", Conv(3, 64, 7, 2, 3, 1));
   bn1 = register_module("bn1", nn::BatchNorm2d(64));
@@ -84,8 +97,10 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
       const int s = first ? stride : 1;
       const bool ds = first && (stride != 1 || inplanes != planes * expansion);
       const int dil = first ? previous_dilation : dilation;
-      if (bottleneck) layer->push_back(Bottleneck(inplanes, planes, s, ds, dil));
-      else layer->push_back(BasicBlock(inplanes, planes, s, ds, dil));
+      if (bottleneck)
+        layer->push_back(Bottleneck(inplanes, planes, s, ds, dil));
+      else
+        layer->push_back(BasicBlock(inplanes, planes, s, ds, dil));
       inplanes = planes * expansion;
     }
     layers[li] = register_module(fmt::format("layer{}", li + 1), layer);
@@ -93,7 +108,8 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
   if (o.include_fc) fc = register_module("fc", nn::Linear(512 * expansion, 1000));
   // torchvision's initialization: Kaiming normal (fan_out, relu) for convs, BN weight 1, bias 0.
   for (auto& m : modules(false)) {
-    if (auto* c = m->as<nn::Conv2d>()) nn::init::kaiming_normal_(c->weight, 0.0, torch::kFanOut, torch::kReLU);
+    if (auto* c = m->as<nn::Conv2d>())
+      nn::init::kaiming_normal_(c->weight, 0.0, torch::kFanOut, torch::kReLU);
     if (auto* b = m->as<nn::BatchNorm2d>()) {
       nn::init::ones_(b->weight);
       nn::init::zeros_(b->bias);

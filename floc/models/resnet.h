@@ -10,10 +10,10 @@
 namespace floc::models {
 
 struct ResNetOptions {
-  int depth = 50;                                  // 18, 34 or 50
+  int depth = 50;                                      // 18, 34 or 50
   std::array<bool, 3> dilate = {false, false, false};  // replace stride with dilation in layer2..4
-  int last_layer = 4;                              // forward returns layerN's output (1..4)
-  bool include_fc = false;                         // torchvision's avgpool + fc (for its full state dict)
+  int last_layer = 4;                                  // forward returns layerN's output (1..4)
+  bool include_fc = false;  // torchvision's avgpool + fc (for its full state dict)
 };
 
 class BasicBlockImpl : public torch::nn::Module {

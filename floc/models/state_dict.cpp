@@ -29,15 +29,16 @@ TensorDict ReadTensorDict(const std::string& path) {
   try {
     v = torch::pickle_load(bytes);
   } catch (const c10::Error& e) {
-    throw Error(fmt::format("{}: not a readable torch.save file (truncated or another format): {}", path,
-                            std::string(e.what_without_backtrace()).substr(0, 200)));
+    throw Error(fmt::format("{}: not a readable torch.save file (truncated or another format): {}",
+                            path, std::string(e.what_without_backtrace()).substr(0, 200)));
   }
   if (!v.isGenericDict()) throw Error(fmt::format("{}: expected a dict of tensors", path));
   TensorDict out;
   for (const auto& kv : v.toGenericDict()) {
     if (!kv.key().isString()) throw Error(fmt::format("{}: a key is not a string", path));
     const std::string k = kv.key().toStringRef();
-    if (!kv.value().isTensor()) throw Error(fmt::format("{}: value of '{}' is not a tensor", path, k));
+    if (!kv.value().isTensor())
+      throw Error(fmt::format("{}: value of '{}' is not a tensor", path, k));
     out[k] = kv.value().toTensor();
   }
   return out;
@@ -72,7 +73,8 @@ std::string StateDictReport::Describe(size_t max_each) const {
   return s.empty() ? "all keys match" : s;
 }
 
-StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict, const std::string& prefix, bool strict,
+StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict,
+                              const std::string& prefix, bool strict,
                               const std::vector<std::string>& ignore, const std::string& source) {
   StateDictReport r;
   TensorDict own = StateDict(module);
@@ -91,7 +93,8 @@ StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict,
     }
     seen.insert(name);
     if (it->second.sizes() != t.sizes()) {
-      r.mismatched.push_back(fmt::format("{}: file {} vs model {}", name, Shape(t), Shape(it->second)));
+      r.mismatched.push_back(
+          fmt::format("{}: file {} vs model {}", name, Shape(t), Shape(it->second)));
       continue;
     }
     it->second.copy_(t.to(it->second.dtype()));

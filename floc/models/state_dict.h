@@ -21,7 +21,8 @@ void WriteTensorDict(const std::string& path, const TensorDict& dict);
 TensorDict StateDict(const torch::nn::Module& module);
 
 struct StateDictReport {
-  std::vector<std::string> missing, unexpected, mismatched;  // mismatched: "name: file [..] vs model [..]"
+  std::vector<std::string> missing, unexpected,
+      mismatched;  // mismatched: "name: file [..] vs model [..]"
   int loaded = 0;
   bool ok() const { return missing.empty() && unexpected.empty() && mismatched.empty(); }
   std::string Describe(size_t max_each = 8) const;
@@ -31,7 +32,9 @@ struct StateDictReport {
 // it are considered), names a parameter or buffer of `module` with the same shape. With
 // strict, any missing, unexpected or mis-shaped key throws floc::Error listing them; keys
 // starting with one of `ignore` are skipped silently (e.g. "fc." of a classifier).
-StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict, const std::string& prefix, bool strict,
-                              const std::vector<std::string>& ignore = {}, const std::string& source = "state dict");
+StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict,
+                              const std::string& prefix, bool strict,
+                              const std::vector<std::string>& ignore = {},
+                              const std::string& source = "state dict");
 
 }  // namespace floc::models

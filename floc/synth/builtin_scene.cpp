@@ -10,7 +10,6 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/data/text_io.h"
-
 #include "floc/geometry/camera.h"
 #include "floc/synth/navigation.h"
 
@@ -41,7 +40,8 @@ void Split(cv::Mat& m, Rect room, int wall, int door, int max_px, std::mt19937_6
   const int len = vertical ? w : h;
   const int at = (vertical ? room.c0 : room.r0) + static_cast<int>(len * frac(rng));
   const int span0 = vertical ? room.r0 : room.c0, span1 = vertical ? room.r1 : room.c1;
-  std::uniform_int_distribution<int> door_at(span0 + wall, std::max(span0 + wall, span1 - wall - door));
+  std::uniform_int_distribution<int> door_at(span0 + wall,
+                                             std::max(span0 + wall, span1 - wall - door));
   const int d0 = door_at(rng);
   if (vertical) {
     FillRect(m, room.r0, at, room.r1, at + wall, 0);
@@ -56,7 +56,8 @@ void Split(cv::Mat& m, Rect room, int wall, int door, int max_px, std::mt19937_6
   }
 }
 
-void WriteScene(const std::string& dir, const Floorplan& fp, const std::vector<Pose2>& exact_poses, double f_w) {
+void WriteScene(const std::string& dir, const Floorplan& fp, const std::vector<Pose2>& exact_poses,
+                double f_w) {
   MakeDirs(dir);
   std::vector<Pose2> poses;
   for (const Pose2& p : exact_poses) poses.push_back(data::QuantizePose(p));
@@ -81,7 +82,8 @@ void WriteSetFiles(const std::string& set_dir, const std::vector<std::string>& s
 }  // namespace
 
 Floorplan MakeBuiltinFloorplan(uint64_t seed, double width_m, double height_m, double res) {
-  const int margin = static_cast<int>(0.3 / res), wall = std::max(1, static_cast<int>(std::lround(0.1 / res)));
+  const int margin = static_cast<int>(0.3 / res),
+            wall = std::max(1, static_cast<int>(std::lround(0.1 / res)));
   const int rows = static_cast<int>(height_m / res) + 2 * margin;
   const int cols = static_cast<int>(width_m / res) + 2 * margin;
   cv::Mat m(rows, cols, CV_8UC1, cv::Scalar(255));
@@ -94,7 +96,8 @@ Floorplan MakeBuiltinFloorplan(uint64_t seed, double width_m, double height_m, d
   const Rect inner{margin + wall, margin + wall, rows - margin - wall, cols - margin - wall};
   Split(m, inner, wall, static_cast<int>(0.9 / res), static_cast<int>(4.5 / res), rng);
   // A few pillars break the symmetry of identical rooms.
-  std::uniform_int_distribution<int> pr(inner.r0 + 50, inner.r1 - 80), pc(inner.c0 + 50, inner.c1 - 80);
+  std::uniform_int_distribution<int> pr(inner.r0 + 50, inner.r1 - 80),
+      pc(inner.c0 + 50, inner.c1 - 80);
   const int pillar = static_cast<int>(0.3 / res);
   for (int i = 0; i < 3; ++i) {
     const int r = pr(rng), c = pc(rng);
@@ -111,10 +114,13 @@ std::vector<std::string> WriteBuiltinSets(const std::string& root, const Builtin
     const std::string name = fmt::format("scene_{:03d}", s);
     scenes.push_back(name);
     std::mt19937_64 rng(o.seed * 1000003ULL + s);
-    const Floorplan fp = MakeBuiltinFloorplan(o.seed * 7919ULL + s, o.width_m, o.height_m, o.resolution_m_per_px);
+    const Floorplan fp =
+        MakeBuiltinFloorplan(o.seed * 7919ULL + s, o.width_m, o.height_m, o.resolution_m_per_px);
     const auto clear = ClearanceMap(fp);
-    WriteScene(set_f + "/" + name, fp, SampleChunks(fp, clear, o.chunks_per_scene, ChunkOptions{}, rng), o.f_w);
-    WriteScene(set_t + "/" + name, fp, SampleTrajectory(fp, clear, o.trajectory_frames, TrajectoryOptions{}, rng), o.f_w);
+    WriteScene(set_f + "/" + name, fp,
+               SampleChunks(fp, clear, o.chunks_per_scene, ChunkOptions{}, rng), o.f_w);
+    WriteScene(set_t + "/" + name, fp,
+               SampleTrajectory(fp, clear, o.trajectory_frames, TrajectoryOptions{}, rng), o.f_w);
   }
   WriteSetFiles(set_f, scenes, o.f_w);
   WriteSetFiles(set_t, scenes, o.f_w);

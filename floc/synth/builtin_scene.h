@@ -30,6 +30,7 @@ geometry::Floorplan MakeBuiltinFloorplan(uint64_t seed, double width_m, double h
 // Writes <root>/builtin_f (chunks of 4, forward motion) and <root>/builtin_t (one trajectory
 // per scene): map.png, poses.txt, depth40.txt, depth160.txt, split.yaml (every scene in
 // test), camera.yaml. Returns the two set folders.
-std::vector<std::string> WriteBuiltinSets(const std::string& root, const BuiltinSetOptions& options);
+std::vector<std::string> WriteBuiltinSets(const std::string& root,
+                                          const BuiltinSetOptions& options);
 
 }  // namespace floc::synth

@@ -7,7 +7,8 @@
 namespace floc::synth {
 
 const std::vector<DifficultyBin>& DifficultyBins() {
-  static const std::vector<DifficultyBin> bins = {{"easy", 1.5, 3.0}, {"medium", 3.0, 5.0}, {"hard", 5.0, 10.0}};
+  static const std::vector<DifficultyBin> bins = {
+      {"easy", 1.5, 3.0}, {"medium", 3.0, 5.0}, {"hard", 5.0, 10.0}};
   return bins;
 }
 
@@ -18,8 +19,8 @@ std::string DifficultyOf(double g) {
   return "";
 }
 
-std::vector<Episode> SampleEpisodes(const Scene& scene, const std::string& name, int count, double radius_m,
-                                    std::mt19937_64& rng) {
+std::vector<Episode> SampleEpisodes(const Scene& scene, const std::string& name, int count,
+                                    double radius_m, std::mt19937_64& rng) {
   const NavGrid grid(scene.floorplan, scene.clearance_m, 0.1, radius_m);
   std::vector<Episode> out;
   if (grid.free_cells().empty()) return out;

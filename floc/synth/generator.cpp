@@ -19,14 +19,18 @@ GeneratorOptions LoadGeneratorOptions(const ConfigNode& n) {
   o.repetition = n.GetDouble("repetition", o.repetition, 0.0, 1.0);
   o.corridor_width_m = n.GetDouble("corridor_width_m", o.corridor_width_m, 0.8, 5.0);
   o.min_room_width_m = n.GetDouble("min_room_width_m", o.min_room_width_m, 1.5, 20.0);
-  o.max_room_width_m = n.GetDouble("max_room_width_m", o.max_room_width_m, o.min_room_width_m, 20.0);
+  o.max_room_width_m =
+      n.GetDouble("max_room_width_m", o.max_room_width_m, o.min_room_width_m, 20.0);
   o.min_room_depth_m = n.GetDouble("min_room_depth_m", o.min_room_depth_m, 1.5, 20.0);
-  o.max_room_depth_m = n.GetDouble("max_room_depth_m", o.max_room_depth_m, o.min_room_depth_m, 20.0);
+  o.max_room_depth_m =
+      n.GetDouble("max_room_depth_m", o.max_room_depth_m, o.min_room_depth_m, 20.0);
   o.door_width_m = n.GetDouble("door_width_m", o.door_width_m, 0.5, 2.0);
-  o.internal_door_probability = n.GetDouble("internal_door_probability", o.internal_door_probability, 0.0, 1.0);
+  o.internal_door_probability =
+      n.GetDouble("internal_door_probability", o.internal_door_probability, 0.0, 1.0);
   o.wall_thickness_m = n.GetDouble("wall_thickness_m", o.wall_thickness_m, 0.02, 0.5);
   o.ceiling_height_m = n.GetDouble("ceiling_height_m", o.ceiling_height_m, 2.0, 6.0);
-  if (o.door_width_m + 0.4 > o.min_room_width_m) n.Fail("door_width_m", "leaves no wall beside the door in the narrowest room");
+  if (o.door_width_m + 0.4 > o.min_room_width_m)
+    n.Fail("door_width_m", "leaves no wall beside the door in the narrowest room");
   n.Finish();
   return o;
 }
@@ -46,13 +50,19 @@ Layout GenerateLayout(uint64_t seed, const GeneratorOptions& o, const std::strin
 
   const double w0 = snap(uniform(o.min_room_width_m, o.max_room_width_m));
   const double d0 = snap(uniform(o.min_room_depth_m, o.max_room_depth_m));
-  auto width = [&]() { return chance(o.repetition) ? w0 : snap(uniform(o.min_room_width_m, o.max_room_width_m)); };
+  auto width = [&]() {
+    return chance(o.repetition) ? w0 : snap(uniform(o.min_room_width_m, o.max_room_width_m));
+  };
   std::vector<double> top(top_n), bottom(bottom_n);
   for (double& w : top) w = width();
   const bool mirrored = chance(o.repetition);
   for (int i = 0; i < bottom_n; ++i) bottom[i] = mirrored ? top[i] : width();
-  const double depth_top = chance(o.repetition) ? d0 : snap(uniform(o.min_room_depth_m, o.max_room_depth_m));
-  const double depth_bottom = mirrored ? depth_top : (chance(o.repetition) ? d0 : snap(uniform(o.min_room_depth_m, o.max_room_depth_m)));
+  const double depth_top =
+      chance(o.repetition) ? d0 : snap(uniform(o.min_room_depth_m, o.max_room_depth_m));
+  const double depth_bottom =
+      mirrored
+          ? depth_top
+          : (chance(o.repetition) ? d0 : snap(uniform(o.min_room_depth_m, o.max_room_depth_m)));
   double len_top = 0, len_bottom = 0;
   for (double w : top) len_top += w;
   for (double w : bottom) len_bottom += w;
@@ -66,13 +76,19 @@ Layout GenerateLayout(uint64_t seed, const GeneratorOptions& o, const std::strin
     types = {"living_room", "kitchen", "bathroom", "bedroom"};
     while (static_cast<int>(types.size()) < side_rooms) {
       const double r = u01(rng);
-      types.push_back(r < 0.5 ? "bedroom" : r < 0.7 ? "bathroom" : r < 0.85 ? "storage" : "living_room");
+      types.push_back(r < 0.5    ? "bedroom"
+                      : r < 0.7  ? "bathroom"
+                      : r < 0.85 ? "storage"
+                                 : "living_room");
     }
   } else {
     types = {"office", "meeting_room", "bathroom", "kitchen"};
     while (static_cast<int>(types.size()) < side_rooms) {
       const double r = u01(rng);
-      types.push_back(r < 0.6 ? "office" : r < 0.75 ? "meeting_room" : r < 0.9 ? "storage" : "bathroom");
+      types.push_back(r < 0.6    ? "office"
+                      : r < 0.75 ? "meeting_room"
+                      : r < 0.9  ? "storage"
+                                 : "bathroom");
     }
   }
   types.resize(side_rooms);
@@ -99,11 +115,22 @@ Layout GenerateLayout(uint64_t seed, const GeneratorOptions& o, const std::strin
         const double nw = snap(uniform(0.6, std::min(1.2, w / 2))), nd = snap(uniform(0.6, 1.1));
         const bool right = chance(0.5);
         if (above) {
-          poly = right ? std::vector<std::array<double, 2>>{{x, y0}, {x + w, y0}, {x + w, y1 - nd}, {x + w - nw, y1 - nd}, {x + w - nw, y1}, {x, y1}}
-                       : std::vector<std::array<double, 2>>{{x, y0}, {x + w, y0}, {x + w, y1}, {x + nw, y1}, {x + nw, y1 - nd}, {x, y1 - nd}};
+          poly = right ? std::vector<std::array<double, 2>>{{x, y0},          {x + w, y0},
+                                                            {x + w, y1 - nd}, {x + w - nw, y1 - nd},
+                                                            {x + w - nw, y1}, {x, y1}}
+                       : std::vector<std::array<double, 2>>{{x, y0},           {x + w, y0},
+                                                            {x + w, y1},       {x + nw, y1},
+                                                            {x + nw, y1 - nd}, {x, y1 - nd}};
         } else {
-          poly = right ? std::vector<std::array<double, 2>>{{x, y0}, {x + w - nw, y0}, {x + w - nw, y0 + nd}, {x + w, y0 + nd}, {x + w, y1}, {x, y1}}
-                       : std::vector<std::array<double, 2>>{{x, y0 + nd}, {x + nw, y0 + nd}, {x + nw, y0}, {x + w, y0}, {x + w, y1}, {x, y1}};
+          poly = right ? std::vector<std::array<double, 2>>{{x, y0},
+                                                            {x + w - nw, y0},
+                                                            {x + w - nw, y0 + nd},
+                                                            {x + w, y0 + nd},
+                                                            {x + w, y1},
+                                                            {x, y1}}
+                       : std::vector<std::array<double, 2>>{{x, y0 + nd}, {x + nw, y0 + nd},
+                                                            {x + nw, y0}, {x + w, y0},
+                                                            {x + w, y1},  {x, y1}};
         }
       }
       L.rooms.push_back({id, types[next_type++], poly});

@@ -16,9 +16,9 @@ class ConfigNode;
 namespace floc::synth {
 
 struct GeneratorOptions {
-  std::string kind = "mixed";           // apartment | office | mixed (drawn per floor)
-  int min_rooms = 4, max_rooms = 12;    // rooms including the corridor (4..15)
-  double repetition = 0.5;              // 0..1, see above
+  std::string kind = "mixed";         // apartment | office | mixed (drawn per floor)
+  int min_rooms = 4, max_rooms = 12;  // rooms including the corridor (4..15)
+  double repetition = 0.5;            // 0..1, see above
   double corridor_width_m = 1.6;
   double min_room_width_m = 2.4, max_room_width_m = 4.5;
   double min_room_depth_m = 2.8, max_room_depth_m = 4.8;

@@ -15,10 +15,13 @@ namespace {
 
 using P = std::array<double, 2>;
 
-double Cross(const P& o, const P& a, const P& b) { return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]); }
+double Cross(const P& o, const P& a, const P& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
 
 bool SegmentsIntersect(const P& p1, const P& p2, const P& q1, const P& q2) {
-  const double d1 = Cross(q1, q2, p1), d2 = Cross(q1, q2, p2), d3 = Cross(p1, p2, q1), d4 = Cross(p1, p2, q2);
+  const double d1 = Cross(q1, q2, p1), d2 = Cross(q1, q2, p2), d3 = Cross(p1, p2, q1),
+               d4 = Cross(p1, p2, q2);
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
@@ -38,8 +41,9 @@ std::vector<P> Distinct(std::vector<P> poly) {
 }  // namespace
 
 const std::vector<std::string>& RoomTypes() {
-  static const std::vector<std::string> types = {"bedroom", "bathroom", "kitchen", "living_room",
-                                                 "office", "corridor", "meeting_room", "storage"};
+  static const std::vector<std::string> types = {"bedroom",      "bathroom", "kitchen",
+                                                 "living_room",  "office",   "corridor",
+                                                 "meeting_room", "storage"};
   return types;
 }
 
@@ -61,10 +65,12 @@ double PolygonArea(const std::vector<P>& poly) {
 
 void ValidateLayout(const Layout& L, const std::string& src) {
   if (!(L.wall_thickness_m > 0 && L.wall_thickness_m < 2)) {
-    throw Error(fmt::format("{}: wall_thickness_m must be in (0, 2) m (got {})", src, L.wall_thickness_m));
+    throw Error(
+        fmt::format("{}: wall_thickness_m must be in (0, 2) m (got {})", src, L.wall_thickness_m));
   }
   if (!(L.ceiling_height_m > 1 && L.ceiling_height_m < 20)) {
-    throw Error(fmt::format("{}: ceiling_height_m must be in (1, 20) m (got {})", src, L.ceiling_height_m));
+    throw Error(
+        fmt::format("{}: ceiling_height_m must be in (1, 20) m (got {})", src, L.ceiling_height_m));
   }
   if (L.rooms.empty()) throw Error(fmt::format("{}: the layout has no rooms", src));
   std::set<int> ids;
@@ -72,10 +78,12 @@ void ValidateLayout(const Layout& L, const std::string& src) {
     const std::string who = fmt::format("{}: room {} ({})", src, r.id, r.type);
     if (!ids.insert(r.id).second) throw Error(fmt::format("{}: duplicate room id {}", src, r.id));
     if (RoomTypeIndex(r.type) < 0) {
-      throw Error(fmt::format("{}: unknown room type '{}' (known: {})", who, r.type, fmt::join(RoomTypes(), ", ")));
+      throw Error(fmt::format("{}: unknown room type '{}' (known: {})", who, r.type,
+                              fmt::join(RoomTypes(), ", ")));
     }
     for (const P& p : r.polygon) {
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1])) throw Error(who + ": a vertex is not finite");
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
+        throw Error(who + ": a vertex is not finite");
     }
     const auto poly = Distinct(r.polygon);
     std::set<P> unique(poly.begin(), poly.end());
@@ -86,14 +94,16 @@ void ValidateLayout(const Layout& L, const std::string& src) {
       for (size_t j = i + 1; j < n; ++j) {
         if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbouring edges share a vertex
         if (SegmentsIntersect(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n])) {
-          throw Error(fmt::format("{}: the polygon intersects itself (edges {} and {})", who, i, j));
+          throw Error(
+              fmt::format("{}: the polygon intersects itself (edges {} and {})", who, i, j));
         }
       }
     }
   }
   for (size_t d = 0; d < L.doors.size(); ++d) {
     const Door& door = L.doors[d];
-    if (!std::isfinite(door.a[0]) || !std::isfinite(door.a[1]) || !std::isfinite(door.b[0]) || !std::isfinite(door.b[1])) {
+    if (!std::isfinite(door.a[0]) || !std::isfinite(door.a[1]) || !std::isfinite(door.b[0]) ||
+        !std::isfinite(door.b[1])) {
       throw Error(fmt::format("{}: door {}: a coordinate is not finite", src, d));
     }
     if (std::hypot(door.b[0] - door.a[0], door.b[1] - door.a[1]) < 0.3) {
@@ -105,13 +115,15 @@ void ValidateLayout(const Layout& L, const std::string& src) {
       for (size_t i = 0; i < poly.size() && !on_wall; ++i) {
         const P& a = poly[i];
         const P& b = poly[(i + 1) % poly.size()];
-        on_wall = PointSegmentDistance(door.a, a, b) < 0.01 && PointSegmentDistance(door.b, a, b) < 0.01;
+        on_wall =
+            PointSegmentDistance(door.a, a, b) < 0.01 && PointSegmentDistance(door.b, a, b) < 0.01;
       }
       if (on_wall) break;
     }
     if (!on_wall) {
-      throw Error(fmt::format("{}: door {} ({:.2f}, {:.2f})-({:.2f}, {:.2f}) does not lie on any wall", src, d,
-                              door.a[0], door.a[1], door.b[0], door.b[1]));
+      throw Error(
+          fmt::format("{}: door {} ({:.2f}, {:.2f})-({:.2f}, {:.2f}) does not lie on any wall", src,
+                      d, door.a[0], door.a[1], door.b[0], door.b[1]));
     }
   }
 }
@@ -123,7 +135,8 @@ std::string LayoutToJson(const Layout& L) {
   j["wall_thickness_m"] = L.wall_thickness_m;
   j["ceiling_height_m"] = L.ceiling_height_m;
   j["rooms"] = nlohmann::json::array();
-  for (const Room& r : L.rooms) j["rooms"].push_back({{"id", r.id}, {"type", r.type}, {"polygon", r.polygon}});
+  for (const Room& r : L.rooms)
+    j["rooms"].push_back({{"id", r.id}, {"type", r.type}, {"polygon", r.polygon}});
   j["doors"] = nlohmann::json::array();
   for (const Door& d : L.doors) j["doors"].push_back({{"a", d.a}, {"b", d.b}});
   return j.dump(1) + "\n";
@@ -138,7 +151,8 @@ Layout LayoutFromJson(const std::string& text, const std::string& src) {
   }
   Layout L;
   try {
-    static const std::set<std::string> known = {"format", "name", "wall_thickness_m", "ceiling_height_m", "rooms", "doors"};
+    static const std::set<std::string> known = {"format",           "name",  "wall_thickness_m",
+                                                "ceiling_height_m", "rooms", "doors"};
     for (const auto& [k, v] : j.items()) {
       if (!known.count(k)) throw Error(fmt::format("{}: unknown key '{}'", src, k));
     }
@@ -150,7 +164,8 @@ Layout LayoutFromJson(const std::string& text, const std::string& src) {
     L.ceiling_height_m = j.value("ceiling_height_m", L.ceiling_height_m);
     for (const auto& r : j.at("rooms")) {
       for (const auto& [k, v] : r.items()) {
-        if (k != "id" && k != "type" && k != "polygon") throw Error(fmt::format("{}: room: unknown key '{}'", src, k));
+        if (k != "id" && k != "type" && k != "polygon")
+          throw Error(fmt::format("{}: room: unknown key '{}'", src, k));
       }
       Room room;
       room.id = r.at("id").get<int>();
@@ -159,7 +174,8 @@ Layout LayoutFromJson(const std::string& text, const std::string& src) {
       L.rooms.push_back(std::move(room));
     }
     if (j.contains("doors")) {
-      for (const auto& d : j.at("doors")) L.doors.push_back({d.at("a").get<P>(), d.at("b").get<P>()});
+      for (const auto& d : j.at("doors"))
+        L.doors.push_back({d.at("a").get<P>(), d.at("b").get<P>()});
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: malformed layout: {}", src, e.what()));
@@ -170,7 +186,9 @@ Layout LayoutFromJson(const std::string& text, const std::string& src) {
 
 Layout LoadLayout(const std::string& path) { return LayoutFromJson(ReadFile(path), path); }
 
-void SaveLayout(const std::string& path, const Layout& L) { WriteFileAtomic(path, LayoutToJson(L)); }
+void SaveLayout(const std::string& path, const Layout& L) {
+  WriteFileAtomic(path, LayoutToJson(L));
+}
 
 std::array<double, 4> LayoutBounds(const Layout& L) {
   std::array<double, 4> b{1e300, 1e300, -1e300, -1e300};
@@ -187,7 +205,8 @@ std::array<double, 4> LayoutBounds(const Layout& L) {
 Layout CentredLayout(const Layout& L) {
   const auto b = LayoutBounds(L);
   // Shifted by whole decimetres so that walls on a 0.1 m grid stay on it.
-  const double cx = std::round((b[0] + b[2]) / 2 * 10) / 10, cy = std::round((b[1] + b[3]) / 2 * 10) / 10;
+  const double cx = std::round((b[0] + b[2]) / 2 * 10) / 10,
+               cy = std::round((b[1] + b[3]) / 2 * 10) / 10;
   Layout out = L;
   for (Room& r : out.rooms)
     for (P& p : r.polygon) p = {p[0] - cx, p[1] - cy};
@@ -205,7 +224,8 @@ int RoomAt(const Layout& L, double x, double y) {
     for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
       const P& a = poly[i];
       const P& b = poly[j];
-      if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) inside = !inside;
+      if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0])
+        inside = !inside;
     }
     if (inside) return static_cast<int>(k);
   }

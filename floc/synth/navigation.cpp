@@ -23,7 +23,8 @@ std::vector<float> ClearanceMap(const geometry::Floorplan& fp) {
   return out;
 }
 
-NavGrid::NavGrid(const geometry::Floorplan& fp, const std::vector<float>& clear, double cell_m, double radius_m)
+NavGrid::NavGrid(const geometry::Floorplan& fp, const std::vector<float>& clear, double cell_m,
+                 double radius_m)
     : cell_m_(cell_m) {
   const double w = fp.cols() * fp.resolution_m_per_px(), h = fp.rows() * fp.resolution_m_per_px();
   rows_ = static_cast<int>(h / cell_m);
@@ -33,7 +34,8 @@ NavGrid::NavGrid(const geometry::Floorplan& fp, const std::vector<float>& clear,
   ok_.assign(static_cast<size_t>(rows_) * cols_, 0);
   for (int i = 0; i < rows_ * cols_; ++i) {
     const auto [x, y] = Centre(i);
-    const int r = static_cast<int>(std::floor(fp.WorldToRow(y))), c = static_cast<int>(std::floor(fp.WorldToCol(x)));
+    const int r = static_cast<int>(std::floor(fp.WorldToRow(y))),
+              c = static_cast<int>(std::floor(fp.WorldToCol(x)));
     if (fp.InBounds(r, c) && clear[static_cast<size_t>(r) * fp.cols() + c] >= radius_m) {
       ok_[i] = 1;
       free_.push_back(i);
@@ -42,7 +44,8 @@ NavGrid::NavGrid(const geometry::Floorplan& fp, const std::vector<float>& clear,
 }
 
 int NavGrid::CellAt(double x, double y) const {
-  const int c = static_cast<int>(std::floor((x - x0_) / cell_m_)), r = static_cast<int>(std::floor((y - y0_) / cell_m_));
+  const int c = static_cast<int>(std::floor((x - x0_) / cell_m_)),
+            r = static_cast<int>(std::floor((y - y0_) / cell_m_));
   if (r < 0 || c < 0 || r >= rows_ || c >= cols_) return -1;
   const int i = r * cols_ + c;
   return ok_[i] ? i : -1;
@@ -109,23 +112,27 @@ std::vector<int> NavGrid::Path(int start, int goal) const {
 
 namespace {
 
-double ClearanceAt(const geometry::Floorplan& fp, const std::vector<float>& clear, double x, double y) {
-  const int c = static_cast<int>(std::floor(fp.WorldToCol(x))), r = static_cast<int>(std::floor(fp.WorldToRow(y)));
+double ClearanceAt(const geometry::Floorplan& fp, const std::vector<float>& clear, double x,
+                   double y) {
+  const int c = static_cast<int>(std::floor(fp.WorldToCol(x))),
+            r = static_cast<int>(std::floor(fp.WorldToRow(y)));
   if (!fp.InBounds(r, c)) return 0.0;
   return clear[static_cast<size_t>(r) * fp.cols() + c];
 }
 
 }  // namespace
 
-std::vector<Pose2> SampleChunks(const geometry::Floorplan& fp, const std::vector<float>& clear, int chunks,
-                                const ChunkOptions& o, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> ur(0, fp.rows()), uc(0, fp.cols()), uyaw(-M_PI, M_PI), u01(0, 1);
+std::vector<Pose2> SampleChunks(const geometry::Floorplan& fp, const std::vector<float>& clear,
+                                int chunks, const ChunkOptions& o, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> ur(0, fp.rows()), uc(0, fp.cols()), uyaw(-M_PI, M_PI),
+      u01(0, 1);
   std::uniform_real_distribution<double> step(0.15, 0.35), turn(-0.2, 0.2), spin(0.25, 0.7);
   std::vector<Pose2> poses;
   int64_t attempts = 0;
   while (static_cast<int>(poses.size()) < chunks * o.views) {
     if (++attempts > static_cast<int64_t>(chunks) * 20000) {
-      throw Error(fmt::format("chunk sampler: cannot place {}-view chunks with {} m clearance", o.views, o.min_clearance_m));
+      throw Error(fmt::format("chunk sampler: cannot place {}-view chunks with {} m clearance",
+                              o.views, o.min_clearance_m));
     }
     Pose2 p{fp.ColToWorld(uc(rng)), fp.RowToWorld(ur(rng)), uyaw(rng)};
     if (ClearanceAt(fp, clear, p.x_m, p.y_m) < o.min_clearance_m) continue;
@@ -138,7 +145,8 @@ std::vector<Pose2> SampleChunks(const geometry::Floorplan& fp, const std::vector
         n.yaw_rad = geometry::WrapAngle(p.yaw_rad + (u01(rng) < 0.5 ? -1 : 1) * spin(rng));
       } else {
         const double s = step(rng);
-        n = {p.x_m + s * std::cos(p.yaw_rad), p.y_m + s * std::sin(p.yaw_rad), geometry::WrapAngle(p.yaw_rad + turn(rng))};
+        n = {p.x_m + s * std::cos(p.yaw_rad), p.y_m + s * std::sin(p.yaw_rad),
+             geometry::WrapAngle(p.yaw_rad + turn(rng))};
       }
       ok = ClearanceAt(fp, clear, n.x_m, n.y_m) >= o.min_clearance_m;
       chunk.push_back(n);
@@ -149,10 +157,11 @@ std::vector<Pose2> SampleChunks(const geometry::Floorplan& fp, const std::vector
   return poses;
 }
 
-std::vector<Pose2> SampleTrajectory(const geometry::Floorplan& fp, const std::vector<float>& clear, int frames,
-                                    const TrajectoryOptions& o, std::mt19937_64& rng) {
+std::vector<Pose2> SampleTrajectory(const geometry::Floorplan& fp, const std::vector<float>& clear,
+                                    int frames, const TrajectoryOptions& o, std::mt19937_64& rng) {
   const NavGrid grid(fp, clear, 0.1, o.min_clearance_m);
-  if (grid.free_cells().empty()) throw Error("trajectory sampler: no free space with the required clearance");
+  if (grid.free_cells().empty())
+    throw Error("trajectory sampler: no free space with the required clearance");
   std::uniform_int_distribution<size_t> pick(0, grid.free_cells().size() - 1);
   int cur = grid.free_cells()[pick(rng)];
   const auto [x0, y0] = grid.Centre(cur);
@@ -172,7 +181,8 @@ std::vector<Pose2> SampleTrajectory(const geometry::Floorplan& fp, const std::ve
         const double dx = tx - pose.x_m, dy = ty - pose.y_m, dist = std::hypot(dx, dy);
         if (dist < 0.08) break;
         const double dyaw = geometry::WrapAngle(std::atan2(dy, dx) - pose.yaw_rad);
-        pose.yaw_rad = geometry::WrapAngle(pose.yaw_rad + std::clamp(dyaw, -o.max_turn_rad, o.max_turn_rad));
+        pose.yaw_rad =
+            geometry::WrapAngle(pose.yaw_rad + std::clamp(dyaw, -o.max_turn_rad, o.max_turn_rad));
         if (std::fabs(dyaw) < 2 * o.max_turn_rad) {
           const double s = std::min(o.step_m, dist);
           pose.x_m += s * std::cos(pose.yaw_rad);

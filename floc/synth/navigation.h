@@ -17,8 +17,8 @@ std::vector<float> ClearanceMap(const geometry::Floorplan& floorplan);
 class NavGrid {
  public:
   // Cells of cell_m whose centre has at least radius_m clearance.
-  NavGrid(const geometry::Floorplan& floorplan, const std::vector<float>& clearance_m, double cell_m,
-          double radius_m);
+  NavGrid(const geometry::Floorplan& floorplan, const std::vector<float>& clearance_m,
+          double cell_m, double radius_m);
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   double cell_m() const { return cell_m_; }
@@ -39,13 +39,14 @@ class NavGrid {
 };
 
 struct ChunkOptions {
-  int views = 4;                 // L + 1
-  bool general_motion = false;   // synth_g: in-place turns as well as forward steps
+  int views = 4;                // L + 1
+  bool general_motion = false;  // synth_g: in-place turns as well as forward steps
   double min_clearance_m = 0.25;
 };
 // `chunks` chunks of `views` poses each, every pose with clearance.
-std::vector<geometry::Pose2> SampleChunks(const geometry::Floorplan& floorplan, const std::vector<float>& clearance_m,
-                                          int chunks, const ChunkOptions& options, std::mt19937_64& rng);
+std::vector<geometry::Pose2> SampleChunks(const geometry::Floorplan& floorplan,
+                                          const std::vector<float>& clearance_m, int chunks,
+                                          const ChunkOptions& options, std::mt19937_64& rng);
 
 struct TrajectoryOptions {
   double step_m = 0.15;        // forward motion per frame
@@ -54,7 +55,9 @@ struct TrajectoryOptions {
 };
 // A smooth trajectory of `frames` poses through the free space: shortest paths between random
 // goals, followed with bounded speed and turn rate.
-std::vector<geometry::Pose2> SampleTrajectory(const geometry::Floorplan& floorplan, const std::vector<float>& clearance_m,
-                                              int frames, const TrajectoryOptions& options, std::mt19937_64& rng);
+std::vector<geometry::Pose2> SampleTrajectory(const geometry::Floorplan& floorplan,
+                                              const std::vector<float>& clearance_m, int frames,
+                                              const TrajectoryOptions& options,
+                                              std::mt19937_64& rng);
 
 }  // namespace floc::synth

@@ -18,8 +18,9 @@ namespace {
 
 cv::Scalar TypeColour(const std::string& type) {
   static const std::map<std::string, cv::Scalar> c = {
-      {"bedroom", {230, 190, 160}},     {"bathroom", {240, 230, 140}}, {"kitchen", {120, 200, 250}},
-      {"living_room", {130, 170, 240}}, {"office", {200, 200, 200}},   {"corridor", {225, 225, 225}},
+      {"bedroom", {230, 190, 160}},      {"bathroom", {240, 230, 140}},
+      {"kitchen", {120, 200, 250}},      {"living_room", {130, 170, 240}},
+      {"office", {200, 200, 200}},       {"corridor", {225, 225, 225}},
       {"meeting_room", {160, 220, 160}}, {"storage", {170, 150, 140}}};
   const auto it = c.find(type);
   return it == c.end() ? cv::Scalar(255, 255, 255) : it->second;
@@ -41,7 +42,8 @@ void WriteContactSheet(const std::string& dataset_dir, const std::string& out_pn
     for (size_t i = 3; i < lines.size(); i += 4) {
       const std::string type = lines[i].substr(lines[i].find(' ') + 1);
       auto& v = by_type[type];
-      if (static_cast<int>(v.size()) < per_type) v.push_back(set.ChunkImagePath(scene, static_cast<int>(i / 4), 3));
+      if (static_cast<int>(v.size()) < per_type)
+        v.push_back(set.ChunkImagePath(scene, static_cast<int>(i / 4), 3));
     }
   }
   if (by_type.empty()) throw Error(dataset_dir + ": no frames to preview");
@@ -55,20 +57,24 @@ void WriteContactSheet(const std::string& dataset_dir, const std::string& out_pn
       cv::Mat framed(tile.rows + 22, tile.cols, CV_8UC3, cv::Scalar(255, 255, 255));
       tile.copyTo(framed(cv::Rect(0, 22, tile.cols, tile.rows)));
       cv::rectangle(framed, cv::Rect(0, 0, framed.cols, 22), TypeColour(type), cv::FILLED);
-      cv::putText(framed, type, cv::Point(5, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(framed, type, cv::Point(5, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
       tiles.push_back(framed);
     }
   }
   const int cols = 4, rows = (static_cast<int>(tiles.size()) + cols - 1) / cols;
-  cv::Mat sheet(rows * (tiles[0].rows + 4), cols * (tiles[0].cols + 4), CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat sheet(rows * (tiles[0].rows + 4), cols * (tiles[0].cols + 4), CV_8UC3,
+                cv::Scalar(255, 255, 255));
   for (size_t i = 0; i < tiles.size(); ++i) {
-    tiles[i].copyTo(sheet(cv::Rect(static_cast<int>(i % cols) * (tiles[0].cols + 4), static_cast<int>(i / cols) * (tiles[0].rows + 4),
-                                   tiles[i].cols, tiles[i].rows)));
+    tiles[i].copyTo(sheet(cv::Rect(static_cast<int>(i % cols) * (tiles[0].cols + 4),
+                                   static_cast<int>(i / cols) * (tiles[0].rows + 4), tiles[i].cols,
+                                   tiles[i].rows)));
   }
   Save(out_png, sheet);
 }
 
-void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& scene_name, const std::string& out_png) {
+void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& scene_name,
+                           const std::string& out_png) {
   const Layout layout = LoadLayout(dataset_dir + "/layouts/" + scene_name + ".json");
   const std::string dir = dataset_dir + "/synth_f/" + scene_name;
   const auto fp = geometry::Floorplan::LoadPng(dir + "/map.png", 0.01);
@@ -87,8 +93,10 @@ void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& sc
   const auto poses = data::LoadPoses(dir + "/poses.txt");
   for (size_t i = 0; i < poses.size(); ++i) {
     const cv::Point2d a(fp.WorldToCol(poses[i].x_m), fp.WorldToRow(poses[i].y_m));
-    const cv::Point2d b = a + cv::Point2d(std::cos(poses[i].yaw_rad), std::sin(poses[i].yaw_rad)) * 25.0;
-    cv::arrowedLine(img, a, b, i % 4 == 3 ? cv::Scalar(0, 0, 220) : cv::Scalar(200, 60, 0), 2, cv::LINE_AA, 0, 0.35);
+    const cv::Point2d b =
+        a + cv::Point2d(std::cos(poses[i].yaw_rad), std::sin(poses[i].yaw_rad)) * 25.0;
+    cv::arrowedLine(img, a, b, i % 4 == 3 ? cv::Scalar(0, 0, 220) : cv::Scalar(200, 60, 0), 2,
+                    cv::LINE_AA, 0, 0.35);
   }
   for (size_t k = 0; k < layout.rooms.size(); ++k) {
     double cx = 0, cy = 0;
@@ -98,8 +106,10 @@ void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& sc
     }
     cx /= layout.rooms[k].polygon.size();
     cy /= layout.rooms[k].polygon.size();
-    cv::putText(img, layout.rooms[k].type, cv::Point(static_cast<int>(fp.WorldToCol(cx)) - 40, static_cast<int>(fp.WorldToRow(cy))),
-                cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+    cv::putText(
+        img, layout.rooms[k].type,
+        cv::Point(static_cast<int>(fp.WorldToCol(cx)) - 40, static_cast<int>(fp.WorldToRow(cy))),
+        cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
   }
   cv::Mat small;
   const double s = std::min(1.0, 1000.0 / std::max(img.cols, img.rows));

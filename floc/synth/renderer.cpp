@@ -18,23 +18,29 @@ inline uint32_t Hash(int32_t a, int32_t b, int32_t c = 0) {
   h ^= h >> 15;
   return h;
 }
-inline float Hash01(int32_t a, int32_t b, int32_t c = 0) { return (Hash(a, b, c) & 0xffffff) / 16777216.f; }
+inline float Hash01(int32_t a, int32_t b, int32_t c = 0) {
+  return (Hash(a, b, c) & 0xffffff) / 16777216.f;
+}
 inline int32_t Cell(double v, double s) { return static_cast<int32_t>(std::floor(v / s)); }
 inline float Frac(double v, double s) { return static_cast<float>(v / s - std::floor(v / s)); }
 
-Rgb Mix(const Rgb& a, const Rgb& b, float t) { return {a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t}; }
+Rgb Mix(const Rgb& a, const Rgb& b, float t) {
+  return {a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t};
+}
 Rgb Scale(const Rgb& a, float s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 
 // Material colour at surface coordinates (u along the surface, v up or across).
 Rgb Shade(const Material& m, double u, double v) {
   const float n = 1.f + m.noise * (Hash01(Cell(u, 0.04), Cell(v, 0.04), 7) - 0.5f) * 2.f;
   switch (m.kind) {
-    case MaterialKind::kPaint: return Scale(m.base, n);
+    case MaterialKind::kPaint:
+      return Scale(m.base, n);
     case MaterialKind::kTiles: {
       if (Frac(u, m.scale_m) < 0.07f || Frac(v, m.scale_m) < 0.07f) return Scale(m.alt, 0.9f);
       return Scale(m.base, n * (0.96f + 0.08f * Hash01(Cell(u, m.scale_m), Cell(v, m.scale_m), 3)));
     }
-    case MaterialKind::kStripes: return Scale(Cell(u, m.scale_m) % 2 ? m.alt : m.base, n);
+    case MaterialKind::kStripes:
+      return Scale(Cell(u, m.scale_m) % 2 ? m.alt : m.base, n);
     case MaterialKind::kPanels: {
       if (v < 0.95) return Scale(m.alt, n * (Frac(u, m.scale_m) < 0.04f ? 0.7f : 1.f));
       if (v < 1.02) return Scale(m.alt, 0.75f);
@@ -47,8 +53,10 @@ Rgb Shade(const Material& m, double u, double v) {
       if (Frac(v, m.scale_m) < 0.05f || Frac(u + shift, 1.2) < 0.01f) return Scale(m.alt, 0.6f);
       return Scale(Mix(m.base, m.alt, Hash01(row, plank, 5)), n);
     }
-    case MaterialKind::kCarpet: return Scale(m.base, 0.88f + 0.24f * Hash01(Cell(u, 0.015), Cell(v, 0.015), 9));
-    case MaterialKind::kChecker: return Scale((Cell(u, m.scale_m) + Cell(v, m.scale_m)) & 1 ? m.alt : m.base, n);
+    case MaterialKind::kCarpet:
+      return Scale(m.base, 0.88f + 0.24f * Hash01(Cell(u, 0.015), Cell(v, 0.015), 9));
+    case MaterialKind::kChecker:
+      return Scale((Cell(u, m.scale_m) + Cell(v, m.scale_m)) & 1 ? m.alt : m.base, n);
   }
   return m.base;
 }
@@ -86,7 +94,8 @@ void CastHorizontal(const Scene& s, double x, double y, double angle, double max
   h->wall_normal_x = std::fabs(hc - std::round(hc)) < std::fabs(hr - std::round(hr));
   // The room of the wall: the pixel just before the hit, on the camera side.
   const double back = std::min(px, 2.0);
-  h->wall_room = s.RoomAtPixel(static_cast<int>(std::floor(hr - sn * back)), static_cast<int>(std::floor(hc - c * back)));
+  h->wall_room = s.RoomAtPixel(static_cast<int>(std::floor(hr - sn * back)),
+                               static_cast<int>(std::floor(hc - c * back)));
   h->boxes.clear();
   for (size_t i = 0; i < s.boxes.size(); ++i) {
     const Box& b = s.boxes[i];
@@ -112,14 +121,16 @@ void CastHorizontal(const Scene& s, double x, double y, double angle, double max
       }
       t1 = std::min(t1, a1);
     }
-    if (t0 > t1 || t1 <= 0 || t0 >= h->wall_t || t0 < 0) continue;  // missed, behind, or camera inside
+    if (t0 > t1 || t1 <= 0 || t0 >= h->wall_t || t0 < 0)
+      continue;  // missed, behind, or camera inside
     h->boxes.push_back({t0, t1, static_cast<int>(i), nx});
   }
 }
 
 // Colour seen along the 3-D ray whose horizontal part is (angle, hits) and which rises `slope`
 // metres per horizontal metre from the camera at height cam_z.
-Rgb ShadeRay(const Scene& s, double x, double y, double angle, const RayHits& h, double slope, double cam_z) {
+Rgb ShadeRay(const Scene& s, double x, double y, double angle, const RayHits& h, double slope,
+             double cam_z) {
   const double ceil_z = s.layout.ceiling_height_m;
   const double c = std::cos(angle), sn = std::sin(angle);
   // Light from a fixed direction; walls facing it are brighter.
@@ -199,8 +210,10 @@ struct Noise {
 
 double FwFromFovDeg(double fov_deg) { return 1.0 / (2.0 * std::tan(fov_deg / 2.0 * M_PI / 180.0)); }
 
-Image8 Render(const Scene& s, const geometry::Pose2& pose, const CameraModel& cam, const RenderOptions& opt) {
-  if (cam.width < 1 || cam.height < 1 || !(cam.f_w > 0)) throw Error("render: camera needs a positive size and F_W");
+Image8 Render(const Scene& s, const geometry::Pose2& pose, const CameraModel& cam,
+              const RenderOptions& opt) {
+  if (cam.width < 1 || cam.height < 1 || !(cam.f_w > 0))
+    throw Error("render: camera needs a positive size and F_W");
   Image8 img;
   img.rows = cam.height;
   img.cols = cam.width;

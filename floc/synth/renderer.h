@@ -17,10 +17,10 @@ namespace floc::synth {
 
 struct CameraModel {
   int width = 160, height = 120;
-  double f_w = 3.0 / 8.0;   // focal length / width (square pixels, principal point centred)
-  double height_m = 1.5;    // camera height above the floor
-  double pitch_rad = 0.0;   // positive looks up
-  double roll_rad = 0.0;    // positive rolls counter-clockwise as seen from behind
+  double f_w = 3.0 / 8.0;  // focal length / width (square pixels, principal point centred)
+  double height_m = 1.5;   // camera height above the floor
+  double pitch_rad = 0.0;  // positive looks up
+  double roll_rad = 0.0;   // positive rolls counter-clockwise as seen from behind
 };
 // F_W from a horizontal field of view.
 double FwFromFovDeg(double fov_deg);

@@ -22,17 +22,20 @@ struct Rect {
 };
 
 cv::Point Px(const geometry::Floorplan& fp, double x, double y) {
-  return {static_cast<int>(std::lround(fp.WorldToCol(x))), static_cast<int>(std::lround(fp.WorldToRow(y)))};
+  return {static_cast<int>(std::lround(fp.WorldToCol(x))),
+          static_cast<int>(std::lround(fp.WorldToRow(y)))};
 }
 
 // A filled rectangle around segment ab: `along` extends past the ends, `across` to each side.
-void FillSegment(cv::Mat& m, const geometry::Floorplan& fp, const P& a, const P& b, double along, double across,
-                 int value) {
+void FillSegment(cv::Mat& m, const geometry::Floorplan& fp, const P& a, const P& b, double along,
+                 double across, int value) {
   const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
   const double ux = dx / len, uy = dy / len, nx = -uy, ny = ux;
   const P a2{a[0] - ux * along, a[1] - uy * along}, b2{b[0] + ux * along, b[1] + uy * along};
-  std::vector<cv::Point> poly = {Px(fp, a2[0] + nx * across, a2[1] + ny * across), Px(fp, b2[0] + nx * across, b2[1] + ny * across),
-                                 Px(fp, b2[0] - nx * across, b2[1] - ny * across), Px(fp, a2[0] - nx * across, a2[1] - ny * across)};
+  std::vector<cv::Point> poly = {Px(fp, a2[0] + nx * across, a2[1] + ny * across),
+                                 Px(fp, b2[0] + nx * across, b2[1] + ny * across),
+                                 Px(fp, b2[0] - nx * across, b2[1] - ny * across),
+                                 Px(fp, a2[0] - nx * across, a2[1] - ny * across)};
   cv::fillConvexPoly(m, poly, cv::Scalar(value), cv::LINE_8);
 }
 
@@ -54,8 +57,8 @@ void PlaceFurniture(Scene& s, int room_index, std::mt19937_64& rng) {
   std::vector<Rect> keep_free;
   for (const Door& d : s.layout.doors) {
     const double m = 0.9;
-    keep_free.push_back({std::min(d.a[0], d.b[0]) - m, std::min(d.a[1], d.b[1]) - m, std::max(d.a[0], d.b[0]) + m,
-                         std::max(d.a[1], d.b[1]) + m});
+    keep_free.push_back({std::min(d.a[0], d.b[0]) - m, std::min(d.a[1], d.b[1]) - m,
+                         std::max(d.a[0], d.b[0]) + m, std::max(d.a[1], d.b[1]) + m});
   }
   std::vector<Rect> placed;
   std::uniform_real_distribution<double> u01(0, 1), size(0.85, 1.15);
@@ -68,7 +71,8 @@ void PlaceFurniture(Scene& s, int room_index, std::mt19937_64& rng) {
       for (int attempt = 0; attempt < 40; ++attempt) {
         Rect r;
         if (centre) {
-          const double cx = (x0 + x1) / 2 + (u01(rng) - 0.5) * 0.6, cy = (y0 + y1) / 2 + (u01(rng) - 0.5) * 0.6;
+          const double cx = (x0 + x1) / 2 + (u01(rng) - 0.5) * 0.6,
+                       cy = (y0 + y1) / 2 + (u01(rng) - 0.5) * 0.6;
           const bool along_x = (x1 - x0) >= (y1 - y0);
           const double hw = (along_x ? w : d) / 2, hd = (along_x ? d : w) / 2;
           r = {cx - hw, cy - hd, cx + hw, cy + hd};
@@ -83,8 +87,10 @@ void PlaceFurniture(Scene& s, int room_index, std::mt19937_64& rng) {
           }
         }
         if (r.x0 < x0 || r.y0 < y0 || r.x1 > x1 || r.y1 > y1) continue;
-        bool ok = RoomAt(s.layout, r.x0, r.y0) == room_index && RoomAt(s.layout, r.x1, r.y1) == room_index &&
-                  RoomAt(s.layout, r.x0, r.y1) == room_index && RoomAt(s.layout, r.x1, r.y0) == room_index;
+        bool ok = RoomAt(s.layout, r.x0, r.y0) == room_index &&
+                  RoomAt(s.layout, r.x1, r.y1) == room_index &&
+                  RoomAt(s.layout, r.x0, r.y1) == room_index &&
+                  RoomAt(s.layout, r.x1, r.y0) == room_index;
         for (const Rect& f : keep_free) ok = ok && !r.Overlaps(f, 0.0);
         if (spec.z0 == 0) {
           for (const Rect& p : placed) ok = ok && !r.Overlaps(p, 0.15);
@@ -108,7 +114,8 @@ void PlaceFurniture(Scene& s, int room_index, std::mt19937_64& rng) {
 }  // namespace
 
 int Scene::RoomAtWorld(double x, double y) const {
-  return RoomAtPixel(static_cast<int>(std::floor(floorplan.WorldToRow(y))), static_cast<int>(std::floor(floorplan.WorldToCol(x))));
+  return RoomAtPixel(static_cast<int>(std::floor(floorplan.WorldToRow(y))),
+                     static_cast<int>(std::floor(floorplan.WorldToCol(x))));
 }
 
 Scene BuildScene(const Layout& input, uint64_t seed, double res) {
@@ -119,11 +126,14 @@ Scene BuildScene(const Layout& input, uint64_t seed, double res) {
   const double margin = 0.5;
   const double half_w = std::max(std::fabs(b[0]), std::fabs(b[2])) + margin;
   const double half_h = std::max(std::fabs(b[1]), std::fabs(b[3])) + margin;
-  const int cols = 2 * static_cast<int>(std::ceil(half_w / res)), rows = 2 * static_cast<int>(std::ceil(half_h / res));
+  const int cols = 2 * static_cast<int>(std::ceil(half_w / res)),
+            rows = 2 * static_cast<int>(std::ceil(half_h / res));
   if (static_cast<int64_t>(rows) * cols > 400000000LL) {
-    throw Error(fmt::format("scene {}: {} x {} px map is too large; use a coarser resolution", input.name, rows, cols));
+    throw Error(fmt::format("scene {}: {} x {} px map is too large; use a coarser resolution",
+                            input.name, rows, cols));
   }
-  s.floorplan = geometry::Floorplan(rows, cols, std::vector<uint8_t>(static_cast<size_t>(rows) * cols, 255), res);
+  s.floorplan = geometry::Floorplan(
+      rows, cols, std::vector<uint8_t>(static_cast<size_t>(rows) * cols, 255), res);
   cv::Mat map(rows, cols, CV_8UC1, cv::Scalar(255));
   cv::Mat rooms(rows, cols, CV_16SC1, cv::Scalar(-1));
   const double t = s.layout.wall_thickness_m;
@@ -142,8 +152,10 @@ Scene BuildScene(const Layout& input, uint64_t seed, double res) {
     }
   }
   for (const Door& d : s.layout.doors) FillSegment(map, s.floorplan, d.a, d.b, 0.0, t, 255);
-  s.floorplan = geometry::Floorplan(rows, cols, std::vector<uint8_t>(map.data, map.data + map.total()), res);
-  s.room_px.assign(reinterpret_cast<const int16_t*>(rooms.data), reinterpret_cast<const int16_t*>(rooms.data) + rooms.total());
+  s.floorplan =
+      geometry::Floorplan(rows, cols, std::vector<uint8_t>(map.data, map.data + map.total()), res);
+  s.room_px.assign(reinterpret_cast<const int16_t*>(rooms.data),
+                   reinterpret_cast<const int16_t*>(rooms.data) + rooms.total());
 
   std::mt19937_64 rng(seed);
   for (const Room& r : s.layout.rooms) s.styles.push_back(SampleRoomStyle(r.type, rng));
@@ -153,7 +165,8 @@ Scene BuildScene(const Layout& input, uint64_t seed, double res) {
   cv::Mat walk = map.clone();
   for (const Box& bx : s.boxes) {
     if (bx.z0 > 0) continue;
-    cv::rectangle(walk, Px(s.floorplan, bx.x0, bx.y0), Px(s.floorplan, bx.x1, bx.y1), cv::Scalar(0), cv::FILLED);
+    cv::rectangle(walk, Px(s.floorplan, bx.x0, bx.y0), Px(s.floorplan, bx.x1, bx.y1), cv::Scalar(0),
+                  cv::FILLED);
   }
   // Outside the building is free in the map but no place for a camera.
   walk.setTo(0, rooms < 0);

@@ -14,7 +14,7 @@ namespace floc::synth {
 struct Scene {
   Layout layout;  // centred on the origin
   geometry::Floorplan floorplan;
-  std::vector<int16_t> room_px;  // [rows, cols] room index, -1 outside every room
+  std::vector<int16_t> room_px;   // [rows, cols] room index, -1 outside every room
   std::vector<RoomStyle> styles;  // per room index
   std::vector<Box> boxes;
   std::vector<float> clearance_m;  // [rows, cols] distance to the nearest wall or furniture

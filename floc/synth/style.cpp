@@ -108,13 +108,20 @@ Rgb Jitter(const Rgb& c, float amount, std::mt19937_64& rng) {
 
 const char* MaterialName(MaterialKind k) {
   switch (k) {
-    case MaterialKind::kPaint: return "paint";
-    case MaterialKind::kTiles: return "tiles";
-    case MaterialKind::kStripes: return "stripes";
-    case MaterialKind::kPanels: return "panels";
-    case MaterialKind::kPlanks: return "planks";
-    case MaterialKind::kCarpet: return "carpet";
-    case MaterialKind::kChecker: return "checker";
+    case MaterialKind::kPaint:
+      return "paint";
+    case MaterialKind::kTiles:
+      return "tiles";
+    case MaterialKind::kStripes:
+      return "stripes";
+    case MaterialKind::kPanels:
+      return "panels";
+    case MaterialKind::kPlanks:
+      return "planks";
+    case MaterialKind::kCarpet:
+      return "carpet";
+    case MaterialKind::kChecker:
+      return "checker";
   }
   return "?";
 }
@@ -142,6 +149,8 @@ RoomStyle SampleRoomStyle(const std::string& type, std::mt19937_64& rng) {
   return s;
 }
 
-const std::vector<FurnitureSpec>& FurnitureFor(const std::string& type) { return Catalogue().at(type).furniture; }
+const std::vector<FurnitureSpec>& FurnitureFor(const std::string& type) {
+  return Catalogue().at(type).furniture;
+}
 
 }  // namespace floc::synth

@@ -41,8 +41,8 @@ RoomStyle SampleRoomStyle(const std::string& room_type, std::mt19937_64& rng);
 
 struct FurnitureSpec {
   std::string kind;
-  double w, d, h;       // nominal size (width along the wall, depth, height)
-  double z0 = 0;        // > 0 for wall-mounted items
+  double w, d, h;  // nominal size (width along the wall, depth, height)
+  double z0 = 0;   // > 0 for wall-mounted items
   Rgb colour;
   int min_count, max_count;
 };

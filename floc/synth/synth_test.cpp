@@ -33,7 +33,8 @@ SynthDatasetOptions TinyOptions() {
   const auto c = floc::ConfigNode::FromString(
       "seed: 3\nscenes: {train: 1, val: 0, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
       "synth_f: {chunks_per_scene: 3}\nsynth_g: {chunks_per_scene: 3}\nsynth_t: {frames: 40}\n"
-      "synth_s3d: {frames_per_scene: 2}\nepisodes: {per_scene: 6, headings: 2, camera: {width: 32, height: 32}}\n"
+      "synth_s3d: {frames_per_scene: 2}\nepisodes: {per_scene: 6, headings: 2, camera: {width: 32, "
+      "height: 32}}\n"
       "camera: {width: 64, height: 48}\n",
       "tiny-test.yaml");
   return LoadSynthDatasetOptions(c);
@@ -55,7 +56,8 @@ TEST_CASE("layout: bad layouts fail with clear messages", "[synth]") {
   ValidateLayout(l, "ok");
   Layout open = l;
   open.rooms[0].polygon = {{0, 0}, {4, 0}};
-  REQUIRE_THROWS_WITH(ValidateLayout(open, "f.json"), Contains("f.json: room 0 (bedroom)") && Contains("open"));
+  REQUIRE_THROWS_WITH(ValidateLayout(open, "f.json"),
+                      Contains("f.json: room 0 (bedroom)") && Contains("open"));
   Layout bow = l;
   bow.rooms[0].polygon = {{0, 0}, {4, 0}, {4, 3}, {2, -1}, {0, 3}};
   REQUIRE_THROWS_WITH(ValidateLayout(bow, "f.json"), Contains("intersects itself"));
@@ -64,9 +66,11 @@ TEST_CASE("layout: bad layouts fail with clear messages", "[synth]") {
   REQUIRE_THROWS_WITH(ValidateLayout(type, "f.json"), Contains("unknown room type 'ballroom'"));
   Layout door = l;
   door.doors[0] = {{2, 1}, {2, 2}};
-  REQUIRE_THROWS_WITH(ValidateLayout(door, "f.json"), Contains("door 0") && Contains("does not lie on any wall"));
-  REQUIRE_THROWS_WITH(LayoutFromJson("{\"format\": \"floc-layout-1\", \"rooms\": [], \"walls\": 3}", "x.json"),
-                      Contains("unknown key 'walls'"));
+  REQUIRE_THROWS_WITH(ValidateLayout(door, "f.json"),
+                      Contains("door 0") && Contains("does not lie on any wall"));
+  REQUIRE_THROWS_WITH(
+      LayoutFromJson("{\"format\": \"floc-layout-1\", \"rooms\": [], \"walls\": 3}", "x.json"),
+      Contains("unknown key 'walls'"));
   REQUIRE_THROWS_WITH(LayoutFromJson("{not json", "y.json"), Contains("y.json: invalid JSON"));
 }
 
@@ -111,7 +115,8 @@ TEST_CASE("scene: every free map pixel is reachable from the corridor", "[synth]
   CHECK(inside_unreached == 0);
 }
 
-TEST_CASE("renderer: deterministic, noise-free frames of a wall facing the camera are flat", "[synth]") {
+TEST_CASE("renderer: deterministic, noise-free frames of a wall facing the camera are flat",
+          "[synth]") {
   const Scene s = BuildScene(Square(), 1, 0.01);
   CameraModel cam;
   cam.width = 64;
@@ -135,9 +140,10 @@ TEST_CASE("dataset: same seed same bytes; readers accept it; depths match map.pn
   const auto sum = WriteSynthDataset(o, a, SynthOptionsYaml(o));
   WriteSynthDataset(o, b, SynthOptionsYaml(o));
   CHECK(sum.images > 0);
-  for (const char* f : {"synth_f/scene_00000/rgb/00001-2.png", "synth_g/scene_00001/poses.txt", "synth_t/scene_00001/rgb/00017.png",
-                        "synth_s3d/scene_00000/imgs/001.png", "episodes/captures.csv", "layouts/scene_00001.json",
-                        "desdf/scene_00000/desdf.npy"}) {
+  for (const char* f :
+       {"synth_f/scene_00000/rgb/00001-2.png", "synth_g/scene_00001/poses.txt",
+        "synth_t/scene_00001/rgb/00017.png", "synth_s3d/scene_00000/imgs/001.png",
+        "episodes/captures.csv", "layouts/scene_00001.json", "desdf/scene_00000/desdf.npy"}) {
     INFO(f);
     REQUIRE(floc::FileExists(std::string(a) + "/" + f));
     CHECK(floc::ReadFile(a + "/" + f) == floc::ReadFile(b + "/" + f));

@@ -49,8 +49,9 @@ std::string SplitYaml(const std::vector<std::string>& train, const std::vector<s
 }
 
 void WriteCamera(const std::string& set_dir, const CameraModel& c) {
-  WriteFileAtomic(set_dir + "/camera.yaml", fmt::format("F_W: {}\nwidth: {}\nheight: {}\ncamera_height_m: {}\n", c.f_w,
-                                                        c.width, c.height, c.height_m));
+  WriteFileAtomic(set_dir + "/camera.yaml",
+                  fmt::format("F_W: {}\nwidth: {}\nheight: {}\ncamera_height_m: {}\n", c.f_w,
+                              c.width, c.height, c.height_m));
 }
 
 std::string RoomLine(const Scene& s, double x, double y) {
@@ -84,13 +85,15 @@ SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& n) {
   o.t_frames = t.GetInt("frames", o.t_frames, 20, 10000000);
   o.t_splits = t.Get<std::vector<std::string>>("splits", o.t_splits);
   for (const auto& s : o.t_splits) {
-    if (s != "train" && s != "val" && s != "test") t.Fail("splits", "entries must be train, val or test");
+    if (s != "train" && s != "val" && s != "test")
+      t.Fail("splits", "entries must be train, val or test");
   }
   t.Finish();
   const ConfigNode s3 = n.Child("synth_s3d");
   o.s3d_enabled = s3.Get<bool>("enabled", o.s3d_enabled);
   o.s3d_frames_per_scene = s3.GetInt("frames_per_scene", o.s3d_frames_per_scene, 0, 1000000);
-  o.s3d_max_roll_pitch_deg = s3.GetDouble("max_roll_pitch_deg", o.s3d_max_roll_pitch_deg, 0.0, 30.0);
+  o.s3d_max_roll_pitch_deg =
+      s3.GetDouble("max_roll_pitch_deg", o.s3d_max_roll_pitch_deg, 0.0, 30.0);
   CameraModel s3d;
   s3d.width = 160;
   s3d.height = 90;
@@ -115,33 +118,40 @@ SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& n) {
 
 std::string SynthOptionsYaml(const SynthDatasetOptions& o) {
   auto cam = [](const CameraModel& c) {
-    return fmt::format("{{width: {}, height: {}, f_w: {}, height_m: {}}}", c.width, c.height, c.f_w, c.height_m);
+    return fmt::format("{{width: {}, height: {}, f_w: {}, height_m: {}}}", c.width, c.height, c.f_w,
+                       c.height_m);
   };
   std::string splits;
   for (const auto& s : o.t_splits) splits += (splits.empty() ? "" : ", ") + s;
   const GeneratorOptions& g = o.layout;
   return fmt::format(
       "seed: {}\nthreads: {}\nscenes: {{train: {}, val: {}, test: {}}}\nresolution_m_per_px: {}\n"
-      "layout: {{kind: {}, min_rooms: {}, max_rooms: {}, repetition: {}, corridor_width_m: {}, min_room_width_m: {}, "
-      "max_room_width_m: {}, min_room_depth_m: {}, max_room_depth_m: {}, door_width_m: {}, internal_door_probability: {}, "
+      "layout: {{kind: {}, min_rooms: {}, max_rooms: {}, repetition: {}, corridor_width_m: {}, "
+      "min_room_width_m: {}, "
+      "max_room_width_m: {}, min_room_depth_m: {}, max_room_depth_m: {}, door_width_m: {}, "
+      "internal_door_probability: {}, "
       "wall_thickness_m: {}, ceiling_height_m: {}}}\n"
-      "camera: {}\nnoise_sigma: {}\nsynth_f: {{chunks_per_scene: {}}}\nsynth_g: {{chunks_per_scene: {}}}\n"
+      "camera: {}\nnoise_sigma: {}\nsynth_f: {{chunks_per_scene: {}}}\nsynth_g: "
+      "{{chunks_per_scene: {}}}\n"
       "synth_t: {{frames: {}, splits: [{}]}}\n"
       "synth_s3d: {{enabled: {}, frames_per_scene: {}, max_roll_pitch_deg: {}, camera: {}}}\n"
       "episodes: {{per_scene: {}, robot_radius_m: {}, headings: {}, camera: {}}}\n"
       "desdf: {{orientations: {}, cell_size_m: {}, max_range_m: {}}}\n",
-      o.seed, o.threads, o.train_scenes, o.val_scenes, o.test_scenes, o.resolution_m_per_px, g.kind, g.min_rooms, g.max_rooms,
-      g.repetition, g.corridor_width_m, g.min_room_width_m, g.max_room_width_m, g.min_room_depth_m, g.max_room_depth_m,
-      g.door_width_m, g.internal_door_probability, g.wall_thickness_m, g.ceiling_height_m, cam(o.camera), o.noise_sigma,
-      o.f_chunks_per_scene, o.g_chunks_per_scene, o.t_frames, splits, o.s3d_enabled ? "true" : "false",
-      o.s3d_frames_per_scene, o.s3d_max_roll_pitch_deg, cam(o.s3d_camera), o.episodes_per_scene, o.robot_radius_m,
-      o.capture_headings, cam(o.capture_camera), o.desdf.orientations, o.desdf.cell_size_m, o.desdf.max_range_m);
+      o.seed, o.threads, o.train_scenes, o.val_scenes, o.test_scenes, o.resolution_m_per_px, g.kind,
+      g.min_rooms, g.max_rooms, g.repetition, g.corridor_width_m, g.min_room_width_m,
+      g.max_room_width_m, g.min_room_depth_m, g.max_room_depth_m, g.door_width_m,
+      g.internal_door_probability, g.wall_thickness_m, g.ceiling_height_m, cam(o.camera),
+      o.noise_sigma, o.f_chunks_per_scene, o.g_chunks_per_scene, o.t_frames, splits,
+      o.s3d_enabled ? "true" : "false", o.s3d_frames_per_scene, o.s3d_max_roll_pitch_deg,
+      cam(o.s3d_camera), o.episodes_per_scene, o.robot_radius_m, o.capture_headings,
+      cam(o.capture_camera), o.desdf.orientations, o.desdf.cell_size_m, o.desdf.max_range_m);
 }
 
 std::string SceneName(int index) { return fmt::format("scene_{:05d}", index); }
 
 uint64_t SceneSeed(uint64_t seed, int index) {
-  uint64_t z = seed * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(index) * 0xBF58476D1CE4E5B9ULL + 1;
+  uint64_t z =
+      seed * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(index) * 0xBF58476D1CE4E5B9ULL + 1;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
@@ -151,7 +161,8 @@ Layout SceneLayout(const SynthDatasetOptions& o, int index) {
   return GenerateLayout(SceneSeed(o.seed, index), o.layout, SceneName(index));
 }
 
-int WriteGibsonScene(const std::string& dir, const Scene& scene, const std::vector<Pose2>& exact_poses, int chunk_views,
+int WriteGibsonScene(const std::string& dir, const Scene& scene,
+                     const std::vector<Pose2>& exact_poses, int chunk_views,
                      const CameraModel& camera, double noise_sigma, uint64_t seed, int threads) {
   MakeDirs(dir + "/rgb");
   std::vector<Pose2> poses;
@@ -160,7 +171,8 @@ int WriteGibsonScene(const std::string& dir, const Scene& scene, const std::vect
   data::SavePoses(dir + "/poses.txt", poses);
   for (int n : {40, 160}) {
     std::vector<std::vector<float>> depths(poses.size());
-    for (size_t i = 0; i < poses.size(); ++i) depths[i] = geometry::ColumnDepths(scene.floorplan, poses[i], n, camera.f_w, 15.0);
+    for (size_t i = 0; i < poses.size(); ++i)
+      depths[i] = geometry::ColumnDepths(scene.floorplan, poses[i], n, camera.f_w, 15.0);
     data::SaveDepths(fmt::format("{}/depth{}.txt", dir, n), depths);
   }
   std::string rooms;
@@ -171,18 +183,21 @@ int WriteGibsonScene(const std::string& dir, const Scene& scene, const std::vect
   for (int64_t i = 0; i < n; ++i) {
     RenderOptions ro{noise_sigma, seed + static_cast<uint64_t>(i)};
     const Image8 img = Render(scene, poses[i], camera, ro);
-    const std::string name = chunk_views > 0 ? fmt::format("{}/rgb/{:05d}-{}.png", dir, i / chunk_views, i % chunk_views)
-                                             : fmt::format("{}/rgb/{:05d}.png", dir, i);
+    const std::string name =
+        chunk_views > 0 ? fmt::format("{}/rgb/{:05d}-{}.png", dir, i / chunk_views, i % chunk_views)
+                        : fmt::format("{}/rgb/{:05d}.png", dir, i);
     WritePngAtomic(name, img);
   }
   return static_cast<int>(n);
 }
 
-SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::string& out, const std::string& resolved) {
+SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::string& out,
+                                      const std::string& resolved) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();
   if (FileExists(out + "/dataset.yaml")) {
-    throw Error(fmt::format("{}: already holds a dataset (dataset.yaml); choose another --out or remove it", out));
+    throw Error(fmt::format(
+        "{}: already holds a dataset (dataset.yaml); choose another --out or remove it", out));
   }
   MakeDirs(out);
   SynthDatasetSummary sum;
@@ -193,11 +208,16 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     (i < o.train_scenes ? train : i < o.train_scenes + o.val_scenes ? val : test).push_back(name);
     sum.scenes.push_back(name);
   }
-  auto split_of = [&](int i) { return i < o.train_scenes ? "train" : i < o.train_scenes + o.val_scenes ? "val" : "test"; };
+  auto split_of = [&](int i) {
+    return i < o.train_scenes ? "train" : i < o.train_scenes + o.val_scenes ? "val" : "test";
+  };
   std::vector<std::string> t_train, t_val, t_test;
   std::string episodes_csv = "scene,episode,difficulty,start_x,start_y,goal_x,goal_y,geodesic_m\n";
-  std::string captures_csv = "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n";
-  std::string captures_eval = "# EVALUATION ONLY: ground-truth rooms of the captures; pre-training must not read this.\nimage,room_id,room_type\n";
+  std::string captures_csv =
+      "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n";
+  std::string captures_eval =
+      "# EVALUATION ONLY: ground-truth rooms of the captures; pre-training must not read "
+      "this.\nimage,room_id,room_type\n";
   Progress progress("synth dataset", total);
   for (int i = 0; i < total; ++i) {
     const std::string name = SceneName(i);
@@ -207,18 +227,26 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     const Scene scene = BuildScene(layout, seed, o.resolution_m_per_px);
     std::mt19937_64 rng(seed ^ 0x5eed);
     if (o.f_chunks_per_scene > 0) {
-      const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.f_chunks_per_scene, {4, false, 0.25}, rng);
-      sum.images += WriteGibsonScene(out + "/synth_f/" + name, scene, poses, 4, o.camera, o.noise_sigma, seed, o.threads);
+      const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.f_chunks_per_scene,
+                                      {4, false, 0.25}, rng);
+      sum.images += WriteGibsonScene(out + "/synth_f/" + name, scene, poses, 4, o.camera,
+                                     o.noise_sigma, seed, o.threads);
     }
     if (o.g_chunks_per_scene > 0) {
-      const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.g_chunks_per_scene, {4, true, 0.25}, rng);
-      sum.images += WriteGibsonScene(out + "/synth_g/" + name, scene, poses, 4, o.camera, o.noise_sigma, seed + 1, o.threads);
+      const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.g_chunks_per_scene,
+                                      {4, true, 0.25}, rng);
+      sum.images += WriteGibsonScene(out + "/synth_g/" + name, scene, poses, 4, o.camera,
+                                     o.noise_sigma, seed + 1, o.threads);
     }
     const std::string split = split_of(i);
     if (std::find(o.t_splits.begin(), o.t_splits.end(), split) != o.t_splits.end()) {
       const auto poses = SampleTrajectory(scene.floorplan, scene.clearance_m, o.t_frames, {}, rng);
-      sum.images += WriteGibsonScene(out + "/synth_t/" + name, scene, poses, 0, o.camera, o.noise_sigma, seed + 2, o.threads);
-      (split == std::string("train") ? t_train : split == std::string("val") ? t_val : t_test).push_back(name);
+      sum.images += WriteGibsonScene(out + "/synth_t/" + name, scene, poses, 0, o.camera,
+                                     o.noise_sigma, seed + 2, o.threads);
+      (split == std::string("train") ? t_train
+       : split == std::string("val") ? t_val
+                                     : t_test)
+          .push_back(name);
     }
     // DESDF at the dataset root, as the Gibson release ships it.
     geometry::DesdfOptions dopt = o.desdf;
@@ -230,17 +258,21 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
       const std::string dir = out + "/synth_s3d/" + name;
       MakeDirs(dir + "/imgs");
       s3.floorplan.SavePng(dir + "/map.png");
-      const auto poses = SampleChunks(s3.floorplan, s3.clearance_m, o.s3d_frames_per_scene, {1, false, 0.25}, rng);
-      std::uniform_real_distribution<double> rp(-o.s3d_max_roll_pitch_deg, o.s3d_max_roll_pitch_deg);
+      const auto poses =
+          SampleChunks(s3.floorplan, s3.clearance_m, o.s3d_frames_per_scene, {1, false, 0.25}, rng);
+      std::uniform_real_distribution<double> rp(-o.s3d_max_roll_pitch_deg,
+                                                o.s3d_max_roll_pitch_deg);
       std::string lines, rooms;
       std::vector<std::vector<float>> depths;
       for (size_t k = 0; k < poses.size(); ++k) {
         CameraModel cam = o.s3d_camera;
         cam.roll_rad = rp(rng) * M_PI / 180;
         cam.pitch_rad = rp(rng) * M_PI / 180;
-        WritePngAtomic(fmt::format("{}/imgs/{:03d}.png", dir, k), Render(s3, poses[k], cam, {o.noise_sigma, seed + 3 + k}));
-        lines += fmt::format("{:.3f} {:.3f} {:.6f} {:.6f} {:.6f}\n", s3.floorplan.WorldToCol(poses[k].x_m),
-                             s3.floorplan.WorldToRow(poses[k].y_m), poses[k].yaw_rad, cam.roll_rad, cam.pitch_rad);
+        WritePngAtomic(fmt::format("{}/imgs/{:03d}.png", dir, k),
+                       Render(s3, poses[k], cam, {o.noise_sigma, seed + 3 + k}));
+        lines += fmt::format(
+            "{:.3f} {:.3f} {:.6f} {:.6f} {:.6f}\n", s3.floorplan.WorldToCol(poses[k].x_m),
+            s3.floorplan.WorldToRow(poses[k].y_m), poses[k].yaw_rad, cam.roll_rad, cam.pitch_rad);
         depths.push_back(geometry::ColumnDepths(s3.floorplan, poses[k], 40, cam.f_w, 15.0));
         rooms += RoomLine(s3, poses[k].x_m, poses[k].y_m);
         ++sum.images;
@@ -256,8 +288,8 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     if (split == std::string("train") && o.episodes_per_scene > 0) {
       const auto eps = SampleEpisodes(scene, name, o.episodes_per_scene, o.robot_radius_m, rng);
       if (static_cast<int>(eps.size()) < o.episodes_per_scene) {
-        spdlog::info("synth: {} holds {} of {} episodes (floor too small for some difficulty bins)", name, eps.size(),
-                     o.episodes_per_scene);
+        spdlog::info("synth: {} holds {} of {} episodes (floor too small for some difficulty bins)",
+                     name, eps.size(), o.episodes_per_scene);
       }
       MakeDirs(out + "/episodes/" + name);
       struct Shot {
@@ -269,15 +301,18 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
       std::vector<Shot> shots;
       std::uniform_real_distribution<double> off(0, 2 * M_PI);
       for (const Episode& e : eps) {
-        episodes_csv += fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", name, e.id, e.difficulty, e.start_x,
-                                    e.start_y, e.goal_x, e.goal_y, e.geodesic_m);
+        episodes_csv +=
+            fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", name, e.id, e.difficulty,
+                        e.start_x, e.start_y, e.goal_x, e.goal_y, e.geodesic_m);
         for (int end = 0; end < 2; ++end) {
           const double x = end ? e.goal_x : e.start_x, y = end ? e.goal_y : e.start_y;
           const double base = off(rng);
           for (int h = 0; h < o.capture_headings; ++h) {
             const double yaw = geometry::WrapAngle(base + 2 * M_PI * h / o.capture_headings);
-            const std::string img = fmt::format("{}/{:05d}.png", name, static_cast<int>(shots.size()));
-            shots.push_back({img, {x, y, yaw}, e.id, e.id * 2 + end, h, e.difficulty, end ? "goal" : "start"});
+            const std::string img =
+                fmt::format("{}/{:05d}.png", name, static_cast<int>(shots.size()));
+            shots.push_back(
+                {img, {x, y, yaw}, e.id, e.id * 2 + end, h, e.difficulty, end ? "goal" : "start"});
           }
         }
       }
@@ -285,13 +320,16 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
 #pragma omp parallel for schedule(dynamic, 4) num_threads(ResolveThreads(o.threads))
       for (int64_t k = 0; k < n; ++k) {
         WritePngAtomic(out + "/episodes/" + shots[k].image,
-                       Render(scene, shots[k].pose, o.capture_camera, {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)}));
+                       Render(scene, shots[k].pose, o.capture_camera,
+                              {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)}));
       }
       for (const Shot& s : shots) {
-        captures_csv += fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.6f}\n", s.image, name, s.episode, s.difficulty,
-                                    s.position, s.position_id, s.heading, s.pose.x_m, s.pose.y_m, s.pose.yaw_rad);
+        captures_csv += fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.6f}\n", s.image, name,
+                                    s.episode, s.difficulty, s.position, s.position_id, s.heading,
+                                    s.pose.x_m, s.pose.y_m, s.pose.yaw_rad);
         const int room = scene.RoomAtWorld(s.pose.x_m, s.pose.y_m);
-        captures_eval += fmt::format("{},{},{}\n", s.image, room, room >= 0 ? scene.layout.rooms[room].type : "outside");
+        captures_eval += fmt::format("{},{},{}\n", s.image, room,
+                                     room >= 0 ? scene.layout.rooms[room].type : "outside");
       }
       sum.episodes += static_cast<int>(eps.size());
       sum.captures += static_cast<int>(shots.size());
@@ -300,7 +338,8 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
   }
   progress.Done();
   for (const char* set : {"synth_f", "synth_g"}) {
-    if ((std::string(set) == "synth_f" ? o.f_chunks_per_scene : o.g_chunks_per_scene) == 0) continue;
+    if ((std::string(set) == "synth_f" ? o.f_chunks_per_scene : o.g_chunks_per_scene) == 0)
+      continue;
     WriteFileAtomic(out + "/" + set + "/split.yaml", SplitYaml(train, val, test));
     WriteCamera(out + "/" + set, o.camera);
   }
@@ -320,10 +359,12 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
   }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Written last: its presence marks a complete dataset.
-  WriteFileAtomic(out + "/dataset.yaml",
-                  fmt::format("# floc synthetic dataset; resolved config below.\n# scenes {}, images {}, episodes {}, "
-                              "captures {}, {:.1f} s\n{}",
-                              sum.scenes.size(), sum.images, sum.episodes, sum.captures, sum.seconds, resolved));
+  WriteFileAtomic(
+      out + "/dataset.yaml",
+      fmt::format(
+          "# floc synthetic dataset; resolved config below.\n# scenes {}, images {}, episodes {}, "
+          "captures {}, {:.1f} s\n{}",
+          sum.scenes.size(), sum.images, sum.episodes, sum.captures, sum.seconds, resolved));
   return sum;
 }
 

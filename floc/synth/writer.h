@@ -19,24 +19,24 @@ namespace floc::synth {
 
 struct SynthDatasetOptions {
   uint64_t seed = 0;
-  int threads = 0;                    // 0: all cores
+  int threads = 0;  // 0: all cores
   int train_scenes = 4, val_scenes = 1, test_scenes = 1;
   double resolution_m_per_px = 0.01;  // map.png (Gibson)
   GeneratorOptions layout;
-  CameraModel camera;                 // synth_f / synth_g / synth_t images
-  double noise_sigma = 2.0;           // pixel noise, 0..255 units
-  int f_chunks_per_scene = 10;        // synth_f
-  int g_chunks_per_scene = 10;        // synth_g
-  int t_frames = 300;                 // synth_t: frames per trajectory
+  CameraModel camera;                            // synth_f / synth_g / synth_t images
+  double noise_sigma = 2.0;                      // pixel noise, 0..255 units
+  int f_chunks_per_scene = 10;                   // synth_f
+  int g_chunks_per_scene = 10;                   // synth_g
+  int t_frames = 300;                            // synth_t: frames per trajectory
   std::vector<std::string> t_splits = {"test"};  // splits that get a synth_t trajectory
-  bool s3d_enabled = true;            // synth_s3d
+  bool s3d_enabled = true;                       // synth_s3d
   int s3d_frames_per_scene = 10;
-  CameraModel s3d_camera;             // 80 deg FOV, 0.02 m maps
+  CameraModel s3d_camera;  // 80 deg FOV, 0.02 m maps
   double s3d_max_roll_pitch_deg = 5.0;
-  int episodes_per_scene = 20;        // training scenes only
+  int episodes_per_scene = 20;  // training scenes only
   double robot_radius_m = 0.1;
   int capture_headings = 4;
-  CameraModel capture_camera;         // 90 deg FOV at 1.5 m
+  CameraModel capture_camera;  // 90 deg FOV at 1.5 m
   geometry::DesdfOptions desdf;
 };
 SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& node);
@@ -50,7 +50,8 @@ struct SynthDatasetSummary {
 };
 
 // Writes everything under out_dir (which must not hold a previous dataset unless overwrite).
-SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& options, const std::string& out_dir,
+SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& options,
+                                      const std::string& out_dir,
                                       const std::string& resolved_config_yaml);
 
 // Scene `index` of a dataset: its name and layout (deterministic from the seed).
@@ -61,7 +62,8 @@ uint64_t SceneSeed(uint64_t seed, int index);
 // Writes one Gibson-layout scene folder: map.png, poses.txt, depth40/160.txt, rgb/ images named
 // chunk-view (chunk_views > 0) or step (chunk_views == 0), and the evaluation-only room of each
 // pose. Returns the number of images.
-int WriteGibsonScene(const std::string& dir, const Scene& scene, const std::vector<geometry::Pose2>& poses,
-                     int chunk_views, const CameraModel& camera, double noise_sigma, uint64_t seed, int threads);
+int WriteGibsonScene(const std::string& dir, const Scene& scene,
+                     const std::vector<geometry::Pose2>& poses, int chunk_views,
+                     const CameraModel& camera, double noise_sigma, uint64_t seed, int threads);
 
 }  // namespace floc::synth

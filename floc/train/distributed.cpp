@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
-#include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
 #include <chrono>
 #include <cstdlib>
+#include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
+#include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
 #include "floc/core/error.h"
 
@@ -21,11 +21,16 @@ int EnvInt(const char* name, int fallback, int lo, int hi) {
   if (!v || !*v) return fallback;
   char* end = nullptr;
   const long x = std::strtol(v, &end, 10);
-  if (*end || x < lo || x > hi) throw Error(fmt::format("environment: {}='{}' must be an integer in [{}, {}]", name, v, lo, hi));
+  if (*end || x < lo || x > hi)
+    throw Error(
+        fmt::format("environment: {}='{}' must be an integer in [{}, {}]", name, v, lo, hi));
   return static_cast<int>(x);
 }
 
-int64_t NowMs() { return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now().time_since_epoch()).count(); }
+int64_t NowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now().time_since_epoch())
+      .count();
+}
 
 std::vector<uint8_t> Bytes(const std::string& s) { return {s.begin(), s.end()}; }
 
@@ -43,7 +48,8 @@ DistOptions DistOptionsFromEnv() {
 
 Distributed::Distributed(const DistOptions& o) : options_(o) {
   if (o.world_size <= 1) return;
-  if (o.rank < 0 || o.rank >= o.world_size) throw Error(fmt::format("distributed: rank {} outside world size {}", o.rank, o.world_size));
+  if (o.rank < 0 || o.rank >= o.world_size)
+    throw Error(fmt::format("distributed: rank {} outside world size {}", o.rank, o.world_size));
   const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(o.timeout_s * 1000));
   try {
     c10d::TCPStoreOptions so;
@@ -54,16 +60,19 @@ Distributed::Distributed(const DistOptions& o) : options_(o) {
     so.timeout = timeout;
     store_ = c10::make_intrusive<c10d::TCPStore>(o.master_addr, so);
     auto po = c10d::ProcessGroupGloo::Options::create(timeout);
-    po->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(o.master_addr == "localhost" ? "127.0.0.1" : o.master_addr));
+    po->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(
+        o.master_addr == "localhost" ? "127.0.0.1" : o.master_addr));
     po->threads = 1;
     pg_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store_, o.rank, o.world_size, po);
   } catch (const std::exception& e) {
-    throw Error(fmt::format("distributed: rank {} of {} could not join {}:{} within {:.0f} s: {}", o.rank, o.world_size, o.master_addr,
-                            o.master_port, o.timeout_s, e.what()));
+    throw Error(fmt::format("distributed: rank {} of {} could not join {}:{} within {:.0f} s: {}",
+                            o.rank, o.world_size, o.master_addr, o.master_port, o.timeout_s,
+                            e.what()));
   }
   store_->set(fmt::format("floc/hb/{}", o.rank), Bytes(std::to_string(NowMs())));
   heartbeat_ = std::thread([this] { Heartbeat(); });
-  spdlog::info("distributed: rank {} of {} joined {}:{} (gloo)", o.rank, o.world_size, o.master_addr, o.master_port);
+  spdlog::info("distributed: rank {} of {} joined {}:{} (gloo)", o.rank, o.world_size,
+               o.master_addr, o.master_port);
 }
 
 Distributed::~Distributed() {
@@ -98,15 +107,19 @@ void Distributed::Check(const std::exception& e, const char* what) const {
         if (r == options_.rank) continue;
         const auto v = store_->get(fmt::format("floc/hb/{}", r));
         const int64_t last = std::stoll(std::string(v.begin(), v.end()));
-        if (now - last > 3 * beat) lost.push_back(fmt::format("rank {} (no heartbeat for {:.1f} s)", r, (now - last) / 1000.0));
+        if (now - last > 3 * beat)
+          lost.push_back(
+              fmt::format("rank {} (no heartbeat for {:.1f} s)", r, (now - last) / 1000.0));
       }
     } catch (const std::exception&) {
       lost.push_back("rank 0 (it hosts the store, which no longer answers)");
     }
   }
-  std::string who = lost.empty() ? std::string("a peer (connection lost, every heartbeat still fresh)") : "";
+  std::string who =
+      lost.empty() ? std::string("a peer (connection lost, every heartbeat still fresh)") : "";
   for (size_t i = 0; i < lost.size(); ++i) who += (i ? ", " : "") + lost[i];
-  throw Error(fmt::format("distributed: rank {}: {} failed; lost {}: {}", options_.rank, what, who, e.what()));
+  throw Error(fmt::format("distributed: rank {}: {} failed; lost {}: {}", options_.rank, what, who,
+                          e.what()));
 }
 
 void Distributed::Broadcast(const std::vector<torch::Tensor>& tensors) {
@@ -160,7 +173,8 @@ std::vector<double> Distributed::AllReduceSum(const std::vector<double>& values)
   return std::vector<double>(t.data_ptr<double>(), t.data_ptr<double>() + t.numel());
 }
 
-void Distributed::ReduceGradients(const std::vector<torch::Tensor>& params, int64_t local_n, int64_t global_n) {
+void Distributed::ReduceGradients(const std::vector<torch::Tensor>& params, int64_t local_n,
+                                  int64_t global_n) {
   if (!active()) return;
   std::vector<torch::Tensor> grads;
   for (const auto& p : params) {
@@ -191,7 +205,8 @@ torch::Tensor Distributed::AllGatherRows(const torch::Tensor& rows) {
     std::vector<at::Tensor> in = {padded};
     pg_->allgather(out, in)->wait();
     std::vector<torch::Tensor> parts;
-    for (int r = 0; r < options_.world_size; ++r) parts.push_back(out[0][r].narrow(0, 0, static_cast<int64_t>(counts[r])));
+    for (int r = 0; r < options_.world_size; ++r)
+      parts.push_back(out[0][r].narrow(0, 0, static_cast<int64_t>(counts[r])));
     return torch::cat(parts);
   } catch (const floc::Error&) {
     throw;

@@ -1,15 +1,4 @@
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
-#include "floc/train/trainer.h"
-
-#include "floc/eval/model_eval.h"
-#include "floc/models/observation_model.h"
-
-#include "floc/core/config.h"
-#include "floc/core/error.h"
-#include "floc/core/file_io.h"
-#include "floc/synth/writer.h"
-#include "tests/testing.h"
-
 #include <fmt/format.h>
 #include <sys/wait.h>
 
@@ -19,6 +8,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/eval/model_eval.h"
+#include "floc/models/observation_model.h"
+#include "floc/synth/writer.h"
+#include "floc/train/trainer.h"
+#include "tests/testing.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -34,7 +32,8 @@ const std::string& TinySet() {
     const std::string root = testing::TempDir("train_data") + "/data";
     const auto c = ConfigNode::FromString(
         "seed: 1\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, splits: [test]}\n"
+        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, "
+        "splits: [test]}\n"
         "synth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
         "train-test.yaml");
     const auto o = synth::LoadSynthDatasetOptions(c);
@@ -47,11 +46,14 @@ const std::string& TinySet() {
 train::TrainOptions TinyOptions(const std::vector<std::string>& overrides = {}) {
   static const std::string path = [] {
     const std::string p = testing::TempDir("train_cfg") + "/tiny-train.yaml";
-    WriteFileAtomic(p, "dataset: {path: " + TinySet() + ", max_train_samples: 6, max_val_samples: 2}\n"
-                       "images: {width: 160, height: 120}\n"
-                       "model: {type: mono, mono: {trunk: {depth: 18, dilate: [false, false, false], last_layer: 3}}}\n"
-                       "optim: {lr: 0.001, lr_schedule: constant}\n"
-                       "train: {epochs: 3, batch_size: 3, threads: 1, data_threads: 1, seed: 5, log_every: 100}\n");
+    WriteFileAtomic(p, "dataset: {path: " + TinySet() +
+                           ", max_train_samples: 6, max_val_samples: 2}\n"
+                           "images: {width: 160, height: 120}\n"
+                           "model: {type: mono, mono: {trunk: {depth: 18, dilate: [false, false, "
+                           "false], last_layer: 3}}}\n"
+                           "optim: {lr: 0.001, lr_schedule: constant}\n"
+                           "train: {epochs: 3, batch_size: 3, threads: 1, data_threads: 1, seed: "
+                           "5, log_every: 100}\n");
     return p;
   }();
   return train::LoadTrainOptions(ConfigNode::LoadFile(path, overrides));
@@ -59,12 +61,15 @@ train::TrainOptions TinyOptions(const std::vector<std::string>& overrides = {}) 
 
 }  // namespace
 
-TEST_CASE("tracking with a model: batched rays equal one frame at a time, history errors and figure rows", "[train]") {
+TEST_CASE(
+    "tracking with a model: batched rays equal one frame at a time, history errors and figure rows",
+    "[train]") {
   const std::string root = std::filesystem::path(TinySet()).parent_path().string();
   const train::TrainOptions o = TinyOptions();
   torch::manual_seed(2);
   models::ObservationModel model(o.model);
-  const data::GibsonSet set = data::GibsonSet::Open(root + "/synth_t", "trajectory", o.model.source_frames);
+  const data::GibsonSet set =
+      data::GibsonSet::Open(root + "/synth_t", "trajectory", o.model.source_frames);
   eval::OracleOptions lo = o.localization;
   lo.threads = 1;
   lo.traj_len = 15;
@@ -77,18 +82,21 @@ TEST_CASE("tracking with a model: batched rays equal one frame at a time, histor
     for (size_t k = 0; k < a.size(); ++k) CHECK(b[k] == Approx(a[k]).margin(1e-4));
   }
   const std::string fig = testing::TempDir("track_fig") + "/track.png";
-  const auto r = eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"), {fig, {1, 5, 99}}, fast);
+  const auto r = eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"),
+                                        {fig, {1, 5, 99}}, fast);
   REQUIRE(r.piece_errors_m.size() == 2);  // 30 frames / 15
   CHECK(r.piece_errors_m[0].size() == static_cast<size_t>(lo.traj_len - lo.source_frames));
   CHECK(r.piece_errors_m[1][0] == r.frames[r.piece_errors_m[0].size()].error_m);
-  // Three rows (after 1 and 5 frames, and the last; 99 is past the piece) of likelihood | posterior.
+  // Three rows (after 1 and 5 frames, and the last; 99 is past the piece) of likelihood |
+  // posterior.
   const cv::Mat png = cv::imread(fig);
   REQUIRE(!png.empty());
   eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"), {fig, {}}, fast);
   CHECK(png.rows == 3 * cv::imread(fig).rows);
 }
 
-TEST_CASE("train: a killed and resumed run ends with the weights of an uninterrupted run", "[train]") {
+TEST_CASE("train: a killed and resumed run ends with the weights of an uninterrupted run",
+          "[train]") {
   const std::string a = testing::TempDir("run_a"), b = testing::TempDir("run_b");
   const train::TrainOptions full = TinyOptions();
   train::Train(full, a, false, "cfg");
@@ -98,16 +106,21 @@ TEST_CASE("train: a killed and resumed run ends with the weights of an uninterru
   train::Train(first, b, false, "cfg");
   const auto s = train::Train(full, b, true, "cfg");
   CHECK(s.epochs_run == 2);
-  const auto ca = models::LoadCheckpoint(a + "/last.pt"), cb = models::LoadCheckpoint(b + "/last.pt");
+  const auto ca = models::LoadCheckpoint(a + "/last.pt"),
+             cb = models::LoadCheckpoint(b + "/last.pt");
   REQUIRE(ca.model.size() == cb.model.size());
   double worst = 0;
-  for (const auto& [k, t] : ca.model) worst = std::max(worst, (t.to(torch::kFloat64) - cb.model.at(k).to(torch::kFloat64)).abs().max().item<double>());
+  for (const auto& [k, t] : ca.model)
+    worst = std::max(
+        worst,
+        (t.to(torch::kFloat64) - cb.model.at(k).to(torch::kFloat64)).abs().max().item<double>());
   CHECK(worst == 0.0);
   CHECK(ca.epoch == 2);
   CHECK(FileExists(a + "/metrics.jsonl"));
   // The same losses and recalls epoch by epoch (the last column is wall time).
   const std::regex seconds(",[0-9.]+\n");
-  CHECK(std::regex_replace(ReadFile(a + "/metrics.csv"), seconds, "\n") == std::regex_replace(ReadFile(b + "/metrics.csv"), seconds, "\n"));
+  CHECK(std::regex_replace(ReadFile(a + "/metrics.csv"), seconds, "\n") ==
+        std::regex_replace(ReadFile(b + "/metrics.csv"), seconds, "\n"));
   // Without --resume an existing run is not overwritten.
   REQUIRE_THROWS_WITH(train::Train(full, a, false, "cfg"), Contains("holds a run already"));
 }
@@ -121,22 +134,28 @@ TEST_CASE("checkpoints: another architecture and a truncated file are clear erro
   models::ModelOptions mv = o.model;
   mv.type = "mv";
   models::ObservationModel other(mv);
-  REQUIRE_THROWS_WITH(models::LoadModelWeights(*other, a + "/last.pt"), Contains("another architecture"));
+  REQUIRE_THROWS_WITH(models::LoadModelWeights(*other, a + "/last.pt"),
+                      Contains("another architecture"));
   const std::string raw = ReadFile(a + "/last.pt");
   WriteFileAtomic(a + "/cut.pt", raw.substr(0, raw.size() / 2));
   models::ObservationModel same(o.model);
-  REQUIRE_THROWS_WITH(models::LoadModelWeights(*same, a + "/cut.pt"), Contains("cut.pt") && Contains("not a readable"));
+  REQUIRE_THROWS_WITH(models::LoadModelWeights(*same, a + "/cut.pt"),
+                      Contains("cut.pt") && Contains("not a readable"));
   models::LoadModelWeights(*same, a + "/last.pt");
 }
 
 TEST_CASE("bad input: wrong image size and a trunk that disagrees with its head", "[train]") {
-  REQUIRE_THROWS_WITH(train::Train(TinyOptions({"images.width=128", "images.height=96"}), testing::TempDir("run_d"), false, ""),
-                      Contains("rgb/") && Contains("image is 160 x 120, the config expects 128 x 96"));
-  REQUIRE_THROWS_WITH(TinyOptions({"model.mono.feature_channels=64"}),
-                      Contains("model.mono") && Contains("feature_channels") && Contains("num_hypotheses"));
+  REQUIRE_THROWS_WITH(
+      train::Train(TinyOptions({"images.width=128", "images.height=96"}), testing::TempDir("run_d"),
+                   false, ""),
+      Contains("rgb/") && Contains("image is 160 x 120, the config expects 128 x 96"));
+  REQUIRE_THROWS_WITH(
+      TinyOptions({"model.mono.feature_channels=64"}),
+      Contains("model.mono") && Contains("feature_channels") && Contains("num_hypotheses"));
   REQUIRE_THROWS_WITH(TinyOptions({"model.mono.trunk.dilate=[false, false, true]"}),
                       Contains("dilate") && Contains("ResNet-18"));
-  REQUIRE_THROWS_WITH(TinyOptions({"dataset.path=/nonexistent/set"}), Contains("dataset.path") && Contains("does not exist"));
+  REQUIRE_THROWS_WITH(TinyOptions({"dataset.path=/nonexistent/set"}),
+                      Contains("dataset.path") && Contains("does not exist"));
 }
 
 TEST_CASE("train: gradients reach the trunk; comp trains only the selector", "[train]") {
@@ -167,24 +186,30 @@ int Shell(const std::string& cmd) {
 }
 
 std::string TrainArgs(const std::string& out, int batch) {
-  return fmt::format("train --config {}/experiments/models/tiny_mono.yaml --out {} --threads 1 --set dataset.path={} "
-                     "--set train.freeze_batchnorm=true --set train.val_recall=false --set train.epochs=2 "
-                     "--set dataset.max_train_samples=8 --set dataset.max_val_samples=2 --set train.batch_size={}",
-                     FLOC_SOURCE_DIR, out, TinySet(), batch);
+  return fmt::format(
+      "train --config {}/experiments/models/tiny_mono.yaml --out {} --threads 1 --set "
+      "dataset.path={} "
+      "--set train.freeze_batchnorm=true --set train.val_recall=false --set train.epochs=2 "
+      "--set dataset.max_train_samples=8 --set dataset.max_val_samples=2 --set train.batch_size={}",
+      FLOC_SOURCE_DIR, out, TinySet(), batch);
 }
 
 }  // namespace
 
-TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c10d Gloo, loopback)") {
+TEST_CASE(
+    "data parallel: 2 ranks with batch B equal 1 process with batch 2B (c10d Gloo, loopback)") {
   const std::string dir = testing::TempDir("ddp");
   const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
   // 8 samples, global batch 4: 2 steps per epoch, 2 epochs -> K = 4 optimizer steps.
   const std::string two = dir + "/two", one = dir + "/one", bin = FLOC_BINARY;
   const std::string env = fmt::format("WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT={}", port);
-  REQUIRE(Shell(fmt::format("{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > {3}/r1.log 2>&1 & b=$!; "
-                            "wait $a && wait $b", env, bin, TrainArgs(two, 2), dir)) == 0);
+  REQUIRE(Shell(fmt::format("{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > "
+                            "{3}/r1.log 2>&1 & b=$!; "
+                            "wait $a && wait $b",
+                            env, bin, TrainArgs(two, 2), dir)) == 0);
   REQUIRE(Shell(fmt::format("{} {} > {}/one.log 2>&1", bin, TrainArgs(one, 4), dir)) == 0);
-  const auto a = models::LoadCheckpoint(one + "/last.pt").model, b = models::LoadCheckpoint(two + "/last.pt").model;
+  const auto a = models::LoadCheckpoint(one + "/last.pt").model,
+             b = models::LoadCheckpoint(two + "/last.pt").model;
   REQUIRE(a.size() == b.size());
   double worst = 0;
   for (const auto& [k, t] : a) {
@@ -199,7 +224,8 @@ TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c1
   std::string x, y;
   int epochs = 0;
   while (std::getline(la, x) && std::getline(lb, y)) {
-    CHECK(nlohmann::json::parse(x)["train_loss"].get<double>() == Approx(nlohmann::json::parse(y)["train_loss"].get<double>()).epsilon(1e-5));
+    CHECK(nlohmann::json::parse(x)["train_loss"].get<double>() ==
+          Approx(nlohmann::json::parse(y)["train_loss"].get<double>()).epsilon(1e-5));
     ++epochs;
   }
   CHECK(epochs == 2);

@@ -40,7 +40,8 @@ void RestoreOptimizer(torch::optim::Optimizer& opt, const std::string& bytes) {
 
 double LearningRate(const TrainOptions& o, int epoch) {
   if (o.lr_schedule == "step") return o.lr * std::pow(o.lr_gamma, epoch / o.lr_step_epochs);
-  if (o.lr_schedule == "cosine") return o.lr * 0.5 * (1 + std::cos(M_PI * epoch / std::max(1, o.epochs)));
+  if (o.lr_schedule == "cosine")
+    return o.lr * 0.5 * (1 + std::cos(M_PI * epoch / std::max(1, o.epochs)));
   return o.lr;
 }
 
@@ -51,7 +52,8 @@ void AppendLine(const std::string& path, const std::string& line) {
 
 std::string TorchRngState() {
   const torch::Tensor s = at::detail::getDefaultCPUGenerator().get_state();
-  return std::string(reinterpret_cast<const char*>(s.data_ptr<uint8_t>()), static_cast<size_t>(s.numel()));
+  return std::string(reinterpret_cast<const char*>(s.data_ptr<uint8_t>()),
+                     static_cast<size_t>(s.numel()));
 }
 
 void SetTorchRngState(const std::string& bytes) {
@@ -117,9 +119,12 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   return o;
 }
 
-TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume, const std::string& resolved,
-                   const DistOptions& dist) {
-  if (o.model.type == "hard") throw Error("train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then evaluate it");
+TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
+                   const std::string& resolved, const DistOptions& dist) {
+  if (o.model.type == "hard")
+    throw Error(
+        "train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then "
+        "evaluate it");
   const auto t_start = Clock::now();
   MakeDirs(run_dir);
   Distributed dd(dist);
@@ -129,31 +134,39 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
   models::ObservationModel model(o.model);
   const int columns = model->OutputColumns(o.images.width);
-  const data::ChunkDataset train_ds(set, o.train_split, o.images, columns, o.resolution_m_per_px, o.max_train_samples);
+  const data::ChunkDataset train_ds(set, o.train_split, o.images, columns, o.resolution_m_per_px,
+                                    o.max_train_samples);
   data::ImageOptions val_images = o.images;
   val_images.max_roll_deg = val_images.max_pitch_deg = 0;
-  const data::ChunkDataset val_ds(set, o.val_split, val_images, columns, o.resolution_m_per_px, o.max_val_samples);
+  const data::ChunkDataset val_ds(set, o.val_split, val_images, columns, o.resolution_m_per_px,
+                                  o.max_val_samples);
   if (!o.model.trunk_init.empty()) {
-    const auto reps = model->InitTrunks(models::ReadTensorDict(o.model.trunk_init), o.model.trunk_init_prefix);
-    for (const auto& r : reps) spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
+    const auto reps =
+        model->InitTrunks(models::ReadTensorDict(o.model.trunk_init), o.model.trunk_init_prefix);
+    for (const auto& r : reps)
+      spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
   }
-  if (o.model.type == "comp") models::LoadBranchCheckpoints(*model);  // the selector trains on top of them
+  if (o.model.type == "comp")
+    models::LoadBranchCheckpoints(*model);  // the selector trains on top of them
   if (dd.active()) {
     std::vector<torch::Tensor> state = model->parameters();
     for (const auto& b : model->buffers()) state.push_back(b);
     dd.Broadcast(state);  // every rank starts from rank 0's weights
   }
   const std::vector<torch::Tensor> trainable = model->TrainableParameters();
-  torch::optim::Adam optimizer(trainable, torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
+  torch::optim::Adam optimizer(trainable,
+                               torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   int first_epoch = 0;
   double best = -1;
   int best_epoch = -1;
   const std::string last_path = run_dir + "/last.pt", best_path = run_dir + "/best.pt";
   if (resume) {
-    if (!FileExists(last_path)) throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
+    if (!FileExists(last_path))
+      throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
     const models::Checkpoint c = models::LoadCheckpoint(last_path);
     if (c.architecture != model->Architecture()) {
-      throw Error(fmt::format("{}: checkpoint of another architecture ({}); the config builds {}", last_path, c.architecture, model->Architecture()));
+      throw Error(fmt::format("{}: checkpoint of another architecture ({}); the config builds {}",
+                              last_path, c.architecture, model->Architecture()));
     }
     models::LoadStateDict(*model, c.model, "", true, {}, last_path);
     RestoreOptimizer(optimizer, c.optimizer);
@@ -162,19 +175,25 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     best = c.best_metric;
     spdlog::info("train: resuming {} after epoch {}", run_dir, c.epoch);
   } else {
-    if (FileExists(last_path)) throw Error(fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", run_dir));
+    if (FileExists(last_path))
+      throw Error(fmt::format("{}: holds a run already (last.pt); pass --resume or another --out",
+                              run_dir));
   }
   if (!resume && main_rank) {
     WriteFileAtomic(run_dir + "/config.yaml", resolved);
-    WriteFileAtomic(run_dir + "/metrics.csv", "epoch,lr,train_loss,val_loss,val_recall_0.1m,val_recall_0.5m,val_recall_1m,val_recall_1m_30deg,seconds\n");
+    WriteFileAtomic(run_dir + "/metrics.csv",
+                    "epoch,lr,train_loss,val_loss,val_recall_0.1m,val_recall_0.5m,val_recall_1m,"
+                    "val_recall_1m_30deg,seconds\n");
   }
-  spdlog::info("train: {} ({} train / {} val samples, {} columns, {} threads)", model->Architecture(), train_ds.size(), val_ds.size(),
-               columns, torch::get_num_threads());
+  spdlog::info("train: {} ({} train / {} val samples, {} columns, {} threads)",
+               model->Architecture(), train_ds.size(), val_ds.size(), columns,
+               torch::get_num_threads());
   TrainSummary sum;
   double images = 0, train_seconds = 0;
   for (int epoch = first_epoch; epoch < o.epochs; ++epoch) {
     const double lr = LearningRate(o, epoch);
-    for (auto& g : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+    for (auto& g : optimizer.param_groups())
+      static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
     std::vector<int> order(static_cast<size_t>(train_ds.size()));
     std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 rng(o.seed * 7919ULL + static_cast<uint64_t>(epoch));
@@ -184,10 +203,14 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     if (o.max_steps_per_epoch > 0) steps = std::min(steps, o.max_steps_per_epoch);
     const int64_t aug_seed = static_cast<int64_t>(o.seed * 1000ULL + static_cast<uint64_t>(epoch));
     // Step s: the global batch order[s * G, (s + 1) * G), of which this rank takes its slice.
-    auto global_size = [&](int s) { return std::min(order.size(), (s + 1) * global_batch) - s * global_batch; };
+    auto global_size = [&](int s) {
+      return std::min(order.size(), (s + 1) * global_batch) - s * global_batch;
+    };
     auto batch_at = [&](int s) {
-      const size_t g0 = static_cast<size_t>(s) * global_batch, end = std::min(order.size(), g0 + global_batch);
-      const size_t a = std::min(end, g0 + static_cast<size_t>(dd.rank()) * o.batch_size), b = std::min(end, a + o.batch_size);
+      const size_t g0 = static_cast<size_t>(s) * global_batch,
+                   end = std::min(order.size(), g0 + global_batch);
+      const size_t a = std::min(end, g0 + static_cast<size_t>(dd.rank()) * o.batch_size),
+                   b = std::min(end, a + o.batch_size);
       std::vector<int> idx(order.begin() + a, order.begin() + b);
       return idx.empty() ? data::ChunkBatch{} : train_ds.Get(idx, o.data_threads, aug_seed);
     };
@@ -205,9 +228,11 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       optimizer.zero_grad();
       models::DepthLoss loss;
       if (local_n > 0) {
-        const auto out = model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask);
+        const auto out =
+            model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask);
         loss = models::ComputeDepthLoss(out.depth, b.ref_depth, o.model.loss_shape_weight);
-        if (!std::isfinite(loss.total.item<double>())) throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
+        if (!std::isfinite(loss.total.item<double>()))
+          throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
         loss.total.backward();
         loss_sum += loss.total.item<double>() * local_n;
         seen += local_n;
@@ -217,9 +242,13 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       if (main_rank && local_n > 0 && ((s + 1) % o.log_every == 0 || s + 1 == steps)) {
         const double sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
         const double ips = seen / std::max(sec, 1e-9);
-        const double eta = (steps - s - 1) * o.batch_size / std::max(ips, 1e-9) + (o.epochs - epoch - 1) * steps * o.batch_size / std::max(ips, 1e-9);
-        spdlog::info("epoch {}/{} step {}/{} loss {:.4f} (l1 {:.3f}, shape {:.3f}) {:.1f} img/s ETA {:.0f} s", epoch + 1, o.epochs, s + 1,
-                     steps, loss.total.item<double>(), loss.l1.item<double>(), loss.shape.item<double>(), ips, eta);
+        const double eta = (steps - s - 1) * o.batch_size / std::max(ips, 1e-9) +
+                           (o.epochs - epoch - 1) * steps * o.batch_size / std::max(ips, 1e-9);
+        spdlog::info(
+            "epoch {}/{} step {}/{} loss {:.4f} (l1 {:.3f}, shape {:.3f}) {:.1f} img/s ETA {:.0f} "
+            "s",
+            epoch + 1, o.epochs, s + 1, steps, loss.total.item<double>(), loss.l1.item<double>(),
+            loss.shape.item<double>(), ips, eta);
       }
     }
     const double epoch_sec = std::chrono::duration<double>(Clock::now() - t_epoch).count();
@@ -233,11 +262,13 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     eval::OracleOptions lo = o.localization;
     lo.threads = o.threads;
     const data::ChunkDataset val_shard = val_ds.Shard(dd.rank(), dd.world());
-    auto v = eval::EvaluateModel(*model, set, val_shard, lo, run_dir + "/cache/desdf", o.batch_size, o.data_threads);
+    auto v = eval::EvaluateModel(*model, set, val_shard, lo, run_dir + "/cache/desdf", o.batch_size,
+                                 o.data_threads);
     if (dd.active()) {
       auto& vm = v.observation.metrics;
       const double n = vm.n;
-      const auto r = dd.AllReduceSum({n, n * v.loss, n * vm.recall_0_1m, n * vm.recall_0_5m, n * vm.recall_1m, n * vm.recall_1m_30deg});
+      const auto r = dd.AllReduceSum({n, n * v.loss, n * vm.recall_0_1m, n * vm.recall_0_5m,
+                                      n * vm.recall_1m, n * vm.recall_1m_30deg});
       const double total = std::max(r[0], 1.0);
       vm.n = static_cast<int>(r[0]);
       v.loss = r[1] / total;
@@ -254,11 +285,16 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       best = metric;
       best_epoch = epoch;
     }
-    nlohmann::json j = {{"epoch", epoch},           {"lr", lr},
-                        {"train_loss", sum.last_train_loss}, {"val_loss", v.loss},
-                        {"val_recall_0.1m", m.recall_0_1m}, {"val_recall_0.5m", m.recall_0_5m},
-                        {"val_recall_1m", m.recall_1m},     {"val_recall_1m_30deg", m.recall_1m_30deg},
-                        {"train_seconds", epoch_sec},       {"train_images_per_second", seen / std::max(epoch_sec, 1e-9)}};
+    nlohmann::json j = {{"epoch", epoch},
+                        {"lr", lr},
+                        {"train_loss", sum.last_train_loss},
+                        {"val_loss", v.loss},
+                        {"val_recall_0.1m", m.recall_0_1m},
+                        {"val_recall_0.5m", m.recall_0_5m},
+                        {"val_recall_1m", m.recall_1m},
+                        {"val_recall_1m_30deg", m.recall_1m_30deg},
+                        {"train_seconds", epoch_sec},
+                        {"train_images_per_second", seen / std::max(epoch_sec, 1e-9)}};
     models::Checkpoint c;
     c.model = models::StateDict(*model);
     c.optimizer = SerializeOptimizer(optimizer);
@@ -270,12 +306,18 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       if (improved) models::SaveCheckpoint(best_path, c);
       models::SaveCheckpoint(last_path, c);
       AppendLine(run_dir + "/metrics.jsonl", j.dump());
-      AppendLine(run_dir + "/metrics.csv", fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch, lr, sum.last_train_loss, v.loss,
-                                                     m.recall_0_1m, m.recall_0_5m, m.recall_1m, m.recall_1m_30deg, epoch_sec));
+      AppendLine(run_dir + "/metrics.csv",
+                 fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch, lr,
+                             sum.last_train_loss, v.loss, m.recall_0_1m, m.recall_0_5m, m.recall_1m,
+                             m.recall_1m_30deg, epoch_sec));
     }
     dd.Barrier();  // checkpoints are on disk before any rank moves on
-    if (main_rank) spdlog::info("epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: {:.1f}/{:.1f}/{:.1f} %{}", epoch + 1, o.epochs,
-                 sum.last_train_loss, v.loss, 100 * m.recall_0_1m, 100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
+    if (main_rank)
+      spdlog::info(
+          "epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: "
+          "{:.1f}/{:.1f}/{:.1f} %{}",
+          epoch + 1, o.epochs, sum.last_train_loss, v.loss, 100 * m.recall_0_1m,
+          100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
     ++sum.epochs_run;
   }
   sum.best_epoch = best_epoch;

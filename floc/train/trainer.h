@@ -17,8 +17,8 @@ class ConfigNode;
 namespace floc::train {
 
 struct TrainOptions {
-  std::string method;                   // the name in result tables (default from the model type: F3Loc_s, ...)
-  std::string dataset;                  // set folder in the chunks layout
+  std::string method;   // the name in result tables (default from the model type: F3Loc_s, ...)
+  std::string dataset;  // set folder in the chunks layout
   std::string train_split = "train", val_split = "val";
   double resolution_m_per_px = 0.01;
   data::ImageOptions images;
@@ -29,15 +29,16 @@ struct TrainOptions {
   std::string lr_schedule = "constant";  // constant | step | cosine
   double lr_gamma = 0.5;                 // step: factor every lr_step_epochs
   int lr_step_epochs = 5;
-  int threads = 0;                       // intra-op threads (0: all cores)
-  int data_threads = 2;                  // image decoding threads
+  int threads = 0;       // intra-op threads (0: all cores)
+  int data_threads = 2;  // image decoding threads
   uint64_t seed = 0;
-  int log_every = 20;                    // steps between log lines
+  int log_every = 20;                              // steps between log lines
   int max_train_samples = 0, max_val_samples = 0;  // 0: all
-  bool val_recall = true;                // localization recall on val each epoch
-  int max_steps_per_epoch = 0;           // 0: the whole epoch (tests cut epochs short)
-  bool freeze_batchnorm = false;         // BatchNorm layers keep their statistics (eval mode) while training
-  eval::OracleOptions localization;      // DESDF, rays, likelihood for the recall
+  bool val_recall = true;                          // localization recall on val each epoch
+  int max_steps_per_epoch = 0;                     // 0: the whole epoch (tests cut epochs short)
+  bool freeze_batchnorm =
+      false;  // BatchNorm layers keep their statistics (eval mode) while training
+  eval::OracleOptions localization;  // DESDF, rays, likelihood for the recall
 };
 // Reads `dataset`, `images`, `model`, `optim`, `train` sections (see experiments/models/).
 TrainOptions LoadTrainOptions(const ConfigNode& node);
