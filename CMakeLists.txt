@@ -10,7 +10,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FLOC_NATIVE "Compile for the host CPU (-march=native): AVX2/FMA for the CPU core" ON)
 option(FLOC_BUILD_TESTS "Build the Catch2 test binaries" ON)
-set(FLOC_GOLDEN_DIR "${CMAKE_SOURCE_DIR}/../shared/golden" CACHE PATH
+# The seeded parity fixtures live in the repository (tests/golden/f3loc, about 9 MB). A folder
+# with the full fixtures (parameters stored instead of their recipe) works the same.
+set(FLOC_GOLDEN_DIR "${CMAKE_SOURCE_DIR}/tests/golden" CACHE PATH
     "Folder holding the reference parity fixtures (f3loc/*.pt)")
 
 find_program(CCACHE_PROGRAM ccache)
@@ -45,22 +47,48 @@ endif()
 
 # One library per module; includes are from the repository root ("floc/core/error.h").
 function(floc_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPS;TESTS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(M "SLOW_TESTS" "" "SOURCES;DEPS;TESTS;TEST_DEPS" ${ARGN})
   add_library(${name} STATIC ${M_SOURCES})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${M_DEPS})
   if(FLOC_BUILD_TESTS AND M_TESTS)
-    add_executable(${name}_test ${M_TESTS} ${CMAKE_SOURCE_DIR}/tests/catch_main.cpp)
-    target_link_libraries(${name}_test PRIVATE ${name} ${M_TEST_DEPS} floc_testing Catch2::Catch2)
-    catch_discover_tests(${name}_test TEST_PREFIX "${name}:"
-      PROPERTIES ENVIRONMENT "FLOC_GOLDEN_DIR=${FLOC_GOLDEN_DIR}")
+    add_executable(${name}_test ${M_TESTS})
+    target_link_libraries(${name}_test PRIVATE ${name} ${M_TEST_DEPS} floc_testing floc_catch_main)
+    if(M_SLOW_TESTS)
+      floc_discover_tests(${name}_test "${name}:" SLOW)
+    else()
+      floc_discover_tests(${name}_test "${name}:")
+    endif()
+  endif()
+endfunction()
+
+# Registers every TEST_CASE of a test binary with CTest. `-w NoTests` makes an entry whose
+# name matches no test case fail (Catch2 exits 2) instead of passing with nothing run. Test
+# names must not contain ';' (CMake's list separator splits them): .ci/run checks the count.
+# With SLOW, the binary's test cases tagged [slow] get the CTest label `slow`, which
+# scripts/test.sh leaves out unless asked (--slow); CI runs them.
+function(floc_discover_tests target prefix)
+  cmake_parse_arguments(D "SLOW" "" "" ${ARGN})
+  set(env "FLOC_GOLDEN_DIR=${FLOC_GOLDEN_DIR}")
+  if(D_SLOW)
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}" TEST_SPEC "~[slow]"
+      EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "${env}")
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}" TEST_SPEC "[slow]"
+      EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "${env}" LABELS slow)
+  else()
+    catch_discover_tests(${target} TEST_PREFIX "${prefix}" EXTRA_ARGS -w NoTests
+      PROPERTIES ENVIRONMENT "${env}")
   endif()
 endfunction()
 
 if(FLOC_BUILD_TESTS)
+  # One Catch2 main for every test binary (compiling it is ~1 min of a clean build each time).
+  add_library(floc_catch_main OBJECT tests/catch_main.cpp)
+  target_link_libraries(floc_catch_main PUBLIC Catch2::Catch2)
   add_library(floc_testing STATIC tests/testing.cpp)
   target_include_directories(floc_testing PUBLIC ${CMAKE_SOURCE_DIR})
-  target_link_libraries(floc_testing PUBLIC floc_core)
+  target_link_libraries(floc_testing PUBLIC floc_core Catch2::Catch2)
+  target_compile_definitions(floc_testing PRIVATE FLOC_DEFAULT_GOLDEN_DIR="${FLOC_GOLDEN_DIR}")
 endif()
 
 add_subdirectory(floc/core)
@@ -70,8 +98,8 @@ add_subdirectory(floc/data)
 add_subdirectory(floc/synth)
 add_subdirectory(floc/models)
 add_subdirectory(floc/eval)
-add_subdirectory(pretrain)
 add_subdirectory(floc/train)
+add_subdirectory(pretrain)
 add_subdirectory(floc/cli)
 if(FLOC_BUILD_TESTS)
   add_subdirectory(tests)

@@ -105,7 +105,9 @@ TEST_CASE("motion update: mass moves along the motion rotated into the map frame
   CHECK(p.yaw_rad == Approx(M_PI / 2));
 }
 
-TEST_CASE("histogram filter: 2,000 steps stay normalized, finite and on track", "[histogram]") {
+// A soak test (11 s here): [slow], run by CI and scripts/test.sh --slow.
+TEST_CASE("histogram filter: 2,000 steps stay normalized, finite and on track",
+          "[histogram][slow]") {
   const int rows = 30, cols = 30, O = 36;
   HistogramFilter f(rows, cols, O, TrackingMotionOptions());
   std::mt19937_64 rng(3);
@@ -156,7 +158,7 @@ TEST_CASE("motion update: bad kernel sizes and non-finite motion are errors", "[
   REQUIRE_THROWS_AS(MotionUpdate(v.data(), 4, 4, 36, {NAN, 0, 0}, {}, out.data()), floc::Error);
 }
 
-TEST_CASE("mcl: same seed same particles; converges on a unique peak", "[mcl]") {
+TEST_CASE("mcl: same seed gives the same particles, and it converges on a unique peak", "[mcl]") {
   const int rows = 20, cols = 25, O = 36;
   LikelihoodVolume like;
   like.rows = rows;

@@ -124,8 +124,8 @@ MotionModelOptions LoadMotionModelOptions(const ConfigNode& node, MotionModelOpt
   o.sigma_y_m = node.GetDouble("sigma_y_m", o.sigma_y_m, 1e-6, 100.0);
   o.trans_kernel_size = node.GetInt("trans_kernel_size", o.trans_kernel_size, 1, 101);
   o.rot_kernel_size = node.GetInt("rot_kernel_size", o.rot_kernel_size, 1, 101);
-  o.cell_size_m = node.GetDouble("cell_size_m", o.cell_size_m, 1e-4, 100.0);
-  o.threads = node.GetInt("threads", o.threads, 0, 4096);
+  node.Refuse("cell_size_m", "the grid is the DESDF's (set desdf.cell_size_m)");
+  node.Refuse("threads", "threads are set by the top-level `threads` key");
   CheckOptions(o);
   node.Finish();
   return o;

@@ -20,11 +20,13 @@ struct MotionModelOptions {
   double sigma_y_m = 0.05;     // sig_y
   int trans_kernel_size = 5;   // tsize (odd), cells
   int rot_kernel_size = 5;     // rsize (odd), orientation bins
-  double cell_size_m = 0.1;    // resolution of the grid
-  int threads = 0;             // 0: all cores
+  double cell_size_m = 0.1;    // resolution of the grid: the DESDF's, set by the caller
+  int threads = 0;             // 0: all cores; set by the caller
 };
 // The values F3Loc's gibson_t evaluation uses: 0.1 / 0.1 / 0.1, 7 x 7, 7.
 MotionModelOptions TrackingMotionOptions();
+// The sigmas and kernel sizes; `cell_size_m` and `threads` keys are refused (the DESDF grid and
+// the caller decide them).
 MotionModelOptions LoadMotionModelOptions(const ConfigNode& node, MotionModelOptions defaults);
 
 // One motion update of `in` by the ego-motion (dx, dy in metres in the robot frame, dyaw).

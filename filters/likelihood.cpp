@@ -91,7 +91,7 @@ void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float*
 LikelihoodOptions LoadLikelihoodOptions(const ConfigNode& node) {
   LikelihoodOptions o;
   o.lambda = node.GetDouble("lambda", o.lambda, 1e-6, 1e9);
-  o.threads = node.GetInt("threads", o.threads, 0, 4096);
+  node.Refuse("threads", "threads are set by the top-level `threads` key");
   node.Finish();
   return o;
 }

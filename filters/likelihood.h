@@ -14,7 +14,7 @@ namespace floc::filters {
 
 struct LikelihoodOptions {
   double lambda = 40.0;  // temperature of exp(-L1 / lambda)
-  int threads = 0;       // 0: all cores
+  int threads = 0;       // 0: all cores; set by the caller (a `threads` key is refused)
 };
 LikelihoodOptions LoadLikelihoodOptions(const ConfigNode& node);
 

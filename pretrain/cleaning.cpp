@@ -12,6 +12,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/parallel.h"
 #include "floc/core/progress.h"
 
 namespace floc::pretrain {
@@ -56,22 +57,19 @@ CleaningResult CleanCollection(const Collection& c, const CleaningOptions& o) {
   r.segments.assign(n, -1);
   if (!o.enabled) return r;
   Progress progress("clean", n);
-  std::atomic<int> failed{-1};
-#pragma omp parallel for schedule(dynamic, 16) \
-    num_threads(o.threads > 0 ? o.threads : omp_get_max_threads())
-  for (int i = 0; i < n; ++i) {
-    const cv::Mat img = cv::imread(c.ImagePath(i), cv::IMREAD_COLOR);
-    if (img.empty()) {
-      failed = i;
-      continue;
-    }
-    r.segments[i] = CountSegments(img, o);
-    r.keep[i] = r.segments[i] >= o.min_segments;
+  // r.keep is a vector<bool>, whose elements share bytes: written after the loop.
+  ParallelFor(
+      n, o.threads,
+      [&](int64_t i) {
+        const cv::Mat img = cv::imread(c.ImagePath(i), cv::IMREAD_COLOR);
+        if (img.empty()) throw Error(fmt::format("{}: cannot read the image", c.ImagePath(i)));
+        r.segments[i] = CountSegments(img, o);
 #pragma omp critical
-    progress.Tick();
-  }
+        progress.Tick();
+      },
+      16);
   progress.Done();
-  if (failed >= 0) throw Error(fmt::format("{}: cannot read the image", c.ImagePath(failed)));
+  for (int i = 0; i < n; ++i) r.keep[i] = r.segments[i] >= o.min_segments;
   for (int i = 0; i < n; ++i) r.dropped += !r.keep[i];
   return r;
 }

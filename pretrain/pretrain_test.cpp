@@ -138,7 +138,7 @@ TEST_CASE("gradients of L_C + gamma L_pred reach the encoder") {
 }
 
 TEST_CASE(
-    "an encoder initializes the observation trunks by name; one that does not fit is refused") {
+    "an encoder initializes the observation trunks by name, and one that does not fit is refused") {
   const std::string dir = testing::TempDir("transfer");
   StyleEncoder enc(models::ResNetOptions{18, {false, false, false}, 4, false});
   models::WriteTensorDict(dir + "/encoder.pt", models::StateDict(*enc->trunk));

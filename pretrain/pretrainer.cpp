@@ -16,6 +16,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/parallel.h"
 #include "floc/core/progress.h"
 #include "floc/data/dataset.h"
 #include "floc/geometry/camera.h"
@@ -40,30 +41,26 @@ torch::Tensor LoadBank(const Collection& c, int w, int h, int threads) {
   torch::Tensor bank = torch::empty({n, 3, h, w}, torch::kUInt8);
   uint8_t* out = bank.data_ptr<uint8_t>();
   Progress progress("load images", n);
-  int64_t failed = -1;
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
-  for (int64_t i = 0; i < n; ++i) {
-    const cv::Mat img = cv::imread(c.ImagePath(i), cv::IMREAD_COLOR);
-    if (img.empty()) {
+  ParallelFor(
+      n, threads,
+      [&](int64_t i) {
+        const cv::Mat img = cv::imread(c.ImagePath(i), cv::IMREAD_COLOR);
+        if (img.empty()) throw Error(fmt::format("{}: cannot read the image", c.ImagePath(i)));
+        cv::Mat small;
+        cv::resize(img, small, {w, h}, 0, 0, cv::INTER_AREA);
+        uint8_t* dst = out + i * 3 * h * w;
+        for (int y = 0; y < h; ++y) {
+          const uint8_t* row = small.ptr<uint8_t>(y);
+          for (int x = 0; x < w; ++x) {
+            for (int ch = 0; ch < 3; ++ch)
+              dst[(2 - ch) * h * w + y * w + x] = row[3 * x + ch];  // BGR -> RGB
+          }
+        }
 #pragma omp critical
-      failed = i;
-      continue;
-    }
-    cv::Mat small;
-    cv::resize(img, small, {w, h}, 0, 0, cv::INTER_AREA);
-    uint8_t* dst = out + i * 3 * h * w;
-    for (int y = 0; y < h; ++y) {
-      const uint8_t* row = small.ptr<uint8_t>(y);
-      for (int x = 0; x < w; ++x) {
-        for (int ch = 0; ch < 3; ++ch)
-          dst[(2 - ch) * h * w + y * w + x] = row[3 * x + ch];  // BGR -> RGB
-      }
-    }
-#pragma omp critical
-    progress.Tick();
-  }
+        progress.Tick();
+      },
+      16);
   progress.Done();
-  if (failed >= 0) throw Error(fmt::format("{}: cannot read the image", c.ImagePath(failed)));
   return bank;
 }
 
@@ -133,21 +130,19 @@ torch::Tensor DepthTargets(const Collection& c, const DepthAlignOptions& d, doub
           fmt::format("depth.maps: {} does not exist (scene {})", path, c.scene_names[m.scene]));
     maps.emplace(m.scene, geometry::Floorplan::LoadPng(path, d.resolution_m_per_px));
   }
-  std::string
-      failure;  // an exception must not leave the parallel region: the first one is rethrown
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int64_t i = 0; i < n; ++i) {
-    try {
-      const std::vector<float> v = geometry::ColumnDepths(maps.at(c.meta[i].scene), c.poses[i],
-                                                          d.columns, f_w, d.max_range_m);
-      std::copy(v.begin(), v.end(), dst + i * d.columns);
-    } catch (const std::exception& e) {
-#pragma omp critical
-      if (failure.empty())
-        failure = fmt::format("{}: depth targets of image {}: {}", c.dir, c.images[i], e.what());
-    }
-  }
-  if (!failure.empty()) throw Error(failure);
+  ParallelFor(
+      n, threads,
+      [&](int64_t i) {
+        try {
+          const std::vector<float> v = geometry::ColumnDepths(maps.at(c.meta[i].scene), c.poses[i],
+                                                              d.columns, f_w, d.max_range_m);
+          std::copy(v.begin(), v.end(), dst + i * d.columns);
+        } catch (const Error& e) {
+          throw Error(
+              fmt::format("{}: depth targets of image {}: {}", c.dir, c.images[i], e.what()));
+        }
+      },
+      64);
   for (int64_t i = 0; i < n * d.columns; ++i) {
     if (!(dst[i] > 0.0f) || !std::isfinite(dst[i])) {
       const int64_t k = i / d.columns;

@@ -9,7 +9,7 @@ command -v clang-format >/dev/null || {
   echo "format.sh: clang-format is not installed (apt-get install clang-format)" >&2
   exit 2
 }
-mapfile -t files < <(git ls-files '*.cpp' '*.h' '*.hpp' '*.cc')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.h' '*.hpp' '*.cc')
 if [ "${1:-}" = "--check" ]; then
   clang-format --style=file --dry-run -Werror "${files[@]}"
   echo "format.sh: ${#files[@]} files formatted"

@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
 done
 
 packages=(
-  build-essential cmake pkg-config ccache git
+  build-essential cmake pkg-config ccache git clang-format
   libtorch-dev
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev

@@ -129,7 +129,60 @@ TEST_CASE("bad input: poses with a missing column or a non-number, NaN and short
   ExpectFailure(set, "", "depth40.txt:1: expected 40 depths, got 3");
 }
 
-TEST_CASE("bad input: split.yaml naming a missing scene; a missing dataset", "[cli]") {
+TEST_CASE("bad input: a pose outside its floorplan names poses.txt and its line, writes nothing",
+          "[cli]") {
+  const std::string set = MakeSet("cli_far");
+  const std::string poses = set + "/scene_000/poses.txt";
+  std::string text = ReadFile(poses);
+  const size_t second = text.find('\n') + 1;
+  text = text.substr(0, second) + "1e30 0 0" + text.substr(text.find('\n', second));
+  WriteFileAtomic(poses, text);
+  ExpectFailure(set, "", "scene_000/poses.txt:2: pose (1e+30, 0) m is outside the floorplan");
+}
+
+TEST_CASE("bad input: oracle keys that something else decides are refused, naming what does",
+          "[cli]") {
+  const std::string set = MakeSet("cli_decided");
+  const std::string cfg = set + "/../oracle.yaml";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"threads: 1\nlikelihood:\n  threads: 3\n",
+       "oracle.yaml:3: key 'likelihood.threads' is not a setting here: threads are set by the "
+       "top-level `threads` key"},
+      {"motion: {threads: 7}\n", "key 'motion.threads' is not a setting here"},
+      {"desdf: {threads: 2}\n", "key 'desdf.threads' is not a setting here"},
+      {"motion:\n  cell_size_m: 0.5\n",
+       "oracle.yaml:2: key 'motion.cell_size_m' is not a setting here: the grid is the DESDF's "
+       "(set desdf.cell_size_m)"},
+      {"rays: {f_w: 0.9}\n",
+       "key 'rays.f_w' is not a setting here: the focal length is set by "
+       "the dataset's camera.yaml (F_W)"},
+  };
+  for (const auto& [yaml, message] : cases) {
+    WriteFileAtomic(cfg, yaml);
+    ExpectFailure(set, "--config " + cfg, message);
+  }
+}
+
+TEST_CASE("oracle flags go through the config: checked as keys, the message names the flag",
+          "[cli]") {
+  const std::string set = MakeSet("cli_flags");
+  const std::string t = set + "/../builtin_t";
+  Result r = Run("track-oracle --dataset " + t + " --traj-len 5 --cache " + t + "/../cache");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("--traj-len 5") && Contains("key 'traj_len' must exceed"));
+  ExpectFailure(set, "--method particles", "--method particles");
+  ExpectFailure(set, "--threads -1", "--threads -1");
+  ExpectFailure(set, "--set likelihood.lambda=-2", "--set likelihood.lambda=-2");
+  // MCL is a different localizer: its results are its own, and named.
+  r = Run("eval-oracle --dataset " + set + " --json --method mcl --cache " + set + "/../cache",
+          false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.output);
+  CHECK(j["method"] == "oracle-mcl");
+  CHECK(j.contains("mcl_reinitializations"));
+}
+
+TEST_CASE("bad input: split.yaml naming a missing scene, and a missing dataset", "[cli]") {
   const std::string set = MakeSet("cli_split");
   WriteFileAtomic(set + "/split.yaml", "train: []\nval: []\ntest: [scene_000, scene_404]\n");
   ExpectFailure(set, "", "scene 'scene_404' is listed");
@@ -208,7 +261,7 @@ TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle
   CHECK_THAT(r.output, Contains("already holds a dataset"));
 }
 
-TEST_CASE("synth render-layout: a bad layout fails naming the problem; a good one renders",
+TEST_CASE("synth render-layout: a bad layout fails naming the problem, and a good one renders",
           "[cli]") {
   const std::string dir = floc::testing::TempDir("cli_layout");
   WriteFileAtomic(

@@ -1,5 +1,5 @@
-// Parity of the LibTorch observation networks with the F3Loc reference (../shared/golden/f3loc),
-// parameters loaded by name from the fixtures.
+// Parity of the LibTorch observation networks with the F3Loc reference (tests/golden/f3loc),
+// parameters loaded by name from the fixtures (stored, or regenerated from their seeded recipe).
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <fstream>
 #include <sstream>
@@ -7,6 +7,7 @@
 #include "floc/models/depth_nets.h"
 #include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
+#include "tests/golden_params.h"
 #include "tests/testing.h"
 #undef CHECK
 #include <catch2/catch.hpp>
@@ -17,7 +18,7 @@ namespace {
 
 struct Fixture {
   TensorDict all;
-  TensorDict params;  // "param." stripped
+  TensorDict params;  // by the reference's names (stored or regenerated)
   torch::Tensor operator[](const std::string& k) const {
     auto it = all.find(k);
     REQUIRE(it != all.end());
@@ -28,9 +29,7 @@ struct Fixture {
 Fixture Load(const std::string& name) {
   Fixture f;
   f.all = ReadTensorDict(floc::testing::GoldenDir() + "/f3loc/" + name);
-  for (const auto& [k, v] : f.all) {
-    if (k.rfind("param.", 0) == 0) f.params[k.substr(6)] = v;
-  }
+  f.params = floc::testing::FixtureParameters(f.all, name);
   return f;
 }
 
@@ -43,6 +42,25 @@ double RelErr(const torch::Tensor& a, const torch::Tensor& b) {
 }
 
 }  // namespace
+
+TEST_CASE("seeded fixtures: the parameter recipe regenerates the reference's draws exactly",
+          "[parity][models]") {
+  const Fixture f = Load("resnet18.pt");
+  if (!f.all.count("param_seed")) {
+    SUCCEED("a full fixture set (FLOC_GOLDEN_DIR): its parameters are stored, not regenerated");
+    return;
+  }
+  // Sum of |p| over every float entry as computed by PyTorch from the same recipe (README).
+  double sum_abs = 0;
+  for (const auto& [k, v] : f.params) {
+    if (v.is_floating_point()) sum_abs += v.to(torch::kFloat64).abs().sum().item<double>();
+  }
+  CHECK(sum_abs == Approx(197000.5130768501).epsilon(1e-9));
+  CHECK(f.params.count("conv1.weight") == 1);
+  CHECK(f.params.at("bn1.num_batches_tracked").item<int64_t>() == 0);
+  CHECK_THROWS_WITH(floc::testing::RegenerateParameters(0, "conv1.weight 64 x\n", "toy.pt"),
+                    Catch::Contains("toy.pt: param_names line 1"));
+}
 
 TEST_CASE("resnet18.pt: torchvision ResNet-18 trunk, every layer", "[parity][models]") {
   torch::NoGradGuard ng;

@@ -1,4 +1,4 @@
-// Parity with the F3Loc reference (../shared/golden/f3loc): raycast DESDF, rays from depths,
+// Parity with the F3Loc reference (tests/golden/f3loc): raycast DESDF, rays from depths,
 // localize, transit and relative poses.
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -23,7 +23,11 @@ std::string TempDir(const std::string& tag) {
 
 std::string GoldenDir() {
   const char* env = std::getenv("FLOC_GOLDEN_DIR");
-  const std::string dir = env ? env : "../shared/golden";
+#ifndef FLOC_DEFAULT_GOLDEN_DIR
+#define FLOC_DEFAULT_GOLDEN_DIR "tests/golden"
+#endif
+  // The repository's own fixtures unless FLOC_GOLDEN_DIR points elsewhere (e.g. a full set).
+  const std::string dir = env && *env ? env : FLOC_DEFAULT_GOLDEN_DIR;
   if (!fs::is_directory(dir + "/f3loc")) {
     throw Error("parity fixtures not found: '" + dir + "/f3loc' (set FLOC_GOLDEN_DIR)");
   }

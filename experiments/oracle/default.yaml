@@ -10,24 +10,22 @@ method: histogram           # histogram (F3Loc) | mcl (Monte Carlo localization)
 mcl_frames: 4               # single-frame MCL integrates this many views of each chunk
 traj_len: 100               # tracking: frames per trajectory piece (the last 10 are scored)
 max_scenes: 0               # 0: every scene of the split
-threads: 0                  # 0: all cores (DESDF, likelihood, motion update)
+threads: 0                  # 0: all cores (DESDF, likelihood, motion update: no nested key)
 desdf:
   orientations: 36
   cell_size_m: 0.1
   max_range_m: 10.0         # evaluation clips the DESDF at 10 m, as the reference
 rays:
   num_rays: 11              # V, 10 deg apart, centred on the optical axis
-  ray_step_deg: 10.0
-  f_w: 0.375                # replaced by the set's camera.yaml F_W (Gibson: 3/8)
+  ray_step_deg: 10.0        # (f_w is the set's camera.yaml F_W, Gibson 3/8: not a key)
 likelihood:
   lambda: 40.0              # exp(-L1 / lambda)
-motion:                     # the reference's gibson_t evaluation settings
+motion:                     # the reference's gibson_t settings; the grid is the DESDF's
   sigma_yaw_rad: 0.1
   sigma_x_m: 0.1
   sigma_y_m: 0.1
   trans_kernel_size: 7
   rot_kernel_size: 7
-  cell_size_m: 0.1          # replaced by the DESDF cell size
 mcl:
   num_particles: 10000
   motion_noise_xy_m: 0.05

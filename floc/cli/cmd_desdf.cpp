@@ -13,7 +13,7 @@ Runner AddDesdfCommand(CLI::App& app) {
   struct Args {
     std::string map, out, config;
     double resolution = 0.01;
-    int threads = -1;
+    ConfigFlags flags;  // --threads
   };
   auto a = std::make_shared<Args>();
   app.add_option("--map", a->map, "map.png (255 free)")->required();
@@ -23,11 +23,12 @@ Runner AddDesdfCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   app.add_option("--config", a->config,
                  "YAML with desdf options (orientations, cell_size_m, max_range_m, threads)");
-  app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
+  a->flags.Add(app, "--threads", "threads", "Threads (0: all cores)");
   return [a]() {
-    const ConfigNode cfg = LoadConfigOrDefaults(a->config);
+    const ConfigNode cfg = LoadRunConfig(a->config, {}, a->flags).node;
+    const int threads = cfg.GetInt("threads", 0, 0, 4096);
     geometry::DesdfOptions opt = geometry::LoadDesdfOptions(cfg);
-    if (a->threads >= 0) opt.threads = a->threads;
+    opt.threads = threads;
     const auto fp = geometry::Floorplan::LoadPng(a->map, a->resolution);
     const auto t0 = std::chrono::steady_clock::now();
     bool recomputed = false;

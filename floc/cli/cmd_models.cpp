@@ -1,6 +1,5 @@
 // floc train / eval / track / bench-models: the learned observation models.
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <iostream>
@@ -19,23 +18,24 @@ namespace floc::cli {
 namespace {
 
 struct ModelArgs {
-  std::string config, checkpoint, dataset, split = "test", out, table, figure, cache;
+  std::string config, checkpoint, split = "test", out, table, figure, cache;
+  std::string trajectories;  // floc track: the trajectory set (the model's dataset stays)
   std::vector<std::string> set;
   bool json = false;
-  int threads = -1, traj_len = -1, max_scenes = -1;
+  // --threads, --dataset (train, eval), --traj-len, --max-scenes (track): config keys.
+  ConfigFlags flags;
 };
 
-train::TrainOptions Options(const ModelArgs& a) {
-  std::vector<std::string> overrides = a.set;
-  if (!a.dataset.empty()) overrides.push_back("dataset.path=" + a.dataset);
-  if (a.threads >= 0) overrides.push_back("train.threads=" + std::to_string(a.threads));
-  return train::LoadTrainOptions(ConfigNode::LoadFile(a.config, overrides));
-}
-
-std::string ResolvedYaml(const ModelArgs& a) {
-  std::vector<std::string> overrides = a.set;
-  if (!a.dataset.empty()) overrides.push_back("dataset.path=" + a.dataset);
-  return YAML::Dump(ConfigNode::LoadFile(a.config, overrides).node()) + "\n";
+// The config that runs: file, --set, then the config flags, loaded once and checked by the
+// loader; `resolved_yaml` is what a run writes as its config.yaml.
+struct ResolvedModelConfig {
+  RunConfig config;
+  train::TrainOptions options;
+};
+ResolvedModelConfig Options(const ModelArgs& a) {
+  RunConfig rc = LoadRunConfig(a.config, a.set, a.flags);
+  train::TrainOptions o = train::LoadTrainOptions(rc.node);
+  return {std::move(rc), std::move(o)};
 }
 
 std::string MethodName(const train::TrainOptions& o) {
@@ -62,7 +62,7 @@ void AddEvaluationFlags(CLI::App& app, ModelArgs* a) {
   app.add_flag("--json", a->json, "Print the JSON on stdout");
   app.add_option("--cache", a->cache, "DESDF cache folder");
   app.add_option("--set", a->set, "Override a config value (repeatable)");
-  app.add_option("--threads", a->threads, "Threads (0: all cores)");
+  a->flags.Add(app, "--threads", "train.threads", "Threads (0: all cores)");
 }
 
 // A model ready for evaluation: comp/hard get their branches from the checkpoints named in the
@@ -86,15 +86,16 @@ Runner AddTrain(CLI::App& app) {
   app.add_option("--out", a->out, "Run folder (checkpoints, metrics.jsonl/csv, config.yaml)")
       ->required();
   app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
-  app.add_option("--dataset", a->dataset, "Override dataset.path");
+  a->flags.Add(app, "--dataset", "dataset.path", "Training set folder");
   app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
-  app.add_option("--threads", a->threads, "Intra-op threads (0: all cores)");
+  a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
   auto dist = std::make_shared<DistFlags>();
   AddDistFlags(app, dist.get());
   return [a, resume, dist]() {
-    const train::TrainOptions o = Options(*a);
+    const ResolvedModelConfig rc = Options(*a);
+    const train::TrainOptions& o = rc.options;
     const train::DistOptions d = ResolveDist(*dist);
-    const auto s = train::Train(o, a->out, *resume, ResolvedYaml(*a), d);
+    const auto s = train::Train(o, a->out, *resume, rc.config.resolved_yaml, d);
     if (d.rank != 0) return 0;  // rank 0 reports and writes
     const std::string best =
         o.val_recall ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_val_recall_1m)
@@ -117,9 +118,17 @@ Runner AddTrain(CLI::App& app) {
 Runner AddEval(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   AddEvaluationFlags(app, a.get());
-  app.add_option("--dataset", a->dataset, "Evaluate on this set instead of the config's");
+  a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
   return [a]() {
-    const train::TrainOptions o = Options(*a);
+    const ResolvedModelConfig rc = Options(*a);
+    const train::TrainOptions& o = rc.options;
+    if (o.localization.method != "histogram") {
+      rc.config.node.Child("localization")
+          .Fail("method",
+                "mcl is not implemented for floc eval (single-frame evaluation of a model runs "
+                "the histogram filter); floc track runs MCL, floc eval-oracle runs it on "
+                "ground-truth depths");
+    }
     torch::set_num_threads(ResolveThreads(o.threads));
     models::ObservationModel model = BuildForEval(o, a->checkpoint);
     const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
@@ -127,8 +136,7 @@ Runner AddEval(CLI::App& app) {
     images.max_roll_deg = images.max_pitch_deg = 0;
     const data::ChunkDataset ds(set, a->split, images, model->OutputColumns(images.width),
                                 o.resolution_m_per_px, 0);
-    eval::OracleOptions lo = o.localization;
-    lo.threads = o.threads;
+    const eval::OracleOptions& lo = o.localization;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     const auto r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
     nlohmann::json j = eval::RecallJson(r.observation.metrics);
@@ -148,7 +156,8 @@ Runner AddEval(CLI::App& app) {
 Runner AddTrack(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   AddEvaluationFlags(app, a.get());
-  app.add_option("--dataset", a->dataset, "Trajectory set (gibson_t / synth_t layout)")->required();
+  app.add_option("--dataset", a->trajectories, "Trajectory set (gibson_t / synth_t layout)")
+      ->required();
   app.add_option(
       "--figure", a->figure,
       "PNG of likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
@@ -156,21 +165,16 @@ Runner AddTrack(CLI::App& app) {
   auto batch = std::make_shared<int>(16);
   app.add_option("--batch", *batch, "Single-frame models: frames per forward pass (default 16)")
       ->check(CLI::Range(1, 4096));
-  app.add_option("--traj-len", a->traj_len, "Frames per piece (default 100)");
-  app.add_option("--max-scenes", a->max_scenes, "At most this many scenes");
+  a->flags.Add(app, "--traj-len", "localization.traj_len", "Frames per piece (default 100)");
+  a->flags.Add(app, "--max-scenes", "localization.max_scenes", "At most this many scenes");
   return [a, steps, batch]() {
-    const std::string traj = a->dataset;
-    ModelArgs cfg_args = *a;
-    cfg_args.dataset
-        .clear();  // the config's dataset stays the model's; the trajectories come from --dataset
-    const train::TrainOptions o = Options(cfg_args);
+    const std::string& traj = a->trajectories;
+    // The config's dataset stays the model's; the trajectories come from --dataset.
+    const train::TrainOptions o = Options(*a).options;
     torch::set_num_threads(ResolveThreads(o.threads));
     models::ObservationModel model = BuildForEval(o, a->checkpoint);
     const data::GibsonSet set = data::GibsonSet::Open(traj, "trajectory", o.model.source_frames);
-    eval::OracleOptions lo = o.localization;
-    lo.threads = o.threads;
-    if (a->traj_len > 0) lo.traj_len = a->traj_len;
-    if (a->max_scenes >= 0) lo.max_scenes = a->max_scenes;
+    const eval::OracleOptions& lo = o.localization;
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(traj) : a->cache;
@@ -178,12 +182,17 @@ Runner AddTrack(CLI::App& app) {
     const auto r = eval::EvaluateTracking(set, a->split, lo, cache, {a->figure, *steps}, provider);
     nlohmann::json j = eval::TrackingJson(r.metrics);
     j.update(eval::HistoryJson(r.piece_errors_m));
-    j["method"] = MethodName(o);
+    // The filter is named where it is not the histogram filter of F3Loc.
+    const std::string label = MethodName(o) + (lo.method == "mcl" ? " + MCL" : "");
+    j["method"] = label;
+    j["localizer"] = lo.method;
     j["dataset"] = traj;
+    j["traj_len"] = lo.traj_len;
     j["network_ms_per_frame"] = r.provider_ms_per_frame;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
-    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(MethodName(o), r.metrics));
+    if (lo.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
+    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
     return 0;
   };
 }

@@ -15,9 +15,10 @@ namespace floc::cli {
 namespace {
 
 struct OracleArgs {
-  std::string dataset, split = "test", out, config, cache, table, method, depth_source, figure;
+  std::string dataset, split = "test", out, config, cache, table, figure;
+  std::vector<std::string> set;
   bool json = false;
-  int threads = -1, max_scenes = -1, traj_len = -1;
+  ConfigFlags flags;  // --method, --depth-source, --threads, --max-scenes, --traj-len
 };
 
 void AddCommon(CLI::App& app, OracleArgs* a) {
@@ -30,27 +31,16 @@ void AddCommon(CLI::App& app, OracleArgs* a) {
   app.add_option("--config", a->config, "Oracle YAML (see experiments/oracle/default.yaml)");
   app.add_option("--cache", a->cache, "DESDF cache folder (default runs/cache/desdf/<set>-<hash>)");
   app.add_option("--table", a->table, "Also write the Markdown table here");
-  app.add_option("--method", a->method, "histogram (F3Loc) or mcl; overrides the config")
-      ->check(CLI::IsMember({"histogram", "mcl"}));
-  app.add_option("--depth-source", a->depth_source, "file (depthN.txt) or map (cast on map.png)")
-      ->check(CLI::IsMember({"file", "map"}));
-  app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
-  app.add_option("--max-scenes", a->max_scenes, "Evaluate at most this many scenes (0: all)");
+  app.add_option("--set", a->set, "Override a config value: --set likelihood.lambda=20");
+  a->flags.Add(app, "--method", "method", "histogram (F3Loc) or mcl");
+  a->flags.Add(app, "--depth-source", "depth_source", "file (depthN.txt) or map (cast on map.png)");
+  a->flags.Add(app, "--threads", "threads", "Threads (0: all cores)");
+  a->flags.Add(app, "--max-scenes", "max_scenes", "Evaluate at most this many scenes (0: all)");
 }
 
+// Flags and --set go through the config, so the loader checks them (and names the flag).
 eval::OracleOptions ResolveOptions(const OracleArgs& a) {
-  const ConfigNode cfg = LoadConfigOrDefaults(a.config);
-  eval::OracleOptions o = eval::LoadOracleOptions(cfg);
-  if (!a.method.empty()) o.method = a.method;
-  if (!a.depth_source.empty()) o.depth_source = a.depth_source;
-  if (a.threads >= 0) o.threads = a.threads;
-  if (a.max_scenes >= 0) o.max_scenes = a.max_scenes;
-  if (a.traj_len >= 0) {
-    if (a.traj_len < o.source_frames + 10)
-      throw Error(fmt::format("--traj-len must be >= {}", o.source_frames + 10));
-    o.traj_len = a.traj_len;
-  }
-  return o;
+  return eval::LoadOracleOptions(LoadRunConfig(a.config, a.set, a.flags).node);
 }
 
 void Emit(const OracleArgs& a, const nlohmann::json& j, const std::string& table) {
@@ -89,7 +79,7 @@ Runner AddEvalOracleCommand(CLI::App& app) {
 Runner AddTrackOracleCommand(CLI::App& app) {
   auto a = std::make_shared<OracleArgs>();
   AddCommon(app, a.get());
-  app.add_option("--traj-len", a->traj_len, "Frames per trajectory piece (default 100)");
+  a->flags.Add(app, "--traj-len", "traj_len", "Frames per trajectory piece (default 100)");
   app.add_option(
       "--figure", a->figure,
       "PNG of the likelihood and posterior of the first piece (rows: --figure-steps, last frame)");

@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <torch/torch.h>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <iostream>
@@ -28,7 +27,7 @@ Runner AddPretrain(CLI::App& app) {
   struct Args {
     std::string config, out;
     std::vector<std::string> set;
-    int threads = -1;
+    ConfigFlags flags;  // --threads
   };
   auto a = std::make_shared<Args>();
   app.add_option("--config", a->config, "Pre-training config (experiments/pretrain/*.yaml)")
@@ -37,16 +36,14 @@ Runner AddPretrain(CLI::App& app) {
                  "Run folder (encoder.pt, metrics.jsonl/csv, cleaning.png, summary.json)")
       ->required();
   app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
-  app.add_option("--threads", a->threads, "Threads (0: all cores)");
+  a->flags.Add(app, "--threads", "train.threads", "Threads (0: all cores)");
   auto dist = std::make_shared<DistFlags>();
   AddDistFlags(app, dist.get());
   return [a, dist]() {
     const train::DistOptions d = ResolveDist(*dist);
-    std::vector<std::string> overrides = a->set;
-    if (a->threads >= 0) overrides.push_back("train.threads=" + std::to_string(a->threads));
-    const ConfigNode node = ConfigNode::LoadFile(a->config, overrides);
-    const pretrain::PretrainOptions o = pretrain::LoadPretrainOptions(node);
-    const auto s = pretrain::Pretrain(o, a->out, YAML::Dump(node.node()) + "\n", d);
+    const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
+    const pretrain::PretrainOptions o = pretrain::LoadPretrainOptions(rc.node);
+    const auto s = pretrain::Pretrain(o, a->out, rc.resolved_yaml, d);
     if (d.rank != 0) return 0;
     spdlog::info(
         "pretrain: {} epochs in {:.1f} s; final purity {:.3f}, NMI {:.3f}, {} clusters -> "

@@ -24,7 +24,7 @@ Runner AddDataset(CLI::App& app) {
   struct Args {
     std::string config, out;
     std::vector<std::string> set;
-    int threads = -1;
+    ConfigFlags flags;  // --threads
   };
   auto a = std::make_shared<Args>();
   app.add_option("--config", a->config,
@@ -35,11 +35,10 @@ Runner AddDataset(CLI::App& app) {
   app.add_option("--out", a->out,
                  "Output folder (synth_f, synth_g, synth_t, synth_s3d, desdf, episodes)")
       ->required();
-  app.add_option("--threads", a->threads, "Threads (0: all cores); overrides the config");
+  a->flags.Add(app, "--threads", "threads", "Threads (0: all cores)");
   return [a]() {
-    synth::SynthDatasetOptions o =
-        synth::LoadSynthDatasetOptions(ConfigNode::LoadFile(a->config, a->set));
-    if (a->threads >= 0) o.threads = a->threads;
+    const synth::SynthDatasetOptions o =
+        synth::LoadSynthDatasetOptions(LoadRunConfig(a->config, a->set, a->flags).node);
     const auto s = synth::WriteSynthDataset(o, a->out, synth::SynthOptionsYaml(o));
     spdlog::info("synth dataset: {} scenes, {} images, {} episodes, {} captures in {:.1f} s -> {}",
                  s.scenes.size(), s.images, s.episodes, s.captures, s.seconds, a->out);

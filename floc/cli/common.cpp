@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -50,6 +51,32 @@ namespace fs = std::filesystem;
 
 ConfigNode LoadConfigOrDefaults(const std::string& path) {
   return path.empty() ? ConfigNode() : ConfigNode::LoadFile(path);
+}
+
+CLI::Option* ConfigFlags::Add(CLI::App& app, const std::string& flag, const std::string& key,
+                              const std::string& help) {
+  flags_.push_back({flag, key, "", nullptr});
+  Flag& f = flags_.back();
+  f.option = app.add_option(flag, f.value, help + " (config key " + key + ")");
+  return f.option;
+}
+
+std::vector<ConfigNode::Override> ConfigFlags::Given() const {
+  std::vector<ConfigNode::Override> out;
+  for (const Flag& f : flags_) {
+    if (f.option->count() > 0) out.push_back({f.key + "=" + f.value, f.name});
+  }
+  return out;
+}
+
+RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
+                        const ConfigFlags& flags) {
+  std::vector<ConfigNode::Override> overrides;
+  for (const std::string& s : sets) overrides.push_back({s, "--set"});
+  for (auto& f : flags.Given()) overrides.push_back(std::move(f));
+  RunConfig rc{ConfigNode::Load(path, overrides), ""};
+  rc.resolved_yaml = YAML::Dump(rc.node.node()) + "\n";
+  return rc;
 }
 
 std::string DefaultDesdfCache(const std::string& set_dir) {

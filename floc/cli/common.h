@@ -2,6 +2,7 @@
 // Helpers shared by subcommands.
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,12 +13,41 @@
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace floc::cli {
 
 // The config file when given, else an empty map (all defaults).
 ConfigNode LoadConfigOrDefaults(const std::string& path);
+
+// Flags that stand for config keys (--threads -> train.threads). Each one given on the command
+// line becomes the override "key=value", so the loaders' type and range checks apply to flags
+// as to the file, and their messages name the flag.
+class ConfigFlags {
+ public:
+  // Adds `flag` to `app`; when given, its value (parsed as YAML) sets the dotted `key`.
+  CLI::Option* Add(CLI::App& app, const std::string& flag, const std::string& key,
+                   const std::string& help);
+  // The overrides of the flags that were given, in the order they were added.
+  std::vector<ConfigNode::Override> Given() const;
+
+ private:
+  struct Flag {
+    std::string name, key, value;
+    CLI::Option* option = nullptr;
+  };
+  std::deque<Flag> flags_;  // a deque: CLI11 binds to the addresses of the values
+};
+
+// A subcommand's configuration, by the one path from flags to config: the file (or the
+// defaults), then each --set, then each config flag that was given (flags win), loaded once.
+struct RunConfig {
+  ConfigNode node;
+  std::string resolved_yaml;  // exactly what runs: file, base, --set and flags merged
+};
+RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
+                        const ConfigFlags& flags);
 // Default DESDF cache for a dataset folder: runs/cache/desdf/<set name>-<hash of its path>.
 std::string DefaultDesdfCache(const std::string& set_dir);
 // Writes JSON atomically with a trailing newline.

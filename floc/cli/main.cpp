@@ -1,5 +1,7 @@
 // The floc executable: thin subcommands that parse flags, load configs and call libraries.
-// Errors are one clear line on stderr and a non-zero exit.
+// Errors are one clear line on stderr and a non-zero exit: 1 for bad input (floc::Error: the
+// line names the file, line or key), 2 for an internal error (a bug: a failed FLOC_CHECK, or an
+// exception that no floc code turned into a message).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -68,8 +70,11 @@ int main(int argc, char** argv) {
   } catch (const floc::Error& e) {
     spdlog::error("{}", e.what());
     return 1;
+  } catch (const floc::InternalError& e) {
+    spdlog::error("internal error (a bug in floc, please report it): {}", e.what());
+    return 2;
   } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
+    spdlog::error("internal error (a bug in floc, please report it): {}", e.what());
     return 2;
   }
   return 1;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <thread>
 
 namespace floc {
 namespace {
@@ -30,13 +29,15 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 ConfigNode::ConfigNode()
     : node_(YAML::NodeType::Map),
       file_("<defaults>"),
-      used_(std::make_shared<std::set<std::string>>()) {}
+      used_(std::make_shared<std::set<std::string>>()),
+      origins_(std::make_shared<std::map<std::string, std::string>>()) {}
 
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)),
       file_(std::move(file)),
       path_(std::move(path)),
-      used_(std::make_shared<std::set<std::string>>()) {
+      used_(std::make_shared<std::set<std::string>>()),
+      origins_(std::make_shared<std::map<std::string, std::string>>()) {
   if (node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Map);
   if (!node_.IsMap()) {
     throw Error(fmt::format("{}:{}: '{}' must be a map of keys", file_, node_.Mark().line + 1,
@@ -86,38 +87,49 @@ ConfigNode ConfigNode::LoadFile(const std::string& path) {
 
 ConfigNode ConfigNode::LoadFile(const std::string& path,
                                 const std::vector<std::string>& overrides) {
-  ConfigNode c = LoadFile(path);
-  for (const std::string& o : overrides) {
-    const size_t eq = o.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw Error(fmt::format("override '{}': expected key.path=value", o));
-    const std::string key = o.substr(0, eq);
-    YAML::Node value;
-    try {
-      value = YAML::Load(o.substr(eq + 1));
-    } catch (const YAML::Exception& e) {
-      throw Error(fmt::format("override '{}': bad YAML value: {}", o, e.msg));
-    }
-    // Walk (creating maps as needed) to the parent of the last key. yaml-cpp nodes are handles,
-    // so each step must rebind a fresh handle rather than assign through the old one.
-    std::vector<std::string> parts;
-    size_t start = 0;
-    for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1)
-      parts.push_back(key.substr(start, dot - start));
-    parts.push_back(key.substr(start));
-    std::vector<YAML::Node> chain{c.node_};
-    for (size_t i = 0; i + 1 < parts.size(); ++i) {
-      YAML::Node next = chain.back()[parts[i]];
-      if (!next.IsDefined() || next.IsNull()) {
-        chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-        next = chain.back()[parts[i]];
-      }
-      if (!next.IsMap()) throw Error(fmt::format("override '{}': '{}' is not a map", o, parts[i]));
-      chain.push_back(next);
-    }
-    chain.back()[parts.back()] = value;
-  }
+  std::vector<Override> with_origin;
+  for (const std::string& o : overrides) with_origin.push_back({o, "--set"});
+  return Load(path, with_origin);
+}
+
+ConfigNode ConfigNode::Load(const std::string& path, const std::vector<Override>& overrides) {
+  ConfigNode c = path.empty() ? ConfigNode() : LoadFile(path);
+  for (const Override& o : overrides) c.ApplyOverride(o);
   return c;
+}
+
+void ConfigNode::ApplyOverride(const Override& ov) {
+  const std::string& o = ov.assignment;
+  const size_t eq = o.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error(fmt::format("{} '{}': expected key.path=value", ov.origin, o));
+  const std::string key = o.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{} '{}': bad YAML value: {}", ov.origin, o, e.msg));
+  }
+  // Walk (creating maps as needed) to the parent of the last key. yaml-cpp nodes are handles,
+  // so each step must rebind a fresh handle rather than assign through the old one.
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1)
+    parts.push_back(key.substr(start, dot - start));
+  parts.push_back(key.substr(start));
+  std::vector<YAML::Node> chain{node_};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    if (!next.IsMap())
+      throw Error(fmt::format("{} '{}': '{}' is not a map", ov.origin, o, parts[i]));
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+  (*origins_)[key] = ov.origin == "--set" ? "--set " + o : ov.origin + " " + o.substr(eq + 1);
 }
 
 ConfigNode ConfigNode::FromString(const std::string& yaml_text, const std::string& name) {
@@ -132,9 +144,10 @@ bool ConfigNode::Has(const std::string& key) const { return static_cast<bool>(no
 
 ConfigNode ConfigNode::Child(const std::string& key) const {
   MarkUsed(key);
-  if (!Has(key)) return ConfigNode(YAML::Node(YAML::NodeType::Map), file_, FullKey(key));
-  if (!node_[key].IsMap() && !node_[key].IsNull()) Fail(key, "must be a map of keys");
-  return ConfigNode(node_[key], file_, FullKey(key));
+  if (Has(key) && !node_[key].IsMap() && !node_[key].IsNull()) Fail(key, "must be a map of keys");
+  ConfigNode child(Has(key) ? node_[key] : YAML::Node(YAML::NodeType::Map), file_, FullKey(key));
+  child.origins_ = origins_;
+  return child;
 }
 
 std::string ConfigNode::FullKey(const std::string& key) const {
@@ -142,6 +155,11 @@ std::string ConfigNode::FullKey(const std::string& key) const {
 }
 
 std::string ConfigNode::Where(const std::string& key) const {
+  const auto origin = origins_->find(FullKey(key));
+  if (origin != origins_->end()) {
+    if (file_ == "<defaults>") return fmt::format("{}: key '{}'", origin->second, FullKey(key));
+    return fmt::format("{} (over {}): key '{}'", origin->second, file_, FullKey(key));
+  }
   int line = node_.Mark().line + 1;
   if (Has(key)) line = node_[key].Mark().line + 1;
   if (line <= 0) return fmt::format("{}: key '{}'", file_, FullKey(key));
@@ -150,6 +168,10 @@ std::string ConfigNode::Where(const std::string& key) const {
 
 void ConfigNode::Fail(const std::string& key, const std::string& message) const {
   throw Error(Where(key) + " " + message);
+}
+
+void ConfigNode::Refuse(const std::string& key, const std::string& decided_by) const {
+  if (Has(key)) Fail(key, "is not a setting here: " + decided_by);
 }
 
 double ConfigNode::GetDouble(const std::string& key, double default_value, double min_value,
@@ -192,15 +214,13 @@ void ConfigNode::Finish() const {
         hint = fmt::format(" (did you mean '{}'?)", known);
       }
     }
+    const auto origin = origins_->find(FullKey(key));
+    if (origin != origins_->end()) {
+      throw Error(fmt::format("{}: unknown key '{}'{}", origin->second, FullKey(key), hint));
+    }
     throw Error(fmt::format("{}:{}: unknown key '{}'{}", file_, kv.first.Mark().line + 1,
                             FullKey(key), hint));
   }
-}
-
-int ResolveThreads(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
 }  // namespace floc

@@ -5,12 +5,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "floc/core/error.h"
+#include "floc/core/parallel.h"  // ResolveThreads, for the loaders' callers
 
 namespace floc {
 
@@ -25,6 +27,16 @@ class ConfigNode {
   // LoadFile, then each "dotted.key=value" override replaces (or adds) one scalar or list value,
   // parsed as YAML ("layout.repetition=0.9", "synth_t.splits=[val, test]").
   static ConfigNode LoadFile(const std::string& path, const std::vector<std::string>& overrides);
+
+  // One override and where it came from, e.g. {"traj_len=5", "--traj-len"}: messages about the
+  // key then name the flag instead of a line of the file.
+  struct Override {
+    std::string assignment;        // dotted.key=value
+    std::string origin = "--set";  // the flag that gave it
+  };
+  // The file (or, for an empty path, the defaults: an empty map named "<defaults>"), then the
+  // overrides in order (a later one wins).
+  static ConfigNode Load(const std::string& path, const std::vector<Override>& overrides);
   static ConfigNode FromString(const std::string& yaml_text, const std::string& name);
 
   bool Has(const std::string& key) const;
@@ -55,17 +67,23 @@ class ConfigNode {
   // "file:line: key 'a.b'" for messages about a key.
   std::string Where(const std::string& key) const;
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  // Refuses a key that is not a setting of this map because something else decides its value
+  // (`decided_by` says what): "f_w ... is set by the dataset's camera.yaml (F_W)".
+  void Refuse(const std::string& key, const std::string& decided_by) const;
   const std::string& file() const { return file_; }
   const YAML::Node& node() const { return node_; }
 
  private:
   void MarkUsed(const std::string& key) const { used_->insert(key); }
   std::string FullKey(const std::string& key) const;
+  void ApplyOverride(const Override& override_value);
 
   YAML::Node node_;
   std::string file_;
   std::string path_;  // dotted path of this map inside the file, "" at the root
   std::shared_ptr<std::set<std::string>> used_;
+  // Dotted keys set by an override -> "--flag value" (shared with every child of the root).
+  std::shared_ptr<std::map<std::string, std::string>> origins_;
 };
 
 template <typename T>
@@ -78,8 +96,5 @@ T ConfigNode::Require(const std::string& key) const {
     Fail(key, "has the wrong type (value '" + YAML::Dump(node_[key]) + "')");
   }
 }
-
-// Resolves the thread count: 0 means all hardware threads.
-int ResolveThreads(int requested);
 
 }  // namespace floc

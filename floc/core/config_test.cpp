@@ -64,6 +64,26 @@ TEST_CASE("config: command-line overrides replace nested values and are still ch
                       Contains("expected key.path=value"));
 }
 
+TEST_CASE("config: a flag given as an override is range-checked and named in the message",
+          "[config]") {
+  const std::string dir = floc::testing::TempDir("cfg");
+  floc::WriteFileAtomic(dir + "/o.yaml", "traj_len: 100\nsub: {b: 2}\n");
+  const auto c = ConfigNode::Load(dir + "/o.yaml", {{"traj_len=5", "--traj-len"}});
+  REQUIRE_THROWS_WITH(c.GetInt("traj_len", 100, 10, 1000),
+                      Contains("--traj-len 5") && Contains("o.yaml") &&
+                          Contains("key 'traj_len' must be in [10, 1000] (got 5)"));
+  // No file: the defaults, still strict.
+  const auto d = ConfigNode::Load("", {{"sub.c=1", "--set"}});
+  auto sub = d.Child("sub");
+  REQUIRE_THROWS_WITH(sub.Finish(), Contains("--set sub.c=1: unknown key 'sub.c'"));
+  // A key that something else decides is refused with the reason, naming file and line.
+  const auto r = ConfigNode::FromString("rays:\n  f_w: 0.5\n", "oracle.yaml");
+  REQUIRE_NOTHROW(r.Refuse("threads", "set by the top-level threads"));
+  REQUIRE_THROWS_WITH(r.Child("rays").Refuse("f_w", "set by the dataset's camera.yaml (F_W)"),
+                      Contains("oracle.yaml:2: key 'rays.f_w' is not a setting here: set by the "
+                               "dataset's camera.yaml (F_W)"));
+}
+
 TEST_CASE("config: 'base' files compose by override, maps merging key by key", "[config]") {
   const std::string dir = floc::testing::TempDir("cfg");
   floc::WriteFileAtomic(dir + "/base.yaml", "a: 1\nsub:\n  b: 2\n  c: 3\n");

@@ -10,6 +10,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/parallel.h"
 #include "floc/geometry/camera.h"
 
 namespace floc::data {
@@ -143,51 +144,43 @@ ChunkBatch ChunkDataset::Get(const std::vector<int>& idx, int threads, int64_t a
     b.src_mask = torch::empty({B, L, H, W}, torch::kUInt8);
   }
   const double f_px = set_->camera().f_w * W;
-  std::vector<std::string> errors(B);
-#pragma omp parallel for schedule(dynamic) num_threads(std::max(1, threads))
-  for (int64_t i = 0; i < B; ++i) {
-    try {
-      const Item& it = items_.at(idx[i]);
-      std::mt19937_64 rng(static_cast<uint64_t>(augment_seed) * 1000003ULL +
-                          static_cast<uint64_t>(idx[i]));
-      std::uniform_real_distribution<double> ur(-images_.max_roll_deg, images_.max_roll_deg),
-          up(-images_.max_pitch_deg, images_.max_pitch_deg);
-      for (int64_t v = 0; v <= L; ++v) {
-        const bool is_ref = v == L;
-        const cv::Mat bgr = ReadBgr(
-            set_->ChunkImagePath(scenes_[it.scene], it.chunk, static_cast<int>(v)), images_);
-        float* dst = is_ref ? b.ref_img[i].data_ptr<float>() : b.src_img[i][v].data_ptr<float>();
-        if (augment) {
-          std::vector<uint8_t> in(bgr.data, bgr.data + bgr.total() * 3), out, mask;
-          RollPitchWarp(in, static_cast<int>(W), static_cast<int>(H), f_px, ur(rng) * M_PI / 180,
-                        up(rng) * M_PI / 180, &out, &mask);
-          ToTensor(cv::Mat(static_cast<int>(H), static_cast<int>(W), CV_8UC3, out.data()),
-                   mask.data(), dst);
-          uint8_t* m =
-              is_ref ? b.ref_mask[i].data_ptr<uint8_t>() : b.src_mask[i][v].data_ptr<uint8_t>();
-          std::copy(mask.begin(), mask.end(), m);
-        } else {
-          ToTensor(bgr, nullptr, dst);
-        }
+  // Decoding errors (a missing or unreadable image) leave the loop as one floc::Error.
+  ParallelFor(B, std::max(1, threads), [&](int64_t i) {
+    const Item& it = items_.at(idx[i]);
+    std::mt19937_64 rng(static_cast<uint64_t>(augment_seed) * 1000003ULL +
+                        static_cast<uint64_t>(idx[i]));
+    std::uniform_real_distribution<double> ur(-images_.max_roll_deg, images_.max_roll_deg),
+        up(-images_.max_pitch_deg, images_.max_pitch_deg);
+    for (int64_t v = 0; v <= L; ++v) {
+      const bool is_ref = v == L;
+      const cv::Mat bgr =
+          ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, static_cast<int>(v)), images_);
+      float* dst = is_ref ? b.ref_img[i].data_ptr<float>() : b.src_img[i][v].data_ptr<float>();
+      if (augment) {
+        std::vector<uint8_t> in(bgr.data, bgr.data + bgr.total() * 3), out, mask;
+        RollPitchWarp(in, static_cast<int>(W), static_cast<int>(H), f_px, ur(rng) * M_PI / 180,
+                      up(rng) * M_PI / 180, &out, &mask);
+        ToTensor(cv::Mat(static_cast<int>(H), static_cast<int>(W), CV_8UC3, out.data()),
+                 mask.data(), dst);
+        uint8_t* m =
+            is_ref ? b.ref_mask[i].data_ptr<uint8_t>() : b.src_mask[i][v].data_ptr<uint8_t>();
+        std::copy(mask.begin(), mask.end(), m);
+      } else {
+        ToTensor(bgr, nullptr, dst);
       }
-      float* rp = b.ref_pose[i].data_ptr<float>();
-      rp[0] = static_cast<float>(it.ref.x_m);
-      rp[1] = static_cast<float>(it.ref.y_m);
-      rp[2] = static_cast<float>(it.ref.yaw_rad);
-      for (int64_t v = 0; v < L; ++v) {
-        float* sp = b.src_pose[i][v].data_ptr<float>();
-        sp[0] = static_cast<float>(it.src[v].x_m);
-        sp[1] = static_cast<float>(it.src[v].y_m);
-        sp[2] = static_cast<float>(it.src[v].yaw_rad);
-      }
-      std::copy(it.depth.begin(), it.depth.end(), b.ref_depth[i].data_ptr<float>());
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
     }
-  }
-  for (const auto& e : errors) {
-    if (!e.empty()) throw Error(e);
-  }
+    float* rp = b.ref_pose[i].data_ptr<float>();
+    rp[0] = static_cast<float>(it.ref.x_m);
+    rp[1] = static_cast<float>(it.ref.y_m);
+    rp[2] = static_cast<float>(it.ref.yaw_rad);
+    for (int64_t v = 0; v < L; ++v) {
+      float* sp = b.src_pose[i][v].data_ptr<float>();
+      sp[0] = static_cast<float>(it.src[v].x_m);
+      sp[1] = static_cast<float>(it.src[v].y_m);
+      sp[2] = static_cast<float>(it.src[v].yaw_rad);
+    }
+    std::copy(it.depth.begin(), it.depth.end(), b.ref_depth[i].data_ptr<float>());
+  });
   return b;
 }
 

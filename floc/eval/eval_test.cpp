@@ -51,7 +51,7 @@ TEST_CASE("oracle options: unknown nested keys are rejected with their path", "[
   REQUIRE_THROWS_WITH(LoadOracleOptions(d), Catch::Matchers::Contains("traj_len"));
 }
 
-TEST_CASE("oracle: map-cast and file depths agree; tracking localizes on the builtin floor",
+TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the builtin floor",
           "[eval]") {
   const std::string root = floc::testing::TempDir("oracle");
   floc::synth::BuiltinSetOptions bo;

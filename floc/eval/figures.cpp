@@ -54,7 +54,7 @@ cv::Mat Panel(const ProbabilityMapFigure& f, const std::vector<float>& p2d,
 }
 
 cv::Mat ProbabilityRow(const ProbabilityMapFigure& f) {
-  if (!f.desdf || !f.floorplan) throw Error("figure: desdf and floorplan are required");
+  FLOC_CHECK(f.desdf && f.floorplan, "figure: desdf and floorplan are required");
   std::vector<cv::Mat> panels;
   if (!f.likelihood_2d.empty())
     panels.push_back(Panel(f, MaxOverOrientation2d(f.likelihood_2d, f.desdf->rows, f.desdf->cols),
@@ -93,8 +93,8 @@ cv::Mat PadTo(const cv::Mat& m, int width, int height) {
 std::vector<float> MaxOverOrientation2d(const std::vector<float>& v, int rows, int cols) {
   const size_t cells = static_cast<size_t>(rows) * cols;
   if (v.size() == cells) return v;
-  if (v.empty() || v.size() % cells != 0)
-    throw Error("figure: probability map does not match the desdf grid");
+  FLOC_CHECK(!v.empty() && v.size() % cells == 0,
+             "figure: probability map does not match the desdf grid");
   const size_t O = v.size() / cells;
   std::vector<float> out(cells);
   for (size_t i = 0; i < cells; ++i)

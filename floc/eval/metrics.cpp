@@ -8,8 +8,7 @@
 namespace floc::eval {
 
 RecallMetrics ComputeRecall(const std::vector<double>& pos, const std::vector<double>& yaw) {
-  if (pos.size() != yaw.size())
-    throw Error("recall: position and orientation errors differ in count");
+  FLOC_CHECK(pos.size() == yaw.size(), "recall: position and orientation errors differ in count");
   RecallMetrics m;
   m.n = static_cast<int>(pos.size());
   if (m.n == 0) return m;
@@ -40,7 +39,7 @@ TrackingMetrics ComputeTrackingMetrics(const std::vector<PieceErrors>& pieces) {
   int s10 = 0, s5 = 0, s3 = 0, s2 = 0;
   double sum_all = 0, sum_ok = 0;
   for (const auto& p : pieces) {
-    if (p.last_errors_m.empty()) throw Error("tracking: a piece has no frames to score");
+    FLOC_CHECK(!p.last_errors_m.empty(), "tracking: a piece has no frames to score");
     const double worst = *std::max_element(p.last_errors_m.begin(), p.last_errors_m.end());
     double sq = 0;
     for (double e : p.last_errors_m) sq += e * e;

@@ -29,6 +29,11 @@ struct SceneMaps {
 ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,
                               const data::ChunkDataset& ds, const OracleOptions& o,
                               const std::string& cache_dir, int batch_size, int data_threads) {
+  if (o.method != "histogram") {
+    throw Error(fmt::format(
+        "localization.method '{}': model evaluation localizes with the histogram filter only",
+        o.method));
+  }
   torch::NoGradGuard no_grad;
   model.eval();
   geometry::RayOptions rays_opt = o.rays;
@@ -78,7 +83,11 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
                                             d.orientations);
       match_ms += Ms(t1, Clock::now());
       const float* rp = b.ref_pose[static_cast<int64_t>(k)].data_ptr<float>();
-      const auto truth = TruthCell(d, m->floorplan, {rp[0], rp[1], rp[2]});
+      const geometry::Pose2 ref_pose{rp[0], rp[1], rp[2]};
+      const size_t views = static_cast<size_t>(set.source_frames()) + 1;
+      CheckPoseInside(m->floorplan, ref_pose, set.SceneDir(scene) + "/poses.txt",
+                      static_cast<size_t>(ds.chunk_of(idx[k])) * views + views);
+      const auto truth = TruthCell(d, m->floorplan, ref_pose);
       FrameRecord rec{scene, ds.chunk_of(idx[k]), CellErrorM(d, pred, truth),
                       YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos.push_back(rec.error_m);

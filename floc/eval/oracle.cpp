@@ -32,10 +32,11 @@ SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene,
                          bool poses_only = false) {
   SceneContext ctx;
   ctx.floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
+  ctx.data = set.LoadScene(scene, o.depth_source == "file" && !poses_only ? o.depth_columns : 0);
+  CheckPosesInside(ctx.floorplan, ctx.data);
   geometry::DesdfOptions d = o.desdf;
   d.threads = o.threads;
   ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, d, cache_dir + "/" + scene);
-  ctx.data = set.LoadScene(scene, o.depth_source == "file" && !poses_only ? o.depth_columns : 0);
   return ctx;
 }
 
@@ -78,9 +79,65 @@ filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan&
   return c;
 }
 
+void CheckPoseInside(const geometry::Floorplan& fp, const geometry::Pose2& p,
+                     const std::string& file, size_t line) {
+  const double col = fp.WorldToCol(p.x_m), row = fp.WorldToRow(p.y_m);
+  // Compared as doubles: a pose at 1e30 m must not overflow an int conversion.
+  if (!(col >= 0 && row >= 0 && col < fp.cols() && row < fp.rows())) {
+    throw Error(fmt::format(
+        "{}:{}: pose ({:g}, {:g}) m is outside the floorplan ({:g} x {:g} m, centred on 0)", file,
+        line, p.x_m, p.y_m, fp.cols() * fp.resolution_m_per_px(),
+        fp.rows() * fp.resolution_m_per_px()));
+  }
+}
+
+void CheckPosesInside(const geometry::Floorplan& fp, const data::SceneData& scene) {
+  const std::string file = scene.dir + "/poses.txt";
+  for (size_t i = 0; i < scene.poses.size(); ++i) CheckPoseInside(fp, scene.poses[i], file, i + 1);
+}
+
 double CellErrorM(const geometry::Desdf& d, const filters::CellPose& a,
                   const filters::CellPose& b) {
   return std::hypot(a.x_cell - b.x_cell, a.y_cell - b.y_cell) * d.cell_size_m;
+}
+
+namespace {
+
+// The keys shared by the oracle and by learned models (`localization:` of a model config).
+void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
+  OracleOptions& o = *out;
+  o.method = n.GetChoice("method", o.method, {"histogram", "mcl"});
+  o.traj_len = n.GetInt("traj_len", o.traj_len, 2, 1000000);
+  o.max_scenes = n.GetInt("max_scenes", o.max_scenes, 0, 1000000);
+  const std::string threads_why = "threads are set by the top-level `threads` key";
+  n.Child("desdf").Refuse("threads", threads_why);
+  o.desdf = geometry::LoadDesdfOptions(n.Child("desdf"));
+  o.rays = geometry::LoadRayOptions(n.Child("rays"));
+  o.likelihood = filters::LoadLikelihoodOptions(n.Child("likelihood"));
+  o.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.motion);
+  o.mcl = filters::LoadMclOptions(n.Child("mcl"));
+}
+
+}  // namespace
+
+OracleOptions LoadModelLocalizationOptions(const ConfigNode& n) {
+  OracleOptions o;
+  n.Refuse("resolution_m_per_px", "set by dataset.resolution_m_per_px");
+  n.Refuse("threads", "set by train.threads");
+  n.Refuse("layout", "model evaluation reads chunks, tracking reads trajectories");
+  n.Refuse("source_frames", "set by model.source_frames");
+  n.Refuse("depth_columns", "the model's output columns feed the rays");
+  n.Refuse("depth_source", "the model predicts the depths");
+  n.Refuse("max_depth_m", "the model's depth range (model.d_max) caps its depths");
+  n.Refuse("mcl_frames", "model evaluation has no single-frame MCL (only floc track runs MCL)");
+  LoadLocalizationKeys(n, &o);
+  if (o.traj_len < o.source_frames + 10) {
+    n.Fail("traj_len", fmt::format("must be >= {} so that 10 frames are scored after the {} "
+                                   "source frames",
+                                   o.source_frames + 10, o.source_frames));
+  }
+  n.Finish();
+  return o;
 }
 
 OracleOptions LoadOracleOptions(const ConfigNode& n) {
@@ -91,16 +148,9 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   o.depth_columns = n.GetInt("depth_columns", o.depth_columns, 2, 100000);
   o.depth_source = n.GetChoice("depth_source", o.depth_source, {"file", "map"});
   o.max_depth_m = n.GetDouble("max_depth_m", o.max_depth_m, 0.01, 1000.0);
-  o.method = n.GetChoice("method", o.method, {"histogram", "mcl"});
   o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
-  o.traj_len = n.GetInt("traj_len", o.traj_len, 2, 1000000);
-  o.max_scenes = n.GetInt("max_scenes", o.max_scenes, 0, 1000000);
   o.threads = n.GetInt("threads", o.threads, 0, 4096);
-  o.desdf = geometry::LoadDesdfOptions(n.Child("desdf"));
-  o.rays = geometry::LoadRayOptions(n.Child("rays"));
-  o.likelihood = filters::LoadLikelihoodOptions(n.Child("likelihood"));
-  o.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.motion);
-  o.mcl = filters::LoadMclOptions(n.Child("mcl"));
+  LoadLocalizationKeys(n, &o);
   if (o.traj_len <= o.source_frames + 10 - 1) {
     n.Fail("traj_len",
            fmt::format("must exceed source_frames + 9 = {} so that 10 frames are scored",
@@ -144,10 +194,20 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
     SceneContext ctx;
     ctx.floorplan =
         geometry::Floorplan::LoadPng(dir + "/" + scene + "/map.png", o.resolution_m_per_px);
+    const data::S3dScene s3 = data::LoadS3dScene(dir + "/" + scene, o.depth_columns);
+    for (size_t k = 0; k < s3.frames.size(); ++k) {
+      const auto& f = s3.frames[k];
+      if (!(f.x_px >= 0 && f.y_px >= 0 && f.x_px < ctx.floorplan.cols() &&
+            f.y_px < ctx.floorplan.rows())) {
+        throw Error(fmt::format(
+            "{}/{}/poses_map.txt:{}: pose ({:g}, {:g}) px is outside the "
+            "floorplan ({} x {} px)",
+            dir, scene, k + 1, f.x_px, f.y_px, ctx.floorplan.cols(), ctx.floorplan.rows()));
+      }
+    }
     geometry::DesdfOptions dopt = o.desdf;
     dopt.threads = o.threads;
     ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, dopt, cache_dir + "/" + scene);
-    const data::S3dScene s3 = data::LoadS3dScene(dir + "/" + scene, o.depth_columns);
     const auto& d = ctx.desdf;
     std::vector<uint8_t> free_cells;
     if (o.method == "mcl") free_cells = FreeCells(ctx);
@@ -278,6 +338,12 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
                                 const FigureRequest& figure, const RayProvider& provider) {
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
+  }
+  if (o.traj_len < o.source_frames + 10) {
+    throw Error(
+        fmt::format("tracking: traj_len {} must be >= source_frames + 10 = {} (the last "
+                    "10 frames of a piece are scored)",
+                    o.traj_len, o.source_frames + 10));
   }
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;

@@ -34,7 +34,7 @@ RayOptions LoadRayOptions(const ConfigNode& node) {
   RayOptions o;
   o.num_rays = node.GetInt("num_rays", o.num_rays, 1, 361);
   o.ray_step_deg = node.GetDouble("ray_step_deg", o.ray_step_deg, 1e-3, 90.0);
-  o.f_w = node.GetDouble("f_w", o.f_w, 1e-3, 100.0);
+  node.Refuse("f_w", "the focal length is set by the dataset's camera.yaml (F_W)");
   node.Finish();
   return o;
 }

@@ -23,8 +23,9 @@ std::vector<float> ColumnDepths(const Floorplan& floorplan, const Pose2& world_p
 struct RayOptions {
   int num_rays = 11;         // V, centred on the optical axis
   double ray_step_deg = 10;  // angle between neighbouring rays
-  double f_w = 3.0 / 8.0;    // focal length / image width
+  double f_w = 3.0 / 8.0;    // focal length / image width: the dataset's camera, never YAML
 };
+// num_rays, ray_step_deg; `f_w` is refused (the dataset's camera.yaml decides it).
 RayOptions LoadRayOptions(const ConfigNode& node);
 
 // The reference's get_ray_from_depth: rays left to right (clockwise) at angles

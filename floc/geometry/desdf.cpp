@@ -89,7 +89,6 @@ DesdfOptions LoadDesdfOptions(const ConfigNode& node) {
   o.orientations = node.GetInt("orientations", o.orientations, 1, 3600);
   o.cell_size_m = node.GetDouble("cell_size_m", o.cell_size_m, 1e-4, 100.0);
   o.max_range_m = node.GetDouble("max_range_m", o.max_range_m, 1e-3, 1e4);
-  o.threads = node.GetInt("threads", o.threads, 0, 4096);
   node.Finish();
   return o;
 }

@@ -20,8 +20,10 @@ struct DesdfOptions {
   int orientations = 36;      // orientation bins over 2 pi, bin o at 2 pi o / O
   double cell_size_m = 0.1;   // cell edge; must be a whole number of map pixels
   double max_range_m = 10.0;  // longer rays (and rays leaving the map) read this value
-  int threads = 0;            // 0: all cores
+  int threads = 0;            // 0: all cores; set by the caller, not read by the loader
 };
+// orientations, cell_size_m, max_range_m; the caller decides `threads` (a `threads` key in the
+// map is left for the caller to read or refuse).
 DesdfOptions LoadDesdfOptions(const ConfigNode& node);
 
 struct Desdf {

@@ -125,7 +125,7 @@ TEST_CASE("floorplan: checksum changes with one pixel", "[geometry]") {
   CHECK(a.Checksum() == Box(30, 30, 0.01).Checksum());
 }
 
-TEST_CASE("rays at the image border take the edge column; beyond it they are refused") {
+TEST_CASE("rays at the image border take the edge column, and beyond it they are refused") {
   // Structured3D: 9 rays 10 deg apart over an 80 deg FOV end exactly at the border.
   RayOptions o;
   o.num_rays = 9;

@@ -238,10 +238,9 @@ MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats,
                                                 const torch::Tensor& src_pose,
                                                 const torch::Tensor& masks) {
   const int64_t N = ref_pose.size(0), L = src_pose.size(1), C = options_.feature_channels;
-  if (feats.size(0) != N * (L + 1)) {
-    throw Error(
-        fmt::format("mv net: {} feature maps for {} samples of {} views", feats.size(0), N, L + 1));
-  }
+  FLOC_CHECK(
+      feats.size(0) == N * (L + 1),
+      fmt::format("mv net: {} feature maps for {} samples of {} views", feats.size(0), N, L + 1));
   MvIntermediates r;
   auto [col, attn] = depth_feature->head->forward(feats, masks);  // [N(L+1), fW, C]
   const int64_t fW = col.size(1), D = d_vals_.size(0);

@@ -231,7 +231,7 @@ void LoadModelWeights(ObservationModelImpl& model, const std::string& path) {
 
 void LoadBranchCheckpoints(ObservationModelImpl& model) {
   const ModelOptions& o = model.options();
-  if (!model.mono || !model.mv) throw Error("only comp and hard models have mono and mv branches");
+  FLOC_CHECK(model.mono && model.mv, "only comp and hard models have mono and mv branches");
   if (o.mono_checkpoint.empty() || o.mv_checkpoint.empty()) {
     throw Error(
         fmt::format("model type {} needs model.mono_checkpoint and model.mv_checkpoint", o.type));

@@ -134,7 +134,8 @@ TEST_CASE("renderer: deterministic, noise-free frames of a wall facing the camer
   CHECK(differ < static_cast<int>(c.data.size() / 50));
 }
 
-TEST_CASE("dataset: same seed same bytes; readers accept it; depths match map.png", "[synth]") {
+TEST_CASE("dataset: same seed gives the same bytes, readers accept it, depths match map.png",
+          "[synth]") {
   const std::string a = floc::testing::TempDir("synth_a"), b = floc::testing::TempDir("synth_b");
   const auto o = TinyOptions();
   const auto sum = WriteSynthDataset(o, a, SynthOptionsYaml(o));

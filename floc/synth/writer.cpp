@@ -12,6 +12,7 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/core/parallel.h"
 #include "floc/core/progress.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
@@ -111,6 +112,7 @@ SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& n) {
   cap.height_m = 1.5;
   o.capture_camera = LoadCamera(e.Child("camera"), cap, true);
   e.Finish();
+  n.Child("desdf").Refuse("threads", "threads are set by the top-level `threads` key");
   o.desdf = geometry::LoadDesdfOptions(n.Child("desdf"));
   n.Finish();
   return o;
@@ -179,15 +181,18 @@ int WriteGibsonScene(const std::string& dir, const Scene& scene,
   for (const Pose2& p : poses) rooms += RoomLine(scene, p.x_m, p.y_m);
   WriteFileAtomic(dir + "/rooms_eval_only.txt", rooms);
   const int64_t n = static_cast<int64_t>(poses.size());
-#pragma omp parallel for schedule(dynamic, 4) num_threads(ResolveThreads(threads))
-  for (int64_t i = 0; i < n; ++i) {
-    RenderOptions ro{noise_sigma, seed + static_cast<uint64_t>(i)};
-    const Image8 img = Render(scene, poses[i], camera, ro);
-    const std::string name =
-        chunk_views > 0 ? fmt::format("{}/rgb/{:05d}-{}.png", dir, i / chunk_views, i % chunk_views)
-                        : fmt::format("{}/rgb/{:05d}.png", dir, i);
-    WritePngAtomic(name, img);
-  }
+  // An I/O error (disk full, no permission) leaves the loop as one floc::Error.
+  ParallelFor(
+      n, threads,
+      [&](int64_t i) {
+        RenderOptions ro{noise_sigma, seed + static_cast<uint64_t>(i)};
+        const Image8 img = Render(scene, poses[i], camera, ro);
+        const std::string name = chunk_views > 0 ? fmt::format("{}/rgb/{:05d}-{}.png", dir,
+                                                               i / chunk_views, i % chunk_views)
+                                                 : fmt::format("{}/rgb/{:05d}.png", dir, i);
+        WritePngAtomic(name, img);
+      },
+      4);
   return static_cast<int>(n);
 }
 
@@ -317,12 +322,14 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
         }
       }
       const int64_t n = static_cast<int64_t>(shots.size());
-#pragma omp parallel for schedule(dynamic, 4) num_threads(ResolveThreads(o.threads))
-      for (int64_t k = 0; k < n; ++k) {
-        WritePngAtomic(out + "/episodes/" + shots[k].image,
-                       Render(scene, shots[k].pose, o.capture_camera,
-                              {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)}));
-      }
+      ParallelFor(
+          n, o.threads,
+          [&](int64_t k) {
+            WritePngAtomic(out + "/episodes/" + shots[k].image,
+                           Render(scene, shots[k].pose, o.capture_camera,
+                                  {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)}));
+          },
+          4);
       for (const Shot& s : shots) {
         captures_csv += fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.6f}\n", s.image, name,
                                     s.episode, s.difficulty, s.position, s.position_id, s.heading,

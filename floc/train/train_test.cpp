@@ -158,7 +158,7 @@ TEST_CASE("bad input: wrong image size and a trunk that disagrees with its head"
                       Contains("dataset.path") && Contains("does not exist"));
 }
 
-TEST_CASE("train: gradients reach the trunk; comp trains only the selector", "[train]") {
+TEST_CASE("train: gradients reach the trunk, and comp trains only the selector", "[train]") {
   train::TrainOptions o = TinyOptions();
   models::ObservationModel m(o.model);
   const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
@@ -196,8 +196,8 @@ std::string TrainArgs(const std::string& out, int batch) {
 
 }  // namespace
 
-TEST_CASE(
-    "data parallel: 2 ranks with batch B equal 1 process with batch 2B (c10d Gloo, loopback)") {
+TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c10d Gloo, loopback)",
+          "[slow]") {
   const std::string dir = testing::TempDir("ddp");
   const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
   // 8 samples, global batch 4: 2 steps per epoch, 2 epochs -> K = 4 optimizer steps.
@@ -231,7 +231,8 @@ TEST_CASE(
   CHECK(epochs == 2);
 }
 
-TEST_CASE("data parallel: killing one rank makes the other exit non-zero within 60 s naming it") {
+TEST_CASE("data parallel: killing one rank makes the other exit non-zero within 60 s naming it",
+          "[slow]") {
   const std::string dir = testing::TempDir("ddp_kill");
   const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
   const std::string env = fmt::format("WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT={}", port);
@@ -249,4 +250,41 @@ TEST_CASE("data parallel: killing one rank makes the other exit non-zero within 
   CHECK(code != 0);
   CHECK(seconds < 60);
   CHECK_THAT(log, Contains("lost rank 1"));
+}
+
+TEST_CASE(
+    "floc train/eval/track: flags go through the config, checked, and config.yaml is what ran",
+    "[train]") {
+  const std::string dir = testing::TempDir("flags");
+  const std::string run = dir + "/run", bin = FLOC_BINARY;
+  REQUIRE(Shell(fmt::format("{} {} --set train.epochs=1 --set dataset.max_train_samples=3 > "
+                            "{}/train.log 2>&1",
+                            bin, TrainArgs(run, 3), dir)) == 0);
+  // --threads 1 is recorded as it ran (it was written as the config's value before).
+  const YAML::Node ran = YAML::LoadFile(run + "/config.yaml");
+  CHECK(ran["train"]["threads"].as<int>() == 1);
+  CHECK(ran["dataset"]["path"].as<std::string>() == TinySet());
+  const std::string eval =
+      fmt::format("{} eval --config {}/config.yaml --checkpoint {}/last.pt ", bin, run, run);
+  const std::string log = dir + "/out.log";
+  // Model evaluation has no MCL: refused naming the key, not run as the histogram filter.
+  CHECK(Shell(eval + "--set localization.method=mcl --out " + dir + "/r.json > " + log + " 2>&1") ==
+        1);
+  CHECK_THAT(ReadFile(log), Contains("--set localization.method=mcl") &&
+                                Contains("key 'localization.method'") &&
+                                Contains("not implemented for floc eval"));
+  CHECK_FALSE(FileExists(dir + "/r.json"));
+  // A key the dataset decides is refused naming what decides it.
+  CHECK(Shell(eval + "--set localization.resolution_m_per_px=0.02 > " + log + " 2>&1") == 1);
+  CHECK_THAT(ReadFile(log), Contains("set by dataset.resolution_m_per_px"));
+  // --traj-len takes the loader's range check (it used to score 2 frames of a 5-frame piece).
+  const std::string traj = std::filesystem::path(TinySet()).parent_path().string() + "/synth_t";
+  CHECK(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/last.pt --dataset {} "
+                          "--traj-len 5 > {} 2>&1",
+                          bin, run, run, traj, log)) == 1);
+  CHECK_THAT(ReadFile(log), Contains("--traj-len 5") && Contains("localization.traj_len"));
+  CHECK(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/last.pt --dataset {} "
+                          "--threads -2 > {} 2>&1",
+                          bin, run, run, traj, log)) == 1);
+  CHECK_THAT(ReadFile(log), Contains("--threads -2") && Contains("train.threads"));
 }

@@ -113,8 +113,17 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
   o.freeze_batchnorm = t.Get<bool>("freeze_batchnorm", o.freeze_batchnorm);
   t.Finish();
-  o.localization = eval::LoadOracleOptions(n.Child("localization"));
+  const ConfigNode loc = n.Child("localization");
+  o.localization = eval::LoadModelLocalizationOptions(loc);
+  // What the dataset, the model and train.threads decide (refused as keys above).
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
+  o.localization.source_frames = o.model.source_frames;
+  o.localization.threads = o.threads;
+  if (o.localization.traj_len < o.model.source_frames + 10) {
+    loc.Fail("traj_len", fmt::format("must be >= model.source_frames + 10 = {} so that 10 frames "
+                                     "are scored",
+                                     o.model.source_frames + 10));
+  }
   n.Finish();
   return o;
 }

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# clang-tidy (the repository's .clang-tidy) over the given C++ files, or over every .cpp file,
+# with the flags of build/compile_commands.json (build first: scripts/setup.sh). Advisory: it
+# prints findings and exits non-zero when there are any.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+command -v clang-tidy >/dev/null || {
+  echo "tidy.sh: clang-tidy is not installed (apt-get install clang-tidy)" >&2
+  exit 2
+}
+[ -f build/compile_commands.json ] || {
+  echo "tidy.sh: build/compile_commands.json is missing: run scripts/setup.sh first" >&2
+  exit 2
+}
+if [ $# -gt 0 ]; then files=("$@"); else mapfile -t files < <(git ls-files '*.cpp'); fi
+clang-tidy -p build --quiet "${files[@]}"
