@@ -97,15 +97,21 @@ Runner AddTrain(CLI::App& app) {
     const train::DistOptions d = ResolveDist(*dist);
     const auto s = train::Train(o, a->out, *resume, rc.config.resolved_yaml, d);
     if (d.rank != 0) return 0;  // rank 0 reports and writes
-    const std::string best =
-        o.val_recall ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_val_recall_1m)
-                     : fmt::format("best val loss {:.4f}", -s.best_val_recall_1m);
-    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} -> {}/best.pt",
-                 s.epochs_run, s.seconds, s.train_images_per_second, best, s.best_epoch + 1,
-                 a->out);
+    const std::string best = o.val_recall
+                                 ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_metric)
+                                 : fmt::format("best val loss {:.4f}", -s.best_metric);
+    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} -> {}/best.pt; {}",
+                 s.epochs_run, s.seconds, s.train_images_per_second, best, s.best_epoch + 1, a->out,
+                 s.converged ? "converged (val loss no longer improving)"
+                             : "NOT converged (val loss still improving at the last epoch)");
     nlohmann::json j = {{"epochs_run", s.epochs_run},
                         {"best_epoch", s.best_epoch},
-                        {"best_val_recall_1m", s.best_val_recall_1m},
+                        {"best_metric", s.best_metric},
+                        {"best_metric_name", s.best_metric_name},
+                        {"best_val_loss", s.best_val_loss},
+                        {"best_val_loss_epoch", s.best_val_loss_epoch},
+                        {"converged", s.converged},
+                        {"stopped_early", s.stopped_early},
                         {"last_train_loss", s.last_train_loss},
                         {"last_val_loss", s.last_val_loss},
                         {"seconds", s.seconds},
@@ -135,7 +141,7 @@ Runner AddEval(CLI::App& app) {
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
     const data::ChunkDataset ds(set, a->split, images, model->OutputColumns(images.width),
-                                o.resolution_m_per_px, 0);
+                                o.resolution_m_per_px, 0, {false, model->uses_sources()});
     const eval::OracleOptions& lo = o.localization;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     const auto r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
@@ -145,6 +151,8 @@ Runner AddEval(CLI::App& app) {
     j["dataset"] = o.dataset;
     j["split"] = a->split;
     j["loss"] = r.loss;
+    j["l1_m"] = r.l1_m;
+    j["shape"] = r.shape;
     j["network_ms_per_frame"] = r.network_ms_per_frame;
     j["matching_ms_per_frame"] = r.matching_ms_per_frame;
     Emit(*a, j,

@@ -96,8 +96,10 @@ ChunkDataset ChunkDataset::Shard(int rank, int world) const {
 
 ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split,
                            const ImageOptions& images, int columns, double resolution,
-                           int max_samples)
-    : set_(&set), images_(images), L_(set.source_frames()) {
+                           int max_samples, const ChunkSampling& sampling)
+    : set_(&set), images_(images), L_(set.source_frames()), sampling_(sampling) {
+  FLOC_CHECK(!(sampling.every_view && sampling.sources),
+             "every view as a sample has no source views before it");
   if (set.layout() != SetLayout::kChunks)
     throw Error(fmt::format("{}: training needs the chunks layout", set.dir()));
   scenes_ = set.split().Get(split);
@@ -114,34 +116,43 @@ ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split,
           geometry::Floorplan::LoadPng(set.MapPath(scenes_[s]), resolution));
     const int chunks = static_cast<int>(d.poses.size()) / views;
     for (int k = 0; k < chunks; ++k) {
-      Item it;
-      it.scene = static_cast<int>(s);
-      it.chunk = k;
-      const size_t ref = static_cast<size_t>(k) * views + L_;
-      it.ref = d.poses[ref];
-      for (int v = 0; v < L_; ++v) it.src.push_back(d.poses[static_cast<size_t>(k) * views + v]);
-      it.depth = have_file ? d.depths[ref]
-                           : geometry::ColumnDepths(*fp, it.ref, columns, set.camera().f_w, 15.0);
-      items_.push_back(std::move(it));
-      if (max_samples > 0 && static_cast<int>(items_.size()) >= max_samples) return;
+      for (int view = sampling.every_view ? 0 : L_; view <= L_; ++view) {
+        Item it;
+        it.scene = static_cast<int>(s);
+        it.chunk = k;
+        it.view = view;
+        const size_t ref = static_cast<size_t>(k) * views + view;
+        it.ref = d.poses[ref];
+        if (sampling.sources) {
+          for (int v = 0; v < L_; ++v)
+            it.src.push_back(d.poses[static_cast<size_t>(k) * views + v]);
+        }
+        it.depth = have_file ? d.depths[ref]
+                             : geometry::ColumnDepths(*fp, it.ref, columns, set.camera().f_w, 15.0);
+        items_.push_back(std::move(it));
+        if (max_samples > 0 && static_cast<int>(items_.size()) >= max_samples) return;
+      }
     }
   }
 }
 
 ChunkBatch ChunkDataset::Get(const std::vector<int>& idx, int threads, int64_t augment_seed) const {
-  const int64_t B = static_cast<int64_t>(idx.size()), H = images_.height, W = images_.width, L = L_;
+  const int64_t B = static_cast<int64_t>(idx.size()), H = images_.height, W = images_.width,
+                L = sampling_.sources ? L_ : 0;
   const bool augment = augment_seed >= 0 && (images_.max_roll_deg > 0 || images_.max_pitch_deg > 0);
   ChunkBatch b;
   b.index = idx;
   b.ref_img = torch::empty({B, 3, H, W});
-  b.src_img = torch::empty({B, L, 3, H, W});
   b.ref_pose = torch::empty({B, 3});
-  b.src_pose = torch::empty({B, L, 3});
+  if (sampling_.sources) {
+    b.src_img = torch::empty({B, L, 3, H, W});
+    b.src_pose = torch::empty({B, L, 3});
+  }
   const int64_t cols = items_.empty() ? 0 : static_cast<int64_t>(items_[0].depth.size());
   b.ref_depth = torch::empty({B, cols});
   if (augment) {
     b.ref_mask = torch::empty({B, H, W}, torch::kUInt8);
-    b.src_mask = torch::empty({B, L, H, W}, torch::kUInt8);
+    if (sampling_.sources) b.src_mask = torch::empty({B, L, H, W}, torch::kUInt8);
   }
   const double f_px = set_->camera().f_w * W;
   // Decoding errors (a missing or unreadable image) leave the loop as one floc::Error.
@@ -151,10 +162,10 @@ ChunkBatch ChunkDataset::Get(const std::vector<int>& idx, int threads, int64_t a
                         static_cast<uint64_t>(idx[i]));
     std::uniform_real_distribution<double> ur(-images_.max_roll_deg, images_.max_roll_deg),
         up(-images_.max_pitch_deg, images_.max_pitch_deg);
-    for (int64_t v = 0; v <= L; ++v) {
+    for (int64_t v = 0; v <= L; ++v) {  // the sources (if decoded), then the sample's view
       const bool is_ref = v == L;
-      const cv::Mat bgr =
-          ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, static_cast<int>(v)), images_);
+      const int view = is_ref ? it.view : static_cast<int>(v);
+      const cv::Mat bgr = ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, view), images_);
       float* dst = is_ref ? b.ref_img[i].data_ptr<float>() : b.src_img[i][v].data_ptr<float>();
       if (augment) {
         std::vector<uint8_t> in(bgr.data, bgr.data + bgr.total() * 3), out, mask;

@@ -41,14 +41,26 @@ struct ChunkBatch {
   std::vector<int> index;            // sample indices
 };
 
-// One sample per chunk of a set in the chunks layout (gibson_f / gibson_g): views 0..L-1 are
-// the sources, view L the reference.
+// Which views of a chunk are samples, and which images a sample decodes.
+struct ChunkSampling {
+  // Every one of the L + 1 views of a chunk is a sample (single-frame training: each labelled
+  // view counts); else only the reference view L.
+  bool every_view = false;
+  // Decode the L source views with their poses (multi-view models); false leaves src_img,
+  // src_pose and src_mask undefined, so a single-frame model decodes only what it uses.
+  bool sources = true;
+};
+
+// Samples of a set in the chunks layout (gibson_f / gibson_g): views 0..L-1 of a chunk are the
+// sources, view L the reference; see ChunkSampling.
 class ChunkDataset {
  public:
   // depth_columns: the network's output columns. depth<N>.txt is used when present, else the
   // depths are cast on map.png (same code as the dataset writers). max_samples 0: all.
+  // every_view needs sources false (the sources of view v < L are not before it).
   ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images,
-               int depth_columns, double resolution_m_per_px, int max_samples = 0);
+               int depth_columns, double resolution_m_per_px, int max_samples = 0,
+               const ChunkSampling& sampling = {});
   int64_t size() const { return static_cast<int64_t>(items_.size()); }
   int source_frames() const { return L_; }
   // Decodes the samples on `threads` threads. augment_seed >= 0 draws roll/pitch per sample
@@ -58,11 +70,12 @@ class ChunkDataset {
   ChunkDataset Shard(int rank, int world) const;
   const std::string& scene_of(int index) const { return scenes_[items_[index].scene]; }
   int chunk_of(int index) const { return items_[index].chunk; }
+  int view_of(int index) const { return items_[index].view; }  // L for the reference view
   const std::vector<std::string>& scenes() const { return scenes_; }
 
  private:
   struct Item {
-    int scene, chunk;
+    int scene, chunk, view;
     geometry::Pose2 ref;
     std::vector<geometry::Pose2> src;
     std::vector<float> depth;
@@ -70,6 +83,7 @@ class ChunkDataset {
   const GibsonSet* set_;
   ImageOptions images_;
   int L_ = 3;
+  ChunkSampling sampling_;
   std::vector<std::string> scenes_;
   std::vector<Item> items_;
 };

@@ -43,7 +43,7 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
   std::map<std::string, std::unique_ptr<SceneMaps>> maps;
   ModelEvalResult r;
   std::vector<double> pos, yaw;
-  double net_ms = 0, match_ms = 0, loss_sum = 0;
+  double net_ms = 0, match_ms = 0, loss_sum = 0, l1_sum = 0, shape_sum = 0;
   filters::LikelihoodVolume vol;
   Progress progress("eval", ds.size());
   for (int64_t start = 0; start < ds.size(); start += batch_size) {
@@ -58,9 +58,11 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
       throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}",
                               out.depth.size(1), b.ref_depth.size(1)));
     }
-    loss_sum += models::ComputeDepthLoss(out.depth, b.ref_depth, model.options().loss_shape_weight)
-                    .total.item<double>() *
-                idx.size();
+    const models::DepthLoss loss =
+        models::ComputeDepthLoss(out.depth, b.ref_depth, model.options().loss_shape_weight);
+    loss_sum += loss.total.item<double>() * idx.size();
+    l1_sum += loss.l1.item<double>() * idx.size();
+    shape_sum += loss.shape.item<double>() * idx.size();
     const torch::Tensor depth = out.depth.contiguous();
     for (size_t k = 0; k < idx.size(); ++k) {
       const std::string& scene = ds.scene_of(idx[k]);
@@ -99,6 +101,8 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
   r.observation.metrics = ComputeRecall(pos, yaw);
   const double n = std::max<int64_t>(1, ds.size());
   r.loss = loss_sum / n;
+  r.l1_m = l1_sum / n;
+  r.shape = shape_sum / n;
   r.network_ms_per_frame = net_ms / n;
   r.matching_ms_per_frame = match_ms / n;
   r.observation.likelihood_ms_per_frame = r.matching_ms_per_frame;

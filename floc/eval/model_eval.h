@@ -15,6 +15,8 @@ namespace floc::eval {
 struct ModelEvalResult {
   ObservationResult observation;  // metrics and per-frame errors
   double loss = 0;                // mean depth loss (L1 + w shape)
+  double l1_m = 0;                // mean absolute depth error per column, metres
+  double shape = 0;               // mean 1 - cosine(predicted, true column depths)
   double network_ms_per_frame = 0, matching_ms_per_frame = 0;
 };
 

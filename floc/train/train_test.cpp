@@ -105,7 +105,10 @@ TEST_CASE("train: a killed and resumed run ends with the weights of an uninterru
   first.epochs = 1;
   train::Train(first, b, false, "cfg");
   const auto s = train::Train(full, b, true, "cfg");
-  CHECK(s.epochs_run == 2);
+  CHECK(s.epochs_run == 3);  // with the epoch before the resume
+  const auto s_full = train::Train(full, testing::TempDir("run_a2"), false, "cfg");
+  CHECK(s.best_epoch == s_full.best_epoch);  // model selection continues across the resume
+  CHECK(s.best_val_loss_epoch == s_full.best_val_loss_epoch);
   const auto ca = models::LoadCheckpoint(a + "/last.pt"),
              cb = models::LoadCheckpoint(b + "/last.pt");
   REQUIRE(ca.model.size() == cb.model.size());
@@ -123,6 +126,48 @@ TEST_CASE("train: a killed and resumed run ends with the weights of an uninterru
         std::regex_replace(ReadFile(b + "/metrics.csv"), seconds, "\n"));
   // Without --resume an existing run is not overwritten.
   REQUIRE_THROWS_WITH(train::Train(full, a, false, "cfg"), Contains("holds a run already"));
+}
+
+TEST_CASE("train: early stopping after `patience` epochs without a val-loss gain, reported",
+          "[train]") {
+  // min_delta 1: nothing after the first epoch counts as an improvement.
+  train::TrainOptions o = TinyOptions({"train.epochs=5", "train.patience=2", "train.min_delta=1"});
+  o.max_steps_per_epoch = 1;
+  const auto s = train::Train(o, testing::TempDir("run_stop"), false, "cfg");
+  CHECK(s.stopped_early);
+  CHECK(s.epochs_run == 3);
+  CHECK(s.best_val_loss_epoch == 0);
+  CHECK(s.converged);
+  // Without early stopping, a run whose val loss improves at its last epoch has not converged.
+  train::TrainOptions never = TinyOptions({"train.epochs=1"});
+  never.max_steps_per_epoch = 1;
+  const auto one = train::Train(never, testing::TempDir("run_one"), false, "cfg");
+  CHECK_FALSE(one.converged);
+  CHECK(one.best_val_loss_epoch == 0);
+}
+
+TEST_CASE("single-frame training takes every labelled view and decodes only it", "[train]") {
+  const train::TrainOptions o = TinyOptions();
+  REQUIRE(o.train_every_view);  // the default for mono
+  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  const data::ChunkDataset ref(set, "train", o.images, 40, 0.01, 0, {false, true});
+  const data::ChunkDataset every(set, "train", o.images, 40, 0.01, 0, {true, false});
+  REQUIRE(every.size() == 4 * ref.size());
+  const auto b = every.Get({0, 1, 3}, 1);
+  CHECK_FALSE(b.src_img.defined());
+  CHECK(every.view_of(1) == 1);
+  CHECK(every.chunk_of(3) == 0);
+  const std::string scene = every.scene_of(1);
+  const auto view1 = data::LoadImageTensor(set.ChunkImagePath(scene, 0, 1), o.images);
+  CHECK(torch::equal(b.ref_img[1], view1));
+  // The reference view of a chunk is the same sample in both (image, pose, depth).
+  const auto r = ref.Get({0}, 1);
+  CHECK(torch::equal(b.ref_img[2], r.ref_img[0]));
+  CHECK(torch::equal(b.ref_depth[2], r.ref_depth[0]));
+  CHECK(torch::equal(b.ref_pose[2], r.ref_pose[0]));
+  // Multi-view models need the sources: every view is refused for them.
+  REQUIRE_THROWS_WITH(TinyOptions({"model.type=mv", "dataset.train_views=every"}),
+                      Contains("dataset.train_views") && Contains("single-frame"));
 }
 
 TEST_CASE("checkpoints: another architecture and a truncated file are clear errors", "[train]") {

@@ -78,6 +78,56 @@ void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm) {
   }
 }
 
+// What model selection and early stopping know about the epochs so far.
+struct EpochRecord {
+  double best_metric = -1;  // best.pt's metric (val recall at 1 m, or -val loss)
+  int best_epoch = -1;
+  double best_val_loss = 0;
+  int best_val_loss_epoch = -1;
+  int epochs = 0;  // epochs completed
+
+  bool Improves(double metric) const { return best_epoch < 0 || metric > best_metric; }
+  // Records one epoch; returns whether it improved best.pt's metric.
+  bool Record(int epoch, double metric, double val_loss, double min_delta) {
+    const bool improved = Improves(metric);
+    if (improved) {
+      best_metric = metric;
+      best_epoch = epoch;
+    }
+    if (best_val_loss_epoch < 0 || val_loss < best_val_loss * (1.0 - min_delta)) {
+      best_val_loss = val_loss;
+      best_val_loss_epoch = epoch;
+    }
+    epochs = epoch + 1;
+    return improved;
+  }
+  int EpochsWithoutImprovement() const { return epochs - 1 - best_val_loss_epoch; }
+};
+
+// The epochs of a run before a resume, from its metrics.jsonl (the checkpoint holds only the
+// best metric), so that model selection and early stopping go on as in an uninterrupted run.
+EpochRecord ReadEpochRecord(const std::string& jsonl, bool val_recall, double min_delta,
+                            int epochs) {
+  EpochRecord p;
+  std::istringstream lines(FileExists(jsonl) ? ReadFile(jsonl) : "");
+  std::string line;
+  int line_no = 0;
+  while (std::getline(lines, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    try {
+      const auto j = nlohmann::json::parse(line);
+      const int epoch = j.at("epoch").get<int>();
+      if (epoch >= epochs) break;  // a later epoch than the checkpoint: not part of this run
+      const double loss = j.at("val_loss").get<double>();
+      p.Record(epoch, val_recall ? j.at("val_recall_1m").get<double>() : -loss, loss, min_delta);
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(fmt::format("{}:{}: not a metrics line: {}", jsonl, line_no, e.what()));
+    }
+  }
+  return p;
+}
+
 }  // namespace
 
 TrainOptions LoadTrainOptions(const ConfigNode& n) {
@@ -90,11 +140,18 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.resolution_m_per_px = d.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-4, 1.0);
   o.max_train_samples = d.GetInt("max_train_samples", 0, 0, 100000000);
   o.max_val_samples = d.GetInt("max_val_samples", 0, 0, 100000000);
+  const std::string views = d.GetChoice("train_views", "auto", {"auto", "every", "reference"});
   d.Finish();
   if (!DirExists(o.dataset)) d.Fail("path", fmt::format("'{}' does not exist", o.dataset));
   o.images = data::LoadImageOptions(n.Child("images"));
   const data::CameraInfo cam = data::LoadCameraInfo(o.dataset);
   o.model = models::LoadModelOptions(n.Child("model"), cam.f_w);
+  o.train_every_view = views == "every" || (views == "auto" && o.model.type == "mono");
+  if (o.train_every_view && o.model.type != "mono") {
+    d.Fail("train_views", fmt::format("'every' is for single-frame models (model.type {} needs "
+                                      "the source views before its reference view)",
+                                      o.model.type));
+  }
   const ConfigNode op = n.Child("optim");
   o.lr = op.GetDouble("lr", o.lr, 0.0, 10.0);
   o.weight_decay = op.GetDouble("weight_decay", o.weight_decay, 0.0, 1.0);
@@ -112,6 +169,8 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.val_recall = t.Get<bool>("val_recall", o.val_recall);
   o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
   o.freeze_batchnorm = t.Get<bool>("freeze_batchnorm", o.freeze_batchnorm);
+  o.patience = t.GetInt("patience", o.patience, 0, 100000);
+  o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   t.Finish();
   const ConfigNode loc = n.Child("localization");
   o.localization = eval::LoadModelLocalizationOptions(loc);
@@ -143,12 +202,14 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
   models::ObservationModel model(o.model);
   const int columns = model->OutputColumns(o.images.width);
+  // A single-frame model decodes only its own view; it may train on every view of a chunk.
+  const bool sources = model->uses_sources();
   const data::ChunkDataset train_ds(set, o.train_split, o.images, columns, o.resolution_m_per_px,
-                                    o.max_train_samples);
+                                    o.max_train_samples, {o.train_every_view, sources});
   data::ImageOptions val_images = o.images;
   val_images.max_roll_deg = val_images.max_pitch_deg = 0;
   const data::ChunkDataset val_ds(set, o.val_split, val_images, columns, o.resolution_m_per_px,
-                                  o.max_val_samples);
+                                  o.max_val_samples, {false, sources});
   if (!o.model.trunk_init.empty()) {
     const auto reps =
         model->InitTrunks(models::ReadTensorDict(o.model.trunk_init), o.model.trunk_init_prefix);
@@ -166,8 +227,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   torch::optim::Adam optimizer(trainable,
                                torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   int first_epoch = 0;
-  double best = -1;
-  int best_epoch = -1;
+  EpochRecord record;
   const std::string last_path = run_dir + "/last.pt", best_path = run_dir + "/best.pt";
   if (resume) {
     if (!FileExists(last_path))
@@ -181,7 +241,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     RestoreOptimizer(optimizer, c.optimizer);
     if (!c.torch_rng.empty()) SetTorchRngState(c.torch_rng);
     first_epoch = static_cast<int>(c.epoch) + 1;
-    best = c.best_metric;
+    record = ReadEpochRecord(run_dir + "/metrics.jsonl", o.val_recall, o.min_delta, first_epoch);
+    record.best_metric = c.best_metric;
     spdlog::info("train: resuming {} after epoch {}", run_dir, c.epoch);
   } else {
     if (FileExists(last_path))
@@ -192,7 +253,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     WriteFileAtomic(run_dir + "/config.yaml", resolved);
     WriteFileAtomic(run_dir + "/metrics.csv",
                     "epoch,lr,train_loss,val_loss,val_recall_0.1m,val_recall_0.5m,val_recall_1m,"
-                    "val_recall_1m_30deg,seconds\n");
+                    "val_recall_1m_30deg,val_l1_m,seconds\n");
   }
   spdlog::info("train: {} ({} train / {} val samples, {} columns, {} threads)",
                model->Architecture(), train_ds.size(), val_ds.size(), columns,
@@ -277,7 +338,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       auto& vm = v.observation.metrics;
       const double n = vm.n;
       const auto r = dd.AllReduceSum({n, n * v.loss, n * vm.recall_0_1m, n * vm.recall_0_5m,
-                                      n * vm.recall_1m, n * vm.recall_1m_30deg});
+                                      n * vm.recall_1m, n * vm.recall_1m_30deg, n * v.l1_m});
       const double total = std::max(r[0], 1.0);
       vm.n = static_cast<int>(r[0]);
       v.loss = r[1] / total;
@@ -285,15 +346,12 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       vm.recall_0_5m = r[3] / total;
       vm.recall_1m = r[4] / total;
       vm.recall_1m_30deg = r[5] / total;
+      v.l1_m = r[6] / total;
     }
     sum.last_val_loss = v.loss;
     const auto& m = v.observation.metrics;
     const double metric = o.val_recall ? m.recall_1m : -v.loss;
-    const bool improved = best_epoch < 0 && best < 0 ? true : metric > best;
-    if (improved) {
-      best = metric;
-      best_epoch = epoch;
-    }
+    const bool improved = record.Record(epoch, metric, v.loss, o.min_delta);
     nlohmann::json j = {{"epoch", epoch},
                         {"lr", lr},
                         {"train_loss", sum.last_train_loss},
@@ -302,6 +360,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
                         {"val_recall_0.5m", m.recall_0_5m},
                         {"val_recall_1m", m.recall_1m},
                         {"val_recall_1m_30deg", m.recall_1m_30deg},
+                        {"val_l1_m", v.l1_m},
                         {"train_seconds", epoch_sec},
                         {"train_images_per_second", seen / std::max(epoch_sec, 1e-9)}};
     models::Checkpoint c;
@@ -309,16 +368,16 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     c.optimizer = SerializeOptimizer(optimizer);
     c.architecture = model->Architecture();
     c.epoch = epoch;
-    c.best_metric = best;
+    c.best_metric = record.best_metric;
     c.torch_rng = TorchRngState();
     if (main_rank) {
       if (improved) models::SaveCheckpoint(best_path, c);
       models::SaveCheckpoint(last_path, c);
       AppendLine(run_dir + "/metrics.jsonl", j.dump());
       AppendLine(run_dir + "/metrics.csv",
-                 fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch, lr,
-                             sum.last_train_loss, v.loss, m.recall_0_1m, m.recall_0_5m, m.recall_1m,
-                             m.recall_1m_30deg, epoch_sec));
+                 fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch,
+                             lr, sum.last_train_loss, v.loss, m.recall_0_1m, m.recall_0_5m,
+                             m.recall_1m, m.recall_1m_30deg, v.l1_m, epoch_sec));
     }
     dd.Barrier();  // checkpoints are on disk before any rank moves on
     if (main_rank)
@@ -327,10 +386,24 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
           "{:.1f}/{:.1f}/{:.1f} %{}",
           epoch + 1, o.epochs, sum.last_train_loss, v.loss, 100 * m.recall_0_1m,
           100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
-    ++sum.epochs_run;
+    if (o.patience > 0 && record.EpochsWithoutImprovement() >= o.patience) {
+      sum.stopped_early = true;
+      if (main_rank)
+        spdlog::info(
+            "train: val loss has not improved for {} epochs (best {:.4f} at epoch {}); "
+            "stopping",
+            o.patience, record.best_val_loss, record.best_val_loss_epoch + 1);
+      break;
+    }
   }
-  sum.best_epoch = best_epoch;
-  sum.best_val_recall_1m = best;
+  sum.epochs_run = record.epochs;
+  sum.best_epoch = record.best_epoch;
+  sum.best_metric = record.best_metric;
+  sum.best_metric_name = o.val_recall ? "val_recall_1m" : "-val_loss";
+  sum.best_val_loss = record.best_val_loss;
+  sum.best_val_loss_epoch = record.best_val_loss_epoch;
+  sum.converged = record.best_val_loss_epoch >= 0 &&
+                  record.EpochsWithoutImprovement() >= std::max(1, o.patience);
   sum.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
   return sum;

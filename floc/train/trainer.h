@@ -34,8 +34,16 @@ struct TrainOptions {
   uint64_t seed = 0;
   int log_every = 20;                              // steps between log lines
   int max_train_samples = 0, max_val_samples = 0;  // 0: all
-  bool val_recall = true;                          // localization recall on val each epoch
-  int max_steps_per_epoch = 0;                     // 0: the whole epoch (tests cut epochs short)
+  // dataset.train_views: every labelled view of a chunk is a training sample (single-frame
+  // models, the default for mono), or only the reference view (multi-view and fusion models,
+  // which need the source views before it). Validation always uses the reference view.
+  bool train_every_view = false;
+  // Early stopping on the validation loss: stop after `patience` epochs without an improvement
+  // larger than min_delta (relative); 0: run every epoch.
+  int patience = 0;
+  double min_delta = 0.0;
+  bool val_recall = true;       // localization recall on val each epoch
+  int max_steps_per_epoch = 0;  // 0: the whole epoch (tests cut epochs short)
   bool freeze_batchnorm =
       false;  // BatchNorm layers keep their statistics (eval mode) while training
   eval::OracleOptions localization;  // DESDF, rays, likelihood for the recall
@@ -44,8 +52,18 @@ struct TrainOptions {
 TrainOptions LoadTrainOptions(const ConfigNode& node);
 
 struct TrainSummary {
-  int epochs_run = 0, best_epoch = -1;
-  double best_val_recall_1m = -1, last_train_loss = 0, last_val_loss = 0;
+  int epochs_run = 0;   // epochs completed by the run (with those before a resume)
+  int best_epoch = -1;  // the epoch of best.pt (0-based), by best_metric
+  double best_metric = -1;
+  std::string best_metric_name;  // "val_recall_1m", or "-val_loss" without val_recall
+  double best_val_loss = 0;      // the lowest validation loss, at best_val_loss_epoch
+  int best_val_loss_epoch = -1;
+  // The validation loss stopped improving: the last `max(1, patience)` epochs did not improve
+  // on best_val_loss (true when early stopping ended the run). A model whose best epoch is its
+  // last epoch has not converged.
+  bool converged = false;
+  bool stopped_early = false;
+  double last_train_loss = 0, last_val_loss = 0;
   double seconds = 0, train_images_per_second = 0;
 };
 
