@@ -39,6 +39,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 [ "$deps_only" -eq 1 ] && exit 0
 
+# ccache shares compiled objects between clones in other folders (paths relative to the clone).
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 if [ ! -f "$here/build/CMakeCache.txt" ]; then
   cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
 fi

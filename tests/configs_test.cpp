@@ -2,6 +2,8 @@
 // broken `base:` references fail here rather than an hour into a reproduction). Data paths
 // are pointed at a tiny generated set; nothing trains.
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
@@ -74,4 +76,74 @@ TEST_CASE("every experiments/ config loads") {
     ++loaded;
   }
   CHECK(loaded >= 40);
+}
+
+namespace {
+
+// A YAML value as text with map keys sorted, without the keys in `drop` (dotted, from here).
+std::string Canonical(const YAML::Node& n, const std::set<std::string>& drop,
+                      const std::string& at = "") {
+  if (n.IsMap()) {
+    std::map<std::string, std::string> kv;
+    for (const auto& e : n) {
+      const std::string key = e.first.as<std::string>(), path = at.empty() ? key : at + "." + key;
+      if (!drop.count(path)) kv[key] = Canonical(e.second, drop, path);
+    }
+    std::string s = "{";
+    for (const auto& [k, v] : kv) s += k + ": " + v + ", ";
+    return s + "}";
+  }
+  if (n.IsSequence()) {
+    std::string s = "[";
+    for (const auto& e : n) s += Canonical(e, drop, at) + ", ";
+    return s + "]";
+  }
+  return n.IsDefined() && !n.IsNull() ? n.Scalar() : "~";
+}
+
+// What a row trains with: everything but its name and what it is initialized from.
+std::string Budget(const std::string& file, const std::set<std::string>& init_keys) {
+  const YAML::Node n =
+      ConfigNode::LoadFile(std::string(FLOC_SOURCE_DIR) + "/experiments/" + file).node();
+  std::set<std::string> drop = init_keys;
+  drop.insert("method");
+  return Canonical(n, drop);
+}
+
+}  // namespace
+
+TEST_CASE("compared rows get the same budget: configs differ only in their initialization") {
+  // Fine-tuned rows (Tables 1, 5, 6): F3Loc_X against every pre-trained X of the same variant.
+  const std::set<std::string> model_init = {"model.trunk_init", "model.mono_checkpoint",
+                                            "model.mv_checkpoint"};
+  const std::vector<std::pair<std::string, std::vector<std::string>>> models = {
+      {"mono",
+       {"ours_s", "simclr_s", "depth_align_s", "ours_s_clean_only", "ours_s_refine_only",
+        "ours_s_neither"}},
+      {"mv", {"ours_m"}},
+      {"comp", {"ours_f"}},
+  };
+  // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule.
+  const std::set<std::string> objective = {"loss",  "images.min_crop_scale", "images.color_jitter",
+                                           "depth", "cleaning.enabled",      "refinement.lambda"};
+  const std::vector<std::string> pretrainings = {"simclr", "depth_align", "clean_only",
+                                                 "refine_only", "neither"};
+  for (const std::string preset : {"cpu", "paper"}) {
+    for (const auto& [base, rows] : models) {
+      const std::string reference = "models/" + base + "_" + preset + ".yaml";
+      for (const auto& row : rows) {
+        const std::string file = "models/" + row + "_" + preset + ".yaml";
+        INFO(file << " against " << reference);
+        CHECK(Budget(file, model_init) == Budget(reference, model_init));
+      }
+    }
+    const std::string reference = "pretrain/room_style_" + preset + ".yaml";
+    for (const auto& p : pretrainings) {
+      const std::string file = "pretrain/" + p + "_" + preset + ".yaml";
+      INFO(file << " against " << reference);
+      std::set<std::string> drop = objective;
+      drop.insert("method");
+      CHECK(Budget(file, drop) == Budget(reference, drop));
+    }
+  }
 }

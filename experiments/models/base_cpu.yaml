@@ -13,11 +13,13 @@ model:
     trunk: {depth: 18, dilate: [false, false, false], last_layer: 3}  # stride 16: 10 columns
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 128
-    position_code_quirk: true
+    # F3Loc's position-code order matters only to load its released checkpoints; heads trained
+    # here use the corrected order.
+    position_code_quirk: false
   mv:
     trunk: {depth: 18, dilate: [false, false, false], last_layer: 1}  # stride 4: 40 columns
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 64
-optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: cosine}
+optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: constant}  # Adam 1e-3, as the reference
 train: {epochs: 6, batch_size: 8, threads: 0, data_threads: 2, seed: 0, log_every: 20, val_recall: true}
 localization: {}

@@ -5,4 +5,4 @@ model:
   mono_checkpoint: runs/paper/models/f3loc_s/best.pt
   mv_checkpoint: runs/paper/models/f3loc_m/best.pt
   trunk_init: ""
-train: {epochs: 10, batch_size: 8}
+train: {epochs: 20, batch_size: 8}  # as Ours_f (paper): compared rows, same budget
