@@ -8,7 +8,8 @@ table1:
   sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
   rows:
     - {method: PF-net, paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, note: "not implemented (PF-net)"}
-    - {method: MCL, paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_{set}.json"}
+    - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, note: "not implemented (floc eval has no MCL yet)"}
+    - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/mcl_{set}.json"}
     - {method: LASER, paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
     - {method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m_{set}.json"}
@@ -21,6 +22,9 @@ table1:
     - {method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
     - {method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m_{set}.json"}
     - {method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f_{set}.json"}
+    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}
+    - {method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_mono_cols_{set}.json"}
+    - {method: "Oracle at F3Loc_m's column count (ground-truth depths)", paper: {}, result: "eval/oracle_mv_cols_{set}.json"}
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
@@ -38,7 +42,8 @@ table3:
   sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
   rows:
     - {method: PF-net, paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, note: "not implemented (PF-net)"}
-    - {method: MCL, paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d.json"}
+    - {method: "MCL (learned rays)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, note: "not implemented (floc eval has no MCL yet)"}
+    - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/mcl_s3d.json"}
     - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
     - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
@@ -53,6 +58,7 @@ table5:
     - {method: "cleaning + / refinement -", paper: {g: [9.4, 34.7, 42.1, 39.5]}, result: "eval/ours_s_clean_only_{set}.json"}
     - {method: "cleaning - / refinement +", paper: {g: [9.8, 36.8, 43.0, 41.2]}, result: "eval/ours_s_refine_only_{set}.json"}
     - {method: "cleaning + / refinement +", paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
+    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}
 table6:
   title: "Table 6: FLoc fine-tuning from other unsupervised pre-trainings (single-frame)"
   kind: recall
@@ -67,3 +73,4 @@ table6:
     - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; see the image-depth alignment row)"}
     - {method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s_{set}.json"}
     - {method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
+    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}

@@ -162,11 +162,36 @@ oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localizatio
     --split test --out "$R/eval/$name.json" "$@"
 }
 
+# The ground-truth-depth oracle at the column count a model outputs (what its rays can reach):
+# oracle_cols NAME MODEL f|g, after MODEL's evaluation on that set.
+oracle_cols() {
+  local json="$R/eval/$2_$3.json" dir cols
+  if [ "$3" = f ]; then dir="$SF"; else dir="$SG"; fi
+  cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
+  [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
+  oracle "$1_$3" "$dir" experiments/oracle/default.yaml --depth-source map --set "depth_columns=$cols"
+}
+
+# The no-image baseline at MODEL's column count: the per-column mean depth of the training
+# split for every frame (constant NAME MODEL f|g).
+constant() {
+  local cfg sets set_dir
+  cfg=$(model_config "$2")
+  read -r -a sets <<< "$(model_sets "$2")"
+  if [ "$3" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
+  stage "$1_$3" "$R/eval/$1_$3.json" "$floc" eval --config "$cfg" --constant-depth \
+    --split test --dataset "$set_dir" --out "$R/eval/$1_$3.json" "${sets[@]}"
+}
+
 want() { [[ ",$only," == *",$1,"* ]]; }
 if want table1; then
   oracle mcl_f "$SF" experiments/oracle/default.yaml --method mcl
   oracle mcl_g "$SG" experiments/oracle/default.yaml --method mcl
   for m in f3loc_s ours_s f3loc_m ours_m f3loc_f ours_f simclr_s depth_align_s; do evaluate "$m" f; evaluate "$m" g; done
+  for s in f g; do
+    oracle_cols oracle_mono_cols f3loc_s "$s"; oracle_cols oracle_mv_cols f3loc_m "$s"
+    constant constant_mono f3loc_s "$s"
+  done
 fi
 if want table2; then
   [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; }
@@ -191,9 +216,11 @@ if want table3; then
 fi
 if want table5; then
   for m in ours_s ours_s_clean_only ours_s_refine_only ours_s_neither; do evaluate "$m" g; done
+  constant constant_mono f3loc_s g
 fi
 if want table6; then
   for m in f3loc_s simclr_s depth_align_s ours_s; do evaluate "$m" g; done
+  constant constant_mono f3loc_s g
 fi
 
 strict=()

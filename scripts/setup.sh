@@ -20,6 +20,10 @@ done
 packages=(
   build-essential cmake pkg-config ccache git clang-format
   libtorch-dev
+  # LibTorch's matrix products (attention, linear layers, the multi-view cost volume) go through
+  # the system BLAS: without OpenBLAS that is the reference BLAS, 3 GFLOP/s here instead of 84
+  # (floc bench-models prints the roofline it gets). The OpenMP build shares torch's threads.
+  libopenblas0-openmp
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   catch2 libigraph-dev libgloo-dev libcli11-dev nlohmann-json3-dev

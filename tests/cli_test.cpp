@@ -231,6 +231,28 @@ TEST_CASE("bench-core --json prints the documented keys", "[cli]") {
   CHECK(j["threads"] == 1);
 }
 
+TEST_CASE("bench-models --json: a training step broken down and set against the roofline",
+          "[cli]") {
+  const Result r = Run("bench-models --threads 1 --repeats 1 --cpu-only --profile 3 --json", false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.output);
+  for (const char* k : {"threads", "busy_cores_at_start", "matmul_2048_gflops",
+                        "decode_ms_per_image_cpu", "mono_forward_ms_cpu"}) {
+    REQUIRE(j.contains(k));
+  }
+  for (const char* net : {"mono_cpu", "mv_cpu"}) {
+    INFO(net);
+    const auto& n = j[net];
+    for (const char* k : {"forward_gflop", "train_forward_ms", "train_backward_ms",
+                          "train_optimizer_ms", "train_gflops", "train_fraction_of_roofline"}) {
+      REQUIRE(n.contains(k));
+    }
+    CHECK(n["forward_gflop"].get<double>() > 0.1);  // ResNet-18 layers at 160 x 120
+    CHECK(n["train_profile"].size() == 3);
+  }
+  CHECK(j["mono_cpu"]["columns"] == 10);
+}
+
 TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle and track-oracle",
           "[cli]") {
   const std::string out = floc::testing::TempDir("cli_synth") + "/tiny";

@@ -125,7 +125,11 @@ Runner AddEval(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   AddEvaluationFlags(app, a.get());
   a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
-  return [a]() {
+  auto constant = std::make_shared<bool>(false);
+  app.add_flag("--constant-depth", *constant,
+               "Evaluate the no-image baseline instead of a checkpoint: every frame gets the "
+               "per-column mean depth of the config's training split, at the model's columns");
+  return [a, constant]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
     if (o.localization.method != "histogram") {
@@ -136,27 +140,48 @@ Runner AddEval(CLI::App& app) {
                 "ground-truth depths");
     }
     torch::set_num_threads(ResolveThreads(o.threads));
-    models::ObservationModel model = BuildForEval(o, a->checkpoint);
+    if (*constant && !a->checkpoint.empty())
+      throw Error("--constant-depth evaluates no checkpoint: drop --checkpoint");
+    models::ObservationModel model =
+        *constant ? models::ObservationModel(o.model) : BuildForEval(o, a->checkpoint);
+    const int columns = model->OutputColumns(o.images.width);
     const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
-    const data::ChunkDataset ds(set, a->split, images, model->OutputColumns(images.width),
-                                o.resolution_m_per_px, 0, {false, model->uses_sources()});
+    const data::ChunkDataset ds(set, a->split, images, columns, o.resolution_m_per_px, 0,
+                                {false, model->uses_sources() && !*constant});
     const eval::OracleOptions& lo = o.localization;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
-    const auto r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
+    eval::ModelEvalResult r;
+    std::string method = MethodName(o);
+    if (*constant) {
+      // The training targets of the config's own dataset (a --dataset flag names the set to
+      // evaluate on, not the one the mean is taken from).
+      const train::TrainOptions t =
+          train::LoadTrainOptions(LoadRunConfig(a->config, a->set, {}).node);
+      const data::GibsonSet train_set =
+          data::GibsonSet::Open(t.dataset, "chunks", t.model.source_frames);
+      const data::ChunkDataset train_ds(train_set, t.train_split, images, columns,
+                                        t.resolution_m_per_px, t.max_train_samples,
+                                        {t.train_every_view, false});
+      r = eval::EvaluateDepths(eval::ConstantDepthPredictor(train_ds), o.model.loss_shape_weight,
+                               set, ds, lo, cache, o.batch_size, o.data_threads);
+      method = fmt::format("Constant depth (no image, {} columns)", columns);
+    } else {
+      r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
+    }
     nlohmann::json j = eval::RecallJson(r.observation.metrics);
-    j["method"] = MethodName(o);
-    j["architecture"] = model->Architecture();
+    j["method"] = method;
+    j["architecture"] = *constant ? "constant" : model->Architecture();
     j["dataset"] = o.dataset;
     j["split"] = a->split;
+    j["columns"] = columns;
     j["loss"] = r.loss;
     j["l1_m"] = r.l1_m;
     j["shape"] = r.shape;
     j["network_ms_per_frame"] = r.network_ms_per_frame;
     j["matching_ms_per_frame"] = r.matching_ms_per_frame;
-    Emit(*a, j,
-         eval::RecallTableHeader() + eval::RecallTableRow(MethodName(o), r.observation.metrics));
+    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(method, r.observation.metrics));
     return 0;
   };
 }
@@ -205,95 +230,10 @@ Runner AddTrack(CLI::App& app) {
   };
 }
 
-Runner AddBenchModels(CLI::App& app) {
-  auto threads = std::make_shared<int>(0);
-  auto json = std::make_shared<bool>(false);
-  auto repeats = std::make_shared<int>(3);
-  app.add_option("--threads", *threads, "Intra-op threads (0: all cores)");
-  app.add_option("--repeats", *repeats, "Timed repetitions (median)")->check(CLI::Range(1, 100));
-  app.add_flag("--json", *json, "Print one JSON object");
-  return [threads, json, repeats]() {
-    torch::set_num_threads(ResolveThreads(*threads));
-    nlohmann::json j = {{"threads", torch::get_num_threads()}};
-    struct Shape {
-      const char* name;
-      int w, h;
-      models::ResNetOptions mono_trunk, mv_trunk;
-    };
-    const Shape shapes[] = {{"cpu",
-                             160,
-                             120,
-                             {18, {false, false, false}, 3, false},
-                             {18, {false, false, false}, 1, false}},
-                            {"paper",
-                             640,
-                             480,
-                             {50, {false, false, true}, 4, false},
-                             {50, {false, false, false}, 1, false}}};
-    for (const Shape& s : shapes) {
-      for (const char* type : {"mono", "mv"}) {
-        models::ModelOptions mo;
-        mo.type = type;
-        mo.mono.trunk = s.mono_trunk;
-        mo.mv.trunk = s.mv_trunk;
-        models::ObservationModel m(mo);
-        const int L = 3, B = 4;
-        auto inputs = [&](int b) {
-          return std::make_tuple(torch::randn({b, 3, s.h, s.w}), torch::randn({b, L, 3, s.h, s.w}),
-                                 torch::tensor({0.f, 0.f, 0.f}).repeat({b, 1}),
-                                 torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.f, -0.1f, 0.f, 0.f})
-                                     .reshape({1, L, 3})
-                                     .repeat({b, 1, 1}));
-        };
-        {
-          torch::NoGradGuard ng;
-          m->eval();
-          auto [r, sr, rp, sp] = inputs(1);
-          m->forward(r, sr, rp, sp);  // warm-up
-          j[fmt::format("{}_forward_ms_{}", type, s.name)] =
-              MedianMs(*repeats, [&] { m->forward(r, sr, rp, sp); });
-        }
-        if (std::string(type) == "mono") {
-          m->train();
-          torch::optim::Adam opt(m->parameters(), torch::optim::AdamOptions(1e-3));
-          auto [r, sr, rp, sp] = inputs(B);
-          const int cols = m->OutputColumns(s.w);
-          const torch::Tensor gt = torch::rand({B, cols}) * 5 + 1;
-          auto step = [&] {
-            opt.zero_grad();
-            auto l = models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0);
-            l.total.backward();
-            opt.step();
-          };
-          step();
-          const double ms = MedianMs(*repeats, step);
-          j[fmt::format("{}_train_img_per_s_{}", type, s.name)] = B * 1000.0 / ms;
-        }
-        spdlog::info("bench-models: {} {} done", s.name, type);
-      }
-    }
-    if (*json) {
-      std::cout << j.dump() << std::endl;
-    } else {
-      std::cout << fmt::format(
-          "threads {}\n  cpu preset (160 x 120, ResNet-18): mono forward {:.1f} ms, mv forward "
-          "{:.1f} ms (batch 1, L = 3), mono training "
-          "{:.1f} img/s\n  paper shape (640 x 480, ResNet-50): mono forward {:.1f} ms, mv forward "
-          "{:.1f} ms, mono training {:.2f} img/s\n",
-          j["threads"].get<int>(), j["mono_forward_ms_cpu"].get<double>(),
-          j["mv_forward_ms_cpu"].get<double>(), j["mono_train_img_per_s_cpu"].get<double>(),
-          j["mono_forward_ms_paper"].get<double>(), j["mv_forward_ms_paper"].get<double>(),
-          j["mono_train_img_per_s_paper"].get<double>());
-    }
-    return 0;
-  };
-}
-
 }  // namespace
 
 Runner AddTrainCommand(CLI::App& app) { return AddTrain(app); }
 Runner AddEvalCommand(CLI::App& app) { return AddEval(app); }
 Runner AddTrackCommand(CLI::App& app) { return AddTrack(app); }
-Runner AddBenchModelsCommand(CLI::App& app) { return AddBenchModels(app); }
 
 }  // namespace floc::cli

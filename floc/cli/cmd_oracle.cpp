@@ -65,6 +65,8 @@ Runner AddEvalOracleCommand(CLI::App& app) {
     j["method"] = "oracle-" + o.method;
     j["dataset"] = a->dataset;
     j["split"] = a->split;
+    j["depth_columns"] = o.depth_columns;
+    j["depth_source"] = o.depth_source;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
     const std::string table =

@@ -86,6 +86,18 @@ void RollPitchWarp(const std::vector<uint8_t>& in, int W, int H, double f, doubl
   mask->assign(m.data, m.data + m.total());
 }
 
+torch::Tensor ChunkDataset::MeanDepth() const {
+  FLOC_CHECK(!items_.empty(), "MeanDepth of an empty dataset");
+  std::vector<double> sum(items_[0].depth.size(), 0.0);
+  for (const Item& it : items_) {
+    for (size_t c = 0; c < sum.size(); ++c) sum[c] += it.depth[c];
+  }
+  torch::Tensor mean = torch::empty({static_cast<int64_t>(sum.size())});
+  for (size_t c = 0; c < sum.size(); ++c)
+    mean[static_cast<int64_t>(c)] = static_cast<float>(sum[c] / items_.size());
+  return mean;
+}
+
 ChunkDataset ChunkDataset::Shard(int rank, int world) const {
   ChunkDataset c = *this;
   c.items_.clear();

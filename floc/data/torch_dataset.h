@@ -66,6 +66,8 @@ class ChunkDataset {
   // Decodes the samples on `threads` threads. augment_seed >= 0 draws roll/pitch per sample
   // from (augment_seed, index); < 0 leaves images as they are.
   ChunkBatch Get(const std::vector<int>& indices, int threads, int64_t augment_seed = -1) const;
+  // The per-column mean of the samples' depth targets, [columns] float.
+  torch::Tensor MeanDepth() const;
   // Every world-th sample starting at rank (distributed validation); the same set when world is 1.
   ChunkDataset Shard(int rank, int world) const;
   const std::string& scene_of(int index) const { return scenes_[items_[index].scene]; }

@@ -29,13 +29,32 @@ struct SceneMaps {
 ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,
                               const data::ChunkDataset& ds, const OracleOptions& o,
                               const std::string& cache_dir, int batch_size, int data_threads) {
+  torch::NoGradGuard no_grad;
+  model.eval();
+  const auto predict = [&model](const data::ChunkBatch& b) {
+    return model.forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
+  };
+  return EvaluateDepths(predict, model.options().loss_shape_weight, set, ds, o, cache_dir,
+                        batch_size, data_threads);
+}
+
+DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train) {
+  const torch::Tensor mean = train.MeanDepth();  // [columns]
+  return [mean](const data::ChunkBatch& b) {
+    return mean.unsqueeze(0).expand({b.ref_depth.size(0), mean.size(0)}).contiguous();
+  };
+}
+
+ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
+                               const data::GibsonSet& set, const data::ChunkDataset& ds,
+                               const OracleOptions& o, const std::string& cache_dir, int batch_size,
+                               int data_threads) {
   if (o.method != "histogram") {
     throw Error(fmt::format(
         "localization.method '{}': model evaluation localizes with the histogram filter only",
         o.method));
   }
   torch::NoGradGuard no_grad;
-  model.eval();
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;
   filters::LikelihoodOptions lo = o.likelihood;
@@ -52,18 +71,18 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
       idx.push_back(static_cast<int>(i));
     const data::ChunkBatch b = ds.Get(idx, data_threads);
     const auto t0 = Clock::now();
-    const models::ModelOutput out = model.forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose);
+    const torch::Tensor predicted = predict(b);
     net_ms += Ms(t0, Clock::now());
-    if (out.depth.size(1) != b.ref_depth.size(1)) {
+    if (predicted.size(1) != b.ref_depth.size(1)) {
       throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}",
-                              out.depth.size(1), b.ref_depth.size(1)));
+                              predicted.size(1), b.ref_depth.size(1)));
     }
     const models::DepthLoss loss =
-        models::ComputeDepthLoss(out.depth, b.ref_depth, model.options().loss_shape_weight);
+        models::ComputeDepthLoss(predicted, b.ref_depth, loss_shape_weight);
     loss_sum += loss.total.item<double>() * idx.size();
     l1_sum += loss.l1.item<double>() * idx.size();
     shape_sum += loss.shape.item<double>() * idx.size();
-    const torch::Tensor depth = out.depth.contiguous();
+    const torch::Tensor depth = predicted.contiguous();
     for (size_t k = 0; k < idx.size(); ++k) {
       const std::string& scene = ds.scene_of(idx[k]);
       auto& m = maps[scene];

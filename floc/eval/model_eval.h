@@ -2,6 +2,7 @@
 // Evaluation of observation models: predicted column depths -> rays -> DESDF matching, on
 // chunked sets (recall, per-frame network and matching times) and along trajectories with the
 // histogram filter (through the tracking of oracle.h).
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -19,6 +20,21 @@ struct ModelEvalResult {
   double shape = 0;               // mean 1 - cosine(predicted, true column depths)
   double network_ms_per_frame = 0, matching_ms_per_frame = 0;
 };
+
+// Column depths [B, columns] for a batch of reference views: a network, or a baseline.
+using DepthPredictor = std::function<torch::Tensor(const data::ChunkBatch&)>;
+
+// Evaluates predicted depths like a model's (loss with this shape weight, rays, DESDF matching,
+// recall); its time is reported as network_ms_per_frame.
+ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
+                               const data::GibsonSet& set, const data::ChunkDataset& dataset,
+                               const OracleOptions& options, const std::string& cache_dir,
+                               int batch_size, int data_threads);
+
+// The "constant depth (no image)" baseline: every frame gets the per-column mean of the
+// training targets (`train`: the training split at the model's column count), whatever its
+// image. It shows what localization the room shapes alone allow at that column count.
+DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train);
 
 // Batches of `batch_size`; `options` supplies DESDF, rays (F_W from the set) and likelihood.
 ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,

@@ -1,3 +1,3 @@
 floc_module(floc_models
-  SOURCES blocks.cpp resnet.cpp depth_nets.cpp state_dict.cpp observation_model.cpp
+  SOURCES blocks.cpp resnet.cpp depth_nets.cpp state_dict.cpp observation_model.cpp profile.cpp
   DEPS floc_core "${TORCH_LIBRARIES}")

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
@@ -170,6 +171,31 @@ TEST_CASE("single-frame training takes every labelled view and decodes only it",
                       Contains("dataset.train_views") && Contains("single-frame"));
 }
 
+TEST_CASE("constant-depth baseline: the per-column training mean for every frame, localized",
+          "[train]") {
+  const train::TrainOptions o = TinyOptions();
+  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  const data::ChunkDataset train(set, "train", o.images, 10, 0.01, 0, {true, false});
+  const auto all = train.Get(
+      [&] {
+        std::vector<int> v(static_cast<size_t>(train.size()));
+        std::iota(v.begin(), v.end(), 0);
+        return v;
+      }(),
+      1);
+  const torch::Tensor mean = all.ref_depth.mean(0);  // plain: over the decoded batch
+  CHECK(torch::allclose(train.MeanDepth(), mean, 1e-5, 1e-5));
+  const data::ChunkDataset test(set, "test", o.images, 10, 0.01, 0, {false, false});
+  const auto b = test.Get({0, 1}, 1);
+  const torch::Tensor p = eval::ConstantDepthPredictor(train)(b);
+  REQUIRE(p.sizes() == b.ref_depth.sizes());
+  CHECK(torch::equal(p[0], p[1]));
+  const auto r = eval::EvaluateDepths(eval::ConstantDepthPredictor(train), 1.0, set, test,
+                                      o.localization, testing::TempDir("const_cache"), 4, 1);
+  CHECK(r.observation.metrics.n == test.size());
+  CHECK(r.l1_m > 0);
+}
+
 TEST_CASE("checkpoints: another architecture and a truncated file are clear errors", "[train]") {
   const std::string a = testing::TempDir("run_c");
   train::TrainOptions o = TinyOptions();
@@ -263,7 +289,11 @@ TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c1
     worst = std::max(worst, (t - b.at(k)).abs().max().item<double>());
   }
   INFO("largest parameter difference " << worst);
-  CHECK(worst < 1e-5);
+  // The gradients agree to rounding (the losses below to 1e-5), but Adam divides by sqrt(v):
+  // on a coordinate whose gradient is ~0, rounding alone moves it by up to lr per step. A wrong
+  // reduction (a missing or double-counted shard) moves every coordinate by ~lr; bound the
+  // difference at 5 % of the largest possible movement, lr (1e-3) x 4 steps.
+  CHECK(worst < 0.05 * 1e-3 * 4);
   // The per-epoch training losses (all-reduced over the ranks) agree too.
   std::istringstream la(ReadFile(one + "/metrics.jsonl")), lb(ReadFile(two + "/metrics.jsonl"));
   std::string x, y;

@@ -1,0 +1,252 @@
+// floc bench-models: forward latency and the cost of a training step of each observation
+// network at the CPU preset's and the paper's shapes, broken down (image decoding, forward,
+// backward, optimizer) and set against the machine's practical roofline (a large matrix product
+// on the same threads). A benchmark that prints figures, not a timed test.
+#include <fmt/format.h>
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <thread>
+
+#include "floc/cli/commands.h"
+#include "floc/cli/common.h"
+#include "floc/core/log.h"
+#include "floc/data/torch_dataset.h"
+#include "floc/models/depth_nets.h"
+#include "floc/models/observation_model.h"
+#include "floc/models/profile.h"
+
+namespace floc::cli {
+namespace {
+
+// Cores busy with other work over half a second (from /proc/stat): with OpenMP threads that
+// spin-wait, a 2-thread figure taken beside other work means little.
+double BusyCores() {
+  auto sample = [] {
+    std::ifstream in("/proc/stat");
+    std::string cpu;
+    double user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0, steal = 0;
+    in >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal;
+    return std::make_pair(user + nice + system + irq + softirq + steal, idle + iowait);
+  };
+  const auto a = sample();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto b = sample();
+  const double busy = b.first - a.first, total = busy + b.second - a.second;
+  const double cores = static_cast<double>(std::thread::hardware_concurrency());
+  return total > 0 ? cores * busy / total : 0.0;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Shape {
+  const char* name;
+  int width, height, batch_mono, batch_mv;
+  models::ResNetOptions mono_trunk, mv_trunk;
+};
+
+models::ResNetOptions Trunk(int depth, std::array<bool, 3> dilate, int last_layer) {
+  models::ResNetOptions o;
+  o.depth = depth;
+  o.dilate = dilate;
+  o.last_layer = last_layer;
+  return o;
+}
+
+// One network at one shape: forward latency (batch 1), and a training step of `batch` samples
+// split into forward (with the loss), backward and optimizer, with its GFLOP/s.
+nlohmann::json BenchNetwork(const Shape& s, const std::string& type, int repeats,
+                            double roofline_gflops, int profile_top) {
+  models::ModelOptions mo;
+  mo.type = type;
+  mo.mono.trunk = s.mono_trunk;
+  mo.mv.trunk = s.mv_trunk;
+  mo.mono.position_code_quirk = false;
+  models::ObservationModel m(mo);
+  const int L = mo.source_frames;
+  auto inputs = [&](int b) {
+    return std::make_tuple(torch::randn({b, 3, s.height, s.width}),
+                           torch::randn({b, L, 3, s.height, s.width}),
+                           torch::tensor({0.f, 0.f, 0.f}).repeat({b, 1}),
+                           torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.f, -0.1f, 0.f, 0.f})
+                               .reshape({1, L, 3})
+                               .repeat({b, 1, 1}));
+  };
+  nlohmann::json j;
+  j["columns"] = m->OutputColumns(s.width);
+  {
+    torch::NoGradGuard ng;
+    m->eval();
+    auto [r, sr, rp, sp] = inputs(1);
+    m->forward(r, sr, rp, sp);  // warm-up
+    j["forward_ms"] = MedianMs(repeats, [&] { m->forward(r, sr, rp, sp); });
+    j["forward_gflop"] = models::CountFlops([&] { m->forward(r, sr, rp, sp); }) / 1e9;
+  }
+  m->train();
+  torch::optim::Adam opt(m->parameters(), torch::optim::AdamOptions(1e-3));
+  const int batch = type == "mono" ? s.batch_mono : s.batch_mv;
+  auto [r, sr, rp, sp] = inputs(batch);
+  const torch::Tensor gt = torch::rand({batch, m->OutputColumns(s.width)}) * 5 + 1;
+  std::vector<double> fwd, bwd, step_ms;
+  for (int i = 0; i <= repeats; ++i) {  // the first is a warm-up
+    auto t0 = std::chrono::steady_clock::now();
+    opt.zero_grad();
+    const auto loss = models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0);
+    loss.total.item<double>();
+    const double f = MsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    loss.total.backward();
+    const double b = MsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    opt.step();
+    const double o = MsSince(t0);
+    if (i == 0) continue;
+    fwd.push_back(f);
+    bwd.push_back(b);
+    step_ms.push_back(o);
+  }
+  const double f = Median(fwd), b = Median(bwd), o = Median(step_ms), total = f + b + o;
+  // A training step's arithmetic: the forward's flops (counted at this batch) and a backward
+  // of about twice that (gradients of the inputs and of the weights of each layer).
+  const double train_gflop = 3.0 * models::CountFlops([&] {
+                               torch::NoGradGuard ng;
+                               m->forward(r, sr, rp, sp);
+                             }) /
+                             1e9;
+  const double gflops = train_gflop / (total / 1e3);
+  j["train_batch"] = batch;
+  j["train_forward_ms"] = f;
+  j["train_backward_ms"] = b;
+  j["train_optimizer_ms"] = o;
+  j["train_step_ms"] = total;
+  j["train_samples_per_s"] = batch * 1e3 / total;
+  j["train_gflop_per_step"] = train_gflop;
+  j["train_gflops"] = gflops;
+  j["train_fraction_of_roofline"] = gflops / roofline_gflops;
+  if (profile_top > 0) {
+    // One more training step under the profiler: the ops that take its time.
+    const auto ops = models::ProfileOps([&] {
+      opt.zero_grad();
+      models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0).total.backward();
+      opt.step();
+    });
+    double all = 0;
+    for (const auto& op : ops) all += op.self_ms;
+    nlohmann::json top = nlohmann::json::array();
+    for (size_t k = 0; k < ops.size() && static_cast<int>(k) < profile_top; ++k) {
+      top.push_back({{"op", ops[k].name},
+                     {"self_ms", ops[k].self_ms},
+                     {"calls", ops[k].calls},
+                     {"share", ops[k].self_ms / std::max(all, 1e-9)}});
+    }
+    j["train_profile"] = top;
+  }
+  return j;
+}
+
+// Milliseconds to decode one PNG at the network's input size into a normalized tensor (the
+// work of the training data loader per image).
+double DecodeMs(int width, int height, int repeats) {
+  cv::Mat img(height, width, CV_8UC3);
+  cv::randu(img, 0, 255);
+  cv::GaussianBlur(img, img, {0, 0}, 3.0);  // a photo compresses less than noise and more than flat
+  const std::string path =
+      fmt::format("/tmp/floc_bench_decode_{}_{}x{}.png", ::getpid(), width, height);
+  cv::imwrite(path, img);
+  data::ImageOptions o;
+  o.width = width;
+  o.height = height;
+  const double ms = MedianMs(std::max(repeats, 5), [&] { data::LoadImageTensor(path, o); });
+  std::remove(path.c_str());
+  return ms;
+}
+
+}  // namespace
+
+Runner AddBenchModelsCommand(CLI::App& app) {
+  auto threads = std::make_shared<int>(0);
+  auto json = std::make_shared<bool>(false);
+  auto repeats = std::make_shared<int>(3);
+  auto only_cpu = std::make_shared<bool>(false);
+  auto profile = std::make_shared<int>(0);
+  app.add_option("--threads", *threads, "Intra-op threads (0: all cores)");
+  app.add_option("--repeats", *repeats, "Timed repetitions (median)")->check(CLI::Range(1, 100));
+  app.add_flag("--cpu-only", *only_cpu, "Only the CPU preset's shapes (skip 640 x 480)");
+  app.add_option("--profile", *profile,
+                 "Also list the N ops that take most of a training step (self time)")
+      ->check(CLI::Range(0, 1000));
+  app.add_flag("--json", *json, "Print one JSON object");
+  return [threads, json, repeats, only_cpu, profile]() {
+    const double busy = BusyCores();
+    torch::set_num_threads(ResolveThreads(*threads));
+    nlohmann::json j = {{"threads", torch::get_num_threads()},
+                        {"busy_cores_at_start", busy},
+                        {"cores", std::thread::hardware_concurrency()}};
+    if (busy > 0.5)
+      spdlog::warn("bench-models: {:.1f} cores were busy at the start: the figures are low", busy);
+    const double roofline = models::MatmulGflops(2048, std::max(*repeats, 3));
+    j["matmul_2048_gflops"] = roofline;
+    std::vector<Shape> shapes = {{"cpu", 160, 120, 8, 4, Trunk(18, {false, false, false}, 3),
+                                  Trunk(18, {false, false, false}, 1)},
+                                 {"paper", 640, 480, 4, 4, Trunk(50, {false, false, true}, 4),
+                                  Trunk(50, {false, false, false}, 1)}};
+    if (*only_cpu) shapes.pop_back();
+    std::string text = fmt::format(
+        "threads {}, {:.1f} of {} cores busy at the start; roofline (2048^3 matmul) {:.1f} "
+        "GFLOP/s\n",
+        torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline);
+    for (const Shape& s : shapes) {
+      const double decode = DecodeMs(s.width, s.height, *repeats);
+      j[fmt::format("decode_ms_per_image_{}", s.name)] = decode;
+      text += fmt::format("{} shape ({} x {}): decode {:.2f} ms/image\n", s.name, s.width, s.height,
+                          decode);
+      for (const std::string type : {"mono", "mv"}) {
+        const nlohmann::json n = BenchNetwork(s, type, *repeats, roofline, *profile);
+        j[fmt::format("{}_{}", type, s.name)] = n;
+        // The keys of earlier versions, kept for scripts that read them.
+        j[fmt::format("{}_forward_ms_{}", type, s.name)] = n["forward_ms"];
+        j[fmt::format("{}_train_img_per_s_{}", type, s.name)] = n["train_samples_per_s"];
+        text += fmt::format(
+            "  {:4} {} cols: forward {:.1f} ms ({:.2f} GFLOP); training batch {}: {:.1f} ms "
+            "(forward {:.1f}, backward {:.1f}, optimizer {:.1f}) = {:.2f} samples/s, {:.1f} "
+            "GFLOP/s = {:.0f} % of the roofline\n",
+            type, n["columns"].get<int>(), n["forward_ms"].get<double>(),
+            n["forward_gflop"].get<double>(), n["train_batch"].get<int>(),
+            n["train_step_ms"].get<double>(), n["train_forward_ms"].get<double>(),
+            n["train_backward_ms"].get<double>(), n["train_optimizer_ms"].get<double>(),
+            n["train_samples_per_s"].get<double>(), n["train_gflops"].get<double>(),
+            100 * n["train_fraction_of_roofline"].get<double>());
+        if (n.contains("train_profile")) {
+          for (const auto& op : n["train_profile"]) {
+            text += fmt::format("       {:5.1f} % {:8.1f} ms {:5d} x {}\n",
+                                100 * op["share"].get<double>(), op["self_ms"].get<double>(),
+                                op["calls"].get<int>(), op["op"].get<std::string>());
+          }
+        }
+        spdlog::info("bench-models: {} {} done", s.name, type);
+      }
+    }
+    if (*json) {
+      std::cout << j.dump() << std::endl;
+    } else {
+      std::cout << text;
+    }
+    return 0;
+  };
+}
+
+}  // namespace floc::cli
