@@ -8,7 +8,7 @@ table1:
   sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
   rows:
     - {method: PF-net, paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, note: "not implemented (PF-net)"}
-    - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, note: "not implemented (floc eval has no MCL yet)"}
+    - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_f3loc_s_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/mcl_{set}.json"}
     - {method: LASER, paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
@@ -42,7 +42,7 @@ table3:
   sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
   rows:
     - {method: PF-net, paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, note: "not implemented (PF-net)"}
-    - {method: "MCL (learned rays)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, note: "not implemented (floc eval has no MCL yet)"}
+    - {method: "MCL (learned rays)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
     - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/mcl_s3d.json"}
     - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}

@@ -147,6 +147,15 @@ evaluate() {  # evaluate NAME f|g
   stage "eval_$1_$2" "$R/eval/$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
     --split test --dataset "$set_dir" --out "$R/eval/$1_$2.json" "${sets[@]}"
 }
+evaluate_mcl() {  # evaluate_mcl NAME f|g: MCL on the rays NAME (single-frame) predicts for each view
+  local cfg sets set_dir
+  train "$1"
+  cfg=$(model_config "$1")
+  read -r -a sets <<< "$(model_sets "$1")"
+  if [ "$2" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
+  stage "eval_mcl_$1_$2" "$R/eval/mcl_$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
+    --split test --dataset "$set_dir" --out "$R/eval/mcl_$1_$2.json" "${sets[@]}" --set localization.method=mcl
+}
 track() {  # track NAME
   local cfg sets
   train "$1"
@@ -191,6 +200,7 @@ if want table1; then
   for s in f g; do
     oracle_cols oracle_mono_cols f3loc_s "$s"; oracle_cols oracle_mv_cols f3loc_m "$s"
     constant constant_mono f3loc_s "$s"
+    evaluate_mcl f3loc_s "$s"
   done
 fi
 if want table2; then

@@ -132,12 +132,14 @@ Runner AddEval(CLI::App& app) {
   return [a, constant]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
-    if (o.localization.method != "histogram") {
+    const bool mcl = o.localization.method == "mcl";
+    if (mcl && o.model.type != "mono") {
       rc.config.node.Child("localization")
           .Fail("method",
-                "mcl is not implemented for floc eval (single-frame evaluation of a model runs "
-                "the histogram filter); floc track runs MCL, floc eval-oracle runs it on "
-                "ground-truth depths");
+                fmt::format("mcl in floc eval runs on the rays a single-frame model predicts from "
+                            "each view of a chunk; model.type is {} (floc track runs MCL with "
+                            "any model)",
+                            o.model.type));
     }
     torch::set_num_threads(ResolveThreads(o.threads));
     if (*constant && !a->checkpoint.empty())
@@ -148,8 +150,9 @@ Runner AddEval(CLI::App& app) {
     const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
+    // MCL integrates every view of a chunk: a single-frame model predicts each from its image.
     const data::ChunkDataset ds(set, a->split, images, columns, o.resolution_m_per_px, 0,
-                                {false, model->uses_sources() && !*constant});
+                                {mcl, model->uses_sources() && !*constant && !mcl});
     const eval::OracleOptions& lo = o.localization;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     eval::ModelEvalResult r;
@@ -164,15 +167,29 @@ Runner AddEval(CLI::App& app) {
       const data::ChunkDataset train_ds(train_set, t.train_split, images, columns,
                                         t.resolution_m_per_px, t.max_train_samples,
                                         {t.train_every_view, false});
-      r = eval::EvaluateDepths(eval::ConstantDepthPredictor(train_ds), o.model.loss_shape_weight,
-                               set, ds, lo, cache, o.batch_size, o.data_threads);
+      const eval::DepthPredictor constant_depth = eval::ConstantDepthPredictor(train_ds);
+      r = mcl ? eval::EvaluateDepthsMcl(constant_depth, o.model.loss_shape_weight, set, ds, lo,
+                                        cache, o.batch_size, o.data_threads)
+              : eval::EvaluateDepths(constant_depth, o.model.loss_shape_weight, set, ds, lo, cache,
+                                     o.batch_size, o.data_threads);
       method = fmt::format("Constant depth (no image, {} columns)", columns);
+    } else if (mcl) {
+      torch::NoGradGuard ng;
+      const auto predict = [&model](const data::ChunkBatch& b) {
+        return model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
+      };
+      r = eval::EvaluateDepthsMcl(predict, o.model.loss_shape_weight, set, ds, lo, cache,
+                                  o.batch_size, o.data_threads);
     } else {
       r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
     }
+    if (mcl)
+      method += fmt::format(" + MCL ({} views)", std::min(lo.mcl_frames, set.source_frames() + 1));
     nlohmann::json j = eval::RecallJson(r.observation.metrics);
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
+    j["localizer"] = lo.method;
+    if (mcl) j["mcl_reinitializations"] = r.observation.mcl_reinitializations;
     j["dataset"] = o.dataset;
     j["split"] = a->split;
     j["columns"] = columns;

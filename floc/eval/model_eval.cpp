@@ -22,7 +22,52 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 struct SceneMaps {
   geometry::Floorplan floorplan;
   geometry::Desdf desdf;
+  std::vector<uint8_t> free_cells;  // for MCL
 };
+using MapCache = std::map<std::string, std::unique_ptr<SceneMaps>>;
+
+// What an evaluation sums: depth losses, times and per-frame errors.
+struct Totals {
+  ModelEvalResult r;
+  std::vector<double> pos, yaw;
+  double net_ms = 0, match_ms = 0, loss = 0, l1 = 0, shape = 0;
+  void AddLoss(const models::DepthLoss& l, double frames) {
+    loss += l.total.item<double>() * frames;
+    l1 += l.l1.item<double>() * frames;
+    shape += l.shape.item<double>() * frames;
+  }
+  void AddFrame(const FrameRecord& rec) {
+    pos.push_back(rec.error_m);
+    yaw.push_back(rec.yaw_error_deg);
+    r.observation.frames.push_back(rec);
+  }
+  ModelEvalResult Finish(int64_t frames) {
+    r.observation.metrics = ComputeRecall(pos, yaw);
+    const double n = std::max<int64_t>(1, frames);
+    r.loss = loss / n;
+    r.l1_m = l1 / n;
+    r.shape = shape / n;
+    r.network_ms_per_frame = net_ms / n;
+    r.matching_ms_per_frame = match_ms / n;
+    r.observation.likelihood_ms_per_frame = r.matching_ms_per_frame;
+    return r;
+  }
+};
+
+// A scene's map and DESDF, loaded once per evaluation.
+const SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::string& scene,
+                      const OracleOptions& o, const std::string& cache_dir) {
+  auto& m = cache[scene];
+  if (!m) {
+    m = std::make_unique<SceneMaps>();
+    m->floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
+    geometry::DesdfOptions dopt = o.desdf;
+    dopt.threads = o.threads;
+    m->desdf = geometry::LoadOrComputeDesdf(m->floorplan, dopt, cache_dir + "/" + scene);
+    m->free_cells = FreeCells(m->floorplan, m->desdf);
+  }
+  return *m;
+}
 
 }  // namespace
 
@@ -36,6 +81,79 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
   };
   return EvaluateDepths(predict, model.options().loss_shape_weight, set, ds, o, cache_dir,
                         batch_size, data_threads);
+}
+
+ModelEvalResult EvaluateDepthsMcl(const DepthPredictor& predict, double loss_shape_weight,
+                                  const data::GibsonSet& set, const data::ChunkDataset& ds,
+                                  const OracleOptions& o, const std::string& cache_dir,
+                                  int batch_size, int data_threads) {
+  FLOC_CHECK(o.method == "mcl", "EvaluateDepthsMcl runs MCL");
+  torch::NoGradGuard no_grad;
+  const int views = set.source_frames() + 1;
+  FLOC_CHECK(ds.size() % views == 0, "every view of each chunk, in order");
+  geometry::RayOptions rays_opt = o.rays;
+  rays_opt.f_w = set.camera().f_w;
+  filters::LikelihoodOptions lo = o.likelihood;
+  lo.threads = o.threads;
+  MapCache maps;
+  Totals t;
+  filters::LikelihoodVolume vol;
+  const int64_t chunks = ds.size() / views;
+  // Whole chunks per batch: the views of a chunk are consecutive samples.
+  const int64_t chunks_per_batch = std::max<int64_t>(1, batch_size / views);
+  Progress progress("eval (mcl)", chunks);
+  for (int64_t c0 = 0; c0 < chunks; c0 += chunks_per_batch) {
+    const int64_t c1 = std::min(chunks, c0 + chunks_per_batch);
+    std::vector<int> idx;
+    for (int64_t i = c0 * views; i < c1 * views; ++i) idx.push_back(static_cast<int>(i));
+    const data::ChunkBatch b = ds.Get(idx, data_threads);
+    const auto t0 = Clock::now();
+    const torch::Tensor depth = predict(b).contiguous();  // [chunks * views, columns]
+    t.net_ms += Ms(t0, Clock::now());
+    FLOC_CHECK(depth.size(1) == b.ref_depth.size(1), "predicted and target columns");
+    for (int64_t c = 0; c < c1 - c0; ++c) {
+      const int64_t ref = c * views + views - 1;  // row of the reference view in the batch
+      FLOC_CHECK(
+          ds.view_of(idx[ref]) == views - 1 && ds.chunk_of(idx[ref]) == ds.chunk_of(idx[c * views]),
+          "every view of each chunk, in order");
+      const models::DepthLoss loss = models::ComputeDepthLoss(
+          depth[ref].unsqueeze(0), b.ref_depth[ref].unsqueeze(0), loss_shape_weight);
+      t.AddLoss(loss, 1);
+      const std::string& scene = ds.scene_of(idx[ref]);
+      const SceneMaps* m = &Maps(maps, set, scene, o, cache_dir);
+      const auto& d = m->desdf;
+      const int chunk = ds.chunk_of(idx[ref]);
+      auto pose = [&](int64_t row) {
+        const float* p = b.ref_pose[row].data_ptr<float>();
+        return geometry::Pose2{p[0], p[1], p[2]};
+      };
+      const size_t line = static_cast<size_t>(chunk) * views + views;
+      CheckPoseInside(m->floorplan, pose(ref), set.SceneDir(scene) + "/poses.txt", line);
+      const auto t1 = Clock::now();
+      filters::MclOptions mo = o.mcl;
+      mo.seed = o.mcl.seed + static_cast<uint64_t>(chunk);  // as the oracle's MCL
+      filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, m->free_cells,
+                                       mo);
+      for (int v = views - std::min(o.mcl_frames, views); v < views; ++v) {
+        const int64_t row = c * views + v;
+        const auto rays = geometry::RaysFromColumnDepths(depth[row].data_ptr<float>(),
+                                                         static_cast<int>(depth.size(1)), rays_opt);
+        filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                                   static_cast<int>(rays.size()), lo, &vol);
+        mcl.Update(vol);
+        if (v + 1 < views) mcl.Predict(geometry::RelativePose(pose(row), pose(row + 1)));
+      }
+      const filters::CellPose pred = mcl.Estimate();
+      t.r.observation.mcl_reinitializations += mcl.reinitializations();
+      t.match_ms += Ms(t1, Clock::now());
+      const auto truth = TruthCell(d, m->floorplan, pose(ref));
+      FrameRecord rec{scene, chunk, CellErrorM(d, pred, truth),
+                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
+      t.AddFrame(rec);
+    }
+    progress.Tick(c1 - c0);
+  }
+  return t.Finish(chunks);
 }
 
 DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train) {
@@ -59,10 +177,8 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
   rays_opt.f_w = set.camera().f_w;
   filters::LikelihoodOptions lo = o.likelihood;
   lo.threads = o.threads;
-  std::map<std::string, std::unique_ptr<SceneMaps>> maps;
-  ModelEvalResult r;
-  std::vector<double> pos, yaw;
-  double net_ms = 0, match_ms = 0, loss_sum = 0, l1_sum = 0, shape_sum = 0;
+  MapCache maps;
+  Totals t;
   filters::LikelihoodVolume vol;
   Progress progress("eval", ds.size());
   for (int64_t start = 0; start < ds.size(); start += batch_size) {
@@ -72,27 +188,18 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
     const data::ChunkBatch b = ds.Get(idx, data_threads);
     const auto t0 = Clock::now();
     const torch::Tensor predicted = predict(b);
-    net_ms += Ms(t0, Clock::now());
+    t.net_ms += Ms(t0, Clock::now());
     if (predicted.size(1) != b.ref_depth.size(1)) {
       throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}",
                               predicted.size(1), b.ref_depth.size(1)));
     }
     const models::DepthLoss loss =
         models::ComputeDepthLoss(predicted, b.ref_depth, loss_shape_weight);
-    loss_sum += loss.total.item<double>() * idx.size();
-    l1_sum += loss.l1.item<double>() * idx.size();
-    shape_sum += loss.shape.item<double>() * idx.size();
+    t.AddLoss(loss, static_cast<double>(idx.size()));
     const torch::Tensor depth = predicted.contiguous();
     for (size_t k = 0; k < idx.size(); ++k) {
       const std::string& scene = ds.scene_of(idx[k]);
-      auto& m = maps[scene];
-      if (!m) {
-        m = std::make_unique<SceneMaps>();
-        m->floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
-        geometry::DesdfOptions dopt = o.desdf;
-        dopt.threads = o.threads;
-        m->desdf = geometry::LoadOrComputeDesdf(m->floorplan, dopt, cache_dir + "/" + scene);
-      }
+      const SceneMaps* m = &Maps(maps, set, scene, o, cache_dir);
       const auto t1 = Clock::now();
       const float* dp = depth[static_cast<int64_t>(k)].data_ptr<float>();
       const auto rays =
@@ -102,7 +209,7 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
                                  static_cast<int>(rays.size()), lo, &vol);
       const auto pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
                                             d.orientations);
-      match_ms += Ms(t1, Clock::now());
+      t.match_ms += Ms(t1, Clock::now());
       const float* rp = b.ref_pose[static_cast<int64_t>(k)].data_ptr<float>();
       const geometry::Pose2 ref_pose{rp[0], rp[1], rp[2]};
       const size_t views = static_cast<size_t>(set.source_frames()) + 1;
@@ -111,21 +218,11 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
       const auto truth = TruthCell(d, m->floorplan, ref_pose);
       FrameRecord rec{scene, ds.chunk_of(idx[k]), CellErrorM(d, pred, truth),
                       YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
-      pos.push_back(rec.error_m);
-      yaw.push_back(rec.yaw_error_deg);
-      r.observation.frames.push_back(rec);
+      t.AddFrame(rec);
     }
     progress.Tick(static_cast<int64_t>(idx.size()));
   }
-  r.observation.metrics = ComputeRecall(pos, yaw);
-  const double n = std::max<int64_t>(1, ds.size());
-  r.loss = loss_sum / n;
-  r.l1_m = l1_sum / n;
-  r.shape = shape_sum / n;
-  r.network_ms_per_frame = net_ms / n;
-  r.matching_ms_per_frame = match_ms / n;
-  r.observation.likelihood_ms_per_frame = r.matching_ms_per_frame;
-  return r;
+  return t.Finish(ds.size());
 }
 
 RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,

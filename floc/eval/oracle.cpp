@@ -47,18 +47,6 @@ std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, 
                                 o.max_depth_m);
 }
 
-std::vector<uint8_t> FreeCells(const SceneContext& ctx) {
-  const auto& d = ctx.desdf;
-  std::vector<uint8_t> m(static_cast<size_t>(d.rows) * d.cols);
-  for (int r = 0; r < d.rows; ++r)
-    for (int c = 0; c < d.cols; ++c) {
-      const int row = static_cast<int>(d.CellYToRow(r)), col = static_cast<int>(d.CellXToCol(c));
-      m[static_cast<size_t>(r) * d.cols + c] =
-          ctx.floorplan.InBounds(row, col) && ctx.floorplan.IsFree(row, col);
-    }
-  return m;
-}
-
 std::vector<std::string> Scenes(const data::GibsonSet& set, const std::string& split,
                                 const OracleOptions& o) {
   std::vector<std::string> s = set.split().Get(split);
@@ -77,6 +65,17 @@ filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan&
   c.y_cell = d.RowToCellY(fp.WorldToRow(p.y_m));
   c.yaw_rad = p.yaw_rad;
   return c;
+}
+
+std::vector<uint8_t> FreeCells(const geometry::Floorplan& floorplan, const geometry::Desdf& d) {
+  std::vector<uint8_t> m(static_cast<size_t>(d.rows) * d.cols);
+  for (int r = 0; r < d.rows; ++r)
+    for (int c = 0; c < d.cols; ++c) {
+      const int row = static_cast<int>(d.CellYToRow(r)), col = static_cast<int>(d.CellXToCol(c));
+      m[static_cast<size_t>(r) * d.cols + c] =
+          floorplan.InBounds(row, col) && floorplan.IsFree(row, col);
+    }
+  return m;
 }
 
 void CheckPoseInside(const geometry::Floorplan& fp, const geometry::Pose2& p,
@@ -129,7 +128,7 @@ OracleOptions LoadModelLocalizationOptions(const ConfigNode& n) {
   n.Refuse("depth_columns", "the model's output columns feed the rays");
   n.Refuse("depth_source", "the model predicts the depths");
   n.Refuse("max_depth_m", "the model's depth range (model.d_max) caps its depths");
-  n.Refuse("mcl_frames", "model evaluation has no single-frame MCL (only floc track runs MCL)");
+  o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
   LoadLocalizationKeys(n, &o);
   if (o.traj_len < o.source_frames + 10) {
     n.Fail("traj_len", fmt::format("must be >= {} so that 10 frames are scored after the {} "
@@ -210,7 +209,7 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
     ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, dopt, cache_dir + "/" + scene);
     const auto& d = ctx.desdf;
     std::vector<uint8_t> free_cells;
-    if (o.method == "mcl") free_cells = FreeCells(ctx);
+    if (o.method == "mcl") free_cells = FreeCells(ctx.floorplan, ctx.desdf);
     Progress progress(fmt::format("eval-oracle {}", scene), static_cast<int64_t>(s3.frames.size()));
     for (size_t k = 0; k < s3.frames.size(); ++k) {
       const auto rays = geometry::RaysFromColumnDepths(
@@ -275,7 +274,7 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
     const int chunks = static_cast<int>(ctx.data.poses.size()) / views;
     Progress progress(fmt::format("eval-oracle {}", scene), chunks);
     std::vector<uint8_t> free_cells;
-    if (o.method == "mcl") free_cells = FreeCells(ctx);
+    if (o.method == "mcl") free_cells = FreeCells(ctx.floorplan, ctx.desdf);
     for (int k = 0; k < chunks; ++k) {
       const size_t ref = static_cast<size_t>(k) * views + views - 1;
       filters::CellPose pred;
@@ -371,7 +370,7 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
     Progress progress(fmt::format("track-oracle {}", scene), n_pieces);
     filters::HistogramFilter hf(d.rows, d.cols, d.orientations, mo);
     std::vector<uint8_t> free_cells;
-    if (o.method == "mcl") free_cells = FreeCells(ctx);
+    if (o.method == "mcl") free_cells = FreeCells(ctx.floorplan, ctx.desdf);
     for (int p = 0; p < n_pieces; ++p) {
       const size_t base = static_cast<size_t>(p) * o.traj_len;
       hf.ResetUniform();

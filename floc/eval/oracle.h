@@ -39,10 +39,10 @@ struct OracleOptions {
   int threads = 0;  // 0: all cores (desdf, likelihood, motion)
 };
 OracleOptions LoadOracleOptions(const ConfigNode& node);
-// The `localization:` map of a model config: method, traj_len, max_scenes, desdf, rays,
-// likelihood, motion, mcl. The keys that the model, its dataset or train.threads decide
+// The `localization:` map of a model config: method, mcl_frames, traj_len, max_scenes, desdf,
+// rays, likelihood, motion, mcl. The keys that the model, its dataset or train.threads decide
 // (resolution_m_per_px, layout, source_frames, depth_columns, depth_source, max_depth_m,
-// mcl_frames, threads) are refused, naming what decides each. `source_frames` stays at its
+// threads) are refused, naming what decides each. `source_frames` stays at its
 // default here; the trainer replaces it (and traj_len is checked again against it there).
 OracleOptions LoadModelLocalizationOptions(const ConfigNode& node);
 
@@ -80,6 +80,8 @@ struct FigureRequest {
 // Ground-truth pose in continuous DESDF cells (x along columns, y along rows).
 filters::CellPose TruthCell(const geometry::Desdf& desdf, const geometry::Floorplan& floorplan,
                             const geometry::Pose2& world_pose);
+// The DESDF cells whose map pixel is free (where MCL draws its particles), [rows * cols].
+std::vector<uint8_t> FreeCells(const geometry::Floorplan& floorplan, const geometry::Desdf& desdf);
 // Throws floc::Error "<file>:<line>: pose (x, y) m is outside the floorplan ..." when a
 // ground-truth pose lies outside the map (a corrupt pose would otherwise be a silent miss).
 void CheckPoseInside(const geometry::Floorplan& floorplan, const geometry::Pose2& world_pose,

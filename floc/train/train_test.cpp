@@ -196,6 +196,27 @@ TEST_CASE("constant-depth baseline: the per-column training mean for every frame
   CHECK(r.l1_m > 0);
 }
 
+TEST_CASE("MCL on predicted depths equals the oracle's MCL when the predictions are the truth",
+          "[train]") {
+  const train::TrainOptions o = TinyOptions();
+  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  eval::OracleOptions lo = o.localization;
+  lo.method = "mcl";
+  lo.mcl.num_particles = 2000;
+  const data::ChunkDataset every(set, "test", o.images, lo.depth_columns, 0.01, 0, {true, false});
+  const auto truth = [](const data::ChunkBatch& b) { return b.ref_depth; };
+  const std::string cache = testing::TempDir("mcl_cache");
+  const auto learned = eval::EvaluateDepthsMcl(truth, 1.0, set, every, lo, cache, 8, 1);
+  const auto oracle = eval::EvaluateOracleObservation(set, "test", lo, cache);
+  REQUIRE(learned.observation.frames.size() == oracle.frames.size());
+  for (size_t i = 0; i < oracle.frames.size(); ++i) {
+    CHECK(learned.observation.frames[i].error_m == Approx(oracle.frames[i].error_m).margin(1e-9));
+    CHECK(learned.observation.frames[i].yaw_error_deg ==
+          Approx(oracle.frames[i].yaw_error_deg).margin(1e-9));
+  }
+  CHECK(learned.l1_m == 0.0);
+}
+
 TEST_CASE("checkpoints: another architecture and a truncated file are clear errors", "[train]") {
   const std::string a = testing::TempDir("run_c");
   train::TrainOptions o = TinyOptions();
@@ -342,12 +363,19 @@ TEST_CASE(
   const std::string eval =
       fmt::format("{} eval --config {}/config.yaml --checkpoint {}/last.pt ", bin, run, run);
   const std::string log = dir + "/out.log";
-  // Model evaluation has no MCL: refused naming the key, not run as the histogram filter.
-  CHECK(Shell(eval + "--set localization.method=mcl --out " + dir + "/r.json > " + log + " 2>&1") ==
-        1);
+  // MCL runs (on the single-frame model's rays of every view), and says so.
+  REQUIRE(Shell(eval + "--set localization.method=mcl --json > " + dir + "/mcl.json 2>" + log) ==
+          0);
+  const auto mcl = nlohmann::json::parse(ReadFile(dir + "/mcl.json"));
+  CHECK(mcl["localizer"] == "mcl");
+  CHECK_THAT(mcl["method"].get<std::string>(), Contains("+ MCL (4 views)"));
+  CHECK(mcl.contains("mcl_reinitializations"));
+  // A multi-view model has no rays for the earlier views of a chunk: refused, naming the key.
+  CHECK(Shell(eval + "--set model.type=mv --set localization.method=mcl --out " + dir +
+              "/r.json > " + log + " 2>&1") == 1);
   CHECK_THAT(ReadFile(log), Contains("--set localization.method=mcl") &&
                                 Contains("key 'localization.method'") &&
-                                Contains("not implemented for floc eval"));
+                                Contains("single-frame model"));
   CHECK_FALSE(FileExists(dir + "/r.json"));
   // A key the dataset decides is refused naming what decides it.
   CHECK(Shell(eval + "--set localization.resolution_m_per_px=0.02 > " + log + " 2>&1") == 1);
