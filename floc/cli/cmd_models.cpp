@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -189,6 +190,17 @@ Runner AddEval(CLI::App& app) {
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
     j["localizer"] = lo.method;
+    // The training run's convergence, for the tables (summary.json beside the checkpoint).
+    const std::string summary =
+        a->checkpoint.empty()
+            ? ""
+            : std::filesystem::path(a->checkpoint).parent_path().string() + "/summary.json";
+    if (!summary.empty() && FileExists(summary)) {
+      const auto s = nlohmann::json::parse(ReadFile(summary));
+      for (const char* k : {"converged", "epochs_run", "best_epoch"}) {
+        if (s.contains(k)) j[k] = s[k];
+      }
+    }
     if (mcl) j["mcl_reinitializations"] = r.observation.mcl_reinitializations;
     j["dataset"] = o.dataset;
     j["split"] = a->split;

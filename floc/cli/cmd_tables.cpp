@@ -19,12 +19,15 @@ struct Metric {
   const char* header;
   const char* key;
   bool percent;
+  bool optional = false;  // results without the key (oracle rows) show "-"
 };
 const std::vector<Metric>& Metrics(const std::string& kind) {
   static const std::vector<Metric> recall = {{"R@0.1 m", "recall_0.1m", true},
                                              {"R@0.5 m", "recall_0.5m", true},
                                              {"R@1 m", "recall_1m", true},
-                                             {"R@1 m 30°", "recall_1m_30deg", true}};
+                                             {"R@1 m 30°", "recall_1m_30deg", true},
+                                             // Per-column depth error of learned rows.
+                                             {"L1 m", "l1_m", false, true}};
   static const std::vector<Metric> tracking = {{"R@0.2 m", "success_0.2m", true},
                                                {"R@1 m", "success_1.0m", true},
                                                {"RMSE(S) m", "rmse_s_m", false},
@@ -98,6 +101,7 @@ Runner AddTables(CLI::App& app) {
       for (const auto& row : Need(table, "rows", where)) {
         const std::string method = Need(row, "method", where).as<std::string>();
         std::string line = "| " + method + " |";
+        bool not_converged = false;
         for (const auto& [key, label] : sets) {
           const YAML::Node paper = row["paper"] ? row["paper"][key] : YAML::Node();
           nlohmann::json result;
@@ -107,6 +111,8 @@ Runner AddTables(CLI::App& app) {
                               path = a->run + "/" + rel;
             if (FileExists(path)) {
               result = nlohmann::json::parse(ReadFile(path));
+              not_converged = not_converged ||
+                              (result.contains("converged") && !result["converged"].get<bool>());
             } else {
               note = fmt::format("not run ({} missing)", rel);
               missing.push_back(fmt::format("{} / {} / {}: {}", name, method, key, path));
@@ -119,7 +125,9 @@ Runner AddTables(CLI::App& app) {
             const std::string p =
                 paper && paper.IsSequence() && k < paper.size() ? Paper(paper[k], m.percent) : "-";
             std::string v = note;
-            if (note.empty()) {
+            if (note.empty() && m.optional && !result.contains(m.key)) {
+              v = "-";
+            } else if (note.empty()) {
               if (!result.contains(m.key))
                 throw Error(
                     fmt::format("{}: result for '{}' has no key '{}'", where, method, m.key));
@@ -131,6 +139,8 @@ Runner AddTables(CLI::App& app) {
                                note.empty() ? v : "", Csv(note));
           }
         }
+        // A model whose val loss still improved at its last epoch is marked where it is read.
+        if (not_converged) line.insert(2 + method.size(), " (not converged)");
         md += line + "\n";
       }
       WriteFileAtomic(out + "/" + name + ".md", md);
