@@ -13,6 +13,7 @@ table1:
     - {method: LASER, paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
     - {method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m_{set}.json"}
+    - {method: "F3Loc_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_f3loc_m_{set}.json"}
     - {method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f_{set}.json"}
     - {method: 3DP_s, paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
@@ -21,6 +22,7 @@ table1:
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s_{set}.json"}
     - {method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
     - {method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m_{set}.json"}
+    - {method: "Ours_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_ours_m_{set}.json"}
     - {method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f_{set}.json"}
     - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}
     - {method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_mono_cols_{set}.json"}

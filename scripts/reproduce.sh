@@ -156,6 +156,15 @@ evaluate_mcl() {  # evaluate_mcl NAME f|g: MCL on the rays NAME (single-frame) p
   stage "eval_mcl_$1_$2" "$R/eval/mcl_$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
     --split test --dataset "$set_dir" --out "$R/eval/mcl_$1_$2.json" "${sets[@]}" --set localization.method=mcl
 }
+posefree() {  # posefree NAME f|g: the multi-view diagnostic, every source pose at the reference
+  local cfg sets set_dir
+  train "$1"
+  cfg=$(model_config "$1")
+  read -r -a sets <<< "$(model_sets "$1")"
+  if [ "$2" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
+  stage "eval_posefree_$1_$2" "$R/eval/posefree_$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
+    --split test --dataset "$set_dir" --out "$R/eval/posefree_$1_$2.json" --sources-at-reference "${sets[@]}"
+}
 track() {  # track NAME
   local cfg sets
   train "$1"
@@ -201,6 +210,7 @@ if want table1; then
     oracle_cols oracle_mono_cols f3loc_s "$s"; oracle_cols oracle_mv_cols f3loc_m "$s"
     constant constant_mono f3loc_s "$s"
     evaluate_mcl f3loc_s "$s"
+    for m in f3loc_m ours_m; do posefree "$m" "$s"; done
   done
 fi
 if want table2; then

@@ -130,7 +130,11 @@ Runner AddEval(CLI::App& app) {
   app.add_flag("--constant-depth", *constant,
                "Evaluate the no-image baseline instead of a checkpoint: every frame gets the "
                "per-column mean depth of the config's training split, at the model's columns");
-  return [a, constant]() {
+  auto posefree = std::make_shared<bool>(false);
+  app.add_flag("--sources-at-reference", *posefree,
+               "Diagnostic for multi-view models: every source pose replaced by the reference "
+               "pose (a model that uses multi-view geometry gets worse)");
+  return [a, constant, posefree]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
     const bool mcl = o.localization.method == "mcl";
@@ -181,6 +185,18 @@ Runner AddEval(CLI::App& app) {
       };
       r = eval::EvaluateDepthsMcl(predict, o.model.loss_shape_weight, set, ds, lo, cache,
                                   o.batch_size, o.data_threads);
+    } else if (*posefree) {
+      if (!model->uses_sources())
+        throw Error("--sources-at-reference: model.type mono has no source views");
+      torch::NoGradGuard ng;
+      model->eval();
+      const auto predict = [&model](const data::ChunkBatch& b) {
+        const torch::Tensor at_ref = b.ref_pose.unsqueeze(1).expand_as(b.src_pose).contiguous();
+        return model->forward(b.ref_img, b.src_img, b.ref_pose, at_ref).depth;
+      };
+      r = eval::EvaluateDepths(predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size,
+                               o.data_threads);
+      method += " (diagnostic: source poses at the reference)";
     } else {
       r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
     }

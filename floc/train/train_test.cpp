@@ -377,6 +377,9 @@ TEST_CASE(
                                 Contains("key 'localization.method'") &&
                                 Contains("single-frame model"));
   CHECK_FALSE(FileExists(dir + "/r.json"));
+  // The multi-view diagnostic needs source views.
+  CHECK(Shell(eval + "--sources-at-reference > " + log + " 2>&1") == 1);
+  CHECK_THAT(ReadFile(log), Contains("has no source views"));
   // A key the dataset decides is refused naming what decides it.
   CHECK(Shell(eval + "--set localization.resolution_m_per_px=0.02 > " + log + " 2>&1") == 1);
   CHECK_THAT(ReadFile(log), Contains("set by dataset.resolution_m_per_px"));
