@@ -138,32 +138,20 @@ train() {  # train NAME (after what it needs)
   stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
     "${sets[@]}" "${TRAIN_SET[@]}" "${resume[@]}"
 }
-evaluate() {  # evaluate NAME f|g
-  local cfg sets set_dir
-  train "$1"
-  cfg=$(model_config "$1")
-  read -r -a sets <<< "$(model_sets "$1")"
-  if [ "$2" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
-  stage "eval_$1_$2" "$R/eval/$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
-    --split test --dataset "$set_dir" --out "$R/eval/$1_$2.json" "${sets[@]}"
-}
-evaluate_mcl() {  # evaluate_mcl NAME f|g: MCL on the rays NAME (single-frame) predicts for each view
-  local cfg sets set_dir
-  train "$1"
-  cfg=$(model_config "$1")
-  read -r -a sets <<< "$(model_sets "$1")"
-  if [ "$2" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
-  stage "eval_mcl_$1_$2" "$R/eval/mcl_$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
-    --split test --dataset "$set_dir" --out "$R/eval/mcl_$1_$2.json" "${sets[@]}" --set localization.method=mcl
-}
-posefree() {  # posefree NAME f|g: the multi-view diagnostic, every source pose at the reference
-  local cfg sets set_dir
-  train "$1"
-  cfg=$(model_config "$1")
-  read -r -a sets <<< "$(model_sets "$1")"
-  if [ "$2" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
-  stage "eval_posefree_$1_$2" "$R/eval/posefree_$1_$2.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
-    --split test --dataset "$set_dir" --out "$R/eval/posefree_$1_$2.json" --sources-at-reference "${sets[@]}"
+set_dir() { if [ "$1" = f ]; then echo "$SF"; else echo "$SG"; fi; }  # set_dir f|g
+# evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
+# floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
+# each view), posefree (the multi-view diagnostic, every source pose at the reference).
+evaluate() {
+  local name="$1" s="$2" variant="${3:-}" cfg sets out
+  shift 2
+  if [ $# -gt 0 ]; then shift; fi
+  out="${variant:+${variant}_}${name}_$s"
+  train "$name"
+  cfg=$(model_config "$name")
+  read -r -a sets <<< "$(model_sets "$name")"
+  stage "eval_$out" "$R/eval/$out.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
+    --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "${sets[@]}" "$@"
 }
 track() {  # track NAME
   local cfg sets
@@ -183,22 +171,20 @@ oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localizatio
 # The ground-truth-depth oracle at the column count a model outputs (what its rays can reach):
 # oracle_cols NAME MODEL f|g, after MODEL's evaluation on that set.
 oracle_cols() {
-  local json="$R/eval/$2_$3.json" dir cols
-  if [ "$3" = f ]; then dir="$SF"; else dir="$SG"; fi
+  local json="$R/eval/$2_$3.json" cols
   cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
   [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
-  oracle "$1_$3" "$dir" experiments/oracle/default.yaml --depth-source map --set "depth_columns=$cols"
+  oracle "$1_$3" "$(set_dir "$3")" experiments/oracle/default.yaml --depth-source map --set "depth_columns=$cols"
 }
 
 # The no-image baseline at MODEL's column count: the per-column mean depth of the training
 # split for every frame (constant NAME MODEL f|g).
 constant() {
-  local cfg sets set_dir
+  local cfg sets
   cfg=$(model_config "$2")
   read -r -a sets <<< "$(model_sets "$2")"
-  if [ "$3" = f ]; then set_dir="$SF"; else set_dir="$SG"; fi
   stage "$1_$3" "$R/eval/$1_$3.json" "$floc" eval --config "$cfg" --constant-depth \
-    --split test --dataset "$set_dir" --out "$R/eval/$1_$3.json" "${sets[@]}"
+    --split test --dataset "$(set_dir "$3")" --out "$R/eval/$1_$3.json" "${sets[@]}"
 }
 
 want() { [[ ",$only," == *",$1,"* ]]; }
@@ -209,8 +195,8 @@ if want table1; then
   for s in f g; do
     oracle_cols oracle_mono_cols f3loc_s "$s"; oracle_cols oracle_mv_cols f3loc_m "$s"
     constant constant_mono f3loc_s "$s"
-    evaluate_mcl f3loc_s "$s"
-    for m in f3loc_m ours_m; do posefree "$m" "$s"; done
+    evaluate f3loc_s "$s" mcl --set localization.method=mcl
+    for m in f3loc_m ours_m; do evaluate "$m" "$s" posefree --sources-at-reference; done
   done
 fi
 if want table2; then

@@ -160,8 +160,9 @@ Runner AddEval(CLI::App& app) {
                                 {mcl, model->uses_sources() && !*constant && !mcl});
     const eval::OracleOptions& lo = o.localization;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
-    eval::ModelEvalResult r;
+    // What predicts the depths: the no-image baseline, the diagnostic, or the model.
     std::string method = MethodName(o);
+    eval::DepthPredictor predict;
     if (*constant) {
       // The training targets of the config's own dataset (a --dataset flag names the set to
       // evaluate on, not the one the mean is taken from).
@@ -172,34 +173,24 @@ Runner AddEval(CLI::App& app) {
       const data::ChunkDataset train_ds(train_set, t.train_split, images, columns,
                                         t.resolution_m_per_px, t.max_train_samples,
                                         {t.train_every_view, false});
-      const eval::DepthPredictor constant_depth = eval::ConstantDepthPredictor(train_ds);
-      r = mcl ? eval::EvaluateDepthsMcl(constant_depth, o.model.loss_shape_weight, set, ds, lo,
-                                        cache, o.batch_size, o.data_threads)
-              : eval::EvaluateDepths(constant_depth, o.model.loss_shape_weight, set, ds, lo, cache,
-                                     o.batch_size, o.data_threads);
+      predict = eval::ConstantDepthPredictor(train_ds);
       method = fmt::format("Constant depth (no image, {} columns)", columns);
-    } else if (mcl) {
-      torch::NoGradGuard ng;
-      const auto predict = [&model](const data::ChunkBatch& b) {
-        return model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
-      };
-      r = eval::EvaluateDepthsMcl(predict, o.model.loss_shape_weight, set, ds, lo, cache,
-                                  o.batch_size, o.data_threads);
     } else if (*posefree) {
       if (!model->uses_sources())
         throw Error("--sources-at-reference: model.type mono has no source views");
-      torch::NoGradGuard ng;
-      model->eval();
-      const auto predict = [&model](const data::ChunkBatch& b) {
+      predict = [&model](const data::ChunkBatch& b) {
         const torch::Tensor at_ref = b.ref_pose.unsqueeze(1).expand_as(b.src_pose).contiguous();
         return model->forward(b.ref_img, b.src_img, b.ref_pose, at_ref).depth;
       };
-      r = eval::EvaluateDepths(predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size,
-                               o.data_threads);
       method += " (diagnostic: source poses at the reference)";
     } else {
-      r = eval::EvaluateModel(*model, set, ds, lo, cache, o.batch_size, o.data_threads);
+      predict = [&model](const data::ChunkBatch& b) {
+        return model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
+      };
     }
+    const auto evaluate = mcl ? eval::EvaluateDepthsMcl : eval::EvaluateDepths;
+    const eval::ModelEvalResult r = evaluate(predict, o.model.loss_shape_weight, set, ds, lo, cache,
+                                             o.batch_size, o.data_threads);
     if (mcl)
       method += fmt::format(" + MCL ({} views)", std::min(lo.mcl_frames, set.source_frames() + 1));
     nlohmann::json j = eval::RecallJson(r.observation.metrics);

@@ -70,10 +70,7 @@ int main(int argc, char** argv) {
   } catch (const floc::Error& e) {
     spdlog::error("{}", e.what());
     return 1;
-  } catch (const floc::InternalError& e) {
-    spdlog::error("internal error (a bug in floc, please report it): {}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // floc::InternalError (FLOC_CHECK) and anything else
     spdlog::error("internal error (a bug in floc, please report it): {}", e.what());
     return 2;
   }

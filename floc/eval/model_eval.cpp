@@ -22,7 +22,7 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 struct SceneMaps {
   geometry::Floorplan floorplan;
   geometry::Desdf desdf;
-  std::vector<uint8_t> free_cells;  // for MCL
+  std::vector<uint8_t> free_cells;  // for MCL, filled when first needed
 };
 using MapCache = std::map<std::string, std::unique_ptr<SceneMaps>>;
 
@@ -55,8 +55,8 @@ struct Totals {
 };
 
 // A scene's map and DESDF, loaded once per evaluation.
-const SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::string& scene,
-                      const OracleOptions& o, const std::string& cache_dir) {
+SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::string& scene,
+                const OracleOptions& o, const std::string& cache_dir) {
   auto& m = cache[scene];
   if (!m) {
     m = std::make_unique<SceneMaps>();
@@ -64,7 +64,6 @@ const SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::st
     geometry::DesdfOptions dopt = o.desdf;
     dopt.threads = o.threads;
     m->desdf = geometry::LoadOrComputeDesdf(m->floorplan, dopt, cache_dir + "/" + scene);
-    m->free_cells = FreeCells(m->floorplan, m->desdf);
   }
   return *m;
 }
@@ -120,7 +119,8 @@ ModelEvalResult EvaluateDepthsMcl(const DepthPredictor& predict, double loss_sha
           depth[ref].unsqueeze(0), b.ref_depth[ref].unsqueeze(0), loss_shape_weight);
       t.AddLoss(loss, 1);
       const std::string& scene = ds.scene_of(idx[ref]);
-      const SceneMaps* m = &Maps(maps, set, scene, o, cache_dir);
+      SceneMaps* m = &Maps(maps, set, scene, o, cache_dir);
+      if (m->free_cells.empty()) m->free_cells = FreeCells(m->floorplan, m->desdf);
       const auto& d = m->desdf;
       const int chunk = ds.chunk_of(idx[ref]);
       auto pose = [&](int64_t row) {
