@@ -4,14 +4,18 @@
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/models/observation_model.h"
+#include "floc/models/state_dict.h"
 #include "floc/synth/writer.h"
+#include "pretrain/methods/room_style.h"
 #include "pretrain/networks.h"
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
@@ -170,18 +174,18 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
       "pretrain-test.yaml");
   synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
   const std::string cfg = testing::TempDir("pretrain_cfg") + "/tiny-pretrain.yaml";
-  WriteFileAtomic(
-      cfg,
-      "data: {episodes: " + root + "/episodes, split_file: " + root +
-          "/synth_f/split.yaml}\n"
-          "images: {width: 32, height: 32}\n"
-          "cleaning: {enabled: true, min_segments: 2}\n"
-          "encoder: {trunk: {depth: 18}}\n"
-          "clustering: {min_cluster_size: 2}\n"
-          "train: {epochs: 2, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n");
+  WriteFileAtomic(cfg,
+                  "data: {episodes: " + root + "/episodes, split_file: " + root +
+                      "/synth_f/split.yaml}\n"
+                      "images: {width: 32, height: 32}\n"
+                      "cleaning: {enabled: true, min_segments: 2}\n"
+                      "encoder: {trunk: {depth: 18}}\n"
+                      "clustering: {min_cluster_size: 2}\nroom_style: {instances_per_cluster: 2}\n"
+                      "train: {epochs: 2, batch_size: 8, threads: 1, seed: 3}\n");
   const std::string run = testing::TempDir("pretrain_run");
   const auto o = LoadPretrainOptions(ConfigNode::LoadFile(cfg));
-  CHECK(o.lambda_learnable);
+  CHECK(o.method == "room_style");
+  CHECK(LoadRoomStyleOptions(ConfigNode::LoadFile(cfg).Child("room_style"), 8).lambda_learnable);
   const auto s = Pretrain(o, run, "");
   CHECK(s.epochs == 2);
   std::ifstream in(run + "/metrics.jsonl");
@@ -206,10 +210,10 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
       "/synth_f/split.yaml}\n"
       "images: {width: 32, height: 32, min_crop_scale: 0.8}\nencoder: {trunk: {depth: 18}}\n"
       "clustering: {min_cluster_size: 2}\n"
-      "train: {epochs: 1, batch_size: 8, instances_per_cluster: 2, threads: 1, seed: 3}\n";
+      "train: {epochs: 1, batch_size: 8, threads: 1, seed: 3}\n";
   WriteFileAtomic(dcfg, common +
-                            "method: depth_align\ncleaning: {enabled: false}\nloss: {tau: 0.1}\n"
-                            "depth: {maps: " +
+                            "method: depth_align\ncleaning: {enabled: false}\n"
+                            "depth_align: {tau: 0.1, maps: " +
                             root + "/synth_f, columns: 16}\n");
   const std::string drun = testing::TempDir("pretrain_depth_run");
   const auto ds = Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, "");
@@ -220,25 +224,147 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
   CHECK(std::isfinite(dj["loss"].get<double>()));
   CHECK(models::ReadTensorDict(drun + "/encoder.pt").count("conv1.weight") == 1);
   CHECK(nlohmann::json::parse(ReadFile(drun + "/summary.json"))["method"] == "depth_align");
-  // depth: belongs to depth_align only; its maps must exist and hold every scene.
-  WriteFileAtomic(dcfg, common + "depth: {maps: " + root + "/synth_f}\n");
+  // A method's section belongs to that method only; depth_align's maps must exist and hold
+  // every scene.
+  WriteFileAtomic(dcfg, common + "depth_align: {maps: " + root + "/synth_f}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
-                    Contains("depth") && Contains("depth_align"));
-  WriteFileAtomic(dcfg, common + "method: depth_align\ndepth: {maps: " + root + "/nowhere}\n");
+                    Contains("depth_align") && Contains("only applies") && Contains("room_style"));
+  WriteFileAtomic(dcfg, common + "method: simclr\nroom_style: {tau: 0.1}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
+                    Contains("room_style") && Contains("only applies"));
+  WriteFileAtomic(dcfg, common + "method: moco\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
+                    Contains("moco") && Contains("simclr"));
+  WriteFileAtomic(dcfg, common + "room_style: {instances_per_cluster: 3}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
+                    Contains("instances_per_cluster") && Contains("batch_size"));
+  WriteFileAtomic(dcfg,
+                  common + "method: depth_align\ndepth_align: {maps: " + root + "/nowhere}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)),
                     Contains("maps") && Contains("does not exist"));
   const std::string empty_maps = testing::TempDir("pretrain_no_maps");
-  WriteFileAtomic(dcfg, common + "method: depth_align\ncleaning: {enabled: false}\ndepth: {maps: " +
+  WriteFileAtomic(dcfg, common +
+                            "method: depth_align\ncleaning: {enabled: false}\n"
+                            "depth_align: {maps: " +
                             empty_maps + "}\n");
   CHECK_THROWS_WITH(Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(dcfg)), drun, ""),
                     Contains("map.png"));
 
   // Unknown keys and bad values are refused with the key named.
-  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lamda: 0.5}\n");
+  WriteFileAtomic(
+      cfg, "data: {episodes: " + root + "/episodes}\nroom_style: {refinement: {lamda: 0.5}}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lamda"));
+  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nrefinement: {lambda: 0.5}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("refinement"));
   WriteFileAtomic(cfg, "data: {episodes: " + root + "/nowhere}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("does not exist"));
-  WriteFileAtomic(cfg, "data: {episodes: " + root +
-                           "/episodes}\nrefinement: {lambda: 0.0, lambda_init: 0.3}\n");
+  WriteFileAtomic(cfg,
+                  "data: {episodes: " + root +
+                      "/episodes}\nroom_style: {refinement: {lambda: 0.0, lambda_init: 0.3}}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lambda_init"));
+}
+
+namespace {
+
+// What a pre-training run leaves that must not change under a refactor: per encoder tensor its
+// sum and sum of absolute values, and every per-epoch metric apart from the timings.
+nlohmann::json RunFingerprint(const std::string& run) {
+  nlohmann::json f;
+  for (const auto& [name, t] : models::ReadTensorDict(run + "/encoder.pt")) {
+    const torch::Tensor d = t.to(torch::kDouble);
+    f["encoder"][name] = {d.sum().item<double>(), d.abs().sum().item<double>()};
+  }
+  std::ifstream in(run + "/metrics.jsonl");
+  std::string line;
+  while (std::getline(in, line)) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    for (const char* k : {"seconds", "cluster_seconds"}) j.erase(k);
+    f["metrics"].push_back(j);
+  }
+  return f;
+}
+
+// a and b agree to a relative 1e-4 in every number; a null or absent value in `want` matches a
+// null or absent one in `got`.
+void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std::string& where) {
+  if (want.is_object()) {
+    for (const auto& [k, v] : want.items()) {
+      if (v.is_null()) {
+        INFO(where << "." << k);
+        CHECK((!got.contains(k) || got[k].is_null()));
+      } else {
+        INFO(where << "." << k);
+        REQUIRE(got.contains(k));
+        CheckSame(v, got[k], where + "." + k);
+      }
+    }
+    for (const auto& [k, v] : got.items()) {
+      INFO(where << "." << k << " is new");
+      CHECK((want.contains(k) || v.is_null() || where.find("metrics") != std::string::npos));
+    }
+  } else if (want.is_array()) {
+    REQUIRE(got.is_array());
+    REQUIRE(got.size() == want.size());
+    for (size_t i = 0; i < want.size(); ++i)
+      CheckSame(want[i], got[i], where + "[" + std::to_string(i) + "]");
+  } else if (want.is_number()) {
+    INFO(where << ": want " << want.dump() << ", got " << got.dump());
+    REQUIRE(got.is_number());
+    const double w = want.get<double>(), g = got.get<double>();
+    CHECK(std::abs(w - g) <= 1e-4 * std::max(1.0, std::abs(w)));
+  } else {
+    INFO(where);
+    CHECK(want == got);
+  }
+}
+
+}  // namespace
+
+// The guard of the pre-training refactor: each method at seed 0, one thread, on a small synthetic
+// set gives the encoder tensors and per-epoch metrics recorded in
+// tests/golden/pretrain/fingerprint.json, which was written by the code before the methods moved
+// behind the registry (65134c4). Floating-point kernels differ between CPU generations, so on
+// another machine the figures may move beyond the tolerance; FLOC_UPDATE_FINGERPRINT=1 rewrites
+// the file from the current code (do that only where the code is trusted).
+TEST_CASE("each pre-training method reproduces its recorded encoder and metrics at seed 0") {
+  const std::string root = testing::TempDir("pretrain_fp_data") + "/data";
+  const auto c = ConfigNode::FromString(
+      "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
+      "splits: []}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: "
+      "{width: 48, height: 48, fov_deg: 90}}\n",
+      "pretrain-fp.yaml");
+  synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+  const std::string common =
+      "data: {episodes: " + root + "/episodes, split_file: " + root +
+      "/synth_f/split.yaml, holdout_fraction: 0.4}\n"
+      "images: {width: 32, height: 32, color_jitter: 0.2}\n"
+      "cleaning: {enabled: true, min_segments: 2}\nencoder: {trunk: {depth: 18}}\n"
+      "clustering: {min_cluster_size: 2}\n"
+      "train: {epochs: 2, batch_size: 8, threads: 1, seed: 0}\n";
+  const std::map<std::string, std::string> methods = {
+      {"room_style",
+       "method: room_style\nroom_style: {tau: 0.05, momentum: 0.2, gamma: 1.0, pairs_per_batch: "
+       "8, style_hidden: 32, instances_per_cluster: 2, refinement: {lambda: learnable, "
+       "lambda_init: 0.4}}\n"},
+      {"simclr", "method: simclr\nsimclr: {tau: 0.2, projection_dim: 16}\n"},
+      {"depth_align", "method: depth_align\ndepth_align: {tau: 0.1, projection_dim: 16, maps: " +
+                          root + "/synth_f, columns: 16, hidden: 32}\n"}};
+  nlohmann::json got;
+  for (const auto& [name, section] : methods) {
+    const std::string cfg = testing::TempDir("pretrain_fp_cfg") + "/" + name + ".yaml";
+    WriteFileAtomic(cfg, common + section);
+    const std::string run = testing::TempDir("pretrain_fp_run");
+    Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), run, "");
+    got[name] = RunFingerprint(run);
+  }
+  const std::string file = testing::GoldenDir() + "/pretrain/fingerprint.json";
+  if (std::getenv("FLOC_UPDATE_FINGERPRINT")) {
+    MakeDirs(testing::GoldenDir() + "/pretrain");
+    WriteFileAtomic(file, got.dump(1) + "\n");
+    WARN("wrote " << file);
+  }
+  REQUIRE(FileExists(file));
+  const nlohmann::json want = nlohmann::json::parse(ReadFile(file));
+  for (const auto& [name, section] : methods) CheckSame(want.at(name), got.at(name), name);
 }

@@ -95,7 +95,7 @@ pretrain() {  # pretrain NAME
   cfg=$(config pretrain "$1")
   [ -f "$D/episodes/captures.csv" ] || { echo "reproduce.sh: $D/episodes/captures.csv does not exist (pre-training images)" >&2; exit 2; }
   local extra=()
-  [ "$1" = depth_align ] && extra=(--set "depth.maps=$SF")  # the maps its depth targets are cast on
+  [ "$1" = depth_align ] && extra=(--set "depth_align.maps=$SF")  # the maps its depth targets are cast on
   stage "pretrain_$1" "$R/pretrain/$1/summary.json" "$floc" pretrain --config "$cfg" --out "$R/pretrain/$1" \
     --set "data.episodes=$D/episodes" --set "data.split_file=$SF/split.yaml" "${extra[@]}" "${PRETRAIN_SET[@]}"
 }

@@ -71,7 +71,7 @@ TEST_CASE("every experiments/ config loads") {
                                      "data.split_file=" + TinyData() + "/synth_f/split.yaml",
                                      "encoder.init=\"\""};
     if (f.find("depth_align") != std::string::npos)
-      sets.push_back("depth.maps=" + TinyData() + "/synth_f");
+      sets.push_back("depth_align.maps=" + TinyData() + "/synth_f");
     CHECK_NOTHROW(pretrain::LoadPretrainOptions(ConfigNode::LoadFile(f, sets)));
     ++loaded;
   }
@@ -123,11 +123,18 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"mv", {"ours_m"}},
       {"comp", {"ours_f"}},
   };
-  // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule.
-  const std::set<std::string> objective = {"loss",  "images.min_crop_scale", "images.color_jitter",
-                                           "depth", "cleaning.enabled",      "refinement.lambda"};
-  const std::vector<std::string> pretrainings = {"simclr", "depth_align", "clean_only",
-                                                 "refine_only", "neither"};
+  // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
+  // rows differ in their objective (the method's section and its augmentation); Table 5
+  // ablations in cleaning and refinement only.
+  const std::set<std::string> objective = {"room_style", "simclr", "depth_align",
+                                           "images.min_crop_scale", "images.color_jitter"};
+  const std::set<std::string> ablation = {"cleaning.enabled", "room_style.refinement.lambda"};
+  const std::vector<std::pair<std::string, std::set<std::string>>> pretrainings = {
+      {"simclr", objective},
+      {"depth_align", objective},
+      {"clean_only", ablation},
+      {"refine_only", ablation},
+      {"neither", ablation}};
   for (const std::string preset : {"cpu", "paper"}) {
     for (const auto& [base, rows] : models) {
       const std::string reference = "models/" + base + "_" + preset + ".yaml";
@@ -138,11 +145,9 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       }
     }
     const std::string reference = "pretrain/room_style_" + preset + ".yaml";
-    for (const auto& p : pretrainings) {
+    for (const auto& [p, drop] : pretrainings) {
       const std::string file = "pretrain/" + p + "_" + preset + ".yaml";
       INFO(file << " against " << reference);
-      std::set<std::string> drop = objective;
-      drop.insert("method");
       CHECK(Budget(file, drop) == Budget(reference, drop));
     }
   }

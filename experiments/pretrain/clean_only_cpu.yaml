@@ -1,3 +1,3 @@
 # Table 5 ablation: data cleaning on, distance refinement off (lambda = 0).
 base: room_style_cpu.yaml
-refinement: {lambda: 0}
+room_style: {refinement: {lambda: 0}}

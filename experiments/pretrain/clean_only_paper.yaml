@@ -1,3 +1,3 @@
 # Table 5 ablation at the paper's settings: room_style_paper.yaml with the change of clean_only_cpu.yaml.
 base: room_style_paper.yaml
-refinement: {lambda: 0}
+room_style: {refinement: {lambda: 0}}

@@ -4,8 +4,13 @@
 # through a small MLP depth branch. Same images (cleaned), encoder and budget as
 # room_style_cpu.yaml; the clustering is computed for the log only. The crop / flip of each
 # image is applied to its depth profile too.
-base: room_style_cpu.yaml
+base: common_cpu.yaml
 method: depth_align
 images: {min_crop_scale: 0.6, color_jitter: 0.4}
-loss: {tau: 0.1, projection_dim: 128}
-depth: {maps: runs/bench/data/synth_f, resolution_m_per_px: 0.01, columns: 32, max_range_m: 15.0}
+depth_align:
+  tau: 0.1
+  projection_dim: 128
+  maps: runs/bench/data/synth_f
+  resolution_m_per_px: 0.01
+  columns: 32
+  max_range_m: 15.0

@@ -1,4 +1,4 @@
 # Table 5 ablation: neither data cleaning nor distance refinement.
 base: room_style_cpu.yaml
 cleaning: {enabled: false}
-refinement: {lambda: 0}
+room_style: {refinement: {lambda: 0}}

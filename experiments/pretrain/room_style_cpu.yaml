@@ -1,19 +1,12 @@
-# Room style pre-training (the paper's method) on the synthetic bench data, sized for this
-# 2-core machine: ResNet-18 encoder at 64 x 64, cleaning on, learnable lambda. The paper's
-# settings are in room_style_paper.yaml. Run from the repository root: paths are relative to it.
+# Room style pre-training (the paper's method) on the synthetic bench data: common_cpu.yaml's
+# images, encoder and budget, learnable lambda. The paper's settings: room_style_paper.yaml.
+base: common_cpu.yaml
 method: room_style
-data:
-  episodes: runs/bench/data/episodes
-  split_file: runs/bench/data/synth_f/split.yaml  # training scenes only
-  holdout_fraction: 0.1
-images: {width: 64, height: 64, min_crop_scale: 0.6, flip: true, color_jitter: 0.0}
-cleaning: {enabled: true, sigma: 0.5, k: 300, min_size: 20, min_segment_area: 0.01, min_segments: 3}
-encoder:
-  trunk: {depth: 18}
-  init: ""            # e.g. ImageNet weights converted with scripts/export_torchvision_resnet.py
-refinement: {lambda: learnable, max_lambda: 1.0}  # learnable starts at lambda_init (default 0.5)
-graph: {k: 10, min_similarity: 0.0}
-clustering: {trials: 2, min_cluster_size: 4}
-loss: {tau: 0.05, momentum: 0.2, gamma: 1.0, pairs_per_batch: 64, style_hidden: 256}
-optim: {lr: 0.00035, weight_decay: 0.0005}
-train: {epochs: 5, batch_size: 64, instances_per_cluster: 4, steps_per_epoch: 60, embed_batch: 256, threads: 0, seed: 0}
+room_style:
+  tau: 0.05
+  momentum: 0.2
+  gamma: 1.0
+  pairs_per_batch: 64
+  style_hidden: 256
+  instances_per_cluster: 4
+  refinement: {lambda: learnable, max_lambda: 1.0}  # learnable starts at lambda_init (default 0.5)

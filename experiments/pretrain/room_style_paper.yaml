@@ -1,13 +1,12 @@
-# Room style pre-training, paper setting: ResNet-50 from ImageNet weights, 20 epochs, batch 64,
-# Adam with weight decay 5e-4, learnable lambda, gamma 1. Point data.episodes at a folder of
-# captures in the layout of the synthetic benchmark's episodes/ (captures.csv + images), e.g.
-# collected from Gibson's training scenes with the habitat simulator.
-base: room_style_cpu.yaml
-data:
-  episodes: data/gibson/episodes
-  split_file: data/gibson/gibson_f/split.yaml
-images: {width: 224, height: 224}
-encoder:
-  trunk: {depth: 50}
-  init: weights/resnet50_torchvision.pt  # scripts/export_torchvision_resnet.py
-train: {epochs: 20, batch_size: 64, steps_per_epoch: 0, embed_batch: 256}
+# Room style pre-training, paper setting: common_paper.yaml with the method of
+# room_style_cpu.yaml (learnable lambda, gamma 1).
+base: common_paper.yaml
+method: room_style
+room_style:
+  tau: 0.05
+  momentum: 0.2
+  gamma: 1.0
+  pairs_per_batch: 64
+  style_hidden: 256
+  instances_per_cluster: 4
+  refinement: {lambda: learnable, max_lambda: 1.0}

@@ -95,7 +95,7 @@ Runner AddTrain(CLI::App& app) {
   return [a, resume, dist]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
-    const train::DistOptions d = ResolveDist(*dist);
+    const dist::DistOptions d = ResolveDist(*dist);
     const auto s = train::Train(o, a->out, *resume, rc.config.resolved_yaml, d);
     if (d.rank != 0) return 0;  // rank 0 reports and writes
     const std::string best = o.val_recall

@@ -40,7 +40,7 @@ Runner AddPretrain(CLI::App& app) {
   auto dist = std::make_shared<DistFlags>();
   AddDistFlags(app, dist.get());
   return [a, dist]() {
-    const train::DistOptions d = ResolveDist(*dist);
+    const dist::DistOptions d = ResolveDist(*dist);
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const pretrain::PretrainOptions o = pretrain::LoadPretrainOptions(rc.node);
     const auto s = pretrain::Pretrain(o, a->out, rc.resolved_yaml, d);

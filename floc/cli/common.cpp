@@ -26,8 +26,8 @@ void AddDistFlags(CLI::App& app, DistFlags* f) {
       ->check(CLI::Range(1, 65535));
 }
 
-train::DistOptions ResolveDist(const DistFlags& f) {
-  train::DistOptions d = train::DistOptionsFromEnv();
+dist::DistOptions ResolveDist(const DistFlags& f) {
+  dist::DistOptions d = dist::DistOptionsFromEnv();
   if (f.world_size > 0) d.world_size = f.world_size;
   if (f.rank >= 0) d.rank = f.rank;
   if (!f.master_addr.empty()) d.master_addr = f.master_addr;

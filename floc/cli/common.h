@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "floc/core/config.h"
-#include "floc/train/dist_options.h"
+#include "floc/dist/dist_options.h"
 
 namespace CLI {
 class App;
@@ -65,7 +65,7 @@ struct DistFlags {
 };
 void AddDistFlags(CLI::App& app, DistFlags* flags);
 // Also tags this process's log lines with its rank when there are several.
-train::DistOptions ResolveDist(const DistFlags& flags);
+dist::DistOptions ResolveDist(const DistFlags& flags);
 
 // --figure-steps of track / track-oracle: the filter updates after which the tracking figure
 // gets a row (default 1, 10, 20).

@@ -121,8 +121,8 @@ TEST_CASE("train: a killed and resumed run ends with the weights of an uninterru
   CHECK(worst == 0.0);
   CHECK(ca.epoch == 2);
   CHECK(FileExists(a + "/metrics.jsonl"));
-  // The same losses and recalls epoch by epoch (the last column is wall time).
-  const std::regex seconds(",[0-9.]+\n");
+  // The same losses and recalls epoch by epoch (the last two columns are timings).
+  const std::regex seconds(",[-0-9.e+]+,[-0-9.e+]+\n");
   CHECK(std::regex_replace(ReadFile(a + "/metrics.csv"), seconds, "\n") ==
         std::regex_replace(ReadFile(b + "/metrics.csv"), seconds, "\n"));
   // Without --resume an existing run is not overwritten.

@@ -15,8 +15,9 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/core/run_log.h"
+#include "floc/dist/distributed.h"
 #include "floc/eval/model_eval.h"
-#include "floc/train/distributed.h"
 
 namespace floc::train {
 namespace {
@@ -43,11 +44,6 @@ double LearningRate(const TrainOptions& o, int epoch) {
   if (o.lr_schedule == "cosine")
     return o.lr * 0.5 * (1 + std::cos(M_PI * epoch / std::max(1, o.epochs)));
   return o.lr;
-}
-
-void AppendLine(const std::string& path, const std::string& line) {
-  const std::string old = FileExists(path) ? ReadFile(path) : "";
-  WriteFileAtomic(path, old + line + "\n");
 }
 
 std::string TorchRngState() {
@@ -188,14 +184,14 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
 }
 
 TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
-                   const std::string& resolved, const DistOptions& dist) {
+                   const std::string& resolved, const dist::DistOptions& dist) {
   if (o.model.type == "hard")
     throw Error(
         "train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then "
         "evaluate it");
   const auto t_start = Clock::now();
   MakeDirs(run_dir);
-  Distributed dd(dist);
+  dist::Distributed dd(dist);
   const bool main_rank = dd.main();
   torch::set_num_threads(ResolveThreads(o.threads));
   torch::manual_seed(o.seed);
@@ -249,12 +245,12 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       throw Error(fmt::format("{}: holds a run already (last.pt); pass --resume or another --out",
                               run_dir));
   }
-  if (!resume && main_rank) {
-    WriteFileAtomic(run_dir + "/config.yaml", resolved);
-    WriteFileAtomic(run_dir + "/metrics.csv",
-                    "epoch,lr,train_loss,val_loss,val_recall_0.1m,val_recall_0.5m,val_recall_1m,"
-                    "val_recall_1m_30deg,val_l1_m,seconds\n");
-  }
+  if (!resume && main_rank) WriteFileAtomic(run_dir + "/config.yaml", resolved);
+  const RunLog log(run_dir + "/metrics",
+                   {"epoch", "lr", "train_loss", "val_loss", "val_recall_0.1m", "val_recall_0.5m",
+                    "val_recall_1m", "val_recall_1m_30deg", "val_l1_m", "train_seconds",
+                    "train_images_per_second"},
+                   resume || !main_rank ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
   spdlog::info("train: {} ({} train / {} val samples, {} columns, {} threads)",
                model->Architecture(), train_ds.size(), val_ds.size(), columns,
                torch::get_num_threads());
@@ -372,11 +368,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     if (main_rank) {
       if (improved) models::SaveCheckpoint(best_path, c);
       models::SaveCheckpoint(last_path, c);
-      AppendLine(run_dir + "/metrics.jsonl", j.dump());
-      AppendLine(run_dir + "/metrics.csv",
-                 fmt::format("{},{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}", epoch,
-                             lr, sum.last_train_loss, v.loss, m.recall_0_1m, m.recall_0_5m,
-                             m.recall_1m, m.recall_1m_30deg, v.l1_m, epoch_sec));
+      log.Append(j);
     }
     dd.Barrier();  // checkpoints are on disk before any rank moves on
     if (main_rank)

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "floc/data/torch_dataset.h"
+#include "floc/dist/dist_options.h"
 #include "floc/eval/oracle.h"
 #include "floc/models/observation_model.h"
-#include "floc/train/dist_options.h"
 
 namespace floc {
 class ConfigNode;
@@ -78,6 +78,6 @@ struct TrainSummary {
 // without SyncBatchNorm; train.freeze_batchnorm keeps them fixed). Validation is sharded and
 // its metrics all-reduced; only rank 0 writes checkpoints and logs.
 TrainSummary Train(const TrainOptions& options, const std::string& run_dir, bool resume,
-                   const std::string& resolved_config_yaml, const DistOptions& dist = {});
+                   const std::string& resolved_config_yaml, const dist::DistOptions& dist = {});
 
 }  // namespace floc::train

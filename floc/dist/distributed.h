@@ -15,14 +15,14 @@
 #include <thread>
 #include <vector>
 
-#include "floc/train/dist_options.h"
+#include "floc/dist/dist_options.h"
 
 namespace c10d {
 class Store;
 class ProcessGroupGloo;
 }  // namespace c10d
 
-namespace floc::train {
+namespace floc::dist {
 
 class Distributed {
  public:
@@ -59,4 +59,4 @@ class Distributed {
   std::thread heartbeat_;
 };
 
-}  // namespace floc::train
+}  // namespace floc::dist

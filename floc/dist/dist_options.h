@@ -2,7 +2,7 @@
 // Where a process sits in a data-parallel run (torch-free, for the command line).
 #include <string>
 
-namespace floc::train {
+namespace floc::dist {
 
 struct DistOptions {
   int rank = 0, world_size = 1;
@@ -14,4 +14,4 @@ struct DistOptions {
 // over the defaults; malformed values throw naming the variable.
 DistOptions DistOptionsFromEnv();
 
-}  // namespace floc::train
+}  // namespace floc::dist

@@ -1,4 +1,4 @@
-#include "floc/train/distributed.h"
+#include "floc/dist/distributed.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -10,7 +10,7 @@
 
 #include "floc/core/error.h"
 
-namespace floc::train {
+namespace floc::dist {
 namespace {
 
 using Clock = std::chrono::system_clock;
@@ -225,4 +225,4 @@ void Distributed::Barrier() {
   }
 }
 
-}  // namespace floc::train
+}  // namespace floc::dist

@@ -1,0 +1,13 @@
+# What every pre-training of the paper preset shares: ResNet-50 from ImageNet weights at 224 px,
+# 20 epochs, batch 64, Adam with weight decay 5e-4. Point data.episodes at a folder of captures
+# in the layout of the synthetic benchmark's episodes/ (captures.csv + images), e.g. collected
+# from Gibson's training scenes with the habitat simulator.
+base: common_cpu.yaml
+data:
+  episodes: data/gibson/episodes
+  split_file: data/gibson/gibson_f/split.yaml
+images: {width: 224, height: 224}
+encoder:
+  trunk: {depth: 50}
+  init: weights/resnet50_torchvision.pt  # scripts/export_torchvision_resnet.py
+train: {epochs: 20, batch_size: 64, steps_per_epoch: 0, embed_batch: 256}

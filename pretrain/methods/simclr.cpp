@@ -1,0 +1,77 @@
+#include "pretrain/methods/simclr.h"
+
+#include "floc/core/config.h"
+#include "pretrain/image_bank.h"
+
+namespace floc::pretrain {
+namespace {
+
+class SimClr final : public PretrainMethod {
+ public:
+  SimClr(const SimClrOptions& s, const MethodSetup& setup)
+      : s_(s), o_(setup.options), proj_(ProjectionHead(setup.dim, s.projection_dim)) {}
+
+  std::vector<torch::nn::Module*> Heads() override { return {proj_.ptr().get()}; }
+  int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& /*rng*/) override {
+    return static_cast<int64_t>(ctx.meta.size());
+  }
+  Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
+    return UniformBatch(size, images, rng);
+  }
+  torch::Tensor Loss(StyleEncoder& enc, const StepInput& in, std::mt19937_64& rng) override {
+    const torch::Tensor z1 = proj_->forward(
+        enc->forward(Augment(in.images, o_.augment, rng).narrow(0, in.begin, in.size)));
+    const torch::Tensor z2 = proj_->forward(
+        enc->forward(Augment(in.images, o_.augment, rng).narrow(0, in.begin, in.size)));
+    return NtXentLoss(z1, z2, s_.tau);
+  }
+  std::vector<std::string> LogColumns() const override { return {}; }
+  std::vector<double> EndEpoch(StyleEncoder&, const EpochEnd&, dist::Distributed&,
+                               std::mt19937_64&) override {
+    return {};
+  }
+
+ private:
+  SimClrOptions s_;
+  const PretrainOptions& o_;
+  torch::nn::Sequential proj_;
+};
+
+class SimClrSpec final : public MethodSpec {
+ public:
+  explicit SimClrSpec(SimClrOptions o) : o_(o) {}
+  std::unique_ptr<PretrainMethod> Build(const MethodSetup& setup) const override {
+    return std::make_unique<SimClr>(o_, setup);
+  }
+
+ private:
+  SimClrOptions o_;
+};
+
+}  // namespace
+
+torch::nn::Sequential ProjectionHead(int dim, int out) {
+  return torch::nn::Sequential(torch::nn::Linear(dim, dim), torch::nn::ReLU(),
+                               torch::nn::Linear(dim, out));
+}
+
+Batch UniformBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) {
+  Batch batch;
+  for (int k = 0; k < size; ++k) batch.items.push_back(images.Next(rng));
+  return batch;
+}
+
+SimClrOptions LoadSimClrOptions(const ConfigNode& n) {
+  SimClrOptions o;
+  o.tau = n.GetDouble("tau", o.tau, 1e-4, 10.0);
+  o.projection_dim = n.GetInt("projection_dim", o.projection_dim, 1, 100000);
+  n.Finish();
+  return o;
+}
+
+std::shared_ptr<const MethodSpec> LoadSimClr(const ConfigNode& section,
+                                             const PretrainOptions& /*common*/) {
+  return std::make_shared<SimClrSpec>(LoadSimClrOptions(section));
+}
+
+}  // namespace floc::pretrain
