@@ -1,5 +1,5 @@
 floc_module(floc_filters
-  SOURCES likelihood.cpp histogram_filter.cpp mcl.cpp
+  SOURCES likelihood.cpp histogram_filter.cpp mcl.cpp localizer.cpp
   DEPS floc_geometry
   TESTS filters_test.cpp
   SLOW_TESTS)

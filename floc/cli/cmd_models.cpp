@@ -11,6 +11,7 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/eval/figures.h"
 #include "floc/eval/model_eval.h"
 #include "floc/eval/report.h"
 #include "floc/train/trainer.h"
@@ -137,7 +138,7 @@ Runner AddEval(CLI::App& app) {
   return [a, constant, posefree]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
-    const bool mcl = o.localization.method == "mcl";
+    const bool mcl = o.localization.localizer.type == filters::LocalizerType::kMcl;
     if (mcl && o.model.type != "mono") {
       rc.config.node.Child("localization")
           .Fail("method",
@@ -188,15 +189,14 @@ Runner AddEval(CLI::App& app) {
         return model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
       };
     }
-    const auto evaluate = mcl ? eval::EvaluateDepthsMcl : eval::EvaluateDepths;
-    const eval::ModelEvalResult r = evaluate(predict, o.model.loss_shape_weight, set, ds, lo, cache,
-                                             o.batch_size, o.data_threads);
+    const eval::ModelEvalResult r = eval::EvaluateDepths(
+        predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size, o.data_threads);
     if (mcl)
       method += fmt::format(" + MCL ({} views)", std::min(lo.mcl_frames, set.source_frames() + 1));
     nlohmann::json j = eval::RecallJson(r.observation.metrics);
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
-    j["localizer"] = lo.method;
+    j["localizer"] = filters::LocalizerName(lo.localizer.type);
     // The training run's convergence, for the tables (summary.json beside the checkpoint).
     const std::string summary =
         a->checkpoint.empty()
@@ -208,7 +208,7 @@ Runner AddEval(CLI::App& app) {
         if (s.contains(k)) j[k] = s[k];
       }
     }
-    if (mcl) j["mcl_reinitializations"] = r.observation.mcl_reinitializations;
+    for (const auto& [k, v] : r.observation.localizer_stats) j[k] = v;
     j["dataset"] = o.dataset;
     j["split"] = a->split;
     j["columns"] = columns;
@@ -248,19 +248,22 @@ Runner AddTrack(CLI::App& app) {
     images.max_roll_deg = images.max_pitch_deg = 0;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(traj) : a->cache;
     const auto provider = eval::ModelRayProvider(*model, set, images, lo, *batch);
-    const auto r = eval::EvaluateTracking(set, a->split, lo, cache, {a->figure, *steps}, provider);
+    const auto r = eval::EvaluateTracking(
+        set, a->split, lo, cache,
+        a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps), provider);
     nlohmann::json j = eval::TrackingJson(r.metrics);
     j.update(eval::HistoryJson(r.piece_errors_m));
     // The filter is named where it is not the histogram filter of F3Loc.
-    const std::string label = MethodName(o) + (lo.method == "mcl" ? " + MCL" : "");
+    const bool mcl = lo.localizer.type == filters::LocalizerType::kMcl;
+    const std::string label = MethodName(o) + (mcl ? " + MCL" : "");
     j["method"] = label;
-    j["localizer"] = lo.method;
+    j["localizer"] = filters::LocalizerName(lo.localizer.type);
     j["dataset"] = traj;
     j["traj_len"] = lo.traj_len;
     j["network_ms_per_frame"] = r.provider_ms_per_frame;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
-    if (lo.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
+    for (const auto& [k, v] : r.localizer_stats) j[k] = v;
     Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
     return 0;
   };

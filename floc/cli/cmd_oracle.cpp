@@ -8,6 +8,7 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/eval/figures.h"
 #include "floc/eval/oracle.h"
 #include "floc/eval/report.h"
 
@@ -62,15 +63,16 @@ Runner AddEvalOracleCommand(CLI::App& app) {
             : eval::EvaluateOracleObservation(
                   data::GibsonSet::Open(a->dataset, o.layout, o.source_frames), a->split, o, cache);
     nlohmann::json j = eval::RecallJson(r.metrics);
-    j["method"] = "oracle-" + o.method;
+    const std::string localizer = filters::LocalizerName(o.localizer.type);
+    j["method"] = "oracle-" + localizer;
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["depth_columns"] = o.depth_columns;
     j["depth_source"] = o.depth_source;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
-    if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
+    for (const auto& [k, v] : r.localizer_stats) j[k] = v;
     const std::string table =
-        eval::RecallTableHeader() + eval::RecallTableRow("Oracle (" + o.method + ")", r.metrics);
+        eval::RecallTableHeader() + eval::RecallTableRow("Oracle (" + localizer + ")", r.metrics);
     spdlog::info("eval-oracle: {} frames, likelihood {:.2f} ms/frame", r.metrics.n,
                  r.likelihood_ms_per_frame);
     Emit(*a, j, table);
@@ -90,18 +92,21 @@ Runner AddTrackOracleCommand(CLI::App& app) {
     const eval::OracleOptions o = ResolveOptions(*a);
     const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
-    const auto r = eval::EvaluateOracleTracking(set, a->split, o, cache, {a->figure, *steps});
+    const auto r = eval::EvaluateOracleTracking(
+        set, a->split, o, cache,
+        a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps));
     nlohmann::json j = eval::TrackingJson(r.metrics);
     j.update(eval::HistoryJson(r.piece_errors_m));
-    j["method"] = "oracle-" + o.method;
+    const std::string localizer = filters::LocalizerName(o.localizer.type);
+    j["method"] = "oracle-" + localizer;
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["traj_len"] = o.traj_len;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
-    if (o.method == "mcl") j["mcl_reinitializations"] = r.mcl_reinitializations;
+    for (const auto& [k, v] : r.localizer_stats) j[k] = v;
     const std::string table = eval::TrackingTableHeader() +
-                              eval::TrackingTableRow("Oracle (" + o.method + ")", r.metrics);
+                              eval::TrackingTableRow("Oracle (" + localizer + ")", r.metrics);
     spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame",
                  r.metrics.n, r.likelihood_ms_per_frame, r.filter_ms_per_frame);
     if (!a->figure.empty()) spdlog::info("track-oracle: probability map written to {}", a->figure);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -221,6 +222,37 @@ void WriteSideBySidePng(const std::string& path, const std::vector<std::string>&
   cv::Mat all;
   cv::hconcat(cols, all);
   WritePng(path, all);
+}
+
+TrackingObserver ProbabilityMapRecorder(const std::string& path, std::vector<int> steps) {
+  struct State {
+    std::vector<ProbabilityMapFigure> rows;
+    bool done = false;
+  };
+  auto state = std::make_shared<State>();
+  return [path, steps = std::move(steps), state](const TrackingStep& s) {
+    const std::vector<float>* belief = s.localizer.Belief();
+    if (state->done || belief == nullptr) return;
+    if (!s.last && std::find(steps.begin(), steps.end(), s.history) == steps.end()) return;
+    const geometry::Desdf& d = s.maps.desdf;
+    ProbabilityMapFigure fig;
+    fig.desdf = &d;
+    fig.floorplan = &s.maps.floorplan;
+    fig.likelihood_2d = s.likelihood.prob_2d;
+    // Kept as [rows, cols]: a row per step must not hold the whole belief.
+    fig.posterior = MaxOverOrientation2d(*belief, d.rows, d.cols);
+    fig.truth = s.truth;
+    fig.estimate = s.estimate;
+    fig.title = fmt::format("{} piece {}, {} frame{}: error {:.2f} m", s.scene, s.piece, s.history,
+                            s.history == 1 ? "" : "s", s.error_m);
+    state->rows.push_back(std::move(fig));
+    if (s.last) {
+      // The rows point into the maps, which live only while this piece is evaluated.
+      WriteProbabilityMapPng(path, state->rows);
+      state->rows.clear();
+      state->done = true;
+    }
+  };
 }
 
 }  // namespace floc::eval

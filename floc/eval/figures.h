@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "filters/likelihood.h"
+#include "floc/eval/oracle.h"
 #include "floc/geometry/desdf.h"
 #include "floc/geometry/floorplan.h"
 
@@ -42,5 +43,11 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
 // file that cannot be read.
 void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images,
                         const std::vector<std::string>& labels);
+
+// A tracking observer that draws the first tracked piece: likelihood (the frame's prior) and
+// posterior after each of `steps` filter updates (one row each; a step past the piece is
+// dropped) and at the piece's last frame, written to `path` when that piece ends. It draws only
+// localizers that keep a belief volume (the histogram filter; not MCL).
+TrackingObserver ProbabilityMapRecorder(const std::string& path, std::vector<int> steps);
 
 }  // namespace floc::eval

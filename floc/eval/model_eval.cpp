@@ -10,6 +10,7 @@
 #include "filters/likelihood.h"
 #include "floc/core/error.h"
 #include "floc/core/progress.h"
+#include "floc/eval/frame_localizer.h"
 
 namespace floc::eval {
 namespace {
@@ -19,11 +20,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-struct SceneMaps {
-  geometry::Floorplan floorplan;
-  geometry::Desdf desdf;
-  std::vector<uint8_t> free_cells;  // for MCL, filled when first needed
-};
 using MapCache = std::map<std::string, std::unique_ptr<SceneMaps>>;
 
 // What an evaluation sums: depth losses, times and per-frame errors.
@@ -55,16 +51,10 @@ struct Totals {
 };
 
 // A scene's map and DESDF, loaded once per evaluation.
-SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::string& scene,
-                const OracleOptions& o, const std::string& cache_dir) {
+const SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::string& scene,
+                      const OracleOptions& o, const std::string& cache_dir) {
   auto& m = cache[scene];
-  if (!m) {
-    m = std::make_unique<SceneMaps>();
-    m->floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
-    geometry::DesdfOptions dopt = o.desdf;
-    dopt.threads = o.threads;
-    m->desdf = geometry::LoadOrComputeDesdf(m->floorplan, dopt, cache_dir + "/" + scene);
-  }
+  if (!m) m = std::make_unique<SceneMaps>(LoadSceneMaps(set.MapPath(scene), scene, o, cache_dir));
   return *m;
 }
 
@@ -82,80 +72,6 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
                         batch_size, data_threads);
 }
 
-ModelEvalResult EvaluateDepthsMcl(const DepthPredictor& predict, double loss_shape_weight,
-                                  const data::GibsonSet& set, const data::ChunkDataset& ds,
-                                  const OracleOptions& o, const std::string& cache_dir,
-                                  int batch_size, int data_threads) {
-  FLOC_CHECK(o.method == "mcl", "EvaluateDepthsMcl runs MCL");
-  torch::NoGradGuard no_grad;
-  const int views = set.source_frames() + 1;
-  FLOC_CHECK(ds.size() % views == 0, "every view of each chunk, in order");
-  geometry::RayOptions rays_opt = o.rays;
-  rays_opt.f_w = set.camera().f_w;
-  filters::LikelihoodOptions lo = o.likelihood;
-  lo.threads = o.threads;
-  MapCache maps;
-  Totals t;
-  filters::LikelihoodVolume vol;
-  const int64_t chunks = ds.size() / views;
-  // Whole chunks per batch: the views of a chunk are consecutive samples.
-  const int64_t chunks_per_batch = std::max<int64_t>(1, batch_size / views);
-  Progress progress("eval (mcl)", chunks);
-  for (int64_t c0 = 0; c0 < chunks; c0 += chunks_per_batch) {
-    const int64_t c1 = std::min(chunks, c0 + chunks_per_batch);
-    std::vector<int> idx;
-    for (int64_t i = c0 * views; i < c1 * views; ++i) idx.push_back(static_cast<int>(i));
-    const data::ChunkBatch b = ds.Get(idx, data_threads);
-    const auto t0 = Clock::now();
-    const torch::Tensor depth = predict(b).contiguous();  // [chunks * views, columns]
-    t.net_ms += Ms(t0, Clock::now());
-    FLOC_CHECK(depth.size(1) == b.ref_depth.size(1), "predicted and target columns");
-    for (int64_t c = 0; c < c1 - c0; ++c) {
-      const int64_t ref = c * views + views - 1;  // row of the reference view in the batch
-      FLOC_CHECK(
-          ds.view_of(idx[ref]) == views - 1 && ds.chunk_of(idx[ref]) == ds.chunk_of(idx[c * views]),
-          "every view of each chunk, in order");
-      const models::DepthLoss loss = models::ComputeDepthLoss(
-          depth[ref].unsqueeze(0), b.ref_depth[ref].unsqueeze(0), loss_shape_weight);
-      t.AddLoss(loss, 1);
-      const std::string& scene = ds.scene_of(idx[ref]);
-      SceneMaps* m = &Maps(maps, set, scene, o, cache_dir);
-      if (m->free_cells.empty()) m->free_cells = FreeCells(m->floorplan, m->desdf);
-      const auto& d = m->desdf;
-      const int chunk = ds.chunk_of(idx[ref]);
-      auto pose = [&](int64_t row) {
-        const float* p = b.ref_pose[row].data_ptr<float>();
-        return geometry::Pose2{p[0], p[1], p[2]};
-      };
-      const size_t line = static_cast<size_t>(chunk) * views + views;
-      CheckPoseInside(m->floorplan, pose(ref), set.SceneDir(scene) + "/poses.txt", line);
-      const auto t1 = Clock::now();
-      filters::MclOptions mo = o.mcl;
-      mo.seed = o.mcl.seed + static_cast<uint64_t>(chunk);  // as the oracle's MCL
-      filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, m->free_cells,
-                                       mo);
-      for (int v = views - std::min(o.mcl_frames, views); v < views; ++v) {
-        const int64_t row = c * views + v;
-        const auto rays = geometry::RaysFromColumnDepths(depth[row].data_ptr<float>(),
-                                                         static_cast<int>(depth.size(1)), rays_opt);
-        filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
-                                   static_cast<int>(rays.size()), lo, &vol);
-        mcl.Update(vol);
-        if (v + 1 < views) mcl.Predict(geometry::RelativePose(pose(row), pose(row + 1)));
-      }
-      const filters::CellPose pred = mcl.Estimate();
-      t.r.observation.mcl_reinitializations += mcl.reinitializations();
-      t.match_ms += Ms(t1, Clock::now());
-      const auto truth = TruthCell(d, m->floorplan, pose(ref));
-      FrameRecord rec{scene, chunk, CellErrorM(d, pred, truth),
-                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
-      t.AddFrame(rec);
-    }
-    progress.Tick(c1 - c0);
-  }
-  return t.Finish(chunks);
-}
-
 DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train) {
   const torch::Tensor mean = train.MeanDepth();  // [columns]
   return [mean](const data::ChunkBatch& b) {
@@ -167,62 +83,84 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
                                const data::GibsonSet& set, const data::ChunkDataset& ds,
                                const OracleOptions& o, const std::string& cache_dir, int batch_size,
                                int data_threads) {
-  if (o.method != "histogram") {
-    throw Error(fmt::format(
-        "localization.method '{}': model evaluation localizes with the histogram filter only",
-        o.method));
-  }
   torch::NoGradGuard no_grad;
-  geometry::RayOptions rays_opt = o.rays;
-  rays_opt.f_w = set.camera().f_w;
-  filters::LikelihoodOptions lo = o.likelihood;
-  lo.threads = o.threads;
+  const int views = set.source_frames() + 1, needed = ChunkFrames(o, views);
+  // Episodes: the runs of consecutive samples of one chunk, ending at its reference view (one
+  // sample each in a reference-only dataset).
+  std::vector<std::pair<int, int>> episodes;  // sample ranges [begin, end)
+  for (int i = 0; i < ds.size();) {
+    int j = i + 1;
+    while (j < ds.size() && ds.chunk_of(j) == ds.chunk_of(i) && ds.scene_of(j) == ds.scene_of(i))
+      ++j;
+    FLOC_CHECK(ds.view_of(j - 1) == views - 1, "each chunk's samples end at its reference view");
+    FLOC_CHECK(j - i >= needed, fmt::format("the localizer reads the last {} views of each chunk, "
+                                            "the dataset holds {} (ChunkSampling every_view)",
+                                            needed, j - i));
+    episodes.emplace_back(i, j);
+    i = j;
+  }
+  FrameLocalizer step(o, set.camera().f_w);
   MapCache maps;
+  const SceneMaps* current = nullptr;
   Totals t;
-  filters::LikelihoodVolume vol;
-  Progress progress("eval", ds.size());
-  for (int64_t start = 0; start < ds.size(); start += batch_size) {
+  const int64_t chunks = static_cast<int64_t>(episodes.size());
+  Progress progress(needed > 1 ? "eval (mcl)" : "eval", chunks);
+  for (size_t e0 = 0; e0 < episodes.size();) {
+    // Whole chunks per batch, at least one.
+    size_t e1 = e0 + 1;
+    while (e1 < episodes.size() &&
+           episodes[e1].second - episodes[e0].first <= std::max(batch_size, 1))
+      ++e1;
     std::vector<int> idx;
-    for (int64_t i = start; i < std::min<int64_t>(ds.size(), start + batch_size); ++i)
-      idx.push_back(static_cast<int>(i));
+    for (int i = episodes[e0].first; i < episodes[e1 - 1].second; ++i) idx.push_back(i);
     const data::ChunkBatch b = ds.Get(idx, data_threads);
     const auto t0 = Clock::now();
-    const torch::Tensor predicted = predict(b);
+    const torch::Tensor depth = predict(b).contiguous();  // [samples, columns]
     t.net_ms += Ms(t0, Clock::now());
-    if (predicted.size(1) != b.ref_depth.size(1)) {
+    if (depth.size(1) != b.ref_depth.size(1)) {
       throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}",
-                              predicted.size(1), b.ref_depth.size(1)));
+                              depth.size(1), b.ref_depth.size(1)));
     }
-    const models::DepthLoss loss =
-        models::ComputeDepthLoss(predicted, b.ref_depth, loss_shape_weight);
-    t.AddLoss(loss, static_cast<double>(idx.size()));
-    const torch::Tensor depth = predicted.contiguous();
-    for (size_t k = 0; k < idx.size(); ++k) {
-      const std::string& scene = ds.scene_of(idx[k]);
-      const SceneMaps* m = &Maps(maps, set, scene, o, cache_dir);
+    auto pose = [&](int64_t row) {
+      const float* p = b.ref_pose[row].data_ptr<float>();
+      return geometry::Pose2{p[0], p[1], p[2]};
+    };
+    // The depth loss of the reference views, batched.
+    std::vector<int64_t> refs;
+    for (size_t e = e0; e < e1; ++e) refs.push_back(episodes[e].second - 1 - idx.front());
+    const torch::Tensor ref_rows = torch::tensor(refs);
+    t.AddLoss(models::ComputeDepthLoss(depth.index_select(0, ref_rows),
+                                       b.ref_depth.index_select(0, ref_rows), loss_shape_weight),
+              static_cast<double>(refs.size()));
+    for (size_t e = e0; e < e1; ++e) {
+      const int64_t begin = episodes[e].first - idx.front(), ref = refs[e - e0];
+      const std::string& scene = ds.scene_of(idx[ref]);
+      const int chunk = ds.chunk_of(idx[ref]);
+      const SceneMaps& m = Maps(maps, set, scene, o, cache_dir);
+      CheckPoseInside(m.floorplan, pose(ref), set.SceneDir(scene) + "/poses.txt",
+                      static_cast<size_t>(chunk) * views + views);
       const auto t1 = Clock::now();
-      const float* dp = depth[static_cast<int64_t>(k)].data_ptr<float>();
-      const auto rays =
-          geometry::RaysFromColumnDepths(dp, static_cast<int>(depth.size(1)), rays_opt);
-      const auto& d = m->desdf;
-      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
-                                 static_cast<int>(rays.size()), lo, &vol);
-      const auto pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
-                                            d.orientations);
+      if (&m != current) {
+        step.UseMaps(m);
+        current = &m;
+      }
+      step.Begin(static_cast<uint64_t>(chunk));  // the oracle's episode numbers
+      filters::CellPose pred;
+      for (int64_t row = std::max(begin, ref + 1 - needed); row <= ref; ++row) {
+        pred = step.Observe(depth[row].data_ptr<float>(), static_cast<int>(depth.size(1)));
+        if (row < ref) step.Move(pose(row), pose(row + 1));
+      }
       t.match_ms += Ms(t1, Clock::now());
-      const float* rp = b.ref_pose[static_cast<int64_t>(k)].data_ptr<float>();
-      const geometry::Pose2 ref_pose{rp[0], rp[1], rp[2]};
-      const size_t views = static_cast<size_t>(set.source_frames()) + 1;
-      CheckPoseInside(m->floorplan, ref_pose, set.SceneDir(scene) + "/poses.txt",
-                      static_cast<size_t>(ds.chunk_of(idx[k])) * views + views);
-      const auto truth = TruthCell(d, m->floorplan, ref_pose);
-      FrameRecord rec{scene, ds.chunk_of(idx[k]), CellErrorM(d, pred, truth),
-                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
-      t.AddFrame(rec);
+      const auto truth = TruthCell(m.desdf, m.floorplan, pose(ref));
+      t.AddFrame({scene, chunk, CellErrorM(m.desdf, pred, truth),
+                  YawErrorDeg(pred.yaw_rad, truth.yaw_rad)});
     }
-    progress.Tick(static_cast<int64_t>(idx.size()));
+    progress.Tick(static_cast<int64_t>(e1 - e0));
+    e0 = e1;
   }
-  return t.Finish(ds.size());
+  ModelEvalResult r = t.Finish(chunks);
+  r.observation.localizer_stats = step.Stats();
+  return r;
 }
 
 RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,

@@ -25,22 +25,17 @@ struct ModelEvalResult {
 using DepthPredictor = std::function<torch::Tensor(const data::ChunkBatch&)>;
 
 // Evaluates predicted depths like a model's (loss with this shape weight, rays, DESDF matching,
-// recall); its time is reported as network_ms_per_frame.
+// recall); its time is reported as network_ms_per_frame. Each chunk is one localization
+// episode: the histogram filter localizes its reference view alone (the dataset may hold only
+// the reference views); MCL integrates the last options.mcl_frames of its L + 1 views in order,
+// with the ground-truth odometry between them, as the oracle's MCL does, so `dataset` must then
+// hold every view of each chunk in order (ChunkSampling every_view; what a single-frame model
+// predicts from each view's own image). Loss, l1_m and shape are those of the reference views;
+// network time per reference frame counts every view's prediction.
 ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
                                const data::GibsonSet& set, const data::ChunkDataset& dataset,
                                const OracleOptions& options, const std::string& cache_dir,
                                int batch_size, int data_threads);
-
-// MCL on predicted depths, as the oracle's single-frame MCL on ground-truth depths: for each
-// chunk, the last options.mcl_frames of its L + 1 views update one particle set in order, with
-// the ground-truth odometry between them, and its estimate is scored at the reference view.
-// `dataset` must hold every view of each chunk, in order (ChunkSampling every_view; what a
-// single-frame model predicts from each view's own image). The loss, l1_m and shape are those
-// of the reference views; network time per reference frame counts every view's prediction.
-ModelEvalResult EvaluateDepthsMcl(const DepthPredictor& predict, double loss_shape_weight,
-                                  const data::GibsonSet& set, const data::ChunkDataset& dataset,
-                                  const OracleOptions& options, const std::string& cache_dir,
-                                  int batch_size, int data_threads);
 
 // The "constant depth (no image)" baseline: every frame gets the per-column mean of the
 // training targets (`train`: the training split at the model's column count), whatever its

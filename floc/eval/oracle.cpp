@@ -11,7 +11,6 @@
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/core/progress.h"
-#include "floc/eval/figures.h"
 
 namespace floc::eval {
 namespace {
@@ -22,8 +21,7 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 }
 
 struct SceneContext {
-  geometry::Floorplan floorplan;
-  geometry::Desdf desdf;
+  SceneMaps maps;
   data::SceneData data;
 };
 
@@ -31,19 +29,16 @@ SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene,
                          const OracleOptions& o, const std::string& cache_dir,
                          bool poses_only = false) {
   SceneContext ctx;
-  ctx.floorplan = geometry::Floorplan::LoadPng(set.MapPath(scene), o.resolution_m_per_px);
+  ctx.maps = LoadSceneMaps(set.MapPath(scene), scene, o, cache_dir);
   ctx.data = set.LoadScene(scene, o.depth_source == "file" && !poses_only ? o.depth_columns : 0);
-  CheckPosesInside(ctx.floorplan, ctx.data);
-  geometry::DesdfOptions d = o.desdf;
-  d.threads = o.threads;
-  ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, d, cache_dir + "/" + scene);
+  CheckPosesInside(ctx.maps.floorplan, ctx.data);
   return ctx;
 }
 
 std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, double f_w,
                                size_t i) {
   if (o.depth_source == "file") return ctx.data.depths[i];
-  return geometry::ColumnDepths(ctx.floorplan, ctx.data.poses[i], o.depth_columns, f_w,
+  return geometry::ColumnDepths(ctx.maps.floorplan, ctx.data.poses[i], o.depth_columns, f_w,
                                 o.max_depth_m);
 }
 
@@ -105,7 +100,9 @@ namespace {
 // The keys shared by the oracle and by learned models (`localization:` of a model config).
 void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   OracleOptions& o = *out;
-  o.method = n.GetChoice("method", o.method, {"histogram", "mcl"});
+  o.localizer.type = filters::ParseLocalizerType(
+      n.GetChoice("method", filters::LocalizerName(o.localizer.type), filters::LocalizerNames()),
+      n.Where("method"));
   o.traj_len = n.GetInt("traj_len", o.traj_len, 2, 1000000);
   o.max_scenes = n.GetInt("max_scenes", o.max_scenes, 0, 1000000);
   const std::string threads_why = "threads are set by the top-level `threads` key";
@@ -113,8 +110,8 @@ void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   o.desdf = geometry::LoadDesdfOptions(n.Child("desdf"));
   o.rays = geometry::LoadRayOptions(n.Child("rays"));
   o.likelihood = filters::LoadLikelihoodOptions(n.Child("likelihood"));
-  o.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.motion);
-  o.mcl = filters::LoadMclOptions(n.Child("mcl"));
+  o.localizer.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.localizer.motion);
+  o.localizer.mcl = filters::LoadMclOptions(n.Child("mcl"));
 }
 
 }  // namespace
@@ -168,6 +165,10 @@ bool IsS3dSet(const std::string& dir) {
   return false;
 }
 
+int ChunkFrames(const OracleOptions& o, int views) {
+  return o.localizer.type == filters::LocalizerType::kMcl ? std::min(o.mcl_frames, views) : 1;
+}
+
 ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& split_name,
                                     const OracleOptions& o, const std::string& cache_dir) {
   if (o.depth_source != "file")
@@ -180,58 +181,30 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
     throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", dir, split_name));
   if (o.max_scenes > 0 && static_cast<int>(scenes.size()) > o.max_scenes)
     scenes.resize(o.max_scenes);
-  geometry::RayOptions rays_opt = o.rays;
-  rays_opt.f_w = data::LoadCameraInfo(dir).f_w;
-  filters::LikelihoodOptions lo = o.likelihood;
-  lo.threads = o.threads;
+  FrameLocalizer step(o, data::LoadCameraInfo(dir).f_w);
   ObservationResult result;
   std::vector<double> pos_err, yaw_err;
-  double like_ms = 0;
-  int like_n = 0;
-  filters::LikelihoodVolume vol;
   for (const auto& scene : scenes) {
-    SceneContext ctx;
-    ctx.floorplan =
-        geometry::Floorplan::LoadPng(dir + "/" + scene + "/map.png", o.resolution_m_per_px);
-    const data::S3dScene s3 = data::LoadS3dScene(dir + "/" + scene, o.depth_columns);
+    const std::string scene_dir = dir + "/" + scene;
+    const data::S3dScene s3 = data::LoadS3dScene(scene_dir, o.depth_columns);
+    const geometry::Floorplan fp =
+        geometry::Floorplan::LoadPng(scene_dir + "/map.png", o.resolution_m_per_px);
     for (size_t k = 0; k < s3.frames.size(); ++k) {
       const auto& f = s3.frames[k];
-      if (!(f.x_px >= 0 && f.y_px >= 0 && f.x_px < ctx.floorplan.cols() &&
-            f.y_px < ctx.floorplan.rows())) {
+      if (!(f.x_px >= 0 && f.y_px >= 0 && f.x_px < fp.cols() && f.y_px < fp.rows())) {
         throw Error(fmt::format(
-            "{}/{}/poses_map.txt:{}: pose ({:g}, {:g}) px is outside the "
-            "floorplan ({} x {} px)",
-            dir, scene, k + 1, f.x_px, f.y_px, ctx.floorplan.cols(), ctx.floorplan.rows()));
+            "{}/poses_map.txt:{}: pose ({:g}, {:g}) px is outside the floorplan ({} x {} px)",
+            scene_dir, k + 1, f.x_px, f.y_px, fp.cols(), fp.rows()));
       }
     }
-    geometry::DesdfOptions dopt = o.desdf;
-    dopt.threads = o.threads;
-    ctx.desdf = geometry::LoadOrComputeDesdf(ctx.floorplan, dopt, cache_dir + "/" + scene);
-    const auto& d = ctx.desdf;
-    std::vector<uint8_t> free_cells;
-    if (o.method == "mcl") free_cells = FreeCells(ctx.floorplan, ctx.desdf);
+    const SceneMaps maps = LoadSceneMaps(scene_dir + "/map.png", scene, o, cache_dir);
+    const auto& d = maps.desdf;
+    step.UseMaps(maps);
     Progress progress(fmt::format("eval-oracle {}", scene), static_cast<int64_t>(s3.frames.size()));
     for (size_t k = 0; k < s3.frames.size(); ++k) {
-      const auto rays = geometry::RaysFromColumnDepths(
-          s3.depths[k].data(), static_cast<int>(s3.depths[k].size()), rays_opt);
-      const auto t0 = Clock::now();
-      filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
-                                 static_cast<int>(rays.size()), lo, &vol);
-      like_ms += Ms(t0, Clock::now());
-      ++like_n;
-      filters::CellPose pred;
-      if (o.method == "histogram") {
-        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
-                                   d.orientations);
-      } else {
-        filters::MclOptions mo = o.mcl;
-        mo.seed = o.mcl.seed + static_cast<uint64_t>(k);
-        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells,
-                                         mo);
-        mcl.Update(vol);
-        pred = mcl.Estimate();
-        result.mcl_reinitializations += mcl.reinitializations();
-      }
+      step.Begin(k);  // every frame on its own (MCL: one update of a fresh particle set)
+      const filters::CellPose pred =
+          step.Observe(s3.depths[k].data(), static_cast<int>(s3.depths[k].size()));
       const auto& f = s3.frames[k];
       filters::CellPose truth;
       truth.x_cell = d.ColToCellX(f.x_px);
@@ -247,7 +220,8 @@ ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& s
     progress.Done();
   }
   result.metrics = ComputeRecall(pos_err, yaw_err);
-  result.likelihood_ms_per_frame = like_n ? like_ms / like_n : 0;
+  result.likelihood_ms_per_frame = step.updates() ? step.likelihood_ms() / step.updates() : 0;
+  result.localizer_stats = step.Stats();
   return result;
 }
 
@@ -258,62 +232,28 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
         fmt::format("{}: single-frame evaluation needs chunked scenes (gibson_f / gibson_g layout)",
                     set.dir()));
   }
-  geometry::RayOptions rays_opt = o.rays;
-  rays_opt.f_w = set.camera().f_w;
-  filters::LikelihoodOptions lo = o.likelihood;
-  lo.threads = o.threads;
-  const int views = set.source_frames() + 1;
+  const double f_w = set.camera().f_w;
+  FrameLocalizer step(o, f_w);
+  const int views = set.source_frames() + 1, first = views - ChunkFrames(o, views);
   ObservationResult result;
   std::vector<double> pos_err, yaw_err;
-  double like_ms = 0;
-  int like_n = 0;
-  filters::LikelihoodVolume vol;
   for (const auto& scene : Scenes(set, split, o)) {
     const SceneContext ctx = LoadContext(set, scene, o, cache_dir);
-    const auto& d = ctx.desdf;
+    step.UseMaps(ctx.maps);
     const int chunks = static_cast<int>(ctx.data.poses.size()) / views;
     Progress progress(fmt::format("eval-oracle {}", scene), chunks);
-    std::vector<uint8_t> free_cells;
-    if (o.method == "mcl") free_cells = FreeCells(ctx.floorplan, ctx.desdf);
     for (int k = 0; k < chunks; ++k) {
       const size_t ref = static_cast<size_t>(k) * views + views - 1;
+      step.Begin(static_cast<uint64_t>(k));
       filters::CellPose pred;
-      if (o.method == "histogram") {
-        const auto depth = FrameDepths(ctx, o, rays_opt.f_w, ref);
-        const auto rays =
-            geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()), rays_opt);
-        const auto t0 = Clock::now();
-        filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
-                                   static_cast<int>(rays.size()), lo, &vol);
-        pred = filters::ArgmaxPose(vol.prob_2d.data(), vol.argmax_o.data(), d.rows, d.cols,
-                                   d.orientations);
-        like_ms += Ms(t0, Clock::now());
-        ++like_n;
-      } else {
-        filters::MclOptions mo = o.mcl;
-        mo.seed = o.mcl.seed + static_cast<uint64_t>(k);
-        filters::MonteCarloLocalizer mcl(d.rows, d.cols, d.orientations, d.cell_size_m, free_cells,
-                                         mo);
-        const int first = views - std::min(o.mcl_frames, views);
-        for (int v = first; v < views; ++v) {
-          const size_t i = static_cast<size_t>(k) * views + v;
-          const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
-          const auto rays = geometry::RaysFromColumnDepths(
-              depth.data(), static_cast<int>(depth.size()), rays_opt);
-          const auto t0 = Clock::now();
-          filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
-                                     static_cast<int>(rays.size()), lo, &vol);
-          like_ms += Ms(t0, Clock::now());
-          ++like_n;
-          mcl.Update(vol);
-          if (v + 1 < views)
-            mcl.Predict(geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]));
-        }
-        pred = mcl.Estimate();
-        result.mcl_reinitializations += mcl.reinitializations();
+      for (int v = first; v < views; ++v) {
+        const size_t i = static_cast<size_t>(k) * views + v;
+        const auto depth = FrameDepths(ctx, o, f_w, i);
+        pred = step.Observe(depth.data(), static_cast<int>(depth.size()));
+        if (v + 1 < views) step.Move(ctx.data.poses[i], ctx.data.poses[i + 1]);
       }
-      const auto truth = TruthCell(ctx.desdf, ctx.floorplan, ctx.data.poses[ref]);
-      FrameRecord rec{scene, k, CellErrorM(ctx.desdf, pred, truth),
+      const auto truth = TruthCell(ctx.maps.desdf, ctx.maps.floorplan, ctx.data.poses[ref]);
+      FrameRecord rec{scene, k, CellErrorM(ctx.maps.desdf, pred, truth),
                       YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
       pos_err.push_back(rec.error_m);
       yaw_err.push_back(rec.yaw_error_deg);
@@ -322,19 +262,20 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
     }
   }
   result.metrics = ComputeRecall(pos_err, yaw_err);
-  result.likelihood_ms_per_frame = like_n ? like_ms / like_n : 0.0;
+  result.likelihood_ms_per_frame = step.updates() ? step.likelihood_ms() / step.updates() : 0.0;
+  result.localizer_stats = step.Stats();
   return result;
 }
 
 TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
                                       const OracleOptions& o, const std::string& cache_dir,
-                                      const FigureRequest& figure) {
-  return EvaluateTracking(set, split, o, cache_dir, figure, nullptr);
+                                      const TrackingObserver& observer) {
+  return EvaluateTracking(set, split, o, cache_dir, observer, nullptr);
 }
 
 TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split,
                                 const OracleOptions& o, const std::string& cache_dir,
-                                const FigureRequest& figure, const RayProvider& provider) {
+                                const TrackingObserver& observer, const RayProvider& provider) {
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
   }
@@ -346,44 +287,27 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
   }
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;
-  filters::LikelihoodOptions lo = o.likelihood;
-  lo.threads = o.threads;
-  filters::MotionModelOptions mo = o.motion;
-  mo.threads = o.threads;
+  FrameLocalizer step(o, rays_opt.f_w);
   const int L = o.source_frames, window = 10;
   TrackingResult result;
   std::vector<PieceErrors> pieces;
-  double like_ms = 0, filt_ms = 0, provider_ms = 0;
-  int steps = 0;
-  bool figure_done = figure.path.empty();
-  filters::LikelihoodVolume vol;
+  double provider_ms = 0;
   for (const auto& scene : Scenes(set, split, o)) {
     const SceneContext ctx = LoadContext(set, scene, o, cache_dir, static_cast<bool>(provider));
-    const auto& d = ctx.desdf;
-    mo.cell_size_m = d.cell_size_m;
+    const auto& d = ctx.maps.desdf;
     const int n_pieces = static_cast<int>(ctx.data.poses.size()) / o.traj_len;
     if (n_pieces == 0) {
       spdlog::warn("track-oracle: scene {} has {} frames, fewer than traj_len {}; skipped", scene,
                    ctx.data.poses.size(), o.traj_len);
       continue;
     }
+    step.UseMaps(ctx.maps);
     Progress progress(fmt::format("track-oracle {}", scene), n_pieces);
-    filters::HistogramFilter hf(d.rows, d.cols, d.orientations, mo);
-    std::vector<uint8_t> free_cells;
-    if (o.method == "mcl") free_cells = FreeCells(ctx.floorplan, ctx.desdf);
     for (int p = 0; p < n_pieces; ++p) {
       const size_t base = static_cast<size_t>(p) * o.traj_len;
-      hf.ResetUniform();
-      filters::MclOptions mcl_opt = o.mcl;
-      mcl_opt.seed = o.mcl.seed + static_cast<uint64_t>(p);
-      std::unique_ptr<filters::MonteCarloLocalizer> mcl;
-      if (o.method == "mcl") {
-        mcl = std::make_unique<filters::MonteCarloLocalizer>(d.rows, d.cols, d.orientations,
-                                                             d.cell_size_m, free_cells, mcl_opt);
-      }
+      step.Begin(static_cast<uint64_t>(p));
       PieceErrors piece;
       std::vector<double> errors;
-      std::vector<ProbabilityMapFigure> rows;  // the figure's rows (first piece only)
       for (int t = L; t < o.traj_len; ++t) {
         const size_t i = base + t;
         const auto tp = Clock::now();
@@ -396,58 +320,20 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
                                                 rays_opt);
         }
         provider_ms += Ms(tp, Clock::now());
-        const auto t0 = Clock::now();
-        filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
-                                   static_cast<int>(rays.size()), lo, &vol);
-        const auto t1 = Clock::now();
-        filters::CellPose est;
-        if (mcl) {
-          mcl->Update(vol);
-          est = mcl->Estimate();
-        } else {
-          hf.Update(vol.prob.data());
-          est = hf.Estimate();
-        }
+        const filters::CellPose est = step.ObserveRays(rays);
+        const auto truth = TruthCell(d, ctx.maps.floorplan, ctx.data.poses[i]);
+        const double err = CellErrorM(d, est, truth);
         const bool last = t + 1 == o.traj_len;
-        if (!last) {
-          const auto motion = geometry::RelativePose(ctx.data.poses[i], ctx.data.poses[i + 1]);
-          if (mcl)
-            mcl->Predict(motion);
-          else
-            hf.Predict(motion);
+        if (observer) {
+          observer({scene, p, t - L + 1, last, ctx.maps, step.likelihood(), step.localizer(), truth,
+                    est, err});
         }
-        const auto t2 = Clock::now();
-        like_ms += Ms(t0, t1);
-        filt_ms += Ms(t1, t2);
-        ++steps;
-        const auto truth = TruthCell(ctx.desdf, ctx.floorplan, ctx.data.poses[i]);
-        const double err = CellErrorM(ctx.desdf, est, truth);
+        if (!last) step.Move(ctx.data.poses[i], ctx.data.poses[i + 1]);
         if (t >= o.traj_len - window) piece.last_errors_m.push_back(err);
         errors.push_back(err);
         result.frames.push_back(
             {scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
-        const int history = t - L + 1;
-        if (!figure_done && !mcl &&
-            (last ||
-             std::find(figure.steps.begin(), figure.steps.end(), history) != figure.steps.end())) {
-          ProbabilityMapFigure fig;
-          fig.desdf = &d;
-          fig.floorplan = &ctx.floorplan;
-          fig.likelihood_2d = vol.prob_2d;
-          // Kept as [rows, cols]: a row per step must not hold the whole belief.
-          fig.posterior = MaxOverOrientation2d(hf.belief(), d.rows, d.cols);
-          fig.truth = truth;
-          fig.estimate = est;
-          fig.title = fmt::format("{} piece {}, {} frame{}: error {:.2f} m", scene, p, history,
-                                  history == 1 ? "" : "s", err);
-          rows.push_back(std::move(fig));
-          if (last) {
-            WriteProbabilityMapPng(figure.path, rows);
-            figure_done = true;
-          }
-        }
       }
-      if (mcl) result.mcl_reinitializations += mcl->reinitializations();
       pieces.push_back(std::move(piece));
       result.piece_errors_m.push_back(std::move(errors));
       progress.Tick();
@@ -457,9 +343,11 @@ TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& s
     throw Error(
         fmt::format("{}: no trajectory of at least traj_len = {} frames", set.dir(), o.traj_len));
   result.metrics = ComputeTrackingMetrics(pieces);
-  result.likelihood_ms_per_frame = steps ? like_ms / steps : 0.0;
-  result.filter_ms_per_frame = steps ? filt_ms / steps : 0.0;
+  const int steps = step.updates();
+  result.likelihood_ms_per_frame = steps ? step.likelihood_ms() / steps : 0.0;
+  result.filter_ms_per_frame = steps ? step.filter_ms() / steps : 0.0;
   result.provider_ms_per_frame = steps ? provider_ms / steps : 0.0;
+  result.localizer_stats = step.Stats();
   return result;
 }
 

@@ -3,13 +3,14 @@
 // into rays, matched against the DESDF, localized single-frame or tracked with the histogram
 // filter (or MCL) along trajectories with ground-truth odometry.
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
-#include "filters/histogram_filter.h"
 #include "filters/likelihood.h"
-#include "filters/mcl.h"
+#include "filters/localizer.h"
 #include "floc/data/dataset.h"
+#include "floc/eval/frame_localizer.h"
 #include "floc/eval/metrics.h"
 #include "floc/geometry/camera.h"
 #include "floc/geometry/desdf.h"
@@ -27,15 +28,16 @@ struct OracleOptions {
   int depth_columns = 40;             // which depthN.txt feeds the rays
   std::string depth_source = "file";  // file: depthN.txt; map: cast on map.png
   double max_depth_m = 15.0;          // cap for depths cast on the map
-  std::string method = "histogram";   // histogram (F3Loc) or mcl
-  int mcl_frames = 4;                 // single-frame MCL: views of the chunk it integrates
-  int traj_len = 100;                 // tracking: frames per piece
-  int max_scenes = 0;                 // 0: all scenes of the split
+  // localization.method: histogram (F3Loc) or mcl, with the motion model (histogram) and the
+  // particle options (mcl).
+  filters::LocalizerOptions localizer = {
+      filters::LocalizerType::kHistogram, filters::TrackingMotionOptions(), {}};
+  int mcl_frames = 4;  // single-frame MCL: views of the chunk it integrates
+  int traj_len = 100;  // tracking: frames per piece
+  int max_scenes = 0;  // 0: all scenes of the split
   geometry::DesdfOptions desdf;
   geometry::RayOptions rays;  // f_w is replaced by the set's camera F_W
   filters::LikelihoodOptions likelihood;
-  filters::MotionModelOptions motion = filters::TrackingMotionOptions();
-  filters::MclOptions mcl;
   int threads = 0;  // 0: all cores (desdf, likelihood, motion)
 };
 OracleOptions LoadOracleOptions(const ConfigNode& node);
@@ -56,7 +58,7 @@ struct ObservationResult {
   RecallMetrics metrics;
   std::vector<FrameRecord> frames;
   double likelihood_ms_per_frame = 0;
-  int mcl_reinitializations = 0;
+  std::map<std::string, double> localizer_stats;  // Localizer::Stats summed over the run
 };
 
 struct TrackingResult {
@@ -66,16 +68,23 @@ struct TrackingResult {
   // history), the data of the recall-versus-threshold curves per history length (Figure 3).
   std::vector<std::vector<double>> piece_errors_m;
   double likelihood_ms_per_frame = 0, filter_ms_per_frame = 0, provider_ms_per_frame = 0;
-  int mcl_reinitializations = 0;
+  std::map<std::string, double> localizer_stats;
 };
 
-// Optional picture of the first tracked piece: likelihood (the prior of the frame) and posterior
-// after `steps` filter updates (one row each, a step past the piece is dropped) and at its last
-// frame.
-struct FigureRequest {
-  std::string path;  // empty: none
-  std::vector<int> steps;
+// What a tracking evaluation shows an observer after each filter update (figures are drawn by
+// observers, not by the evaluator).
+struct TrackingStep {
+  const std::string& scene;
+  int piece = 0;
+  int history = 0;    // frames integrated so far in this piece (1 after the first update)
+  bool last = false;  // the piece's last frame
+  const SceneMaps& maps;
+  const filters::LikelihoodVolume& likelihood;  // of this frame
+  const filters::Localizer& localizer;          // after this frame's update
+  filters::CellPose truth, estimate;
+  double error_m = 0;
 };
+using TrackingObserver = std::function<void(const TrackingStep&)>;
 
 // Ground-truth pose in continuous DESDF cells (x along columns, y along rows).
 filters::CellPose TruthCell(const geometry::Desdf& desdf, const geometry::Floorplan& floorplan,
@@ -91,6 +100,11 @@ void CheckPosesInside(const geometry::Floorplan& floorplan, const data::SceneDat
 // Position error in metres between two cell poses.
 double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a,
                   const filters::CellPose& b);
+
+// How many views of a chunk of `views` feed the localizer: the reference alone for the
+// histogram filter (F3Loc's single-frame localization), the last mcl_frames for MCL (with the
+// ground-truth odometry between them).
+int ChunkFrames(const OracleOptions& options, int views);
 
 // Rays (left to right) for frame `index` of a scene; the oracle casts them from ground-truth
 // depths, a model predicts them from images. Returning them may throw floc::Error.
@@ -109,10 +123,10 @@ ObservationResult EvaluateOracleS3d(const std::string& set_dir, const std::strin
 bool IsS3dSet(const std::string& set_dir);
 TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
                                       const OracleOptions& options, const std::string& cache_dir,
-                                      const FigureRequest& figure = {});
+                                      const TrackingObserver& observer = nullptr);
 // The same tracking with rays from `rays` (its time is reported as provider_ms_per_frame).
 TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split,
                                 const OracleOptions& options, const std::string& cache_dir,
-                                const FigureRequest& figure, const RayProvider& rays);
+                                const TrackingObserver& observer, const RayProvider& rays);
 
 }  // namespace floc::eval

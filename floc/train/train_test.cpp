@@ -13,6 +13,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/eval/figures.h"
 #include "floc/eval/model_eval.h"
 #include "floc/models/observation_model.h"
 #include "floc/synth/writer.h"
@@ -84,7 +85,7 @@ TEST_CASE(
   }
   const std::string fig = testing::TempDir("track_fig") + "/track.png";
   const auto r = eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"),
-                                        {fig, {1, 5, 99}}, fast);
+                                        eval::ProbabilityMapRecorder(fig, {1, 5, 99}), fast);
   REQUIRE(r.piece_errors_m.size() == 2);  // 30 frames / 15
   CHECK(r.piece_errors_m[0].size() == static_cast<size_t>(lo.traj_len - lo.source_frames));
   CHECK(r.piece_errors_m[1][0] == r.frames[r.piece_errors_m[0].size()].error_m);
@@ -92,7 +93,8 @@ TEST_CASE(
   // posterior.
   const cv::Mat png = cv::imread(fig);
   REQUIRE(!png.empty());
-  eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"), {fig, {}}, fast);
+  eval::EvaluateTracking(set, "test", lo, testing::TempDir("track_cache"),
+                         eval::ProbabilityMapRecorder(fig, {}), fast);
   CHECK(png.rows == 3 * cv::imread(fig).rows);
 }
 
@@ -201,12 +203,12 @@ TEST_CASE("MCL on predicted depths equals the oracle's MCL when the predictions 
   const train::TrainOptions o = TinyOptions();
   const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
   eval::OracleOptions lo = o.localization;
-  lo.method = "mcl";
-  lo.mcl.num_particles = 2000;
+  lo.localizer.type = filters::LocalizerType::kMcl;
+  lo.localizer.mcl.num_particles = 2000;
   const data::ChunkDataset every(set, "test", o.images, lo.depth_columns, 0.01, 0, {true, false});
   const auto truth = [](const data::ChunkBatch& b) { return b.ref_depth; };
   const std::string cache = testing::TempDir("mcl_cache");
-  const auto learned = eval::EvaluateDepthsMcl(truth, 1.0, set, every, lo, cache, 8, 1);
+  const auto learned = eval::EvaluateDepths(truth, 1.0, set, every, lo, cache, 8, 1);
   const auto oracle = eval::EvaluateOracleObservation(set, "test", lo, cache);
   REQUIRE(learned.observation.frames.size() == oracle.frames.size());
   for (size_t i = 0; i < oracle.frames.size(); ++i) {

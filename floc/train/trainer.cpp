@@ -325,7 +325,10 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     train_seconds += epoch_sec;
     sum.last_train_loss = seen ? loss_sum / seen : 0;
     // Validation: loss and localization recall with the predicted rays (sharded over ranks).
-    const eval::OracleOptions& lo = o.localization;  // its threads are train.threads (loader)
+    // Its threads are train.threads (loader); the validation recall is F3Loc's single-frame
+    // localization (histogram filter on the reference view) whatever localization.method says.
+    eval::OracleOptions lo = o.localization;
+    lo.localizer.type = filters::LocalizerType::kHistogram;
     const data::ChunkDataset val_shard = val_ds.Shard(dd.rank(), dd.world());
     auto v = eval::EvaluateModel(*model, set, val_shard, lo, run_dir + "/cache/desdf", o.batch_size,
                                  o.data_threads);

@@ -1,0 +1,84 @@
+#include "floc/eval/frame_localizer.h"
+
+#include <chrono>
+
+#include "floc/core/error.h"
+#include "floc/eval/oracle.h"
+
+namespace floc::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+}  // namespace
+
+SceneMaps LoadSceneMaps(const std::string& map_path, const std::string& name,
+                        const OracleOptions& o, const std::string& cache_dir) {
+  SceneMaps m;
+  m.floorplan = geometry::Floorplan::LoadPng(map_path, o.resolution_m_per_px);
+  geometry::DesdfOptions d = o.desdf;
+  d.threads = o.threads;
+  m.desdf = geometry::LoadOrComputeDesdf(m.floorplan, d, cache_dir + "/" + name);
+  if (filters::NeedsFreeCells(o.localizer.type)) m.free_cells = FreeCells(m.floorplan, m.desdf);
+  return m;
+}
+
+FrameLocalizer::FrameLocalizer(const OracleOptions& o, double f_w)
+    : options_(o.localizer), likelihood_options_(o.likelihood), rays_(o.rays) {
+  rays_.f_w = f_w;
+  likelihood_options_.threads = o.threads;
+  options_.motion.threads = o.threads;
+}
+
+void FrameLocalizer::UseMaps(const SceneMaps& maps) {
+  if (localizer_) {
+    for (const auto& [k, v] : localizer_->Stats()) done_stats_[k] += v;
+  }
+  const geometry::Desdf& d = maps.desdf;
+  localizer_ = filters::MakeLocalizer(options_, {d.rows, d.cols, d.orientations, d.cell_size_m},
+                                      maps.free_cells);
+  maps_ = &maps;
+}
+
+void FrameLocalizer::Begin(uint64_t episode) {
+  FLOC_CHECK(localizer_ != nullptr, "FrameLocalizer::UseMaps first");
+  localizer_->Reset(episode);
+}
+
+filters::CellPose FrameLocalizer::Observe(const float* depths, int columns) {
+  return ObserveRays(geometry::RaysFromColumnDepths(depths, columns, rays_));
+}
+
+filters::CellPose FrameLocalizer::ObserveRays(const std::vector<float>& rays) {
+  FLOC_CHECK(maps_ != nullptr, "FrameLocalizer::UseMaps first");
+  const geometry::Desdf& d = maps_->desdf;
+  const auto t0 = Clock::now();
+  filters::ComputeLikelihood(d.values.data(), d.rows, d.cols, d.orientations, rays.data(),
+                             static_cast<int>(rays.size()), likelihood_options_, &volume_);
+  const auto t1 = Clock::now();
+  localizer_->Update(volume_);
+  const filters::CellPose estimate = localizer_->Estimate();
+  likelihood_ms_ += Ms(t0, t1);
+  filter_ms_ += Ms(t1, Clock::now());
+  ++updates_;
+  return estimate;
+}
+
+void FrameLocalizer::Move(const geometry::Pose2& from, const geometry::Pose2& to) {
+  const auto t0 = Clock::now();
+  localizer_->Predict(geometry::RelativePose(from, to));
+  filter_ms_ += Ms(t0, Clock::now());
+}
+
+std::map<std::string, double> FrameLocalizer::Stats() const {
+  std::map<std::string, double> s = done_stats_;
+  if (localizer_) {
+    for (const auto& [k, v] : localizer_->Stats()) s[k] += v;
+  }
+  return s;
+}
+
+}  // namespace floc::eval

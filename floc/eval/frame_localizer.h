@@ -1,0 +1,70 @@
+#pragma once
+// The per-frame localization step shared by every evaluation (single-frame, multi-frame MCL,
+// tracking; oracle depths and learned models alike): column depths or rays -> ray likelihood
+// volume on the scene's DESDF -> the localizer's update -> its estimate, timed. Torch-free.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "filters/likelihood.h"
+#include "filters/localizer.h"
+#include "floc/geometry/camera.h"
+#include "floc/geometry/desdf.h"
+#include "floc/geometry/floorplan.h"
+#include "floc/geometry/pose.h"
+
+namespace floc::eval {
+
+struct OracleOptions;
+
+// A scene's map and DESDF, and the free-cell mask where the localizer needs one.
+struct SceneMaps {
+  geometry::Floorplan floorplan;
+  geometry::Desdf desdf;
+  std::vector<uint8_t> free_cells;
+};
+// Loads map.png at options.resolution_m_per_px and its DESDF (cached under cache_dir/<name>).
+SceneMaps LoadSceneMaps(const std::string& map_path, const std::string& name,
+                        const OracleOptions& options, const std::string& cache_dir);
+
+class FrameLocalizer {
+ public:
+  // f_w: the camera's F_W (rays from column depths); likelihood, localizer and threads from
+  // `options`.
+  FrameLocalizer(const OracleOptions& options, double f_w);
+
+  // The scene the next episodes run on (kept by reference until the next call): a localizer
+  // on its grid.
+  void UseMaps(const SceneMaps& maps);
+  // A new episode: Reset(episode).
+  void Begin(uint64_t episode);
+  // Rays from planar column depths (left to right), then ObserveRays.
+  filters::CellPose Observe(const float* depths, int columns);
+  // Likelihood of the rays, localizer update; the estimate after it.
+  filters::CellPose ObserveRays(const std::vector<float>& rays);
+  // The odometry from world pose `from` to `to`, as the localizer's prediction.
+  void Move(const geometry::Pose2& from, const geometry::Pose2& to);
+
+  const filters::LikelihoodVolume& likelihood() const { return volume_; }
+  const filters::Localizer& localizer() const { return *localizer_; }
+  filters::LocalizerType type() const { return options_.type; }
+  // Summed over every localizer this step has driven (one per scene).
+  std::map<std::string, double> Stats() const;
+  double likelihood_ms() const { return likelihood_ms_; }
+  double filter_ms() const { return filter_ms_; }
+  int updates() const { return updates_; }
+
+ private:
+  filters::LocalizerOptions options_;
+  filters::LikelihoodOptions likelihood_options_;
+  geometry::RayOptions rays_;
+  const SceneMaps* maps_ = nullptr;
+  std::unique_ptr<filters::Localizer> localizer_;
+  std::map<std::string, double> done_stats_;  // of the localizers before the current one
+  filters::LikelihoodVolume volume_;
+  double likelihood_ms_ = 0, filter_ms_ = 0;
+  int updates_ = 0;
+};
+
+}  // namespace floc::eval
