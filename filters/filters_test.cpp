@@ -5,6 +5,7 @@
 
 #include "filters/histogram_filter.h"
 #include "filters/likelihood.h"
+#include "filters/localizer.h"
 #include "filters/mcl.h"
 #include "floc/core/error.h"
 
@@ -199,4 +200,91 @@ TEST_CASE("mcl: same seed gives the same particles, and it converges on a unique
 TEST_CASE("mcl: a map with no free cell is an error", "[mcl]") {
   REQUIRE_THROWS_AS(MonteCarloLocalizer(3, 3, 36, 0.1, std::vector<uint8_t>(9, 0), {}),
                     floc::Error);
+}
+
+namespace {
+
+// A likelihood volume with its max over orientation filled in, as ComputeLikelihood leaves it.
+LikelihoodVolume VolumeOf(std::vector<float> prob, int rows, int cols, int O) {
+  LikelihoodVolume v;
+  v.rows = rows;
+  v.cols = cols;
+  v.orientations = O;
+  v.prob = std::move(prob);
+  v.prob_2d.resize(static_cast<size_t>(rows) * cols);
+  v.argmax_o.resize(v.prob_2d.size());
+  for (size_t i = 0; i < v.prob_2d.size(); ++i) {
+    const float* p = v.prob.data() + i * O;
+    const int best = static_cast<int>(std::max_element(p, p + O) - p);
+    v.prob_2d[i] = p[best];
+    v.argmax_o[i] = best;
+  }
+  return v;
+}
+
+void CheckSamePose(const CellPose& a, const CellPose& b) {
+  CHECK(a.x_cell == b.x_cell);
+  CHECK(a.y_cell == b.y_cell);
+  CHECK(a.yaw_rad == b.yaw_rad);
+}
+
+}  // namespace
+
+TEST_CASE("localizer: histogram and MCL behind the interface equal the filters driven by hand",
+          "[localizer]") {
+  const int rows = 12, cols = 15, O = 36;
+  const GridSpec grid{rows, cols, O, 0.1};
+  const LikelihoodVolume a = VolumeOf(RandomVolume(rows, cols, O, 3, 0.01f, 1.0f), rows, cols, O),
+                         b = VolumeOf(RandomVolume(rows, cols, O, 4, 0.01f, 1.0f), rows, cols, O);
+  const Pose2 motion{0.2, -0.1, 0.3};
+  LocalizerOptions opt;
+  opt.motion = TrackingMotionOptions();
+  opt.motion.threads = 1;
+  // Histogram: one update from the uniform prior is the likelihood's own argmax (F3Loc's
+  // single-frame path); after a prediction it is the filter's.
+  const auto h = MakeLocalizer(opt, grid, {});
+  h->Reset(0);
+  h->Update(a);
+  CheckSamePose(h->Estimate(), ArgmaxPose(a.prob_2d.data(), a.argmax_o.data(), rows, cols, O));
+  REQUIRE(h->Belief() != nullptr);
+  h->Predict(motion);
+  h->Update(b);
+  MotionModelOptions mo = opt.motion;
+  mo.cell_size_m = grid.cell_size_m;
+  HistogramFilter hf(rows, cols, O, mo);
+  hf.ResetUniform();
+  hf.Update(a.prob.data());
+  hf.Predict(motion);
+  hf.Update(b.prob.data());
+  CheckSamePose(h->Estimate(), hf.Estimate());
+  CHECK(*h->Belief() == hf.belief());
+  h->Reset(1);  // a new episode starts from the uniform prior again
+  h->Update(b);
+  CheckSamePose(h->Estimate(), ArgmaxPose(b.prob_2d.data(), b.argmax_o.data(), rows, cols, O));
+
+  // MCL: episode e is a fresh particle set seeded with seed + e.
+  opt.type = LocalizerType::kMcl;
+  opt.mcl.num_particles = 500;
+  opt.mcl.seed = 7;
+  const std::vector<uint8_t> free_cells(static_cast<size_t>(rows) * cols, 1);
+  const auto m = MakeLocalizer(opt, grid, free_cells);
+  CHECK(m->Belief() == nullptr);
+  m->Reset(3);
+  m->Update(a);
+  m->Predict(motion);
+  m->Update(b);
+  MclOptions mcl = opt.mcl;
+  mcl.seed = 10;
+  MonteCarloLocalizer manual(rows, cols, O, grid.cell_size_m, free_cells, mcl);
+  manual.Update(a);
+  manual.Predict(motion);
+  manual.Update(b);
+  CheckSamePose(m->Estimate(), manual.Estimate());
+  CHECK(m->Stats().at("mcl_reinitializations") == 0);
+  CHECK(NeedsFreeCells(LocalizerType::kMcl));
+  CHECK_FALSE(NeedsFreeCells(LocalizerType::kHistogram));
+  CHECK(ParseLocalizerType("mcl", "x") == LocalizerType::kMcl);
+  REQUIRE_THROWS_WITH(
+      ParseLocalizerType("particles", "cfg.yaml:3: key 'method'"),
+      Catch::Matchers::Contains("particles") && Catch::Matchers::Contains("cfg.yaml:3"));
 }

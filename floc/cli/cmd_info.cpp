@@ -21,7 +21,7 @@ Runner AddInfoCommand(CLI::App& app) {
   app.add_option("--resolution", a->resolution, "Map resolution, metres per pixel")
       ->check(CLI::PositiveNumber);
   return [a]() {
-    const auto set = data::GibsonSet::Open(a->dataset, a->layout);
+    const auto set = data::FrameSet::Open(a->dataset, a->layout);
     const auto& cam = set.camera();
     std::cout << fmt::format(
         "dataset  {}\nlayout   {}\ncamera   F_W {:.4f}, {} x {}{}\n", set.dir(),

@@ -153,7 +153,8 @@ Runner AddEval(CLI::App& app) {
     models::ObservationModel model =
         *constant ? models::ObservationModel(o.model) : BuildForEval(o, a->checkpoint);
     const int columns = model->OutputColumns(o.images.width);
-    const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
+    const data::FrameSet set =
+        data::FrameSet::Open(o.dataset, "chunks", o.model.source_frames, o.resolution_m_per_px);
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;
     // MCL integrates every view of a chunk: a single-frame model predicts each from its image.
@@ -169,8 +170,8 @@ Runner AddEval(CLI::App& app) {
       // evaluate on, not the one the mean is taken from).
       const train::TrainOptions t =
           train::LoadTrainOptions(LoadRunConfig(a->config, a->set, {}).node);
-      const data::GibsonSet train_set =
-          data::GibsonSet::Open(t.dataset, "chunks", t.model.source_frames);
+      const data::FrameSet train_set =
+          data::FrameSet::Open(t.dataset, "chunks", t.model.source_frames, t.resolution_m_per_px);
       const data::ChunkDataset train_ds(train_set, t.train_split, images, columns,
                                         t.resolution_m_per_px, t.max_train_samples,
                                         {t.train_every_view, false});
@@ -242,7 +243,7 @@ Runner AddTrack(CLI::App& app) {
     const train::TrainOptions o = Options(*a).options;
     torch::set_num_threads(ResolveThreads(o.threads));
     models::ObservationModel model = BuildForEval(o, a->checkpoint);
-    const data::GibsonSet set = data::GibsonSet::Open(traj, "trajectory", o.model.source_frames);
+    const data::FrameSet set = data::FrameSet::Open(traj, "trajectory", o.model.source_frames);
     const eval::OracleOptions& lo = o.localization;
     data::ImageOptions images = o.images;
     images.max_roll_deg = images.max_pitch_deg = 0;

@@ -57,11 +57,9 @@ Runner AddEvalOracleCommand(CLI::App& app) {
     const eval::OracleOptions o = ResolveOptions(*a);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
     // A Structured3D-layout set (poses_map.txt) is localized frame by frame.
-    const bool s3d = DirExists(a->dataset) && eval::IsS3dSet(a->dataset);
-    const auto r =
-        s3d ? eval::EvaluateOracleS3d(a->dataset, a->split, o, cache)
-            : eval::EvaluateOracleObservation(
-                  data::GibsonSet::Open(a->dataset, o.layout, o.source_frames), a->split, o, cache);
+    const auto r = eval::EvaluateOracleObservation(
+        data::FrameSet::Open(a->dataset, o.layout, o.source_frames, o.resolution_m_per_px),
+        a->split, o, cache);
     nlohmann::json j = eval::RecallJson(r.metrics);
     const std::string localizer = filters::LocalizerName(o.localizer.type);
     j["method"] = "oracle-" + localizer;
@@ -90,7 +88,8 @@ Runner AddTrackOracleCommand(CLI::App& app) {
   const auto steps = AddFigureStepsFlag(app);
   return [a, steps]() {
     const eval::OracleOptions o = ResolveOptions(*a);
-    const auto set = data::GibsonSet::Open(a->dataset, o.layout, o.source_frames);
+    const auto set =
+        data::FrameSet::Open(a->dataset, o.layout, o.source_frames, o.resolution_m_per_px);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
     const auto r = eval::EvaluateOracleTracking(
         set, a->split, o, cache,

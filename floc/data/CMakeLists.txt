@@ -1,6 +1,6 @@
 floc_module(floc_data
   SOURCES text_io.cpp dataset.cpp
-  DEPS floc_geometry opencv_imgproc
+  DEPS floc_geometry opencv_imgproc opencv_imgcodecs
   TEST_DEPS floc_synth
   TESTS data_test.cpp)
 

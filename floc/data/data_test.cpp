@@ -60,24 +60,23 @@ std::vector<std::string> SmallSets(const std::string& tag) {
 TEST_CASE("split.yaml: a listed scene that does not exist, and unknown keys", "[data]") {
   const auto sets = SmallSets("split");
   const std::string root = sets[0] + "/..";
-  const auto ok = GibsonSet::Open(sets[0]);
+  const auto ok = FrameSet::Open(sets[0]);
   CHECK(ok.layout() == SetLayout::kChunks);
-  CHECK(GibsonSet::Open(sets[1]).layout() == SetLayout::kTrajectory);
+  CHECK(FrameSet::Open(sets[1]).layout() == SetLayout::kTrajectory);
   CHECK(ok.split().test.size() == 1);
   CHECK(ok.camera().from_file);
 
   WriteFileAtomic(sets[0] + "/split.yaml", "train: []\nval: []\ntest: [scene_000, scene_999]\n");
-  REQUIRE_THROWS_WITH(GibsonSet::Open(sets[0]),
-                      Contains("scene_999") && Contains("does not exist"));
+  REQUIRE_THROWS_WITH(FrameSet::Open(sets[0]), Contains("scene_999") && Contains("does not exist"));
   WriteFileAtomic(sets[0] + "/split.yaml", "train: []\ntset: [scene_000]\n");
-  REQUIRE_THROWS_WITH(GibsonSet::Open(sets[0]),
+  REQUIRE_THROWS_WITH(FrameSet::Open(sets[0]),
                       Contains("unknown key 'tset'") && Contains("did you mean 'test'"));
-  REQUIRE_THROWS_WITH(GibsonSet::Open(root + "/nope"), Contains("not found"));
+  REQUIRE_THROWS_WITH(FrameSet::Open(root + "/nope"), Contains("not found"));
 }
 
 TEST_CASE("scene: depth lines must match the poses, chunks must be whole", "[data]") {
   const auto sets = SmallSets("scene");
-  const auto set = GibsonSet::Open(sets[0]);
+  const auto set = FrameSet::Open(sets[0]);
   const auto s = set.LoadScene("scene_000", 40);
   CHECK(s.poses.size() == 12);
   CHECK(s.depths.size() == 12);
@@ -102,7 +101,7 @@ TEST_CASE("builtin sets: deterministic, poses in free space, depths agree with t
   CHECK(floc::ReadFile(sa[1] + "/scene_000/map.png") ==
         floc::ReadFile(b + "/builtin_t/scene_000/map.png"));
   for (const auto& set_dir : sa) {
-    const auto set = GibsonSet::Open(set_dir);
+    const auto set = FrameSet::Open(set_dir);
     const auto s = set.LoadScene("scene_000", 160);
     const auto fp = floc::geometry::Floorplan::LoadPng(set.MapPath("scene_000"), 0.01);
     for (size_t i = 0; i < s.poses.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <regex>
 
 #include "floc/core/config.h"
@@ -59,30 +60,62 @@ CameraInfo LoadCameraInfo(const std::string& set_dir) {
 }
 
 const char* LayoutName(SetLayout layout) {
-  return layout == SetLayout::kChunks ? "chunks" : "trajectory";
+  switch (layout) {
+    case SetLayout::kChunks:
+      return "chunks";
+    case SetLayout::kTrajectory:
+      return "trajectory";
+    case SetLayout::kFrames:
+      return "frames";
+  }
+  return "?";
 }
 
-GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout,
-                          int source_frames) {
+namespace {
+
+// A Structured3D set: its first scene has poses_map.txt.
+bool HoldsFrames(const FrameSet& s) {
+  const std::vector<std::string> all = s.AllScenes();
+  return !all.empty() && FileExists(s.SceneDir(all.front()) + "/poses_map.txt");
+}
+
+}  // namespace
+
+FrameSet FrameSet::Open(const std::string& set_dir, const std::string& layout, int source_frames,
+                        double resolution_m_per_px) {
   if (!DirExists(set_dir)) throw Error(fmt::format("{}: dataset folder not found", set_dir));
-  GibsonSet s;
+  FrameSet s;
   s.dir_ = fs::path(set_dir).lexically_normal().string();
   if (!s.dir_.empty() && s.dir_.back() == '/') s.dir_.pop_back();
   s.source_frames_ = source_frames;
+  s.resolution_ = resolution_m_per_px;
   s.split_ = LoadSplit(s.dir_ + "/split.yaml");
   s.camera_ = LoadCameraInfo(s.dir_);
+  const bool frames = HoldsFrames(s);
   for (const auto& scene : s.AllScenes()) {
     const std::string d = s.SceneDir(scene);
     if (!DirExists(d)) {
       throw Error(fmt::format("{}/split.yaml: scene '{}' is listed but {} does not exist", s.dir_,
                               scene, d));
     }
-    if (!FileExists(d + "/poses.txt"))
-      throw Error(fmt::format("{}: scene '{}' has no poses.txt", d, scene));
+    const char* poses = frames ? "poses_map.txt" : "poses.txt";
+    if (!FileExists(d + "/" + poses))
+      throw Error(fmt::format("{}: scene '{}' has no {}", d, scene, poses));
     if (!FileExists(d + "/map.png"))
       throw Error(fmt::format("{}: scene '{}' has no map.png", d, scene));
   }
-  if (layout == "chunks") {
+  if (frames) {
+    if (layout == "trajectory")
+      throw Error(
+          fmt::format("{}: a Structured3D set (poses_map.txt) has no trajectories", s.dir_));
+    if (layout != "auto" && layout != "chunks" && layout != "frames")
+      throw Error(
+          fmt::format("unknown dataset layout '{}' (auto, chunks, trajectory or frames)", layout));
+    s.layout_ = SetLayout::kFrames;
+    s.source_frames_ = 0;
+  } else if (layout == "frames") {
+    throw Error(fmt::format("{}: layout frames needs Structured3D scenes (poses_map.txt)", s.dir_));
+  } else if (layout == "chunks") {
     s.layout_ = SetLayout::kChunks;
   } else if (layout == "trajectory") {
     s.layout_ = SetLayout::kTrajectory;
@@ -118,23 +151,39 @@ GibsonSet GibsonSet::Open(const std::string& set_dir, const std::string& layout,
                       "*_f/_g/_t); pass the layout",
                       s.dir_));
   } else {
-    throw Error(fmt::format("unknown dataset layout '{}' (auto, chunks or trajectory)", layout));
+    throw Error(
+        fmt::format("unknown dataset layout '{}' (auto, chunks, trajectory or frames)", layout));
   }
   return s;
 }
 
-std::vector<std::string> GibsonSet::AllScenes() const {
+std::vector<std::string> FrameSet::AllScenes() const {
   std::vector<std::string> all = split_.train;
   all.insert(all.end(), split_.val.begin(), split_.val.end());
   all.insert(all.end(), split_.test.begin(), split_.test.end());
   return all;
 }
 
-SceneData GibsonSet::LoadScene(const std::string& scene, int depth_columns) const {
+std::string FrameSet::PosesPath(const std::string& scene) const {
+  return SceneDir(scene) + (layout_ == SetLayout::kFrames ? "/poses_map.txt" : "/poses.txt");
+}
+
+SceneData FrameSet::LoadScene(const std::string& scene, int depth_columns) const {
   SceneData d;
   d.name = scene;
   d.dir = SceneDir(scene);
-  d.poses = LoadPoses(d.dir + "/poses.txt");
+  d.poses_file = PosesPath(scene);
+  if (layout_ == SetLayout::kFrames) {
+    // Map pixels -> world metres (origin at the map centre, as geometry::Floorplan), once.
+    const cv::Mat map = cv::imread(MapPath(scene), cv::IMREAD_GRAYSCALE);
+    if (map.empty()) throw Error(fmt::format("{}: cannot read the map", MapPath(scene)));
+    for (const S3dFrame& f : LoadS3dScene(d.dir, 0).frames) {
+      d.poses.push_back({(f.x_px - map.cols / 2.0) * resolution_,
+                         (f.y_px - map.rows / 2.0) * resolution_, f.yaw_rad});
+    }
+  } else {
+    d.poses = LoadPoses(d.poses_file);
+  }
   if (layout_ == SetLayout::kChunks && d.poses.size() % (source_frames_ + 1) != 0) {
     throw Error(fmt::format("{}/poses.txt: {} poses is not a whole number of {}-view chunks", d.dir,
                             d.poses.size(), source_frames_ + 1));
@@ -151,17 +200,19 @@ SceneData GibsonSet::LoadScene(const std::string& scene, int depth_columns) cons
   return d;
 }
 
-std::string GibsonSet::ChunkImagePath(const std::string& scene, int chunk, int view) const {
+std::string FrameSet::ChunkImagePath(const std::string& scene, int chunk, int view) const {
+  if (layout_ == SetLayout::kFrames)
+    return fmt::format("{}/imgs/{:03d}.png", SceneDir(scene), chunk);
   return fmt::format("{}/rgb/{:05d}-{}.png", SceneDir(scene), chunk, view);
 }
 
-std::string GibsonSet::StepImagePath(const std::string& scene, int step) const {
+std::string FrameSet::StepImagePath(const std::string& scene, int step) const {
   return fmt::format("{}/rgb/{:05d}.png", SceneDir(scene), step);
 }
 
-bool GibsonSet::HasImages(const std::string& scene) const {
-  return FileExists(layout_ == SetLayout::kChunks ? ChunkImagePath(scene, 0, 0)
-                                                  : StepImagePath(scene, 0));
+bool FrameSet::HasImages(const std::string& scene) const {
+  return FileExists(layout_ == SetLayout::kTrajectory ? StepImagePath(scene, 0)
+                                                      : ChunkImagePath(scene, 0, 0));
 }
 
 S3dScene LoadS3dScene(const std::string& scene_dir, int depth_columns) {

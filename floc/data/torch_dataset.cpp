@@ -106,14 +106,20 @@ ChunkDataset ChunkDataset::Shard(int rank, int world) const {
   return c;
 }
 
-ChunkDataset::ChunkDataset(const GibsonSet& set, const std::string& split,
+ChunkDataset::ChunkDataset(const FrameSet& set, const std::string& split,
                            const ImageOptions& images, int columns, double resolution,
                            int max_samples, const ChunkSampling& sampling)
     : set_(&set), images_(images), L_(set.source_frames()), sampling_(sampling) {
   FLOC_CHECK(!(sampling.every_view && sampling.sources),
              "every view as a sample has no source views before it");
-  if (set.layout() != SetLayout::kChunks)
-    throw Error(fmt::format("{}: training needs the chunks layout", set.dir()));
+  if (set.layout() == SetLayout::kTrajectory)
+    throw Error(
+        fmt::format("{}: training needs chunks or single frames, not trajectories", set.dir()));
+  if (sampling.sources && L_ == 0) {
+    throw Error(fmt::format(
+        "{}: a {} set has no source views: a multi-view model cannot read it (model.type mono)",
+        set.dir(), LayoutName(set.layout())));
+  }
   scenes_ = set.split().Get(split);
   if (scenes_.empty())
     throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));

@@ -58,7 +58,7 @@ class ChunkDataset {
   // depth_columns: the network's output columns. depth<N>.txt is used when present, else the
   // depths are cast on map.png (same code as the dataset writers). max_samples 0: all.
   // every_view needs sources false (the sources of view v < L are not before it).
-  ChunkDataset(const GibsonSet& set, const std::string& split, const ImageOptions& images,
+  ChunkDataset(const FrameSet& set, const std::string& split, const ImageOptions& images,
                int depth_columns, double resolution_m_per_px, int max_samples = 0,
                const ChunkSampling& sampling = {});
   int64_t size() const { return static_cast<int64_t>(items_.size()); }
@@ -82,7 +82,7 @@ class ChunkDataset {
     std::vector<geometry::Pose2> src;
     std::vector<float> depth;
   };
-  const GibsonSet* set_;
+  const FrameSet* set_;
   ImageOptions images_;
   int L_ = 3;
   ChunkSampling sampling_;

@@ -60,14 +60,14 @@ TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the
   bo.trajectory_frames = 200;
   const auto sets = floc::synth::WriteBuiltinSets(root, bo);
   OracleOptions o;
-  const auto f = floc::data::GibsonSet::Open(sets[0]);
+  const auto f = floc::data::FrameSet::Open(sets[0]);
   const auto from_file = EvaluateOracleObservation(f, "test", o, root + "/cache");
   o.depth_source = "map";
   const auto from_map = EvaluateOracleObservation(f, "test", o, root + "/cache");
   CHECK(from_file.metrics.n == 30);
   CHECK(from_file.metrics.recall_1m == Approx(from_map.metrics.recall_1m));
   CHECK(from_file.metrics.recall_1m > 0.1);
-  const auto t = floc::data::GibsonSet::Open(sets[1]);
+  const auto t = floc::data::FrameSet::Open(sets[1]);
   OracleOptions to;
   const auto tr = EvaluateOracleTracking(t, "test", to, root + "/cache_t");
   CHECK(tr.metrics.n == 2);

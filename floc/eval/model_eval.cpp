@@ -51,7 +51,7 @@ struct Totals {
 };
 
 // A scene's map and DESDF, loaded once per evaluation.
-const SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::string& scene,
+const SceneMaps& Maps(MapCache& cache, const data::FrameSet& set, const std::string& scene,
                       const OracleOptions& o, const std::string& cache_dir) {
   auto& m = cache[scene];
   if (!m) m = std::make_unique<SceneMaps>(LoadSceneMaps(set.MapPath(scene), scene, o, cache_dir));
@@ -60,7 +60,7 @@ const SceneMaps& Maps(MapCache& cache, const data::GibsonSet& set, const std::st
 
 }  // namespace
 
-ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,
+ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::FrameSet& set,
                               const data::ChunkDataset& ds, const OracleOptions& o,
                               const std::string& cache_dir, int batch_size, int data_threads) {
   torch::NoGradGuard no_grad;
@@ -80,7 +80,7 @@ DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train) {
 }
 
 ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
-                               const data::GibsonSet& set, const data::ChunkDataset& ds,
+                               const data::FrameSet& set, const data::ChunkDataset& ds,
                                const OracleOptions& o, const std::string& cache_dir, int batch_size,
                                int data_threads) {
   torch::NoGradGuard no_grad;
@@ -137,7 +137,7 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
       const std::string& scene = ds.scene_of(idx[ref]);
       const int chunk = ds.chunk_of(idx[ref]);
       const SceneMaps& m = Maps(maps, set, scene, o, cache_dir);
-      CheckPoseInside(m.floorplan, pose(ref), set.SceneDir(scene) + "/poses.txt",
+      CheckPoseInside(m.floorplan, pose(ref), set.PosesPath(scene),
                       static_cast<size_t>(chunk) * views + views);
       const auto t1 = Clock::now();
       if (&m != current) {
@@ -163,7 +163,7 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
   return r;
 }
 
-RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,
+RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::FrameSet& set,
                              const data::ImageOptions& images, const OracleOptions& o, int batch) {
   if (batch < 1) throw Error(fmt::format("tracking: batch {} < 1", batch));
   geometry::RayOptions rays_opt = o.rays;

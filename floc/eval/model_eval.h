@@ -33,7 +33,7 @@ using DepthPredictor = std::function<torch::Tensor(const data::ChunkBatch&)>;
 // predicts from each view's own image). Loss, l1_m and shape are those of the reference views;
 // network time per reference frame counts every view's prediction.
 ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
-                               const data::GibsonSet& set, const data::ChunkDataset& dataset,
+                               const data::FrameSet& set, const data::ChunkDataset& dataset,
                                const OracleOptions& options, const std::string& cache_dir,
                                int batch_size, int data_threads);
 
@@ -43,7 +43,7 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
 DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train);
 
 // Batches of `batch_size`; `options` supplies DESDF, rays (F_W from the set) and likelihood.
-ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::GibsonSet& set,
+ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::FrameSet& set,
                               const data::ChunkDataset& dataset, const OracleOptions& options,
                               const std::string& cache_dir, int batch_size, int data_threads);
 
@@ -51,7 +51,7 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::G
 // sources (mv / comp / hard). Images are read from the set's rgb/%05d.png. A single-frame model
 // runs `batch` consecutive frames in one forward pass and serves the next calls from them
 // (batch 1: one pass per frame; the rays are the same up to float rounding, see eval_test).
-RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::GibsonSet& set,
+RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::FrameSet& set,
                              const data::ImageOptions& images, const OracleOptions& options,
                              int batch = 16);
 

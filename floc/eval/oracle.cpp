@@ -25,7 +25,7 @@ struct SceneContext {
   data::SceneData data;
 };
 
-SceneContext LoadContext(const data::GibsonSet& set, const std::string& scene,
+SceneContext LoadContext(const data::FrameSet& set, const std::string& scene,
                          const OracleOptions& o, const std::string& cache_dir,
                          bool poses_only = false) {
   SceneContext ctx;
@@ -42,7 +42,7 @@ std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, 
                                 o.max_depth_m);
 }
 
-std::vector<std::string> Scenes(const data::GibsonSet& set, const std::string& split,
+std::vector<std::string> Scenes(const data::FrameSet& set, const std::string& split,
                                 const OracleOptions& o) {
   std::vector<std::string> s = set.split().Get(split);
   if (s.empty())
@@ -86,7 +86,7 @@ void CheckPoseInside(const geometry::Floorplan& fp, const geometry::Pose2& p,
 }
 
 void CheckPosesInside(const geometry::Floorplan& fp, const data::SceneData& scene) {
-  const std::string file = scene.dir + "/poses.txt";
+  const std::string& file = scene.poses_file;
   for (size_t i = 0; i < scene.poses.size(); ++i) CheckPoseInside(fp, scene.poses[i], file, i + 1);
 }
 
@@ -139,7 +139,7 @@ OracleOptions LoadModelLocalizationOptions(const ConfigNode& n) {
 OracleOptions LoadOracleOptions(const ConfigNode& n) {
   OracleOptions o;
   o.resolution_m_per_px = n.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-5, 10.0);
-  o.layout = n.GetChoice("layout", o.layout, {"auto", "chunks", "trajectory"});
+  o.layout = n.GetChoice("layout", o.layout, {"auto", "chunks", "trajectory", "frames"});
   o.source_frames = n.GetInt("source_frames", o.source_frames, 0, 100);
   o.depth_columns = n.GetInt("depth_columns", o.depth_columns, 2, 100000);
   o.depth_source = n.GetChoice("depth_source", o.depth_source, {"file", "map"});
@@ -156,81 +156,17 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   return o;
 }
 
-bool IsS3dSet(const std::string& dir) {
-  if (!FileExists(dir + "/split.yaml")) return false;
-  const data::Split split = data::LoadSplit(dir + "/split.yaml");
-  for (const auto* v : {&split.train, &split.val, &split.test}) {
-    if (!v->empty()) return FileExists(dir + "/" + v->front() + "/poses_map.txt");
-  }
-  return false;
-}
-
 int ChunkFrames(const OracleOptions& o, int views) {
   return o.localizer.type == filters::LocalizerType::kMcl ? std::min(o.mcl_frames, views) : 1;
 }
 
-ObservationResult EvaluateOracleS3d(const std::string& dir, const std::string& split_name,
-                                    const OracleOptions& o, const std::string& cache_dir) {
-  if (o.depth_source != "file")
-    throw Error(
-        fmt::format("{}: Structured3D sets are evaluated from depth{}.txt (depth_source: file)",
-                    dir, o.depth_columns));
-  const data::Split split = data::LoadSplit(dir + "/split.yaml");
-  std::vector<std::string> scenes = split.Get(split_name);
-  if (scenes.empty())
-    throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", dir, split_name));
-  if (o.max_scenes > 0 && static_cast<int>(scenes.size()) > o.max_scenes)
-    scenes.resize(o.max_scenes);
-  FrameLocalizer step(o, data::LoadCameraInfo(dir).f_w);
-  ObservationResult result;
-  std::vector<double> pos_err, yaw_err;
-  for (const auto& scene : scenes) {
-    const std::string scene_dir = dir + "/" + scene;
-    const data::S3dScene s3 = data::LoadS3dScene(scene_dir, o.depth_columns);
-    const geometry::Floorplan fp =
-        geometry::Floorplan::LoadPng(scene_dir + "/map.png", o.resolution_m_per_px);
-    for (size_t k = 0; k < s3.frames.size(); ++k) {
-      const auto& f = s3.frames[k];
-      if (!(f.x_px >= 0 && f.y_px >= 0 && f.x_px < fp.cols() && f.y_px < fp.rows())) {
-        throw Error(fmt::format(
-            "{}/poses_map.txt:{}: pose ({:g}, {:g}) px is outside the floorplan ({} x {} px)",
-            scene_dir, k + 1, f.x_px, f.y_px, fp.cols(), fp.rows()));
-      }
-    }
-    const SceneMaps maps = LoadSceneMaps(scene_dir + "/map.png", scene, o, cache_dir);
-    const auto& d = maps.desdf;
-    step.UseMaps(maps);
-    Progress progress(fmt::format("eval-oracle {}", scene), static_cast<int64_t>(s3.frames.size()));
-    for (size_t k = 0; k < s3.frames.size(); ++k) {
-      step.Begin(k);  // every frame on its own (MCL: one update of a fresh particle set)
-      const filters::CellPose pred =
-          step.Observe(s3.depths[k].data(), static_cast<int>(s3.depths[k].size()));
-      const auto& f = s3.frames[k];
-      filters::CellPose truth;
-      truth.x_cell = d.ColToCellX(f.x_px);
-      truth.y_cell = d.RowToCellY(f.y_px);
-      truth.yaw_rad = f.yaw_rad;
-      FrameRecord rec{scene, static_cast<int>(k), CellErrorM(d, pred, truth),
-                      YawErrorDeg(pred.yaw_rad, truth.yaw_rad)};
-      pos_err.push_back(rec.error_m);
-      yaw_err.push_back(rec.yaw_error_deg);
-      result.frames.push_back(rec);
-      progress.Tick();
-    }
-    progress.Done();
-  }
-  result.metrics = ComputeRecall(pos_err, yaw_err);
-  result.likelihood_ms_per_frame = step.updates() ? step.likelihood_ms() / step.updates() : 0;
-  result.localizer_stats = step.Stats();
-  return result;
-}
-
-ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
+ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std::string& split,
                                             const OracleOptions& o, const std::string& cache_dir) {
-  if (set.layout() != data::SetLayout::kChunks) {
-    throw Error(
-        fmt::format("{}: single-frame evaluation needs chunked scenes (gibson_f / gibson_g layout)",
-                    set.dir()));
+  if (set.layout() == data::SetLayout::kTrajectory) {
+    throw Error(fmt::format(
+        "{}: single-frame evaluation needs chunks (gibson_f / gibson_g) or single frames "
+        "(Structured3D), not trajectories",
+        set.dir()));
   }
   const double f_w = set.camera().f_w;
   FrameLocalizer step(o, f_w);
@@ -267,13 +203,13 @@ ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const st
   return result;
 }
 
-TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
+TrackingResult EvaluateOracleTracking(const data::FrameSet& set, const std::string& split,
                                       const OracleOptions& o, const std::string& cache_dir,
                                       const TrackingObserver& observer) {
   return EvaluateTracking(set, split, o, cache_dir, observer, nullptr);
 }
 
-TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split,
+TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
                                 const OracleOptions& o, const std::string& cache_dir,
                                 const TrackingObserver& observer, const RayProvider& provider) {
   if (set.layout() != data::SetLayout::kTrajectory) {

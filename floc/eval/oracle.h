@@ -23,7 +23,7 @@ namespace floc::eval {
 
 struct OracleOptions {
   double resolution_m_per_px = 0.01;  // map.png resolution (Gibson 0.01, Structured3D 0.02)
-  std::string layout = "auto";        // auto, chunks or trajectory
+  std::string layout = "auto";        // auto, chunks, trajectory or frames (Structured3D)
   int source_frames = 3;              // L: chunks hold L + 1 views, the last is localized
   int depth_columns = 40;             // which depthN.txt feeds the rays
   std::string depth_source = "file";  // file: depthN.txt; map: cast on map.png
@@ -110,22 +110,17 @@ int ChunkFrames(const OracleOptions& options, int views);
 // depths, a model predicts them from images. Returning them may throw floc::Error.
 using RayProvider = std::function<std::vector<float>(const data::SceneData& scene, size_t index)>;
 
-// cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}).
-ObservationResult EvaluateOracleObservation(const data::GibsonSet& set, const std::string& split,
+// cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}). Chunks (the
+// reference view localized, or the last mcl_frames views with MCL) and Structured3D frames
+// (each frame on its own; MCL: one update of a fresh particle set).
+ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std::string& split,
                                             const OracleOptions& options,
                                             const std::string& cache_dir);
-// The same single-frame evaluation on a Structured3D-layout set (<set>/<scene>/poses_map.txt in
-// map pixels, depth<N>.txt, map.png at options.resolution_m_per_px, Structured3D: 0.02): every
-// frame is localized on its own (MCL: one update of the particle set).
-ObservationResult EvaluateOracleS3d(const std::string& set_dir, const std::string& split,
-                                    const OracleOptions& options, const std::string& cache_dir);
-// True when a set folder is in the Structured3D layout (its first scene has poses_map.txt).
-bool IsS3dSet(const std::string& set_dir);
-TrackingResult EvaluateOracleTracking(const data::GibsonSet& set, const std::string& split,
+TrackingResult EvaluateOracleTracking(const data::FrameSet& set, const std::string& split,
                                       const OracleOptions& options, const std::string& cache_dir,
                                       const TrackingObserver& observer = nullptr);
 // The same tracking with rays from `rays` (its time is reported as provider_ms_per_frame).
-TrackingResult EvaluateTracking(const data::GibsonSet& set, const std::string& split,
+TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
                                 const OracleOptions& options, const std::string& cache_dir,
                                 const TrackingObserver& observer, const RayProvider& rays);
 

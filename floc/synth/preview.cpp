@@ -35,7 +35,7 @@ void Save(const std::string& path, const cv::Mat& m) {
 }  // namespace
 
 void WriteContactSheet(const std::string& dataset_dir, const std::string& out_png, int per_type) {
-  const auto set = data::GibsonSet::Open(dataset_dir + "/synth_f", "chunks");
+  const auto set = data::FrameSet::Open(dataset_dir + "/synth_f", "chunks");
   std::map<std::string, std::vector<std::string>> by_type;
   for (const auto& scene : set.AllScenes()) {
     const auto lines = data::ReadLines(set.SceneDir(scene) + "/rooms_eval_only.txt");

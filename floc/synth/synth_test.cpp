@@ -151,7 +151,7 @@ TEST_CASE("dataset: same seed gives the same bytes, readers accept it, depths ma
   }
   REQUIRE_THROWS_WITH(WriteSynthDataset(o, a, ""), Contains("already holds a dataset"));
   for (const char* set : {"synth_f", "synth_g", "synth_t"}) {
-    const auto s = floc::data::GibsonSet::Open(a + "/" + set);
+    const auto s = floc::data::FrameSet::Open(a + "/" + set);
     CHECK(s.camera().width == 64);
     for (const auto& scene : s.AllScenes()) {
       const auto sd = s.LoadScene(scene, 40);
@@ -163,7 +163,7 @@ TEST_CASE("dataset: same seed gives the same bytes, readers accept it, depths ma
       }
     }
   }
-  CHECK(floc::data::GibsonSet::Open(a + "/synth_t").layout() == floc::data::SetLayout::kTrajectory);
+  CHECK(floc::data::FrameSet::Open(a + "/synth_t").layout() == floc::data::SetLayout::kTrajectory);
   const auto s3 = floc::data::LoadS3dScene(a + "/synth_s3d/scene_00000", 40);
   CHECK(s3.frames.size() == 2);
 }

@@ -70,8 +70,8 @@ TEST_CASE(
   const train::TrainOptions o = TinyOptions();
   torch::manual_seed(2);
   models::ObservationModel model(o.model);
-  const data::GibsonSet set =
-      data::GibsonSet::Open(root + "/synth_t", "trajectory", o.model.source_frames);
+  const data::FrameSet set =
+      data::FrameSet::Open(root + "/synth_t", "trajectory", o.model.source_frames);
   eval::OracleOptions lo = o.localization;
   lo.threads = 1;
   lo.traj_len = 15;
@@ -152,7 +152,7 @@ TEST_CASE("train: early stopping after `patience` epochs without a val-loss gain
 TEST_CASE("single-frame training takes every labelled view and decodes only it", "[train]") {
   const train::TrainOptions o = TinyOptions();
   REQUIRE(o.train_every_view);  // the default for mono
-  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks");
   const data::ChunkDataset ref(set, "train", o.images, 40, 0.01, 0, {false, true});
   const data::ChunkDataset every(set, "train", o.images, 40, 0.01, 0, {true, false});
   REQUIRE(every.size() == 4 * ref.size());
@@ -176,7 +176,7 @@ TEST_CASE("single-frame training takes every labelled view and decodes only it",
 TEST_CASE("constant-depth baseline: the per-column training mean for every frame, localized",
           "[train]") {
   const train::TrainOptions o = TinyOptions();
-  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks");
   const data::ChunkDataset train(set, "train", o.images, 10, 0.01, 0, {true, false});
   const auto all = train.Get(
       [&] {
@@ -201,7 +201,7 @@ TEST_CASE("constant-depth baseline: the per-column training mean for every frame
 TEST_CASE("MCL on predicted depths equals the oracle's MCL when the predictions are the truth",
           "[train]") {
   const train::TrainOptions o = TinyOptions();
-  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks");
   eval::OracleOptions lo = o.localization;
   lo.localizer.type = filters::LocalizerType::kMcl;
   lo.localizer.mcl.num_particles = 2000;
@@ -217,6 +217,55 @@ TEST_CASE("MCL on predicted depths equals the oracle's MCL when the predictions 
           Approx(oracle.frames[i].yaw_error_deg).margin(1e-9));
   }
   CHECK(learned.l1_m == 0.0);
+}
+
+TEST_CASE("train and evaluate on a Structured3D-layout set of single frames with map-pixel poses",
+          "[train]") {
+  const std::string root = testing::TempDir("s3d_data") + "/data";
+  synth::WriteSynthDataset(
+      synth::LoadSynthDatasetOptions(ConfigNode::FromString(
+          "seed: 3\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+          "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\n"
+          "synth_t: {frames: 20, splits: []}\nepisodes: {per_scene: 0}\n"
+          "synth_s3d: {enabled: true, frames_per_scene: 4, max_roll_pitch_deg: 0.0, camera: "
+          "{width: 160, height: 90, fov_deg: 80, height_m: 1.5}}\n",
+          "s3d-train.yaml")),
+      root, "");
+  const std::string set_dir = root + "/synth_s3d";
+  // The reader converts the map-pixel poses to world poses once.
+  const data::FrameSet set = data::FrameSet::Open(set_dir, "chunks", 3, 0.02);
+  CHECK(set.layout() == data::SetLayout::kFrames);
+  CHECK(set.source_frames() == 0);
+  const std::string scene = set.split().test.front();
+  const data::S3dScene raw = data::LoadS3dScene(set.SceneDir(scene), 0);
+  const data::SceneData frames = set.LoadScene(scene, 0);
+  const cv::Mat map = cv::imread(set.MapPath(scene), cv::IMREAD_GRAYSCALE);
+  REQUIRE(frames.poses.size() == raw.frames.size());
+  CHECK(frames.poses[1].x_m == Approx((raw.frames[1].x_px - map.cols / 2.0) * 0.02));
+  CHECK(frames.poses[1].y_m == Approx((raw.frames[1].y_px - map.rows / 2.0) * 0.02));
+  CHECK(frames.poses_file == set.SceneDir(scene) + "/poses_map.txt");
+  const train::TrainOptions o =
+      TinyOptions({"dataset.path=" + set_dir, "dataset.resolution_m_per_px=0.02",
+                   "images.height=90", "train.epochs=1", "train.batch_size=2",
+                   "localization.rays.num_rays=9", "dataset.max_train_samples=4"});
+  const std::string run = testing::TempDir("s3d_run");
+  const auto s = train::Train(o, run, false, "cfg");
+  CHECK(s.epochs_run == 1);
+  models::ObservationModel model(o.model);
+  models::LoadStateDict(*model, models::LoadCheckpoint(run + "/last.pt").model, "", true, {}, "");
+  const data::ChunkDataset test(set, "test", o.images, model->OutputColumns(o.images.width), 0.02,
+                                0, {false, false});
+  CHECK(test.size() == 4);
+  const auto r =
+      eval::EvaluateModel(*model, set, test, o.localization, testing::TempDir("s3d_cache"), 2, 1);
+  CHECK(r.observation.metrics.n == 4);
+  CHECK(std::isfinite(r.l1_m));
+  // A multi-view model has no source views to read in single frames.
+  const train::TrainOptions mv =
+      TinyOptions({"dataset.path=" + set_dir, "dataset.resolution_m_per_px=0.02",
+                   "images.height=90", "model.type=mv"});
+  CHECK_THROWS_WITH(train::Train(mv, testing::TempDir("s3d_mv"), false, "cfg"),
+                    Contains("no source views"));
 }
 
 TEST_CASE("checkpoints: another architecture and a truncated file are clear errors", "[train]") {
@@ -255,7 +304,7 @@ TEST_CASE("bad input: wrong image size and a trunk that disagrees with its head"
 TEST_CASE("train: gradients reach the trunk, and comp trains only the selector", "[train]") {
   train::TrainOptions o = TinyOptions();
   models::ObservationModel m(o.model);
-  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks");
+  const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks");
   const data::ChunkDataset ds(set, "train", o.images, m->OutputColumns(160), 0.01, 2);
   const auto b = ds.Get({0, 1}, 1);
   const auto out = m->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose);

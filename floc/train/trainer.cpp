@@ -195,7 +195,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   const bool main_rank = dd.main();
   torch::set_num_threads(ResolveThreads(o.threads));
   torch::manual_seed(o.seed);
-  const data::GibsonSet set = data::GibsonSet::Open(o.dataset, "chunks", o.model.source_frames);
+  const data::FrameSet set =
+      data::FrameSet::Open(o.dataset, "chunks", o.model.source_frames, o.resolution_m_per_px);
   models::ObservationModel model(o.model);
   const int columns = model->OutputColumns(o.images.width);
   // A single-frame model decodes only its own view; it may train on every view of a chunk.

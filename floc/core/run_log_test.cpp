@@ -1,0 +1,39 @@
+#include "floc/core/run_log.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "tests/testing.h"
+
+using floc::RunLog;
+
+TEST_CASE("run log: the JSONL line and the CSV row come from one column list", "[run_log]") {
+  const std::string stem = floc::testing::TempDir("run_log") + "/metrics";
+  {
+    const RunLog log(stem, {"epoch", "loss", "acc"}, RunLog::Mode::kFresh);
+    log.Append({{"epoch", 1}, {"loss", 0.5}, {"acc", std::numeric_limits<double>::quiet_NaN()}});
+    log.Append({{"epoch", 2}, {"loss", 0.25}});
+    // A key outside the list is a bug in the caller.
+    CHECK_THROWS_AS(log.Append({{"epoch", 3}, {"los", 1.0}}), floc::InternalError);
+  }
+  CHECK(floc::ReadFile(stem + ".csv") == "epoch,loss,acc\n1,0.5,\n2,0.25,\n");
+  std::istringstream lines(floc::ReadFile(stem + ".jsonl"));
+  std::string first, second, extra;
+  REQUIRE(std::getline(lines, first));
+  REQUIRE(std::getline(lines, second));
+  CHECK_FALSE(std::getline(lines, extra));
+  const auto j = nlohmann::json::parse(first);
+  CHECK(j["epoch"] == 1);
+  CHECK(j["acc"].is_null());
+  CHECK(nlohmann::json::parse(second)["acc"].is_null());
+  // Resume appends below the header; a fresh log starts over.
+  RunLog(stem, {"epoch", "loss", "acc"}, RunLog::Mode::kResume).Append({{"epoch", 3}});
+  CHECK(floc::ReadFile(stem + ".csv") == "epoch,loss,acc\n1,0.5,\n2,0.25,\n3,,\n");
+  RunLog(stem, {"epoch"}, RunLog::Mode::kFresh).Append({{"epoch", 9}});
+  CHECK(floc::ReadFile(stem + ".csv") == "epoch\n9\n");
+  CHECK(floc::ReadFile(stem + ".jsonl") == "{\"epoch\":9}\n");
+}
