@@ -44,12 +44,12 @@ table3:
   sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
   rows:
     - {method: PF-net, paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, note: "not implemented (PF-net)"}
-    - {method: "MCL (learned rays)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
+    - {method: "MCL (F3Loc_s's learned rays, 1 frame)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d_f3loc_s_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/mcl_s3d.json"}
     - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}
-    - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
+    - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, result: "eval/s3d_f3loc_s_{set}.json"}
     - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
-    - {method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, note: "not implemented (training on the S3D scene layout: the trainer reads chunked sets only)"}
+    - {method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s_{set}.json"}
     - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_s3d.json"}
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"

@@ -103,7 +103,7 @@ pretrain() {  # pretrain NAME
 # The pre-training whose encoder initializes model NAME's trunk (nothing for the others).
 pretraining_of() {  # pretraining_of NAME
   case "$1" in
-    ours_s|ours_m) echo room_style ;;
+    ours_s|ours_m|s3d_ours_s) echo room_style ;;
     ours_s_*) echo "${1#ours_s_}" ;;
     simclr_s) echo simclr ;;
     depth_align_s) echo depth_align ;;
@@ -113,6 +113,7 @@ pretraining_of() {  # pretraining_of NAME
 # The --set overrides that point a model config at this run's data, encoder and branches.
 model_sets() {  # model_sets NAME
   local s=(--set "dataset.path=$SF") p
+  case "$1" in s3d_*) s=(--set "dataset.path=$SS") ;; esac
   p=$(pretraining_of "$1")
   if [ -n "$p" ]; then s+=(--set "model.trunk_init=$R/pretrain/$p/encoder.pt"); fi
   case "$1" in
@@ -124,6 +125,7 @@ model_sets() {  # model_sets NAME
 model_config() {  # model_config NAME
   case "$1" in
     f3loc_s) config models mono ;; f3loc_m) config models mv ;; f3loc_f) config models comp ;;
+    s3d_f3loc_s) config models mono_s3d ;; s3d_ours_s) config models ours_s_s3d ;;
     *) config models "$1" ;;
   esac
 }
@@ -138,7 +140,7 @@ train() {  # train NAME (after what it needs)
   stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
     "${sets[@]}" "${TRAIN_SET[@]}" "${resume[@]}"
 }
-set_dir() { if [ "$1" = f ]; then echo "$SF"; else echo "$SG"; fi; }  # set_dir f|g
+set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
 # evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
 # floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
 # each view), posefree (the multi-view diagnostic, every source pose at the reference).
@@ -216,6 +218,10 @@ if want table3; then
   if [ -d "$SS" ]; then
     oracle oracle_s3d "$SS" experiments/oracle/s3d.yaml
     oracle mcl_s3d "$SS" experiments/oracle/s3d.yaml --method mcl
+    # Single-frame models trained on the Structured3D layout (Ours_s from the Gibson-layout
+    # pre-training); MCL on F3Loc_s's rays of each frame.
+    for m in s3d_f3loc_s s3d_ours_s; do evaluate "$m" s3d; done
+    evaluate s3d_f3loc_s s3d mcl --set localization.method=mcl
   else
     echo "[note] $SS does not exist: Table 3 rows say 'not run'"
   fi

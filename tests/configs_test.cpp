@@ -122,6 +122,7 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
         "ours_s_neither"}},
       {"mv", {"ours_m"}},
       {"comp", {"ours_f"}},
+      {"mono_s3d", {"ours_s_s3d"}},
   };
   // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
   // rows differ in their objective (the method's section and its augmentation); Table 5
