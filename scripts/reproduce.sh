@@ -8,13 +8,13 @@
 # Usage: scripts/reproduce.sh [--preset tiny|bench|paper] [--only table1,table2,...]
 #                             [--data DIR] [--runs DIR]
 #   --preset  tiny: CI smoke (minutes); bench: this 2-core machine (< 2 h); paper: the paper's settings
-#   --only    a comma-separated subset of table1,table2,table3,table5,table6 (default: all)
+#   --only    a comma-separated subset of the tables of experiments/tables.yaml (default: all)
 #   --data    an existing data folder (gibson_f/g/t or synth_f/g/t, episodes/); default: generate
 #   --runs    where runs go (default runs/); outputs in <runs>/<preset>
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-preset=bench only=table1,table2,table3,table5,table6 data="" runs=runs
+preset=bench only="" data="" runs=runs
 while [ $# -gt 0 ]; do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
@@ -27,9 +27,6 @@ while [ $# -gt 0 ]; do
 done
 preset_file="experiments/presets/$preset.sh"
 [ -f "$preset_file" ] || { echo "reproduce.sh: unknown preset '$preset' (no $preset_file)" >&2; exit 2; }
-for t in ${only//,/ }; do
-  case "$t" in table1|table2|table3|table5|table6) ;; *) echo "reproduce.sh: unknown table '$t' in --only" >&2; exit 2 ;; esac
-done
 if [ -n "$data" ] && [ ! -d "$data" ]; then
   echo "reproduce.sh: data folder '$data' does not exist" >&2
   exit 2
@@ -45,6 +42,12 @@ else
   "$here/scripts/setup.sh" --target floc
   floc="$here/build/floc/cli/floc"
 fi
+# The tables: experiments/tables.yaml is the one list.
+tables=$("$floc" tables --list | paste -sd ' ' -)
+[ -n "$only" ] || only=$(echo $tables | tr ' ' ',')
+for t in ${only//,/ }; do
+  [[ " $tables " == *" $t "* ]] || { echo "reproduce.sh: unknown table '$t' in --only (tables: $tables)" >&2; exit 2; }
+done
 start=$(date +%s)
 stages="$R/stages.tsv"
 [ -f "$stages" ] || printf 'stage\tseconds\n' > "$stages"
@@ -242,5 +245,5 @@ for p in "$R"/pretrain/*/purity.png; do [ -f "$p" ] && cp "$p" "$R/figures/purit
 echo
 echo "wall time per stage (s), this and earlier invocations: $stages"
 column -t -s $'\t' "$stages" 2>/dev/null || cat "$stages"
-echo "tables: $R/tables/table{1,2,3,5,6}.md (.csv); figures: $R/figures/"
+echo "tables: $R/tables/{${tables// /,}}.md (.csv); figures: $R/figures/"
 echo "reproduce.sh --preset $preset finished in $(( $(date +%s) - start )) s"

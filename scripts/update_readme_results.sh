@@ -7,7 +7,9 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 run="${1:-$here/runs/bench}"
 readme="$here/README.md"
-for t in table1 table2 table3 table5 table6; do
+# The tables: experiments/tables.yaml is the one list.
+tables=$("${FLOC_BIN:-$here/build/floc/cli/floc}" tables --spec "$here/experiments/tables.yaml" --list)
+for t in $tables; do
   [ -f "$run/tables/$t.md" ] || { echo "update_readme_results.sh: $run/tables/$t.md missing (run scripts/reproduce.sh first)" >&2; exit 2; }
 done
 grep -q '<!-- results:begin -->' "$readme" && grep -q '<!-- results:end -->' "$readme" \
@@ -34,7 +36,7 @@ block="$(mktemp)"
     echo "Stages re-run alone (same outputs) replace their logged times: $retimed; as logged, with"
     echo "other work running beside them, the stages took $logged s (\`$run/stages_as_logged.tsv\`)."
   fi
-  for t in table1 table2 table3 table5 table6; do
+  for t in $tables; do
     echo
     sed -e '1s/^# /### /' "$run/tables/$t.md"
   done

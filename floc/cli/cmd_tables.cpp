@@ -60,16 +60,23 @@ YAML::Node Need(const YAML::Node& n, const std::string& key, const std::string& 
 Runner AddTables(CLI::App& app) {
   struct Args {
     std::string spec = "experiments/tables.yaml", run, out;
-    bool strict = false;
+    bool strict = false, list = false;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--spec", a->spec, "Table layout and paper numbers");
-  app.add_option("--run", a->run, "Run folder holding eval/*.json (runs/<preset>)")->required();
+  app.add_option("--run", a->run, "Run folder holding eval/*.json (runs/<preset>)");
   app.add_option("--out", a->out, "Output folder (default <run>/tables)");
   app.add_flag("--strict", a->strict, "Fail when a row that should have a result has none");
+  app.add_flag("--list", a->list,
+               "Print the spec's table names, one per line (the one list the scripts read)");
   return [a]() {
     if (!FileExists(a->spec)) throw Error(fmt::format("{}: no such file", a->spec));
     const YAML::Node spec = YAML::LoadFile(a->spec);
+    if (a->list) {
+      for (const auto& t : spec) std::cout << t.first.as<std::string>() << "\n";
+      return 0;
+    }
+    if (a->run.empty()) throw Error("floc tables: --run is required (or --list)");
     const std::string out = a->out.empty() ? a->run + "/tables" : a->out;
     MakeDirs(out);
     std::vector<std::string> missing;
