@@ -93,6 +93,7 @@ endif()
 
 add_subdirectory(floc/core)
 add_subdirectory(floc/geometry)
+add_subdirectory(floc/plan)
 add_subdirectory(filters)
 add_subdirectory(floc/data)
 add_subdirectory(floc/synth)

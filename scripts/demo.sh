@@ -21,11 +21,14 @@ echo "== room style pre-training"
 [ -f "$run/pretrain/summary.json" ] || "$floc" pretrain --config experiments/pretrain/tiny_pretrain.yaml --out "$run/pretrain" \
   --set "data.episodes=$data/episodes" --set "data.split_file=$data/synth_f/split.yaml" --set train.epochs=4
 
+# The single-frame variant on the CPU preset; Ours_s differs from F3Loc_s only in its trunk's
+# initialization (the encoder just pre-trained) and its label.
+cfg="$run/mono.yaml"
+printf 'base: [%s, %s]\n' "$here/experiments/presets/cpu/model.yaml" "$here/experiments/models/mono.yaml" > "$cfg"
 budget=(--set "dataset.path=$data/synth_f" --set train.epochs=3 --set train.val_recall=false)
 for m in f3loc_s ours_s; do
-  cfg=experiments/models/mono_cpu.yaml
   extra=()
-  [ "$m" = ours_s ] && cfg=experiments/models/ours_s_cpu.yaml && extra=(--set "model.trunk_init=$run/pretrain/encoder.pt")
+  [ "$m" = ours_s ] && extra=(--set method=Ours_s --set "model.trunk_init=$run/pretrain/encoder.pt")
   echo "== fine-tune $m"
   [ -f "$run/$m/summary.json" ] || "$floc" train --config "$cfg" --out "$run/$m" "${budget[@]}" "${extra[@]}"
   "$floc" eval --config "$cfg" --checkpoint "$run/$m/best.pt" --split test --dataset "$data/synth_g" \

@@ -5,7 +5,7 @@
 # rank fails; a rank that dies makes the others fail within FLOC_DIST_TIMEOUT_S (default 45).
 #
 # Usage: scripts/launch_local.sh N [--threads-per-rank T] [--log-dir DIR] -- floc-args...
-#   e.g. scripts/launch_local.sh 2 --threads-per-rank 1 -- train --config experiments/models/mono_cpu.yaml --out runs/ddp
+#   e.g. scripts/launch_local.sh 2 --threads-per-rank 1 -- train --config runs/bench/configs/model/f3loc_s.yaml --out runs/ddp
 # Several machines: run on each, with the same WORLD_SIZE and MASTER_ADDR/MASTER_PORT of rank 0:
 #   RANK=<r> WORLD_SIZE=<n> MASTER_ADDR=<host of rank 0> MASTER_PORT=29500 build/floc/cli/floc train ...
 set -euo pipefail

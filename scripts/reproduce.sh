@@ -34,7 +34,6 @@ fi
 # shellcheck source=/dev/null
 source "$preset_file"
 R="$runs/$preset"
-mkdir -p "$R/eval" "$R/figures" "$R/logs"
 # FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
 if [ -n "${FLOC_BIN:-}" ]; then
   floc="$FLOC_BIN"
@@ -48,6 +47,7 @@ tables=$("$floc" tables --list | paste -sd ' ' -)
 for t in ${only//,/ }; do
   [[ " $tables " == *" $t "* ]] || { echo "reproduce.sh: unknown table '$t' in --only (tables: $tables)" >&2; exit 2; }
 done
+mkdir -p "$R/eval" "$R/figures" "$R/logs"
 start=$(date +%s)
 stages="$R/stages.tsv"
 [ -f "$stages" ] || printf 'stage\tseconds\n' > "$stages"
@@ -75,12 +75,6 @@ stage() {
   echo "       $name: ${dt} s"
 }
 
-config() {  # config KIND NAME -> the preset's file, or an error naming it
-  local f="experiments/$1/$2$SUFFIX.yaml"
-  [ -f "$f" ] || { echo "reproduce.sh: preset '$preset' has no config $f" >&2; exit 2; }
-  echo "$f"
-}
-
 # Data: generated for synthetic presets, or the given folder.
 if [ -z "$data" ]; then
   D="$R/data"
@@ -93,78 +87,62 @@ prefix=synth
 SF="$D/${prefix}_f" SG="$D/${prefix}_g" ST="$D/${prefix}_t" SS="$D/${prefix}_s3d"
 for s in "$SF" "$SG"; do [ -d "$s" ] || { echo "reproduce.sh: $s does not exist" >&2; exit 2; }; done
 
+# The runs (experiments/runs.yaml) composed for this preset: CFG[kind/name] is the config,
+# NEEDS[kind/name] the runs that must finish first.
+declare -A CFG=() NEEDS=()
+while IFS=$'\t' read -r kind name cfg needs; do
+  CFG[$kind/$name]="$cfg"
+  NEEDS[$kind/$name]="${needs//,/ }"
+done < <("$floc" plan --preset-dir "$PRESET_DIR" --run "$R" --out "$R/configs" \
+           --set-dir "f=$SF" --set-dir "g=$SG" --set-dir "t=$ST" --set-dir "s3d=$SS" \
+           --set-dir "episodes=$D/episodes")
+cfg_of() {  # cfg_of KIND/NAME -> its composed config, or an error naming it
+  [ -n "${CFG[$1]:-}" ] || { echo "reproduce.sh: experiments/runs.yaml has no run $1" >&2; exit 2; }
+  echo "${CFG[$1]}"
+}
+needs() {  # needs KIND/NAME: runs what it needs first
+  local n
+  for n in ${NEEDS[$1]}; do
+    [ "$n" = - ] && continue
+    case "$n" in pretrain/*) pretrain "${n#pretrain/}" ;; model/*) train "${n#model/}" ;; esac
+  done
+}
+
 pretrain() {  # pretrain NAME
   local cfg
-  cfg=$(config pretrain "$1")
+  cfg=$(cfg_of "pretrain/$1")
   [ -f "$D/episodes/captures.csv" ] || { echo "reproduce.sh: $D/episodes/captures.csv does not exist (pre-training images)" >&2; exit 2; }
-  local extra=()
-  [ "$1" = depth_align ] && extra=(--set "depth_align.maps=$SF")  # the maps its depth targets are cast on
   stage "pretrain_$1" "$R/pretrain/$1/summary.json" "$floc" pretrain --config "$cfg" --out "$R/pretrain/$1" \
-    --set "data.episodes=$D/episodes" --set "data.split_file=$SF/split.yaml" "${extra[@]}" "${PRETRAIN_SET[@]}"
-}
-
-# The pre-training whose encoder initializes model NAME's trunk (nothing for the others).
-pretraining_of() {  # pretraining_of NAME
-  case "$1" in
-    ours_s|ours_m|s3d_ours_s) echo room_style ;;
-    ours_s_*) echo "${1#ours_s_}" ;;
-    simclr_s) echo simclr ;;
-    depth_align_s) echo depth_align ;;
-  esac
-}
-
-# The --set overrides that point a model config at this run's data, encoder and branches.
-model_sets() {  # model_sets NAME
-  local s=(--set "dataset.path=$SF") p
-  case "$1" in s3d_*) s=(--set "dataset.path=$SS") ;; esac
-  p=$(pretraining_of "$1")
-  if [ -n "$p" ]; then s+=(--set "model.trunk_init=$R/pretrain/$p/encoder.pt"); fi
-  case "$1" in
-    f3loc_f) s+=(--set "model.mono_checkpoint=$R/models/f3loc_s/best.pt" --set "model.mv_checkpoint=$R/models/f3loc_m/best.pt") ;;
-    ours_f) s+=(--set "model.mono_checkpoint=$R/models/ours_s/best.pt" --set "model.mv_checkpoint=$R/models/ours_m/best.pt") ;;
-  esac
-  echo "${s[@]}"
-}
-model_config() {  # model_config NAME
-  case "$1" in
-    f3loc_s) config models mono ;; f3loc_m) config models mv ;; f3loc_f) config models comp ;;
-    s3d_f3loc_s) config models mono_s3d ;; s3d_ours_s) config models ours_s_s3d ;;
-    *) config models "$1" ;;
-  esac
+    "${PRETRAIN_SET[@]}"
 }
 train() {  # train NAME (after what it needs)
-  local cfg sets resume=() p
-  p=$(pretraining_of "$1")
-  if [ -n "$p" ]; then pretrain "$p"; fi
-  case "$1" in f3loc_f) train f3loc_s; train f3loc_m ;; ours_f) train ours_s; train ours_m ;; esac
-  cfg=$(model_config "$1")
-  read -r -a sets <<< "$(model_sets "$1")"
+  local cfg resume=()
+  needs "model/$1"
+  cfg=$(cfg_of "model/$1")
   [ -f "$R/models/$1/last.pt" ] && resume=(--resume)
   stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
-    "${sets[@]}" "${TRAIN_SET[@]}" "${resume[@]}"
+    "${TRAIN_SET[@]}" "${resume[@]}"
 }
 set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
 # evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
 # floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
 # each view), posefree (the multi-view diagnostic, every source pose at the reference).
 evaluate() {
-  local name="$1" s="$2" variant="${3:-}" cfg sets out
+  local name="$1" s="$2" variant="${3:-}" cfg out
   shift 2
   if [ $# -gt 0 ]; then shift; fi
   out="${variant:+${variant}_}${name}_$s"
   train "$name"
-  cfg=$(model_config "$name")
-  read -r -a sets <<< "$(model_sets "$name")"
+  cfg=$(cfg_of "model/$name")
   stage "eval_$out" "$R/eval/$out.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
-    --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "${sets[@]}" "$@"
+    --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "$@"
 }
 track() {  # track NAME
-  local cfg sets
+  local cfg
   train "$1"
-  cfg=$(model_config "$1")
-  read -r -a sets <<< "$(model_sets "$1")"
+  cfg=$(cfg_of "model/$1")
   stage "track_$1" "$R/eval/track_$1.json" "$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
-    --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${sets[@]}" "${TRACK_SET[@]}"
+    --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${TRACK_SET[@]}"
 }
 oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
   local name="$1" dir="$2" cfg="$3"
@@ -185,11 +163,10 @@ oracle_cols() {
 # The no-image baseline at MODEL's column count: the per-column mean depth of the training
 # split for every frame (constant NAME MODEL f|g).
 constant() {
-  local cfg sets
-  cfg=$(model_config "$2")
-  read -r -a sets <<< "$(model_sets "$2")"
+  local cfg
+  cfg=$(cfg_of "model/$2")
   stage "$1_$3" "$R/eval/$1_$3.json" "$floc" eval --config "$cfg" --constant-depth \
-    --split test --dataset "$(set_dir "$3")" --out "$R/eval/$1_$3.json" "${sets[@]}"
+    --split test --dataset "$(set_dir "$3")" --out "$R/eval/$1_$3.json"
 }
 
 want() { [[ ",$only," == *",$1,"* ]]; }

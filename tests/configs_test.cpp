@@ -1,6 +1,7 @@
-// Every config file under experiments/ loads with its loader (unknown keys, bad values and
-// broken `base:` references fail here rather than an hour into a reproduction). Data paths
-// are pointed at a tiny generated set; nothing trains.
+// Every config under experiments/ loads with its loader, alone and as floc plan composes it for
+// each preset (unknown keys, bad values and broken `base:` references fail here rather than an
+// hour into a reproduction), and the rows that the tables compare get the same budget. Data
+// paths point at a tiny generated set; nothing trains.
 #include <filesystem>
 #include <map>
 #include <set>
@@ -8,6 +9,7 @@
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
 #include "floc/eval/oracle.h"
+#include "floc/plan/plan.h"
 #include "floc/synth/writer.h"
 #include "floc/train/trainer.h"
 #include "pretrain/pretrainer.h"
@@ -37,12 +39,30 @@ const std::string& TinyData() {
         "seed: 1\nscenes: {train: 1, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 4}\n"
         "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
         "splits: []}\n"
-        "synth_s3d: {enabled: false}\nepisodes: {per_scene: 1}\n",
+        "synth_s3d: {enabled: true, frames_per_scene: 2}\nepisodes: {per_scene: 1}\n",
         "configs-test.yaml");
     synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), r, "");
     return r;
   }();
   return root;
+}
+
+// The plan of experiments/runs.yaml for a preset (cpu, paper), its configs written to a temp
+// folder; run name -> composed config path.
+std::map<std::string, std::string> Planned(const std::string& preset) {
+  plan::PlanInputs in;
+  const std::string src = FLOC_SOURCE_DIR;
+  in.manifest = src + "/experiments/runs.yaml";
+  in.experiments = src + "/experiments";
+  in.preset_dir = src + "/experiments/presets/" + preset;
+  in.run_dir = "runs/test";
+  for (const char* k : {"f", "g", "t", "s3d"}) in.sets[k] = TinyData() + "/synth_" + std::string(k);
+  in.sets["episodes"] = TinyData() + "/episodes";
+  const auto runs = plan::MakePlan(in);
+  const auto paths = plan::WritePlan(runs, testing::TempDir("plan_" + preset));
+  std::map<std::string, std::string> out;
+  for (size_t i = 0; i < runs.size(); ++i) out[runs[i].kind + "/" + runs[i].name] = paths[i];
+  return out;
 }
 
 }  // namespace
@@ -59,21 +79,37 @@ TEST_CASE("every experiments/ config loads") {
     CHECK_NOTHROW(eval::LoadOracleOptions(ConfigNode::LoadFile(f)));
     ++loaded;
   }
+  // The row files alone (over the loader's defaults) and the tiny standalone configs.
+  const std::vector<std::string> data_sets = {"dataset.path=" + TinyData() + "/synth_f"};
+  const std::vector<std::string> episodes = {
+      "data.episodes=" + TinyData() + "/episodes",
+      "data.split_file=" + TinyData() + "/synth_f/split.yaml", "encoder.init=\"\"",
+      "depth_align.maps=" + TinyData() + "/synth_f"};
   for (const auto& f : Yamls("models")) {
     INFO(f);
-    CHECK_NOTHROW(train::LoadTrainOptions(
-        ConfigNode::LoadFile(f, {"dataset.path=" + TinyData() + "/synth_f"})));
+    CHECK_NOTHROW(train::LoadTrainOptions(ConfigNode::LoadFile(f, data_sets)));
     ++loaded;
   }
   for (const auto& f : Yamls("pretrain")) {
     INFO(f);
-    std::vector<std::string> sets = {"data.episodes=" + TinyData() + "/episodes",
-                                     "data.split_file=" + TinyData() + "/synth_f/split.yaml",
-                                     "encoder.init=\"\""};
-    if (f.find("depth_align") != std::string::npos)
-      sets.push_back("depth_align.maps=" + TinyData() + "/synth_f");
+    std::vector<std::string> sets(episodes.begin(), episodes.end() - 1);
+    if (f.find("depth_align") != std::string::npos) sets.push_back(episodes.back());
     CHECK_NOTHROW(pretrain::LoadPretrainOptions(ConfigNode::LoadFile(f, sets)));
     ++loaded;
+  }
+  // Every run of the manifest as composed for each preset (the paper's ImageNet weights are not
+  // here: encoder.init is cleared).
+  for (const std::string preset : {"cpu", "paper"}) {
+    for (const auto& [run, path] : Planned(preset)) {
+      INFO(preset << " " << run << ": " << path);
+      if (run.rfind("pretrain/", 0) == 0) {
+        CHECK_NOTHROW(
+            pretrain::LoadPretrainOptions(ConfigNode::LoadFile(path, {"encoder.init=\"\""})));
+      } else {
+        CHECK_NOTHROW(train::LoadTrainOptions(ConfigNode::LoadFile(path)));
+      }
+      ++loaded;
+    }
   }
   CHECK(loaded >= 40);
 }
@@ -103,8 +139,7 @@ std::string Canonical(const YAML::Node& n, const std::set<std::string>& drop,
 
 // What a row trains with: everything but its name and what it is initialized from.
 std::string Budget(const std::string& file, const std::set<std::string>& init_keys) {
-  const YAML::Node n =
-      ConfigNode::LoadFile(std::string(FLOC_SOURCE_DIR) + "/experiments/" + file).node();
+  const YAML::Node n = ConfigNode::LoadFile(file).node();
   std::set<std::string> drop = init_keys;
   drop.insert("method");
   return Canonical(n, drop);
@@ -113,17 +148,20 @@ std::string Budget(const std::string& file, const std::set<std::string>& init_ke
 }  // namespace
 
 TEST_CASE("compared rows get the same budget: configs differ only in their initialization") {
-  // Fine-tuned rows (Tables 1, 5, 6): F3Loc_X against every pre-trained X of the same variant.
+  // Fine-tuned rows (Tables 1, 3, 5, 6): each pre-trained row against the F3Loc row of its
+  // variant and data (the manifest row without a method label), on both presets.
   const std::set<std::string> model_init = {"model.trunk_init", "model.mono_checkpoint",
                                             "model.mv_checkpoint"};
-  const std::vector<std::pair<std::string, std::vector<std::string>>> models = {
-      {"mono",
-       {"ours_s", "simclr_s", "depth_align_s", "ours_s_clean_only", "ours_s_refine_only",
-        "ours_s_neither"}},
-      {"mv", {"ours_m"}},
-      {"comp", {"ours_f"}},
-      {"mono_s3d", {"ours_s_s3d"}},
-  };
+  const std::vector<std::pair<std::string, std::string>> models = {
+      {"ours_s", "f3loc_s"},
+      {"simclr_s", "f3loc_s"},
+      {"depth_align_s", "f3loc_s"},
+      {"ours_s_clean_only", "f3loc_s"},
+      {"ours_s_refine_only", "f3loc_s"},
+      {"ours_s_neither", "f3loc_s"},
+      {"ours_m", "f3loc_m"},
+      {"ours_f", "f3loc_f"},
+      {"s3d_ours_s", "s3d_f3loc_s"}};
   // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
   // rows differ in their objective (the method's section and its augmentation); Table 5
   // ablations in cleaning and refinement only.
@@ -137,19 +175,21 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"refine_only", ablation},
       {"neither", ablation}};
   for (const std::string preset : {"cpu", "paper"}) {
-    for (const auto& [base, rows] : models) {
-      const std::string reference = "models/" + base + "_" + preset + ".yaml";
-      for (const auto& row : rows) {
-        const std::string file = "models/" + row + "_" + preset + ".yaml";
-        INFO(file << " against " << reference);
-        CHECK(Budget(file, model_init) == Budget(reference, model_init));
-      }
+    const auto planned = Planned(preset);
+    for (const auto& [row, reference] : models) {
+      INFO(preset << ": " << row << " against " << reference);
+      CHECK(Budget(planned.at("model/" + row), model_init) ==
+            Budget(planned.at("model/" + reference), model_init));
     }
-    const std::string reference = "pretrain/room_style_" + preset + ".yaml";
     for (const auto& [p, drop] : pretrainings) {
-      const std::string file = "pretrain/" + p + "_" + preset + ".yaml";
-      INFO(file << " against " << reference);
-      CHECK(Budget(file, drop) == Budget(reference, drop));
+      INFO(preset << ": " << p << " against room_style");
+      CHECK(Budget(planned.at("pretrain/" + p), drop) ==
+            Budget(planned.at("pretrain/room_style"), drop));
     }
   }
+  // And the check can fail: a budget change in one row is caught.
+  const auto planned = Planned("cpu");
+  const std::string changed = testing::TempDir("budget") + "/ours_s.yaml";
+  WriteFileAtomic(changed, "base: " + planned.at("model/ours_s") + "\ntrain: {epochs: 99}\n");
+  CHECK(Budget(changed, model_init) != Budget(planned.at("model/f3loc_s"), model_init));
 }

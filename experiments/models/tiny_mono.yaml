@@ -1,5 +1,5 @@
-# Smoke-test size: a few steps on the tiny synthetic preset (tests and CI).
-base: base_cpu.yaml
-dataset: {path: runs/data/tiny/synth_f, max_train_samples: 8, max_val_samples: 4}
-model: {type: mono}
+# Smoke-test size of the single-frame variant on the CPU preset (tests and CI): pass
+# --set dataset.path=<a synth_f folder>.
+base: [../presets/cpu/model.yaml, mono.yaml]
+dataset: {max_train_samples: 8, max_val_samples: 4}
 train: {epochs: 2, batch_size: 4, log_every: 1, threads: 2}

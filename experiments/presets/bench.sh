@@ -1,6 +1,6 @@
-# Preset "bench": the whole set on this 2-core machine in under 2 hours (CPU configs as they are).
+# Preset "bench": the whole set on this 2-core machine (the CPU preset, experiments/presets/cpu, as it is).
 DATA_CONFIG=experiments/data/bench.yaml
-SUFFIX=_cpu
+PRESET_DIR=experiments/presets/cpu
 PRETRAIN_SET=()
 TRAIN_SET=()
 TRACK_SET=()

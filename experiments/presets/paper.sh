@@ -3,7 +3,7 @@
 # pre-training, collected from the training scenes), e.g. scripts/reproduce.sh --preset paper
 # --data /datasets/gibson. Without --data it generates experiments/data/paper.yaml instead.
 DATA_CONFIG=experiments/data/paper.yaml
-SUFFIX=_paper
+PRESET_DIR=experiments/presets/paper
 PRETRAIN_SET=()
 TRAIN_SET=()
 TRACK_SET=()

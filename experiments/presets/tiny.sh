@@ -1,6 +1,6 @@
 # Preset "tiny": a CI smoke run of every stage in minutes (the CPU configs cut down by overrides).
 DATA_CONFIG=experiments/data/tiny.yaml
-SUFFIX=_cpu
+PRESET_DIR=experiments/presets/cpu
 PRETRAIN_SET=(--set images.width=32 --set images.height=32 --set clustering.min_cluster_size=3
               --set train.epochs=2 --set train.batch_size=32 --set train.steps_per_epoch=4)
 TRAIN_SET=(--set train.epochs=1 --set dataset.max_train_samples=8 --set dataset.max_val_samples=4

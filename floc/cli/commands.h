@@ -20,6 +20,7 @@ Runner AddBenchModelsCommand(CLI::App& app);
 Runner AddPretrainCommand(CLI::App& app);
 Runner AddBenchClusterCommand(CLI::App& app);
 Runner AddTablesCommand(CLI::App& app);
+Runner AddPlanCommand(CLI::App& app);
 Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
 

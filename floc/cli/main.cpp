@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
       floc::cli::AddBenchClusterCommand);
   add("tables", "Write the paper's tables (Markdown + CSV) from a run folder's results",
       floc::cli::AddTablesCommand);
+  add("plan", "Compose the reproduction's run configs (experiments/runs.yaml) for a preset",
+      floc::cli::AddPlanCommand);
   add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
       floc::cli::AddFigureHistoryCommand);
   add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",

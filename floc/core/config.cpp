@@ -69,14 +69,30 @@ YAML::Node LoadWithBase(const std::string& path, int depth) {
     throw Error(fmt::format("{}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
   }
   if (!node.IsMap() || !node["base"]) return node;
-  // `base: other.yaml` (relative to this file): this file's keys override the base's.
-  const std::string rel = node["base"].as<std::string>();
+  // `base: other.yaml` or `base: [a.yaml, b.yaml]` (relative to this file): the bases merge in
+  // order, then this file's keys override them.
+  const YAML::Node bases = node["base"];
+  std::vector<std::string> rels;
+  try {
+    if (bases.IsSequence()) {
+      for (const auto& b : bases) rels.push_back(b.as<std::string>());
+    } else {
+      rels.push_back(bases.as<std::string>());
+    }
+  } catch (const YAML::Exception&) {
+    throw Error(fmt::format("{}:{}: 'base' must be a file name or a list of file names", path,
+                            bases.Mark().line + 1));
+  }
   const std::string dir =
       path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
-  const std::string base_path = !rel.empty() && rel[0] == '/' ? rel : dir + "/" + rel;
-  YAML::Node base = LoadWithBase(base_path, depth + 1);
+  YAML::Node merged;
+  for (const std::string& rel : rels) {
+    const std::string base_path = !rel.empty() && rel[0] == '/' ? rel : dir + "/" + rel;
+    const YAML::Node base = LoadWithBase(base_path, depth + 1);
+    merged = merged.IsDefined() && !merged.IsNull() ? Merge(merged, base) : base;
+  }
   node.remove("base");
-  return Merge(base, node);
+  return merged.IsDefined() && !merged.IsNull() ? Merge(merged, node) : node;
 }
 
 }  // namespace

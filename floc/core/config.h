@@ -21,8 +21,9 @@ class ConfigNode {
   // An empty map, for callers that use defaults only.
   ConfigNode();
   ConfigNode(YAML::Node node, std::string file, std::string path);
-  // A file may start from another: `base: other.yaml` (relative to the file) is loaded first and
-  // this file's keys override it, maps merging key by key.
+  // A file may start from others: `base: other.yaml` or `base: [a.yaml, b.yaml]` (relative to
+  // the file) are loaded first, in order, and each later one and then this file override them,
+  // maps merging key by key.
   static ConfigNode LoadFile(const std::string& path);
   // LoadFile, then each "dotted.key=value" override replaces (or adds) one scalar or list value,
   // parsed as YAML ("layout.repetition=0.9", "synth_t.splits=[val, test]").

@@ -99,4 +99,14 @@ TEST_CASE("config: 'base' files compose by override, maps merging key by key", "
   floc::WriteFileAtomic(dir + "/missing.yaml", "base: nowhere.yaml\n");
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/missing.yaml"),
                       Contains("nowhere.yaml: cannot open"));
+  // A list of bases merges left to right, then the file itself.
+  floc::WriteFileAtomic(dir + "/other.yaml", "a: 5\nsub:\n  b: 20\nd: 7\n");
+  floc::WriteFileAtomic(dir + "/both.yaml", "base: [mid.yaml, other.yaml]\nd: 8\n");
+  auto both = ConfigNode::LoadFile(dir + "/both.yaml");
+  CHECK(both.Get<int>("a", 0) == 5);
+  CHECK(both.Child("sub").Get<int>("b", 0) == 20);
+  CHECK(both.Child("sub").Get<int>("c", 0) == 30);
+  CHECK(both.Get<int>("d", 0) == 8);
+  floc::WriteFileAtomic(dir + "/bad.yaml", "base: {a: 1}\n");
+  REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"), Contains("list of file names"));
 }

@@ -1,4 +1,0 @@
-# Table 5 ablation: neither data cleaning nor distance refinement.
-base: room_style_cpu.yaml
-cleaning: {enabled: false}
-room_style: {refinement: {lambda: 0}}

@@ -1,3 +1,0 @@
-# Table 5 ablation: data cleaning off, distance refinement on (learnable lambda).
-base: room_style_cpu.yaml
-cleaning: {enabled: false}

@@ -1,3 +1,0 @@
-# Table 5 ablation at the paper's settings: room_style_paper.yaml with the change of refine_only_cpu.yaml.
-base: room_style_paper.yaml
-cleaning: {enabled: false}

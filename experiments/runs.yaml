@@ -1,0 +1,33 @@
+# Every run of the reproduction, in one place: the pre-trainings and the observation models,
+# what each is initialized from, the data it trains on, and its label in the tables
+# (tables.yaml reads eval/<model>_<set>.json). `floc plan` composes each run's config from the
+# preset (experiments/presets/<cpu|paper>/), the run's config here and this file's settings,
+# and scripts/reproduce.sh runs them. Nothing here depends on the preset or the run folder.
+#
+# pretrain.<name>: config (experiments/pretrain/<config>.yaml); maps: the set whose map.png
+#   files depth_align casts its targets on (f, g).
+# models.<name>: variant (experiments/models/<variant>.yaml, plus the preset's
+#   presets/<preset>/<variant>.yaml where present); data: the training set (f: *_f, s3d:
+#   *_s3d); init_from: the pre-training whose encoder initializes the trunk; branches: the mono
+#   and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
+pretrain:
+  room_style: {config: room_style}
+  clean_only: {config: clean_only}
+  refine_only: {config: refine_only}
+  neither: {config: neither}
+  simclr: {config: simclr}
+  depth_align: {config: depth_align, maps: f}
+models:
+  f3loc_s: {variant: mono, data: f}
+  f3loc_m: {variant: mv, data: f}
+  f3loc_f: {variant: comp, data: f, branches: {mono: f3loc_s, mv: f3loc_m}}
+  ours_s: {variant: mono, data: f, init_from: room_style, method: Ours_s}
+  ours_m: {variant: mv, data: f, init_from: room_style, method: Ours_m}
+  ours_f: {variant: comp, data: f, branches: {mono: ours_s, mv: ours_m}, method: Ours_f}
+  simclr_s: {variant: mono, data: f, init_from: simclr, method: SimCLR_s}
+  depth_align_s: {variant: mono, data: f, init_from: depth_align, method: DepthAlign_s}
+  ours_s_clean_only: {variant: mono, data: f, init_from: clean_only, method: "Ours_s (cleaning, no refinement)"}
+  ours_s_refine_only: {variant: mono, data: f, init_from: refine_only, method: "Ours_s (refinement, no cleaning)"}
+  ours_s_neither: {variant: mono, data: f, init_from: neither, method: "Ours_s (no cleaning, no refinement)"}
+  s3d_f3loc_s: {variant: mono_s3d, data: s3d}
+  s3d_ours_s: {variant: mono_s3d, data: s3d, init_from: room_style, method: Ours_s}

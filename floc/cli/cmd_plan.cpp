@@ -1,0 +1,50 @@
+// floc plan: the reproduction's runs (experiments/runs.yaml) composed for a preset.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "floc/cli/commands.h"
+#include "floc/core/error.h"
+#include "floc/plan/plan.h"
+
+namespace floc::cli {
+
+Runner AddPlanCommand(CLI::App& app) {
+  struct Args {
+    plan::PlanInputs in;
+    std::vector<std::string> sets;
+    std::string out;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--manifest", a->in.manifest, "The runs (default experiments/runs.yaml)");
+  app.add_option("--experiments", a->in.experiments,
+                 "Folder of pretrain/ and models/ configs (default experiments)");
+  app.add_option("--preset-dir", a->in.preset_dir,
+                 "The preset's bases, e.g. experiments/presets/cpu")
+      ->required();
+  app.add_option("--run", a->in.run_dir, "Run folder the encoders and checkpoints go to")
+      ->required();
+  app.add_option("--set-dir", a->sets,
+                 "A set folder by key: f=DIR, g=DIR, t=DIR, s3d=DIR, episodes=DIR (repeatable)");
+  app.add_option("--out", a->out, "Where the composed configs go (default <run>/configs)");
+  return [a]() {
+    for (const std::string& s : a->sets) {
+      const size_t eq = s.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw Error(fmt::format("--set-dir {}: expected KEY=DIR", s));
+      a->in.sets[s.substr(0, eq)] = s.substr(eq + 1);
+    }
+    const auto runs = plan::MakePlan(a->in);
+    const auto paths = plan::WritePlan(runs, a->out.empty() ? a->in.run_dir + "/configs" : a->out);
+    // One line per run: kind, name, config, the runs it needs (comma-separated, "-" for none).
+    for (size_t i = 0; i < runs.size(); ++i) {
+      std::string needs;
+      for (const auto& n : runs[i].needs) needs += (needs.empty() ? "" : ",") + n;
+      std::cout << runs[i].kind << '\t' << runs[i].name << '\t' << paths[i] << '\t'
+                << (needs.empty() ? "-" : needs) << '\n';
+    }
+    return 0;
+  };
+}
+
+}  // namespace floc::cli
