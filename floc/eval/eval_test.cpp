@@ -2,6 +2,8 @@
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/eval/image_localizer.h"
 #include "floc/eval/metrics.h"
 #include "floc/eval/oracle.h"
 #include "floc/eval/report.h"
@@ -75,4 +77,65 @@ TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the
   // Chunked sets cannot be tracked and vice versa.
   REQUIRE_THROWS_AS(EvaluateOracleTracking(f, "test", to, root + "/c"), floc::Error);
   REQUIRE_THROWS_AS(EvaluateOracleObservation(t, "test", to, root + "/c"), floc::Error);
+}
+
+namespace {
+
+// A localizer that reads the answer off the frame's pose (to exercise the loop): it records
+// what it was shown.
+class TruthLocalizer final : public ImageLocalizer {
+ public:
+  void UseScene(const SceneMaps& maps) override { maps_ = &maps; }
+  void Begin(uint64_t episode) override {
+    episodes.push_back(episode);
+    observed.push_back(0);
+  }
+  floc::filters::CellPose Observe(const ObservedFrame& f) override {
+    ++observed.back();
+    images.push_back(f.image_path);
+    return TruthCell(maps_->desdf, maps_->floorplan, f.scene.poses[f.index]);
+  }
+  void Move(const floc::geometry::Pose2&, const floc::geometry::Pose2&) override { ++moves; }
+  std::map<std::string, double> Stats() const override { return {{"toy_moves", moves}}; }
+  std::vector<uint64_t> episodes;
+  std::vector<int> observed;
+  int moves = 0;
+  std::vector<std::string> images;
+
+ private:
+  const SceneMaps* maps_ = nullptr;
+};
+
+}  // namespace
+
+TEST_CASE("image localizers: one evaluation loop for learned and ray localizers", "[eval]") {
+  const std::string root = floc::testing::TempDir("image_localizer");
+  floc::synth::BuiltinSetOptions bo;
+  bo.num_scenes = 1;
+  bo.chunks_per_scene = 6;
+  bo.trajectory_frames = 30;
+  const auto sets = floc::synth::WriteBuiltinSets(root, bo);
+  const auto f = floc::data::FrameSet::Open(sets[0]);
+  OracleOptions o;
+  TruthLocalizer truth;
+  const auto r = EvaluateImageLocalizer(truth, f, "test", o, root + "/cache", 2);
+  CHECK(r.metrics.n == 6);
+  CHECK(r.metrics.recall_0_1m == 1.0);  // it knows the answer
+  CHECK(truth.episodes == std::vector<uint64_t>{0, 1, 2, 3, 4, 5});
+  CHECK(truth.observed == std::vector<int>(6, 2));  // the last 2 views of each chunk
+  CHECK(truth.moves == 6);                          // one odometry step between them
+  const std::string scene = f.split().test.front();
+  REQUIRE(truth.images.size() == 12);
+  CHECK(truth.images[0] == f.ChunkImagePath(scene, 0, f.source_frames() - 1));
+  CHECK(truth.images[11] == f.ChunkImagePath(scene, 5, f.source_frames()));
+  CHECK(r.localizer_stats.at("toy_moves") == 6);
+  // The ray pipeline through the same loop is the oracle's evaluation.
+  RayFrameLocalizer rays(o, f.camera().f_w);
+  const auto a = EvaluateImageLocalizer(rays, f, "test", o, root + "/cache", 1);
+  const auto b = EvaluateOracleObservation(f, "test", o, root + "/cache");
+  REQUIRE(a.frames.size() == b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) CHECK(a.frames[i].error_m == b.frames[i].error_m);
+  CHECK(a.likelihood_ms_per_frame > 0);
+  const auto t = floc::data::FrameSet::Open(sets[1]);
+  REQUIRE_THROWS_AS(EvaluateImageLocalizer(truth, t, "test", o, root + "/c", 1), floc::Error);
 }

@@ -11,6 +11,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/core/progress.h"
+#include "floc/eval/image_localizer.h"
 
 namespace floc::eval {
 namespace {
@@ -162,31 +163,62 @@ int ChunkFrames(const OracleOptions& o, int views) {
 
 ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std::string& split,
                                             const OracleOptions& o, const std::string& cache_dir) {
+  RayFrameLocalizer rays(o, set.camera().f_w);
+  return EvaluateImageLocalizer(rays, set, split, o, cache_dir,
+                                ChunkFrames(o, set.source_frames() + 1));
+}
+
+RayFrameLocalizer::RayFrameLocalizer(const OracleOptions& o, double f_w)
+    : options_(o), f_w_(f_w), step_(o, f_w) {}
+
+void RayFrameLocalizer::UseScene(const SceneMaps& maps) {
+  maps_ = &maps;
+  step_.UseMaps(maps);
+}
+
+filters::CellPose RayFrameLocalizer::Observe(const ObservedFrame& f) {
+  FLOC_CHECK(maps_ != nullptr, "RayFrameLocalizer::UseScene first");
+  const std::vector<float> depth =
+      options_.depth_source == "file"
+          ? f.scene.depths.at(f.index)
+          : geometry::ColumnDepths(maps_->floorplan, f.scene.poses[f.index], options_.depth_columns,
+                                   f_w_, options_.max_depth_m);
+  return step_.Observe(depth.data(), static_cast<int>(depth.size()));
+}
+
+std::map<std::string, double> RayFrameLocalizer::Stats() const {
+  std::map<std::string, double> s = step_.Stats();
+  s["likelihood_ms_per_frame"] = step_.updates() ? step_.likelihood_ms() / step_.updates() : 0.0;
+  return s;
+}
+
+ObservationResult EvaluateImageLocalizer(ImageLocalizer& localizer, const data::FrameSet& set,
+                                         const std::string& split, const OracleOptions& o,
+                                         const std::string& cache_dir, int frames_per_chunk) {
   if (set.layout() == data::SetLayout::kTrajectory) {
     throw Error(fmt::format(
         "{}: single-frame evaluation needs chunks (gibson_f / gibson_g) or single frames "
         "(Structured3D), not trajectories",
         set.dir()));
   }
-  const double f_w = set.camera().f_w;
-  FrameLocalizer step(o, f_w);
-  const int views = set.source_frames() + 1, first = views - ChunkFrames(o, views);
+  const int views = set.source_frames() + 1;
+  FLOC_CHECK(frames_per_chunk >= 1 && frames_per_chunk <= views, "frames per chunk");
+  const int first = views - frames_per_chunk;
   ObservationResult result;
   std::vector<double> pos_err, yaw_err;
   for (const auto& scene : Scenes(set, split, o)) {
     const SceneContext ctx = LoadContext(set, scene, o, cache_dir);
-    step.UseMaps(ctx.maps);
+    localizer.UseScene(ctx.maps);
     const int chunks = static_cast<int>(ctx.data.poses.size()) / views;
-    Progress progress(fmt::format("eval-oracle {}", scene), chunks);
+    Progress progress(fmt::format("eval {}", scene), chunks);
     for (int k = 0; k < chunks; ++k) {
       const size_t ref = static_cast<size_t>(k) * views + views - 1;
-      step.Begin(static_cast<uint64_t>(k));
+      localizer.Begin(static_cast<uint64_t>(k));
       filters::CellPose pred;
       for (int v = first; v < views; ++v) {
         const size_t i = static_cast<size_t>(k) * views + v;
-        const auto depth = FrameDepths(ctx, o, f_w, i);
-        pred = step.Observe(depth.data(), static_cast<int>(depth.size()));
-        if (v + 1 < views) step.Move(ctx.data.poses[i], ctx.data.poses[i + 1]);
+        pred = localizer.Observe({set, ctx.data, i, set.ChunkImagePath(scene, k, v)});
+        if (v + 1 < views) localizer.Move(ctx.data.poses[i], ctx.data.poses[i + 1]);
       }
       const auto truth = TruthCell(ctx.maps.desdf, ctx.maps.floorplan, ctx.data.poses[ref]);
       FrameRecord rec{scene, k, CellErrorM(ctx.maps.desdf, pred, truth),
@@ -198,8 +230,12 @@ ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std
     }
   }
   result.metrics = ComputeRecall(pos_err, yaw_err);
-  result.likelihood_ms_per_frame = step.updates() ? step.likelihood_ms() / step.updates() : 0.0;
-  result.localizer_stats = step.Stats();
+  result.localizer_stats = localizer.Stats();
+  const auto ms = result.localizer_stats.find("likelihood_ms_per_frame");
+  if (ms != result.localizer_stats.end()) {
+    result.likelihood_ms_per_frame = ms->second;
+    result.localizer_stats.erase(ms);
+  }
   return result;
 }
 
