@@ -147,7 +147,7 @@ TEST_CASE(
   StyleEncoder enc(models::ResNetOptions{18, {false, false, false}, 4, false});
   models::WriteTensorDict(dir + "/encoder.pt", models::StateDict(*enc->trunk));
   models::ModelOptions mo;
-  mo.type = "mono";
+  mo.type = models::ModelType::kMono;
   mo.mono.trunk = {18, {false, false, false}, 3, false};
   mo.mono.depth.num_hypotheses = 16;
   mo.mono.feature_channels = 16;

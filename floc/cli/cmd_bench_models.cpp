@@ -72,7 +72,7 @@ models::ResNetOptions Trunk(int depth, std::array<bool, 3> dilate, int last_laye
 nlohmann::json BenchNetwork(const Shape& s, const std::string& type, int repeats,
                             double roofline_gflops, int profile_top) {
   models::ModelOptions mo;
-  mo.type = type;
+  mo.type = type == "mono" ? models::ModelType::kMono : models::ModelType::kMv;
   mo.mono.trunk = s.mono_trunk;
   mo.mv.trunk = s.mv_trunk;
   mo.mono.position_code_quirk = false;

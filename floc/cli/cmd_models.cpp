@@ -43,9 +43,9 @@ ResolvedModelConfig Options(const ModelArgs& a) {
 std::string MethodName(const train::TrainOptions& o) {
   if (!o.method.empty()) return o.method;
   const models::ModelOptions& m = o.model;
-  if (m.type == "mono") return "F3Loc_s";
-  if (m.type == "mv") return "F3Loc_m";
-  if (m.type == "comp") return "F3Loc_f";
+  if (m.type == models::ModelType::kMono) return "F3Loc_s";
+  if (m.type == models::ModelType::kMv) return "F3Loc_m";
+  if (m.type == models::ModelType::kComp) return "F3Loc_f";
   return "F3Loc (hard threshold)";
 }
 
@@ -71,7 +71,7 @@ void AddEvaluationFlags(CLI::App& app, ModelArgs* a) {
 // config (hard) or the comp checkpoint itself (comp).
 models::ObservationModel BuildForEval(const train::TrainOptions& o, const std::string& checkpoint) {
   models::ObservationModel model(o.model);
-  if (o.model.type == "hard") {
+  if (o.model.type == models::ModelType::kHard) {
     models::LoadBranchCheckpoints(*model);
   } else {
     if (checkpoint.empty()) throw Error("--checkpoint is required");
@@ -139,13 +139,13 @@ Runner AddEval(CLI::App& app) {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
     const bool mcl = o.localization.localizer.type == filters::LocalizerType::kMcl;
-    if (mcl && o.model.type != "mono") {
+    if (mcl && o.model.type != models::ModelType::kMono) {
       rc.config.node.Child("localization")
           .Fail("method",
                 fmt::format("mcl in floc eval runs on the rays a single-frame model predicts from "
                             "each view of a chunk; model.type is {} (floc track runs MCL with "
                             "any model)",
-                            o.model.type));
+                            models::ModelTypeName(o.model.type)));
     }
     torch::set_num_threads(ResolveThreads(o.threads));
     if (*constant && !a->checkpoint.empty())

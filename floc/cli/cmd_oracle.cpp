@@ -66,7 +66,7 @@ Runner AddEvalOracleCommand(CLI::App& app) {
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["depth_columns"] = o.depth_columns;
-    j["depth_source"] = o.depth_source;
+    j["depth_source"] = o.depth_source == eval::OracleOptions::DepthSource::kMap ? "map" : "file";
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
     const std::string table =

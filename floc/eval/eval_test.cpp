@@ -64,7 +64,7 @@ TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the
   OracleOptions o;
   const auto f = floc::data::FrameSet::Open(sets[0]);
   const auto from_file = EvaluateOracleObservation(f, "test", o, root + "/cache");
-  o.depth_source = "map";
+  o.depth_source = OracleOptions::DepthSource::kMap;
   const auto from_map = EvaluateOracleObservation(f, "test", o, root + "/cache");
   CHECK(from_file.metrics.n == 30);
   CHECK(from_file.metrics.recall_1m == Approx(from_map.metrics.recall_1m));

@@ -31,14 +31,16 @@ SceneContext LoadContext(const data::FrameSet& set, const std::string& scene,
                          bool poses_only = false) {
   SceneContext ctx;
   ctx.maps = LoadSceneMaps(set.MapPath(scene), scene, o, cache_dir);
-  ctx.data = set.LoadScene(scene, o.depth_source == "file" && !poses_only ? o.depth_columns : 0);
+  ctx.data = set.LoadScene(scene, o.depth_source == OracleOptions::DepthSource::kFile && !poses_only
+                                      ? o.depth_columns
+                                      : 0);
   CheckPosesInside(ctx.maps.floorplan, ctx.data);
   return ctx;
 }
 
 std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, double f_w,
                                size_t i) {
-  if (o.depth_source == "file") return ctx.data.depths[i];
+  if (o.depth_source == OracleOptions::DepthSource::kFile) return ctx.data.depths[i];
   return geometry::ColumnDepths(ctx.maps.floorplan, ctx.data.poses[i], o.depth_columns, f_w,
                                 o.max_depth_m);
 }
@@ -143,7 +145,9 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   o.layout = n.GetChoice("layout", o.layout, {"auto", "chunks", "trajectory", "frames"});
   o.source_frames = n.GetInt("source_frames", o.source_frames, 0, 100);
   o.depth_columns = n.GetInt("depth_columns", o.depth_columns, 2, 100000);
-  o.depth_source = n.GetChoice("depth_source", o.depth_source, {"file", "map"});
+  o.depth_source = n.GetChoice("depth_source", "file", {"file", "map"}) == "map"
+                       ? OracleOptions::DepthSource::kMap
+                       : OracleOptions::DepthSource::kFile;
   o.max_depth_m = n.GetDouble("max_depth_m", o.max_depth_m, 0.01, 1000.0);
   o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
   o.threads = n.GetInt("threads", o.threads, 0, 4096);
@@ -179,7 +183,7 @@ void RayFrameLocalizer::UseScene(const SceneMaps& maps) {
 filters::CellPose RayFrameLocalizer::Observe(const ObservedFrame& f) {
   FLOC_CHECK(maps_ != nullptr, "RayFrameLocalizer::UseScene first");
   const std::vector<float> depth =
-      options_.depth_source == "file"
+      options_.depth_source == OracleOptions::DepthSource::kFile
           ? f.scene.depths.at(f.index)
           : geometry::ColumnDepths(maps_->floorplan, f.scene.poses[f.index], options_.depth_columns,
                                    f_w_, options_.max_depth_m);

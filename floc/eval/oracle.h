@@ -26,8 +26,12 @@ struct OracleOptions {
   std::string layout = "auto";        // auto, chunks, trajectory or frames (Structured3D)
   int source_frames = 3;              // L: chunks hold L + 1 views, the last is localized
   int depth_columns = 40;             // which depthN.txt feeds the rays
-  std::string depth_source = "file";  // file: depthN.txt; map: cast on map.png
-  double max_depth_m = 15.0;          // cap for depths cast on the map
+  enum class DepthSource {
+    kFile,
+    kMap
+  };  // depth_source: file (depthN.txt) | map (cast on map.png)
+  DepthSource depth_source = DepthSource::kFile;
+  double max_depth_m = 15.0;  // cap for depths cast on the map
   // localization.method: histogram (F3Loc) or mcl, with the motion model (histogram) and the
   // particle options (mcl).
   filters::LocalizerOptions localizer = {

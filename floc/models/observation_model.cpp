@@ -9,6 +9,20 @@
 #include "floc/core/error.h"
 
 namespace floc::models {
+
+const char* ModelTypeName(ModelType type) {
+  switch (type) {
+    case ModelType::kMono:
+      return "mono";
+    case ModelType::kMv:
+      return "mv";
+    case ModelType::kComp:
+      return "comp";
+    case ModelType::kHard:
+      return "hard";
+  }
+  return "?";
+}
 ResNetOptions LoadResNetOptions(const ConfigNode& n, ResNetOptions o) {
   o.depth = n.GetInt("depth", o.depth, 18, 50);
   const auto dil = n.Get<std::vector<bool>>("dilate", {o.dilate[0], o.dilate[1], o.dilate[2]});
@@ -64,7 +78,11 @@ torch::Tensor FromBytes(const std::string& s) {
 
 ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   ModelOptions o;
-  o.type = n.GetChoice("type", o.type, {"mono", "mv", "comp", "hard"});
+  const std::string type =
+      n.GetChoice("type", ModelTypeName(o.type), {"mono", "mv", "comp", "hard"});
+  for (ModelType t : {ModelType::kMono, ModelType::kMv, ModelType::kComp, ModelType::kHard}) {
+    if (type == ModelTypeName(t)) o.type = t;
+  }
   o.source_frames = n.GetInt("source_frames", o.source_frames, 1, 16);
   const ConfigNode m = n.Child("mono");
   o.mono.trunk = LoadResNetOptions(m.Child("trunk"), o.mono.trunk);
@@ -92,7 +110,7 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   o.trunk_init = n.Get<std::string>("trunk_init", "");
   o.trunk_init_prefix = n.Get<std::string>("trunk_init_prefix", "");
   o.loss_shape_weight = n.GetDouble("loss_shape_weight", o.loss_shape_weight, 0.0, 1e3);
-  if ((o.type == "comp" || o.type == "hard") &&
+  if ((o.type == ModelType::kComp || o.type == ModelType::kHard) &&
       o.mono.depth.num_hypotheses != o.mv.depth.num_hypotheses) {
     n.Fail("type", "comp / hard fuse probabilities: mono and mv need the same num_hypotheses");
   }
@@ -101,23 +119,23 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
 }
 
 ObservationModelImpl::ObservationModelImpl(const ModelOptions& o) : options_(o) {
-  if (o.type == "mono" || o.type == "comp" || o.type == "hard")
+  if (o.type == ModelType::kMono || o.type == ModelType::kComp || o.type == ModelType::kHard)
     mono = register_module("mono", MonoDepthNet(o.mono));
-  if (o.type == "mv" || o.type == "comp" || o.type == "hard")
+  if (o.type == ModelType::kMv || o.type == ModelType::kComp || o.type == ModelType::kHard)
     mv = register_module("mv", MvDepthNet(o.mv));
-  if (o.type == "comp") {
+  if (o.type == ModelType::kComp) {
     selector = register_module("selector", Selector(o.source_frames, o.selector_channels));
     // The branches stay frozen while the selector trains (F3Loc).
     for (auto& p : mono->parameters()) p.set_requires_grad(false);
     for (auto& p : mv->parameters()) p.set_requires_grad(false);
   }
-  const DepthRange& r = o.type == "mono" ? o.mono.depth : o.mv.depth;
+  const DepthRange& r = o.type == ModelType::kMono ? o.mono.depth : o.mv.depth;
   d_vals_ = DepthHypotheses(r.d_min, r.d_max, r.d_hyp, r.num_hypotheses);
 }
 
 int ObservationModelImpl::OutputColumns(int w) const {
-  return options_.type == "mono" ? TrunkColumns(options_.mono.trunk, w)
-                                 : TrunkColumns(options_.mv.trunk, w);
+  return options_.type == ModelType::kMono ? TrunkColumns(options_.mono.trunk, w)
+                                           : TrunkColumns(options_.mv.trunk, w);
 }
 
 std::string ObservationModelImpl::Architecture() const {
@@ -125,7 +143,7 @@ std::string ObservationModelImpl::Architecture() const {
     return fmt::format("resnet{}[dil {}{}{}, to layer{}]", t.depth, int(t.dilate[0]),
                        int(t.dilate[1]), int(t.dilate[2]), t.last_layer);
   };
-  std::string s = "type " + options_.type;
+  std::string s = std::string("type ") + ModelTypeName(options_.type);
   if (mono)
     s += fmt::format("; mono {} C{} D{}", trunk(options_.mono.trunk),
                      options_.mono.feature_channels, options_.mono.depth.num_hypotheses);
@@ -138,7 +156,7 @@ std::string ObservationModelImpl::Architecture() const {
 }
 
 std::vector<torch::Tensor> ObservationModelImpl::TrainableParameters() {
-  if (options_.type == "hard")
+  if (options_.type == ModelType::kHard)
     throw Error("the hard-threshold selector has nothing to train; train mono and mv");
   if (selector) return selector->parameters();
   return parameters();
@@ -162,18 +180,18 @@ std::vector<StateDictReport> ObservationModelImpl::InitTrunks(const TensorDict& 
 ModelOutput ObservationModelImpl::forward(
     const torch::Tensor& ref_img, const torch::Tensor& src_img, const torch::Tensor& ref_pose,
     const torch::Tensor& src_pose, const torch::Tensor& ref_mask, const torch::Tensor& src_mask) {
-  if (options_.type == "mono") {
+  if (options_.type == ModelType::kMono) {
     const auto p = mono->forward(ref_img, ref_mask);
     return {p.depth, p.prob};
   }
-  if (options_.type == "mv") {
+  if (options_.type == ModelType::kMv) {
     const auto p = mv->forward(ref_img, src_img, ref_pose, src_pose, ref_mask, src_mask);
     return {p.depth, p.prob};
   }
   const auto pm = mv->forward(ref_img, src_img, ref_pose, src_pose, ref_mask, src_mask);
   const auto po = mono->forward(ref_img, ref_mask);
   torch::Tensor weights;
-  if (options_.type == "comp") {
+  if (options_.type == ModelType::kComp) {
     const torch::Tensor rel = RelativePoses(ref_pose, src_pose);
     weights = selector->forward(rel, torch::stack({pm.depth.mean(-1), po.depth.mean(-1)}, -1));
   } else {
@@ -233,12 +251,12 @@ void LoadBranchCheckpoints(ObservationModelImpl& model) {
   const ModelOptions& o = model.options();
   FLOC_CHECK(model.mono && model.mv, "only comp and hard models have mono and mv branches");
   if (o.mono_checkpoint.empty() || o.mv_checkpoint.empty()) {
-    throw Error(
-        fmt::format("model type {} needs model.mono_checkpoint and model.mv_checkpoint", o.type));
+    throw Error(fmt::format("model type {} needs model.mono_checkpoint and model.mv_checkpoint",
+                            ModelTypeName(o.type)));
   }
   ModelOptions mo = o, vo = o;
-  mo.type = "mono";
-  vo.type = "mv";
+  mo.type = ModelType::kMono;
+  vo.type = ModelType::kMv;
   ObservationModel mono(mo), mv(vo);
   LoadModelWeights(*mono, o.mono_checkpoint);
   LoadModelWeights(*mv, o.mv_checkpoint);

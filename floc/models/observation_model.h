@@ -15,8 +15,12 @@ class ConfigNode;
 
 namespace floc::models {
 
+// The observation model variants (YAML model.type: mono | mv | comp | hard).
+enum class ModelType { kMono, kMv, kComp, kHard };
+const char* ModelTypeName(ModelType type);
+
 struct ModelOptions {
-  std::string type = "mono";  // mono | mv | comp | hard
+  ModelType type = ModelType::kMono;
   MonoNetOptions mono;
   MvNetOptions mv;
   int selector_channels = 64;
@@ -53,7 +57,7 @@ class ObservationModelImpl : public torch::nn::Module {
   // Loads the trunk initialization (trunk_init) into every trunk; returns a report per trunk.
   std::vector<StateDictReport> InitTrunks(const TensorDict& weights, const std::string& prefix);
   const ModelOptions& options() const { return options_; }
-  bool uses_sources() const { return options_.type != "mono"; }
+  bool uses_sources() const { return options_.type != ModelType::kMono; }
 
   MonoDepthNet mono{nullptr};
   MvDepthNet mv{nullptr};

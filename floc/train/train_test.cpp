@@ -275,7 +275,7 @@ TEST_CASE("checkpoints: another architecture and a truncated file are clear erro
   o.max_steps_per_epoch = 1;
   train::Train(o, a, false, "cfg");
   models::ModelOptions mv = o.model;
-  mv.type = "mv";
+  mv.type = models::ModelType::kMv;
   models::ObservationModel other(mv);
   REQUIRE_THROWS_WITH(models::LoadModelWeights(*other, a + "/last.pt"),
                       Contains("another architecture"));
@@ -313,7 +313,7 @@ TEST_CASE("train: gradients reach the trunk, and comp trains only the selector",
   REQUIRE(g.defined());
   CHECK(g.abs().sum().item<double>() > 0);
   models::ModelOptions co = o.model;
-  co.type = "comp";
+  co.type = models::ModelType::kComp;
   models::ObservationModel comp(co);
   size_t selector = comp->selector->parameters().size();
   CHECK(comp->TrainableParameters().size() == selector);

@@ -40,8 +40,9 @@ void RestoreOptimizer(torch::optim::Optimizer& opt, const std::string& bytes) {
 }
 
 double LearningRate(const TrainOptions& o, int epoch) {
-  if (o.lr_schedule == "step") return o.lr * std::pow(o.lr_gamma, epoch / o.lr_step_epochs);
-  if (o.lr_schedule == "cosine")
+  if (o.lr_schedule == TrainOptions::LrSchedule::kStep)
+    return o.lr * std::pow(o.lr_gamma, epoch / o.lr_step_epochs);
+  if (o.lr_schedule == TrainOptions::LrSchedule::kCosine)
     return o.lr * 0.5 * (1 + std::cos(M_PI * epoch / std::max(1, o.epochs)));
   return o.lr;
 }
@@ -63,7 +64,7 @@ void SetTorchRngState(const std::string& bytes) {
 // with), and every BatchNorm with freeze_batchnorm.
 void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm) {
   m.train();
-  if (m.options().type == "comp") {
+  if (m.options().type == models::ModelType::kComp) {
     m.mono->eval();
     m.mv->eval();
   }
@@ -142,16 +143,21 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.images = data::LoadImageOptions(n.Child("images"));
   const data::CameraInfo cam = data::LoadCameraInfo(o.dataset);
   o.model = models::LoadModelOptions(n.Child("model"), cam.f_w);
-  o.train_every_view = views == "every" || (views == "auto" && o.model.type == "mono");
-  if (o.train_every_view && o.model.type != "mono") {
+  o.train_every_view =
+      views == "every" || (views == "auto" && o.model.type == models::ModelType::kMono);
+  if (o.train_every_view && o.model.type != models::ModelType::kMono) {
     d.Fail("train_views", fmt::format("'every' is for single-frame models (model.type {} needs "
                                       "the source views before its reference view)",
-                                      o.model.type));
+                                      models::ModelTypeName(o.model.type)));
   }
   const ConfigNode op = n.Child("optim");
   o.lr = op.GetDouble("lr", o.lr, 0.0, 10.0);
   o.weight_decay = op.GetDouble("weight_decay", o.weight_decay, 0.0, 1.0);
-  o.lr_schedule = op.GetChoice("lr_schedule", o.lr_schedule, {"constant", "step", "cosine"});
+  const std::string schedule =
+      op.GetChoice("lr_schedule", "constant", {"constant", "step", "cosine"});
+  o.lr_schedule = schedule == "step"     ? TrainOptions::LrSchedule::kStep
+                  : schedule == "cosine" ? TrainOptions::LrSchedule::kCosine
+                                         : TrainOptions::LrSchedule::kConstant;
   o.lr_gamma = op.GetDouble("lr_gamma", o.lr_gamma, 0.0, 1.0);
   o.lr_step_epochs = op.GetInt("lr_step_epochs", o.lr_step_epochs, 1, 100000);
   op.Finish();
@@ -185,7 +191,7 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
 
 TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
                    const std::string& resolved, const dist::DistOptions& dist) {
-  if (o.model.type == "hard")
+  if (o.model.type == models::ModelType::kHard)
     throw Error(
         "train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then "
         "evaluate it");
@@ -213,7 +219,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     for (const auto& r : reps)
       spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
   }
-  if (o.model.type == "comp")
+  if (o.model.type == models::ModelType::kComp)
     models::LoadBranchCheckpoints(*model);  // the selector trains on top of them
   if (dd.active()) {
     std::vector<torch::Tensor> state = model->parameters();
@@ -290,7 +296,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       data::ChunkBatch b = next.get();
       if (s + 1 < steps) next = std::async(std::launch::async, batch_at, s + 1);
       int64_t local_n = b.ref_img.defined() ? b.ref_img.size(0) : 0;
-      if (local_n < 2 && model->options().type == "comp") local_n = 0;  // BatchNorm1d needs 2
+      if (local_n < 2 && model->options().type == models::ModelType::kComp)
+        local_n = 0;  // BatchNorm1d needs 2
       if (local_n == 0 && !dd.active()) continue;
       optimizer.zero_grad();
       models::DepthLoss loss;

@@ -26,8 +26,13 @@ struct TrainOptions {
   int epochs = 10;
   int batch_size = 8;
   double lr = 1e-3, weight_decay = 0.0;
-  std::string lr_schedule = "constant";  // constant | step | cosine
-  double lr_gamma = 0.5;                 // step: factor every lr_step_epochs
+  enum class LrSchedule {
+    kConstant,
+    kStep,
+    kCosine
+  };  // optim.lr_schedule: constant | step | cosine
+  LrSchedule lr_schedule = LrSchedule::kConstant;
+  double lr_gamma = 0.5;  // step: factor every lr_step_epochs
   int lr_step_epochs = 5;
   int threads = 0;       // intra-op threads (0: all cores)
   int data_threads = 2;  // image decoding threads
