@@ -18,6 +18,16 @@ target_compile_definitions(cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>"
 add_dependencies(cli_test floc)
 floc_discover_tests(cli_test "cli:")
 
+# The executable's training paths (data parallel, flags through the config); [slow] ones get the
+# CTest label `slow`.
+add_executable(train_cli_test train_cli_test.cpp)
+target_link_libraries(train_cli_test PRIVATE floc_models floc_synth floc_testing floc_catch_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(train_cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>"
+                           FLOC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(train_cli_test floc)
+floc_discover_tests(train_cli_test "train_cli:" SLOW)
+
 # Observation networks against the reference fixtures.
 add_executable(models_parity_test models_parity_test.cpp)
 target_link_libraries(models_parity_test PRIVATE floc_models floc_golden floc_catch_main)

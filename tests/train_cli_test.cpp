@@ -1,0 +1,169 @@
+// The floc executable's training paths end to end: data-parallel training over c10d Gloo (two
+// ranks against one process, a killed rank) and the train / eval / track flags going through
+// the config. They start the executable, so they live here, not in floc/train's unit tests.
+// LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "floc/core/config.h"
+#include "floc/core/file_io.h"
+#include "floc/models/observation_model.h"
+#include "floc/synth/writer.h"
+#include "tests/testing.h"
+#undef CHECK
+#include <catch2/catch.hpp>
+
+using Catch::Matchers::Contains;
+using namespace floc;
+
+namespace {
+
+// A tiny synthetic set at 160 x 120 (synth_f, and a 30-frame trajectory of the test scene in
+// synth_t), written once per test binary run.
+const std::string& TinySet() {
+  static const std::string dir = [] {
+    const std::string root = testing::TempDir("train_cli_data") + "/data";
+    const auto c = ConfigNode::FromString(
+        "seed: 1\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, "
+        "splits: [test]}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
+        "train-cli-test.yaml");
+    synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+    return root + "/synth_f";
+  }();
+  return dir;
+}
+
+}  // namespace
+
+namespace {
+
+// Runs a shell command line; returns its exit status.
+int Shell(const std::string& cmd) {
+  const int s = std::system(("bash -c '" + cmd + "'").c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : 128;
+}
+
+std::string TrainArgs(const std::string& out, int batch) {
+  return fmt::format(
+      "train --config {}/experiments/models/tiny_mono.yaml --out {} --threads 1 --set "
+      "dataset.path={} "
+      "--set train.freeze_batchnorm=true --set train.val_recall=false --set train.epochs=2 "
+      "--set dataset.max_train_samples=8 --set dataset.max_val_samples=2 --set train.batch_size={}",
+      FLOC_SOURCE_DIR, out, TinySet(), batch);
+}
+
+}  // namespace
+
+TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c10d Gloo, loopback)",
+          "[slow]") {
+  const std::string dir = testing::TempDir("ddp");
+  const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
+  // 8 samples, global batch 4: 2 steps per epoch, 2 epochs -> K = 4 optimizer steps.
+  const std::string two = dir + "/two", one = dir + "/one", bin = FLOC_BINARY;
+  const std::string env = fmt::format("WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT={}", port);
+  REQUIRE(Shell(fmt::format("{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > "
+                            "{3}/r1.log 2>&1 & b=$!; "
+                            "wait $a && wait $b",
+                            env, bin, TrainArgs(two, 2), dir)) == 0);
+  REQUIRE(Shell(fmt::format("{} {} > {}/one.log 2>&1", bin, TrainArgs(one, 4), dir)) == 0);
+  const auto a = models::LoadCheckpoint(one + "/last.pt").model,
+             b = models::LoadCheckpoint(two + "/last.pt").model;
+  REQUIRE(a.size() == b.size());
+  double worst = 0;
+  for (const auto& [k, t] : a) {
+    REQUIRE(b.count(k));
+    if (!t.is_floating_point()) continue;
+    worst = std::max(worst, (t - b.at(k)).abs().max().item<double>());
+  }
+  INFO("largest parameter difference " << worst);
+  // The gradients agree to rounding (the losses below to 1e-5), but Adam divides by sqrt(v):
+  // on a coordinate whose gradient is ~0, rounding alone moves it by up to lr per step. A wrong
+  // reduction (a missing or double-counted shard) moves every coordinate by ~lr; bound the
+  // difference at 5 % of the largest possible movement, lr (1e-3) x 4 steps.
+  CHECK(worst < 0.05 * 1e-3 * 4);
+  // The per-epoch training losses (all-reduced over the ranks) agree too.
+  std::istringstream la(ReadFile(one + "/metrics.jsonl")), lb(ReadFile(two + "/metrics.jsonl"));
+  std::string x, y;
+  int epochs = 0;
+  while (std::getline(la, x) && std::getline(lb, y)) {
+    CHECK(nlohmann::json::parse(x)["train_loss"].get<double>() ==
+          Approx(nlohmann::json::parse(y)["train_loss"].get<double>()).epsilon(1e-5));
+    ++epochs;
+  }
+  CHECK(epochs == 2);
+}
+
+TEST_CASE("data parallel: killing one rank makes the other exit non-zero within 60 s naming it",
+          "[slow]") {
+  const std::string dir = testing::TempDir("ddp_kill");
+  const int port = 20000 + static_cast<int>(std::hash<std::string>{}(dir) % 20000);
+  const std::string env = fmt::format("WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT={}", port);
+  const std::string args = TrainArgs(dir + "/run", 2) + " --set train.epochs=1000";
+  const int rc = Shell(fmt::format(
+      "{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > {3}/r1.log 2>&1 & b=$!; "
+      "for i in $(seq 600); do grep -q \"epoch 1/1000\" {3}/r0.log && break; sleep 0.1; done; "
+      "kill -9 $b; t0=$(date +%s); wait $a; rc=$?; echo $rc $(( $(date +%s) - t0 )) > {3}/result",
+      env, FLOC_BINARY, args, dir));
+  (void)rc;
+  const std::string result = ReadFile(dir + "/result"), log = ReadFile(dir + "/r0.log");
+  INFO(result << "\n" << log.substr(log.size() > 2000 ? log.size() - 2000 : 0));
+  int code = 0, seconds = 0;
+  REQUIRE(std::sscanf(result.c_str(), "%d %d", &code, &seconds) == 2);
+  CHECK(code != 0);
+  CHECK(seconds < 60);
+  CHECK_THAT(log, Contains("lost rank 1"));
+}
+
+TEST_CASE(
+    "floc train/eval/track: flags go through the config, checked, and config.yaml is what ran",
+    "[train]") {
+  const std::string dir = testing::TempDir("flags");
+  const std::string run = dir + "/run", bin = FLOC_BINARY;
+  REQUIRE(Shell(fmt::format("{} {} --set train.epochs=1 --set dataset.max_train_samples=3 > "
+                            "{}/train.log 2>&1",
+                            bin, TrainArgs(run, 3), dir)) == 0);
+  // --threads 1 is recorded as it ran (it was written as the config's value before).
+  const YAML::Node ran = YAML::LoadFile(run + "/config.yaml");
+  CHECK(ran["train"]["threads"].as<int>() == 1);
+  CHECK(ran["dataset"]["path"].as<std::string>() == TinySet());
+  const std::string eval =
+      fmt::format("{} eval --config {}/config.yaml --checkpoint {}/last.pt ", bin, run, run);
+  const std::string log = dir + "/out.log";
+  // MCL runs (on the single-frame model's rays of every view), and says so.
+  REQUIRE(Shell(eval + "--set localization.method=mcl --json > " + dir + "/mcl.json 2>" + log) ==
+          0);
+  const auto mcl = nlohmann::json::parse(ReadFile(dir + "/mcl.json"));
+  CHECK(mcl["localizer"] == "mcl");
+  CHECK_THAT(mcl["method"].get<std::string>(), Contains("+ MCL (4 views)"));
+  CHECK(mcl.contains("mcl_reinitializations"));
+  // A multi-view model has no rays for the earlier views of a chunk: refused, naming the key.
+  CHECK(Shell(eval + "--set model.type=mv --set localization.method=mcl --out " + dir +
+              "/r.json > " + log + " 2>&1") == 1);
+  CHECK_THAT(ReadFile(log), Contains("--set localization.method=mcl") &&
+                                Contains("key 'localization.method'") &&
+                                Contains("single-frame model"));
+  CHECK_FALSE(FileExists(dir + "/r.json"));
+  // The multi-view diagnostic needs source views.
+  CHECK(Shell(eval + "--sources-at-reference > " + log + " 2>&1") == 1);
+  CHECK_THAT(ReadFile(log), Contains("has no source views"));
+  // A key the dataset decides is refused naming what decides it.
+  CHECK(Shell(eval + "--set localization.resolution_m_per_px=0.02 > " + log + " 2>&1") == 1);
+  CHECK_THAT(ReadFile(log), Contains("set by dataset.resolution_m_per_px"));
+  // --traj-len takes the loader's range check (it used to score 2 frames of a 5-frame piece).
+  const std::string traj = std::filesystem::path(TinySet()).parent_path().string() + "/synth_t";
+  CHECK(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/last.pt --dataset {} "
+                          "--traj-len 5 > {} 2>&1",
+                          bin, run, run, traj, log)) == 1);
+  CHECK_THAT(ReadFile(log), Contains("--traj-len 5") && Contains("localization.traj_len"));
+  CHECK(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/last.pt --dataset {} "
+                          "--threads -2 > {} 2>&1",
+                          bin, run, run, traj, log)) == 1);
+  CHECK_THAT(ReadFile(log), Contains("--threads -2") && Contains("train.threads"));
+}
