@@ -1,7 +1,13 @@
 # The paper's Tables 1, 2, 3, 5 and 6: rows, the numbers the paper reports (Gibson / Structured3D,
 # in %, RMSE in m) and where `floc tables` finds the measured ones, relative to the run folder
 # (runs/<preset>); "{set}" is each column group's key. A row without `result` says why in `note`.
-# scripts/reproduce.sh writes the result files; paper numbers are copied from the paper's tables.
+# scripts/reproduce.sh produces exactly the result files these rows name (floc tables --results),
+# by the name: eval/<model>_<set> (the model of experiments/runs.yaml evaluated on the set),
+# eval/<variant>_<model>_<set> (variant mcl: MCL on the model's rays; posefree: source poses at
+# the reference; constant: the no-image baseline at the model's column count),
+# eval/oracle_<histogram|mcl>_<set>, eval/oracle_cols_<model>_<set> (ground-truth depths at the
+# model's column count), eval/track_<model> and eval/track_oracle. Paper numbers are copied from
+# the paper's tables.
 table1:
   title: "Table 1: single-frame, multi-frame and adaptive localization"
   kind: recall
@@ -9,7 +15,7 @@ table1:
   rows:
     - {method: PF-net, paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, note: "not implemented (PF-net)"}
     - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_f3loc_s_{set}.json"}
-    - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/mcl_{set}.json"}
+    - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: LASER, paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
     - {method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m_{set}.json"}
@@ -24,9 +30,9 @@ table1:
     - {method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m_{set}.json"}
     - {method: "Ours_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_ours_m_{set}.json"}
     - {method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f_{set}.json"}
-    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}
-    - {method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_mono_cols_{set}.json"}
-    - {method: "Oracle at F3Loc_m's column count (ground-truth depths)", paper: {}, result: "eval/oracle_mv_cols_{set}.json"}
+    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+    - {method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_s_{set}.json"}
+    - {method: "Oracle at F3Loc_m's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_m_{set}.json"}
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
@@ -45,12 +51,12 @@ table3:
   rows:
     - {method: PF-net, paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, note: "not implemented (PF-net)"}
     - {method: "MCL (F3Loc_s's learned rays, 1 frame)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d_f3loc_s_{set}.json"}
-    - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/mcl_s3d.json"}
+    - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}
     - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, result: "eval/s3d_f3loc_s_{set}.json"}
     - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s_{set}.json"}
-    - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_s3d.json"}
+    - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_histogram_{set}.json"}
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"
   kind: recall
@@ -60,7 +66,7 @@ table5:
     - {method: "cleaning + / refinement -", paper: {g: [9.4, 34.7, 42.1, 39.5]}, result: "eval/ours_s_clean_only_{set}.json"}
     - {method: "cleaning - / refinement +", paper: {g: [9.8, 36.8, 43.0, 41.2]}, result: "eval/ours_s_refine_only_{set}.json"}
     - {method: "cleaning + / refinement +", paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
-    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}
+    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
 table6:
   title: "Table 6: FLoc fine-tuning from other unsupervised pre-trainings (single-frame)"
   kind: recall
@@ -75,4 +81,4 @@ table6:
     - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; see the image-depth alignment row)"}
     - {method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s_{set}.json"}
     - {method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
-    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_mono_{set}.json"}
+    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}

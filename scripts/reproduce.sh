@@ -151,69 +151,73 @@ oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localizatio
     --split test --out "$R/eval/$name.json" "$@"
 }
 
+oracle_config() { if [ "$1" = s3d ]; then echo experiments/oracle/s3d.yaml; else echo experiments/oracle/default.yaml; fi; }
+
 # The ground-truth-depth oracle at the column count a model outputs (what its rays can reach):
-# oracle_cols NAME MODEL f|g, after MODEL's evaluation on that set.
+# oracle_cols MODEL SET, after MODEL's evaluation on that set.
 oracle_cols() {
-  local json="$R/eval/$2_$3.json" cols
+  local json="$R/eval/$1_$2.json" cols
+  evaluate "$1" "$2"
   cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
   [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
-  oracle "$1_$3" "$(set_dir "$3")" experiments/oracle/default.yaml --depth-source map --set "depth_columns=$cols"
+  oracle "oracle_cols_$1_$2" "$(set_dir "$2")" "$(oracle_config "$2")" --depth-source map \
+    --set "depth_columns=$cols"
 }
 
 # The no-image baseline at MODEL's column count: the per-column mean depth of the training
-# split for every frame (constant NAME MODEL f|g).
+# split for every frame (constant MODEL SET).
 constant() {
-  local cfg
-  cfg=$(cfg_of "model/$2")
-  stage "$1_$3" "$R/eval/$1_$3.json" "$floc" eval --config "$cfg" --constant-depth \
-    --split test --dataset "$(set_dir "$3")" --out "$R/eval/$1_$3.json"
+  local cfg out="constant_$1_$2"
+  cfg=$(cfg_of "model/$1")
+  stage "$out" "$R/eval/$out.json" "$floc" eval --config "$cfg" --constant-depth \
+    --split test --dataset "$(set_dir "$2")" --out "$R/eval/$out.json"
 }
 
-want() { [[ ",$only," == *",$1,"* ]]; }
-if want table1; then
-  oracle mcl_f "$SF" experiments/oracle/default.yaml --method mcl
-  oracle mcl_g "$SG" experiments/oracle/default.yaml --method mcl
-  for m in f3loc_s ours_s f3loc_m ours_m f3loc_f ours_f simclr_s depth_align_s; do evaluate "$m" f; evaluate "$m" g; done
-  for s in f g; do
-    oracle_cols oracle_mono_cols f3loc_s "$s"; oracle_cols oracle_mv_cols f3loc_m "$s"
-    constant constant_mono f3loc_s "$s"
-    evaluate f3loc_s "$s" mcl --set localization.method=mcl
-    for m in f3loc_m ours_m; do evaluate "$m" "$s" posefree --sources-at-reference; done
+# produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
+# (the convention at the top of experiments/tables.yaml).
+produce() {
+  local b="${1#eval/}" rest set model
+  b="${b%.json}"
+  case "$b" in
+    track_oracle)
+      stage track_oracle "$R/eval/track_oracle.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
+        --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}" ;;
+    track_*) track "${b#track_}" ;;
+    oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
+    oracle_*)
+      rest="${b#oracle_}"; set="${rest##*_}"
+      oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "${rest%_*}" ;;
+    constant_*) rest="${b#constant_}"; constant "${rest%_*}" "${rest##*_}" ;;
+    mcl_*) rest="${b#mcl_}"; evaluate "${rest%_*}" "${rest##*_}" mcl --set localization.method=mcl ;;
+    posefree_*) rest="${b#posefree_}"; evaluate "${rest%_*}" "${rest##*_}" posefree --sources-at-reference ;;
+    *) evaluate "${b%_*}" "${b##*_}" ;;
+  esac
+}
+
+# Every table's result files, each produced once; a table whose data set is absent is skipped
+# (its rows then say so).
+declare -A produced=()
+for t in ${only//,/ }; do
+  results=$("$floc" tables --results "$t")
+  case "$t" in
+    table2) [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; } ;;
+    table3) [ -d "$SS" ] || { echo "[note] $SS does not exist: Table 3 rows say 'not run'"; continue; } ;;
+  esac
+  for r in $results; do
+    [ -n "${produced[$r]:-}" ] && continue
+    produce "$r"
+    produced[$r]=1
   done
-fi
-if want table2; then
-  [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; }
-  stage track_oracle "$R/eval/track_oracle.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
-    --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}"
-  track f3loc_s
-  track ours_s
-  track depth_align_s
-  # Figure 3 (recall vs threshold per history length) and Figures 1 / 5 (F3Loc beside Ours).
-  "$floc" figure-history --track "$R/eval/track_f3loc_s.json" --track "$R/eval/track_ours_s.json" \
-    --track "$R/eval/track_depth_align_s.json" --track "$R/eval/track_oracle.json" --out "$R/figures/figure3_history.png"
-  "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
-    --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
-fi
-if want table3; then
-  if [ -d "$SS" ]; then
-    oracle oracle_s3d "$SS" experiments/oracle/s3d.yaml
-    oracle mcl_s3d "$SS" experiments/oracle/s3d.yaml --method mcl
-    # Single-frame models trained on the Structured3D layout (Ours_s from the Gibson-layout
-    # pre-training); MCL on F3Loc_s's rays of each frame.
-    for m in s3d_f3loc_s s3d_ours_s; do evaluate "$m" s3d; done
-    evaluate s3d_f3loc_s s3d mcl --set localization.method=mcl
-  else
-    echo "[note] $SS does not exist: Table 3 rows say 'not run'"
+  if [ "$t" = table2 ]; then
+    # Figure 3 (recall vs threshold per history length) over the table's tracks, and Figures 1 / 5
+    # (F3Loc beside Ours).
+    history=()
+    for r in $results; do history+=(--track "$R/$r"); done
+    "$floc" figure-history "${history[@]}" --out "$R/figures/figure3_history.png"
+    "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
+      --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
   fi
-fi
-if want table5; then
-  for m in ours_s ours_s_clean_only ours_s_refine_only ours_s_neither; do evaluate "$m" g; done
-  constant constant_mono f3loc_s g
-fi
-if want table6; then
-  for m in f3loc_s simclr_s depth_align_s ours_s; do evaluate "$m" g; done
-  constant constant_mono f3loc_s g
-fi
+done
 
 strict=()
 [ "$preset" = tiny ] && strict=(--strict)

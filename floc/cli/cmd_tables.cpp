@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -61,6 +62,7 @@ Runner AddTables(CLI::App& app) {
   struct Args {
     std::string spec = "experiments/tables.yaml", run, out;
     bool strict = false, list = false;
+    std::string results;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--spec", a->spec, "Table layout and paper numbers");
@@ -69,6 +71,9 @@ Runner AddTables(CLI::App& app) {
   app.add_flag("--strict", a->strict, "Fail when a row that should have a result has none");
   app.add_flag("--list", a->list,
                "Print the spec's table names, one per line (the one list the scripts read)");
+  app.add_option("--results", a->results,
+                 "Print the result files the rows of this table read, one per line, {set} "
+                 "expanded (what scripts/reproduce.sh produces)");
   return [a]() {
     if (!FileExists(a->spec)) throw Error(fmt::format("{}: no such file", a->spec));
     const YAML::Node spec = YAML::LoadFile(a->spec);
@@ -76,7 +81,24 @@ Runner AddTables(CLI::App& app) {
       for (const auto& t : spec) std::cout << t.first.as<std::string>() << "\n";
       return 0;
     }
-    if (a->run.empty()) throw Error("floc tables: --run is required (or --list)");
+    if (!a->results.empty()) {
+      const YAML::Node table = spec[a->results];
+      if (!table) throw Error(fmt::format("{}: no table '{}'", a->spec, a->results));
+      const std::string where = a->spec + ": " + a->results;
+      std::vector<std::string> printed;
+      for (const auto& row : Need(table, "rows", where)) {
+        if (!row["result"]) continue;
+        for (const auto& set : Need(table, "sets", where)) {
+          const std::string path =
+              Replace(row["result"].as<std::string>(), "{set}", set.first.as<std::string>());
+          if (std::find(printed.begin(), printed.end(), path) != printed.end()) continue;
+          printed.push_back(path);
+          std::cout << path << "\n";
+        }
+      }
+      return 0;
+    }
+    if (a->run.empty()) throw Error("floc tables: --run is required (or --list, --results)");
     const std::string out = a->out.empty() ? a->run + "/tables" : a->out;
     MakeDirs(out);
     std::vector<std::string> missing;
