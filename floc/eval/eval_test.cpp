@@ -135,7 +135,8 @@ TEST_CASE("image localizers: one evaluation loop for learned and ray localizers"
   const auto b = EvaluateOracleObservation(f, "test", o, root + "/cache");
   REQUIRE(a.frames.size() == b.frames.size());
   for (size_t i = 0; i < a.frames.size(); ++i) CHECK(a.frames[i].error_m == b.frames[i].error_m);
-  CHECK(a.likelihood_ms_per_frame > 0);
+  CHECK(rays.likelihood_ms_per_frame() > 0);
+  CHECK(b.likelihood_ms_per_frame > 0);
   const auto t = floc::data::FrameSet::Open(sets[1]);
   REQUIRE_THROWS_AS(EvaluateImageLocalizer(truth, t, "test", o, root + "/c", 1), floc::Error);
 }

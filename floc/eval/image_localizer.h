@@ -38,7 +38,7 @@ class ImageLocalizer {
   virtual filters::CellPose Observe(const ObservedFrame& frame) = 0;
   // The odometry from world pose `from` to `to` before the next frame.
   virtual void Move(const geometry::Pose2& from, const geometry::Pose2& to) = 0;
-  // Counters for the result JSON; "likelihood_ms_per_frame" where a likelihood is formed.
+  // Counters for the result JSON.
   virtual std::map<std::string, double> Stats() const { return {}; }
 };
 
@@ -54,7 +54,8 @@ class RayFrameLocalizer final : public ImageLocalizer {
   void Move(const geometry::Pose2& from, const geometry::Pose2& to) override {
     step_.Move(from, to);
   }
-  std::map<std::string, double> Stats() const override;
+  std::map<std::string, double> Stats() const override { return step_.Stats(); }
+  double likelihood_ms_per_frame() const;
 
  private:
   const OracleOptions& options_;

@@ -38,10 +38,12 @@ SceneContext LoadContext(const data::FrameSet& set, const std::string& scene,
   return ctx;
 }
 
-std::vector<float> FrameDepths(const SceneContext& ctx, const OracleOptions& o, double f_w,
-                               size_t i) {
-  if (o.depth_source == OracleOptions::DepthSource::kFile) return ctx.data.depths[i];
-  return geometry::ColumnDepths(ctx.maps.floorplan, ctx.data.poses[i], o.depth_columns, f_w,
+// Ground-truth column depths of frame i: its depth<N>.txt line, or cast on the map
+// (options.depth_source).
+std::vector<float> FrameDepths(const SceneMaps& maps, const data::SceneData& scene,
+                               const OracleOptions& o, double f_w, size_t i) {
+  if (o.depth_source == OracleOptions::DepthSource::kFile) return scene.depths.at(i);
+  return geometry::ColumnDepths(maps.floorplan, scene.poses[i], o.depth_columns, f_w,
                                 o.max_depth_m);
 }
 
@@ -168,8 +170,10 @@ int ChunkFrames(const OracleOptions& o, int views) {
 ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std::string& split,
                                             const OracleOptions& o, const std::string& cache_dir) {
   RayFrameLocalizer rays(o, set.camera().f_w);
-  return EvaluateImageLocalizer(rays, set, split, o, cache_dir,
-                                ChunkFrames(o, set.source_frames() + 1));
+  ObservationResult r = EvaluateImageLocalizer(rays, set, split, o, cache_dir,
+                                               ChunkFrames(o, set.source_frames() + 1));
+  r.likelihood_ms_per_frame = rays.likelihood_ms_per_frame();
+  return r;
 }
 
 RayFrameLocalizer::RayFrameLocalizer(const OracleOptions& o, double f_w)
@@ -182,18 +186,12 @@ void RayFrameLocalizer::UseScene(const SceneMaps& maps) {
 
 filters::CellPose RayFrameLocalizer::Observe(const ObservedFrame& f) {
   FLOC_CHECK(maps_ != nullptr, "RayFrameLocalizer::UseScene first");
-  const std::vector<float> depth =
-      options_.depth_source == OracleOptions::DepthSource::kFile
-          ? f.scene.depths.at(f.index)
-          : geometry::ColumnDepths(maps_->floorplan, f.scene.poses[f.index], options_.depth_columns,
-                                   f_w_, options_.max_depth_m);
+  const std::vector<float> depth = FrameDepths(*maps_, f.scene, options_, f_w_, f.index);
   return step_.Observe(depth.data(), static_cast<int>(depth.size()));
 }
 
-std::map<std::string, double> RayFrameLocalizer::Stats() const {
-  std::map<std::string, double> s = step_.Stats();
-  s["likelihood_ms_per_frame"] = step_.updates() ? step_.likelihood_ms() / step_.updates() : 0.0;
-  return s;
+double RayFrameLocalizer::likelihood_ms_per_frame() const {
+  return step_.updates() ? step_.likelihood_ms() / step_.updates() : 0.0;
 }
 
 ObservationResult EvaluateImageLocalizer(ImageLocalizer& localizer, const data::FrameSet& set,
@@ -235,11 +233,6 @@ ObservationResult EvaluateImageLocalizer(ImageLocalizer& localizer, const data::
   }
   result.metrics = ComputeRecall(pos_err, yaw_err);
   result.localizer_stats = localizer.Stats();
-  const auto ms = result.localizer_stats.find("likelihood_ms_per_frame");
-  if (ms != result.localizer_stats.end()) {
-    result.likelihood_ms_per_frame = ms->second;
-    result.localizer_stats.erase(ms);
-  }
   return result;
 }
 
@@ -291,7 +284,7 @@ TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& sp
         if (provider) {
           rays = provider(ctx.data, i);
         } else {
-          const auto depth = FrameDepths(ctx, o, rays_opt.f_w, i);
+          const auto depth = FrameDepths(ctx.maps, ctx.data, o, rays_opt.f_w, i);
           rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()),
                                                 rays_opt);
         }
