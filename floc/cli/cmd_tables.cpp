@@ -53,6 +53,11 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s;
 }
 
+// The result file (relative to the run folder) a row reads for the column group `set`.
+std::string ResultPath(const YAML::Node& row, const std::string& set) {
+  return Replace(row["result"].as<std::string>(), "{set}", set);
+}
+
 YAML::Node Need(const YAML::Node& n, const std::string& key, const std::string& where) {
   if (!n[key]) throw Error(fmt::format("{}: missing key '{}'", where, key));
   return n[key];
@@ -89,8 +94,7 @@ Runner AddTables(CLI::App& app) {
       for (const auto& row : Need(table, "rows", where)) {
         if (!row["result"]) continue;
         for (const auto& set : Need(table, "sets", where)) {
-          const std::string path =
-              Replace(row["result"].as<std::string>(), "{set}", set.first.as<std::string>());
+          const std::string path = ResultPath(row, set.first.as<std::string>());
           if (std::find(printed.begin(), printed.end(), path) != printed.end()) continue;
           printed.push_back(path);
           std::cout << path << "\n";
@@ -136,8 +140,7 @@ Runner AddTables(CLI::App& app) {
           nlohmann::json result;
           std::string note;
           if (row["result"]) {
-            const std::string rel = Replace(row["result"].as<std::string>(), "{set}", key),
-                              path = a->run + "/" + rel;
+            const std::string rel = ResultPath(row, key), path = a->run + "/" + rel;
             if (FileExists(path)) {
               result = nlohmann::json::parse(ReadFile(path));
               not_converged = not_converged ||
