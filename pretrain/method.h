@@ -11,6 +11,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pretrain/clustering.h"
@@ -110,6 +111,20 @@ class MethodSpec {
  public:
   virtual ~MethodSpec() = default;
   virtual std::unique_ptr<PretrainMethod> Build(const MethodSetup& setup) const = 0;
+};
+
+// The spec of a method constructed as Method(options, setup): what every method's loader
+// returns (std::make_shared<OptionsSpec<RoomStyle, RoomStyleOptions>>(options)).
+template <class Method, class Options>
+class OptionsSpec final : public MethodSpec {
+ public:
+  explicit OptionsSpec(Options options) : options_(std::move(options)) {}
+  std::unique_ptr<PretrainMethod> Build(const MethodSetup& setup) const override {
+    return std::make_unique<Method>(options_, setup);
+  }
+
+ private:
+  Options options_;
 };
 
 }  // namespace floc::pretrain

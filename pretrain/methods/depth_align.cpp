@@ -132,17 +132,6 @@ class DepthAlign final : public PretrainMethod {
   double acc_sum_ = 0;
 };
 
-class DepthAlignSpec final : public MethodSpec {
- public:
-  explicit DepthAlignSpec(DepthAlignOptions o) : o_(std::move(o)) {}
-  std::unique_ptr<PretrainMethod> Build(const MethodSetup& setup) const override {
-    return std::make_unique<DepthAlign>(o_, setup);
-  }
-
- private:
-  DepthAlignOptions o_;
-};
-
 }  // namespace
 
 DepthAlignOptions LoadDepthAlignOptions(const ConfigNode& n) {
@@ -162,7 +151,8 @@ DepthAlignOptions LoadDepthAlignOptions(const ConfigNode& n) {
 
 std::shared_ptr<const MethodSpec> LoadDepthAlign(const ConfigNode& section,
                                                  const PretrainOptions& /*common*/) {
-  return std::make_shared<DepthAlignSpec>(LoadDepthAlignOptions(section));
+  return std::make_shared<OptionsSpec<DepthAlign, DepthAlignOptions>>(
+      LoadDepthAlignOptions(section));
 }
 
 }  // namespace floc::pretrain

@@ -193,17 +193,6 @@ class RoomStyle final : public PretrainMethod {
   double lc_sum_ = 0, lp_sum_ = 0, acc_sum_ = 0;
 };
 
-class RoomStyleSpec final : public MethodSpec {
- public:
-  explicit RoomStyleSpec(RoomStyleOptions o) : o_(o) {}
-  std::unique_ptr<PretrainMethod> Build(const MethodSetup& setup) const override {
-    return std::make_unique<RoomStyle>(o_, setup);
-  }
-
- private:
-  RoomStyleOptions o_;
-};
-
 }  // namespace
 
 RoomStyleOptions LoadRoomStyleOptions(const ConfigNode& n, int batch_size) {
@@ -235,7 +224,8 @@ RoomStyleOptions LoadRoomStyleOptions(const ConfigNode& n, int batch_size) {
 
 std::shared_ptr<const MethodSpec> LoadRoomStyle(const ConfigNode& section,
                                                 const PretrainOptions& common) {
-  return std::make_shared<RoomStyleSpec>(LoadRoomStyleOptions(section, common.batch_size));
+  return std::make_shared<OptionsSpec<RoomStyle, RoomStyleOptions>>(
+      LoadRoomStyleOptions(section, common.batch_size));
 }
 
 }  // namespace floc::pretrain

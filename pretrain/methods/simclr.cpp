@@ -37,17 +37,6 @@ class SimClr final : public PretrainMethod {
   torch::nn::Sequential proj_;
 };
 
-class SimClrSpec final : public MethodSpec {
- public:
-  explicit SimClrSpec(SimClrOptions o) : o_(o) {}
-  std::unique_ptr<PretrainMethod> Build(const MethodSetup& setup) const override {
-    return std::make_unique<SimClr>(o_, setup);
-  }
-
- private:
-  SimClrOptions o_;
-};
-
 }  // namespace
 
 torch::nn::Sequential ProjectionHead(int dim, int out) {
@@ -71,7 +60,7 @@ SimClrOptions LoadSimClrOptions(const ConfigNode& n) {
 
 std::shared_ptr<const MethodSpec> LoadSimClr(const ConfigNode& section,
                                              const PretrainOptions& /*common*/) {
-  return std::make_shared<SimClrSpec>(LoadSimClrOptions(section));
+  return std::make_shared<OptionsSpec<SimClr, SimClrOptions>>(LoadSimClrOptions(section));
 }
 
 }  // namespace floc::pretrain
