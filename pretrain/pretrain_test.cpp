@@ -26,6 +26,27 @@ using Catch::Matchers::Contains;
 using namespace floc;
 using namespace floc::pretrain;
 
+namespace {
+
+// Two training scenes with navigation episodes (6 positions x 4 headings at 48 x 48), written
+// once per test binary run; the tests only read it.
+const std::string& EpisodeData() {
+  static const std::string root = [] {
+    const std::string r = testing::TempDir("pretrain_data") + "/data";
+    const auto c = ConfigNode::FromString(
+        "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+        "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
+        "splits: []}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: "
+        "{width: 48, height: 48, fov_deg: 90}}\n",
+        "pretrain-test.yaml");
+    synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), r, "");
+    return r;
+  }();
+  return root;
+}
+
+}  // namespace
+
 TEST_CASE("cluster contrastive loss equals a hand computation") {
   const torch::Tensor f = torch::tensor({{1.0f, 0.0f}, {0.6f, 0.8f}});
   const torch::Tensor memory = torch::tensor({{1.0f, 0.0f}, {0.0f, 1.0f}, {-1.0f, 0.0f}});
@@ -164,15 +185,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a tiny room style pre-training runs end to end and writes its logs and encoder") {
-  const std::string root = testing::TempDir("pretrain_data") + "/data";
-  const auto c = ConfigNode::FromString(
-      "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
-      "splits: []}\n"
-      "synth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: {width: 48, "
-      "height: 48, fov_deg: 90}}\n",
-      "pretrain-test.yaml");
-  synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+  const std::string& root = EpisodeData();
   const std::string cfg = testing::TempDir("pretrain_cfg") + "/tiny-pretrain.yaml";
   WriteFileAtomic(cfg,
                   "data: {episodes: " + root + "/episodes, split_file: " + root +
@@ -327,14 +340,7 @@ void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std:
 // another machine the figures may move beyond the tolerance; FLOC_UPDATE_FINGERPRINT=1 rewrites
 // the file from the current code (do that only where the code is trusted).
 TEST_CASE("each pre-training method reproduces its recorded encoder and metrics at seed 0") {
-  const std::string root = testing::TempDir("pretrain_fp_data") + "/data";
-  const auto c = ConfigNode::FromString(
-      "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
-      "splits: []}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: "
-      "{width: 48, height: 48, fov_deg: 90}}\n",
-      "pretrain-fp.yaml");
-  synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
+  const std::string& root = EpisodeData();
   const std::string common =
       "data: {episodes: " + root + "/episodes, split_file: " + root +
       "/synth_f/split.yaml, holdout_fraction: 0.4}\n"
