@@ -21,7 +21,7 @@ floc_discover_tests(cli_test "cli:")
 # The executable's training paths (data parallel, flags through the config); [slow] ones get the
 # CTest label `slow`.
 add_executable(train_cli_test train_cli_test.cpp)
-target_link_libraries(train_cli_test PRIVATE floc_models floc_synth floc_testing floc_catch_main
+target_link_libraries(train_cli_test PRIVATE floc_models floc_testing_train_set floc_catch_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(train_cli_test PRIVATE FLOC_BINARY="$<TARGET_FILE:floc>"
                            FLOC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -14,33 +14,13 @@
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
 #include "floc/models/observation_model.h"
-#include "floc/synth/writer.h"
 #include "tests/testing.h"
+#include "tests/train_set.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
 using Catch::Matchers::Contains;
 using namespace floc;
-
-namespace {
-
-// A tiny synthetic set at 160 x 120 (synth_f, and a 30-frame trajectory of the test scene in
-// synth_t), written once per test binary run.
-const std::string& TinySet() {
-  static const std::string dir = [] {
-    const std::string root = testing::TempDir("train_cli_data") + "/data";
-    const auto c = ConfigNode::FromString(
-        "seed: 1\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, "
-        "splits: [test]}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
-        "train-cli-test.yaml");
-    synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), root, "");
-    return root + "/synth_f";
-  }();
-  return dir;
-}
-
-}  // namespace
 
 namespace {
 
@@ -56,7 +36,7 @@ std::string TrainArgs(const std::string& out, int batch) {
       "dataset.path={} "
       "--set train.freeze_batchnorm=true --set train.val_recall=false --set train.epochs=2 "
       "--set dataset.max_train_samples=8 --set dataset.max_val_samples=2 --set train.batch_size={}",
-      FLOC_SOURCE_DIR, out, TinySet(), batch);
+      FLOC_SOURCE_DIR, out, testing::TinyTrainSet(), batch);
 }
 
 }  // namespace
@@ -132,7 +112,7 @@ TEST_CASE(
   // --threads 1 is recorded as it ran (it was written as the config's value before).
   const YAML::Node ran = YAML::LoadFile(run + "/config.yaml");
   CHECK(ran["train"]["threads"].as<int>() == 1);
-  CHECK(ran["dataset"]["path"].as<std::string>() == TinySet());
+  CHECK(ran["dataset"]["path"].as<std::string>() == testing::TinyTrainSet());
   const std::string eval =
       fmt::format("{} eval --config {}/config.yaml --checkpoint {}/last.pt ", bin, run, run);
   const std::string log = dir + "/out.log";
@@ -157,7 +137,8 @@ TEST_CASE(
   CHECK(Shell(eval + "--set localization.resolution_m_per_px=0.02 > " + log + " 2>&1") == 1);
   CHECK_THAT(ReadFile(log), Contains("set by dataset.resolution_m_per_px"));
   // --traj-len takes the loader's range check (it used to score 2 frames of a 5-frame piece).
-  const std::string traj = std::filesystem::path(TinySet()).parent_path().string() + "/synth_t";
+  const std::string traj =
+      std::filesystem::path(testing::TinyTrainSet()).parent_path().string() + "/synth_t";
   CHECK(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/last.pt --dataset {} "
                           "--traj-len 5 > {} 2>&1",
                           bin, run, run, traj, log)) == 1);

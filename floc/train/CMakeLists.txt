@@ -3,5 +3,5 @@
 floc_module(floc_train
   SOURCES trainer.cpp
   DEPS floc_dist floc_eval_models floc_models floc_data_torch nlohmann_json::nlohmann_json
-  TEST_DEPS floc_synth
+  TEST_DEPS floc_synth floc_testing_train_set
   TESTS train_test.cpp)

@@ -18,6 +18,7 @@
 #include "floc/synth/writer.h"
 #include "floc/train/trainer.h"
 #include "tests/testing.h"
+#include "tests/train_set.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -26,28 +27,10 @@ using namespace floc;
 
 namespace {
 
-// A tiny synthetic set at 160 x 120 (synth_f, and a 30-frame trajectory of the test scene in
-// synth_t), written once per test binary run.
-const std::string& TinySet() {
-  static const std::string dir = [] {
-    const std::string root = testing::TempDir("train_data") + "/data";
-    const auto c = ConfigNode::FromString(
-        "seed: 1\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-        "synth_f: {chunks_per_scene: 4}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 30, "
-        "splits: [test]}\n"
-        "synth_s3d: {enabled: false}\nepisodes: {per_scene: 0}\n",
-        "train-test.yaml");
-    const auto o = synth::LoadSynthDatasetOptions(c);
-    synth::WriteSynthDataset(o, root, "");
-    return root + "/synth_f";
-  }();
-  return dir;
-}
-
 train::TrainOptions TinyOptions(const std::vector<std::string>& overrides = {}) {
   static const std::string path = [] {
     const std::string p = testing::TempDir("train_cfg") + "/tiny-train.yaml";
-    WriteFileAtomic(p, "dataset: {path: " + TinySet() +
+    WriteFileAtomic(p, "dataset: {path: " + testing::TinyTrainSet() +
                            ", max_train_samples: 6, max_val_samples: 2}\n"
                            "images: {width: 160, height: 120}\n"
                            "model: {type: mono, mono: {trunk: {depth: 18, dilate: [false, false, "
@@ -65,7 +48,7 @@ train::TrainOptions TinyOptions(const std::vector<std::string>& overrides = {}) 
 TEST_CASE(
     "tracking with a model: batched rays equal one frame at a time, history errors and figure rows",
     "[train]") {
-  const std::string root = std::filesystem::path(TinySet()).parent_path().string();
+  const std::string root = std::filesystem::path(testing::TinyTrainSet()).parent_path().string();
   const train::TrainOptions o = TinyOptions();
   torch::manual_seed(2);
   models::ObservationModel model(o.model);
