@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "floc/models/blocks.h"
 #include "floc/models/depth_nets.h"
 #include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
@@ -124,11 +125,20 @@ TEST_CASE("mv_head.pt: multi-view net, every intermediate", "[parity][models]") 
   CHECK(rep.mismatched.empty());
   for (const auto& m : rep.missing) REQUIRE(m.rfind("depth_feature.resnet.", 0) == 0);
   net->eval();
-  const auto r = net->ForwardFeatures(f["feats"], f["ref_pose"], f["src_pose"]);
+  const auto r = net->ForwardFeatures(f["feats"], f["ref_pose"], f["src_pose"], {},
+                                      /*keep_volumes=*/true);
   CHECK(RelErr(r.column_feat, f["column_feat"]) < 1e-4);
   CHECK(RelErr(r.feat_vol, f["feat_vol"]) < 1e-4);
   CHECK(torch::equal(r.valid_vol, f["valid_vol"]));
   CHECK(RelErr(r.cost_vol, f["cost_vol"]) < 1e-4);
+  {  // The broadcast variance against F3Loc's formula over the volume of every view.
+    const torch::Tensor vm = r.valid_vol.unsqueeze(2).to(torch::kFloat);
+    const torch::Tensor count = r.valid_vol.sum(1).unsqueeze(1).to(torch::kFloat);
+    const torch::Tensor fv = r.feat_vol * vm;
+    const torch::Tensor plain =
+        ((fv - (fv.sum(1) / count).unsqueeze(1)).pow(2) * vm).sum(1) / count;
+    CHECK(RelErr(r.cost_vol, plain) < 1e-5);
+  }
   CHECK(RelErr(r.cost_filtered, f["cost_filtered"]) < 1e-4);
   CHECK(RelErr(r.out.prob, f["prob"]) < 1e-4);
   CHECK(RelErr(r.out.depth, f["d"]) < 1e-4);
@@ -181,4 +191,46 @@ TEST_CASE("ResNet-50 (dilated layer4) state-dict keys and shapes equal torchvisi
   }
   REQUIRE(ref.size() == 320);
   CHECK(ours == ref);
+}
+
+TEST_CASE("attention: one query per column by broadcast equals the batched matrix product",
+          "[models]") {
+  torch::manual_seed(3);
+  const torch::Tensor q = torch::randn({12, 1, 16}), k = torch::randn({12, 7, 16}),
+                      v = torch::randn({12, 7, 16});
+  const torch::Tensor mask = torch::rand({12, 1, 7}) < 0.3;
+  for (const torch::Tensor& m : {torch::Tensor(), mask}) {
+    const auto [x, w] = Attention(q, k, v, m);
+    // The plain form: einsum products, as the multi-query path (and F3Loc) computes them.
+    torch::Tensor qk = torch::einsum("nld,nsd->nls", {q, k});
+    if (m.defined()) qk = qk.masked_fill(m, -std::numeric_limits<float>::infinity());
+    const torch::Tensor w_ref = torch::softmax(qk / (16.0 * 16.0), 2);
+    const torch::Tensor x_ref = torch::einsum("nsd,nls->nld", {v, w_ref});
+    CHECK(RelErr(w, w_ref) < 1e-6);
+    CHECK(RelErr(x, x_ref) < 1e-6);
+  }
+}
+
+TEST_CASE("mv net: a stride-8 trunk (20 columns) pads the cost filter and trains", "[models]") {
+  torch::manual_seed(0);
+  MvNetOptions o;
+  o.trunk.depth = 18;
+  o.trunk.last_layer = 2;  // stride 8: 20 columns at 160 px, not a multiple of the filter's 8
+  MvDepthNet net(o);
+  const int N = 2, L = 3;
+  const torch::Tensor ref = torch::randn({N, 3, 120, 160}), src = torch::randn({N, L, 3, 120, 160});
+  const torch::Tensor ref_pose = torch::zeros({N, 3});
+  const torch::Tensor src_pose =
+      torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.1f, -0.1f, 0.05f, 0.f})
+          .reshape({1, L, 3})
+          .repeat({N, 1, 1});
+  const DepthPrediction p = net->forward(ref, src, ref_pose, src_pose);
+  REQUIRE(p.depth.sizes() == torch::IntArrayRef({N, 20}));
+  REQUIRE(p.prob.sizes() == torch::IntArrayRef({N, 20, o.depth.num_hypotheses}));
+  CHECK(torch::allclose(p.prob.sum(-1), torch::ones({N, 20}), 1e-5, 1e-5));
+  p.depth.sum().backward();
+  const torch::Tensor g = net->cost_filter->conv->weight.grad();
+  REQUIRE(g.defined());
+  CHECK(g.abs().sum().item<double>() > 0);
+  CHECK(torch::isfinite(p.depth).all().item<bool>());
 }

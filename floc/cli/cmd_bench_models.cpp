@@ -22,6 +22,7 @@
 #include "floc/models/depth_nets.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/profile.h"
+#include "floc/train/trainer.h"
 
 namespace floc::cli {
 namespace {
@@ -53,41 +54,41 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The networks benchmarked at one image size: the preset shapes, or the model of one config.
 struct Shape {
-  const char* name;
-  int width, height, batch_mono, batch_mv;
-  models::ResNetOptions mono_trunk, mv_trunk;
+  std::string name;
+  int width, height;
+  std::vector<std::tuple<std::string, models::ModelOptions, int>> nets;  // name, model, batch
 };
 
-models::ResNetOptions Trunk(int depth, std::array<bool, 3> dilate, int last_layer) {
-  models::ResNetOptions o;
-  o.depth = depth;
-  o.dilate = dilate;
-  o.last_layer = last_layer;
+models::ModelOptions Net(models::ModelType type, int depth, std::array<bool, 3> dilate,
+                         int last_layer) {
+  models::ModelOptions o;
+  o.type = type;
+  models::ResNetOptions& t = type == models::ModelType::kMono ? o.mono.trunk : o.mv.trunk;
+  t.depth = depth;
+  t.dilate = dilate;
+  t.last_layer = last_layer;
+  o.mono.position_code_quirk = false;
   return o;
 }
 
 // One network at one shape: forward latency (batch 1), and a training step of `batch` samples
 // split into forward (with the loss), backward and optimizer, with its GFLOP/s.
-nlohmann::json BenchNetwork(const Shape& s, const std::string& type, int repeats,
-                            double roofline_gflops, int profile_top) {
-  models::ModelOptions mo;
-  mo.type = type == "mono" ? models::ModelType::kMono : models::ModelType::kMv;
-  mo.mono.trunk = s.mono_trunk;
-  mo.mv.trunk = s.mv_trunk;
-  mo.mono.position_code_quirk = false;
+nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int height, int batch,
+                            int repeats, double roofline_gflops, int profile_top) {
   models::ObservationModel m(mo);
   const int L = mo.source_frames;
   auto inputs = [&](int b) {
-    return std::make_tuple(torch::randn({b, 3, s.height, s.width}),
-                           torch::randn({b, L, 3, s.height, s.width}),
+    std::vector<float> offsets;  // sources behind the reference, 0.1 m apart
+    for (int l = 0; l < L; ++l) offsets.insert(offsets.end(), {-0.1f * (L - l), 0.f, 0.f});
+    return std::make_tuple(torch::randn({b, 3, height, width}),
+                           torch::randn({b, L, 3, height, width}),
                            torch::tensor({0.f, 0.f, 0.f}).repeat({b, 1}),
-                           torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.f, -0.1f, 0.f, 0.f})
-                               .reshape({1, L, 3})
-                               .repeat({b, 1, 1}));
+                           torch::tensor(offsets).reshape({1, L, 3}).repeat({b, 1, 1}));
   };
   nlohmann::json j;
-  j["columns"] = m->OutputColumns(s.width);
+  j["columns"] = m->OutputColumns(width);
   {
     torch::NoGradGuard ng;
     m->eval();
@@ -98,9 +99,8 @@ nlohmann::json BenchNetwork(const Shape& s, const std::string& type, int repeats
   }
   m->train();
   torch::optim::Adam opt(m->parameters(), torch::optim::AdamOptions(1e-3));
-  const int batch = type == "mono" ? s.batch_mono : s.batch_mv;
   auto [r, sr, rp, sp] = inputs(batch);
-  const torch::Tensor gt = torch::rand({batch, m->OutputColumns(s.width)}) * 5 + 1;
+  const torch::Tensor gt = torch::rand({batch, m->OutputColumns(width)}) * 5 + 1;
   std::vector<double> fwd, bwd, step_ms;
   for (int i = 0; i <= repeats; ++i) {  // the first is a warm-up
     auto t0 = std::chrono::steady_clock::now();
@@ -178,44 +178,75 @@ double DecodeMs(int width, int height, int repeats) {
 }  // namespace
 
 Runner AddBenchModelsCommand(CLI::App& app) {
-  auto threads = std::make_shared<int>(0);
-  auto json = std::make_shared<bool>(false);
-  auto repeats = std::make_shared<int>(3);
-  auto only_cpu = std::make_shared<bool>(false);
-  auto profile = std::make_shared<int>(0);
-  app.add_option("--threads", *threads, "Intra-op threads (0: all cores)");
-  app.add_option("--repeats", *repeats, "Timed repetitions (median)")->check(CLI::Range(1, 100));
-  app.add_flag("--cpu-only", *only_cpu, "Only the CPU preset's shapes (skip 640 x 480)");
-  app.add_option("--profile", *profile,
+  struct Args {
+    int threads = 0, repeats = 3, profile = 0;
+    bool json = false, only_cpu = false;
+    std::string config;
+    std::vector<std::string> set;
+  };
+  auto args = std::make_shared<Args>();
+  app.add_option("--threads", args->threads, "Intra-op threads (0: all cores)");
+  app.add_option("--repeats", args->repeats, "Timed repetitions (median)")
+      ->check(CLI::Range(1, 100));
+  app.add_flag("--cpu-only", args->only_cpu, "Only the CPU preset's shapes (skip 640 x 480)");
+  app.add_option("--config", args->config,
+                 "Bench the model of this run config (mono or mv) instead of the preset shapes")
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", args->set, "Override a config key of --config (key=value), repeatable");
+  app.add_option("--profile", args->profile,
                  "Also list the N ops that take most of a training step (self time)")
       ->check(CLI::Range(0, 1000));
-  app.add_flag("--json", *json, "Print one JSON object");
-  return [threads, json, repeats, only_cpu, profile]() {
+  app.add_flag("--json", args->json, "Print one JSON object");
+  return [args]() {
     const double busy = BusyCores();
-    torch::set_num_threads(ResolveThreads(*threads));
+    torch::set_num_threads(ResolveThreads(args->threads));
     nlohmann::json j = {{"threads", torch::get_num_threads()},
                         {"busy_cores_at_start", busy},
                         {"cores", std::thread::hardware_concurrency()}};
     if (busy > 0.5)
       spdlog::warn("bench-models: {:.1f} cores were busy at the start: the figures are low", busy);
-    const double roofline = models::MatmulGflops(2048, std::max(*repeats, 3));
+    const double roofline = models::MatmulGflops(2048, std::max(args->repeats, 3));
     j["matmul_2048_gflops"] = roofline;
-    std::vector<Shape> shapes = {{"cpu", 160, 120, 8, 4, Trunk(18, {false, false, false}, 3),
-                                  Trunk(18, {false, false, false}, 1)},
-                                 {"paper", 640, 480, 4, 4, Trunk(50, {false, false, true}, 4),
-                                  Trunk(50, {false, false, false}, 1)}};
-    if (*only_cpu) shapes.pop_back();
+    std::vector<Shape> shapes;
+    if (!args->config.empty()) {
+      // The model a config trains, at its image size and batch (comp/hard train only a selector
+      // over loaded branches: bench those branches' configs instead).
+      const train::TrainOptions o =
+          train::LoadTrainOptions(LoadRunConfig(args->config, args->set, {}).node);
+      if (o.model.type != models::ModelType::kMono && o.model.type != models::ModelType::kMv)
+        throw std::runtime_error(fmt::format(
+            "{}: model.type {} is not benchmarked (its branches are mono and mv configs)",
+            args->config, models::ModelTypeName(o.model.type)));
+      shapes.push_back({"config",
+                        o.images.width,
+                        o.images.height,
+                        {{models::ModelTypeName(o.model.type), o.model, o.batch_size}}});
+    } else {
+      using models::ModelType;
+      shapes.push_back({"cpu",
+                        160,
+                        120,
+                        {{"mono", Net(ModelType::kMono, 18, {false, false, false}, 3), 8},
+                         {"mv", Net(ModelType::kMv, 18, {false, false, false}, 1), 4}}});
+      if (!args->only_cpu)
+        shapes.push_back({"paper",
+                          640,
+                          480,
+                          {{"mono", Net(ModelType::kMono, 50, {false, false, true}, 4), 4},
+                           {"mv", Net(ModelType::kMv, 50, {false, false, false}, 1), 4}}});
+    }
     std::string text = fmt::format(
         "threads {}, {:.1f} of {} cores busy at the start; roofline (2048^3 matmul) {:.1f} "
         "GFLOP/s\n",
         torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline);
     for (const Shape& s : shapes) {
-      const double decode = DecodeMs(s.width, s.height, *repeats);
+      const double decode = DecodeMs(s.width, s.height, args->repeats);
       j[fmt::format("decode_ms_per_image_{}", s.name)] = decode;
       text += fmt::format("{} shape ({} x {}): decode {:.2f} ms/image\n", s.name, s.width, s.height,
                           decode);
-      for (const std::string type : {"mono", "mv"}) {
-        const nlohmann::json n = BenchNetwork(s, type, *repeats, roofline, *profile);
+      for (const auto& [type, model, batch] : s.nets) {
+        const nlohmann::json n =
+            BenchNetwork(model, s.width, s.height, batch, args->repeats, roofline, args->profile);
         j[fmt::format("{}_{}", type, s.name)] = n;
         // The keys of earlier versions, kept for scripts that read them.
         j[fmt::format("{}_forward_ms_{}", type, s.name)] = n["forward_ms"];
@@ -240,7 +271,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
         spdlog::info("bench-models: {} {} done", s.name, type);
       }
     }
-    if (*json) {
+    if (args->json) {
       std::cout << j.dump() << std::endl;
     } else {
       std::cout << text;

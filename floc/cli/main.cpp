@@ -10,12 +10,14 @@
 #include <map>
 
 #include "floc/cli/commands.h"
+#include "floc/core/allocator.h"
 #include "floc/core/error.h"
 
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("floc");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  if (!floc::RetainFreedMemory()) spdlog::warn("glibc refused the allocator settings (mallopt)");
 
   CLI::App app{"floc: visual floorplan localization (F3Loc + room style knowledge)"};
   app.require_subcommand(1);

@@ -185,7 +185,14 @@ CostFilterImpl::CostFilterImpl(int c) {
   conv = register_module("conv", nn::Conv2d(nn::Conv2dOptions(8, 1, 3).stride(1).padding(1)));
 }
 
-torch::Tensor CostFilterImpl::forward(const torch::Tensor& x) {
+torch::Tensor CostFilterImpl::forward(const torch::Tensor& volume) {
+  // Three stride-2 levels: a width or depth count that is not a multiple of 8 (20 columns of a
+  // stride-8 trunk) is zero-padded on its far side and the output cropped back. At F3Loc's
+  // shapes (40 columns, 128 hypotheses) nothing is padded.
+  const int64_t W = volume.size(-2), D = volume.size(-1);
+  const int64_t pad_w = (8 - W % 8) % 8, pad_d = (8 - D % 8) % 8;
+  const torch::Tensor x =
+      pad_w || pad_d ? F::pad(volume, F::PadFuncOptions({0, pad_d, 0, pad_w})) : volume;
   torch::Tensor o1 = cbr1->forward(x);
   torch::Tensor o2 = down1->forward(o1);
   torch::Tensor o3 = down2->forward(o2);
@@ -193,7 +200,8 @@ torch::Tensor CostFilterImpl::forward(const torch::Tensor& x) {
   y = o3 + up1->forward(y);
   y = o2 + up2->forward(y);
   y = o1 + up3->forward(y);
-  return conv->forward(y);
+  y = conv->forward(y);
+  return pad_w || pad_d ? y.index({"...", Slice(0, W), Slice(0, D)}) : y;
 }
 
 torch::Tensor RelativePoses(const torch::Tensor& ref, const torch::Tensor& src) {
@@ -236,7 +244,7 @@ MvDepthNetImpl::MvDepthNetImpl(const MvNetOptions& o) : options_(o) {
 MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats,
                                                 const torch::Tensor& ref_pose,
                                                 const torch::Tensor& src_pose,
-                                                const torch::Tensor& masks) {
+                                                const torch::Tensor& masks, bool keep_volumes) {
   const int64_t N = ref_pose.size(0), L = src_pose.size(1), C = options_.feature_channels;
   FLOC_CHECK(
       feats.size(0) == N * (L + 1),
@@ -260,19 +268,24 @@ MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats,
                                              .padding_mode(torch::kZeros)
                                              .align_corners(false));
   sampled = sampled.reshape({N, L, C, fW, D});
-  r.feat_vol =
-      torch::cat({ref_feat.unsqueeze(1).unsqueeze(-1).expand({N, 1, C, fW, D}), sampled}, 1);
-  r.valid_vol =
-      torch::cat({torch::ones({N, 1, fW, D},
-                              torch::TensorOptions().dtype(torch::kBool).device(feats.device())),
-                  valid_src},
-                 1);
-  // Variance over the valid views.
-  torch::Tensor vm = r.valid_vol.unsqueeze(2).to(r.feat_vol.dtype());  // [N, L+1, 1, fW, D]
-  torch::Tensor count = r.valid_vol.sum(1).unsqueeze(1).to(r.feat_vol.dtype());  // [N, 1, fW, D]
-  torch::Tensor fv = r.feat_vol * vm;
-  torch::Tensor mean = (fv.sum(1) / count).unsqueeze(1);
-  r.cost_vol = ((fv - mean).pow(2) * vm).sum(1) / count;          // [N, C, fW, D]
+  // Variance over the valid views (the reference is always valid), without the [N, L+1, C, fW,
+  // D] volume of every view: the reference enters by broadcast. keep_volumes also returns that
+  // volume and its mask, F3Loc's intermediates, which the parity test compares.
+  const torch::Tensor valid = valid_src.unsqueeze(2).to(sampled.dtype());  // [N, L, 1, fW, D]
+  const torch::Tensor count = valid.sum(1) + 1;                            // [N, 1, fW, D]
+  const torch::Tensor ref = ref_feat.unsqueeze(-1);                        // [N, C, fW, 1]
+  const torch::Tensor mean = (ref + (sampled * valid).sum(1)) / count;     // [N, C, fW, D]
+  r.cost_vol =
+      ((ref - mean).pow(2) + ((sampled - mean.unsqueeze(1)).pow(2) * valid).sum(1)) / count;
+  if (keep_volumes) {
+    r.feat_vol =
+        torch::cat({ref_feat.unsqueeze(1).unsqueeze(-1).expand({N, 1, C, fW, D}), sampled}, 1);
+    r.valid_vol =
+        torch::cat({torch::ones({N, 1, fW, D},
+                                torch::TensorOptions().dtype(torch::kBool).device(feats.device())),
+                    valid_src},
+                   1);
+  }
   r.cost_filtered = cost_filter->forward(r.cost_vol).squeeze(1);  // [N, fW, D]
   r.out.prob = torch::softmax(-r.cost_filtered, -1);
   r.out.depth = (r.out.prob * d_vals).sum(-1);

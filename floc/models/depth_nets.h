@@ -114,7 +114,8 @@ TORCH_MODULE(MvFeature);
 class CostFilterImpl : public torch::nn::Module {
  public:
   explicit CostFilterImpl(int channels);
-  torch::Tensor forward(const torch::Tensor& x);  // [N, C, fW, D] -> [N, 1, fW, D]
+  // [N, C, fW, D] -> [N, 1, fW, D]; fW and D need not be multiples of 8 (padded inside).
+  torch::Tensor forward(const torch::Tensor& volume);
   ConvBnReLU cbr1{nullptr};
   torch::nn::Sequential down1{nullptr}, down2{nullptr}, down3{nullptr};
   ConvTransBnReLU up1{nullptr}, up2{nullptr}, up3{nullptr};
@@ -125,8 +126,8 @@ TORCH_MODULE(CostFilter);
 // Every intermediate of the multi-view net, for tests and inspection.
 struct MvIntermediates {
   torch::Tensor column_feat;    // [N, L+1, C, fW]
-  torch::Tensor feat_vol;       // [N, L+1, C, fW, D]
-  torch::Tensor valid_vol;      // [N, L+1, fW, D] bool
+  torch::Tensor feat_vol;       // [N, L+1, C, fW, D] (only with keep_volumes)
+  torch::Tensor valid_vol;      // [N, L+1, fW, D] bool (only with keep_volumes)
   torch::Tensor cost_vol;       // [N, C, fW, D]
   torch::Tensor cost_filtered;  // [N, fW, D]
   DepthPrediction out;
@@ -141,7 +142,8 @@ class MvDepthNetImpl : public torch::nn::Module {
                           const torch::Tensor& ref_mask = {}, const torch::Tensor& src_mask = {});
   // From trunk features of ref then sources per sample: feats [N * (L+1), Cin, fH, fW].
   MvIntermediates ForwardFeatures(const torch::Tensor& feats, const torch::Tensor& ref_pose,
-                                  const torch::Tensor& src_pose, const torch::Tensor& masks = {});
+                                  const torch::Tensor& src_pose, const torch::Tensor& masks = {},
+                                  bool keep_volumes = false);
   MvFeature depth_feature{nullptr};
   CostFilter cost_filter{nullptr};
   const MvNetOptions& options() const { return options_; }
