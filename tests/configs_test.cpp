@@ -187,6 +187,29 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
             Budget(planned.at("pretrain/room_style"), drop));
     }
   }
+  // Single-frame against multi-view (F3Loc_s / F3Loc_m, Ours_s / Ours_m): the same floors, the
+  // same schedule and stopping rule and the same number of epochs over the same chunks, so each
+  // training image is seen equally often (mono trains on each of a chunk's 4 views, mv on the
+  // chunk). The architecture, the batch (a multi-view sample holds 4 images) and which views
+  // carry a label differ by design.
+  for (const std::string preset : {"cpu", "paper"}) {
+    const auto planned = Planned(preset);
+    auto schedule = [&](const std::string& run) {
+      const YAML::Node n = ConfigNode::LoadFile(planned.at("model/" + run)).node();
+      YAML::Node s;
+      s["dataset"] = n["dataset"];
+      s["optim"] = n["optim"];
+      for (const char* k : {"epochs", "patience", "min_delta", "seed"}) {
+        const YAML::Node v = n["train"][k];
+        s["train"][k] = v.IsDefined() ? v.Scalar() : "default";
+      }
+      return Canonical(s, {"dataset.train_views"});
+    };
+    for (const auto& [s, m] : {std::pair{"f3loc_s", "f3loc_m"}, std::pair{"ours_s", "ours_m"}}) {
+      INFO(preset << ": " << s << " against " << m);
+      CHECK(schedule(s) == schedule(m));
+    }
+  }
   // And the check can fail: a budget change in one row is caught.
   const auto planned = Planned("cpu");
   const std::string changed = testing::TempDir("budget") + "/ours_s.yaml";

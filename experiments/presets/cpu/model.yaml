@@ -12,16 +12,27 @@ model:
   source_frames: 3
   loss_shape_weight: 1.0
   mono:
-    trunk: {depth: 18, dilate: [false, false, false], last_layer: 3}  # stride 16: 10 columns
+    # Stride 8: 20 columns (ResNet-18's BasicBlocks cannot trade a stride for dilation, and 40
+    # columns at stride 4 would leave layer1 alone; the oracle at 20 columns is in Table 1).
+    trunk: {depth: 18, dilate: [false, false, false], last_layer: 2}
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 128
     # F3Loc's position-code order matters only to load its released checkpoints; heads trained
     # here use the corrected order.
     position_code_quirk: false
   mv:
-    trunk: {depth: 18, dilate: [false, false, false], last_layer: 1}  # stride 4: 40 columns
+    # Stride 8 (20 columns, as the single-frame net): layer2's features give the cost volume
+    # something to match; at stride 4 (40 columns) the trunk would be conv1 and layer1 only.
+    trunk: {depth: 18, dilate: [false, false, false], last_layer: 2}
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 64
-optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: constant}  # Adam 1e-3, as the reference
-train: {epochs: 6, batch_size: 8, threads: 0, data_threads: 2, seed: 0, log_every: 20, val_recall: true}
+# Adam 1e-3 as the reference, divided by 10 every 4 epochs. Measured on the bench's synth_f
+# (F3Loc_s, seed 0): after 7 epochs constant 1e-3 had a val loss of 0.181, one drop to 1e-4
+# after epoch 5 gave 0.145, still falling 4 % per epoch at epoch 9. The second drop (after
+# epoch 8) is there to let a row settle within 12 epochs; each run's summary.json says whether
+# it did. Every row stops after `patience` epochs without a 1 % val-loss gain, and a row still
+# gaining at its last epoch reads "(not converged)" in the tables.
+optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: step, lr_step_epochs: 4, lr_gamma: 0.1}
+train: {epochs: 12, patience: 2, min_delta: 0.01, batch_size: 8, threads: 0, data_threads: 2,
+        seed: 0, log_every: 20, val_recall: true}
 localization: {}
