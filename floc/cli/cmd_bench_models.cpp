@@ -223,11 +223,13 @@ Runner AddBenchModelsCommand(CLI::App& app) {
                         {{models::ModelTypeName(o.model.type), o.model, o.batch_size}}});
     } else {
       using models::ModelType;
+      // The presets' networks (experiments/presets/{cpu,paper}/model.yaml): at 160 x 120 both
+      // ResNet-18 trunks end at layer2 (20 columns).
       shapes.push_back({"cpu",
                         160,
                         120,
-                        {{"mono", Net(ModelType::kMono, 18, {false, false, false}, 3), 8},
-                         {"mv", Net(ModelType::kMv, 18, {false, false, false}, 1), 4}}});
+                        {{"mono", Net(ModelType::kMono, 18, {false, false, false}, 2), 8},
+                         {"mv", Net(ModelType::kMv, 18, {false, false, false}, 2), 4}}});
       if (!args->only_cpu)
         shapes.push_back({"paper",
                           640,

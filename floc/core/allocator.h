@@ -13,4 +13,14 @@ namespace floc {
 // where glibc refused a setting.
 bool RetainFreedMemory();
 
+// Tensors above the mmap threshold (the paper shapes' activations: 300 MB for a ResNet-50
+// layer1 output at 16 x 640 x 480) are mapped fresh for each use, and faulting them in 4 KiB
+// pages dominated a paper-shape training step: 18.4 s against 5.3 s per step with transparent
+// huge pages (mono, batch 4, 2 threads, `floc bench-models`). glibc (2.35+) asks for huge pages
+// when its tunable glibc.malloc.hugetlb=1 is set, which is read at process start: this re-runs
+// the executable (/proc/self/exe, same arguments) with it added to GLIBC_TUNABLES, once. It
+// returns only when the tunable is already there, when FLOC_NO_HUGEPAGES is set, or when the
+// re-run cannot be made (the process then goes on without it).
+void ReexecWithHugePages(char** argv);
+
 }  // namespace floc
