@@ -1,0 +1,188 @@
+#include "floc/baselines/pfnet/pfnet_model.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "floc/core/error.h"
+#include "floc/geometry/floorplan.h"
+
+namespace floc::baselines::pfnet {
+
+namespace nn = torch::nn;
+namespace F = torch::nn::functional;
+
+CoarseMap MakeCoarseMap(const geometry::Floorplan& fp, double cell_m) {
+  CoarseMap m;
+  m.resolution_m_per_px = fp.resolution_m_per_px();
+  m.rows = fp.rows();
+  m.cols = fp.cols();
+  m.factor = std::max(1, static_cast<int>(std::lround(cell_m / m.resolution_m_per_px)));
+  if (std::abs(m.factor * m.resolution_m_per_px - cell_m) > 1e-6 * cell_m) {
+    throw Error(
+        fmt::format("pfnet: the map cell {} m is not a whole number of map pixels ({} m/px in {})",
+                    cell_m, m.resolution_m_per_px, fp.source()));
+  }
+  // Wall indicator at map resolution, padded with walls to whole cells, then "any wall in the
+  // cell" by max pooling.
+  std::vector<float> wall(fp.values().size());
+  for (size_t i = 0; i < wall.size(); ++i) wall[i] = fp.values()[i] == 255 ? 0.f : 1.f;
+  torch::Tensor w = torch::from_blob(wall.data(), {1, 1, m.rows, m.cols}, torch::kFloat).clone();
+  const int64_t pad_r = (m.factor - m.rows % m.factor) % m.factor,
+                pad_c = (m.factor - m.cols % m.factor) % m.factor;
+  if (pad_r || pad_c) w = F::pad(w, F::PadFuncOptions({0, pad_c, 0, pad_r}).value(1.0));
+  w = F::max_pool2d(w, F::MaxPool2dFuncOptions(m.factor).stride(m.factor));
+  m.map = 2.0 * (1.0 - w);
+  return m;
+}
+
+torch::Tensor PatchGrid(const CoarseMap& map, const torch::Tensor& particles, int patch_cells) {
+  FLOC_CHECK(particles.dim() == 2 && particles.size(1) == 3, "pfnet: particles must be [N, 3]");
+  const int64_t P = patch_cells;
+  const auto opts = particles.options();
+  const double cell_m = map.factor * map.resolution_m_per_px;
+  // Patch cell centres in the particle frame: ahead (rows, from the bottom) and to the right.
+  const torch::Tensor idx = torch::arange(P, opts) + 0.5;
+  const torch::Tensor ahead = ((P - idx) * cell_m).view({1, P, 1});        // by row
+  const torch::Tensor right = ((idx - P / 2.0) * cell_m).view({1, 1, P});  // by column
+  const torch::Tensor x = particles.index({torch::indexing::Slice(), 0}).view({-1, 1, 1});
+  const torch::Tensor y = particles.index({torch::indexing::Slice(), 1}).view({-1, 1, 1});
+  const torch::Tensor yaw = particles.index({torch::indexing::Slice(), 2}).view({-1, 1, 1});
+  const torch::Tensor c = torch::cos(yaw), s = torch::sin(yaw);
+  // Forward (c, s); the right-hand side is forward turned by -90 degrees: (s, -c).
+  const torch::Tensor wx = x + ahead * c + right * s, wy = y + ahead * s - right * c;
+  // World -> map.png pixel coordinates (origin at the map centre) -> coarse cells -> [-1, 1].
+  const double cols_c = std::ceil(static_cast<double>(map.cols) / map.factor),
+               rows_c = std::ceil(static_cast<double>(map.rows) / map.factor);
+  const torch::Tensor gx = (wx / map.resolution_m_per_px + map.cols / 2.0) / map.factor;
+  const torch::Tensor gy = (wy / map.resolution_m_per_px + map.rows / 2.0) / map.factor;
+  return torch::stack({gx / cols_c * 2 - 1, gy / rows_c * 2 - 1}, -1);  // [N, P, P, 2]
+}
+
+torch::Tensor LocalMaps(const CoarseMap& map, const torch::Tensor& particles, int patch_cells) {
+  const torch::Tensor grid = PatchGrid(map, particles, patch_cells);
+  const torch::Tensor src = map.map.to(particles.device()).expand({grid.size(0), 1, -1, -1});
+  return F::grid_sample(src, grid,
+                        F::GridSampleFuncOptions()
+                            .mode(torch::kBilinear)
+                            .padding_mode(torch::kZeros)
+                            .align_corners(false));
+}
+
+LocallyConnected2dImpl::LocallyConnected2dImpl(int in_channels, int out_channels, int kernel,
+                                               int height, int width)
+    : in_(in_channels), out_(out_channels), kernel_(kernel), height_(height), width_(width) {
+  FLOC_CHECK(kernel % 2 == 1, "pfnet: locally connected kernels are odd ('same' padding)");
+  const int64_t fan_in = static_cast<int64_t>(in_channels) * kernel * kernel;
+  const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));  // as torch's Conv2d
+  weight = register_parameter(
+      "weight", torch::empty({height * width, fan_in, out_channels}).uniform_(-bound, bound));
+  bias = register_parameter("bias",
+                            torch::empty({height * width, out_channels}).uniform_(-bound, bound));
+}
+
+torch::Tensor LocallyConnected2dImpl::Partial(const torch::Tensor& x, int first_channel) {
+  FLOC_CHECK(
+      x.dim() == 4 && first_channel + x.size(1) <= in_ && x.size(2) == height_ &&
+          x.size(3) == width_,
+      fmt::format("pfnet: locally connected layer wants [N, <= {}, {}, {}]", in_, height_, width_));
+  const int64_t N = x.size(0), kk = static_cast<int64_t>(kernel_) * kernel_;
+  // [N, C * k * k, H * W] -> [H * W, N, C * k * k] x [H * W, C * k * k, Cout]; unfold orders
+  // the rows channel-major, so channels [first, first + C) are one block of weight rows.
+  const torch::Tensor cols =
+      F::unfold(x, F::UnfoldFuncOptions(kernel_).padding(kernel_ / 2)).permute({2, 0, 1});
+  const torch::Tensor w = weight.narrow(1, first_channel * kk, x.size(1) * kk);
+  return torch::bmm(cols, w).permute({1, 2, 0}).reshape({N, out_, height_, width_});
+}
+
+torch::Tensor LocallyConnected2dImpl::BiasMap() const {
+  return bias.t().reshape({1, out_, height_, width_});
+}
+
+torch::Tensor LocallyConnected2dImpl::forward(const torch::Tensor& x) {
+  FLOC_CHECK(x.size(1) == in_,
+             fmt::format("pfnet: locally connected layer wants {} channels", in_));
+  return Partial(x, 0) + BiasMap();
+}
+
+namespace {
+
+nn::Conv2d Conv(int in, int out, int kernel, int dilation = 1) {
+  return nn::Conv2d(
+      nn::Conv2dOptions(in, out, kernel).padding(dilation * (kernel / 2)).dilation(dilation));
+}
+
+torch::Tensor RunAll(nn::ModuleList& convs, const torch::Tensor& x) {
+  std::vector<torch::Tensor> outs;
+  for (const auto& m : *convs) outs.push_back(m->as<nn::Conv2d>()->forward(x));
+  return torch::cat(outs, 1);
+}
+
+torch::Tensor LayerNorm(const torch::Tensor& x, const torch::Tensor& gamma,
+                        const torch::Tensor& beta) {
+  const torch::Tensor n =
+      F::layer_norm(x, F::LayerNormFuncOptions({x.size(1), x.size(2), x.size(3)}).eps(1e-5));
+  return n * gamma.view({1, -1, 1, 1}) + beta.view({1, -1, 1, 1});
+}
+
+torch::Tensor MaxPool(const torch::Tensor& x, int kernel, int stride) {
+  return F::max_pool2d(x, F::MaxPool2dFuncOptions(kernel).stride(stride).padding(kernel / 2));
+}
+
+}  // namespace
+
+PfNetObservationModelImpl::PfNetObservationModelImpl(const PfNetOptions& o) : options_(o) {
+  FLOC_CHECK(o.patch_cells == 28 && o.image_size == 56,
+             "pfnet: the network is built for 28 x 28 map patches and 56 x 56 images");
+  map_convs =
+      register_module("map_convs", nn::ModuleList(Conv(1, 24, 3), Conv(1, 16, 5), Conv(1, 8, 7),
+                                                  Conv(1, 8, 7, 2), Conv(1, 8, 7, 3)));
+  map_convs2 = register_module("map_convs2", nn::ModuleList(Conv(64, 4, 3), Conv(64, 4, 5)));
+  obs_convs = register_module("obs_convs", nn::ModuleList(Conv(3, 128, 3), Conv(3, 128, 5),
+                                                          Conv(3, 64, 5, 2), Conv(3, 64, 5, 4)));
+  obs_conv2 = register_module("obs_conv2", Conv(384, 16, 3));
+  map_gamma = register_parameter("map_gamma", torch::ones({64}));
+  map_beta = register_parameter("map_beta", torch::zeros({64}));
+  obs_gamma = register_parameter("obs_gamma", torch::ones({384}));
+  obs_beta = register_parameter("obs_beta", torch::zeros({384}));
+  joint3 = register_module("joint3", LocallyConnected2d(24, 8, 3, 14, 14));
+  joint5 = register_module("joint5", LocallyConnected2d(24, 8, 5, 14, 14));
+  score = register_module("score", nn::Linear(16 * 5 * 5, 1));
+}
+
+torch::Tensor PfNetObservationModelImpl::ImageFeatures(const torch::Tensor& images) {
+  FLOC_CHECK(images.dim() == 4 && images.size(1) == 3 && images.size(2) == options_.image_size &&
+                 images.size(3) == options_.image_size,
+             "pfnet: images must be [B, 3, 56, 56]");
+  torch::Tensor x = MaxPool(RunAll(obs_convs, images), 3, 2);  // [B, 384, 28, 28]
+  x = torch::relu(LayerNorm(x, obs_gamma, obs_beta));
+  return torch::relu(MaxPool(obs_conv2->forward(x), 3, 2));  // [B, 16, 14, 14]
+}
+
+torch::Tensor PfNetObservationModelImpl::MapFeatures(const torch::Tensor& local_maps) {
+  torch::Tensor x = torch::relu(LayerNorm(RunAll(map_convs, local_maps), map_gamma, map_beta));
+  x = MaxPool(x, 3, 2);                       // [N, 64, 14, 14]
+  return torch::relu(RunAll(map_convs2, x));  // [N, 8, 14, 14]
+}
+
+torch::Tensor PfNetObservationModelImpl::forward(const torch::Tensor& image_features,
+                                                 const torch::Tensor& local_maps,
+                                                 int64_t particles_per_image) {
+  const int64_t B = image_features.size(0), K = particles_per_image;
+  FLOC_CHECK(
+      local_maps.size(0) == B * K,
+      fmt::format("pfnet: {} local maps for {} images of {} particles", local_maps.size(0), B, K));
+  const torch::Tensor map_feat = MapFeatures(local_maps);  // [B * K, 8, 14, 14]
+  // The joint layers on cat(map, observation) per particle, by linearity: the map part per
+  // particle plus the observation part once per image.
+  auto joint = [&](LocallyConnected2d& lc) {
+    const torch::Tensor m = lc->Partial(map_feat, 0).view({B, K, -1, 14, 14});
+    const torch::Tensor o = lc->Partial(image_features, 8).unsqueeze(1);  // [B, 1, 8, 14, 14]
+    return (m + o + lc->BiasMap().unsqueeze(0)).view({B * K, -1, 14, 14});
+  };
+  torch::Tensor x = torch::relu(torch::cat({joint(joint3), joint(joint5)}, 1));
+  x = MaxPool(x, 3, 3);  // [B * K, 16, 5, 5]
+  return score->forward(x.flatten(1)).view({B, K});
+}
+
+}  // namespace floc::baselines::pfnet
