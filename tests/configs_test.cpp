@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
 #include "floc/eval/oracle.h"
@@ -88,6 +89,11 @@ TEST_CASE("every experiments/ config loads") {
   for (const auto& f : Yamls("models")) {
     INFO(f);
     CHECK_NOTHROW(train::LoadTrainOptions(ConfigNode::LoadFile(f, data_sets)));
+    ++loaded;
+  }
+  for (const auto& f : Yamls("baselines")) {
+    INFO(f);
+    CHECK_NOTHROW(baselines::pfnet::LoadPfNetRunOptions(ConfigNode::LoadFile(f, data_sets)));
     ++loaded;
   }
   for (const auto& f : Yamls("pretrain")) {

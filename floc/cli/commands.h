@@ -23,5 +23,7 @@ Runner AddTablesCommand(CLI::App& app);
 Runner AddPlanCommand(CLI::App& app);
 Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
+Runner AddPfNetTrainCommand(CLI::App& app);
+Runner AddPfNetEvalCommand(CLI::App& app);
 
 }  // namespace floc::cli

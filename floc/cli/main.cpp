@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
       floc::cli::AddFigureHistoryCommand);
   add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",
       floc::cli::AddFigureCompareCommand);
+  add("pfnet-train", "Train the PF-net baseline (re-implemented) end to end on 4-view chunks",
+      floc::cli::AddPfNetTrainCommand);
+  add("pfnet-eval", "Evaluate a PF-net checkpoint as a localizer (global initialization)",
+      floc::cli::AddPfNetEvalCommand);
   add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews",
       floc::cli::AddSynthCommand);
   add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder",

@@ -1,6 +1,6 @@
-# PF-net (Karkus et al., CoRL 2018), re-implemented: the observation model and the particle
-# filter cell (../shared/docs/BASELINES.md section 3).
+# PF-net (Karkus et al., CoRL 2018), re-implemented: the observation model, the particle
+# filter cell, training and the evaluation localizer (../shared/docs/BASELINES.md section 3).
 floc_module(floc_pfnet
-  SOURCES pfnet_model.cpp pfnet_filter.cpp
-  DEPS floc_geometry floc_core "${TORCH_LIBRARIES}"
+  SOURCES pfnet_model.cpp pfnet_filter.cpp pfnet_run.cpp
+  DEPS floc_eval floc_data floc_geometry floc_core opencv_imgcodecs opencv_imgproc "${TORCH_LIBRARIES}"
   TESTS pfnet_test.cpp)

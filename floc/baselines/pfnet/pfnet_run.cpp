@@ -1,0 +1,388 @@
+#include "floc/baselines/pfnet/pfnet_run.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "floc/core/config.h"
+#include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/core/progress.h"
+#include "floc/core/run_log.h"
+#include "floc/data/dataset.h"
+#include "floc/geometry/floorplan.h"
+#include "floc/models/state_dict.h"
+
+namespace floc::baselines::pfnet {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kDeg = M_PI / 180.0;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
+  PfNetRunOptions o;
+  o.method = n.Get<std::string>("method", "");
+  const ConfigNode d = n.Child("dataset");
+  o.dataset = d.Require<std::string>("path");
+  o.train_split = d.GetChoice("train_split", o.train_split, {"train", "val", "test"});
+  o.val_split = d.GetChoice("val_split", o.val_split, {"train", "val", "test"});
+  o.resolution_m_per_px = d.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-4, 1.0);
+  o.max_train_chunks = d.GetInt("max_train_chunks", 0, 0, 100000000);
+  o.max_val_chunks = d.GetInt("max_val_chunks", 0, 0, 100000000);
+  d.Finish();
+  if (!DirExists(o.dataset)) d.Fail("path", fmt::format("'{}' does not exist", o.dataset));
+  const ConfigNode m = n.Child("model");
+  o.model.patch_cells = m.GetInt("patch_cells", o.model.patch_cells, 28, 28);
+  o.model.image_size = m.GetInt("image_size", o.model.image_size, 56, 56);
+  o.model.cell_m = m.GetDouble("cell_m", o.model.cell_m, 0.01, 2.0);
+  m.Finish();
+  const ConfigNode t = n.Child("train");
+  o.epochs = t.GetInt("epochs", o.epochs, 1, 100000);
+  o.batch_size = t.GetInt("batch_size", o.batch_size, 1, 4096);
+  o.train_particles = t.GetInt("particles", o.train_particles, 1, 100000);
+  o.patience = t.GetInt("patience", o.patience, 0, 100000);
+  o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
+  o.init_std_m = t.GetDouble("init_std_m", o.init_std_m, 0.0, 100.0);
+  o.init_std_deg = t.GetDouble("init_std_deg", o.init_std_deg, 0.0, 360.0);
+  o.lr = t.GetDouble("lr", o.lr, 0.0, 10.0);
+  o.lr_decay = t.GetDouble("lr_decay", o.lr_decay, 0.0, 1.0);
+  o.lr_decay_epochs = t.GetInt("lr_decay_epochs", o.lr_decay_epochs, 1, 100000);
+  o.weight_decay = t.GetDouble("weight_decay", o.weight_decay, 0.0, 1.0);
+  o.rmsprop_alpha = t.GetDouble("rmsprop_alpha", o.rmsprop_alpha, 0.0, 1.0);
+  o.seed = static_cast<uint64_t>(t.Get<int64_t>("seed", 0));
+  o.threads = t.GetInt("threads", o.threads, 0, 4096);
+  o.log_every = t.GetInt("log_every", o.log_every, 1, 1000000);
+  t.Finish();
+  const ConfigNode f = n.Child("filter");
+  o.particles = f.GetInt("particles", o.particles, 1, 10000000);
+  o.resample_alpha = f.GetDouble("resample_alpha", o.resample_alpha, 0.0, 1.0);
+  o.trans_std_m = f.GetDouble("trans_std_m", o.trans_std_m, 0.0, 10.0);
+  o.rot_std_deg = f.GetDouble("rot_std_deg", o.rot_std_deg, 0.0, 180.0);
+  f.Finish();
+  o.localization = eval::LoadModelLocalizationOptions(n.Child("localization"));
+  o.localization.resolution_m_per_px = o.resolution_m_per_px;
+  o.localization.threads = o.threads;
+  n.Finish();
+  return o;
+}
+
+std::string PfNetLabel(const PfNetRunOptions& o, bool single_view) {
+  if (!o.method.empty()) return o.method;
+  return fmt::format(
+      "PF-net (re-impl.; {} x {} RGB, wall map {:.2f} m cells, K = {}, global init, {})",
+      o.model.image_size, o.model.image_size, o.model.cell_m, o.particles,
+      single_view ? "single view" : "4 views");
+}
+
+torch::Tensor LoadPfNetImage(const std::string& path, int size) {
+  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  if (bgr.empty()) throw Error(fmt::format("{}: cannot read the image", path));
+  cv::Mat rgb, small;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  cv::resize(rgb, small, cv::Size(size, size), 0, 0, cv::INTER_AREA);
+  torch::Tensor t = torch::from_blob(small.data, {size, size, 3}, torch::kUInt8).clone();
+  return t.permute({2, 0, 1}).to(torch::kFloat) / 127.5 - 1.0;
+}
+
+namespace {
+
+// The 4-view chunks of one split, decoded once (56 x 56 images are small), with each scene's
+// coarse map.
+struct ChunkSet {
+  std::vector<CoarseMap> maps;
+  std::vector<int> scene;             // per chunk
+  std::vector<torch::Tensor> images;  // per chunk [V, 3, S, S]
+  std::vector<torch::Tensor> poses;   // per chunk [V, 3] (double)
+  int views = 0;
+  size_t size() const { return scene.size(); }
+};
+
+ChunkSet LoadChunks(const PfNetRunOptions& o, const std::string& split, int max_chunks) {
+  const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks", 3, o.resolution_m_per_px);
+  ChunkSet c;
+  c.views = set.source_frames() + 1;
+  const auto& scenes = set.split().Get(split);
+  Progress progress(fmt::format("pfnet: {} images", split), static_cast<int64_t>(scenes.size()));
+  for (const std::string& name : scenes) {
+    const data::SceneData sd = set.LoadScene(name, 0);
+    c.maps.push_back(MakeCoarseMap(
+        geometry::Floorplan::LoadPng(set.MapPath(name), o.resolution_m_per_px), o.model.cell_m));
+    const int chunks = static_cast<int>(sd.poses.size()) / c.views;
+    for (int k = 0; k < chunks; ++k) {
+      if (max_chunks > 0 && static_cast<int>(c.size()) >= max_chunks) break;
+      std::vector<torch::Tensor> imgs;
+      std::vector<double> p;
+      for (int v = 0; v < c.views; ++v) {
+        imgs.push_back(LoadPfNetImage(set.ChunkImagePath(name, k, v), o.model.image_size));
+        const geometry::Pose2& q = sd.poses[static_cast<size_t>(k) * c.views + v];
+        p.insert(p.end(), {q.x_m, q.y_m, q.yaw_rad});
+      }
+      c.scene.push_back(static_cast<int>(c.maps.size()) - 1);
+      c.images.push_back(torch::stack(imgs));
+      c.poses.push_back(torch::tensor(p, torch::kDouble).view({c.views, 3}));
+    }
+    progress.Tick();
+  }
+  if (c.size() == 0) throw Error(fmt::format("{}: no chunks in split '{}'", o.dataset, split));
+  return c;
+}
+
+// One BPTT segment over a batch of chunks: the filter runs through the views in order from the
+// tracking initialization around the first view's pose; returns PF-net's loss.
+PfNetLoss RunSegment(PfNetObservationModel& model, const PfNetRunOptions& o, const ChunkSet& c,
+                     const std::vector<size_t>& batch, at::Generator& gen) {
+  const int64_t B = static_cast<int64_t>(batch.size()), V = c.views, K = o.train_particles;
+  std::vector<torch::Tensor> imgs, poses;
+  for (size_t i : batch) {
+    imgs.push_back(c.images[i]);
+    poses.push_back(c.poses[i]);
+  }
+  const torch::Tensor images = torch::stack(imgs);  // [B, V, 3, S, S]
+  const torch::Tensor truth = torch::stack(poses).to(torch::kFloat).transpose(0, 1);  // [V, B, 3]
+  const int64_t S = o.model.image_size;
+  const torch::Tensor feat =
+      model->ImageFeatures(images.view({B * V, 3, S, S})).view({B, V, 16, 14, 14});
+  ParticleState s = TrackingInit(truth[0], K, o.init_std_m, o.init_std_deg * kDeg,
+                                 c10::optional<at::Generator>(gen));
+  std::vector<torch::Tensor> particles, log_w;
+  for (int64_t t = 0; t < V; ++t) {
+    if (t > 0) {
+      // Odometry between consecutive views (no transition noise in training, as PF-net).
+      std::vector<double> odom;
+      for (size_t i : batch) {
+        const auto p = c.poses[i].accessor<double, 2>();
+        const geometry::Pose2 a{p[t - 1][0], p[t - 1][1], p[t - 1][2]},
+            b{p[t][0], p[t][1], p[t][2]};
+        const geometry::Pose2 r = geometry::RelativePose(a, b);
+        odom.insert(odom.end(), {r.x_m, r.y_m, r.yaw_rad});
+      }
+      s.particles =
+          Transition(s.particles,
+                     torch::tensor(odom, torch::kDouble).view({B, 3}).to(torch::kFloat), 0.0, 0.0);
+    }
+    std::vector<torch::Tensor> local;
+    for (int64_t b = 0; b < B; ++b)
+      local.push_back(LocalMaps(c.maps[c.scene[batch[b]]], s.particles[b], o.model.patch_cells));
+    const torch::Tensor lik = model->forward(feat.select(1, t), torch::cat(local), K);
+    s = ObservationUpdate(s, lik);
+    particles.push_back(s.particles);
+    log_w.push_back(s.log_weights);
+  }
+  return ComputePfNetLoss(torch::stack(particles), torch::stack(log_w), truth);
+}
+
+void SaveCheckpoint(PfNetObservationModel& model, const std::string& path, int epoch,
+                    double val_loss) {
+  models::TensorDict d;
+  for (const auto& [k, v] : models::StateDict(*model)) d["model." + k] = v;
+  d["meta.epoch"] = torch::tensor(static_cast<int64_t>(epoch));
+  d["meta.val_loss"] = torch::tensor(val_loss, torch::kDouble);
+  models::WriteTensorDict(path, d);
+}
+
+}  // namespace
+
+void LoadPfNetWeights(PfNetObservationModel& model, const std::string& checkpoint) {
+  if (!FileExists(checkpoint)) throw Error(fmt::format("{}: no such checkpoint", checkpoint));
+  models::TensorDict d = models::ReadTensorDict(checkpoint);
+  models::LoadStateDict(*model, d, "model.", /*strict=*/true, {"meta."}, checkpoint);
+}
+
+PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
+                             const std::string& resolved_yaml) {
+  const auto t_start = Clock::now();
+  MakeDirs(out_dir);
+  WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
+  torch::manual_seed(o.seed);
+  const ChunkSet train = LoadChunks(o, o.train_split, o.max_train_chunks);
+  const ChunkSet val = LoadChunks(o, o.val_split, o.max_val_chunks);
+  spdlog::info("pfnet train: {} training chunks, {} validation chunks of {} views, K = {}",
+               train.size(), val.size(), train.views, o.train_particles);
+  PfNetObservationModel model(o.model);
+  torch::optim::RMSprop opt(
+      model->parameters(),
+      torch::optim::RMSpropOptions(o.lr).alpha(o.rmsprop_alpha).weight_decay(o.weight_decay));
+  const RunLog log(out_dir + "/metrics",
+                   {"epoch", "lr", "train_loss", "val_loss", "val_position_m2",
+                    "val_orientation_rad2", "seconds"},
+                   RunLog::Mode::kFresh);
+  PfNetTrainSummary sum;
+  std::mt19937_64 order_rng(o.seed);
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(o.seed);
+  int since_best = 0;
+  double images = 0, train_seconds = 0;
+  for (int epoch = 0; epoch < o.epochs; ++epoch) {
+    const double lr = o.lr * std::pow(o.lr_decay, epoch / o.lr_decay_epochs);
+    for (auto& g : opt.param_groups())
+      static_cast<torch::optim::RMSpropOptions&>(g.options()).lr(lr);
+    std::vector<size_t> order(train.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), order_rng);
+    model->train();
+    const auto t_epoch = Clock::now();
+    double loss_sum = 0;
+    int steps = 0;
+    const int n_steps = static_cast<int>((order.size() + o.batch_size - 1) / o.batch_size);
+    for (size_t at = 0; at < order.size(); at += o.batch_size) {
+      const std::vector<size_t> batch(order.begin() + at,
+                                      order.begin() + std::min(order.size(), at + o.batch_size));
+      opt.zero_grad();
+      const PfNetLoss l = RunSegment(model, o, train, batch, gen);
+      l.total.backward();
+      opt.step();
+      loss_sum += l.total.item<double>();
+      ++steps;
+      images += static_cast<double>(batch.size());
+      if (steps % o.log_every == 0 || steps == n_steps)
+        spdlog::info("pfnet epoch {}/{} step {}/{} loss {:.4f}", epoch + 1, o.epochs, steps,
+                     n_steps, l.total.item<double>());
+    }
+    train_seconds += SecondsSince(t_epoch);
+    // Validation: the same segments from a fixed draw of the initial particles.
+    model->eval();
+    torch::NoGradGuard ng;
+    auto val_gen = at::make_generator<at::CPUGeneratorImpl>(o.seed + 1);
+    double v_total = 0, v_pos = 0, v_ori = 0;
+    int v_n = 0;
+    for (size_t at = 0; at < val.size(); at += o.batch_size) {
+      std::vector<size_t> batch;
+      for (size_t i = at; i < std::min(val.size(), at + o.batch_size); ++i) batch.push_back(i);
+      const PfNetLoss l = RunSegment(model, o, val, batch, val_gen);
+      const double w = static_cast<double>(batch.size());
+      v_total += w * l.total.item<double>();
+      v_pos += w * l.position.item<double>();
+      v_ori += w * l.orientation.item<double>();
+      v_n += static_cast<int>(batch.size());
+    }
+    const double val_loss = v_total / v_n;
+    sum.epochs_run = epoch + 1;
+    sum.last_train_loss = loss_sum / std::max(steps, 1);
+    sum.last_val_loss = val_loss;
+    const bool improved = sum.best_epoch < 0 || val_loss < sum.best_val_loss * (1.0 - o.min_delta);
+    SaveCheckpoint(model, out_dir + "/last.pt", epoch, val_loss);
+    if (improved) {
+      sum.best_epoch = epoch;
+      sum.best_val_loss = val_loss;
+      since_best = 0;
+      SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
+    } else {
+      ++since_best;
+    }
+    log.Append({{"epoch", epoch + 1},
+                {"lr", lr},
+                {"train_loss", sum.last_train_loss},
+                {"val_loss", val_loss},
+                {"val_position_m2", v_pos / v_n},
+                {"val_orientation_rad2", v_ori / v_n},
+                {"seconds", SecondsSince(t_start)}});
+    spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f}{}", epoch + 1, o.epochs,
+                 sum.last_train_loss, val_loss, improved ? " (best)" : "");
+    if (o.patience > 0 && since_best >= o.patience) {
+      sum.stopped_early = epoch + 1 < o.epochs;
+      break;
+    }
+  }
+  sum.converged = since_best >= std::max(1, o.patience);
+  sum.seconds = SecondsSince(t_start);
+  sum.train_chunks_per_second = images / std::max(train_seconds, 1e-9);
+  return sum;
+}
+
+PfNetLocalizer::PfNetLocalizer(PfNetObservationModel model, const PfNetRunOptions& o)
+    : model_(std::move(model)), o_(o) {
+  model_->eval();
+}
+
+void PfNetLocalizer::UseScene(const eval::SceneMaps& maps) {
+  maps_ = &maps;
+  map_ = MakeCoarseMap(maps.floorplan, o_.model.cell_m);
+  // The maps carry a free-cell mask only for the localizers that ask (MCL); PF-net's global
+  // initialization needs one either way.
+  const std::vector<uint8_t> free =
+      maps.free_cells.empty() ? eval::FreeCells(maps.floorplan, maps.desdf) : maps.free_cells;
+  free_cells_.clear();
+  for (size_t i = 0; i < free.size(); ++i)
+    if (free[i]) free_cells_.push_back(static_cast<int64_t>(i));
+  if (free_cells_.empty())
+    throw Error(fmt::format("{}: no free DESDF cell for the particles", maps.floorplan.source()));
+}
+
+void PfNetLocalizer::Begin(uint64_t episode) {
+  FLOC_CHECK(maps_ != nullptr, "PfNetLocalizer::UseScene first");
+  gen_ = at::make_generator<at::CPUGeneratorImpl>(o_.seed + episode);
+  // K particles uniform over the free cells: a random free cell, a uniform offset inside it, a
+  // uniform yaw.
+  const int64_t K = o_.particles;
+  const geometry::Desdf& d = maps_->desdf;
+  const geometry::Floorplan& fp = maps_->floorplan;
+  const torch::Tensor pick = torch::randint(static_cast<int64_t>(free_cells_.size()), {K}, gen_,
+                                            torch::TensorOptions().dtype(torch::kLong));
+  const torch::Tensor jitter = torch::rand({K, 2}, gen_) - 0.5;
+  const torch::Tensor yaw = torch::rand({K}, gen_) * (2 * M_PI) - M_PI;
+  std::vector<float> p(static_cast<size_t>(K) * 3);
+  auto pa = pick.accessor<int64_t, 1>();
+  auto ja = jitter.accessor<float, 2>();
+  auto ya = yaw.accessor<float, 1>();
+  for (int64_t k = 0; k < K; ++k) {
+    const int64_t cell = free_cells_[pa[k]];
+    const double cx = static_cast<double>(cell % d.cols) + ja[k][0],
+                 cy = static_cast<double>(cell / d.cols) + ja[k][1];
+    p[3 * k] = static_cast<float>(fp.ColToWorld(d.CellXToCol(cx)));
+    p[3 * k + 1] = static_cast<float>(fp.RowToWorld(d.CellYToRow(cy)));
+    p[3 * k + 2] = ya[k];
+  }
+  state_.particles = torch::tensor(p).view({1, K, 3});
+  state_.log_weights = torch::full({1, K}, -std::log(static_cast<double>(K)));
+}
+
+filters::CellPose PfNetLocalizer::Observe(const eval::ObservedFrame& frame) {
+  FLOC_CHECK(state_.particles.defined(), "PfNetLocalizer::Begin first");
+  const auto t0 = Clock::now();
+  torch::NoGradGuard ng;
+  const torch::Tensor image = LoadPfNetImage(frame.image_path, o_.model.image_size).unsqueeze(0);
+  const torch::Tensor feat = model_->ImageFeatures(image);
+  const int64_t K = o_.particles;
+  const torch::Tensor local = LocalMaps(map_, state_.particles[0], o_.model.patch_cells);
+  state_ = ObservationUpdate(state_, model_->forward(feat, local, K));
+  const torch::Tensor est = EstimatePose(state_)[0];
+  // Resampling after the update keeps the particles on the likely poses for the next view.
+  state_ = SoftResample(state_, o_.resample_alpha, gen_);
+  const geometry::Desdf& d = maps_->desdf;
+  const geometry::Floorplan& fp = maps_->floorplan;
+  filters::CellPose c;
+  c.x_cell = d.ColToCellX(fp.WorldToCol(est[0].item<double>()));
+  c.y_cell = d.RowToCellY(fp.WorldToRow(est[1].item<double>()));
+  c.yaw_rad = est[2].item<double>();
+  ms_ += SecondsSince(t0) * 1e3;
+  ++frames_;
+  return c;
+}
+
+void PfNetLocalizer::Move(const geometry::Pose2& from, const geometry::Pose2& to) {
+  const geometry::Pose2 r = geometry::RelativePose(from, to);
+  const torch::Tensor odom = torch::tensor({r.x_m, r.y_m, r.yaw_rad}, torch::kFloat).view({1, 3});
+  state_.particles =
+      Transition(state_.particles, odom, o_.trans_std_m, o_.rot_std_deg * kDeg, gen_);
+}
+
+std::map<std::string, double> PfNetLocalizer::Stats() const {
+  return {{"pfnet_ms_per_frame", frames_ ? ms_ / frames_ : 0.0},
+          {"pfnet_particles", static_cast<double>(o_.particles)}};
+}
+
+}  // namespace floc::baselines::pfnet
