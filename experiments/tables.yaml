@@ -6,14 +6,15 @@
 # eval/<variant>_<model>_<set> (variant mcl: MCL on the model's rays; posefree: source poses at
 # the reference; constant: the no-image baseline at the model's column count),
 # eval/oracle_<histogram|mcl>_<set>, eval/oracle_cols_<model>_<set> (ground-truth depths at the
-# model's column count), eval/track_<model> and eval/track_oracle. Paper numbers are copied from
-# the paper's tables.
+# model's column count), eval/track_<model>, eval/track_oracle and eval/pfnet_<set> (the PF-net
+# re-implementation, trained on synth_f for f and g, on synth_s3d for s3d). Paper numbers are
+# copied from the paper's tables.
 table1:
   title: "Table 1: single-frame, multi-frame and adaptive localization"
   kind: recall
   sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
   rows:
-    - {method: PF-net, paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, note: "not implemented (PF-net)"}
+    - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, 4 views)", paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, result: "eval/pfnet_{set}.json"}
     - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_f3loc_s_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: LASER, paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, note: "not implemented (LASER)"}
@@ -49,7 +50,7 @@ table3:
   kind: recall
   sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
   rows:
-    - {method: PF-net, paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, note: "not implemented (PF-net)"}
+    - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, single view)", paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, result: "eval/pfnet_{set}.json"}
     - {method: "MCL (F3Loc_s's learned rays, 1 frame)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d_f3loc_s_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: LASER, paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, note: "not implemented (LASER)"}

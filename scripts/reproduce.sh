@@ -32,6 +32,7 @@ if [ -n "$data" ] && [ ! -d "$data" ]; then
   exit 2
 fi
 # shellcheck source=/dev/null
+PFNET_SET=()
 source "$preset_file"
 R="$runs/$preset"
 # FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
@@ -173,6 +174,35 @@ constant() {
     --split test --dataset "$(set_dir "$2")" --out "$R/eval/$out.json"
 }
 
+# PF-net (re-implemented, floc/baselines/pfnet): one run per training set, f (synth_f chunks,
+# Table 1) and s3d (Structured3D frames as one-view segments, Table 3), from
+# experiments/baselines/pfnet.yaml under the preset's pfnet.yaml; PFNET_SET from the preset.
+pfnet_config() {
+  local cfg="$R/configs/baseline/pfnet.yaml"
+  mkdir -p "$R/configs/baseline"
+  printf '# PF-net, composed by reproduce.sh: the bases in order.\nbase: [%s, %s]\n' \
+    "$here/experiments/baselines/pfnet.yaml" "$here/$PRESET_DIR/pfnet.yaml" > "$cfg"
+  echo "$cfg"
+}
+pfnet_res() { if [ "$1" = s3d ]; then echo 0.02; else echo 0.01; fi; }  # map resolution of a set
+pfnet_train() {  # pfnet_train f|s3d
+  local cfg
+  cfg=$(pfnet_config)
+  stage "train_pfnet_$1" "$R/models/pfnet_$1/summary.json" "$floc" pfnet-train --config "$cfg" \
+    --out "$R/models/pfnet_$1" --set "dataset.path=$(set_dir "$1")" \
+    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}"
+}
+pfnet_eval() {  # pfnet_eval f|g|s3d: eval/pfnet_SET.json (the f run for f and g)
+  local s="$1" t=f cfg
+  [ "$s" = s3d ] && t=s3d
+  pfnet_train "$t"
+  cfg=$(pfnet_config)
+  stage "eval_pfnet_$s" "$R/eval/pfnet_$s.json" "$floc" pfnet-eval --config "$cfg" \
+    --checkpoint "$R/models/pfnet_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
+    --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" --split test \
+    --out "$R/eval/pfnet_$s.json" "${PFNET_SET[@]}"
+}
+
 # produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
 # (the convention at the top of experiments/tables.yaml).
 produce() {
@@ -190,6 +220,7 @@ produce() {
     constant_*) rest="${b#constant_}"; constant "${rest%_*}" "${rest##*_}" ;;
     mcl_*) rest="${b#mcl_}"; evaluate "${rest%_*}" "${rest##*_}" mcl --set localization.method=mcl ;;
     posefree_*) rest="${b#posefree_}"; evaluate "${rest%_*}" "${rest##*_}" posefree --sources-at-reference ;;
+    pfnet_*) pfnet_eval "${b#pfnet_}" ;;
     *) evaluate "${b%_*}" "${b##*_}" ;;
   esac
 }

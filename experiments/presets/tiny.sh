@@ -6,3 +6,5 @@ PRETRAIN_SET=(--set images.width=32 --set images.height=32 --set clustering.min_
 TRAIN_SET=(--set train.epochs=1 --set dataset.max_train_samples=8 --set dataset.max_val_samples=4
            --set train.batch_size=4 --set train.val_recall=false)
 TRACK_SET=(--traj-len 50 --max-scenes 1)
+PFNET_SET=(--set train.epochs=1 --set dataset.max_train_chunks=8 --set dataset.max_val_chunks=4
+           --set train.batch_size=4 --set filter.particles=100)
