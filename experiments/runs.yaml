@@ -8,7 +8,11 @@
 #   files depth_align casts its targets on (f, g).
 # models.<name>: variant (experiments/models/<variant>.yaml, plus the preset's
 #   presets/<preset>/<variant>.yaml where present); data: the training set (f: *_f, s3d:
-#   *_s3d); init_from: the pre-training whose encoder initializes the trunk; branches: the mono
+#   *_s3d); init_from: the pre-training whose encoder initializes the trunk; trunk_from: the
+#   model run whose trunk (best.pt) initializes it instead (the multi-view rows start from the
+#   single-frame row of the same initialization: from scratch, the multi-view net stayed at the
+#   no-image floor on the bench, val loss 0.73 after 4 epochs against 0.34 from F3Loc_s's
+#   trunk); branches: the mono
 #   and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
 pretrain:
   room_style: {config: room_style}
@@ -19,10 +23,10 @@ pretrain:
   depth_align: {config: depth_align, maps: f}
 models:
   f3loc_s: {variant: mono, data: f}
-  f3loc_m: {variant: mv, data: f}
+  f3loc_m: {variant: mv, data: f, trunk_from: f3loc_s, method: "F3Loc_m (trunk from F3Loc_s)"}
   f3loc_f: {variant: comp, data: f, branches: {mono: f3loc_s, mv: f3loc_m}}
   ours_s: {variant: mono, data: f, init_from: room_style, method: Ours_s}
-  ours_m: {variant: mv, data: f, init_from: room_style, method: Ours_m}
+  ours_m: {variant: mv, data: f, trunk_from: ours_s, method: "Ours_m (trunk from Ours_s)"}
   ours_f: {variant: comp, data: f, branches: {mono: ours_s, mv: ours_m}, method: Ours_f}
   simclr_s: {variant: mono, data: f, init_from: simclr, method: SimCLR_s}
   depth_align_s: {variant: mono, data: f, init_from: depth_align, method: DepthAlign_s}

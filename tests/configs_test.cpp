@@ -156,8 +156,8 @@ std::string Budget(const std::string& file, const std::set<std::string>& init_ke
 TEST_CASE("compared rows get the same budget: configs differ only in their initialization") {
   // Fine-tuned rows (Tables 1, 3, 5, 6): each pre-trained row against the F3Loc row of its
   // variant and data (the manifest row without a method label), on both presets.
-  const std::set<std::string> model_init = {"model.trunk_init", "model.mono_checkpoint",
-                                            "model.mv_checkpoint"};
+  const std::set<std::string> model_init = {"model.trunk_init", "model.trunk_init_prefix",
+                                            "model.mono_checkpoint", "model.mv_checkpoint"};
   const std::vector<std::pair<std::string, std::string>> models = {
       {"ours_s", "f3loc_s"},
       {"simclr_s", "f3loc_s"},
@@ -205,7 +205,7 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       YAML::Node s;
       s["dataset"] = n["dataset"];
       s["optim"] = n["optim"];
-      for (const char* k : {"epochs", "patience", "min_delta", "seed"}) {
+      for (const char* k : {"epochs", "patience", "min_delta", "min_epochs", "seed"}) {
         const YAML::Node v = n["train"][k];
         s["train"][k] = v.IsDefined() ? v.Scalar() : "default";
       }
@@ -221,4 +221,32 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
   const std::string changed = testing::TempDir("budget") + "/ours_s.yaml";
   WriteFileAtomic(changed, "base: " + planned.at("model/ours_s") + "\ntrain: {epochs: 99}\n");
   CHECK(Budget(changed, model_init) != Budget(planned.at("model/f3loc_s"), model_init));
+}
+
+TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_from)") {
+  const auto planned = Planned("cpu");
+  for (const auto& [m, s] : {std::pair{"f3loc_m", "f3loc_s"}, std::pair{"ours_m", "ours_s"}}) {
+    INFO(m << " from " << s);
+    const YAML::Node n = ConfigNode::LoadFile(planned.at(std::string("model/") + m)).node();
+    CHECK(n["model"]["trunk_init"].as<std::string>().find("/models/" + std::string(s) +
+                                                          "/best.pt") != std::string::npos);
+    CHECK(n["model"]["trunk_init_prefix"].as<std::string>() ==
+          "model.mono.depth_feature.resnet.0.");
+  }
+  // A trunk from both a pre-training and a model run is refused, naming the key.
+  const std::string dir = testing::TempDir("trunk_from");
+  const std::string manifest = dir + "/runs.yaml";
+  WriteFileAtomic(manifest,
+                  "pretrain: {room_style: {config: room_style}}\n"
+                  "models:\n  a: {variant: mono, data: f}\n"
+                  "  b: {variant: mv, data: f, init_from: room_style, trunk_from: a}\n");
+  plan::PlanInputs in;
+  const std::string src = FLOC_SOURCE_DIR;
+  in.manifest = manifest;
+  in.experiments = src + "/experiments";
+  in.preset_dir = src + "/experiments/presets/cpu";
+  in.run_dir = dir + "/run";
+  in.sets["f"] = TinyData() + "/synth_f";
+  in.sets["episodes"] = TinyData() + "/episodes";
+  CHECK_THROWS_WITH(plan::MakePlan(in), Catch::Contains("trunk_from"));
 }

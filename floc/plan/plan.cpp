@@ -100,6 +100,18 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
       overlay["model"]["trunk_init"] = in.run_dir + "/pretrain/" + from + "/encoder.pt";
       needs.push_back("pretrain/" + from);
     }
+    if (r.Has("trunk_from")) {
+      // The trunk of another model run of the manifest (a single-frame run's best.pt): the
+      // multi-view rows start from the single-frame row of the same initialization.
+      const std::string from = r.Require<std::string>("trunk_from");
+      if (!has(model_names, from) || from == name)
+        r.Fail("trunk_from", fmt::format("'{}' is not another model of the manifest", from));
+      if (r.Has("init_from"))
+        r.Fail("trunk_from", "a trunk comes from init_from or from trunk_from, not both");
+      overlay["model"]["trunk_init"] = in.run_dir + "/models/" + from + "/best.pt";
+      overlay["model"]["trunk_init_prefix"] = "model.mono.depth_feature.resnet.0.";
+      needs.push_back("model/" + from);
+    }
     if (r.Has("branches")) {
       const ConfigNode b = r.Child("branches");
       for (const char* branch : {"mono", "mv"}) {

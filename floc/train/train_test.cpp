@@ -123,6 +123,14 @@ TEST_CASE("train: early stopping after `patience` epochs without a val-loss gain
   CHECK(s.epochs_run == 3);
   CHECK(s.best_val_loss_epoch == 0);
   CHECK(s.converged);
+  // min_epochs holds the stop back until that epoch.
+  train::TrainOptions later = TinyOptions(
+      {"train.epochs=5", "train.patience=2", "train.min_delta=1", "train.min_epochs=4"});
+  later.max_steps_per_epoch = 1;
+  const auto l = train::Train(later, testing::TempDir("run_stop_later"), false, "cfg");
+  CHECK(l.stopped_early);
+  CHECK(l.epochs_run == 4);
+  CHECK(l.converged);
   // Without early stopping, a run whose val loss improves at its last epoch has not converged.
   train::TrainOptions never = TinyOptions({"train.epochs=1"});
   never.max_steps_per_epoch = 1;

@@ -172,6 +172,7 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
   o.freeze_batchnorm = t.Get<bool>("freeze_batchnorm", o.freeze_batchnorm);
   o.patience = t.GetInt("patience", o.patience, 0, 100000);
+  o.min_epochs = t.GetInt("min_epochs", o.min_epochs, 0, 100000);
   o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   t.Finish();
   const ConfigNode loc = n.Child("localization");
@@ -388,7 +389,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
           "{:.1f}/{:.1f}/{:.1f} %{}",
           epoch + 1, o.epochs, sum.last_train_loss, v.loss, 100 * m.recall_0_1m,
           100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
-    if (o.patience > 0 && record.EpochsWithoutImprovement() >= o.patience) {
+    if (o.patience > 0 && epoch + 1 >= o.min_epochs &&
+        record.EpochsWithoutImprovement() >= o.patience) {
       sum.stopped_early = true;
       if (main_rank)
         spdlog::info(

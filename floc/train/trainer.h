@@ -46,6 +46,7 @@ struct TrainOptions {
   // Early stopping on the validation loss: stop after `patience` epochs without an improvement
   // larger than min_delta (relative); 0: run every epoch.
   int patience = 0;
+  int min_epochs = 0;  // no early stop before this many epochs (e.g. until the lr has dropped)
   double min_delta = 0.0;
   bool val_recall = true;       // localization recall on val each epoch
   int max_steps_per_epoch = 0;  // 0: the whole epoch (tests cut epochs short)

@@ -33,6 +33,8 @@ model:
 # it did. Every row stops after `patience` epochs without a 1 % val-loss gain, and a row still
 # gaining at its last epoch reads "(not converged)" in the tables.
 optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: step, lr_step_epochs: 4, lr_gamma: 0.1}
-train: {epochs: 12, patience: 2, min_delta: 0.01, batch_size: 8, threads: 0, data_threads: 2,
-        seed: 0, log_every: 20, val_recall: true}
+# No early stop before epoch 10 (after the second drop): at 1e-3 the multi-view net's val loss
+# moves by more than 10 % from epoch to epoch, which patience alone read as a plateau.
+train: {epochs: 12, patience: 2, min_delta: 0.01, min_epochs: 10, batch_size: 8, threads: 0,
+        data_threads: 2, seed: 0, log_every: 20, val_recall: true}
 localization: {}
