@@ -16,6 +16,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/core/run_log.h"
+#include "floc/data/dataset_section.h"
 #include "floc/dist/distributed.h"
 #include "floc/eval/model_eval.h"
 
@@ -131,15 +132,15 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   TrainOptions o;
   o.method = n.Get<std::string>("method", "");
   const ConfigNode d = n.Child("dataset");
-  o.dataset = d.Require<std::string>("path");
-  o.train_split = d.GetChoice("train_split", o.train_split, {"train", "val", "test"});
-  o.val_split = d.GetChoice("val_split", o.val_split, {"train", "val", "test"});
-  o.resolution_m_per_px = d.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-4, 1.0);
+  const data::DatasetSection ds = data::LoadDatasetSection(d);
+  o.dataset = ds.path;
+  o.train_split = ds.train_split;
+  o.val_split = ds.val_split;
+  o.resolution_m_per_px = ds.resolution_m_per_px;
   o.max_train_samples = d.GetInt("max_train_samples", 0, 0, 100000000);
   o.max_val_samples = d.GetInt("max_val_samples", 0, 0, 100000000);
   const std::string views = d.GetChoice("train_views", "auto", {"auto", "every", "reference"});
   d.Finish();
-  if (!DirExists(o.dataset)) d.Fail("path", fmt::format("'{}' does not exist", o.dataset));
   o.images = data::LoadImageOptions(n.Child("images"));
   const data::CameraInfo cam = data::LoadCameraInfo(o.dataset);
   o.model = models::LoadModelOptions(n.Child("model"), cam.f_w);

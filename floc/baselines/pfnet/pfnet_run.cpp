@@ -18,6 +18,7 @@
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
 #include "floc/data/dataset.h"
+#include "floc/data/dataset_section.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/state_dict.h"
 
@@ -38,14 +39,14 @@ PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   PfNetRunOptions o;
   o.method = n.Get<std::string>("method", "");
   const ConfigNode d = n.Child("dataset");
-  o.dataset = d.Require<std::string>("path");
-  o.train_split = d.GetChoice("train_split", o.train_split, {"train", "val", "test"});
-  o.val_split = d.GetChoice("val_split", o.val_split, {"train", "val", "test"});
-  o.resolution_m_per_px = d.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-4, 1.0);
+  const data::DatasetSection ds = data::LoadDatasetSection(d);
+  o.dataset = ds.path;
+  o.train_split = ds.train_split;
+  o.val_split = ds.val_split;
+  o.resolution_m_per_px = ds.resolution_m_per_px;
   o.max_train_chunks = d.GetInt("max_train_chunks", 0, 0, 100000000);
   o.max_val_chunks = d.GetInt("max_val_chunks", 0, 0, 100000000);
   d.Finish();
-  if (!DirExists(o.dataset)) d.Fail("path", fmt::format("'{}' does not exist", o.dataset));
   const ConfigNode m = n.Child("model");
   o.model.patch_cells = m.GetInt("patch_cells", o.model.patch_cells, 28, 28);
   o.model.image_size = m.GetInt("image_size", o.model.image_size, 56, 56);
