@@ -250,7 +250,9 @@ TEST_CASE("bench-models --json: a training step broken down and set against the 
     CHECK(n["forward_gflop"].get<double>() > 0.1);  // ResNet-18 layers at 160 x 120
     CHECK(n["train_profile"].size() == 3);
   }
-  CHECK(j["mono_cpu"]["columns"] == 10);
+  // The CPU preset's nets: both ResNet-18 trunks end at layer2, 20 columns at 160 px.
+  CHECK(j["mono_cpu"]["columns"] == 20);
+  CHECK(j["mv_cpu"]["columns"] == 20);
 }
 
 TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle and track-oracle",
