@@ -8,6 +8,7 @@
 
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/cli/result_flags.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
@@ -59,12 +60,7 @@ void AddEvaluationFlags(CLI::App& app, ModelArgs* a) {
   app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a run");
   app.add_option("--split", a->split, "train, val or test")
       ->check(CLI::IsMember({"train", "val", "test"}));
-  app.add_option("--out", a->out, "Results JSON");
-  app.add_option("--table", a->table, "Markdown table row file");
-  app.add_flag("--json", a->json, "Print the JSON on stdout");
-  app.add_option("--cache", a->cache, "DESDF cache folder");
-  app.add_option("--set", a->set, "Override a config value (repeatable)");
-  a->flags.Add(app, "--threads", "train.threads", "Threads (0: all cores)");
+  AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
 }
 
 // A model ready for evaluation: comp/hard get their branches from the checkpoints named in the

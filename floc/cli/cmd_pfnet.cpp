@@ -10,6 +10,7 @@
 #include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/cli/result_flags.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/data/dataset.h"
@@ -74,12 +75,7 @@ Runner AddPfNetEvalCommand(CLI::App& app) {
   app.add_option("--split", a->split, "train, val or test")
       ->check(CLI::IsMember({"train", "val", "test"}));
   a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
-  app.add_option("--out", a->out, "Results JSON");
-  app.add_option("--table", a->table, "Markdown table row file");
-  app.add_flag("--json", a->json, "Print the JSON on stdout");
-  app.add_option("--cache", a->cache, "DESDF cache folder");
-  app.add_option("--set", a->set, "Override a config value (repeatable)");
-  a->flags.Add(app, "--threads", "train.threads", "Threads (0: all cores)");
+  AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
   return [a]() {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     pf::PfNetRunOptions o = pf::LoadPfNetRunOptions(rc.node);
