@@ -14,7 +14,6 @@
 #include "floc/core/error.h"
 
 int main(int argc, char** argv) {
-  floc::ReexecWithHugePages(argv);
   auto logger = spdlog::stderr_color_mt("floc");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");

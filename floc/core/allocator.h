@@ -4,23 +4,14 @@
 namespace floc {
 
 // Keeps freed tensor memory in the process instead of returning it to the kernel. By default
-// glibc serves every block above its (adaptive) mmap threshold with a fresh mmap and unmaps it
-// on free, so each training step touches new zero pages: the page faults took more than half
-// of a CPU-preset training step (measured with `floc bench-models`: multi-view 10.6 -> 21.5
-// samples/s, single-frame 35 -> 69 at 2 threads). This raises the mmap threshold to glibc's
-// maximum (32 MiB; larger blocks are still mapped per use) and stops trimming the heap. A
-// MALLOC_MMAP_THRESHOLD_ or MALLOC_TRIM_THRESHOLD_ in the environment wins. Returns false
-// where glibc refused a setting.
+// glibc serves every block above its (adaptive, at most 32 MiB) mmap threshold with a fresh
+// mmap and unmaps it on free, so each training step faults its tensors in again, page by page.
+// Measured with `floc bench-models`, 2 threads: the faults took more than half of a CPU-preset
+// step (multi-view 10.6 -> 21.5 samples/s, single-frame 35 -> 69 with the heap kept), and a
+// paper-shape single-frame step (300 MB activations) took 18.4 s against 4.4 s with no block
+// mapped on its own (about 18 % more peak memory). So: no mmap for any block (everything from
+// the heap) and no trimming of the heap. MALLOC_MMAP_MAX_ or MALLOC_TRIM_THRESHOLD_ in the
+// environment wins. Returns false where glibc refused a setting.
 bool RetainFreedMemory();
-
-// Tensors above the mmap threshold (the paper shapes' activations: 300 MB for a ResNet-50
-// layer1 output at 16 x 640 x 480) are mapped fresh for each use, and faulting them in 4 KiB
-// pages dominated a paper-shape training step: 18.4 s against 5.3 s per step with transparent
-// huge pages (mono, batch 4, 2 threads, `floc bench-models`). glibc (2.35+) asks for huge pages
-// when its tunable glibc.malloc.hugetlb=1 is set, which is read at process start: this re-runs
-// the executable (/proc/self/exe, same arguments) with it added to GLIBC_TUNABLES, once. It
-// returns only when the tunable is already there, when FLOC_NO_HUGEPAGES is set, or when the
-// re-run cannot be made (the process then goes on without it).
-void ReexecWithHugePages(char** argv);
 
 }  // namespace floc
