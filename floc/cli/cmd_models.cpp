@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -10,7 +9,6 @@
 #include "floc/cli/common.h"
 #include "floc/cli/result_flags.h"
 #include "floc/core/error.h"
-#include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/eval/figures.h"
 #include "floc/eval/model_eval.h"
@@ -194,17 +192,7 @@ Runner AddEval(CLI::App& app) {
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
     j["localizer"] = filters::LocalizerName(lo.localizer.type);
-    // The training run's convergence, for the tables (summary.json beside the checkpoint).
-    const std::string summary =
-        a->checkpoint.empty()
-            ? ""
-            : std::filesystem::path(a->checkpoint).parent_path().string() + "/summary.json";
-    if (!summary.empty() && FileExists(summary)) {
-      const auto s = nlohmann::json::parse(ReadFile(summary));
-      for (const char* k : {"converged", "epochs_run", "best_epoch"}) {
-        if (s.contains(k)) j[k] = s[k];
-      }
-    }
+    AddTrainingSummary(a->checkpoint, &j);
     for (const auto& [k, v] : r.observation.localizer_stats) j[k] = v;
     j["dataset"] = o.dataset;
     j["split"] = a->split;

@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "floc/baselines/pfnet/pfnet_run.h"
@@ -12,7 +11,6 @@
 #include "floc/cli/common.h"
 #include "floc/cli/result_flags.h"
 #include "floc/core/error.h"
-#include "floc/core/file_io.h"
 #include "floc/data/dataset.h"
 #include "floc/eval/report.h"
 
@@ -99,14 +97,7 @@ Runner AddPfNetEvalCommand(CLI::App& app) {
     j["method"] = method;
     j["localizer"] = "pfnet";
     j["views"] = views;
-    const std::string summary =
-        std::filesystem::path(a->checkpoint).parent_path().string() + "/summary.json";
-    if (FileExists(summary)) {
-      const auto s = nlohmann::json::parse(ReadFile(summary));
-      for (const char* k : {"converged", "epochs_run", "best_epoch"}) {
-        if (s.contains(k)) j[k] = s[k];
-      }
-    }
+    AddTrainingSummary(a->checkpoint, &j);
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
     j["dataset"] = o.dataset;
     j["split"] = a->split;
