@@ -32,7 +32,7 @@ if [ -n "$data" ] && [ ! -d "$data" ]; then
   exit 2
 fi
 # shellcheck source=/dev/null
-PFNET_SET=()
+PFNET_SET=() LASER_SET=()
 source "$preset_file"
 R="$runs/$preset"
 # FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
@@ -203,6 +203,49 @@ pfnet_eval() {  # pfnet_eval f|g|s3d: eval/pfnet_SET.json (the f run for f and g
     --out "$R/eval/pfnet_$s.json" "${PFNET_SET[@]}"
 }
 
+# LASER (re-implemented, floc/baselines/laser): one run per camera, f (synth_f's single views,
+# for Tables 1 and 2: synth_g and synth_t share its camera) and s3d (synth_s3d, Table 3), from
+# experiments/baselines/laser.yaml under the preset's laser.yaml; LASER_SET from the preset.
+laser_config() {
+  local cfg="$R/configs/baseline/laser.yaml"
+  mkdir -p "$R/configs/baseline"
+  printf '# LASER, composed by reproduce.sh: the bases in order.\nbase: [%s, %s]\n' \
+    "$here/experiments/baselines/laser.yaml" "$here/$PRESET_DIR/laser.yaml" > "$cfg"
+  echo "$cfg"
+}
+laser_set() {  # the per-set settings: map resolution and image height
+  if [ "$1" = s3d ]; then
+    echo --set dataset.resolution_m_per_px=0.02 --set images.height=90
+  else
+    echo --set dataset.resolution_m_per_px=0.01
+  fi
+}
+laser_train() {  # laser_train f|s3d
+  local cfg
+  cfg=$(laser_config)
+  # shellcheck disable=SC2046
+  stage "train_laser_$1" "$R/models/laser_$1/summary.json" "$floc" laser-train --config "$cfg" \
+    --out "$R/models/laser_$1" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}"
+}
+laser_eval() {  # laser_eval f|g|s3d: eval/laser_SET.json (the f run for f and g)
+  local s="$1" t=f cfg
+  [ "$s" = s3d ] && t=s3d
+  laser_train "$t"
+  cfg=$(laser_config)
+  # shellcheck disable=SC2046
+  stage "eval_laser_$s" "$R/eval/laser_$s.json" "$floc" laser-eval --config "$cfg" \
+    --checkpoint "$R/models/laser_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
+    $(laser_set "$s") --split test --out "$R/eval/laser_$s.json" "${LASER_SET[@]}"
+}
+laser_track() {  # eval/track_laser.json: the f run's scores in the histogram filter on synth_t
+  local cfg
+  laser_train f
+  cfg=$(laser_config)
+  stage track_laser "$R/eval/track_laser.json" "$floc" laser-track --config "$cfg" \
+    --checkpoint "$R/models/laser_f/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
+    --split test --out "$R/eval/track_laser.json" "${TRACK_SET[@]}" "${LASER_SET[@]}"
+}
+
 # produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
 # (the convention at the top of experiments/tables.yaml).
 produce() {
@@ -212,6 +255,7 @@ produce() {
     track_oracle)
       stage track_oracle "$R/eval/track_oracle.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
         --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}" ;;
+    track_laser) laser_track ;;
     track_*) track "${b#track_}" ;;
     oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
     oracle_*)
@@ -221,6 +265,7 @@ produce() {
     mcl_*) rest="${b#mcl_}"; evaluate "${rest%_*}" "${rest##*_}" mcl --set localization.method=mcl ;;
     posefree_*) rest="${b#posefree_}"; evaluate "${rest%_*}" "${rest##*_}" posefree --sources-at-reference ;;
     pfnet_*) pfnet_eval "${b#pfnet_}" ;;
+    laser_*) laser_eval "${b#laser_}" ;;
     *) evaluate "${b%_*}" "${b##*_}" ;;
   esac
 }

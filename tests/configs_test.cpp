@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "floc/baselines/laser/laser_run.h"
 #include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
@@ -91,10 +92,28 @@ TEST_CASE("every experiments/ config loads") {
     CHECK_NOTHROW(train::LoadTrainOptions(ConfigNode::LoadFile(f, data_sets)));
     ++loaded;
   }
-  for (const auto& f : Yamls("baselines")) {
+  // The baselines' configs, alone and under each preset's settings of them (as reproduce.sh
+  // composes them).
+  auto load_baseline = [&](const std::string& f) {
     INFO(f);
-    CHECK_NOTHROW(baselines::pfnet::LoadPfNetRunOptions(ConfigNode::LoadFile(f, data_sets)));
+    if (f.find("laser") != std::string::npos) {
+      CHECK_NOTHROW(baselines::laser::LoadLaserRunOptions(ConfigNode::LoadFile(f, data_sets)));
+    } else {
+      CHECK_NOTHROW(baselines::pfnet::LoadPfNetRunOptions(ConfigNode::LoadFile(f, data_sets)));
+    }
     ++loaded;
+  };
+  for (const auto& f : Yamls("baselines")) {
+    load_baseline(f);
+    const std::string name = std::filesystem::path(f).filename().string();
+    for (const char* preset : {"cpu", "paper"}) {
+      const std::string over =
+          std::string(FLOC_SOURCE_DIR) + "/experiments/presets/" + preset + "/" + name;
+      REQUIRE(std::filesystem::exists(over));
+      const std::string composed = testing::TempDir("baseline_" + std::string(preset)) + "/" + name;
+      WriteFileAtomic(composed, "base: [" + f + ", " + over + "]\n");
+      load_baseline(composed);
+    }
   }
   for (const auto& f : Yamls("pretrain")) {
     INFO(f);

@@ -8,3 +8,5 @@ TRAIN_SET=(--set train.epochs=1 --set dataset.max_train_samples=8 --set dataset.
 TRACK_SET=(--traj-len 50 --max-scenes 1)
 PFNET_SET=(--set train.epochs=1 --set dataset.max_train_chunks=8 --set dataset.max_val_chunks=4
            --set train.batch_size=4 --set filter.particles=100)
+LASER_SET=(--set train.epochs=1 --set dataset.max_train_images=8 --set dataset.max_val_images=4
+           --set train.negatives=6 --set train.refine_poses=2 --set model.max_points=256)

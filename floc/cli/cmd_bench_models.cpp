@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,10 +16,15 @@
 #include <sstream>
 #include <thread>
 
+#include "floc/baselines/laser/laser_run.h"
+#include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/data/torch_dataset.h"
+#include "floc/eval/oracle.h"
+#include "floc/geometry/desdf.h"
 #include "floc/models/depth_nets.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/profile.h"
@@ -177,10 +183,72 @@ double DecodeMs(int width, int height, int repeats) {
 
 }  // namespace
 
+// The per-frame cost of the localizers that score poses from images (Table 1's PF-net and LASER),
+// at the CPU preset's settings with untrained weights on a 10 x 10 m floor of four rooms: PF-net
+// one observation update of K particles (image features, local maps, likelihoods, resampling);
+// LASER one frame (image ring, all cells x 36 orientations of the 0.1 m grid, 3 refinements) and
+// the rendering of the floor's grid that it does once per floor.
+nlohmann::json BenchLocalizers(int repeats) {
+  const int n = 1000;
+  std::vector<uint8_t> v(static_cast<size_t>(n) * n, 255);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const bool wall = r < 10 || c < 10 || r >= n - 10 || c >= n - 10 ||
+                        ((r / 5 == 100 || c / 5 == 100) && (r % 500 > 80 || c % 500 > 80));
+      if (wall) v[static_cast<size_t>(r) * n + c] = 0;
+    }
+  eval::SceneMaps maps;
+  maps.floorplan = geometry::Floorplan(n, n, v, 0.01);
+  maps.desdf = geometry::ComputeDesdf(maps.floorplan, geometry::DesdfOptions());
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / fmt::format("floc_bench_localizers_{}", getpid()))
+          .string();
+  MakeDirs(dir);
+  const std::string image = dir + "/frame.png";
+  cv::Mat frame(120, 160, CV_8UC3);
+  cv::randu(frame, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::imwrite(image, frame);
+  const data::FrameSet set;
+  const data::SceneData scene;
+  const eval::ObservedFrame observed{set, scene, 0, image};
+  nlohmann::json j;
+  {
+    baselines::pfnet::PfNetRunOptions o;  // K = 1000 (the evaluation's)
+    baselines::pfnet::PfNetLocalizer loc(baselines::pfnet::PfNetObservationModel(o.model), o);
+    loc.UseScene(maps);
+    std::vector<double> ms;
+    for (int i = 0; i < repeats + 1; ++i) {
+      loc.Begin(static_cast<uint64_t>(i));
+      const auto t0 = std::chrono::steady_clock::now();
+      loc.Observe(observed);
+      if (i > 0) ms.push_back(MsSince(t0));  // the first call warms up
+    }
+    j["pfnet_ms_per_view"] = Median(ms);
+    j["pfnet_particles"] = o.particles;
+  }
+  {
+    baselines::laser::LaserRunOptions o;
+    baselines::laser::LaserLocalizer loc(baselines::laser::LaserNet(o.model), o, 0.375);
+    const auto t0 = std::chrono::steady_clock::now();
+    loc.UseScene(maps);
+    j["laser_render_ms_per_floor"] = MsSince(t0);
+    j["laser_grid_cells"] = maps.desdf.rows * maps.desdf.cols;
+    std::vector<double> ms;
+    for (int i = 0; i < repeats + 1; ++i) {
+      const auto t1 = std::chrono::steady_clock::now();
+      loc.Observe(observed);
+      if (i > 0) ms.push_back(MsSince(t1));
+    }
+    j["laser_ms_per_frame"] = Median(ms);
+  }
+  std::filesystem::remove_all(dir);
+  return j;
+}
+
 Runner AddBenchModelsCommand(CLI::App& app) {
   struct Args {
     int threads = 0, repeats = 3, profile = 0;
-    bool json = false, only_cpu = false;
+    bool json = false, only_cpu = false, localizers = false;
     std::string config;
     std::vector<std::string> set;
   };
@@ -197,6 +265,8 @@ Runner AddBenchModelsCommand(CLI::App& app) {
                  "Also list the N ops that take most of a training step (self time)")
       ->check(CLI::Range(0, 1000));
   app.add_flag("--json", args->json, "Print one JSON object");
+  app.add_flag("--localizers", args->localizers,
+               "Also time PF-net's and LASER's per-frame cost (CPU preset, untrained weights)");
   return [args]() {
     const double busy = BusyCores();
     torch::set_num_threads(ResolveThreads(args->threads));
@@ -272,6 +342,16 @@ Runner AddBenchModelsCommand(CLI::App& app) {
         }
         spdlog::info("bench-models: {} {} done", s.name, type);
       }
+    }
+    if (args->localizers) {
+      const nlohmann::json l = BenchLocalizers(args->repeats);
+      j["localizers"] = l;
+      text += fmt::format(
+          "localizers (10 x 10 m floor, {} grid cells): PF-net {:.1f} ms per view at K = {}; "
+          "LASER {:.1f} ms per frame, {:.0f} ms to render a floor's grid\n",
+          l["laser_grid_cells"].get<int>(), l["pfnet_ms_per_view"].get<double>(),
+          l["pfnet_particles"].get<int>(), l["laser_ms_per_frame"].get<double>(),
+          l["laser_render_ms_per_floor"].get<double>());
     }
     if (args->json) {
       std::cout << j.dump() << std::endl;

@@ -25,5 +25,8 @@ Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
 Runner AddPfNetTrainCommand(CLI::App& app);
 Runner AddPfNetEvalCommand(CLI::App& app);
+Runner AddLaserTrainCommand(CLI::App& app);
+Runner AddLaserEvalCommand(CLI::App& app);
+Runner AddLaserTrackCommand(CLI::App& app);
 
 }  // namespace floc::cli

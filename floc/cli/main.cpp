@@ -61,6 +61,12 @@ int main(int argc, char** argv) {
       floc::cli::AddPfNetTrainCommand);
   add("pfnet-eval", "Evaluate a PF-net checkpoint as a localizer (global initialization)",
       floc::cli::AddPfNetEvalCommand);
+  add("laser-train", "Train the LASER baseline (re-implemented) on single views of the floors",
+      floc::cli::AddLaserTrainCommand);
+  add("laser-eval", "Evaluate a LASER checkpoint as a single-frame localizer (grid + refinement)",
+      floc::cli::AddLaserEvalCommand);
+  add("laser-track", "Track trajectories with LASER's score volumes in the histogram filter",
+      floc::cli::AddLaserTrackCommand);
   add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews",
       floc::cli::AddSynthCommand);
   add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder",

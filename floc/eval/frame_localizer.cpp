@@ -67,6 +67,22 @@ filters::CellPose FrameLocalizer::ObserveRays(const std::vector<float>& rays) {
   return estimate;
 }
 
+filters::CellPose FrameLocalizer::ObserveVolume(filters::LikelihoodVolume* volume) {
+  FLOC_CHECK(maps_ != nullptr, "FrameLocalizer::UseMaps first");
+  const geometry::Desdf& d = maps_->desdf;
+  FLOC_CHECK(volume->rows == d.rows && volume->cols == d.cols &&
+                 volume->orientations == d.orientations &&
+                 volume->prob.size() == static_cast<size_t>(d.rows) * d.cols * d.orientations,
+             "a likelihood volume of the scene's DESDF grid");
+  std::swap(volume_, *volume);
+  const auto t1 = Clock::now();
+  localizer_->Update(volume_);
+  const filters::CellPose estimate = localizer_->Estimate();
+  filter_ms_ += Ms(t1, Clock::now());
+  ++updates_;
+  return estimate;
+}
+
 void FrameLocalizer::Move(const geometry::Pose2& from, const geometry::Pose2& to) {
   const auto t0 = Clock::now();
   localizer_->Predict(geometry::RelativePose(from, to));

@@ -43,6 +43,10 @@ class FrameLocalizer {
   filters::CellPose Observe(const float* depths, int columns);
   // Likelihood of the rays, localizer update; the estimate after it.
   filters::CellPose ObserveRays(const std::vector<float>& rays);
+  // A likelihood volume on the scene's grid computed elsewhere (a localizer that scores poses
+  // from images, LASER in Table 2): taken over (swapped with this step's buffer), then the
+  // update; the estimate after it.
+  filters::CellPose ObserveVolume(filters::LikelihoodVolume* volume);
   // The odometry from world pose `from` to `to`, as the localizer's prediction.
   void Move(const geometry::Pose2& from, const geometry::Pose2& to);
 

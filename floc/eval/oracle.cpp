@@ -242,9 +242,15 @@ TrackingResult EvaluateOracleTracking(const data::FrameSet& set, const std::stri
   return EvaluateTracking(set, split, o, cache_dir, observer, nullptr);
 }
 
-TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
-                                const OracleOptions& o, const std::string& cache_dir,
-                                const TrackingObserver& observer, const RayProvider& provider) {
+namespace {
+
+// One frame's update of a tracking piece: the estimate after it; adds the provider's time.
+using TrackObserve = std::function<filters::CellPose(FrameLocalizer& step, const SceneContext& ctx,
+                                                     size_t index, double* provider_ms)>;
+
+TrackingResult Track(const data::FrameSet& set, const std::string& split, const OracleOptions& o,
+                     const std::string& cache_dir, const TrackingObserver& observer,
+                     bool poses_only, const TrackObserve& observe) {
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
   }
@@ -254,15 +260,13 @@ TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& sp
                     "10 frames of a piece are scored)",
                     o.traj_len, o.source_frames + 10));
   }
-  geometry::RayOptions rays_opt = o.rays;
-  rays_opt.f_w = set.camera().f_w;
-  FrameLocalizer step(o, rays_opt.f_w);
+  FrameLocalizer step(o, set.camera().f_w);
   const int L = o.source_frames, window = 10;
   TrackingResult result;
   std::vector<PieceErrors> pieces;
   double provider_ms = 0;
   for (const auto& scene : Scenes(set, split, o)) {
-    const SceneContext ctx = LoadContext(set, scene, o, cache_dir, static_cast<bool>(provider));
+    const SceneContext ctx = LoadContext(set, scene, o, cache_dir, poses_only);
     const auto& d = ctx.maps.desdf;
     const int n_pieces = static_cast<int>(ctx.data.poses.size()) / o.traj_len;
     if (n_pieces == 0) {
@@ -279,17 +283,7 @@ TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& sp
       std::vector<double> errors;
       for (int t = L; t < o.traj_len; ++t) {
         const size_t i = base + t;
-        const auto tp = Clock::now();
-        std::vector<float> rays;
-        if (provider) {
-          rays = provider(ctx.data, i);
-        } else {
-          const auto depth = FrameDepths(ctx.maps, ctx.data, o, rays_opt.f_w, i);
-          rays = geometry::RaysFromColumnDepths(depth.data(), static_cast<int>(depth.size()),
-                                                rays_opt);
-        }
-        provider_ms += Ms(tp, Clock::now());
-        const filters::CellPose est = step.ObserveRays(rays);
+        const filters::CellPose est = observe(step, ctx, i, &provider_ms);
         const auto truth = TruthCell(d, ctx.maps.floorplan, ctx.data.poses[i]);
         const double err = CellErrorM(d, est, truth);
         const bool last = t + 1 == o.traj_len;
@@ -318,6 +312,43 @@ TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& sp
   result.provider_ms_per_frame = steps ? provider_ms / steps : 0.0;
   result.localizer_stats = step.Stats();
   return result;
+}
+
+}  // namespace
+
+TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
+                                const OracleOptions& o, const std::string& cache_dir,
+                                const TrackingObserver& observer, const RayProvider& provider) {
+  geometry::RayOptions rays_opt = o.rays;
+  rays_opt.f_w = set.camera().f_w;
+  return Track(set, split, o, cache_dir, observer, static_cast<bool>(provider),
+               [&](FrameLocalizer& step, const SceneContext& ctx, size_t i, double* ms) {
+                 const auto tp = Clock::now();
+                 std::vector<float> rays;
+                 if (provider) {
+                   rays = provider(ctx.data, i);
+                 } else {
+                   const auto depth = FrameDepths(ctx.maps, ctx.data, o, rays_opt.f_w, i);
+                   rays = geometry::RaysFromColumnDepths(depth.data(),
+                                                         static_cast<int>(depth.size()), rays_opt);
+                 }
+                 *ms += Ms(tp, Clock::now());
+                 return step.ObserveRays(rays);
+               });
+}
+
+TrackingResult EvaluateTrackingVolumes(const data::FrameSet& set, const std::string& split,
+                                       const OracleOptions& o, const std::string& cache_dir,
+                                       const TrackingObserver& observer,
+                                       const VolumeProvider& volumes) {
+  filters::LikelihoodVolume volume;
+  return Track(set, split, o, cache_dir, observer, /*poses_only=*/true,
+               [&](FrameLocalizer& step, const SceneContext& ctx, size_t i, double* ms) {
+                 const auto tp = Clock::now();
+                 volumes(ctx.maps, ctx.data, i, &volume);
+                 *ms += Ms(tp, Clock::now());
+                 return step.ObserveVolume(&volume);
+               });
 }
 
 }  // namespace floc::eval

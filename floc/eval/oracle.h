@@ -114,6 +114,11 @@ int ChunkFrames(const OracleOptions& options, int views);
 // depths, a model predicts them from images. Returning them may throw floc::Error.
 using RayProvider = std::function<std::vector<float>(const data::SceneData& scene, size_t index)>;
 
+// The likelihood volume of frame `index` of a scene on its DESDF grid, for a localizer that
+// scores poses from images without rays (LASER). May throw floc::Error.
+using VolumeProvider = std::function<void(const SceneMaps& maps, const data::SceneData& scene,
+                                          size_t index, filters::LikelihoodVolume* out)>;
+
 // cache_dir holds one DESDF per scene (<cache_dir>/<scene>/desdf.{npy,yaml}). Chunks (the
 // reference view localized, or the last mcl_frames views with MCL) and Structured3D frames
 // (each frame on its own; MCL: one update of a fresh particle set).
@@ -127,5 +132,11 @@ TrackingResult EvaluateOracleTracking(const data::FrameSet& set, const std::stri
 TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
                                 const OracleOptions& options, const std::string& cache_dir,
                                 const TrackingObserver& observer, const RayProvider& rays);
+// The same tracking with likelihood volumes from `volumes` (their time is provider_ms_per_frame;
+// likelihood_ms_per_frame is 0).
+TrackingResult EvaluateTrackingVolumes(const data::FrameSet& set, const std::string& split,
+                                       const OracleOptions& options, const std::string& cache_dir,
+                                       const TrackingObserver& observer,
+                                       const VolumeProvider& volumes);
 
 }  // namespace floc::eval

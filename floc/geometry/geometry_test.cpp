@@ -3,6 +3,7 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/geometry/boundary.h"
 #include "floc/geometry/camera.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/geometry/pose.h"
@@ -138,4 +139,46 @@ TEST_CASE("rays at the image border take the edge column, and beyond it they are
   CHECK(rays[8] == Approx(d[39] / std::cos(40.0 * M_PI / 180.0)));
   o.num_rays = 11;  // 50 deg: a whole column outside
   CHECK_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o), Contains("outside 0..39"));
+}
+
+TEST_CASE("boundary: points sit on walls, normals point into free space, both faces kept",
+          "[geometry]") {
+  // A 50 x 80 box at 0.01 m/px with a 3-pixel inner wall at columns 40-42 down from the top.
+  Floorplan box = Box(50, 80, 0.01);
+  std::vector<uint8_t> v = box.values();
+  for (int r = 0; r < 30; ++r)
+    for (int c = 40; c <= 42; ++c) v[r * 80 + c] = 0;
+  const Floorplan fp(50, 80, v, 0.01);
+  const auto pts = ExtractBoundaryPoints(fp, {0.1, 3});
+  REQUIRE(pts.size() > 20);
+  int left_face = 0, right_face = 0;
+  for (const auto& p : pts) {
+    CHECK(std::hypot(p.nx, p.ny) == Approx(1.0));
+    const double col = fp.WorldToCol(p.x_m), row = fp.WorldToRow(p.y_m);
+    // Two pixels along the normal is free; one pixel against it (or a 4-neighbour) is a wall.
+    const int fc = static_cast<int>(std::floor(col + 2 * p.nx)),
+              fr = static_cast<int>(std::floor(row + 2 * p.ny));
+    CHECK(fp.IsFree(fr, fc));
+    const int r = static_cast<int>(std::floor(row)), c = static_cast<int>(std::floor(col));
+    CHECK(fp.IsFree(r, c));
+    const bool wall_next = !fp.IsFree(r - 1, c) || !fp.IsFree(r + 1, c) || !fp.IsFree(r, c - 1) ||
+                           !fp.IsFree(r, c + 1);
+    CHECK(wall_next);
+    if (row > 2 && row < 28 && std::abs(col - 39.5) < 0.6 && p.nx < -0.9) ++left_face;
+    if (row > 2 && row < 28 && std::abs(col - 43.5) < 0.6 && p.nx > 0.9) ++right_face;
+  }
+  // 0.26 m of wall on each face at 0.1 m spacing.
+  CHECK(left_face >= 2);
+  CHECK(right_face >= 2);
+  // A top-wall point of the box faces down the rows (+y).
+  bool top = false;
+  for (const auto& p : pts)
+    if (fp.WorldToRow(p.y_m) < 2 && fp.WorldToCol(p.x_m) > 5 && fp.WorldToCol(p.x_m) < 35) {
+      CHECK(p.ny > 0.9);
+      top = true;
+    }
+  CHECK(top);
+  CHECK_THROWS_WITH(
+      ExtractBoundaryPoints(Floorplan(4, 4, std::vector<uint8_t>(16, 255), 0.01), {0.1, 3}),
+      Contains("no wall boundary"));
 }

@@ -1,0 +1,172 @@
+// floc laser-train / laser-eval / laser-track: the LASER baseline (re-implemented;
+// floc/baselines/laser) trained on the single views of the training floors, evaluated as a
+// single-frame localizer (Tables 1, 3) and, with its score volumes as the likelihood of the
+// histogram filter, along trajectories (Table 2).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <nlohmann/json.hpp>
+
+#include "floc/baselines/laser/laser_run.h"
+#include "floc/cli/commands.h"
+#include "floc/cli/common.h"
+#include "floc/cli/result_flags.h"
+#include "floc/core/error.h"
+#include "floc/data/dataset.h"
+#include "floc/eval/report.h"
+
+namespace floc::cli {
+namespace {
+
+namespace ls = baselines::laser;
+
+struct LaserArgs {
+  std::string config, out, checkpoint, split = "test", table, cache, trajectories;
+  std::vector<std::string> set;
+  bool json = false;
+  ConfigFlags flags;
+};
+
+// The checkpoint's network and the label with its training iterations.
+ls::LaserNet LoadNet(const ls::LaserRunOptions& o, const std::string& checkpoint,
+                     std::string* label) {
+  ls::LaserNet net(o.model);
+  const int64_t steps = ls::LoadLaserWeights(net, checkpoint);
+  *label = ls::LaserLabel(o, steps);
+  return net;
+}
+
+}  // namespace
+
+Runner AddLaserTrainCommand(CLI::App& app) {
+  auto a = std::make_shared<LaserArgs>();
+  app.add_option("--config", a->config, "LASER config (experiments/baselines/laser.yaml)")
+      ->required();
+  app.add_option("--out", a->out, "Run folder (best.pt, last.pt, metrics, config.yaml)")
+      ->required();
+  a->flags.Add(app, "--dataset", "dataset.path", "Training set folder (chunks or frames)");
+  app.add_option("--set", a->set, "Override a config value (repeatable)");
+  a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
+  return [a]() {
+    const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
+    const ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
+    torch::set_num_threads(ResolveThreads(o.threads));
+    const ls::LaserTrainSummary s = ls::TrainLaser(o, a->out, rc.resolved_yaml);
+    spdlog::info(
+        "laser train: {} epochs ({} iterations) in {:.1f} s ({:.1f} images/s); best val loss "
+        "{:.4f} at epoch {} -> {}/best.pt; {}",
+        s.epochs_run, s.steps, s.seconds, s.train_images_per_second, s.best_val_loss,
+        s.best_epoch + 1, a->out,
+        s.converged ? "converged (val loss no longer improving)"
+                    : "NOT converged (val loss still improving at the last epoch)");
+    WriteJson(a->out + "/summary.json", {{"epochs_run", s.epochs_run},
+                                         {"steps", s.steps},
+                                         {"best_epoch", s.best_epoch},
+                                         {"best_metric", -s.best_val_loss},
+                                         {"best_metric_name", "-val_loss"},
+                                         {"best_val_loss", s.best_val_loss},
+                                         {"converged", s.converged},
+                                         {"stopped_early", s.stopped_early},
+                                         {"last_train_loss", s.last_train_loss},
+                                         {"last_val_loss", s.last_val_loss},
+                                         {"last_val_rank1", s.last_val_rank1},
+                                         {"seconds", s.seconds},
+                                         {"train_images_per_second", s.train_images_per_second}});
+    return 0;
+  };
+}
+
+Runner AddLaserEvalCommand(CLI::App& app) {
+  auto a = std::make_shared<LaserArgs>();
+  app.add_option("--config", a->config, "LASER config the checkpoint was trained with")->required();
+  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a laser-train run")
+      ->required();
+  app.add_option("--split", a->split, "train, val or test")
+      ->check(CLI::IsMember({"train", "val", "test"}));
+  a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
+  AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
+  return [a]() {
+    const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
+    ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
+    torch::set_num_threads(ResolveThreads(o.threads));
+    std::string method;
+    ls::LaserNet net = LoadNet(o, a->checkpoint, &method);
+    const data::FrameSet set = data::FrameSet::Open(o.dataset, "auto", 3, o.resolution_m_per_px);
+    if (set.layout() == data::SetLayout::kTrajectory)
+      throw Error(
+          fmt::format("{}: laser-eval localizes chunks or single frames; laser-track "
+                      "runs trajectories",
+                      o.dataset));
+    o.localization.layout = data::LayoutName(set.layout());
+    o.localization.source_frames = set.source_frames();
+    ls::LaserLocalizer localizer(net, o, set.camera().f_w);
+    const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
+    // LASER localizes one image: the reference view of each chunk.
+    const eval::ObservationResult r =
+        eval::EvaluateImageLocalizer(localizer, set, a->split, o.localization, cache, 1);
+    nlohmann::json j = eval::RecallJson(r.metrics);
+    j["method"] = method;
+    j["localizer"] = "laser";
+    j["views"] = 1;
+    AddTrainingSummary(a->checkpoint, &j);
+    for (const auto& [k, v] : r.localizer_stats) j[k] = v;
+    j["dataset"] = o.dataset;
+    j["split"] = a->split;
+    EmitResults(a->out, a->table, a->json, j,
+                eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics));
+    return 0;
+  };
+}
+
+Runner AddLaserTrackCommand(CLI::App& app) {
+  auto a = std::make_shared<LaserArgs>();
+  app.add_option("--config", a->config, "LASER config the checkpoint was trained with")->required();
+  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a laser-train run")
+      ->required();
+  app.add_option("--dataset", a->trajectories, "Trajectory set (gibson_t / synth_t layout)")
+      ->required();
+  app.add_option("--split", a->split, "train, val or test")
+      ->check(CLI::IsMember({"train", "val", "test"}));
+  AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
+  a->flags.Add(app, "--traj-len", "localization.traj_len", "Frames per piece (default 100)");
+  a->flags.Add(app, "--max-scenes", "localization.max_scenes", "At most this many scenes");
+  return [a]() {
+    const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
+    ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
+    torch::set_num_threads(ResolveThreads(o.threads));
+    std::string method;
+    ls::LaserNet net = LoadNet(o, a->checkpoint, &method);
+    const std::string& traj = a->trajectories;
+    // One image per update; the pieces start after L = 3 frames, as those of the observation
+    // models (whose multi-view variants need them), so every row of Table 2 scores the same
+    // frames with the same history.
+    const int L = 3;
+    const data::FrameSet set = data::FrameSet::Open(traj, "trajectory", L, o.resolution_m_per_px);
+    o.localization.layout = "trajectory";
+    o.localization.source_frames = L;
+    ls::LaserVolumes volumes(net, o, set);
+    const std::string cache = a->cache.empty() ? DefaultDesdfCache(traj) : a->cache;
+    const auto r = eval::EvaluateTrackingVolumes(
+        set, a->split, o.localization, cache, nullptr,
+        [&](const eval::SceneMaps& maps, const data::SceneData& scene, size_t i,
+            filters::LikelihoodVolume* out) { volumes(maps, scene, i, out); });
+    const std::string label = method + " scores + F3Loc histogram filter";
+    nlohmann::json j = eval::TrackingJson(r.metrics);
+    j.update(eval::HistoryJson(r.piece_errors_m));
+    j["method"] = label;
+    j["localizer"] = "histogram";
+    j["dataset"] = traj;
+    j["traj_len"] = o.localization.traj_len;
+    j["temperature"] = o.temperature;
+    j["network_ms_per_frame"] = r.provider_ms_per_frame;
+    j["filter_ms_per_frame"] = r.filter_ms_per_frame;
+    AddTrainingSummary(a->checkpoint, &j);
+    j["split"] = a->split;
+    EmitResults(a->out, a->table, a->json, j,
+                eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
+    return 0;
+  };
+}
+
+}  // namespace floc::cli
