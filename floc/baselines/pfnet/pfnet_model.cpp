@@ -168,21 +168,32 @@ torch::Tensor PfNetObservationModelImpl::MapFeatures(const torch::Tensor& local_
 torch::Tensor PfNetObservationModelImpl::forward(const torch::Tensor& image_features,
                                                  const torch::Tensor& local_maps,
                                                  int64_t particles_per_image) {
-  const int64_t B = image_features.size(0), K = particles_per_image;
+  const int64_t B = image_features.size(0), K = particles_per_image, N = B * K;
   FLOC_CHECK(
-      local_maps.size(0) == B * K,
+      local_maps.size(0) == N,
       fmt::format("pfnet: {} local maps for {} images of {} particles", local_maps.size(0), B, K));
-  const torch::Tensor map_feat = MapFeatures(local_maps);  // [B * K, 8, 14, 14]
   // The joint layers on cat(map, observation) per particle, by linearity: the map part per
-  // particle plus the observation part once per image.
-  auto joint = [&](LocallyConnected2d& lc) {
-    const torch::Tensor m = lc->Partial(map_feat, 0).view({B, K, -1, 14, 14});
-    const torch::Tensor o = lc->Partial(image_features, 8).unsqueeze(1);  // [B, 1, 8, 14, 14]
-    return (m + o + lc->BiasMap().unsqueeze(0)).view({B * K, -1, 14, 14});
+  // particle plus the observation part once per image (and the bias).
+  const torch::Tensor obs3 = joint3->Partial(image_features, 8) + joint3->BiasMap();
+  const torch::Tensor obs5 = joint5->Partial(image_features, 8) + joint5->BiasMap();
+  auto score_rows = [&](int64_t a, int64_t n) {
+    const torch::Tensor map_feat = MapFeatures(local_maps.narrow(0, a, n));  // [n, 8, 14, 14]
+    const torch::Tensor image = torch::arange(a, a + n, torch::kLong).div(K, "floor");
+    torch::Tensor x =
+        torch::relu(torch::cat({joint3->Partial(map_feat, 0) + obs3.index_select(0, image),
+                                joint5->Partial(map_feat, 0) + obs5.index_select(0, image)},
+                               1));
+    x = MaxPool(x, 3, 3);  // [n, 16, 5, 5]
+    return score->forward(x.flatten(1)).view({n});
   };
-  torch::Tensor x = torch::relu(torch::cat({joint(joint3), joint(joint5)}, 1));
-  x = MaxPool(x, 3, 3);  // [B * K, 16, 5, 5]
-  return score->forward(x.flatten(1)).view({B, K});
+  // Without autograd the particles go in chunks whose activations (64 x 28 x 28 floats each)
+  // stay in cache: the K = 1000 evaluation is bound by memory traffic, not arithmetic. The
+  // scores are the same (pfnet_test).
+  constexpr int64_t kChunk = 64;
+  if (torch::GradMode::is_enabled() || N <= kChunk) return score_rows(0, N).view({B, K});
+  std::vector<torch::Tensor> parts;
+  for (int64_t a = 0; a < N; a += kChunk) parts.push_back(score_rows(a, std::min(kChunk, N - a)));
+  return torch::cat(parts).view({B, K});
 }
 
 }  // namespace floc::baselines::pfnet

@@ -139,6 +139,21 @@ TEST_CASE(
   CHECK(m->obs_conv2->weight.grad().abs().sum().item<double>() > 0);
 }
 
+TEST_CASE("pfnet: without autograd the particles are scored in chunks, with the same scores",
+          "[pfnet]") {
+  torch::manual_seed(8);
+  PfNetObservationModel m;
+  const CoarseMap map = MakeCoarseMap(LMap(), 0.16);
+  const int B = 2, K = 70;  // 140 particles: three chunks of at most 64
+  const torch::Tensor feat = m->ImageFeatures(torch::rand({B, 3, 56, 56}) * 2 - 1).detach();
+  const torch::Tensor local = LocalMaps(map, torch::rand({B * K, 3}) - 0.5, 28);
+  const torch::Tensor whole = m->forward(feat, local, K).detach();  // autograd on: one pass
+  torch::NoGradGuard ng;
+  const torch::Tensor chunked = m->forward(feat, local, K);
+  REQUIRE(chunked.sizes() == torch::IntArrayRef({B, K}));
+  CHECK((whole - chunked).abs().max().item<double>() < 1e-5);
+}
+
 TEST_CASE("pfnet: soft resampling: alpha 1 leaves uniform weights, alpha 0 keeps the weights",
           "[pfnet]") {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(7);
