@@ -16,6 +16,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/parallel.h"
 #include "floc/core/progress.h"
+#include "floc/core/provenance.h"
 #include "floc/core/run_log.h"
 #include "floc/dist/distributed.h"
 #include "floc/models/state_dict.h"
@@ -311,7 +312,8 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
                             {"final_clusters", sum.final_clusters},
                             {"lambda", sum.lambda},
                             {"seconds", sum.seconds},
-                            {"encoder", run_dir + "/encoder.pt"}};
+                            {"encoder", run_dir + "/encoder.pt"},
+                            {"provenance", ProvenanceJson(resolved)}};
   if (main_rank) WriteFileAtomic(run_dir + "/summary.json", s.dump(2) + "\n");
   return sum;
 }

@@ -79,6 +79,10 @@ TEST_CASE("eval-oracle: --json and --out carry the contract keys", "[cli]") {
   CHECK(j["recall_1m"].get<double>() >= 0.0);
   CHECK(j["recall_1m"].get<double>() <= 1.0);
   CHECK(nlohmann::json::parse(ReadFile(set + "/../r.json")) == j);
+  // Every result says which build and config made it.
+  REQUIRE(j.contains("provenance"));
+  CHECK(j["provenance"]["git_commit"].get<std::string>().size() >= 7);
+  CHECK(j["provenance"]["config_hash"].get<std::string>().size() == 16);
   // The DESDF cache lives where it was told, never inside the dataset.
   CHECK(FileExists(set + "/../cache/scene_000/desdf.npy"));
   CHECK(floc::testing::CountEntries(set + "/scene_000") == 4);

@@ -10,6 +10,7 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/provenance.h"
 
 namespace floc::cli {
 
@@ -76,6 +77,7 @@ RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>&
   for (auto& f : flags.Given()) overrides.push_back(std::move(f));
   RunConfig rc{ConfigNode::Load(path, overrides), ""};
   rc.resolved_yaml = YAML::Dump(rc.node.node()) + "\n";
+  SetCommandConfig(rc.resolved_yaml);
   return rc;
 }
 
@@ -85,12 +87,22 @@ std::string DefaultDesdfCache(const std::string& set_dir) {
   return "runs/cache/desdf/" + name + "-" + HexU64(Fnv1a64(abs.data(), abs.size())).substr(0, 8);
 }
 
+namespace {
+// The JSON with the command's provenance (commit, config hash) added.
+nlohmann::json WithProvenance(const nlohmann::json& j) {
+  nlohmann::json out = j;
+  if (out.is_object() && !out.contains("provenance")) out["provenance"] = CommandProvenance();
+  return out;
+}
+}  // namespace
+
 void WriteJson(const std::string& path, const nlohmann::json& j) {
-  WriteFileAtomic(path, j.dump(2) + "\n");
+  WriteFileAtomic(path, WithProvenance(j).dump(2) + "\n");
 }
 
 void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json,
-                 const nlohmann::json& j, const std::string& table) {
+                 const nlohmann::json& in, const std::string& table) {
+  const nlohmann::json j = WithProvenance(in);
   if (!json_path.empty()) WriteJson(json_path, j);
   if (!table_path.empty()) WriteFileAtomic(table_path, table);
   if (print_json) {

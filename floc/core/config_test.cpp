@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "floc/core/file_io.h"
+#include "floc/core/provenance.h"
 #include "tests/testing.h"
 
 using Catch::Matchers::Contains;
@@ -109,4 +110,16 @@ TEST_CASE("config: 'base' files compose by override, maps merging key by key", "
   CHECK(both.Get<int>("d", 0) == 8);
   floc::WriteFileAtomic(dir + "/bad.yaml", "base: {a: 1}\n");
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"), Contains("list of file names"));
+}
+
+TEST_CASE("provenance: the build commit and a hash of the resolved config", "[config]") {
+  const std::string commit = floc::BuildCommit();
+  CHECK((commit == "unknown" || commit.size() >= 12));
+  const auto j = floc::ProvenanceJson("a: 1\n");
+  CHECK(j["git_commit"] == commit);
+  CHECK(j["config_hash"] == floc::HexU64(floc::Fnv1a64("a: 1\n", 5)));
+  CHECK(floc::ConfigHash("a: 1\n") != floc::ConfigHash("a: 2\n"));
+  CHECK_FALSE(floc::ProvenanceJson("").contains("config_hash"));
+  floc::SetCommandConfig("b: 2\n");
+  CHECK(floc::CommandProvenance()["config_hash"] == floc::ConfigHash("b: 2\n"));
 }
