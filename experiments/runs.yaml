@@ -5,7 +5,7 @@
 # and scripts/reproduce.sh runs them. Nothing here depends on the preset or the run folder.
 #
 # pretrain.<name>: config (experiments/pretrain/<config>.yaml); maps: the set whose map.png
-#   files depth_align casts its targets on (f, g).
+#   files depth_align casts its targets on, or whose semantics.png ego2map crops (f, g).
 # models.<name>: variant (experiments/models/<variant>.yaml, plus the preset's
 #   presets/<preset>/<variant>.yaml where present); data: the training set (f: *_f, s3d:
 #   *_s3d); init_from: the pre-training whose encoder initializes the trunk; trunk_from: the
@@ -21,6 +21,8 @@ pretrain:
   neither: {config: neither}
   simclr: {config: simclr}
   depth_align: {config: depth_align, maps: f}
+  ego2map: {config: ego2map, maps: f}
+  crl: {config: crl}
 models:
   f3loc_s: {variant: mono, data: f}
   f3loc_m: {variant: mv, data: f, trunk_from: f3loc_s, method: "F3Loc_m (trunk from F3Loc_s)"}
@@ -30,6 +32,8 @@ models:
   ours_f: {variant: comp, data: f, branches: {mono: ours_s, mv: ours_m}, method: Ours_f}
   simclr_s: {variant: mono, data: f, init_from: simclr, method: SimCLR_s}
   depth_align_s: {variant: mono, data: f, init_from: depth_align, method: DepthAlign_s}
+  ego2map_s: {variant: mono, data: f, init_from: ego2map, method: "Ego2-Map-style_s"}
+  crl_s: {variant: mono, data: f, init_from: crl, method: "CRL-style_s (no RL)"}
   ours_s_clean_only: {variant: mono, data: f, init_from: clean_only, method: "Ours_s (cleaning, no refinement)"}
   ours_s_refine_only: {variant: mono, data: f, init_from: refine_only, method: "Ours_s (refinement, no cleaning)"}
   ours_s_neither: {variant: mono, data: f, init_from: neither, method: "Ours_s (no cleaning, no refinement)"}

@@ -75,8 +75,8 @@ table6:
   rows:
     - {method: "none (F3Loc_s)", paper: {g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
     - {method: SimCLR, paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s_{set}.json"}
-    - {method: CRL, paper: {g: [5.0, 29.7, 37.2, 35.8]}, note: "not implemented (CRL)"}
-    - {method: Ego2-Map, paper: {g: [5.7, 30.6, 36.9, 35.2]}, note: "not implemented (Ego2-Map)"}
+    - {method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s_{set}.json"}
+    - {method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s_{set}.json"}
     - {method: ECL, paper: {g: [7.1, 34.8, 40.5, 38.7]}, note: "not implemented (ECL)"}
     - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
     - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; see the image-depth alignment row)"}

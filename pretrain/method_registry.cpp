@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include "floc/core/error.h"
+#include "pretrain/methods/crl.h"
 #include "pretrain/methods/depth_align.h"
+#include "pretrain/methods/ego2map.h"
 #include "pretrain/methods/room_style.h"
 #include "pretrain/methods/simclr.h"
 
@@ -15,6 +17,9 @@ const std::vector<MethodEntry>& PretrainMethods() {
        &LoadRoomStyle},
       {"simclr", "SimCLR: two augmented views, NT-Xent, projection head", &LoadSimClr},
       {"depth_align", "images aligned with their cast depth profiles (3DP-style)", &LoadDepthAlign},
+      {"ego2map", "images aligned with the top-down class map around them (Ego2-Map-style)",
+       &LoadEgo2Map},
+      {"crl", "SimCLR on views drawn by their contrastive loss (CRL-style, no RL)", &LoadCrl},
   };
   return methods;
 }

@@ -8,13 +8,17 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/geometry/floorplan.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/state_dict.h"
 #include "floc/synth/writer.h"
+#include "pretrain/methods/crl.h"
+#include "pretrain/methods/ego2map.h"
 #include "pretrain/methods/room_style.h"
 #include "pretrain/networks.h"
 #include "pretrain/pretrainer.h"
@@ -339,6 +343,101 @@ void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std:
 // behind the registry (65134c4). Floating-point kernels differ between CPU generations, so on
 // another machine the figures may move beyond the tolerance; FLOC_UPDATE_FINGERPRINT=1 rewrites
 // the file from the current code (do that only where the code is trusted).
+TEST_CASE("crl: per-image NT-Xent averages to NT-Xent, and the loss-driven draw") {
+  torch::manual_seed(4);
+  const torch::Tensor z1 = torch::randn({6, 5}), z2 = torch::randn({6, 5});
+  const torch::Tensor per = NtXentPerImage(z1, z2, 0.3);
+  REQUIRE(per.size(0) == 6);
+  CHECK(per.mean().item<double>() == Approx(NtXentLoss(z1, z2, 0.3).item<double>()).epsilon(1e-5));
+  // Identical views of orthogonal images: each image's loss is log(1 + (2B - 2) e^(-1 / tau))
+  // against its positive at e^(1 / tau) (here B = 2, tau = 1).
+  const torch::Tensor e = torch::eye(2, 4);
+  const double want = std::log(1.0 + 2.0 * std::exp(-1.0));
+  CHECK(NtXentPerImage(e, e, 1.0)[0].item<double>() == Approx(want).epsilon(1e-5));
+  // The draw: distinct, never a taken item, and a far higher score is drawn first.
+  std::mt19937_64 rng(1);
+  std::vector<double> score(50, 0.0);
+  score[17] = 40.0;
+  const auto picked = SelectByScore(score, 10, {3, 4}, 0.5, rng);
+  REQUIRE(picked.size() == 10);
+  CHECK(picked[0] == 17);
+  std::set<int64_t> distinct(picked.begin(), picked.end());
+  CHECK(distinct.size() == 10);
+  CHECK(distinct.count(3) == 0);
+  CHECK(distinct.count(4) == 0);
+  // Asking for more than there is returns what there is.
+  CHECK(SelectByScore(std::vector<double>(3, 1.0), 5, {0}, 1.0, rng).size() == 2);
+}
+
+TEST_CASE("ego2map: the egocentric window shows the wall ahead, the marker on the right") {
+  // 10 x 10 m of floor (2) at 0.1 m/px, a wall (1) across x in [1.0, 1.5) m, a marker (7) at
+  // (0.25, -1.25) m: on the right of a pose at the origin facing +x (the right is (s, -c)).
+  ClassRaster r;
+  r.resolution_m_per_px = 0.1;
+  r.ids.rows = r.ids.cols = 100;
+  r.ids.channels = 1;
+  r.ids.data.assign(100 * 100, 2);
+  for (int row = 0; row < 100; ++row)
+    for (int col = 60; col < 65; ++col) r.ids.data[row * 100 + col] = 1;
+  r.ids.data[static_cast<size_t>(-1.25 / 0.1 + 50) * 100 + static_cast<size_t>(0.25 / 0.1 + 50)] =
+      7;
+  // 8 x 8 cells of 0.5 m: row k lies (3.5 - k) x 0.5 m ahead, column q (q - 3.5) x 0.5 m right.
+  const auto w = EgoWindow(r, {0.0, 0.0, 0.0}, 8, 0.5, false);
+  for (int q = 0; q < 8; ++q) {
+    CHECK(w[1 * 8 + q] == 1);  // 1.25 m ahead: the wall
+    CHECK(w[2 * 8 + q] == 2);  // 0.75 m ahead: floor
+  }
+  CHECK(w[3 * 8 + 6] == 7);
+  CHECK(EgoWindow(r, {0.0, 0.0, 0.0}, 8, 0.5, true)[3 * 8 + 1] == 7);  // mirrored
+  // Facing -x, the wall is 1.25 m behind (row 6) and the marker on the left.
+  const auto back = EgoWindow(r, {0.0, 0.0, M_PI}, 8, 0.5, false);
+  for (int q = 0; q < 8; ++q) CHECK(back[6 * 8 + q] == 1);
+  CHECK(back[4 * 8 + 1] == 7);
+  // Outside the raster: 0.
+  CHECK(EgoWindow(r, {4.9, 0.0, 0.0}, 8, 0.5, false)[0] == 0);
+  // Without semantics.png a floor's raster is map.png's walls (1) and free space (2).
+  const std::string dir = testing::TempDir("ego2map_raster");
+  floc::geometry::Floorplan(2, 2, {0, 255, 255, 255}, 0.01).SavePng(dir + "/map.png");
+  const ClassRaster m = LoadClassRaster(dir, 0.01);
+  CHECK_FALSE(m.semantic);
+  CHECK(m.ids.data == std::vector<uint8_t>{1, 2, 2, 2});
+  Image8 sem;
+  sem.rows = sem.cols = 2;
+  sem.channels = 1;
+  sem.data = {1, 5, 2, 2};
+  WritePngAtomic(dir + "/semantics.png", sem);
+  const ClassRaster s = LoadClassRaster(dir, 0.01);
+  CHECK(s.semantic);
+  CHECK(s.ids.data == sem.data);
+}
+
+TEST_CASE("crl and ego2map: tiny pre-trainings run and log their columns") {
+  const std::string& root = EpisodeData();
+  const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root +
+                             "/synth_f/split.yaml}\n"
+                             "images: {width: 32, height: 32}\nencoder: {trunk: {depth: 18}}\n"
+                             "cleaning: {enabled: false}\nclustering: {min_cluster_size: 2}\n"
+                             "train: {epochs: 2, batch_size: 8, threads: 1, seed: 3}\n";
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"crl", "method: crl\ncrl: {tau: 0.2, projection_dim: 16}\n"},
+      {"ego2map", "method: ego2map\nego2map: {tau: 0.1, projection_dim: 16, maps: " + root +
+                      "/synth_f, cells: 16, channels: 8}\n"}};
+  for (const auto& [name, section] : runs) {
+    INFO(name);
+    const std::string cfg = testing::TempDir("pretrain_new_cfg") + "/" + name + ".yaml";
+    WriteFileAtomic(cfg, common + section);
+    const std::string run = testing::TempDir("pretrain_new_run");
+    const auto sum = Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), run, "");
+    CHECK(sum.epochs == 2);
+    const std::string text = ReadFile(run + "/metrics.jsonl");
+    const auto j = nlohmann::json::parse(text.substr(text.rfind('{')));
+    const char* column = name == "crl" ? "selection_gain" : "map_top1";
+    CHECK(std::isfinite(j[column].get<double>()));
+    CHECK(std::isfinite(j["loss"].get<double>()));
+    CHECK(nlohmann::json::parse(ReadFile(run + "/summary.json"))["method"] == name);
+  }
+}
+
 TEST_CASE("each pre-training method reproduces its recorded encoder and metrics at seed 0") {
   const std::string& root = EpisodeData();
   const std::string common =

@@ -80,6 +80,9 @@ stage() {
 if [ -z "$data" ]; then
   D="$R/data"
   stage data "$D/dataset.yaml" "$floc" synth dataset --config "$DATA_CONFIG" --out "$D"
+  # Each floor's top-down class raster (semantics.png, from the layouts) for the Ego2-Map-style
+  # pre-training; a data set without layouts (real Gibson) leaves it on map.png's walls.
+  stage semantics "$D/classes.yaml" "$floc" synth semantics --data "$D"
 else
   D="$data"
 fi

@@ -86,7 +86,7 @@ TEST_CASE("every experiments/ config loads") {
   const std::vector<std::string> episodes = {
       "data.episodes=" + TinyData() + "/episodes",
       "data.split_file=" + TinyData() + "/synth_f/split.yaml", "encoder.init=\"\"",
-      "depth_align.maps=" + TinyData() + "/synth_f"};
+      "depth_align.maps=" + TinyData() + "/synth_f", "ego2map.maps=" + TinyData() + "/synth_f"};
   for (const auto& f : Yamls("models")) {
     INFO(f);
     CHECK_NOTHROW(train::LoadTrainOptions(ConfigNode::LoadFile(f, data_sets)));
@@ -117,8 +117,10 @@ TEST_CASE("every experiments/ config loads") {
   }
   for (const auto& f : Yamls("pretrain")) {
     INFO(f);
-    std::vector<std::string> sets(episodes.begin(), episodes.end() - 1);
-    if (f.find("depth_align") != std::string::npos) sets.push_back(episodes.back());
+    // The first three overrides apply to every method; each method's maps only to it.
+    std::vector<std::string> sets(episodes.begin(), episodes.begin() + 3);
+    if (f.find("depth_align") != std::string::npos) sets.push_back(episodes[3]);
+    if (f.find("ego2map") != std::string::npos) sets.push_back(episodes[4]);
     CHECK_NOTHROW(pretrain::LoadPretrainOptions(ConfigNode::LoadFile(f, sets)));
     ++loaded;
   }
@@ -181,6 +183,8 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"ours_s", "f3loc_s"},
       {"simclr_s", "f3loc_s"},
       {"depth_align_s", "f3loc_s"},
+      {"ego2map_s", "f3loc_s"},
+      {"crl_s", "f3loc_s"},
       {"ours_s_clean_only", "f3loc_s"},
       {"ours_s_refine_only", "f3loc_s"},
       {"ours_s_neither", "f3loc_s"},
@@ -190,14 +194,13 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
   // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
   // rows differ in their objective (the method's section and its augmentation); Table 5
   // ablations in cleaning and refinement only.
-  const std::set<std::string> objective = {"room_style", "simclr", "depth_align",
-                                           "images.min_crop_scale", "images.color_jitter"};
+  const std::set<std::string> objective = {
+      "room_style",         "simclr", "depth_align", "ego2map", "crl", "images.min_crop_scale",
+      "images.color_jitter"};
   const std::set<std::string> ablation = {"cleaning.enabled", "room_style.refinement.lambda"};
   const std::vector<std::pair<std::string, std::set<std::string>>> pretrainings = {
-      {"simclr", objective},
-      {"depth_align", objective},
-      {"clean_only", ablation},
-      {"refine_only", ablation},
+      {"simclr", objective}, {"depth_align", objective}, {"ego2map", objective},
+      {"crl", objective},    {"clean_only", ablation},   {"refine_only", ablation},
       {"neither", ablation}};
   for (const std::string preset : {"cpu", "paper"}) {
     const auto planned = Planned(preset);

@@ -46,6 +46,18 @@ Runner AddDataset(CLI::App& app) {
   };
 }
 
+Runner AddSemantics(CLI::App& app) {
+  auto data = std::make_shared<std::string>();
+  app.add_option("--data", *data, "A dataset folder written by `floc synth dataset`")->required();
+  return [data]() {
+    const int n = synth::WriteSemantics(*data);
+    spdlog::info(
+        "synth semantics: {} top-down class rasters (semantics.png) and classes.yaml in {}", n,
+        *data);
+    return 0;
+  };
+}
+
 Runner AddLayout(CLI::App& app) {
   struct Args {
     std::string out, config, name = "layout";
@@ -186,6 +198,9 @@ Runner AddSynthCommand(CLI::App& app) {
   add("dataset",
       "Write a synthetic benchmark from a preset (Gibson + Structured3D layouts, episodes)",
       AddDataset);
+  add("semantics",
+      "Write each floor's top-down class raster (semantics.png) into an existing dataset",
+      AddSemantics);
   add("layout", "Generate a procedural layout JSON", AddLayout);
   add("render-layout", "Render a layout JSON into a Gibson-layout set", AddRenderLayout);
   add("preview", "Contact sheet and coloured floorplan of a synthetic dataset", AddPreview);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "floc/core/error.h"
+#include "floc/core/png16.h"
 
 namespace floc {
 namespace fs = std::filesystem;
@@ -76,6 +78,29 @@ void WritePngAtomic(const std::string& path, const Image8& image) {
   std::vector<uint8_t> buf;
   if (!cv::imencode(".png", m, buf)) throw Error(fmt::format("{}: PNG encoding failed", path));
   WriteFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+void WritePng16Atomic(const std::string& path, int rows, int cols, const std::vector<uint16_t>& v) {
+  if (v.size() != static_cast<size_t>(rows) * cols)
+    throw Error(fmt::format("{}: {} values for a {} x {} image", path, v.size(), rows, cols));
+  cv::Mat m(rows, cols, CV_16UC1, const_cast<uint16_t*>(v.data()));
+  std::vector<uint8_t> buf;
+  if (!cv::imencode(".png", m, buf)) throw Error(fmt::format("{}: PNG encoding failed", path));
+  WriteFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+std::vector<uint16_t> ReadPng16(const std::string& path, int* rows, int* cols) {
+  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw Error(fmt::format("{}: cannot read the PNG (missing or corrupt)", path));
+  if (m.type() != CV_16UC1)
+    throw Error(fmt::format("{}: expected one 16-bit channel (depth in mm)", path));
+  *rows = m.rows;
+  *cols = m.cols;
+  std::vector<uint16_t> v(static_cast<size_t>(m.rows) * m.cols);
+  for (int r = 0; r < m.rows; ++r)
+    std::copy(m.ptr<uint16_t>(r), m.ptr<uint16_t>(r) + m.cols,
+              v.begin() + static_cast<size_t>(r) * m.cols);
+  return v;
 }
 
 uint64_t Fnv1a64(const void* data, size_t size, uint64_t seed) {

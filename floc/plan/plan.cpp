@@ -71,8 +71,11 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
     overlay["data"]["episodes"] = SetDir(in, r, "config", "episodes");
     overlay["data"]["split_file"] = SetDir(in, r, "config", "f") + "/split.yaml";
     if (r.Has("maps")) {
+      // The section of the config's method (depth_align, ego2map) takes the maps folder.
       const std::string maps = r.Require<std::string>("maps");
-      overlay["depth_align"]["maps"] = SetDir(in, r, "maps", maps);
+      const YAML::Node method = YAML::LoadFile(file)["method"];
+      if (!method) r.Fail("maps", fmt::format("{} names no method whose section takes maps", file));
+      overlay[method.as<std::string>()]["maps"] = SetDir(in, r, "maps", maps);
     }
     r.Finish();
     runs.push_back(

@@ -1,5 +1,7 @@
 #include "floc/synth/renderer.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -127,10 +129,16 @@ void CastHorizontal(const Scene& s, double x, double y, double angle, double max
   }
 }
 
+// What a pixel's ray hits: the horizontal distance to it and its class id.
+struct SurfaceHit {
+  double t = 1e18;
+  uint8_t cls = 0;
+};
+
 // Colour seen along the 3-D ray whose horizontal part is (angle, hits) and which rises `slope`
-// metres per horizontal metre from the camera at height cam_z.
+// metres per horizontal metre from the camera at height cam_z; `hit` gets what it sees.
 Rgb ShadeRay(const Scene& s, double x, double y, double angle, const RayHits& h, double slope,
-             double cam_z) {
+             double cam_z, SurfaceHit* hit) {
   const double ceil_z = s.layout.ceiling_height_m;
   const double c = std::cos(angle), sn = std::sin(angle);
   // Light from a fixed direction; walls facing it are brighter.
@@ -138,11 +146,13 @@ Rgb ShadeRay(const Scene& s, double x, double y, double angle, const RayHits& h,
   double best_t = 1e18;
   Rgb colour{0.f, 0.f, 0.f};
   int room = -1;
+  uint8_t cls = 0;
   // Walls (full height).
   const double zw = cam_z + h.wall_t * slope;
   if (zw >= 0 && zw <= ceil_z) {
     best_t = h.wall_t;
     room = h.wall_room;
+    cls = 1;
     const RoomStyle& st = StyleOf(s, room);
     const double u = h.wall_normal_x ? h.wall_y : h.wall_x;
     const float diffuse = static_cast<float>(0.62 + 0.38 * std::fabs(h.wall_normal_x ? lx : ly));
@@ -152,10 +162,12 @@ Rgb ShadeRay(const Scene& s, double x, double y, double angle, const RayHits& h,
     const double fx = x + c * best_t, fy = y + sn * best_t;
     room = s.RoomAtWorld(fx, fy);
     colour = Scale(Shade(StyleOf(s, room).floor, fx, fy), 0.85f);
+    cls = 2;
   } else if (slope > 0) {
     best_t = (ceil_z - cam_z) / slope;
     const double fx = x + c * best_t, fy = y + sn * best_t;
     room = s.RoomAtWorld(fx, fy);
+    cls = 3;
     const float lamp = 0.9f + 0.1f * static_cast<float>(std::cos(fx * 2.0) * std::cos(fy * 2.0));
     colour = Scale(StyleOf(s, room).ceiling, lamp);
   }
@@ -184,8 +196,10 @@ Rgb ShadeRay(const Scene& s, double x, double y, double angle, const RayHits& h,
       best_t = t_hit;
       colour = col;
       room = b.room;
+      cls = hit ? SurfaceClassId(b.kind) : 0;
     }
   }
+  if (hit) *hit = {best_t, cls};
   const RoomStyle& st = StyleOf(s, room);
   const float fog = static_cast<float>(1.0 / (1.0 + 0.03 * best_t));
   return {colour[0] * st.tint[0] * fog, colour[1] * st.tint[1] * fog, colour[2] * st.tint[2] * fog};
@@ -208,10 +222,26 @@ struct Noise {
 
 }  // namespace
 
+const std::vector<std::string>& SurfaceClassNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"none", "wall", "floor", "ceiling"};
+    for (const std::string& k : FurnitureKinds()) n.push_back(k);
+    return n;
+  }();
+  return names;
+}
+
+uint8_t SurfaceClassId(const std::string& name) {
+  const auto& n = SurfaceClassNames();
+  const auto it = std::find(n.begin(), n.end(), name);
+  if (it == n.end()) throw Error(fmt::format("render: '{}' is not a surface class", name));
+  return static_cast<uint8_t>(it - n.begin());
+}
+
 double FwFromFovDeg(double fov_deg) { return 1.0 / (2.0 * std::tan(fov_deg / 2.0 * M_PI / 180.0)); }
 
 Image8 Render(const Scene& s, const geometry::Pose2& pose, const CameraModel& cam,
-              const RenderOptions& opt) {
+              const RenderOptions& opt, RenderTargets* targets) {
   if (cam.width < 1 || cam.height < 1 || !(cam.f_w > 0))
     throw Error("render: camera needs a positive size and F_W");
   Image8 img;
@@ -230,6 +260,23 @@ Image8 Render(const Scene& s, const geometry::Pose2& pose, const CameraModel& ca
       p[k] = static_cast<uint8_t>(std::clamp(val + 0.5f, 0.f, 255.f));
     }
   };
+  if (targets) {
+    targets->rows = cam.height;
+    targets->cols = cam.width;
+    targets->depth_mm.assign(static_cast<size_t>(cam.width) * cam.height, 0);
+    targets->classes.assign(static_cast<size_t>(cam.width) * cam.height, 0);
+  }
+  // The pixel's depth along the optical axis: the hit's horizontal distance over the horizontal
+  // length of the ray's direction with unit forward component.
+  SurfaceHit hit;
+  auto record = [&](int u, int v, double hlen) {
+    if (!targets) return;
+    const size_t i = static_cast<size_t>(v) * cam.width + u;
+    const double mm = hit.t / hlen * 1000.0;
+    targets->depth_mm[i] = mm < 65535.5 ? static_cast<uint16_t>(std::lround(mm)) : 0;
+    targets->classes[i] = hit.cls;
+  };
+  SurfaceHit* want = targets ? &hit : nullptr;
   RayHits hits;
   if (cam.pitch_rad == 0.0 && cam.roll_rad == 0.0) {
     for (int u = 0; u < cam.width; ++u) {
@@ -239,7 +286,8 @@ Image8 Render(const Scene& s, const geometry::Pose2& pose, const CameraModel& ca
       CastHorizontal(s, pose.x_m, pose.y_m, angle, max_m, &hits);
       for (int v = 0; v < cam.height; ++v) {
         const double slope = (cy - v) / f / k;
-        put(u, v, ShadeRay(s, pose.x_m, pose.y_m, angle, hits, slope, cam.height_m));
+        put(u, v, ShadeRay(s, pose.x_m, pose.y_m, angle, hits, slope, cam.height_m, want));
+        record(u, v, k);
       }
     }
     return img;
@@ -261,7 +309,8 @@ Image8 Render(const Scene& s, const geometry::Pose2& pose, const CameraModel& ca
       const double hlen = std::hypot(dx, dy);
       const double angle = pose.yaw_rad + std::atan2(dy, dx);
       CastHorizontal(s, pose.x_m, pose.y_m, angle, max_m, &hits);
-      put(u, v, ShadeRay(s, pose.x_m, pose.y_m, angle, hits, dz / hlen, cam.height_m));
+      put(u, v, ShadeRay(s, pose.x_m, pose.y_m, angle, hits, dz / hlen, cam.height_m, want));
+      record(u, v, hlen);
     }
   }
   return img;

@@ -153,4 +153,13 @@ const std::vector<FurnitureSpec>& FurnitureFor(const std::string& type) {
   return Catalogue().at(type).furniture;
 }
 
+std::vector<std::string> FurnitureKinds() {
+  std::vector<std::string> kinds;
+  for (const auto& [type, c] : Catalogue())
+    for (const FurnitureSpec& f : c.furniture) kinds.push_back(f.kind);
+  std::sort(kinds.begin(), kinds.end());
+  kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+  return kinds;
+}
+
 }  // namespace floc::synth

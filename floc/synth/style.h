@@ -47,5 +47,7 @@ struct FurnitureSpec {
   int min_count, max_count;
 };
 const std::vector<FurnitureSpec>& FurnitureFor(const std::string& room_type);
+// Every furniture kind of the catalogue, sorted (the order of the renderer's class ids).
+std::vector<std::string> FurnitureKinds();
 
 }  // namespace floc::synth

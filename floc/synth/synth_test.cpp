@@ -1,12 +1,15 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <tuple>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/png16.h"
 #include "floc/data/dataset.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
+#include "floc/geometry/floorplan.h"
 #include "floc/synth/episodes.h"
 #include "floc/synth/generator.h"
 #include "floc/synth/layout.h"
@@ -134,6 +137,55 @@ TEST_CASE("renderer: deterministic, noise-free frames of a wall facing the camer
   CHECK(differ < static_cast<int>(c.data.size() / 50));
 }
 
+TEST_CASE("renderer: per-pixel depth and classes agree with the map and the camera", "[synth]") {
+  const Scene s = BuildScene(Square(), 1, 0.01);
+  CameraModel cam;
+  cam.width = 64;
+  cam.height = 48;
+  const floc::geometry::Pose2 pose{-1.0, 0.0, 0.0};
+  RenderTargets t;
+  const floc::Image8 img = Render(s, pose, cam, {}, &t);
+  CHECK(img.data == Render(s, pose, cam, {}).data);  // the targets do not change the image
+  REQUIRE(t.rows == 48);
+  REQUIRE(t.cols == 64);
+  CHECK(SurfaceClassNames()[1] == "wall");
+  CHECK(SurfaceClassId("floor") == 2);
+  CHECK(SurfaceClassId("bed") > 3);
+  CHECK_THROWS_WITH(SurfaceClassId("unicorn"), Contains("not a surface class"));
+  // Row 23 looks just above the horizon: where it sees a wall, its depth is the planar depth of
+  // the map's wall in that column.
+  const auto planar = floc::geometry::ColumnDepths(s.floorplan, pose, 64, cam.f_w, 60.0);
+  int walls = 0;
+  for (int u = 0; u < 64; ++u) {
+    const size_t i = 23 * 64 + u;
+    if (t.classes[i] != SurfaceClassId("wall")) continue;
+    ++walls;
+    CHECK(t.depth_mm[i] / 1000.0 == Approx(planar[u]).margin(0.003));
+  }
+  CHECK(walls >= 32);
+  // The bottom row sees the floor 1.5 m below at forward distance h f / (v - cy).
+  int floors = 0;
+  const double f = cam.f_w * cam.width, expected = cam.height_m * f / (47 - 23.5);
+  for (int u = 0; u < 64; ++u) {
+    const size_t i = 47 * 64 + u;
+    if (t.classes[i] != SurfaceClassId("floor")) continue;
+    ++floors;
+    CHECK(t.depth_mm[i] / 1000.0 == Approx(expected).margin(0.001));
+  }
+  CHECK(floors > 0);
+  // The top-down raster: walls where the map blocks, floor or furniture inside the rooms.
+  const floc::Image8 sem = SemanticRaster(s);
+  REQUIRE(sem.rows == s.floorplan.rows());
+  int furniture = 0;
+  for (int r = 0; r < sem.rows; ++r)
+    for (int c = 0; c < sem.cols; ++c) {
+      const uint8_t v = sem.data[static_cast<size_t>(r) * sem.cols + c];
+      if (!s.floorplan.IsFree(r, c)) CHECK(v == SurfaceClassId("wall"));
+      furniture += v > 3;
+    }
+  CHECK(furniture > 0);
+}
+
 TEST_CASE("dataset: same seed gives the same bytes, readers accept it, depths match map.png",
           "[synth]") {
   const std::string a = floc::testing::TempDir("synth_a"), b = floc::testing::TempDir("synth_b");
@@ -166,6 +218,52 @@ TEST_CASE("dataset: same seed gives the same bytes, readers accept it, depths ma
   CHECK(floc::data::FrameSet::Open(a + "/synth_t").layout() == floc::data::SetLayout::kTrajectory);
   const auto s3 = floc::data::LoadS3dScene(a + "/synth_s3d/scene_00000", 40);
   CHECK(s3.frames.size() == 2);
+  CHECK_FALSE(floc::FileExists(a + "/synth_f/scene_00000/depth/00001-2.png"));
+}
+
+TEST_CASE("dataset: targets: true writes depth and classes beside every image", "[synth]") {
+  const std::string a = floc::testing::TempDir("synth_targets");
+  auto o = TinyOptions();
+  o.targets = true;
+  WriteSynthDataset(o, a, SynthOptionsYaml(o));
+  CHECK(LoadSynthDatasetOptions(floc::ConfigNode::FromString(SynthOptionsYaml(o), "y")).targets);
+  for (const auto& [img, w, h] : std::vector<std::tuple<std::string, int, int>>{
+           {"synth_f/scene_00000/X/00001-2.png", 64, 48},
+           {"synth_t/scene_00001/X/00017.png", 64, 48},
+           {"synth_s3d/scene_00000/X/001.png", 160, 90},
+           {"episodes/X/scene_00000/00000.png", 32, 32}}) {
+    INFO(img);
+    const std::string rel = img;  // structured bindings cannot be captured (C++17)
+    auto path = [&](const std::string& sub) {
+      std::string p = a + "/" + rel;
+      return p.replace(p.find("/X/"), 3, "/" + sub + "/");
+    };
+    int rows = 0, cols = 0;
+    const auto depth = floc::ReadPng16(path("depth"), &rows, &cols);
+    CHECK(rows == h);
+    CHECK(cols == w);
+    const floc::Image8 cls = floc::ReadPng(path("classes"));
+    CHECK(cls.channels == 1);
+    CHECK(cls.rows == h);
+    // Every pixel sees something within range (closed rooms).
+    int seen = 0;
+    for (size_t i = 0; i < depth.size(); ++i) seen += depth[i] > 0 && cls.data[i] > 0;
+    CHECK(seen == rows * cols);
+  }
+  CHECK(floc::FileExists(a + "/synth_f/scene_00000/semantics.png"));
+  CHECK(floc::ReadFile(a + "/classes.yaml").find("1: wall") != std::string::npos);
+  // Rebuilding the rasters of a written dataset from its layouts gives the same files.
+  const std::string sem = a + "/synth_s3d/scene_00001/semantics.png";
+  const std::string before = floc::ReadFile(sem);
+  CHECK(WriteSemantics(a) == 2 * 3 + 1);  // f, g, s3d for both scenes; t for the test scene
+  CHECK(floc::ReadFile(sem) == before);
+  // A map that the layout does not rebuild is refused.
+  const std::string map = a + "/synth_g/scene_00000/map.png";
+  auto fp = floc::geometry::Floorplan::LoadPng(map, 0.01);
+  std::vector<uint8_t> v = fp.values();
+  v[v.size() / 2] = v[v.size() / 2] == 255 ? 0 : 255;
+  floc::geometry::Floorplan(fp.rows(), fp.cols(), v, 0.01).SavePng(map);
+  CHECK_THROWS_WITH(WriteSemantics(a), Contains("differs"));
 }
 
 TEST_CASE("episodes: geodesic lengths fall in their difficulty bins", "[synth]") {

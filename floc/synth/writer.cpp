@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/core/parallel.h"
+#include "floc/core/png16.h"
 #include "floc/core/progress.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
@@ -114,6 +116,7 @@ SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& n) {
   e.Finish();
   n.Child("desdf").Refuse("threads", "threads are set by the top-level `threads` key");
   o.desdf = geometry::LoadDesdfOptions(n.Child("desdf"));
+  o.targets = n.Get<bool>("targets", o.targets);
   n.Finish();
   return o;
 }
@@ -138,7 +141,7 @@ std::string SynthOptionsYaml(const SynthDatasetOptions& o) {
       "synth_t: {{frames: {}, splits: [{}]}}\n"
       "synth_s3d: {{enabled: {}, frames_per_scene: {}, max_roll_pitch_deg: {}, camera: {}}}\n"
       "episodes: {{per_scene: {}, robot_radius_m: {}, headings: {}, camera: {}}}\n"
-      "desdf: {{orientations: {}, cell_size_m: {}, max_range_m: {}}}\n",
+      "desdf: {{orientations: {}, cell_size_m: {}, max_range_m: {}}}\ntargets: {}\n",
       o.seed, o.threads, o.train_scenes, o.val_scenes, o.test_scenes, o.resolution_m_per_px, g.kind,
       g.min_rooms, g.max_rooms, g.repetition, g.corridor_width_m, g.min_room_width_m,
       g.max_room_width_m, g.min_room_depth_m, g.max_room_depth_m, g.door_width_m,
@@ -146,7 +149,8 @@ std::string SynthOptionsYaml(const SynthDatasetOptions& o) {
       o.noise_sigma, o.f_chunks_per_scene, o.g_chunks_per_scene, o.t_frames, splits,
       o.s3d_enabled ? "true" : "false", o.s3d_frames_per_scene, o.s3d_max_roll_pitch_deg,
       cam(o.s3d_camera), o.episodes_per_scene, o.robot_radius_m, o.capture_headings,
-      cam(o.capture_camera), o.desdf.orientations, o.desdf.cell_size_m, o.desdf.max_range_m);
+      cam(o.capture_camera), o.desdf.orientations, o.desdf.cell_size_m, o.desdf.max_range_m,
+      o.targets ? "true" : "false");
 }
 
 std::string SceneName(int index) { return fmt::format("scene_{:05d}", index); }
@@ -163,10 +167,109 @@ Layout SceneLayout(const SynthDatasetOptions& o, int index) {
   return GenerateLayout(SceneSeed(o.seed, index), o.layout, SceneName(index));
 }
 
+Image8 SemanticRaster(const Scene& scene) {
+  const geometry::Floorplan& fp = scene.floorplan;
+  Image8 img;
+  img.rows = fp.rows();
+  img.cols = fp.cols();
+  img.channels = 1;
+  img.data.assign(static_cast<size_t>(img.rows) * img.cols, 0);
+  const uint8_t wall = SurfaceClassId("wall"), floor = SurfaceClassId("floor");
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c)
+      img.data[static_cast<size_t>(r) * img.cols + c] = !fp.IsFree(r, c)               ? wall
+                                                        : scene.RoomAtPixel(r, c) >= 0 ? floor
+                                                                                       : 0;
+  for (const Box& b : scene.boxes) {
+    const uint8_t id = SurfaceClassId(b.kind);
+    const int c0 = std::max(0, static_cast<int>(std::floor(fp.WorldToCol(b.x0)))),
+              c1 = std::min(img.cols - 1, static_cast<int>(std::floor(fp.WorldToCol(b.x1)))),
+              r0 = std::max(0, static_cast<int>(std::floor(fp.WorldToRow(b.y0)))),
+              r1 = std::min(img.rows - 1, static_cast<int>(std::floor(fp.WorldToRow(b.y1))));
+    for (int r = r0; r <= r1; ++r)
+      for (int c = c0; c <= c1; ++c) {
+        uint8_t& v = img.data[static_cast<size_t>(r) * img.cols + c];
+        if (v != wall) v = id;
+      }
+  }
+  return img;
+}
+
+std::string ClassesYaml() {
+  std::string y =
+      "# Class ids of classes/*.png and semantics.png (floc synth, targets: true).\nclasses:\n";
+  const auto& names = SurfaceClassNames();
+  for (size_t i = 0; i < names.size(); ++i) y += fmt::format("  {}: {}\n", i, names[i]);
+  return y;
+}
+
+int WriteSemantics(const std::string& data) {
+  const std::string yaml = data + "/dataset.yaml";
+  if (!FileExists(yaml))
+    throw Error(fmt::format("{}: no dataset.yaml (not a floc synth dataset)", data));
+  const SynthDatasetOptions o =
+      LoadSynthDatasetOptions(ConfigNode::FromString(ReadFile(yaml), yaml));
+  const int total = o.train_scenes + o.val_scenes + o.test_scenes;
+  int written = 0;
+  for (int i = 0; i < total; ++i) {
+    const std::string name = SceneName(i), layout_path = data + "/layouts/" + name + ".json";
+    if (!FileExists(layout_path)) throw Error(fmt::format("{} does not exist", layout_path));
+    const Layout layout = LoadLayout(layout_path);
+    const uint64_t seed = SceneSeed(o.seed, i);
+    const std::vector<std::pair<std::string, double>> sets = {{"synth_f", o.resolution_m_per_px},
+                                                              {"synth_g", o.resolution_m_per_px},
+                                                              {"synth_t", o.resolution_m_per_px},
+                                                              {"synth_s3d", 0.02}};
+    for (const auto& [set, res] : sets) {
+      const std::string dir = data + "/" + set + "/" + name;
+      if (!DirExists(dir)) continue;
+      const Scene scene = BuildScene(layout, seed, res);
+      const geometry::Floorplan fp = geometry::Floorplan::LoadPng(dir + "/map.png", res);
+      if (fp.values() != scene.floorplan.values()) {
+        throw Error(fmt::format(
+            "{}/map.png: the floor rebuilt from {} (seed {}) differs from it; was the dataset "
+            "written by another version?",
+            dir, layout_path, o.seed));
+      }
+      WritePngAtomic(dir + "/semantics.png", SemanticRaster(scene));
+      ++written;
+    }
+  }
+  WriteFileAtomic(data + "/classes.yaml", ClassesYaml());
+  return written;
+}
+
+namespace {
+
+// The image and, with targets, depth/ and classes/ beside it (rgb/X.png -> depth/X.png).
+void WriteView(const std::string& dir, const std::string& sub, const std::string& file,
+               const Scene& scene, const Pose2& pose, const CameraModel& camera,
+               const RenderOptions& ro, bool targets) {
+  RenderTargets t;
+  const Image8 img = Render(scene, pose, camera, ro, targets ? &t : nullptr);
+  WritePngAtomic(dir + "/" + sub + "/" + file, img);
+  if (!targets) return;
+  WritePng16Atomic(dir + "/depth/" + file, t.rows, t.cols, t.depth_mm);
+  Image8 cls;
+  cls.rows = t.rows;
+  cls.cols = t.cols;
+  cls.channels = 1;
+  cls.data = std::move(t.classes);
+  WritePngAtomic(dir + "/classes/" + file, cls);
+}
+
+}  // namespace
+
 int WriteGibsonScene(const std::string& dir, const Scene& scene,
                      const std::vector<Pose2>& exact_poses, int chunk_views,
-                     const CameraModel& camera, double noise_sigma, uint64_t seed, int threads) {
+                     const CameraModel& camera, double noise_sigma, uint64_t seed, int threads,
+                     bool targets) {
   MakeDirs(dir + "/rgb");
+  if (targets) {
+    MakeDirs(dir + "/depth");
+    MakeDirs(dir + "/classes");
+    WritePngAtomic(dir + "/semantics.png", SemanticRaster(scene));
+  }
   std::vector<Pose2> poses;
   for (const Pose2& p : exact_poses) poses.push_back(data::QuantizePose(p));
   scene.floorplan.SavePng(dir + "/map.png");
@@ -185,12 +288,11 @@ int WriteGibsonScene(const std::string& dir, const Scene& scene,
   ParallelFor(
       n, threads,
       [&](int64_t i) {
-        RenderOptions ro{noise_sigma, seed + static_cast<uint64_t>(i)};
-        const Image8 img = Render(scene, poses[i], camera, ro);
-        const std::string name = chunk_views > 0 ? fmt::format("{}/rgb/{:05d}-{}.png", dir,
-                                                               i / chunk_views, i % chunk_views)
-                                                 : fmt::format("{}/rgb/{:05d}.png", dir, i);
-        WritePngAtomic(name, img);
+        const RenderOptions ro{noise_sigma, seed + static_cast<uint64_t>(i)};
+        const std::string file =
+            chunk_views > 0 ? fmt::format("{:05d}-{}.png", i / chunk_views, i % chunk_views)
+                            : fmt::format("{:05d}.png", i);
+        WriteView(dir, "rgb", file, scene, poses[i], camera, ro, targets);
       },
       4);
   return static_cast<int>(n);
@@ -235,19 +337,19 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
       const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.f_chunks_per_scene,
                                       {4, false, 0.25}, rng);
       sum.images += WriteGibsonScene(out + "/synth_f/" + name, scene, poses, 4, o.camera,
-                                     o.noise_sigma, seed, o.threads);
+                                     o.noise_sigma, seed, o.threads, o.targets);
     }
     if (o.g_chunks_per_scene > 0) {
       const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.g_chunks_per_scene,
                                       {4, true, 0.25}, rng);
       sum.images += WriteGibsonScene(out + "/synth_g/" + name, scene, poses, 4, o.camera,
-                                     o.noise_sigma, seed + 1, o.threads);
+                                     o.noise_sigma, seed + 1, o.threads, o.targets);
     }
     const std::string split = split_of(i);
     if (std::find(o.t_splits.begin(), o.t_splits.end(), split) != o.t_splits.end()) {
       const auto poses = SampleTrajectory(scene.floorplan, scene.clearance_m, o.t_frames, {}, rng);
       sum.images += WriteGibsonScene(out + "/synth_t/" + name, scene, poses, 0, o.camera,
-                                     o.noise_sigma, seed + 2, o.threads);
+                                     o.noise_sigma, seed + 2, o.threads, o.targets);
       (split == std::string("train") ? t_train
        : split == std::string("val") ? t_val
                                      : t_test)
@@ -263,6 +365,11 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
       const std::string dir = out + "/synth_s3d/" + name;
       MakeDirs(dir + "/imgs");
       s3.floorplan.SavePng(dir + "/map.png");
+      if (o.targets) {
+        MakeDirs(dir + "/depth");
+        MakeDirs(dir + "/classes");
+        WritePngAtomic(dir + "/semantics.png", SemanticRaster(s3));
+      }
       const auto poses =
           SampleChunks(s3.floorplan, s3.clearance_m, o.s3d_frames_per_scene, {1, false, 0.25}, rng);
       std::uniform_real_distribution<double> rp(-o.s3d_max_roll_pitch_deg,
@@ -273,8 +380,8 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
         CameraModel cam = o.s3d_camera;
         cam.roll_rad = rp(rng) * M_PI / 180;
         cam.pitch_rad = rp(rng) * M_PI / 180;
-        WritePngAtomic(fmt::format("{}/imgs/{:03d}.png", dir, k),
-                       Render(s3, poses[k], cam, {o.noise_sigma, seed + 3 + k}));
+        WriteView(dir, "imgs", fmt::format("{:03d}.png", k), s3, poses[k], cam,
+                  {o.noise_sigma, seed + 3 + k}, o.targets);
         lines += fmt::format(
             "{:.3f} {:.3f} {:.6f} {:.6f} {:.6f}\n", s3.floorplan.WorldToCol(poses[k].x_m),
             s3.floorplan.WorldToRow(poses[k].y_m), poses[k].yaw_rad, cam.roll_rad, cam.pitch_rad);
@@ -297,6 +404,10 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
                      name, eps.size(), o.episodes_per_scene);
       }
       MakeDirs(out + "/episodes/" + name);
+      if (o.targets) {
+        MakeDirs(out + "/episodes/depth/" + name);
+        MakeDirs(out + "/episodes/classes/" + name);
+      }
       struct Shot {
         std::string image;
         Pose2 pose;
@@ -325,9 +436,10 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
       ParallelFor(
           n, o.threads,
           [&](int64_t k) {
-            WritePngAtomic(out + "/episodes/" + shots[k].image,
-                           Render(scene, shots[k].pose, o.capture_camera,
-                                  {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)}));
+            // Captures: episodes/<scene>/N.png, with targets episodes/depth/<scene>/N.png.
+            WriteView(out + "/episodes", ".", shots[k].image, scene, shots[k].pose,
+                      o.capture_camera, {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)},
+                      o.targets);
           },
           4);
       for (const Shot& s : shots) {
@@ -364,6 +476,7 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     WriteFileAtomic(out + "/episodes/captures_eval_only.csv", captures_eval);
     WriteCamera(out + "/episodes", o.capture_camera);
   }
+  if (o.targets) WriteFileAtomic(out + "/classes.yaml", ClassesYaml());
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Written last: its presence marks a complete dataset.
   WriteFileAtomic(

@@ -38,6 +38,10 @@ struct SynthDatasetOptions {
   int capture_headings = 4;
   CameraModel capture_camera;  // 90 deg FOV at 1.5 m
   geometry::DesdfOptions desdf;
+  // Per-pixel ground truth beside every image (synth_f / g / t, synth_s3d, the captures):
+  // depth/<name>.png (16-bit, mm along the optical axis) and classes/<name>.png (ids of
+  // classes.yaml), and per floor semantics.png (the top-down class raster at map resolution).
+  bool targets = false;
 };
 SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& node);
 // The options as YAML that LoadSynthDatasetOptions reads back (every key explicit).
@@ -61,9 +65,22 @@ uint64_t SceneSeed(uint64_t seed, int index);
 
 // Writes one Gibson-layout scene folder: map.png, poses.txt, depth40/160.txt, rgb/ images named
 // chunk-view (chunk_views > 0) or step (chunk_views == 0), and the evaluation-only room of each
-// pose. Returns the number of images.
+// pose; with `targets`, depth/ and classes/ beside rgb/ and semantics.png. Returns the number of
+// images.
 int WriteGibsonScene(const std::string& dir, const Scene& scene,
                      const std::vector<geometry::Pose2>& poses, int chunk_views,
-                     const CameraModel& camera, double noise_sigma, uint64_t seed, int threads);
+                     const CameraModel& camera, double noise_sigma, uint64_t seed, int threads,
+                     bool targets = false);
+
+// The top-down class raster of a floor at map resolution (SurfaceClassNames() ids): wall where
+// the map blocks, floor inside a room, each furniture box's kind over its footprint, 0 elsewhere.
+Image8 SemanticRaster(const Scene& scene);
+// classes.yaml: the class names by id.
+std::string ClassesYaml();
+// For a dataset written by WriteSynthDataset (with or without targets): semantics.png in every
+// scene folder of synth_f / g / t / s3d and classes.yaml at its root, from layouts/ and the seed
+// in dataset.yaml; throws floc::Error when a rebuilt floor differs from the scene's map.png.
+// Returns the number of rasters written.
+int WriteSemantics(const std::string& data_dir);
 
 }  // namespace floc::synth
