@@ -180,17 +180,19 @@ constant() {
 # PF-net (re-implemented, floc/baselines/pfnet): one run per training set, f (synth_f chunks,
 # Table 1) and s3d (Structured3D frames as one-view segments, Table 3), from
 # experiments/baselines/pfnet.yaml under the preset's pfnet.yaml; PFNET_SET from the preset.
-pfnet_config() {
-  local cfg="$R/configs/baseline/pfnet.yaml"
+# baseline_config NAME: experiments/baselines/NAME.yaml under the preset's NAME.yaml, composed
+# into the run folder; prints its path.
+baseline_config() {
+  local cfg="$R/configs/baseline/$1.yaml"
   mkdir -p "$R/configs/baseline"
-  printf '# PF-net, composed by reproduce.sh: the bases in order.\nbase: [%s, %s]\n' \
-    "$here/experiments/baselines/pfnet.yaml" "$here/$PRESET_DIR/pfnet.yaml" > "$cfg"
+  printf '# %s, composed by reproduce.sh: the bases in order.\nbase: [%s, %s]\n' "$1" \
+    "$here/experiments/baselines/$1.yaml" "$here/$PRESET_DIR/$1.yaml" > "$cfg"
   echo "$cfg"
 }
 pfnet_res() { if [ "$1" = s3d ]; then echo 0.02; else echo 0.01; fi; }  # map resolution of a set
 pfnet_train() {  # pfnet_train f|s3d
   local cfg
-  cfg=$(pfnet_config)
+  cfg=$(baseline_config pfnet)
   stage "train_pfnet_$1" "$R/models/pfnet_$1/summary.json" "$floc" pfnet-train --config "$cfg" \
     --out "$R/models/pfnet_$1" --set "dataset.path=$(set_dir "$1")" \
     --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}"
@@ -199,7 +201,7 @@ pfnet_eval() {  # pfnet_eval f|g|s3d: eval/pfnet_SET.json (the f run for f and g
   local s="$1" t=f cfg
   [ "$s" = s3d ] && t=s3d
   pfnet_train "$t"
-  cfg=$(pfnet_config)
+  cfg=$(baseline_config pfnet)
   stage "eval_pfnet_$s" "$R/eval/pfnet_$s.json" "$floc" pfnet-eval --config "$cfg" \
     --checkpoint "$R/models/pfnet_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
     --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" --split test \
@@ -209,13 +211,6 @@ pfnet_eval() {  # pfnet_eval f|g|s3d: eval/pfnet_SET.json (the f run for f and g
 # LASER (re-implemented, floc/baselines/laser): one run per camera, f (synth_f's single views,
 # for Tables 1 and 2: synth_g and synth_t share its camera) and s3d (synth_s3d, Table 3), from
 # experiments/baselines/laser.yaml under the preset's laser.yaml; LASER_SET from the preset.
-laser_config() {
-  local cfg="$R/configs/baseline/laser.yaml"
-  mkdir -p "$R/configs/baseline"
-  printf '# LASER, composed by reproduce.sh: the bases in order.\nbase: [%s, %s]\n' \
-    "$here/experiments/baselines/laser.yaml" "$here/$PRESET_DIR/laser.yaml" > "$cfg"
-  echo "$cfg"
-}
 laser_set() {  # the per-set settings: map resolution and image height
   if [ "$1" = s3d ]; then
     echo --set dataset.resolution_m_per_px=0.02 --set images.height=90
@@ -225,7 +220,7 @@ laser_set() {  # the per-set settings: map resolution and image height
 }
 laser_train() {  # laser_train f|s3d
   local cfg
-  cfg=$(laser_config)
+  cfg=$(baseline_config laser)
   # shellcheck disable=SC2046
   stage "train_laser_$1" "$R/models/laser_$1/summary.json" "$floc" laser-train --config "$cfg" \
     --out "$R/models/laser_$1" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}"
@@ -234,7 +229,7 @@ laser_eval() {  # laser_eval f|g|s3d: eval/laser_SET.json (the f run for f and g
   local s="$1" t=f cfg
   [ "$s" = s3d ] && t=s3d
   laser_train "$t"
-  cfg=$(laser_config)
+  cfg=$(baseline_config laser)
   # shellcheck disable=SC2046
   stage "eval_laser_$s" "$R/eval/laser_$s.json" "$floc" laser-eval --config "$cfg" \
     --checkpoint "$R/models/laser_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
@@ -243,7 +238,7 @@ laser_eval() {  # laser_eval f|g|s3d: eval/laser_SET.json (the f run for f and g
 laser_track() {  # eval/track_laser.json: the f run's scores in the histogram filter on synth_t
   local cfg
   laser_train f
-  cfg=$(laser_config)
+  cfg=$(baseline_config laser)
   stage track_laser "$R/eval/track_laser.json" "$floc" laser-track --config "$cfg" \
     --checkpoint "$R/models/laser_f/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
     --split test --out "$R/eval/track_laser.json" "${TRACK_SET[@]}" "${LASER_SET[@]}"

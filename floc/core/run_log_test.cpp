@@ -7,6 +7,7 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/plateau.h"
 #include "tests/testing.h"
 
 using floc::RunLog;
@@ -36,4 +37,25 @@ TEST_CASE("run log: the JSONL line and the CSV row come from one column list", "
   RunLog(stem, {"epoch"}, RunLog::Mode::kFresh).Append({{"epoch", 9}});
   CHECK(floc::ReadFile(stem + ".csv") == "epoch\n9\n");
   CHECK(floc::ReadFile(stem + ".jsonl") == "{\"epoch\":9}\n");
+}
+
+TEST_CASE("run log: the validation-loss plateau stops and converges by patience and min_delta",
+          "[run_log]") {
+  floc::ValLossPlateau p;
+  CHECK(p.Record(0, 1.00, 0.01));         // the first epoch always improves
+  CHECK(p.Record(1, 0.95, 0.01));         // 5 % better
+  CHECK_FALSE(p.Record(2, 0.945, 0.01));  // 0.5 %: not more than min_delta
+  CHECK(p.best == Approx(0.95));
+  CHECK(p.best_epoch == 1);
+  CHECK_FALSE(p.ShouldStop(2));
+  CHECK(p.ShouldStop(1));
+  CHECK_FALSE(p.Converged(2));
+  CHECK_FALSE(p.Record(3, 0.96, 0.01));
+  CHECK(p.EpochsWithoutImprovement() == 2);
+  CHECK(p.ShouldStop(2));
+  CHECK(p.Converged(2));
+  CHECK_FALSE(p.ShouldStop(0));  // patience 0: never stops early
+  CHECK(p.Converged(0));         // ... and converged after one epoch without improvement
+  CHECK(p.Record(4, 0.5, 0.01));
+  CHECK_FALSE(p.Converged(0));
 }

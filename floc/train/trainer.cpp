@@ -15,6 +15,7 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/core/plateau.h"
 #include "floc/core/run_log.h"
 #include "floc/data/dataset_section.h"
 #include "floc/dist/distributed.h"
@@ -80,26 +81,19 @@ void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm) {
 struct EpochRecord {
   double best_metric = -1;  // best.pt's metric (val recall at 1 m, or -val loss)
   int best_epoch = -1;
-  double best_val_loss = 0;
-  int best_val_loss_epoch = -1;
-  int epochs = 0;  // epochs completed
+  ValLossPlateau val_loss;  // early stopping and convergence
 
   bool Improves(double metric) const { return best_epoch < 0 || metric > best_metric; }
   // Records one epoch; returns whether it improved best.pt's metric.
-  bool Record(int epoch, double metric, double val_loss, double min_delta) {
+  bool Record(int epoch, double metric, double loss, double min_delta) {
     const bool improved = Improves(metric);
     if (improved) {
       best_metric = metric;
       best_epoch = epoch;
     }
-    if (best_val_loss_epoch < 0 || val_loss < best_val_loss * (1.0 - min_delta)) {
-      best_val_loss = val_loss;
-      best_val_loss_epoch = epoch;
-    }
-    epochs = epoch + 1;
+    val_loss.Record(epoch, loss, min_delta);
     return improved;
   }
-  int EpochsWithoutImprovement() const { return epochs - 1 - best_val_loss_epoch; }
 };
 
 // The epochs of a run before a resume, from its metrics.jsonl (the checkpoint holds only the
@@ -390,25 +384,23 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
           "{:.1f}/{:.1f}/{:.1f} %{}",
           epoch + 1, o.epochs, sum.last_train_loss, v.loss, 100 * m.recall_0_1m,
           100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
-    if (o.patience > 0 && epoch + 1 >= o.min_epochs &&
-        record.EpochsWithoutImprovement() >= o.patience) {
+    if (epoch + 1 >= o.min_epochs && record.val_loss.ShouldStop(o.patience)) {
       sum.stopped_early = true;
       if (main_rank)
         spdlog::info(
             "train: val loss has not improved for {} epochs (best {:.4f} at epoch {}); "
             "stopping",
-            o.patience, record.best_val_loss, record.best_val_loss_epoch + 1);
+            o.patience, record.val_loss.best, record.val_loss.best_epoch + 1);
       break;
     }
   }
-  sum.epochs_run = record.epochs;
+  sum.epochs_run = record.val_loss.epochs;
   sum.best_epoch = record.best_epoch;
   sum.best_metric = record.best_metric;
   sum.best_metric_name = o.val_recall ? "val_recall_1m" : "-val_loss";
-  sum.best_val_loss = record.best_val_loss;
-  sum.best_val_loss_epoch = record.best_val_loss_epoch;
-  sum.converged = record.best_val_loss_epoch >= 0 &&
-                  record.EpochsWithoutImprovement() >= std::max(1, o.patience);
+  sum.best_val_loss = record.val_loss.best;
+  sum.best_val_loss_epoch = record.val_loss.best_epoch;
+  sum.converged = record.val_loss.Converged(o.patience);
   sum.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
   return sum;

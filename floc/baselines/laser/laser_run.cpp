@@ -14,6 +14,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/plateau.h"
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
 #include "floc/data/dataset.h"
@@ -348,7 +349,7 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       RunLog::Mode::kFresh);
   LaserTrainSummary sum;
   std::mt19937_64 rng(o.seed);
-  int since_best = 0;
+  ValLossPlateau plateau;
   double images = 0, train_seconds = 0;
   for (int epoch = 0; epoch < o.epochs; ++epoch) {
     const auto batches = MakeBatches(train, o, rng, /*shuffle=*/true);
@@ -395,15 +396,12 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
     sum.last_train_loss = loss_sum / std::max(steps, 1);
     sum.last_val_loss = val_loss;
     sum.last_val_rank1 = v_rank / v_n;
-    const bool improved = sum.best_epoch < 0 || val_loss < sum.best_val_loss * (1.0 - o.min_delta);
+    const bool improved = plateau.Record(epoch, val_loss, o.min_delta);
     SaveCheckpoint(net, out_dir + "/last.pt", epoch, val_loss, sum.steps);
     if (improved) {
       sum.best_epoch = epoch;
       sum.best_val_loss = val_loss;
-      since_best = 0;
       SaveCheckpoint(net, out_dir + "/best.pt", epoch, val_loss, sum.steps);
-    } else {
-      ++since_best;
     }
     log.Append({{"epoch", epoch + 1},
                 {"steps", sum.steps},
@@ -419,12 +417,12 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
     spdlog::info("laser epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}{}",
                  epoch + 1, o.epochs, sum.last_train_loss, val_loss, v_rank / v_n,
                  improved ? " (best)" : "");
-    if (o.patience > 0 && since_best >= o.patience) {
+    if (plateau.ShouldStop(o.patience)) {
       sum.stopped_early = epoch + 1 < o.epochs;
       break;
     }
   }
-  sum.converged = since_best >= std::max(1, o.patience);
+  sum.converged = plateau.Converged(o.patience);
   sum.seconds = SecondsSince(t_start);
   sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
   return sum;

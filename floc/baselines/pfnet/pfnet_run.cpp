@@ -15,6 +15,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/plateau.h"
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
 #include "floc/data/dataset.h"
@@ -225,7 +226,7 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
   PfNetTrainSummary sum;
   std::mt19937_64 order_rng(o.seed);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(o.seed);
-  int since_best = 0;
+  ValLossPlateau plateau;
   double images = 0, train_seconds = 0;
   for (int epoch = 0; epoch < o.epochs; ++epoch) {
     const double lr = o.lr * std::pow(o.lr_decay, epoch / o.lr_decay_epochs);
@@ -274,15 +275,12 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
     sum.epochs_run = epoch + 1;
     sum.last_train_loss = loss_sum / std::max(steps, 1);
     sum.last_val_loss = val_loss;
-    const bool improved = sum.best_epoch < 0 || val_loss < sum.best_val_loss * (1.0 - o.min_delta);
+    const bool improved = plateau.Record(epoch, val_loss, o.min_delta);
     SaveCheckpoint(model, out_dir + "/last.pt", epoch, val_loss);
     if (improved) {
       sum.best_epoch = epoch;
       sum.best_val_loss = val_loss;
-      since_best = 0;
       SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
-    } else {
-      ++since_best;
     }
     log.Append({{"epoch", epoch + 1},
                 {"lr", lr},
@@ -293,12 +291,12 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
                 {"seconds", SecondsSince(t_start)}});
     spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f}{}", epoch + 1, o.epochs,
                  sum.last_train_loss, val_loss, improved ? " (best)" : "");
-    if (o.patience > 0 && since_best >= o.patience) {
+    if (plateau.ShouldStop(o.patience)) {
       sum.stopped_early = epoch + 1 < o.epochs;
       break;
     }
   }
-  sum.converged = since_best >= std::max(1, o.patience);
+  sum.converged = plateau.Converged(o.patience);
   sum.seconds = SecondsSince(t_start);
   sum.train_chunks_per_second = images / std::max(train_seconds, 1e-9);
   return sum;
