@@ -93,8 +93,7 @@ class DepthAlign final : public PretrainMethod {
 
   std::vector<torch::nn::Module*> Heads() override { return {proj_.ptr().get(), depth_net_.get()}; }
   int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& /*rng*/) override {
-    steps_ = 0;
-    acc_sum_ = 0;
+    top1_.Reset();
     return static_cast<int64_t>(ctx.meta.size());
   }
   Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
@@ -109,17 +108,13 @@ class DepthAlign final : public PretrainMethod {
         ResampleColumns(targets_.index_select(0, in.bank_rows), theta).narrow(0, in.begin, in.size);
     const torch::Tensor za = proj_->forward(enc->forward(img)), zb = depth_net_->forward(dep.log());
     // Retrieval top-1 inside the slice: does each image pick its own depth profile?
-    const torch::Tensor pick = torch::matmul(za.detach(), zb.detach().t()).argmax(1);
-    acc_sum_ +=
-        (pick == torch::arange(in.size, torch::kLong)).to(torch::kFloat).mean().item<double>();
-    ++steps_;
+    top1_.Add(za, zb);
     return AlignInfoNceLoss(za, zb, d_.tau);
   }
   std::vector<std::string> LogColumns() const override { return {"align_top1"}; }
   std::vector<double> EndEpoch(StyleEncoder&, const EpochEnd&, dist::Distributed& dd,
                                std::mt19937_64&) override {
-    if (dd.active()) acc_sum_ = dd.AllReduceSum(std::vector<double>{acc_sum_})[0] / dd.world();
-    return {acc_sum_ / std::max(1, steps_)};
+    return {top1_.EpochMean(dd)};
   }
 
  private:
@@ -128,8 +123,7 @@ class DepthAlign final : public PretrainMethod {
   torch::nn::Sequential proj_;
   DepthNet depth_net_;
   torch::Tensor targets_;  // [N, C] planar depths of the bank's images
-  int steps_ = 0;
-  double acc_sum_ = 0;
+  RetrievalTop1 top1_;
 };
 
 }  // namespace

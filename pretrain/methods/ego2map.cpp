@@ -136,8 +136,7 @@ class Ego2Map final : public PretrainMethod {
 
   std::vector<torch::nn::Module*> Heads() override { return {proj_.ptr().get(), map_net_.get()}; }
   int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& /*rng*/) override {
-    steps_ = 0;
-    acc_sum_ = 0;
+    top1_.Reset();
     return static_cast<int64_t>(ctx.meta.size());
   }
   Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
@@ -153,17 +152,13 @@ class Ego2Map final : public PretrainMethod {
     const torch::Tensor win = torch::where(flip.view({-1, 1, 1}), flipped_.index_select(0, rows),
                                            windows_.index_select(0, rows));
     const torch::Tensor za = proj_->forward(enc->forward(img)), zb = map_net_->forward(win);
-    const torch::Tensor pick = torch::matmul(za.detach(), zb.detach().t()).argmax(1);
-    acc_sum_ +=
-        (pick == torch::arange(in.size, torch::kLong)).to(torch::kFloat).mean().item<double>();
-    ++steps_;
+    top1_.Add(za, zb);
     return AlignInfoNceLoss(za, zb, e_.tau);
   }
   std::vector<std::string> LogColumns() const override { return {"map_top1"}; }
   std::vector<double> EndEpoch(StyleEncoder&, const EpochEnd&, dist::Distributed& dd,
                                std::mt19937_64&) override {
-    if (dd.active()) acc_sum_ = dd.AllReduceSum(std::vector<double>{acc_sum_})[0] / dd.world();
-    return {acc_sum_ / std::max(1, steps_)};
+    return {top1_.EpochMean(dd)};
   }
 
  private:
@@ -172,8 +167,7 @@ class Ego2Map final : public PretrainMethod {
   torch::nn::Sequential proj_;
   MapNet map_net_;
   torch::Tensor windows_, flipped_;  // uint8 [N, S, S] per bank image
-  int steps_ = 0;
-  double acc_sum_ = 0;
+  RetrievalTop1 top1_;
 };
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "pretrain/methods/simclr.h"
 
+#include <algorithm>
+
 #include "floc/core/config.h"
+#include "floc/dist/distributed.h"
 #include "pretrain/image_bank.h"
 
 namespace floc::pretrain {
@@ -48,6 +51,17 @@ Batch UniformBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) {
   Batch batch;
   for (int k = 0; k < size; ++k) batch.items.push_back(images.Next(rng));
   return batch;
+}
+
+void RetrievalTop1::Add(const torch::Tensor& a, const torch::Tensor& b) {
+  const torch::Tensor pick = torch::matmul(a.detach(), b.detach().t()).argmax(1);
+  sum_ += (pick == torch::arange(a.size(0), torch::kLong)).to(torch::kFloat).mean().item<double>();
+  ++steps_;
+}
+
+double RetrievalTop1::EpochMean(dist::Distributed& dd) {
+  if (dd.active()) sum_ = dd.AllReduceSum(std::vector<double>{sum_})[0] / dd.world();
+  return sum_ / std::max(1, steps_);
 }
 
 SimClrOptions LoadSimClrOptions(const ConfigNode& n) {

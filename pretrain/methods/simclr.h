@@ -26,4 +26,21 @@ torch::nn::Sequential ProjectionHead(int dim, int out);
 // A global batch of `size` images from the cycle over the training rows.
 Batch UniformBatch(int size, ShuffledCycle& images, std::mt19937_64& rng);
 
+// The log column of the cross-modal alternatives (depth_align, ego2map): how often an image's
+// embedding a[i] picks its own partner b[i] among the slice's, averaged over an epoch's steps
+// and the ranks.
+class RetrievalTop1 {
+ public:
+  void Reset() {
+    sum_ = 0;
+    steps_ = 0;
+  }
+  void Add(const torch::Tensor& a, const torch::Tensor& b);
+  double EpochMean(dist::Distributed& dd);
+
+ private:
+  double sum_ = 0;
+  int steps_ = 0;
+};
+
 }  // namespace floc::pretrain
