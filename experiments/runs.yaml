@@ -14,6 +14,8 @@
 #   no-image floor on the bench, val loss 0.73 after 4 epochs against 0.34 from F3Loc_s's
 #   trunk); branches: the mono
 #   and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
+# probe_*: the encoder probe (variant probe: the trunk frozen at the pre-trained encoder, only
+#   the head trains), one per Table 6 pre-training and one for F3Loc's own initialization.
 pretrain:
   room_style: {config: room_style}
   clean_only: {config: clean_only}
@@ -37,5 +39,11 @@ models:
   ours_s_clean_only: {variant: mono, data: f, init_from: clean_only, method: "Ours_s (cleaning, no refinement)"}
   ours_s_refine_only: {variant: mono, data: f, init_from: refine_only, method: "Ours_s (refinement, no cleaning)"}
   ours_s_neither: {variant: mono, data: f, init_from: neither, method: "Ours_s (no cleaning, no refinement)"}
+  probe_none: {variant: probe, data: f, method: "none (F3Loc's initialization)"}
+  probe_room_style: {variant: probe, data: f, init_from: room_style, method: "room style (ours)"}
+  probe_simclr: {variant: probe, data: f, init_from: simclr, method: SimCLR}
+  probe_crl: {variant: probe, data: f, init_from: crl, method: "CRL-style (no RL)"}
+  probe_ego2map: {variant: probe, data: f, init_from: ego2map, method: "Ego2-Map-style"}
+  probe_depth_align: {variant: probe, data: f, init_from: depth_align, method: "Image-depth alignment (3DP-style)"}
   s3d_f3loc_s: {variant: mono_s3d, data: s3d}
   s3d_ours_s: {variant: mono_s3d, data: s3d, init_from: room_style, method: Ours_s}

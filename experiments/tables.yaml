@@ -1,6 +1,9 @@
 # The paper's Tables 1, 2, 3, 5 and 6: rows, the numbers the paper reports (Gibson / Structured3D,
 # in %, RMSE in m) and where `floc tables` finds the measured ones, relative to the run folder
-# (runs/<preset>); "{set}" is each column group's key. A row without `result` says why in `note`.
+# (runs/<preset>); "{set}" is each column group's key, "{seed}" the training seed ("" for seed 0,
+# "@k" for seed k: the runs reproduce.sh --seeds makes). A row without `result` says why in
+# `note`. `id` names a row for `comparisons`: pairs [A, B] whose recall difference the table
+# tests on their shared test items (floc tables: bootstrap interval and McNemar's p).
 # scripts/reproduce.sh produces exactly the result files these rows name (floc tables --results),
 # by the name: eval/<model>_<set> (the model of experiments/runs.yaml evaluated on the set),
 # eval/<variant>_<model>_<set> (variant mcl: MCL on the model's rays; posefree: source poses at
@@ -15,71 +18,89 @@ table1:
   sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
   rows:
     - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, 4 views)", paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, result: "eval/pfnet_{set}.json"}
-    - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_f3loc_s_{set}.json"}
+    - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_f3loc_s{seed}_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, result: "eval/laser_{set}.json"}
-    - {method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
-    - {method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m_{set}.json"}
-    - {method: "F3Loc_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_f3loc_m_{set}.json"}
-    - {method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f_{set}.json"}
+    - {id: f3loc_s, method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s{seed}_{set}.json"}
+    - {id: f3loc_m, method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m{seed}_{set}.json"}
+    - {method: "F3Loc_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_f3loc_m{seed}_{set}.json"}
+    - {id: f3loc_f, method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f{seed}_{set}.json"}
     - {method: 3DP_s, paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: 3DP_f, paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
-    - {method: SimCLR_s, paper: {}, result: "eval/simclr_s_{set}.json"}
-    - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s_{set}.json"}
-    - {method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
-    - {method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m_{set}.json"}
-    - {method: "Ours_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_ours_m_{set}.json"}
-    - {method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f_{set}.json"}
-    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+    - {id: simclr_s, method: SimCLR_s, paper: {}, result: "eval/simclr_s{seed}_{set}.json"}
+    - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
+    - {id: ours_s, method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
+    - {id: ours_m, method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m{seed}_{set}.json"}
+    - {method: "Ours_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_ours_m{seed}_{set}.json"}
+    - {id: ours_f, method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f{seed}_{set}.json"}
+    - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
     - {method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_s_{set}.json"}
     - {method: "Oracle at F3Loc_m's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_m_{set}.json"}
+  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [f3loc_s, constant], [ours_s, constant]]
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
   sets: {t: "synth_t (paper: Gibson(t))"}
   rows:
     - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser.json"}
-    - {method: F3Loc_s, paper: {t: [35.1, 89.2, 0.18, 0.88]}, result: "eval/track_f3loc_s.json"}
+    - {id: f3loc_s, method: F3Loc_s, paper: {t: [35.1, 89.2, 0.18, 0.88]}, result: "eval/track_f3loc_s{seed}.json"}
     - {method: 3DP_s, paper: {t: [54.1, 89.2, 0.16, 0.75]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
-    - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/track_depth_align_s.json"}
-    - {method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s.json"}
+    - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/track_depth_align_s{seed}.json"}
+    - {id: ours_s, method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s{seed}.json"}
     - {method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
+  comparisons: [[ours_s, f3loc_s]]
 table3:
   title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"
   kind: recall
   sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
   rows:
     - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, single view)", paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, result: "eval/pfnet_{set}.json"}
-    - {method: "MCL (F3Loc_s's learned rays, 1 frame)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d_f3loc_s_{set}.json"}
+    - {method: "MCL (F3Loc_s's learned rays, 1 frame)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d_f3loc_s{seed}_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, result: "eval/laser_{set}.json"}
-    - {method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, result: "eval/s3d_f3loc_s_{set}.json"}
+    - {id: f3loc_s, method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, result: "eval/s3d_f3loc_s{seed}_{set}.json"}
     - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
-    - {method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s_{set}.json"}
+    - {id: ours_s, method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s{seed}_{set}.json"}
     - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_histogram_{set}.json"}
+  comparisons: [[ours_s, f3loc_s]]
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"
   kind: recall
   sets: {g: "synth_g (paper: Gibson(g))"}
   rows:
-    - {method: "cleaning - / refinement -", paper: {}, result: "eval/ours_s_neither_{set}.json"}
-    - {method: "cleaning + / refinement -", paper: {g: [9.4, 34.7, 42.1, 39.5]}, result: "eval/ours_s_clean_only_{set}.json"}
-    - {method: "cleaning - / refinement +", paper: {g: [9.8, 36.8, 43.0, 41.2]}, result: "eval/ours_s_refine_only_{set}.json"}
-    - {method: "cleaning + / refinement +", paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
-    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+    - {id: neither, method: "cleaning - / refinement -", paper: {}, result: "eval/ours_s_neither{seed}_{set}.json"}
+    - {id: clean_only, method: "cleaning + / refinement -", paper: {g: [9.4, 34.7, 42.1, 39.5]}, result: "eval/ours_s_clean_only{seed}_{set}.json"}
+    - {id: refine_only, method: "cleaning - / refinement +", paper: {g: [9.8, 36.8, 43.0, 41.2]}, result: "eval/ours_s_refine_only{seed}_{set}.json"}
+    - {id: full, method: "cleaning + / refinement +", paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
+    - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+  comparisons: [[full, neither], [full, clean_only], [full, refine_only]]
 table6:
   title: "Table 6: FLoc fine-tuning from other unsupervised pre-trainings (single-frame)"
   kind: recall
   sets: {g: "synth_g (paper: Gibson(g))"}
   rows:
-    - {method: "none (F3Loc_s)", paper: {g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s_{set}.json"}
-    - {method: SimCLR, paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s_{set}.json"}
-    - {method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s_{set}.json"}
-    - {method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s_{set}.json"}
+    - {id: none, method: "none (F3Loc_s)", paper: {g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s{seed}_{set}.json"}
+    - {id: simclr, method: SimCLR, paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s{seed}_{set}.json"}
+    - {id: crl, method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s{seed}_{set}.json"}
+    - {id: ego2map, method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s{seed}_{set}.json"}
     - {method: ECL, paper: {g: [7.1, 34.8, 40.5, 38.7]}, note: "not implemented (ECL)"}
     - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
     - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; see the image-depth alignment row)"}
-    - {method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s_{set}.json"}
-    - {method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s_{set}.json"}
-    - {method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+    - {id: depth_align, method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
+    - {id: ours_s, method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
+    - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, depth_align], [none, constant]]
+table6_probe:
+  title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
+  kind: recall
+  sets: {g: "synth_g (the paper has no probe)"}
+  rows:
+    - {id: none, method: "none (F3Loc's initialization, frozen)", paper: {}, result: "eval/probe_none{seed}_{set}.json"}
+    - {id: room_style, method: "room style (ours, frozen)", paper: {}, result: "eval/probe_room_style{seed}_{set}.json"}
+    - {id: simclr, method: "SimCLR (frozen)", paper: {}, result: "eval/probe_simclr{seed}_{set}.json"}
+    - {id: crl, method: "CRL-style, no RL (frozen)", paper: {}, result: "eval/probe_crl{seed}_{set}.json"}
+    - {id: ego2map, method: "Ego2-Map-style (frozen)", paper: {}, result: "eval/probe_ego2map{seed}_{set}.json"}
+    - {id: depth_align, method: "Image-depth alignment, 3DP-style (frozen)", paper: {}, result: "eval/probe_depth_align{seed}_{set}.json"}
+    - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
+  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, depth_align], [none, constant]]

@@ -3,25 +3,30 @@
 # your data), room style pre-trainings and ablations, F3Loc / Ours fine-tunings, evaluations,
 # tracking, then runs/<preset>/tables/table*.md + .csv beside the paper's numbers.
 # Work whose output exists is skipped (each stage's output is written atomically, and training
-# resumes from last.pt), so an interrupted run continues where it stopped.
+# resumes from last.pt), so an interrupted run continues where it stopped; a stage whose
+# command or resolved config changed since its output was made (hashes/<stage>) runs again,
+# its old run folder kept beside it as <folder>.stale-<time>.
 #
 # Usage: scripts/reproduce.sh [--preset tiny|bench|paper] [--only table1,table2,...]
-#                             [--data DIR] [--runs DIR]
-#   --preset  tiny: CI smoke (minutes); bench: this 2-core machine (< 2 h); paper: the paper's settings
+#                             [--seeds N] [--data DIR] [--runs DIR]
+#   --preset  tiny: CI smoke (minutes); bench: this 2-core machine; paper: the paper's settings
 #   --only    a comma-separated subset of the tables of experiments/tables.yaml (default: all)
+#   --seeds   training seeds per learned row (default: the preset's SEEDS); seed k > 0 runs
+#             are named <run>@k (pre-training and fine-tuning seed both k)
 #   --data    an existing data folder (gibson_f/g/t or synth_f/g/t, episodes/); default: generate
 #   --runs    where runs go (default runs/); outputs in <runs>/<preset>
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-preset=bench only="" data="" runs=runs
+preset=bench only="" data="" runs=runs seeds="" 
 while [ $# -gt 0 ]; do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
+    --seeds) seeds="$2"; shift 2 ;;
     --data) data="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -32,8 +37,10 @@ if [ -n "$data" ] && [ ! -d "$data" ]; then
   exit 2
 fi
 # shellcheck source=/dev/null
-PFNET_SET=() LASER_SET=()
+PFNET_SET=() LASER_SET=() SEEDS=1
 source "$preset_file"
+[ -n "$seeds" ] || seeds="$SEEDS"
+[[ "$seeds" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --seeds '$seeds' (a positive integer)" >&2; exit 2; }
 R="$runs/$preset"
 # FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
 if [ -n "${FLOC_BIN:-}" ]; then
@@ -53,17 +60,80 @@ start=$(date +%s)
 stages="$R/stages.tsv"
 [ -f "$stages" ] || printf 'stage\tseconds\n' > "$stages"
 
-# stage NAME OUTPUT CMD...: runs CMD unless OUTPUT exists; logs to logs/NAME.log and times it.
+mkdir -p "$R/hashes"
+# stage_hash CMD...: what makes a stage's output, as a hash: its arguments (not the binary's
+# path, not --resume), the hash of its --config as resolved with its --set overrides, and the
+# size and time of the weights it reads (--checkpoint, and the encoders, trunks and branches its
+# composed config names under the run folder), so that a re-made model re-runs what uses it.
+stage_hash() {
+  local prev="" x cfg="" args=() sets=() deps=()
+  shift
+  for x in "$@"; do
+    case "$prev" in --config) cfg="$x" ;; --set) sets+=(--set "$x") ;; --checkpoint) deps+=("$x") ;; esac
+    [ "$x" = --resume ] || args+=("$x")
+    prev="$x"
+  done
+  if [ -n "$cfg" ]; then
+    while IFS= read -r x; do deps+=("$x"); done < <(grep -o "$R/[^ ,}'\"]*\.pt" "$cfg" || true)
+  fi
+  {
+    printf '%s\n' "${args[@]}"
+    if [ -n "$cfg" ]; then "$floc" config-hash --config "$cfg" "${sets[@]}"; fi
+    for x in "${deps[@]}"; do stat -c '%n %s %Y' "$x" 2>/dev/null || echo "$x missing"; done
+  } | sha256sum | cut -c1-16
+}
+# stale NAME OUT HASH: the output (and a training stage's run folder) of a stage whose hash
+# changed moves aside. A stage made before hashes were recorded adopts the current hash.
+stale() {
+  local name="$1" out="$2" h="$3" hf="$R/hashes/$1" old=""
+  if [ -e "$out" ]; then
+    [ -f "$hf" ] || { echo "$h" > "$hf"; return 0; }
+    old=$(cat "$hf")
+  elif [ -f "$hf.started" ]; then
+    old=$(cat "$hf.started")  # an interrupted stage: resume only under the same config
+  else
+    return 0
+  fi
+  [ "$old" = "$h" ] && return 0
+  case "$name" in
+    data|semantics)
+      echo "reproduce.sh: the data config changed since $out was made; remove $(dirname "$out") and the runs made from it, or restore the config" >&2
+      exit 2 ;;
+    train_*|pretrain_*)
+      local d t
+      d=$(dirname "$out") t=$(date +%Y%m%d-%H%M%S)
+      echo "[stale] $name: command or config changed; the old run moves to $d.stale-$t"
+      mv "$d" "$d.stale-$t" ;;
+    *)
+      echo "[stale] $name: command or config changed; re-running"
+      rm -f "$out" ;;
+  esac
+  rm -f "$hf" "$hf.started"
+}
+# stage NAME OUTPUT CMD...: runs CMD unless OUTPUT exists (made by the same command and config);
+# logs to logs/NAME.log and times it.
 declare -A seen=()
 stage() {
   local name="$1" out="$2"
   shift 2
+  [ -n "${seen[$name]:-}" ] && [ -e "$out" ] && return 0
+  local h
+  h=$(stage_hash "$@")
+  stale "$name" "$out" "$h"
   if [ -e "$out" ]; then
     [ -n "${seen[$name]:-}" ] || echo "[skip] $name (have $out)"
     seen[$name]=1
     return 0
   fi
+  # A run folder moved aside has nothing to resume.
+  local cmd=() x
+  for x in "$@"; do
+    if [ "$x" = --resume ] && [ ! -e "$(dirname "$out")/last.pt" ]; then continue; fi
+    cmd+=("$x")
+  done
+  set -- "${cmd[@]}"
   echo "[run ] $name"
+  echo "$h" > "$R/hashes/$name.started"
   local t0
   t0=$(date +%s)
   if ! "$@" > "$R/logs/$name.log" 2>&1; then
@@ -72,6 +142,8 @@ stage() {
     exit 1
   fi
   local dt=$(( $(date +%s) - t0 ))
+  echo "$h" > "$R/hashes/$name.tmp" && mv "$R/hashes/$name.tmp" "$R/hashes/$name"
+  rm -f "$R/hashes/$name.started"
   printf '%s\t%s\n' "$name" "$dt" >> "$stages"
   echo "       $name: ${dt} s"
 }
@@ -93,13 +165,16 @@ for s in "$SF" "$SG"; do [ -d "$s" ] || { echo "reproduce.sh: $s does not exist"
 
 # The runs (experiments/runs.yaml) composed for this preset: CFG[kind/name] is the config,
 # NEEDS[kind/name] the runs that must finish first.
+# Seed k > 0 adds the runs <name>@k (floc plan --seed k).
 declare -A CFG=() NEEDS=()
-while IFS=$'\t' read -r kind name cfg needs; do
-  CFG[$kind/$name]="$cfg"
-  NEEDS[$kind/$name]="${needs//,/ }"
-done < <("$floc" plan --preset-dir "$PRESET_DIR" --run "$R" --out "$R/configs" \
-           --set-dir "f=$SF" --set-dir "g=$SG" --set-dir "t=$ST" --set-dir "s3d=$SS" \
-           --set-dir "episodes=$D/episodes")
+for ((k = 0; k < seeds; k++)); do
+  while IFS=$'\t' read -r kind name cfg needs; do
+    CFG[$kind/$name]="$cfg"
+    NEEDS[$kind/$name]="${needs//,/ }"
+  done < <("$floc" plan --preset-dir "$PRESET_DIR" --run "$R" --out "$R/configs" --seed "$k" \
+             --set-dir "f=$SF" --set-dir "g=$SG" --set-dir "t=$ST" --set-dir "s3d=$SS" \
+             --set-dir "episodes=$D/episodes")
+done
 cfg_of() {  # cfg_of KIND/NAME -> its composed config, or an error naming it
   [ -n "${CFG[$1]:-}" ] || { echo "reproduce.sh: experiments/runs.yaml has no run $1" >&2; exit 2; }
   echo "${CFG[$1]}"
@@ -123,7 +198,7 @@ train() {  # train NAME (after what it needs)
   local cfg resume=()
   needs "model/$1"
   cfg=$(cfg_of "model/$1")
-  [ -f "$R/models/$1/last.pt" ] && resume=(--resume)
+  [ -f "$R/models/$1/last.pt" ] && resume=(--resume)  # stage drops it when the run goes stale
   stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
     "${TRAIN_SET[@]}" "${resume[@]}"
 }
@@ -272,7 +347,7 @@ produce() {
 # (its rows then say so).
 declare -A produced=()
 for t in ${only//,/ }; do
-  results=$("$floc" tables --results "$t")
+  results=$("$floc" tables --results "$t" --seeds "$seeds")
   case "$t" in
     table2) [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; } ;;
     table3) [ -d "$SS" ] || { echo "[note] $SS does not exist: Table 3 rows say 'not run'"; continue; } ;;
@@ -286,7 +361,7 @@ for t in ${only//,/ }; do
     # Figure 3 (recall vs threshold per history length) over the table's tracks, and Figures 1 / 5
     # (F3Loc beside Ours).
     history=()
-    for r in $results; do history+=(--track "$R/$r"); done
+    for r in $results; do [[ "$r" == *@* ]] || history+=(--track "$R/$r"); done  # seed 0
     "$floc" figure-history "${history[@]}" --out "$R/figures/figure3_history.png"
     "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
       --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
@@ -295,7 +370,7 @@ done
 
 strict=()
 [ "$preset" = tiny ] && strict=(--strict)
-"$floc" tables --run "$R" "${strict[@]}"
+"$floc" tables --run "$R" --seeds "$seeds" "${strict[@]}"
 for p in "$R"/pretrain/*/purity.png; do [ -f "$p" ] && cp "$p" "$R/figures/purity_$(basename "$(dirname "$p")").png"; done
 echo
 echo "wall time per stage (s), this and earlier invocations: $stages"

@@ -20,6 +20,11 @@ shown=(purity_room_style.png figure3_history.png figure5_maps.png)
 for f in "${shown[@]}"; do
   [ -f "$run/figures/$f" ] && cp "$run/figures/$f" "$here/docs/results/$f"
 done
+# The machine-readable tables (long form) and the paired comparisons, committed beside the figures.
+csv_dir="$here/docs/results/$(basename "$run")"
+mkdir -p "$csv_dir"
+for t in $tables; do cp "$run/tables/$t.csv" "$csv_dir/$t.csv"; done
+[ -f "$run/tables/comparisons.csv" ] && cp "$run/tables/comparisons.csv" "$csv_dir/comparisons.csv"
 [ -f "$run/pretrain/room_style/cleaning.png" ] && cp "$run/pretrain/room_style/cleaning.png" "$here/docs/results/cleaning.png"
 block="$(mktemp)"
 {
@@ -36,9 +41,20 @@ block="$(mktemp)"
     echo "Stages re-run alone (same outputs) replace their logged times: $retimed; as logged, with"
     echo "other work running beside them, the stages took $logged s (\`$run/stages_as_logged.tsv\`)."
   fi
+  if [ -f "$run/tables/comparisons.md" ]; then
+    echo
+    echo "### What the bench says about the paper's claims"
+    echo
+    echo "From \`docs/results/$(basename "$run")/comparisons.csv\` (all metrics there): the difference A − B"
+    echo "in points of recall (tracking: success), its 95 % bootstrap interval over test floors and"
+    echo "seeds, and McNemar's p. \"supported\": the interval lies above 0; \"contradicted\": below 0;"
+    echo "\"not resolved\": it contains 0."
+    echo
+    cat "$run/tables/comparisons.md"
+  fi
   for t in $tables; do
     echo
-    sed -e '1s/^# /### /' "$run/tables/$t.md"
+    sed -e '1s/^# /### /' -e 's/^## /#### /' "$run/tables/$t.md"
   done
   if [ -f "$run/pretrain/room_style/metrics.csv" ]; then
     echo

@@ -340,3 +340,98 @@ TEST_CASE("pretrain: bad configs and bad metadata fail with one clear line", "[c
   CHECK_THAT(r.output, Contains("train.epochs"));
   CHECK_FALSE(FileExists(dir + "/run/encoder.pt"));
 }
+
+namespace {
+// An eval JSON with per-frame outcomes: frames of `floors` floors, the first `hits` within 1 m.
+nlohmann::json FakeEval(int n, int floors, int hits, const std::string& commit, bool converged) {
+  nlohmann::json scene = nlohmann::json::array(), index = nlohmann::json::array(),
+                 err = nlohmann::json::array(), yaw = nlohmann::json::array();
+  for (int i = 0; i < n; ++i) {
+    scene.push_back("floor" + std::to_string(i % floors));
+    index.push_back(i);
+    err.push_back(i < hits ? 0.3 : 2.0);
+    yaw.push_back(5.0);
+  }
+  const double r = static_cast<double>(hits) / n;
+  return {{"n", n},
+          {"floors", floors},
+          {"recall_0.1m", 0.0},
+          {"recall_0.5m", r},
+          {"recall_1m", r},
+          {"recall_1m_30deg", r},
+          {"l1_m", 0.2},
+          {"converged", converged},
+          {"items", {{"scene", scene}, {"index", index}, {"error_m", err}, {"yaw_error_deg", yaw}}},
+          {"provenance", {{"git_commit", commit}, {"config_hash", "0"}}}};
+}
+}  // namespace
+
+TEST_CASE("tables: seeds aggregated, long-form CSV, paired comparisons, --strict on commits",
+          "[cli]") {
+  const std::string dir = floc::testing::TempDir("cli_tables"), run = dir + "/run";
+  floc::MakeDirs(run + "/eval");
+  WriteFileAtomic(
+      dir + "/tables.yaml",
+      "t1:\n  title: T\n  kind: recall\n  sets: {g: G}\n  rows:\n"
+      "    - {id: a, method: A, paper: {g: [1, 2, 3, 4]}, result: \"eval/a{seed}_{set}.json\"}\n"
+      "    - {id: b, method: B, result: \"eval/b{seed}_{set}.json\"}\n"
+      "    - {id: c, method: \"C, constant\", result: \"eval/c_{set}.json\"}\n"
+      "    - {method: D, note: not implemented (D)}\n"
+      "  comparisons: [[a, b], [a, c]]\n");
+  // A: 30, 40, 50 of 100 frames over 4 floors (3 seeds); B: 20, 20, 20; C: 10 (no seed).
+  const int a_hits[] = {30, 40, 50};
+  for (int s = 0; s < 3; ++s) {
+    const std::string tag = s == 0 ? "" : "@" + std::to_string(s);
+    WriteFileAtomic(run + "/eval/a" + tag + "_g.json",
+                    FakeEval(100, 4, a_hits[s], "c1", s != 2).dump());
+    WriteFileAtomic(run + "/eval/b" + tag + "_g.json", FakeEval(100, 4, 20, "c1", true).dump());
+  }
+  WriteFileAtomic(run + "/eval/c_g.json", FakeEval(100, 4, 10, "c1", true).dump());
+  const std::string base = "tables --spec " + dir + "/tables.yaml --run " + run;
+  // The result files of --seeds 3: seed 0 plain, @1 and @2 for the seeded rows only.
+  Result r = Run(base + " --results t1 --seeds 3", false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output ==
+        "eval/a_g.json\neval/b_g.json\neval/c_g.json\neval/a@1_g.json\neval/b@1_g.json\n"
+        "eval/a@2_g.json\neval/b@2_g.json\n");
+  r = Run(base + " --seeds 3 --strict");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string md = ReadFile(run + "/tables/t1.md");
+  CHECK_THAT(
+      md,
+      Contains("| A (not converged: 1 run) | 3 | 100 (4) | 1.0 | 0.0 ± 0.0 | 2.0 | 40.0 ± 10.0 |"));
+  CHECK_THAT(md, Contains("| C, constant | 1 | 100 (4) | - | 0.0 [0.0, 3.7] |"));
+  CHECK_THAT(md, Contains("| D | - | - | - | not implemented (D) |"));
+  const std::string csv = ReadFile(run + "/tables/t1.csv");
+  CHECK_THAT(csv, Contains("table,method,set,metric,mean,std,min,max,seeds,n,floors,converged\n"));
+  CHECK_THAT(csv, Contains("t1,A,g,recall_1m,40,10,30,50,3,100,4,false\n"));
+  CHECK_THAT(csv, Contains("t1,\"C, constant\",g,recall_1m,10,0,10,10,1,100,4,true\n"));
+  const std::string cmp = ReadFile(run + "/tables/comparisons.csv");
+  CHECK_THAT(cmp,
+             Contains("table,set,metric,method_a,method_b,diff_mean,ci_low,ci_high,p_value\n"));
+  CHECK_THAT(cmp, Contains("t1,g,recall_1m,A,B,20,"));
+  CHECK_THAT(cmp, Contains("t1,g,recall_1m,A,\"C, constant\",30,"));
+  // Two of three seeds: the cell says so, and --strict fails.
+  std::remove((run + "/eval/b@2_g.json").c_str());
+  r = Run(base + " --seeds 3 --strict");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("results are missing"));
+  r = Run(base + " --seeds 3");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(ReadFile(run + "/tables/t1.md"), Contains("20.0 ± 0.0 (2 of 3 seeds)"));
+  // One result from another build: --strict refuses the table, naming both commits.
+  WriteFileAtomic(run + "/eval/b@2_g.json", FakeEval(100, 4, 20, "c2-dirty", true).dump());
+  r = Run(base + " --seeds 3 --strict");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output,
+             Contains("t1 mixes the results of 2 builds; c1 (6 results, e.g. eval/a_g.json)"));
+  CHECK_THAT(r.output, Contains("c2-dirty (1 results, e.g. eval/b@2_g.json)"));
+  CHECK(Run(base + " --seeds 3").exit_code == 0);  // without --strict: a warning and a note
+  CHECK_THAT(ReadFile(run + "/tables/t1.md"), Contains("come from 2 builds"));
+  // Rows on different test items are not compared.
+  WriteFileAtomic(run + "/eval/b@2_g.json", FakeEval(90, 4, 20, "c1", true).dump());
+  r = Run(base + " --seeds 3");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("have n 100 and 90"));
+}

@@ -51,8 +51,9 @@ const std::string& TinyData() {
 
 // The plan of experiments/runs.yaml for a preset (cpu, paper), its configs written to a temp
 // folder; run name -> composed config path.
-std::map<std::string, std::string> Planned(const std::string& preset) {
+std::map<std::string, std::string> Planned(const std::string& preset, int seed = 0) {
   plan::PlanInputs in;
+  in.seed = seed;
   const std::string src = FLOC_SOURCE_DIR;
   in.manifest = src + "/experiments/runs.yaml";
   in.experiments = src + "/experiments";
@@ -61,7 +62,8 @@ std::map<std::string, std::string> Planned(const std::string& preset) {
   for (const char* k : {"f", "g", "t", "s3d"}) in.sets[k] = TinyData() + "/synth_" + std::string(k);
   in.sets["episodes"] = TinyData() + "/episodes";
   const auto runs = plan::MakePlan(in);
-  const auto paths = plan::WritePlan(runs, testing::TempDir("plan_" + preset));
+  const auto paths =
+      plan::WritePlan(runs, testing::TempDir("plan_" + preset + std::to_string(seed)));
   std::map<std::string, std::string> out;
   for (size_t i = 0; i < runs.size(); ++i) out[runs[i].kind + "/" + runs[i].name] = paths[i];
   return out;
@@ -190,7 +192,12 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"ours_s_neither", "f3loc_s"},
       {"ours_m", "f3loc_m"},
       {"ours_f", "f3loc_f"},
-      {"s3d_ours_s", "s3d_f3loc_s"}};
+      {"s3d_ours_s", "s3d_f3loc_s"},
+      {"probe_room_style", "probe_none"},
+      {"probe_simclr", "probe_none"},
+      {"probe_crl", "probe_none"},
+      {"probe_ego2map", "probe_none"},
+      {"probe_depth_align", "probe_none"}};
   // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
   // rows differ in their objective (the method's section and its augmentation); Table 5
   // ablations in cleaning and refinement only.
@@ -271,4 +278,30 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
   in.sets["f"] = TinyData() + "/synth_f";
   in.sets["episodes"] = TinyData() + "/episodes";
   CHECK_THROWS_WITH(plan::MakePlan(in), Catch::Contains("trunk_from"));
+}
+
+TEST_CASE("plan --seed: runs named @k with train.seed k, reading the @k runs they need") {
+  const auto plain = Planned("cpu"), seeded = Planned("cpu", 2);
+  REQUIRE(plain.size() == seeded.size());
+  for (const auto& [run, path] : plain) {
+    INFO(run);
+    REQUIRE(seeded.count(run + "@2") == 1);
+    YAML::Node a = YAML::Clone(ConfigNode::LoadFile(path).node());
+    const YAML::Node b = ConfigNode::LoadFile(seeded.at(run + "@2")).node();
+    CHECK(b["train"]["seed"].as<int>() == 2);
+    CHECK(a["train"]["seed"].as<int>() == 0);
+    if (a["model"] && a["model"]["trunk_init"]) {
+      const std::string t = a["model"]["trunk_init"].as<std::string>(),
+                        u = b["model"]["trunk_init"].as<std::string>();
+      // runs/test/pretrain/room_style/encoder.pt -> runs/test/pretrain/room_style@2/encoder.pt
+      const size_t slash = t.rfind('/');
+      CHECK(u == t.substr(0, slash) + "@2" + t.substr(slash));
+    }
+    // Apart from the seed and the @2 paths, the configs are the same.
+    a["train"]["seed"] = 2;
+    if (a["model"] && a["model"]["trunk_init"]) a["model"]["trunk_init"] = b["model"]["trunk_init"];
+    for (const char* k : {"mono_checkpoint", "mv_checkpoint"})
+      if (a["model"] && a["model"][k]) a["model"][k] = b["model"][k];
+    CHECK(YAML::Dump(a) == YAML::Dump(b));
+  }
 }

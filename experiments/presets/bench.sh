@@ -4,3 +4,4 @@ PRESET_DIR=experiments/presets/cpu
 PRETRAIN_SET=()
 TRAIN_SET=()
 TRACK_SET=()
+SEEDS=3  # training seeds per learned row (reproduce.sh --seeds overrides)

@@ -10,3 +10,4 @@ PFNET_SET=(--set train.epochs=1 --set dataset.max_train_chunks=8 --set dataset.m
            --set train.batch_size=4 --set filter.particles=100)
 LASER_SET=(--set train.epochs=1 --set dataset.max_train_images=8 --set dataset.max_val_images=4
            --set train.negatives=6 --set train.refine_poses=2 --set model.max_points=256)
+SEEDS=2  # two seeds: the seed runs (@1), the seed columns and the comparisons run in CI

@@ -105,7 +105,7 @@ Runner AddLaserEvalCommand(CLI::App& app) {
     // LASER localizes one image: the reference view of each chunk.
     const eval::ObservationResult r =
         eval::EvaluateImageLocalizer(localizer, set, a->split, o.localization, cache, 1);
-    nlohmann::json j = eval::RecallJson(r.metrics);
+    nlohmann::json j = eval::ObservationJson(r);
     j["method"] = method;
     j["localizer"] = "laser";
     j["views"] = 1;
@@ -152,8 +152,7 @@ Runner AddLaserTrackCommand(CLI::App& app) {
         [&](const eval::SceneMaps& maps, const data::SceneData& scene, size_t i,
             filters::LikelihoodVolume* out) { volumes(maps, scene, i, out); });
     const std::string label = method + " scores + F3Loc histogram filter";
-    nlohmann::json j = eval::TrackingJson(r.metrics);
-    j.update(eval::HistoryJson(r.piece_errors_m));
+    nlohmann::json j = eval::TrackingResultJson(r);
     j["method"] = label;
     j["localizer"] = "histogram";
     j["dataset"] = traj;

@@ -188,7 +188,7 @@ Runner AddEval(CLI::App& app) {
         predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size, o.data_threads);
     if (mcl)
       method += fmt::format(" + MCL ({} views)", std::min(lo.mcl_frames, set.source_frames() + 1));
-    nlohmann::json j = eval::RecallJson(r.observation.metrics);
+    nlohmann::json j = eval::ObservationJson(r.observation);
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
     j["localizer"] = filters::LocalizerName(lo.localizer.type);
@@ -236,8 +236,7 @@ Runner AddTrack(CLI::App& app) {
     const auto r = eval::EvaluateTracking(
         set, a->split, lo, cache,
         a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps), provider);
-    nlohmann::json j = eval::TrackingJson(r.metrics);
-    j.update(eval::HistoryJson(r.piece_errors_m));
+    nlohmann::json j = eval::TrackingResultJson(r);
     // The filter is named where it is not the histogram filter of F3Loc.
     const bool mcl = lo.localizer.type == filters::LocalizerType::kMcl;
     const std::string label = MethodName(o) + (mcl ? " + MCL" : "");

@@ -60,7 +60,7 @@ Runner AddEvalOracleCommand(CLI::App& app) {
     const auto r = eval::EvaluateOracleObservation(
         data::FrameSet::Open(a->dataset, o.layout, o.source_frames, o.resolution_m_per_px),
         a->split, o, cache);
-    nlohmann::json j = eval::RecallJson(r.metrics);
+    nlohmann::json j = eval::ObservationJson(r);
     const std::string localizer = filters::LocalizerName(o.localizer.type);
     j["method"] = "oracle-" + localizer;
     j["dataset"] = a->dataset;
@@ -94,8 +94,7 @@ Runner AddTrackOracleCommand(CLI::App& app) {
     const auto r = eval::EvaluateOracleTracking(
         set, a->split, o, cache,
         a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps));
-    nlohmann::json j = eval::TrackingJson(r.metrics);
-    j.update(eval::HistoryJson(r.piece_errors_m));
+    nlohmann::json j = eval::TrackingResultJson(r);
     const std::string localizer = filters::LocalizerName(o.localizer.type);
     j["method"] = "oracle-" + localizer;
     j["dataset"] = a->dataset;

@@ -93,7 +93,7 @@ Runner AddPfNetEvalCommand(CLI::App& app) {
     const eval::ObservationResult r =
         eval::EvaluateImageLocalizer(localizer, set, a->split, o.localization, cache, views);
     const std::string method = pf::PfNetLabel(o, views == 1);
-    nlohmann::json j = eval::RecallJson(r.metrics);
+    nlohmann::json j = eval::ObservationJson(r);
     j["method"] = method;
     j["localizer"] = "pfnet";
     j["views"] = views;

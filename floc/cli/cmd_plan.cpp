@@ -4,7 +4,9 @@
 #include <iostream>
 
 #include "floc/cli/commands.h"
+#include "floc/cli/common.h"
 #include "floc/core/error.h"
+#include "floc/core/provenance.h"
 #include "floc/plan/plan.h"
 
 namespace floc::cli {
@@ -26,6 +28,10 @@ Runner AddPlanCommand(CLI::App& app) {
       ->required();
   app.add_option("--set-dir", a->sets,
                  "A set folder by key: f=DIR, g=DIR, t=DIR, s3d=DIR, episodes=DIR (repeatable)");
+  app.add_option("--seed", a->in.seed,
+                 "Training seed k: runs named <name>@k with train.seed = k (default 0: the plain "
+                 "names)")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--out", a->out, "Where the composed configs go (default <run>/configs)");
   return [a]() {
     for (const std::string& s : a->sets) {
@@ -43,6 +49,22 @@ Runner AddPlanCommand(CLI::App& app) {
       std::cout << runs[i].kind << '\t' << runs[i].name << '\t' << paths[i] << '\t'
                 << (needs.empty() ? "-" : needs) << '\n';
     }
+    return 0;
+  };
+}
+
+// floc config-hash: the hash of a config as a command resolves it (file, bases, --set), the
+// provenance.config_hash its results carry; scripts/reproduce.sh re-runs a stage when it changes.
+Runner AddConfigHashCommand(CLI::App& app) {
+  struct Args {
+    std::string config;
+    std::vector<std::string> sets;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--config", a->config, "YAML config")->required();
+  app.add_option("--set", a->sets, "Override a dotted key (KEY=VALUE), as the commands take it");
+  return [a]() {
+    std::cout << ConfigHash(LoadRunConfig(a->config, a->sets, ConfigFlags{}).resolved_yaml) << "\n";
     return 0;
   };
 }

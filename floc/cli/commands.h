@@ -21,6 +21,7 @@ Runner AddPretrainCommand(CLI::App& app);
 Runner AddBenchClusterCommand(CLI::App& app);
 Runner AddTablesCommand(CLI::App& app);
 Runner AddPlanCommand(CLI::App& app);
+Runner AddConfigHashCommand(CLI::App& app);
 Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
 Runner AddPfNetTrainCommand(CLI::App& app);

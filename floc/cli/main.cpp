@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
       floc::cli::AddTablesCommand);
   add("plan", "Compose the reproduction's run configs (experiments/runs.yaml) for a preset",
       floc::cli::AddPlanCommand);
+  add("config-hash",
+      "Print the hash of a config as resolved (the provenance.config_hash of results)",
+      floc::cli::AddConfigHashCommand);
   add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
       floc::cli::AddFigureHistoryCommand);
   add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",

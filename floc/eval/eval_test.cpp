@@ -7,6 +7,7 @@
 #include "floc/eval/metrics.h"
 #include "floc/eval/oracle.h"
 #include "floc/eval/report.h"
+#include "floc/eval/stats.h"
 #include "floc/synth/builtin_scene.h"
 #include "tests/testing.h"
 
@@ -139,4 +140,63 @@ TEST_CASE("image localizers: one evaluation loop for learned and ray localizers"
   CHECK(b.likelihood_ms_per_frame > 0);
   const auto t = floc::data::FrameSet::Open(sets[1]);
   REQUIRE_THROWS_AS(EvaluateImageLocalizer(truth, t, "test", o, root + "/c", 1), floc::Error);
+}
+
+TEST_CASE("stats: seed summary, Wilson interval and McNemar's exact test by hand", "[eval]") {
+  const SeedSummary s = SummarizeSeeds({0.1, 0.2, 0.3});
+  CHECK(s.seeds == 3);
+  CHECK(s.mean == Approx(0.2));
+  CHECK(s.std == Approx(0.1));
+  CHECK(s.min == Approx(0.1));
+  CHECK(s.max == Approx(0.3));
+  CHECK(SummarizeSeeds({0.4}).std == 0);
+  // 29 of 240 (F3Loc_s's R@1m on 47c06ef's bench): [8.5, 16.8] %.
+  const Interval w = WilsonInterval(29, 240);
+  CHECK(w.low == Approx(0.0855).margin(5e-4));
+  CHECK(w.high == Approx(0.1686).margin(5e-4));
+  CHECK(WilsonInterval(0, 10).low == 0);
+  // b = 1, c = 6: p = 2 * (1 + 7) / 2^7 = 0.125; all discordant one way, 10: 2 / 1024.
+  CHECK(McNemarExactP(1, 6) == Approx(0.125));
+  CHECK(McNemarExactP(10, 0) == Approx(2.0 / 1024));
+  CHECK(McNemarExactP(0, 0) == 1.0);
+  CHECK(McNemarExactP(5, 5) == 1.0);
+  // A large n stays finite (log-space sum).
+  CHECK(McNemarExactP(1000, 1100) == Approx(0.0308).margin(0.003));
+}
+
+TEST_CASE("stats: the paired bootstrap against a plain enumeration", "[eval]") {
+  // Two floors of 3 items; A beats B on floor 0 only. With one seed each, every bootstrap draw
+  // of two floors is (0,0), (0,1) or (1,1): differences 2/3, 1/3 and 0.
+  PairedOutcomes p;
+  p.a = {{1, 1, 1, 0, 0, 1}};
+  p.b = {{0, 0, 1, 0, 0, 1}};
+  p.floor = {0, 0, 0, 1, 1, 1};
+  p.floors = 2;
+  const Comparison c = CompareRows(p, 4000, 7);
+  CHECK(c.diff == Approx(2.0 / 6));
+  CHECK(c.ci_low == Approx(0.0).margin(1e-12));
+  CHECK(c.ci_high == Approx(2.0 / 3));
+  CHECK(c.only_a == 2);
+  CHECK(c.only_b == 0);
+  CHECK(c.p_mcnemar == Approx(0.5));
+  CHECK_FALSE(c.Outside());
+  // Identical rows: a zero difference with a zero-width interval; deterministic per seed.
+  p.b = p.a;
+  const Comparison same = CompareRows(p, 500, 1);
+  CHECK(same.diff == 0);
+  CHECK(same.ci_low == 0);
+  CHECK(same.ci_high == 0);
+  CHECK(same.p_mcnemar == 1.0);
+  // Seeds are resampled too: A's seeds differ, so the interval widens beyond one seed's.
+  p.a = {{1, 1, 1, 1, 1, 1}, {0, 0, 0, 0, 0, 0}};
+  p.b = {{1, 1, 1, 0, 0, 0}};
+  const Comparison seeds = CompareRows(p, 2000, 3);
+  CHECK(seeds.diff == Approx(0.0));
+  CHECK(seeds.ci_low < -0.4);
+  CHECK(seeds.ci_high > 0.4);
+  const Comparison again = CompareRows(p, 2000, 3);
+  CHECK(again.ci_low == seeds.ci_low);
+  // Mismatched outcome counts fail.
+  p.b = {{1, 0}};
+  CHECK_THROWS_AS(CompareRows(p), floc::InternalError);
 }

@@ -297,6 +297,9 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
         result.frames.push_back(
             {scene, static_cast<int>(i), err, YawErrorDeg(est.yaw_rad, truth.yaw_rad)});
       }
+      result.piece_scenes.push_back(scene);
+      result.piece_worst_m.push_back(
+          *std::max_element(piece.last_errors_m.begin(), piece.last_errors_m.end()));
       pieces.push_back(std::move(piece));
       result.piece_errors_m.push_back(std::move(errors));
       progress.Tick();

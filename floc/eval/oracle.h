@@ -71,6 +71,10 @@ struct TrackingResult {
   // Per piece, the position error after each filter update (element h - 1: after h frames of
   // history), the data of the recall-versus-threshold curves per history length (Figure 3).
   std::vector<std::vector<double>> piece_errors_m;
+  // Per piece, its scene and the largest position error of its scored (last) frames: success
+  // at tau is piece_worst_m < tau (the paired tests of the tables read them).
+  std::vector<std::string> piece_scenes;
+  std::vector<double> piece_worst_m;
   double likelihood_ms_per_frame = 0, filter_ms_per_frame = 0, provider_ms_per_frame = 0;
   std::map<std::string, double> localizer_stats;
 };

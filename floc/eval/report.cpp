@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <set>
+
+#include "floc/eval/oracle.h"
 
 namespace floc::eval {
 
@@ -22,6 +25,36 @@ nlohmann::json TrackingJson(const TrackingMetrics& m) {
                       {"success_0.2m", m.success_0_2m},
                       {"rmse_a_m", m.rmse_a_m}};
   j["rmse_s_m"] = m.rmse_s_m ? nlohmann::json(*m.rmse_s_m) : nlohmann::json(nullptr);
+  return j;
+}
+
+namespace {
+int DistinctCount(const std::vector<std::string>& v) {
+  return static_cast<int>(std::set<std::string>(v.begin(), v.end()).size());
+}
+}  // namespace
+
+nlohmann::json ObservationJson(const ObservationResult& r) {
+  nlohmann::json j = RecallJson(r.metrics);
+  std::vector<std::string> scene;
+  std::vector<int> index;
+  std::vector<double> error, yaw;
+  for (const FrameRecord& f : r.frames) {
+    scene.push_back(f.scene);
+    index.push_back(f.index);
+    error.push_back(f.error_m);
+    yaw.push_back(f.yaw_error_deg);
+  }
+  j["floors"] = DistinctCount(scene);
+  j["items"] = {{"scene", scene}, {"index", index}, {"error_m", error}, {"yaw_error_deg", yaw}};
+  return j;
+}
+
+nlohmann::json TrackingResultJson(const TrackingResult& r) {
+  nlohmann::json j = TrackingJson(r.metrics);
+  j.update(HistoryJson(r.piece_errors_m));
+  j["floors"] = DistinctCount(r.piece_scenes);
+  j["pieces"] = {{"scene", r.piece_scenes}, {"worst_last_m", r.piece_worst_m}};
   return j;
 }
 

@@ -43,9 +43,16 @@ std::string Compose(const std::string& what, const std::vector<std::string>& bas
          std::string(e.c_str()) + "\n";
 }
 
+// The run `name` of seed k: name@k (k > 0).
+std::string Seeded(const std::string& name, int seed) {
+  return seed == 0 ? name : fmt::format("{}@{}", name, seed);
+}
+
 }  // namespace
 
 std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
+  if (in.seed < 0) throw Error(fmt::format("floc plan: seed {} (must be >= 0)", in.seed));
+  const int seed = in.seed;
   if (!DirExists(in.preset_dir))
     throw Error(fmt::format("floc plan: preset folder '{}' does not exist", in.preset_dir));
   const ConfigNode manifest = ConfigNode::LoadFile(in.manifest);
@@ -77,10 +84,11 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
       if (!method) r.Fail("maps", fmt::format("{} names no method whose section takes maps", file));
       overlay[method.as<std::string>()]["maps"] = SetDir(in, r, "maps", maps);
     }
+    if (seed > 0) overlay["train"]["seed"] = seed;
     r.Finish();
     runs.push_back(
         {"pretrain",
-         name,
+         Seeded(name, seed),
          Compose("pre-training " + name, {Absolute(preset_pretrain), Absolute(file)}, overlay),
          {}});
   }
@@ -100,8 +108,9 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
       const std::string from = r.Require<std::string>("init_from");
       if (!has(pretrain_names, from))
         r.Fail("init_from", fmt::format("'{}' is not a pre-training of the manifest", from));
-      overlay["model"]["trunk_init"] = in.run_dir + "/pretrain/" + from + "/encoder.pt";
-      needs.push_back("pretrain/" + from);
+      overlay["model"]["trunk_init"] =
+          in.run_dir + "/pretrain/" + Seeded(from, seed) + "/encoder.pt";
+      needs.push_back("pretrain/" + Seeded(from, seed));
     }
     if (r.Has("trunk_from")) {
       // The trunk of another model run of the manifest (a single-frame run's best.pt): the
@@ -111,9 +120,9 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
         r.Fail("trunk_from", fmt::format("'{}' is not another model of the manifest", from));
       if (r.Has("init_from"))
         r.Fail("trunk_from", "a trunk comes from init_from or from trunk_from, not both");
-      overlay["model"]["trunk_init"] = in.run_dir + "/models/" + from + "/best.pt";
+      overlay["model"]["trunk_init"] = in.run_dir + "/models/" + Seeded(from, seed) + "/best.pt";
       overlay["model"]["trunk_init_prefix"] = "model.mono.depth_feature.resnet.0.";
-      needs.push_back("model/" + from);
+      needs.push_back("model/" + Seeded(from, seed));
     }
     if (r.Has("branches")) {
       const ConfigNode b = r.Child("branches");
@@ -122,13 +131,15 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
         if (!has(model_names, run) || run == name)
           b.Fail(branch, fmt::format("'{}' is not another model of the manifest", run));
         overlay["model"][std::string(branch) + "_checkpoint"] =
-            in.run_dir + "/models/" + run + "/best.pt";
-        needs.push_back("model/" + run);
+            in.run_dir + "/models/" + Seeded(run, seed) + "/best.pt";
+        needs.push_back("model/" + Seeded(run, seed));
       }
       b.Finish();
     }
+    if (seed > 0) overlay["train"]["seed"] = seed;
     r.Finish();
-    runs.push_back({"model", name, Compose("model " + name, bases, overlay), needs});
+    runs.push_back({"model", Seeded(name, seed),
+                    Compose("model " + Seeded(name, seed), bases, overlay), needs});
   }
   pretrain.Finish();
   models.Finish();

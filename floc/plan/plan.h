@@ -18,6 +18,10 @@ struct PlanInputs {
   // Set folders by key: f, g, t, s3d (the manifest's `data` and `maps` name them) and episodes
   // (the pre-training captures). A key the plan needs and does not get is an error.
   std::map<std::string, std::string> sets;
+  // Training seed k > 0: every run is named <name>@k, sets train.seed = k (pre-trainings and
+  // models), and reads the encoders and checkpoints of the @k runs it needs; 0 leaves the plan
+  // as written (seed 0 keeps the plain names).
+  int seed = 0;
 };
 
 struct PlannedRun {

@@ -139,6 +139,35 @@ TEST_CASE("train: early stopping after `patience` epochs without a val-loss gain
   CHECK(one.best_val_loss_epoch == 0);
 }
 
+TEST_CASE("encoder probe: a frozen trunk keeps its weights and BatchNorm statistics", "[train]") {
+  train::TrainOptions o = TinyOptions({"train.epochs=1", "train.freeze_trunk=true"});
+  o.max_steps_per_epoch = 2;
+  torch::manual_seed(o.seed);
+  models::ObservationModel before(o.model);  // the trainer's initialization (same seed)
+  const std::string run = testing::TempDir("run_probe");
+  train::Train(o, run, false, "cfg");
+  models::ObservationModel after(o.model);
+  models::LoadStateDict(*after, models::LoadCheckpoint(run + "/last.pt").model, "", true, {}, "");
+  auto& t0 = *before->mono->depth_feature->trunk;
+  auto& t1 = *after->mono->depth_feature->trunk;
+  const auto p0 = t0.parameters(), p1 = t1.parameters();
+  const auto b0 = t0.buffers(), b1 = t1.buffers();
+  REQUIRE(p0.size() == p1.size());
+  CHECK(p0.size() > 10);
+  for (size_t k = 0; k < p0.size(); ++k) CHECK(torch::equal(p0[k], p1[k]));
+  for (size_t k = 0; k < b0.size(); ++k)  // running statistics untouched (eval mode)
+    if (b0[k].is_floating_point()) CHECK(torch::equal(b0[k], b1[k]));
+  // The rest trained.
+  const auto all0 = before->parameters(), all1 = after->parameters();
+  REQUIRE(all0.size() == all1.size());
+  int changed = 0;
+  for (size_t k = 0; k < all0.size(); ++k) changed += !torch::equal(all0[k], all1[k]);
+  CHECK(changed > 0);
+  // Only the single-frame model has a probe.
+  CHECK_THROWS_WITH(TinyOptions({"train.freeze_trunk=true", "model.type=mv"}),
+                    Contains("freeze_trunk"));
+}
+
 TEST_CASE("single-frame training takes every labelled view and decodes only it", "[train]") {
   const train::TrainOptions o = TinyOptions();
   REQUIRE(o.train_every_view);  // the default for mono

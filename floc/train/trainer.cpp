@@ -63,9 +63,10 @@ void SetTorchRngState(const std::string& bytes) {
 }
 
 // Keeps the frozen branches of comp in eval mode (batch statistics stay those they were trained
-// with), and every BatchNorm with freeze_batchnorm.
-void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm) {
+// with), every BatchNorm with freeze_batchnorm, and a frozen (probed) trunk.
+void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm, bool freeze_trunk) {
   m.train();
+  if (freeze_trunk) m.mono->depth_feature->trunk->eval();
   if (m.options().type == models::ModelType::kComp) {
     m.mono->eval();
     m.mv->eval();
@@ -166,6 +167,9 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.val_recall = t.Get<bool>("val_recall", o.val_recall);
   o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
   o.freeze_batchnorm = t.Get<bool>("freeze_batchnorm", o.freeze_batchnorm);
+  o.freeze_trunk = t.Get<bool>("freeze_trunk", o.freeze_trunk);
+  if (o.freeze_trunk && o.model.type != models::ModelType::kMono)
+    t.Fail("freeze_trunk", "the encoder probe is of the single-frame model (model.type mono)");
   o.patience = t.GetInt("patience", o.patience, 0, 100000);
   o.min_epochs = t.GetInt("min_epochs", o.min_epochs, 0, 100000);
   o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
@@ -222,7 +226,13 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     for (const auto& b : model->buffers()) state.push_back(b);
     dd.Broadcast(state);  // every rank starts from rank 0's weights
   }
-  const std::vector<torch::Tensor> trainable = model->TrainableParameters();
+  if (o.freeze_trunk) {
+    for (auto& p : model->mono->depth_feature->trunk->parameters()) p.set_requires_grad(false);
+    spdlog::info("train: the trunk is frozen (encoder probe): only the head trains");
+  }
+  std::vector<torch::Tensor> trainable;
+  for (const auto& p : model->TrainableParameters())
+    if (p.requires_grad()) trainable.push_back(p);
   torch::optim::Adam optimizer(trainable,
                                torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
   int first_epoch = 0;
@@ -283,7 +293,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       std::vector<int> idx(order.begin() + a, order.begin() + b);
       return idx.empty() ? data::ChunkBatch{} : train_ds.Get(idx, o.data_threads, aug_seed);
     };
-    SetTrainMode(*model, o.freeze_batchnorm);
+    SetTrainMode(*model, o.freeze_batchnorm, o.freeze_trunk);
     const auto t_epoch = Clock::now();
     double loss_sum = 0;
     int64_t seen = 0;

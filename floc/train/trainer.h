@@ -52,6 +52,9 @@ struct TrainOptions {
   int max_steps_per_epoch = 0;  // 0: the whole epoch (tests cut epochs short)
   bool freeze_batchnorm =
       false;  // BatchNorm layers keep their statistics (eval mode) while training
+  // The encoder probe: the single-frame model's trunk keeps its initialization (no gradient,
+  // eval mode); only the rest (attention, depth head) trains.
+  bool freeze_trunk = false;
   eval::OracleOptions localization;  // DESDF, rays, likelihood for the recall
 };
 // Reads `dataset`, `images`, `model`, `optim`, `train` sections (see experiments/models/).

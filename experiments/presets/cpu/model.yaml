@@ -29,12 +29,14 @@ model:
 # Adam 1e-3 as the reference, divided by 10 every 4 epochs. Measured on the bench's synth_f
 # (F3Loc_s, seed 0): after 7 epochs constant 1e-3 had a val loss of 0.181, one drop to 1e-4
 # after epoch 5 gave 0.145, still falling 4 % per epoch at epoch 9. The second drop (after
-# epoch 8) is there to let a row settle within 12 epochs; each run's summary.json says whether
-# it did. Every row stops after `patience` epochs without a 1 % val-loss gain, and a row still
-# gaining at its last epoch reads "(not converged)" in the tables.
+# epoch 8) is there to let a row settle; each run's summary.json says whether it did. Every row
+# stops after `patience` epochs without a 1 % val-loss gain, and a row still gaining at its last
+# epoch reads "(not converged)" in the tables. The cap is 16 epochs: at 12, Ours_s and its
+# no-cleaning/no-refinement ablation still gained 1.2 % / 2.2 % at epoch 12 (bench, seed 0); the
+# step schedule does not depend on the cap, so a row that stopped before 12 trains the same.
 optim: {lr: 0.001, weight_decay: 0.0, lr_schedule: step, lr_step_epochs: 4, lr_gamma: 0.1}
 # No early stop before epoch 10 (after the second drop): at 1e-3 the multi-view net's val loss
 # moves by more than 10 % from epoch to epoch, which patience alone read as a plateau.
-train: {epochs: 12, patience: 2, min_delta: 0.01, min_epochs: 10, batch_size: 8, threads: 0,
+train: {epochs: 16, patience: 2, min_delta: 0.01, min_epochs: 10, batch_size: 8, threads: 0,
         data_threads: 2, seed: 0, log_every: 20, val_recall: true}
 localization: {}

@@ -1,0 +1,5 @@
+# CPU preset, encoder probe: 4 epochs, the learning rate dropped after the third; a frozen trunk
+# needs no gradient, so an epoch costs less than a fine-tuning epoch. The same for every probe row
+# (tests/configs_test.cpp).
+optim: {lr_step_epochs: 3}
+train: {epochs: 4, min_epochs: 4}
