@@ -53,17 +53,15 @@ echo "== constant depth (no image)"
 # summary.json: recall at 1 m and 0.5 m (fractions) of each row on synth_g's test split.
 key() { sed -n "s/^  \"$2\": \([-0-9.e]*\),\{0,1\}$/\1/p" "$1"; }
 row() {
-  printf '    "%s": {"recall_1m": %s, "recall_0.5m": %s, "n": %s, "floors": %s}' "$1" \
+  printf '  "%s": {"recall_1m": %s, "recall_0.5m": %s, "n": %s, "floors": %s}' "$1" \
     "$(key "$2" recall_1m)" "$(key "$2" recall_0.5m)" "$(key "$2" n)" "$(key "$2" floors)"
 }
 {
   echo "{"
   echo '  "dataset": "'"$data/synth_g"'", "split": "test",'
-  echo '  "rows": {'
   row F3Loc_s "$run/eval_f3loc_s.json"; echo ","
   row Ours_s "$run/eval_ours_s.json"; echo ","
-  row constant "$run/eval_constant.json"; echo
-  echo '  },'
+  row constant "$run/eval_constant.json"; echo ","
   echo '  "figures": {"purity": "'"$run/pretrain/purity.png"'", "cleaning": "'"$run/pretrain/cleaning.png"'",'
   echo '              "maps": "'"$run/maps_f3loc_vs_ours.png"'", "history": "'"$run/history_recall.png"'"},'
   echo '  "seconds_after_build": '"$(( $(date +%s) - start ))"
