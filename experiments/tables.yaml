@@ -43,12 +43,12 @@ table2:
   kind: tracking
   sets: {t: "synth_t (paper: Gibson(t))"}
   rows:
-    - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser.json"}
     - {id: f3loc_s, method: F3Loc_s, paper: {t: [35.1, 89.2, 0.18, 0.88]}, result: "eval/track_f3loc_s{seed}.json"}
     - {method: 3DP_s, paper: {t: [54.1, 89.2, 0.16, 0.75]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/track_depth_align_s{seed}.json"}
     - {id: ours_s, method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s{seed}.json"}
     - {method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
+    - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser.json"}
   comparisons: [[ours_s, f3loc_s]]
 table3:
   title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"

@@ -8,17 +8,19 @@
 # its old run folder kept beside it as <folder>.stale-<time>.
 #
 # Usage: scripts/reproduce.sh [--preset tiny|bench|paper] [--only table1,table2,...]
-#                             [--seeds N] [--data DIR] [--runs DIR]
+#                             [--seeds N] [--eval-only] [--data DIR] [--runs DIR]
 #   --preset  tiny: CI smoke (minutes); bench: this 2-core machine; paper: the paper's settings
 #   --only    a comma-separated subset of the tables of experiments/tables.yaml (default: all)
 #   --seeds   training seeds per learned row (default: the preset's SEEDS); seed k > 0 runs
 #             are named <run>@k (pre-training and fine-tuning seed both k)
+#   --eval-only  train nothing: (re-)make the evaluations of the runs that exist; rows whose
+#             runs do not exist say "not run"
 #   --data    an existing data folder (gibson_f/g/t or synth_f/g/t, episodes/); default: generate
 #   --runs    where runs go (default runs/); outputs in <runs>/<preset>
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-preset=bench only="" data="" runs=runs seeds="" 
+preset=bench only="" data="" runs=runs seeds="" eval_only="" 
 while [ $# -gt 0 ]; do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
@@ -26,7 +28,8 @@ while [ $# -gt 0 ]; do
     --seeds) seeds="$2"; shift 2 ;;
     --data) data="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --eval-only) eval_only=1; shift ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -117,6 +120,11 @@ stage() {
   local name="$1" out="$2"
   shift 2
   [ -n "${seen[$name]:-}" ] && [ -e "$out" ] && return 0
+  if [ -n "$eval_only" ] && [ ! -e "$out" ] && [[ "$name" == train_* || "$name" == pretrain_* ]]; then
+    [ -n "${seen[$name]:-}" ] || echo "[miss] $name (--eval-only: not trained here)"
+    seen[$name]=1
+    return 0
+  fi
   local h
   h=$(stage_hash "$@")
   stale "$name" "$out" "$h"
@@ -212,6 +220,7 @@ evaluate() {
   if [ $# -gt 0 ]; then shift; fi
   out="${variant:+${variant}_}${name}_$s"
   train "$name"
+  [ -e "$R/models/$name/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(cfg_of "model/$name")
   stage "eval_$out" "$R/eval/$out.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
     --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "$@"
@@ -219,6 +228,7 @@ evaluate() {
 track() {  # track NAME
   local cfg
   train "$1"
+  [ -e "$R/models/$1/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(cfg_of "model/$1")
   stage "track_$1" "$R/eval/track_$1.json" "$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
     --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${TRACK_SET[@]}"
@@ -237,6 +247,7 @@ oracle_config() { if [ "$1" = s3d ]; then echo experiments/oracle/s3d.yaml; else
 oracle_cols() {
   local json="$R/eval/$1_$2.json" cols
   evaluate "$1" "$2"
+  [ -f "$json" ] || return 0  # --eval-only and not trained
   cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
   [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
   oracle "oracle_cols_$1_$2" "$(set_dir "$2")" "$(oracle_config "$2")" --depth-source map \
@@ -276,6 +287,7 @@ pfnet_eval() {  # pfnet_eval f|g|s3d: eval/pfnet_SET.json (the f run for f and g
   local s="$1" t=f cfg
   [ "$s" = s3d ] && t=s3d
   pfnet_train "$t"
+  [ -e "$R/models/pfnet_$t/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config pfnet)
   stage "eval_pfnet_$s" "$R/eval/pfnet_$s.json" "$floc" pfnet-eval --config "$cfg" \
     --checkpoint "$R/models/pfnet_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
@@ -304,6 +316,7 @@ laser_eval() {  # laser_eval f|g|s3d: eval/laser_SET.json (the f run for f and g
   local s="$1" t=f cfg
   [ "$s" = s3d ] && t=s3d
   laser_train "$t"
+  [ -e "$R/models/laser_$t/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config laser)
   # shellcheck disable=SC2046
   stage "eval_laser_$s" "$R/eval/laser_$s.json" "$floc" laser-eval --config "$cfg" \
@@ -313,6 +326,7 @@ laser_eval() {  # laser_eval f|g|s3d: eval/laser_SET.json (the f run for f and g
 laser_track() {  # eval/track_laser.json: the f run's scores in the histogram filter on synth_t
   local cfg
   laser_train f
+  [ -e "$R/models/laser_f/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config laser)
   stage track_laser "$R/eval/track_laser.json" "$floc" laser-track --config "$cfg" \
     --checkpoint "$R/models/laser_f/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
@@ -361,10 +375,14 @@ for t in ${only//,/ }; do
     # Figure 3 (recall vs threshold per history length) over the table's tracks, and Figures 1 / 5
     # (F3Loc beside Ours).
     history=()
-    for r in $results; do [[ "$r" == *@* ]] || history+=(--track "$R/$r"); done  # seed 0
-    "$floc" figure-history "${history[@]}" --out "$R/figures/figure3_history.png"
-    "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
-      --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
+    for r in $results; do  # seed 0, what exists (--eval-only)
+      [[ "$r" == *@* ]] || [ ! -f "$R/$r" ] || history+=(--track "$R/$r")
+    done
+    [ ${#history[@]} -eq 0 ] || "$floc" figure-history "${history[@]}" --out "$R/figures/figure3_history.png"
+    if [ -f "$R/figures/track_f3loc_s.png" ] && [ -f "$R/figures/track_ours_s.png" ]; then
+      "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
+        --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"
+    fi
   fi
 done
 

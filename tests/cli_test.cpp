@@ -398,9 +398,8 @@ TEST_CASE("tables: seeds aggregated, long-form CSV, paired comparisons, --strict
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const std::string md = ReadFile(run + "/tables/t1.md");
-  CHECK_THAT(
-      md,
-      Contains("| A (not converged: 1 run) | 3 | 100 (4) | 1.0 | 0.0 ± 0.0 | 2.0 | 40.0 ± 10.0 |"));
+  CHECK_THAT(md, Contains("| A (not converged: 1 of 3 seeds) | 3 | 100 (4) | 1.0 | 0.0 ± 0.0 | 2.0 "
+                          "| 40.0 ± 10.0 |"));
   CHECK_THAT(md, Contains("| C, constant | 1 | 100 (4) | - | 0.0 [0.0, 3.7] |"));
   CHECK_THAT(md, Contains("| D | - | - | - | not implemented (D) |"));
   const std::string csv = ReadFile(run + "/tables/t1.csv");
@@ -412,6 +411,11 @@ TEST_CASE("tables: seeds aggregated, long-form CSV, paired comparisons, --strict
              Contains("table,set,metric,method_a,method_b,diff_mean,ci_low,ci_high,p_value\n"));
   CHECK_THAT(cmp, Contains("t1,g,recall_1m,A,B,20,"));
   CHECK_THAT(cmp, Contains("t1,g,recall_1m,A,\"C, constant\",30,"));
+  // The headline comparisons with a verdict: A's three seeds all beat B and C.
+  const std::string claims = ReadFile(run + "/tables/comparisons.md");
+  CHECK_THAT(claims, Contains("| t1 | g | A | B | R@1 m | +20.0 | [+"));
+  CHECK_THAT(claims, Contains("| 3 / 3 | 100 (4) | supported |"));
+  CHECK_THAT(claims, Contains("| 3 / 1 | 100 (4) | supported |"));
   // Two of three seeds: the cell says so, and --strict fails.
   std::remove((run + "/eval/b@2_g.json").c_str());
   r = Run(base + " --seeds 3 --strict");

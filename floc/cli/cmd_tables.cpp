@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 
 #include "floc/cli/commands.h"
 #include "floc/core/error.h"
@@ -224,8 +225,8 @@ Runner AddTables(CLI::App& app) {
         "table,set,metric,method_a,method_b,diff_mean,ci_low,ci_high,p_value\n";
     // The headline comparisons (R@1 m; tracking success at 1 m and 0.2 m) with a verdict.
     std::string claims_md =
-        "| table | set | A | B | metric | A − B | 95 % interval | p (McNemar) | n (floors) | "
-        "verdict |\n|---|---|---|---|---|---:|---|---:|---:|---|\n";
+        "| table | set | A | B | metric | A − B | 95 % interval | p (McNemar) | seeds A / B | "
+        "n (floors) | verdict |\n|---|---|---|---|---|---:|---|---:|---:|---:|---|\n";
     for (const auto& t : spec) {
       const std::string name = t.first.as<std::string>(), where = a->spec + ": " + name;
       const YAML::Node table = t.second;
@@ -260,14 +261,17 @@ Runner AddTables(CLI::App& app) {
       std::map<std::string, std::vector<std::string>> commits;   // commit -> rows
       std::map<std::string, std::map<std::string, Cell>> cells;  // row id -> set -> cell
       std::map<std::string, std::string> label_of;               // row id -> method
+      std::map<std::string, YAML::Node> rows_of;                 // row id -> its spec
       for (const auto& row : Need(table, "rows", where)) {
         const std::string method = Need(row, "method", where).as<std::string>();
         const std::string id = row["id"] ? row["id"].as<std::string>() : method;
         if (label_of.count(id)) throw Error(fmt::format("{}: two rows with id '{}'", where, id));
         label_of[id] = method;
+        rows_of.emplace(id, row);
         const int expected = Seeded(row) ? a->seeds : 1;
         std::string line = "| " + method + " |";
-        int not_converged = 0, seeds_seen = 0;
+        int seeds_seen = 0;
+        std::set<int> not_converged;  // seeds of which some result has not converged
         std::string cols;
         for (const auto& [key, label] : sets) {
           const YAML::Node paper = row["paper"] ? row["paper"][key] : YAML::Node();
@@ -286,7 +290,8 @@ Runner AddTables(CLI::App& app) {
               cell.paths.push_back(rel);
               const auto& r = cell.results.back();
               commits[CommitOf(r)].push_back(rel);
-              not_converged += r.contains("converged") && !r["converged"].get<bool>();
+              if (r.contains("converged") && !r["converged"].get<bool>())
+                not_converged.insert(seed);
             }
             if (cell.results.empty()) cell.note = fmt::format("not run ({} missing)", absent[0]);
           } else {
@@ -362,9 +367,12 @@ Runner AddTables(CLI::App& app) {
         }
         line += fmt::format(" {} |", seeds_seen == 0 ? "-" : std::to_string(seeds_seen)) + cols;
         // A model whose val loss still improved at its last epoch is marked where it is read.
-        if (not_converged > 0)
-          line.insert(2 + method.size(), fmt::format(" (not converged: {} run{})", not_converged,
-                                                     not_converged > 1 ? "s" : ""));
+        if (!not_converged.empty()) {
+          line.insert(2 + method.size(), expected == 1
+                                             ? std::string(" (not converged)")
+                                             : fmt::format(" (not converged: {} of {} seeds)",
+                                                           not_converged.size(), expected));
+        }
         md += line + "\n";
       }
       if (commits.size() > 1) {
@@ -412,14 +420,18 @@ Runner AddTables(CLI::App& app) {
                   c->floors);
               if (std::string(m.key) == "recall_1m" || std::string(m.key) == "success_1.0m" ||
                   std::string(m.key) == "success_0.2m") {
-                const char* verdict = r.ci_low > 0    ? "supported"
+                std::string verdict = r.ci_low > 0    ? "supported"
                                       : r.ci_high < 0 ? "contradicted"
                                                       : "not resolved";
+                // One training run of a learned row: its training noise is not in the interval.
+                if ((c->seeds_a < 2 && Seeded(rows_of[ia])) ||
+                    (c->seeds_b < 2 && Seeded(rows_of[ib])))
+                  verdict += " (one seed: training noise not in the interval)";
                 claims_md += fmt::format(
-                    "| {} | {} | {} | {} | {} | {:+.1f} | [{:+.1f}, {:+.1f}] | {:.3g} | {} ({}) | "
-                    "{} |\n",
+                    "| {} | {} | {} | {} | {} | {:+.1f} | [{:+.1f}, {:+.1f}] | {:.3g} | {} / {} | "
+                    "{} ({}) | {} |\n",
                     name, key, label_of[ia], label_of[ib], m.header, 100 * r.diff, 100 * r.ci_low,
-                    100 * r.ci_high, r.p_mcnemar, c->n, c->floors, verdict);
+                    100 * r.ci_high, r.p_mcnemar, c->seeds_a, c->seeds_b, c->n, c->floors, verdict);
               }
               comparisons_csv +=
                   fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g}\n", name, key, m.key,
