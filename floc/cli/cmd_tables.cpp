@@ -16,6 +16,7 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/eval/metrics.h"
 #include "floc/eval/stats.h"
 
 namespace floc::cli {
@@ -95,7 +96,7 @@ std::vector<uint8_t> Outcomes(const nlohmann::json& r, const std::string& metric
     const double tau = std::stod(metric.substr(8));
     const auto& p = r["pieces"];
     for (size_t i = 0; i < p["worst_last_m"].size(); ++i) {
-      out.push_back(p["worst_last_m"][i].get<double>() < tau);
+      out.push_back(eval::PieceSucceeds(p["worst_last_m"][i].get<double>(), tau));
       keys->push_back(p["scene"][i].get<std::string>() + "#" + std::to_string(i));
     }
     return out;
@@ -105,9 +106,8 @@ std::vector<uint8_t> Outcomes(const nlohmann::json& r, const std::string& metric
   const double tau = yaw ? 1.0 : std::stod(metric.substr(7));
   const auto& it = r["items"];
   for (size_t i = 0; i < it["error_m"].size(); ++i) {
-    const bool ok = it["error_m"][i].get<double>() < tau &&
-                    (!yaw || it["yaw_error_deg"][i].get<double>() < 30.0);
-    out.push_back(ok);
+    out.push_back(eval::RecallHit(it["error_m"][i].get<double>(),
+                                  it["yaw_error_deg"][i].get<double>(), tau, yaw));
     keys->push_back(it["scene"][i].get<std::string>() + "#" +
                     std::to_string(it["index"][i].get<int>()));
   }

@@ -14,10 +14,10 @@ RecallMetrics ComputeRecall(const std::vector<double>& pos, const std::vector<do
   if (m.n == 0) return m;
   int a = 0, b = 0, c = 0, d = 0;
   for (size_t i = 0; i < pos.size(); ++i) {
-    a += pos[i] < 0.1;
-    b += pos[i] < 0.5;
-    c += pos[i] < 1.0;
-    d += pos[i] < 1.0 && yaw[i] < 30.0;
+    a += RecallHit(pos[i], yaw[i], 0.1, false);
+    b += RecallHit(pos[i], yaw[i], 0.5, false);
+    c += RecallHit(pos[i], yaw[i], 1.0, false);
+    d += RecallHit(pos[i], yaw[i], 1.0, true);
   }
   m.recall_0_1m = static_cast<double>(a) / m.n;
   m.recall_0_5m = static_cast<double>(b) / m.n;
@@ -45,13 +45,13 @@ TrackingMetrics ComputeTrackingMetrics(const std::vector<PieceErrors>& pieces) {
     for (double e : p.last_errors_m) sq += e * e;
     const double rmse = std::sqrt(sq / p.last_errors_m.size());
     sum_all += rmse;
-    if (worst < 1.0) {
+    if (PieceSucceeds(worst, 1.0)) {
       ++s10;
       sum_ok += rmse;
     }
-    s5 += worst < 0.5;
-    s3 += worst < 0.3;
-    s2 += worst < 0.2;
+    s5 += PieceSucceeds(worst, 0.5);
+    s3 += PieceSucceeds(worst, 0.3);
+    s2 += PieceSucceeds(worst, 0.2);
   }
   m.success_1m = static_cast<double>(s10) / m.n;
   m.success_0_5m = static_cast<double>(s5) / m.n;

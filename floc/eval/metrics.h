@@ -13,6 +13,10 @@ struct RecallMetrics {
 };
 RecallMetrics ComputeRecall(const std::vector<double>& position_error_m,
                             const std::vector<double>& yaw_error_deg);
+// One frame of that recall: position error < tau_m and, with_yaw, orientation error < 30 deg.
+inline bool RecallHit(double error_m, double yaw_error_deg, double tau_m, bool with_yaw) {
+  return error_m < tau_m && (!with_yaw || yaw_error_deg < 30.0);
+}
 
 // Absolute orientation difference wrapped to [0, 180] degrees.
 double YawErrorDeg(double predicted_rad, double truth_rad);
@@ -30,5 +34,7 @@ struct PieceErrors {
   std::vector<double> last_errors_m;  // position errors of the last `window` frames
 };
 TrackingMetrics ComputeTrackingMetrics(const std::vector<PieceErrors>& pieces);
+// One piece of that success: its largest error over the scored frames is below tau_m.
+inline bool PieceSucceeds(double worst_error_m, double tau_m) { return worst_error_m < tau_m; }
 
 }  // namespace floc::eval

@@ -15,7 +15,7 @@
 #include "floc/geometry/camera.h"
 #include "floc/geometry/floorplan.h"
 #include "pretrain/image_bank.h"
-#include "pretrain/methods/simclr.h"
+#include "pretrain/methods/cross_modal.h"
 
 namespace floc::pretrain {
 namespace {
@@ -24,23 +24,14 @@ namespace {
 // capture pose.
 torch::Tensor DepthTargets(const Collection& c, const DepthAlignOptions& d, double f_w,
                            int threads) {
-  if (c.poses.size() != c.size()) {
-    throw Error(fmt::format(
-        "{}/captures.csv: method depth_align needs the capture poses (columns x, y, yaw)", c.dir));
-  }
+  RequireCapturePoses(c, "depth_align");
   const int64_t n = static_cast<int64_t>(c.size());
   torch::Tensor out = torch::empty({n, d.columns});
   float* dst = out.data_ptr<float>();
-  std::map<int, geometry::Floorplan> maps;
-  for (const ImageMeta& m : c.meta) {
-    if (maps.count(m.scene)) continue;
-    const std::string path = d.maps + "/" + c.scene_names[m.scene] + "/map.png";
-    if (!FileExists(path)) {
-      throw Error(fmt::format("depth_align.maps: {} does not exist (scene {})", path,
-                              c.scene_names[m.scene]));
-    }
-    maps.emplace(m.scene, geometry::Floorplan::LoadPng(path, d.resolution_m_per_px));
-  }
+  const auto maps =
+      PerSceneMaps<geometry::Floorplan>(c, d.maps, "depth_align.maps", [&](const std::string& dir) {
+        return geometry::Floorplan::LoadPng(dir + "/map.png", d.resolution_m_per_px);
+      });
   ParallelFor(
       n, threads,
       [&](int64_t i) {
@@ -66,12 +57,10 @@ torch::Tensor DepthTargets(const Collection& c, const DepthAlignOptions& d, doub
   return out;
 }
 
-class DepthAlign final : public PretrainMethod {
+class DepthAlign final : public CrossModalMethod {
  public:
   DepthAlign(const DepthAlignOptions& d, const MethodSetup& s)
-      : d_(d),
-        o_(s.options),
-        proj_(ProjectionHead(s.dim, d.projection_dim)),
+      : CrossModalMethod(s, d.projection_dim, d.tau, "align_top1"),
         depth_net_(d.columns, d.hidden, d.projection_dim) {
     double f_w = d.f_w;
     if (f_w == 0.0) {
@@ -91,39 +80,17 @@ class DepthAlign final : public PretrainMethod {
         d.columns, f_w, d.max_range_m, d.maps, targets_.median().item<float>());
   }
 
-  std::vector<torch::nn::Module*> Heads() override { return {proj_.ptr().get(), depth_net_.get()}; }
-  int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& /*rng*/) override {
-    top1_.Reset();
-    return static_cast<int64_t>(ctx.meta.size());
-  }
-  Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
-    return UniformBatch(size, images, rng);
-  }
-  // Image <-> depth InfoNCE over this rank's slice; the depths follow each image's crop / flip.
-  torch::Tensor Loss(StyleEncoder& enc, const StepInput& in, std::mt19937_64& rng) override {
-    torch::Tensor theta;
-    const torch::Tensor img =
-        Augment(in.images, o_.augment, rng, &theta).narrow(0, in.begin, in.size);
+  torch::nn::Module* PartnerNet() override { return depth_net_.get(); }
+  // The depths follow each image's crop / flip.
+  torch::Tensor Partners(const StepInput& in, const torch::Tensor& theta) override {
     const torch::Tensor dep =
         ResampleColumns(targets_.index_select(0, in.bank_rows), theta).narrow(0, in.begin, in.size);
-    const torch::Tensor za = proj_->forward(enc->forward(img)), zb = depth_net_->forward(dep.log());
-    // Retrieval top-1 inside the slice: does each image pick its own depth profile?
-    top1_.Add(za, zb);
-    return AlignInfoNceLoss(za, zb, d_.tau);
-  }
-  std::vector<std::string> LogColumns() const override { return {"align_top1"}; }
-  std::vector<double> EndEpoch(StyleEncoder&, const EpochEnd&, dist::Distributed& dd,
-                               std::mt19937_64&) override {
-    return {top1_.EpochMean(dd)};
+    return depth_net_->forward(dep.log());
   }
 
  private:
-  DepthAlignOptions d_;
-  const PretrainOptions& o_;
-  torch::nn::Sequential proj_;
   DepthNet depth_net_;
   torch::Tensor targets_;  // [N, C] planar depths of the bank's images
-  RetrievalTop1 top1_;
 };
 
 }  // namespace

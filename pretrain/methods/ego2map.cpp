@@ -13,7 +13,7 @@
 #include "floc/dist/distributed.h"
 #include "floc/geometry/floorplan.h"
 #include "pretrain/image_bank.h"
-#include "pretrain/methods/simclr.h"
+#include "pretrain/methods/cross_modal.h"
 
 namespace floc::pretrain {
 
@@ -90,29 +90,18 @@ class MapNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(MapNet);
 
-class Ego2Map final : public PretrainMethod {
+class Ego2Map final : public CrossModalMethod {
  public:
   Ego2Map(const Ego2MapOptions& e, const MethodSetup& s)
-      : e_(e),
-        o_(s.options),
-        proj_(ProjectionHead(s.dim, e.projection_dim)),
+      : CrossModalMethod(s, e.projection_dim, e.tau, "map_top1"),
         map_net_(e.channels, e.projection_dim) {
     const Collection& c = s.collection;
-    if (c.poses.size() != c.size()) {
-      throw Error(fmt::format(
-          "{}/captures.csv: method ego2map needs the capture poses (columns x, y, yaw)", c.dir));
-    }
-    std::map<int, ClassRaster> rasters;
+    RequireCapturePoses(c, "ego2map");
+    const auto rasters = PerSceneMaps<ClassRaster>(
+        c, e.maps, "ego2map.maps",
+        [&](const std::string& dir) { return LoadClassRaster(dir, e.resolution_m_per_px); });
     int semantic = 0;
-    for (const ImageMeta& m : c.meta) {
-      if (rasters.count(m.scene)) continue;
-      const std::string dir = e.maps + "/" + c.scene_names[m.scene];
-      if (!FileExists(dir + "/map.png"))
-        throw Error(fmt::format("ego2map.maps: {}/map.png does not exist (scene {})", dir,
-                                c.scene_names[m.scene]));
-      rasters.emplace(m.scene, LoadClassRaster(dir, e.resolution_m_per_px));
-      semantic += rasters.at(m.scene).semantic;
-    }
+    for (const auto& [scene, r] : rasters) semantic += r.semantic;
     const int64_t n = static_cast<int64_t>(c.size()), S = e.cells;
     windows_ = torch::empty({n, S, S}, torch::kUInt8);
     flipped_ = torch::empty({n, S, S}, torch::kUInt8);
@@ -134,40 +123,19 @@ class Ego2Map final : public PretrainMethod {
         S, S, e.cell_m, semantic, rasters.size(), e.maps);
   }
 
-  std::vector<torch::nn::Module*> Heads() override { return {proj_.ptr().get(), map_net_.get()}; }
-  int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& /*rng*/) override {
-    top1_.Reset();
-    return static_cast<int64_t>(ctx.meta.size());
-  }
-  Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
-    return UniformBatch(size, images, rng);
-  }
-  // Image <-> map InfoNCE over this rank's slice; a flipped image reads the mirrored window.
-  torch::Tensor Loss(StyleEncoder& enc, const StepInput& in, std::mt19937_64& rng) override {
-    torch::Tensor theta;
-    const torch::Tensor img =
-        Augment(in.images, o_.augment, rng, &theta).narrow(0, in.begin, in.size);
+  torch::nn::Module* PartnerNet() override { return map_net_.get(); }
+  // A flipped image reads the mirrored window.
+  torch::Tensor Partners(const StepInput& in, const torch::Tensor& theta) override {
     const torch::Tensor flip = (theta.select(1, 0).select(1, 0) < 0).narrow(0, in.begin, in.size);
     const torch::Tensor rows = in.bank_rows.narrow(0, in.begin, in.size);
     const torch::Tensor win = torch::where(flip.view({-1, 1, 1}), flipped_.index_select(0, rows),
                                            windows_.index_select(0, rows));
-    const torch::Tensor za = proj_->forward(enc->forward(img)), zb = map_net_->forward(win);
-    top1_.Add(za, zb);
-    return AlignInfoNceLoss(za, zb, e_.tau);
-  }
-  std::vector<std::string> LogColumns() const override { return {"map_top1"}; }
-  std::vector<double> EndEpoch(StyleEncoder&, const EpochEnd&, dist::Distributed& dd,
-                               std::mt19937_64&) override {
-    return {top1_.EpochMean(dd)};
+    return map_net_->forward(win);
   }
 
  private:
-  Ego2MapOptions e_;
-  const PretrainOptions& o_;
-  torch::nn::Sequential proj_;
   MapNet map_net_;
   torch::Tensor windows_, flipped_;  // uint8 [N, S, S] per bank image
-  RetrievalTop1 top1_;
 };
 
 }  // namespace
