@@ -439,3 +439,52 @@ TEST_CASE("tables: seeds aggregated, long-form CSV, paired comparisons, --strict
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("have n 100 and 90"));
 }
+
+TEST_CASE("tables: a tracking table reads success after 10 frames from the pieces' history",
+          "[cli]") {
+  const std::string dir = floc::testing::TempDir("cli_tables_track"), run = dir + "/run";
+  floc::MakeDirs(run + "/eval");
+  WriteFileAtomic(dir + "/tables.yaml",
+                  "t2:\n  title: T\n  kind: tracking\n  sets: {t: T}\n  rows:\n"
+                  "    - {id: a, method: A, result: \"eval/track_a.json\"}\n"
+                  "    - {id: b, method: B, result: \"eval/track_b.json\"}\n"
+                  "  comparisons: [[a, b]]\n");
+  // 10 pieces on 2 floors, every one within 0.2 m at its end; after 10 frames A has 8 within
+  // 1 m, B 3 (B's five misses are pieces A also gets).
+  auto track = [](int hits10) {
+    nlohmann::json scene = nlohmann::json::array(), worst = nlohmann::json::array(),
+                   h10 = nlohmann::json::array(), h1 = nlohmann::json::array();
+    for (int i = 0; i < 10; ++i) {
+      scene.push_back("floor" + std::to_string(i % 2));
+      worst.push_back(0.1);
+      h10.push_back(i < hits10 ? 0.5 : 3.0);
+      h1.push_back(4.0);
+    }
+    return nlohmann::json{{"n", 10},
+                          {"floors", 2},
+                          {"success_0.2m", 1.0},
+                          {"success_1.0m", 1.0},
+                          {"rmse_s_m", 0.05},
+                          {"rmse_a_m", 0.05},
+                          {"pieces", {{"scene", scene}, {"worst_last_m", worst}}},
+                          {"history_frames", {1, 10}},
+                          {"history_errors_m", {{"1", h1}, {"10", h10}}},
+                          {"provenance", {{"git_commit", "c1"}, {"config_hash", "0"}}}};
+  };
+  WriteFileAtomic(run + "/eval/track_a.json", track(8).dump());
+  WriteFileAtomic(run + "/eval/track_b.json", track(3).dump());
+  const Result r = Run("tables --spec " + dir + "/tables.yaml --run " + run + " --strict");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string csv = ReadFile(run + "/tables/t2.csv");
+  CHECK_THAT(csv, Contains("t2,A,t,success_1.0m_h10,80,0,80,80,1,10,2,\n"));
+  CHECK_THAT(csv, Contains("t2,B,t,success_1.0m_h10,30,0,30,30,1,10,2,\n"));
+  CHECK_THAT(ReadFile(run + "/tables/t2.md"), Contains("R@1 m after 10 frames"));
+  const std::string cmp = ReadFile(run + "/tables/comparisons.csv");
+  CHECK_THAT(cmp, Contains("t2,t,success_1.0m,A,B,0,0,0,1\n"));
+  // Five discordant pieces, all A's: McNemar's exact p = 2 / 2^5.
+  CHECK_THAT(cmp, Contains("t2,t,success_1.0m_h10,A,B,50,"));
+  CHECK_THAT(cmp, Contains(",0.0625\n"));
+  CHECK_THAT(ReadFile(run + "/tables/comparisons.md"),
+             Contains("| R@1 m after 10 frames | +50.0 |"));
+}

@@ -35,10 +35,15 @@ const std::vector<Metric>& Metrics(const std::string& kind) {
                                              {"R@1 m 30°", "recall_1m_30deg", true},
                                              // Per-column depth error of learned rows.
                                              {"L1 m", "l1_m", false, true}};
-  static const std::vector<Metric> tracking = {{"R@0.2 m", "success_0.2m", true},
-                                               {"R@1 m", "success_1.0m", true},
-                                               {"RMSE(S) m", "rmse_s_m", false},
-                                               {"RMSE(A) m", "rmse_a_m", false}};
+  // The paper's protocol scores the last 10 frames of each 100-frame piece; "after 10 frames"
+  // (not in the paper) is the position error after the filter's 10th update, read from the
+  // result's history_errors_m, which tells rows apart where the long pieces all succeed.
+  static const std::vector<Metric> tracking = {
+      {"R@0.2 m", "success_0.2m", true},
+      {"R@1 m", "success_1.0m", true},
+      {"RMSE(S) m", "rmse_s_m", false},
+      {"RMSE(A) m", "rmse_a_m", false},
+      {"R@1 m after 10 frames", "success_1.0m_h10", true, true}};
   return kind == "tracking" ? tracking : recall;
 }
 
@@ -84,9 +89,26 @@ struct Cell {
   std::string note;                // why there is no number ("not run ...", "not implemented")
 };
 
+// A history metric success_<tau>m_h<k>: tau and the history length k (0 when `metric` is not
+// one).
+int HistoryOf(const std::string& metric) {
+  const size_t h = metric.rfind("_h");
+  return metric.rfind("success_", 0) == 0 && h != std::string::npos
+             ? std::stoi(metric.substr(h + 2))
+             : 0;
+}
+// The per-piece errors after k filter updates, or null when the result has none at k.
+const nlohmann::json* HistoryErrors(const nlohmann::json& r, int k) {
+  if (!r.contains("history_errors_m")) return nullptr;
+  const auto& h = r["history_errors_m"];
+  const std::string key = std::to_string(k);
+  return h.contains(key) ? &h[key] : nullptr;
+}
+
 // Per-item success of one result under a metric: recall_<tau>m (error < tau), recall_1m_30deg
-// (and yaw < 30 deg), success_<tau>m (every scored frame of the piece within tau). Empty when
-// the result carries no per-item outcomes (written before they existed).
+// (and yaw < 30 deg), success_<tau>m (every scored frame of the piece within tau),
+// success_<tau>m_h<k> (the piece's error after k filter updates within tau). Empty when the
+// result carries no per-item outcomes (written before they existed).
 std::vector<uint8_t> Outcomes(const nlohmann::json& r, const std::string& metric,
                               std::vector<std::string>* keys) {
   std::vector<uint8_t> out;
@@ -95,8 +117,13 @@ std::vector<uint8_t> Outcomes(const nlohmann::json& r, const std::string& metric
     if (!r.contains("pieces")) return out;
     const double tau = std::stod(metric.substr(8));
     const auto& p = r["pieces"];
-    for (size_t i = 0; i < p["worst_last_m"].size(); ++i) {
-      out.push_back(eval::PieceSucceeds(p["worst_last_m"][i].get<double>(), tau));
+    const int k = HistoryOf(metric);
+    const nlohmann::json* hist = k > 0 ? HistoryErrors(r, k) : nullptr;
+    if (k > 0 && (!hist || hist->size() != p["scene"].size())) return out;
+    for (size_t i = 0; i < p["scene"].size(); ++i) {
+      // After k updates the error is one number: it succeeds as a piece whose worst is it.
+      const double e = hist ? (*hist)[i].get<double>() : p["worst_last_m"][i].get<double>();
+      out.push_back(eval::PieceSucceeds(e, tau));
       keys->push_back(p["scene"][i].get<std::string>() + "#" + std::to_string(i));
     }
     return out;
@@ -112,6 +139,18 @@ std::vector<uint8_t> Outcomes(const nlohmann::json& r, const std::string& metric
                     std::to_string(it["index"][i].get<int>()));
   }
   return out;
+}
+
+// A result's value of a metric: its key, or for a history metric the success rate of its
+// pieces after k updates; nullopt when it has neither.
+std::optional<nlohmann::json> MetricValue(const nlohmann::json& r, const std::string& metric) {
+  if (r.contains(metric)) return r[metric];
+  if (HistoryOf(metric) == 0) return std::nullopt;
+  std::vector<std::string> keys;
+  const std::vector<uint8_t> hits = Outcomes(r, metric, &keys);
+  if (hits.empty()) return std::nullopt;
+  return static_cast<double>(std::count(hits.begin(), hits.end(), 1)) /
+         static_cast<double>(hits.size());
 }
 
 std::string SceneOf(const std::string& key) { return key.substr(0, key.rfind('#')); }
@@ -319,13 +358,14 @@ Runner AddTables(CLI::App& app) {
             bool present = false;
             for (size_t s = 0; s < cell.results.size(); ++s) {
               const auto& r = cell.results[s];
-              if (!r.contains(m.key)) {
+              const std::optional<nlohmann::json> value = MetricValue(r, m.key);
+              if (!value) {
                 if (m.optional) continue;
                 throw Error(fmt::format("{}: {} ('{}') has no key '{}'", where, cell.paths[s],
                                         method, m.key));
               }
               present = true;
-              if (!r[m.key].is_null()) values.push_back(r[m.key].get<double>());
+              if (!value->is_null()) values.push_back(value->get<double>());
             }
             const double scale = m.percent ? 100.0 : 1.0;
             const eval::SeedSummary sum = eval::SummarizeSeeds(values);
@@ -419,7 +459,8 @@ Runner AddTables(CLI::App& app) {
                   100 * r.ci_low, 100 * r.ci_high, r.p_mcnemar, c->seeds_a, c->seeds_b, c->n,
                   c->floors);
               if (std::string(m.key) == "recall_1m" || std::string(m.key) == "success_1.0m" ||
-                  std::string(m.key) == "success_0.2m") {
+                  std::string(m.key) == "success_0.2m" ||
+                  std::string(m.key) == "success_1.0m_h10") {
                 std::string verdict = r.ci_low > 0    ? "supported"
                                       : r.ci_high < 0 ? "contradicted"
                                                       : "not resolved";
