@@ -25,9 +25,10 @@ table1:
     - {id: f3loc_m, method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m{seed}_{set}.json"}
     - {method: "F3Loc_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_f3loc_m{seed}_{set}.json"}
     - {id: f3loc_f, method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f{seed}_{set}.json"}
-    - {method: 3DP_s, paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
-    - {method: 3DP_m, paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
-    - {method: 3DP_f, paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
+    - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code)", paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, result: "eval/pri3d_s{seed}_{set}.json"}
+    - {id: pri3d_m, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling, from the encoder)", paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, result: "eval/pri3d_m{seed}_{set}.json"}
+    - {method: "3DP-as-described_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_pri3d_m{seed}_{set}.json"}
+    - {id: pri3d_f, method: "3DP-as-described_f (Pri3D-style)", paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, result: "eval/pri3d_f{seed}_{set}.json"}
     - {id: simclr_s, method: SimCLR_s, paper: {}, result: "eval/simclr_s{seed}_{set}.json"}
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
@@ -37,19 +38,19 @@ table1:
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
     - {method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_s_{set}.json"}
     - {method: "Oracle at F3Loc_m's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_m_{set}.json"}
-  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [f3loc_s, constant], [ours_s, constant]]
+  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant]]
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
   sets: {t: "synth_t (paper: Gibson(t))"}
   rows:
     - {id: f3loc_s, method: F3Loc_s, paper: {t: [35.1, 89.2, 0.18, 0.88]}, result: "eval/track_f3loc_s{seed}.json"}
-    - {method: 3DP_s, paper: {t: [54.1, 89.2, 0.16, 0.75]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
+    - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code)", paper: {t: [54.1, 89.2, 0.16, 0.75]}, result: "eval/track_pri3d_s{seed}.json"}
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/track_depth_align_s{seed}.json"}
     - {id: ours_s, method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s{seed}.json"}
     - {method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
     - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser.json"}
-  comparisons: [[ours_s, f3loc_s]]
+  comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s]]
 table3:
   title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"
   kind: recall
@@ -60,7 +61,7 @@ table3:
     - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
     - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, result: "eval/laser_{set}.json"}
     - {id: f3loc_s, method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, result: "eval/s3d_f3loc_s{seed}_{set}.json"}
-    - {method: 3DP_s, paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, note: "not implemented (3DP's own pre-training; DepthAlign_s is a 3DP-style row)"}
+    - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code)", paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, result: "eval/s3d_pri3d_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s{seed}_{set}.json"}
     - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_histogram_{set}.json"}
   comparisons: [[ours_s, f3loc_s]]
@@ -86,11 +87,11 @@ table6:
     - {id: ego2map, method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s{seed}_{set}.json"}
     - {method: ECL, paper: {g: [7.1, 34.8, 40.5, 38.7]}, note: "not implemented (ECL)"}
     - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
-    - {method: 3DP, paper: {g: [9.4, 37.4, 43.1, 41.5]}, note: "not implemented (3DP's own pre-training; see the image-depth alignment row)"}
+    - {id: pri3d, method: "3DP-as-described (Pri3D-style: cross-view pixel + 2D-3D point contrast; not the authors' code)", paper: {g: [9.4, 37.4, 43.1, 41.5]}, result: "eval/pri3d_s{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, depth_align], [none, constant]]
+  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, pri3d], [ours_s, depth_align], [none, constant]]
 table6_probe:
   title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
   kind: recall
@@ -102,5 +103,6 @@ table6_probe:
     - {id: crl, method: "CRL-style, no RL (frozen)", paper: {}, result: "eval/probe_crl{seed}_{set}.json"}
     - {id: ego2map, method: "Ego2-Map-style (frozen)", paper: {}, result: "eval/probe_ego2map{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment, 3DP-style (frozen)", paper: {}, result: "eval/probe_depth_align{seed}_{set}.json"}
+    - {id: pri3d, method: "3DP-as-described, Pri3D-style (frozen)", paper: {}, result: "eval/probe_pri3d{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, depth_align], [none, constant]]
+  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, pri3d], [room_style, depth_align], [none, constant]]

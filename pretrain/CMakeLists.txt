@@ -2,8 +2,9 @@
 # (floc_pretrain_core, Eigen + igraph + OpenCV); the networks, the methods and the loop link
 # LibTorch. A method is one file under methods/ plus its line in method_registry.cpp.
 floc_module(floc_pretrain_core
-  SOURCES collection.cpp cleaning.cpp constraints.cpp clustering.cpp
+  SOURCES collection.cpp cleaning.cpp constraints.cpp clustering.cpp correspondence.cpp
   DEPS floc_data floc_core PkgConfig::IGRAPH ${OpenCV_LIBS} Eigen3::Eigen OpenMP::OpenMP_CXX
+  TEST_DEPS floc_synth
   TESTS pretrain_core_test.cpp)
 file(GLOB FLOC_PRETRAIN_METHODS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/methods/*.cpp)
 floc_module(floc_pretrain

@@ -11,90 +11,11 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/data/dataset.h"
+#include "floc/data/text_io.h"
 
 namespace floc::pretrain {
-namespace {
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-// Data lines of a CSV file (comments '#' and blank lines skipped) with their line numbers.
-struct CsvRows {
-  std::vector<std::string> header;
-  std::vector<std::pair<int, std::vector<std::string>>> rows;
-};
-CsvRows ReadCsv(const std::string& path) {
-  if (!FileExists(path)) throw Error(fmt::format("{}: no such file", path));
-  std::stringstream in(ReadFile(path));
-  CsvRows csv;
-  std::string line;
-  int no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    if (csv.header.empty()) {
-      csv.header = SplitCsv(line);
-      continue;
-    }
-    auto f = SplitCsv(line);
-    if (f.size() != csv.header.size()) {
-      throw Error(fmt::format("{}:{}: {} fields, the header has {}", path, no, f.size(),
-                              csv.header.size()));
-    }
-    csv.rows.emplace_back(no, std::move(f));
-  }
-  if (csv.header.empty()) throw Error(fmt::format("{}: empty file (no header)", path));
-  return csv;
-}
-
-// The index of a header column; -1 when there is none.
-int OptionalColumn(const CsvRows& csv, const std::string& name) {
-  for (size_t i = 0; i < csv.header.size(); ++i) {
-    if (csv.header[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-int Column(const CsvRows& csv, const std::string& name, const std::string& path) {
-  const int c = OptionalColumn(csv, name);
-  if (c < 0) throw Error(fmt::format("{}: header has no column '{}'", path, name));
-  return c;
-}
-
-int ParseInt(const std::string& s, const std::string& where) {
-  size_t used = 0;
-  int v = 0;
-  try {
-    v = std::stoi(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size())
-    throw Error(fmt::format("{}: '{}' is not an integer", where, s));
-  return v;
-}
-
-double ParseFinite(const std::string& s, const std::string& where) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(v))
-    throw Error(fmt::format("{}: '{}' is not a finite number", where, s));
-  return v;
-}
-
-}  // namespace
+using data::CsvRows;
+using data::ReadCsv;
 
 Difficulty ParseDifficulty(const std::string& s, const std::string& where) {
   if (s == "easy") return Difficulty::kEasy;
@@ -106,11 +27,13 @@ Difficulty ParseDifficulty(const std::string& s, const std::string& where) {
 Collection ReadCollection(const CollectionOptions& o) {
   const std::string path = o.episodes_dir + "/captures.csv";
   const CsvRows csv = ReadCsv(path);
-  const int c_img = Column(csv, "image", path), c_scene = Column(csv, "scene", path),
-            c_ep = Column(csv, "episode", path), c_diff = Column(csv, "difficulty", path),
-            c_pos = Column(csv, "position_id", path);
-  const int c_x = OptionalColumn(csv, "x"), c_y = OptionalColumn(csv, "y"),
-            c_yaw = OptionalColumn(csv, "yaw");
+  const int c_img = data::CsvColumn(csv, "image", path),
+            c_scene = data::CsvColumn(csv, "scene", path),
+            c_ep = data::CsvColumn(csv, "episode", path),
+            c_diff = data::CsvColumn(csv, "difficulty", path),
+            c_pos = data::CsvColumn(csv, "position_id", path);
+  const int c_x = data::OptionalCsvColumn(csv, "x"), c_y = data::OptionalCsvColumn(csv, "y"),
+            c_yaw = data::OptionalCsvColumn(csv, "yaw");
   const int pose_columns = (c_x >= 0) + (c_y >= 0) + (c_yaw >= 0);
   if (pose_columns != 0 && pose_columns != 3)
     throw Error(fmt::format("{}: header has some of x, y, yaw but not all three", path));
@@ -134,8 +57,8 @@ Collection ReadCollection(const CollectionOptions& o) {
       continue;
     }
     const Difficulty d = ParseDifficulty(f[c_diff], where);
-    const int ep = ParseInt(f[c_ep], where + " (episode)"),
-              pos = ParseInt(f[c_pos], where + " (position_id)");
+    const int ep = data::ParseIntField(f[c_ep], where + " (episode)"),
+              pos = data::ParseIntField(f[c_pos], where + " (position_id)");
     if (o.check_images && !FileExists(o.episodes_dir + "/" + f[c_img])) {
       throw Error(
           fmt::format("{}: image {} does not exist (in {})", where, f[c_img], o.episodes_dir));
@@ -156,8 +79,9 @@ Collection ReadCollection(const CollectionOptions& o) {
     c.images.push_back(f[c_img]);
     c.meta.push_back(m);
     if (pose_columns == 3) {
-      c.poses.push_back({ParseFinite(f[c_x], where + " (x)"), ParseFinite(f[c_y], where + " (y)"),
-                         ParseFinite(f[c_yaw], where + " (yaw)")});
+      c.poses.push_back({data::ParseFiniteField(f[c_x], where + " (x)"),
+                         data::ParseFiniteField(f[c_y], where + " (y)"),
+                         data::ParseFiniteField(f[c_yaw], where + " (yaw)")});
     }
   }
   if (c.images.empty())
@@ -193,10 +117,11 @@ std::vector<int> ReadEvalRooms(const Collection& c) {
   const std::string path = c.dir + "/captures_eval_only.csv";
   if (!FileExists(path)) return {};
   const CsvRows csv = ReadCsv(path);
-  const int c_img = Column(csv, "image", path), c_room = Column(csv, "room_id", path);
+  const int c_img = data::CsvColumn(csv, "image", path),
+            c_room = data::CsvColumn(csv, "room_id", path);
   std::map<std::string, int> room_of;
   for (const auto& [no, f] : csv.rows)
-    room_of[f[c_img]] = ParseInt(f[c_room], fmt::format("{}:{}", path, no));
+    room_of[f[c_img]] = data::ParseIntField(f[c_room], fmt::format("{}:{}", path, no));
   std::map<std::pair<int, int>, int> dense;
   std::vector<int> rooms(c.size(), -1);
   for (size_t i = 0; i < c.size(); ++i) {

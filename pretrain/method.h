@@ -53,6 +53,7 @@ struct EpochContext {
   const Clustering& clustering;
   const SparseGraph& graph;
   const std::vector<ImageMeta>& meta;
+  const std::vector<int64_t>& bank_rows;  // the bank row (collection image) of each training row
 };
 
 // A global batch: positions in the training rows, and their pseudo-labels where the sampler

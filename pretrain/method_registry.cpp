@@ -6,6 +6,7 @@
 #include "pretrain/methods/crl.h"
 #include "pretrain/methods/depth_align.h"
 #include "pretrain/methods/ego2map.h"
+#include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
 #include "pretrain/methods/simclr.h"
 
@@ -20,6 +21,10 @@ const std::vector<MethodEntry>& PretrainMethods() {
       {"ego2map", "images aligned with the top-down class map around them (Ego2-Map-style)",
        &LoadEgo2Map},
       {"crl", "SimCLR on views drawn by their contrastive loss (CRL-style, no RL)", &LoadCrl},
+      {"pri3d",
+       "3DP as described (Pri3D-style): pixel correspondences across views + 2D-3D point "
+       "contrast",
+       &LoadPri3d},
   };
   return methods;
 }

@@ -1,17 +1,24 @@
 // The torch-free parts of the pre-training: constraint rules, refined distances, the kNN graph
 // (fast against plain), InfoMap on planted clusters, cluster quality, lambda calibration,
 // cleaning, and the collection reader's errors.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/geometry/camera.h"
+#include "floc/synth/generator.h"
+#include "floc/synth/renderer.h"
+#include "floc/synth/scene.h"
 #include "pretrain/cleaning.h"
 #include "pretrain/clustering.h"
 #include "pretrain/collection.h"
 #include "pretrain/constraints.h"
+#include "pretrain/correspondence.h"
 #include "tests/testing.h"
 
 using Catch::Matchers::Contains;
@@ -284,4 +291,90 @@ TEST_CASE("collection: ids, training scenes only, and clear errors for bad metad
   CHECK_THROWS_WITH(ReadCollection(o), Contains("no column 'episode'"));
   o.episodes_dir = dir + "/nowhere";
   CHECK_THROWS_WITH(ReadCollection(o), Contains("no such file"));
+}
+
+TEST_CASE("correspondence: a pixel under known relative poses lands where geometry says") {
+  using floc::geometry::Pose2;
+  using floc::pretrain::CameraPoint;
+  const floc::pretrain::ViewCamera cam{128, 128, 0.5};  // f = 64 px, centre 63.5
+  // The centre pixel at 3 m, seen from 1 m further along the optical axis: centre, 2 m.
+  CameraPoint q = floc::pretrain::MoveToView(floc::pretrain::Unproject(cam, 63.5, 63.5, 3.0),
+                                             Pose2{0, 0, 0}, Pose2{1, 0, 0});
+  CHECK(q.fwd == Approx(2.0));
+  CHECK(q.left == Approx(0.0).margin(1e-12));
+  double u = 0, v = 0;
+  REQUIRE(floc::pretrain::Project(cam, q, &u, &v));
+  CHECK(u == Approx(63.5));
+  CHECK(v == Approx(63.5));
+  // From 1 m to the left (+y at yaw 0) the point is 1 m to the right: u = cx + f / 3.
+  q = floc::pretrain::MoveToView(floc::pretrain::Unproject(cam, 63.5, 63.5, 3.0), Pose2{0, 0, 0},
+                                 Pose2{0, 1, 0});
+  REQUIRE(floc::pretrain::Project(cam, q, &u, &v));
+  CHECK(u == Approx(63.5 + 64.0 / 3.0));
+  // A camera turned by 90 degrees at the same place does not see it (it is beside it).
+  q = floc::pretrain::MoveToView(floc::pretrain::Unproject(cam, 63.5, 63.5, 3.0), Pose2{0, 0, 0},
+                                 Pose2{0, 0, M_PI / 2});
+  CHECK_FALSE(floc::pretrain::Project(cam, q, &u, &v));
+  // Rows: 1 m above the axis at 2 m ahead is f / 2 pixels above the centre.
+  const CameraPoint up = floc::pretrain::Unproject(cam, 63.5, 63.5 - 32.0, 2.0);
+  CHECK(up.up == Approx(1.0));
+}
+
+TEST_CASE("correspondence: matches of a rendered pair reproject within a pixel and see one class") {
+  using floc::geometry::Pose2;
+  const floc::synth::Scene s =
+      floc::synth::BuildScene(floc::synth::GenerateLayout(5, {}, "corr"), 5, 0.01);
+  floc::synth::CameraModel cam;
+  cam.width = 128;
+  cam.height = 128;
+  cam.f_w = 0.5;
+  // Two free poses of one floor a few decimetres apart, turned a little.
+  Pose2 a{0, 0, 0};
+  bool found = false;
+  for (int r = 0; r < s.floorplan.rows() && !found; r += 7)
+    for (int c = 0; c < s.floorplan.cols() && !found; c += 7) {
+      const double x = s.floorplan.ColToWorld(c), y = s.floorplan.RowToWorld(r);
+      auto clear = [&](double px, double py) {
+        const int cc = static_cast<int>(s.floorplan.WorldToCol(px)),
+                  rr = static_cast<int>(s.floorplan.WorldToRow(py));
+        return s.RoomAtWorld(px, py) >= 0 && s.floorplan.InBounds(rr, cc) &&
+               s.clearance_m[static_cast<size_t>(rr) * s.floorplan.cols() + cc] > 0.3;
+      };
+      if (!clear(x, y) || !clear(x + 0.4, y + 0.1)) continue;
+      if (floc::geometry::ColumnDepths(s.floorplan, {x, y, 0.3}, 8, 0.5, 20.0)[4] < 2.0) continue;
+      a = {x, y, 0.3};
+      found = true;
+    }
+  REQUIRE(found);
+  const Pose2 b{a.x_m + 0.4, a.y_m + 0.1, 0.45};
+  floc::synth::RenderTargets ta, tb;
+  floc::synth::Render(s, a, cam, {}, &ta);
+  floc::synth::Render(s, b, cam, {}, &tb);
+  const floc::pretrain::ViewCamera vc{128, 128, 0.5};
+  const auto ga = floc::pretrain::SampleDepth(ta.depth_mm, 128, 128, 4);
+  const auto gb = floc::pretrain::SampleDepth(tb.depth_mm, 128, 128, 4);
+  CHECK(ga.rows == 32);
+  CHECK(ga.U(0) == 2);
+  const auto m = floc::pretrain::Correspondences(vc, a, ga, b, gb, {});
+  REQUIRE(m.size() > 300);  // most of a's view is in b's
+  int close = 0, same = 0;
+  for (const auto& k : m) {
+    const int r = k.sample / ga.cols, c = k.sample % ga.cols;
+    // b's full-resolution pixel there, unprojected with its own depth and moved back to a.
+    const int ub = std::clamp(static_cast<int>(std::lround(k.u)), 0, 127);
+    const int vb = std::clamp(static_cast<int>(std::lround(k.v)), 0, 127);
+    const double d = tb.depth_mm[static_cast<size_t>(vb) * 128 + ub] / 1000.0;
+    double u = 0, v = 0;
+    REQUIRE(floc::pretrain::Project(
+        vc, floc::pretrain::MoveToView(floc::pretrain::Unproject(vc, ub, vb, d), b, a), &u, &v));
+    close += std::hypot(u - ga.U(c), v - ga.V(r)) <= 1.0;
+    same += ta.classes[static_cast<size_t>(ga.V(r)) * 128 + ga.U(c)] ==
+            tb.classes[static_cast<size_t>(vb) * 128 + ub];
+  }
+  CHECK(close >= 0.95 * m.size());
+  CHECK(same >= 0.97 * m.size());
+  // A view turned away sees none of them.
+  const auto away =
+      floc::pretrain::Correspondences(vc, a, ga, {a.x_m, a.y_m, a.yaw_rad + M_PI}, gb, {});
+  CHECK(away.empty());
 }

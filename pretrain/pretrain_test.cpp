@@ -19,6 +19,7 @@
 #include "floc/synth/writer.h"
 #include "pretrain/methods/crl.h"
 #include "pretrain/methods/ego2map.h"
+#include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
 #include "pretrain/networks.h"
 #include "pretrain/pretrainer.h"
@@ -41,7 +42,7 @@ const std::string& EpisodeData() {
         "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
         "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
         "splits: []}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: "
-        "{width: 48, height: 48, fov_deg: 90}}\n",
+        "{width: 48, height: 48, fov_deg: 90}}\ntargets: true\n",
         "pretrain-test.yaml");
     synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), r, "");
     return r;
@@ -411,7 +412,35 @@ TEST_CASE("ego2map: the egocentric window shows the wall ahead, the marker on th
   CHECK(s.ids.data == sem.data);
 }
 
-TEST_CASE("crl and ego2map: tiny pre-trainings run and log their columns") {
+TEST_CASE("pri3d: pairwise InfoNCE of identical matches equals a hand computation") {
+  // P = 2 pairs of M = 4 orthonormal matches, tau = 1: each row's positive logit is 1, the
+  // others 0, so each cross-entropy is log(e + (M - 1)) - 1; the second pair has one invalid
+  // match, which leaves its rows and columns: log(e + 2) - 1 there.
+  const torch::Tensor e = torch::eye(4, 6).unsqueeze(0).repeat({2, 1, 1});
+  torch::Tensor valid = torch::ones({2, 4}, torch::kBool);
+  valid[1][2] = false;
+  double top1 = 0;
+  const double got = PairwiseInfoNce(e, e * 3.0, valid, 1.0, &top1).item<double>();
+  const double want = (4 * (std::log(M_E + 3) - 1) + 3 * (std::log(M_E + 2) - 1)) / 7;
+  CHECK(got == Approx(want).epsilon(1e-5));
+  CHECK(top1 == Approx(1.0));
+  // Matches paired with the wrong partner (b shifted by one): top-1 0, a larger loss.
+  const torch::Tensor shifted = torch::roll(e, 1, 1);
+  CHECK(PairwiseInfoNce(e, shifted, torch::ones({2, 4}, torch::kBool), 1.0, &top1).item<double>() >
+        got);
+  CHECK(top1 == Approx(0.0));
+  // PointNet: one feature per point, and the cloud's order does not change a point's feature.
+  torch::manual_seed(1);
+  PointNet net(16, 8);
+  const torch::Tensor pts = torch::randn({1, 5, 6});
+  const torch::Tensor f = net->forward(pts);
+  CHECK(f.sizes() == torch::IntArrayRef({1, 5, 8}));
+  const torch::Tensor perm = torch::tensor(std::vector<int64_t>{3, 0, 4, 1, 2});
+  CHECK(torch::allclose(net->forward(pts.index_select(1, perm)), f.index_select(1, perm), 1e-5,
+                        1e-6));
+}
+
+TEST_CASE("crl ego2map and pri3d: tiny pre-trainings run and log their columns") {
   const std::string& root = EpisodeData();
   const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root +
                              "/synth_f/split.yaml}\n"
@@ -421,7 +450,10 @@ TEST_CASE("crl and ego2map: tiny pre-trainings run and log their columns") {
   const std::vector<std::pair<std::string, std::string>> runs = {
       {"crl", "method: crl\ncrl: {tau: 0.2, projection_dim: 16}\n"},
       {"ego2map", "method: ego2map\nego2map: {tau: 0.1, projection_dim: 16, maps: " + root +
-                      "/synth_f, cells: 16, channels: 8}\n"}};
+                      "/synth_f, cells: 16, channels: 8}\n"},
+      {"pri3d",
+       "method: pri3d\npri3d: {matches: 32, points: 32, point_hidden: 16, "
+       "feature_dim: 16, max_distance_m: 6.0, min_overlap: 0.1}\n"}};
   for (const auto& [name, section] : runs) {
     INFO(name);
     const std::string cfg = testing::TempDir("pretrain_new_cfg") + "/" + name + ".yaml";
@@ -431,8 +463,11 @@ TEST_CASE("crl and ego2map: tiny pre-trainings run and log their columns") {
     CHECK(sum.epochs == 2);
     const std::string text = ReadFile(run + "/metrics.jsonl");
     const auto j = nlohmann::json::parse(text.substr(text.rfind('{')));
-    const char* column = name == "crl" ? "selection_gain" : "map_top1";
+    const char* column = name == "crl"     ? "selection_gain"
+                         : name == "pri3d" ? "match_top1"
+                                           : "map_top1";
     CHECK(std::isfinite(j[column].get<double>()));
+    if (name == "pri3d") CHECK(std::isfinite(j["point_top1"].get<double>()));
     CHECK(std::isfinite(j["loss"].get<double>()));
     CHECK(nlohmann::json::parse(ReadFile(run + "/summary.json"))["method"] == name);
   }

@@ -226,7 +226,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
     }
     // Train one epoch.
     const double lambda_used = knn.lambda;
-    const int64_t pool = method->BeginEpoch({epoch, f, cl, graph, rows.meta}, rng);
+    const int64_t pool = method->BeginEpoch({epoch, f, cl, graph, rows.meta, rows.train}, rng);
     enc->train();
     for (auto* m : modules) m->train();
     const int global_batch = o.batch_size * world;

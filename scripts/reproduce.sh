@@ -163,6 +163,9 @@ if [ -z "$data" ]; then
   # Each floor's top-down class raster (semantics.png, from the layouts) for the Ego2-Map-style
   # pre-training; a data set without layouts (real Gibson) leaves it on map.png's walls.
   stage semantics "$D/classes.yaml" "$floc" synth semantics --data "$D"
+  # The captures' per-pixel depth and classes (episodes/depth/, classes/) for the 3DP-as-described
+  # (Pri3D-style) pre-training; a real data set brings its own depth images.
+  stage targets "$D/episodes/targets.yaml" "$floc" synth targets --data "$D"
 else
   D="$data"
 fi

@@ -197,24 +197,37 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"probe_simclr", "probe_none"},
       {"probe_crl", "probe_none"},
       {"probe_ego2map", "probe_none"},
-      {"probe_depth_align", "probe_none"}};
+      {"probe_depth_align", "probe_none"},
+      {"pri3d_s", "f3loc_s"},
+      {"s3d_pri3d_s", "s3d_f3loc_s"},
+      {"probe_pri3d", "probe_none"}};
+  // 3DP's multi-view network differs from F3Loc's in its trunk and upsampling only.
+  std::set<std::string> network_3dp = model_init;
+  network_3dp.insert({"model.mv.trunk", "model.mv.upsample"});
+  const std::vector<std::pair<std::string, std::string>> models_3dp = {{"pri3d_m", "f3loc_m"},
+                                                                       {"pri3d_f", "f3loc_f"}};
   // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
   // rows differ in their objective (the method's section and its augmentation); Table 5
   // ablations in cleaning and refinement only.
   const std::set<std::string> objective = {
-      "room_style",         "simclr", "depth_align", "ego2map", "crl", "images.min_crop_scale",
-      "images.color_jitter"};
+      "room_style", "simclr", "depth_align",           "ego2map",
+      "crl",        "pri3d",  "images.min_crop_scale", "images.color_jitter"};
   const std::set<std::string> ablation = {"cleaning.enabled", "room_style.refinement.lambda"};
   const std::vector<std::pair<std::string, std::set<std::string>>> pretrainings = {
-      {"simclr", objective}, {"depth_align", objective}, {"ego2map", objective},
-      {"crl", objective},    {"clean_only", ablation},   {"refine_only", ablation},
-      {"neither", ablation}};
+      {"simclr", objective},     {"depth_align", objective}, {"ego2map", objective},
+      {"crl", objective},        {"pri3d", objective},       {"clean_only", ablation},
+      {"refine_only", ablation}, {"neither", ablation}};
   for (const std::string preset : {"cpu", "paper"}) {
     const auto planned = Planned(preset);
     for (const auto& [row, reference] : models) {
       INFO(preset << ": " << row << " against " << reference);
       CHECK(Budget(planned.at("model/" + row), model_init) ==
             Budget(planned.at("model/" + reference), model_init));
+    }
+    for (const auto& [row, reference] : models_3dp) {
+      INFO(preset << ": " << row << " against " << reference);
+      CHECK(Budget(planned.at("model/" + row), network_3dp) ==
+            Budget(planned.at("model/" + reference), network_3dp));
     }
     for (const auto& [p, drop] : pretrainings) {
       INFO(preset << ": " << p << " against room_style");

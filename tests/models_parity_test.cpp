@@ -6,6 +6,7 @@
 
 #include "floc/models/blocks.h"
 #include "floc/models/depth_nets.h"
+#include "floc/models/observation_model.h"
 #include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
 #include "tests/golden_params.h"
@@ -233,4 +234,39 @@ TEST_CASE("mv net: a stride-8 trunk (20 columns) pads the cost filter and trains
   REQUIRE(g.defined());
   CHECK(g.abs().sum().item<double>() > 0);
   CHECK(torch::isfinite(p.depth).all().item<bool>());
+}
+
+TEST_CASE("mv net with 3DP's upsampling: full trunk, transposed convolutions back to 20 columns",
+          "[models]") {
+  torch::manual_seed(0);
+  ModelOptions mo;
+  mo.type = ModelType::kMv;
+  mo.mv.trunk.depth = 18;
+  mo.mv.trunk.last_layer = 4;   // stride 32: 5 columns at 160 px ...
+  mo.mv.upsample = {256, 128};  // ... twice doubled: 20
+  ObservationModel model(mo);
+  CHECK(model->OutputColumns(160) == 20);
+  CHECK_THAT(model->Architecture(), Catch::Contains("to layer4] up256 up128"));
+  // BN + ReLU between the transposed convolutions, none after the last (3DP's layout).
+  const auto& up = model->mv->depth_feature->upsample;
+  REQUIRE(up);
+  CHECK(up->size() == 4);
+  const torch::Tensor f = model->mv->depth_feature->Features(torch::randn({2, 3, 120, 160}));
+  CHECK(f.sizes() == torch::IntArrayRef({2, 128, 16, 20}));
+  const int N = 1, L = 3;
+  const ModelOutput out =
+      model->forward(torch::randn({N, 3, 120, 160}), torch::randn({N, L, 3, 120, 160}),
+                     torch::zeros({N, 3}), torch::zeros({N, L, 3}));
+  CHECK(out.depth.sizes() == torch::IntArrayRef({N, 20}));
+  // An encoder's full ResNet-18 (torchvision names) initializes the whole trunk.
+  ResNetOptions enc_o;
+  enc_o.depth = 18;
+  ResNet enc(enc_o);
+  TensorDict w;
+  for (const auto& p : enc->named_parameters()) w[p.key()] = p.value().detach().clone();
+  for (const auto& b : enc->named_buffers()) w[b.key()] = b.value().detach().clone();
+  const auto reps = model->InitTrunks(w, "");
+  REQUIRE(reps.size() == 1);
+  CHECK(torch::equal(model->mv->depth_feature->resnet->layers[3]->named_parameters()[0].value(),
+                     enc->layers[3]->named_parameters()[0].value()));
 }

@@ -58,6 +58,23 @@ Runner AddSemantics(CLI::App& app) {
   };
 }
 
+Runner AddTargets(CLI::App& app) {
+  struct Args {
+    std::string data;
+    int threads = 0;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--data", a->data, "A dataset folder written by `floc synth dataset`")->required();
+  app.add_option("--threads", a->threads, "Render threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  return [a]() {
+    const int n = synth::WriteCaptureTargets(a->data, a->threads);
+    spdlog::info("synth targets: per-pixel depth and classes of {} captures in {}/episodes", n,
+                 a->data);
+    return 0;
+  };
+}
+
 Runner AddLayout(CLI::App& app) {
   struct Args {
     std::string out, config, name = "layout";
@@ -201,6 +218,10 @@ Runner AddSynthCommand(CLI::App& app) {
   add("semantics",
       "Write each floor's top-down class raster (semantics.png) into an existing dataset",
       AddSemantics);
+  add("targets",
+      "Write per-pixel depth and classes of every capture (episodes/depth/, episodes/classes/) "
+      "into an existing dataset",
+      AddTargets);
   add("layout", "Generate a procedural layout JSON", AddLayout);
   add("render-layout", "Render a layout JSON into a Gibson-layout set", AddRenderLayout);
   add("preview", "Contact sheet and coloured floorplan of a synthetic dataset", AddPreview);

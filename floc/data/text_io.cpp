@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -100,6 +101,79 @@ void SaveDepths(const std::string& path, const std::vector<std::vector<float>>& 
     s += "\n";
   }
   WriteFileAtomic(path, s);
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+CsvRows ReadCsv(const std::string& path) {
+  if (!FileExists(path)) throw Error(fmt::format("{}: no such file", path));
+  std::stringstream in(ReadFile(path));
+  CsvRows csv;
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (csv.header.empty()) {
+      csv.header = SplitCsv(line);
+      continue;
+    }
+    auto f = SplitCsv(line);
+    if (f.size() != csv.header.size()) {
+      throw Error(fmt::format("{}:{}: {} fields, the header has {}", path, no, f.size(),
+                              csv.header.size()));
+    }
+    csv.rows.emplace_back(no, std::move(f));
+  }
+  if (csv.header.empty()) throw Error(fmt::format("{}: empty file (no header)", path));
+  return csv;
+}
+
+int OptionalCsvColumn(const CsvRows& csv, const std::string& name) {
+  for (size_t i = 0; i < csv.header.size(); ++i) {
+    if (csv.header[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int CsvColumn(const CsvRows& csv, const std::string& name, const std::string& path) {
+  const int c = OptionalCsvColumn(csv, name);
+  if (c < 0) throw Error(fmt::format("{}: header has no column '{}'", path, name));
+  return c;
+}
+
+int ParseIntField(const std::string& s, const std::string& where) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size())
+    throw Error(fmt::format("{}: '{}' is not an integer", where, s));
+  return v;
+}
+
+double ParseFiniteField(const std::string& s, const std::string& where) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(v))
+    throw Error(fmt::format("{}: '{}' is not a finite number", where, s));
+  return v;
 }
 
 }  // namespace floc::data

@@ -1,6 +1,7 @@
 #pragma once
 // Strict readers for the dataset's text files; every error names the file and the line.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "floc/geometry/pose.h"
@@ -23,5 +24,21 @@ geometry::Pose2 QuantizePose(const geometry::Pose2& pose);
 // Writers matching the reader (atomic).
 void SavePoses(const std::string& path, const std::vector<geometry::Pose2>& poses);
 void SaveDepths(const std::string& path, const std::vector<std::vector<float>>& depths);
+
+// A comma-separated file (no quoting): the header and the data lines (comments '#' and blank
+// lines skipped) with their line numbers; a line with another field count than the header is an
+// error naming it.
+struct CsvRows {
+  std::vector<std::string> header;
+  std::vector<std::pair<int, std::vector<std::string>>> rows;
+};
+std::vector<std::string> SplitCsv(const std::string& line);
+CsvRows ReadCsv(const std::string& path);
+// The index of a header column: -1 (Optional) or an error naming the file when there is none.
+int OptionalCsvColumn(const CsvRows& csv, const std::string& name);
+int CsvColumn(const CsvRows& csv, const std::string& name, const std::string& path);
+// A whole field as an integer / a finite number, or an error "<where>: '<s>' is not ...".
+int ParseIntField(const std::string& s, const std::string& where);
+double ParseFiniteField(const std::string& s, const std::string& where);
 
 }  // namespace floc::data

@@ -158,7 +158,21 @@ std::pair<torch::Tensor, torch::Tensor> MvHeadImpl::forward(const torch::Tensor&
 
 MvFeatureImpl::MvFeatureImpl(const MvNetOptions& o) {
   resnet = register_module("resnet", ResNet(o.trunk));
-  head = MvHead(resnet->OutChannels(), o.feature_channels);
+  int in = resnet->OutChannels();
+  if (!o.upsample.empty()) {
+    upsample = nn::Sequential();
+    for (size_t i = 0; i < o.upsample.size(); ++i) {
+      upsample->push_back(nn::ConvTranspose2d(
+          nn::ConvTranspose2dOptions(in, o.upsample[i], 2).stride(2).bias(false)));
+      if (i + 1 < o.upsample.size()) {
+        upsample->push_back(nn::BatchNorm2d(o.upsample[i]));
+        upsample->push_back(nn::ReLU());
+      }
+      in = o.upsample[i];
+    }
+    register_module("upsample", upsample);
+  }
+  head = MvHead(in, o.feature_channels);
   register_module("conv", head->conv);
   register_module("pos_mlp_1d", head->pos_mlp_1d);
   register_module("q_proj", head->q_proj);
@@ -166,9 +180,14 @@ MvFeatureImpl::MvFeatureImpl(const MvNetOptions& o) {
   register_module("v_proj", head->v_proj);
 }
 
+torch::Tensor MvFeatureImpl::Features(const torch::Tensor& image) {
+  const torch::Tensor f = resnet->forward(image);
+  return upsample ? upsample->forward(f) : f;
+}
+
 std::pair<torch::Tensor, torch::Tensor> MvFeatureImpl::forward(const torch::Tensor& image,
                                                                const torch::Tensor& mask) {
-  return head->forward(resnet->forward(image), mask);
+  return head->forward(Features(image), mask);
 }
 
 CostFilterImpl::CostFilterImpl(int c) {
@@ -304,7 +323,7 @@ DepthPrediction MvDepthNetImpl::forward(const torch::Tensor& ref_img, const torc
   torch::Tensor masks;
   if (ref_mask.defined())
     masks = torch::cat({ref_mask.unsqueeze(1), src_mask}, 1).reshape({N * (L + 1), H, W});
-  return ForwardFeatures(depth_feature->resnet->forward(images), ref_pose, src_pose, masks).out;
+  return ForwardFeatures(depth_feature->Features(images), ref_pose, src_pose, masks).out;
 }
 
 SelectorImpl::SelectorImpl(int L, int c) : L_(L) {

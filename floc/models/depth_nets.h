@@ -27,7 +27,11 @@ struct MonoNetOptions {
 
 struct MvNetOptions {
   ResNetOptions trunk{50, {false, false, false}, 1, false};  // output stride 4
-  int feature_channels = 64;                                 // C
+  // 3DP's multi-view trunk (BoLeiChen/FLoc mv_depth_net.py): after the ResNet, 2 x 2 stride-2
+  // transposed convolutions with these output channels (BN + ReLU between them), each halving
+  // the output stride; empty: F3Loc's net. 3DP: layer4 (stride 16), then [512, 256].
+  std::vector<int> upsample;
+  int feature_channels = 64;  // C
   DepthRange depth;
   double f_w = 3.0 / 8.0;
 };
@@ -105,7 +109,10 @@ class MvFeatureImpl : public torch::nn::Module {
   explicit MvFeatureImpl(const MvNetOptions& o);
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& image,
                                                   const torch::Tensor& mask);
-  ResNet resnet{nullptr};  // "resnet.*" as F3Loc's IntermediateLayerGetter
+  // The trunk's features: resnet, then the upsampling where there is one.
+  torch::Tensor Features(const torch::Tensor& image);
+  ResNet resnet{nullptr};                   // "resnet.*" as F3Loc's IntermediateLayerGetter
+  torch::nn::Sequential upsample{nullptr};  // MvNetOptions::upsample (3DP), or none
   MvHead head{nullptr};
 };
 TORCH_MODULE(MvFeature);

@@ -101,6 +101,9 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   o.mv.trunk = LoadResNetOptions(v.Child("trunk"), o.mv.trunk);
   o.mv.depth = LoadRange(v.Child("depth"));
   o.mv.feature_channels = v.GetInt("feature_channels", o.mv.feature_channels, 1, 4096);
+  o.mv.upsample = v.Get<std::vector<int>>("upsample", {});
+  for (int c : o.mv.upsample)
+    if (c < 1 || c > 8192) v.Fail("upsample", fmt::format("channel count {} (1..8192)", c));
   v.Finish();
   o.mv.f_w = f_w;
   o.selector_channels = n.GetInt("selector_channels", o.selector_channels, 1, 4096);
@@ -134,8 +137,9 @@ ObservationModelImpl::ObservationModelImpl(const ModelOptions& o) : options_(o) 
 }
 
 int ObservationModelImpl::OutputColumns(int w) const {
-  return options_.type == ModelType::kMono ? TrunkColumns(options_.mono.trunk, w)
-                                           : TrunkColumns(options_.mv.trunk, w);
+  if (options_.type == ModelType::kMono) return TrunkColumns(options_.mono.trunk, w);
+  // Each 2 x 2 stride-2 transposed convolution doubles the columns.
+  return TrunkColumns(options_.mv.trunk, w) << options_.mv.upsample.size();
 }
 
 std::string ObservationModelImpl::Architecture() const {
@@ -147,9 +151,12 @@ std::string ObservationModelImpl::Architecture() const {
   if (mono)
     s += fmt::format("; mono {} C{} D{}", trunk(options_.mono.trunk),
                      options_.mono.feature_channels, options_.mono.depth.num_hypotheses);
-  if (mv)
-    s += fmt::format("; mv {} C{} D{}", trunk(options_.mv.trunk), options_.mv.feature_channels,
-                     options_.mv.depth.num_hypotheses);
+  if (mv) {
+    std::string up;
+    for (int c : options_.mv.upsample) up += fmt::format(" up{}", c);
+    s += fmt::format("; mv {}{} C{} D{}", trunk(options_.mv.trunk), up,
+                     options_.mv.feature_channels, options_.mv.depth.num_hypotheses);
+  }
   if (selector)
     s += fmt::format("; selector L{} C{}", options_.source_frames, options_.selector_channels);
   return s;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <tuple>
 
 #include "floc/core/config.h"
@@ -257,6 +258,20 @@ TEST_CASE("dataset: targets: true writes depth and classes beside every image", 
   const std::string before = floc::ReadFile(sem);
   CHECK(WriteSemantics(a) == 2 * 3 + 1);  // f, g, s3d for both scenes; t for the test scene
   CHECK(floc::ReadFile(sem) == before);
+  // The captures' targets re-rendered into the dataset from captures.csv are the writer's bytes.
+  const std::string cap = a + "/episodes/depth/scene_00000/00003.png";
+  const std::string cap_bytes = floc::ReadFile(cap);
+  std::filesystem::remove_all(a + "/episodes/depth");
+  CHECK(WriteCaptureTargets(a, 2) > 0);
+  CHECK(floc::ReadFile(cap) == cap_bytes);
+  // A capture that its pose does not render (another image in its place) is refused by line.
+  const std::string rgb = a + "/episodes/scene_00000/00003.png";
+  floc::Image8 other = floc::ReadPng(rgb);
+  for (auto& b : other.data) b = static_cast<uint8_t>(255 - b);
+  floc::WritePngAtomic(rgb, other);
+  CHECK_THROWS_WITH(WriteCaptureTargets(a, 2),
+                    Contains("captures.csv:5: episodes/scene_00000/00003.png is not what its pose "
+                             "renders"));
   // A map that the layout does not rebuild is refused.
   const std::string map = a + "/synth_g/scene_00000/map.png";
   auto fp = floc::geometry::Floorplan::LoadPng(map, 0.01);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <random>
 
 #include "floc/core/config.h"
@@ -203,19 +204,43 @@ std::string ClassesYaml() {
   return y;
 }
 
-int WriteSemantics(const std::string& data) {
+namespace {
+
+// The options a dataset folder was written with (its dataset.yaml).
+SynthDatasetOptions DatasetOptionsOf(const std::string& data) {
   const std::string yaml = data + "/dataset.yaml";
   if (!FileExists(yaml))
     throw Error(fmt::format("{}: no dataset.yaml (not a floc synth dataset)", data));
-  const SynthDatasetOptions o =
-      LoadSynthDatasetOptions(ConfigNode::FromString(ReadFile(yaml), yaml));
+  return LoadSynthDatasetOptions(ConfigNode::FromString(ReadFile(yaml), yaml));
+}
+
+// Scene `i` of a dataset rebuilt from layouts/ and its seed; with `map_dir`, an error when the
+// rebuilt floor differs from <map_dir>/map.png (a dataset written by another version).
+Scene RebuildScene(const std::string& data, const SynthDatasetOptions& o, int i, double res,
+                   const std::string& map_dir = "") {
+  const std::string layout_path = data + "/layouts/" + SceneName(i) + ".json";
+  if (!FileExists(layout_path)) throw Error(fmt::format("{} does not exist", layout_path));
+  const Scene scene = BuildScene(LoadLayout(layout_path), SceneSeed(o.seed, i), res);
+  if (!map_dir.empty()) {
+    const geometry::Floorplan fp = geometry::Floorplan::LoadPng(map_dir + "/map.png", res);
+    if (fp.values() != scene.floorplan.values()) {
+      throw Error(fmt::format(
+          "{}/map.png: the floor rebuilt from {} (seed {}) differs from it; was the dataset "
+          "written by another version?",
+          map_dir, layout_path, o.seed));
+    }
+  }
+  return scene;
+}
+
+}  // namespace
+
+int WriteSemantics(const std::string& data) {
+  const SynthDatasetOptions o = DatasetOptionsOf(data);
   const int total = o.train_scenes + o.val_scenes + o.test_scenes;
   int written = 0;
   for (int i = 0; i < total; ++i) {
-    const std::string name = SceneName(i), layout_path = data + "/layouts/" + name + ".json";
-    if (!FileExists(layout_path)) throw Error(fmt::format("{} does not exist", layout_path));
-    const Layout layout = LoadLayout(layout_path);
-    const uint64_t seed = SceneSeed(o.seed, i);
+    const std::string name = SceneName(i);
     const std::vector<std::pair<std::string, double>> sets = {{"synth_f", o.resolution_m_per_px},
                                                               {"synth_g", o.resolution_m_per_px},
                                                               {"synth_t", o.resolution_m_per_px},
@@ -223,19 +248,127 @@ int WriteSemantics(const std::string& data) {
     for (const auto& [set, res] : sets) {
       const std::string dir = data + "/" + set + "/" + name;
       if (!DirExists(dir)) continue;
-      const Scene scene = BuildScene(layout, seed, res);
-      const geometry::Floorplan fp = geometry::Floorplan::LoadPng(dir + "/map.png", res);
-      if (fp.values() != scene.floorplan.values()) {
-        throw Error(fmt::format(
-            "{}/map.png: the floor rebuilt from {} (seed {}) differs from it; was the dataset "
-            "written by another version?",
-            dir, layout_path, o.seed));
-      }
-      WritePngAtomic(dir + "/semantics.png", SemanticRaster(scene));
+      WritePngAtomic(dir + "/semantics.png", SemanticRaster(RebuildScene(data, o, i, res, dir)));
       ++written;
     }
   }
   WriteFileAtomic(data + "/classes.yaml", ClassesYaml());
+  return written;
+}
+
+int WriteCaptureTargets(const std::string& data, int threads) {
+  const SynthDatasetOptions o = DatasetOptionsOf(data);
+  const std::string csv = data + "/episodes/captures.csv";
+  if (!FileExists(csv)) throw Error(fmt::format("{} does not exist (no captures)", csv));
+  struct Capture {
+    std::string image;
+    Pose2 pose;
+    int line = 0;
+  };
+  std::map<std::string, std::vector<Capture>> by_scene;  // scene -> its captures in file order
+  const data::CsvRows rows = data::ReadCsv(csv);
+  const int c_img = data::CsvColumn(rows, "image", csv),
+            c_scene = data::CsvColumn(rows, "scene", csv), c_x = data::CsvColumn(rows, "x", csv),
+            c_y = data::CsvColumn(rows, "y", csv), c_yaw = data::CsvColumn(rows, "yaw", csv);
+  for (const auto& [no, f] : rows.rows) {
+    const std::string where = fmt::format("{}:{}", csv, no);
+    Capture c;
+    c.image = f[c_img];
+    c.line = no;
+    c.pose = {data::ParseFiniteField(f[c_x], where + " (x)"),
+              data::ParseFiniteField(f[c_y], where + " (y)"),
+              data::ParseFiniteField(f[c_yaw], where + " (yaw)")};
+    by_scene[f[c_scene]].push_back(c);
+  }
+  const int total = o.train_scenes + o.val_scenes + o.test_scenes;
+  int written = 0;
+  double worst_frac = 0;
+  std::string worst_image;
+  Progress progress("synth targets", static_cast<int64_t>(by_scene.size()));
+  for (int i = 0; i < total; ++i) {
+    const std::string name = SceneName(i);
+    const auto it = by_scene.find(name);
+    if (it == by_scene.end()) continue;
+    const std::string map_dir = data + "/synth_f/" + name;
+    const Scene scene = RebuildScene(data, o, i, o.resolution_m_per_px,
+                                     DirExists(map_dir) ? map_dir : std::string());
+    MakeDirs(data + "/episodes/depth/" + name);
+    MakeDirs(data + "/episodes/classes/" + name);
+    const std::vector<Capture>& caps = it->second;
+    std::vector<std::string> mismatch(caps.size());
+    std::vector<double> differ_frac(caps.size(), 0.0);
+    ParallelFor(
+        static_cast<int64_t>(caps.size()), threads,
+        [&](int64_t k) {
+          const Capture& c = caps[k];
+          // The capture's noise seed, as the writer drew it (its index within the floor).
+          const std::string stem = c.image.substr(c.image.rfind('/') + 1);
+          const uint64_t index = std::stoull(stem.substr(0, stem.find('.')));
+          RenderTargets t;
+          const Image8 img = Render(scene, c.pose, o.capture_camera,
+                                    {o.noise_sigma, SceneSeed(o.seed, i) + 100 + index}, &t);
+          // The stored image must be what this pose renders, compared in 8 x 8 pixel blocks.
+          // Not exactly: captures.csv keeps the pose to 1 mm and 1e-6 rad, and the renderer's
+          // wall lookups flip at exact map-pixel edges, where the capture positions (multiples of
+          // 5 cm) lie, so a band of columns may change shade (up to 20 % of the blocks on the
+          // bench data); another floor or pose changes most blocks.
+          const Image8 stored = ReadPng(data + "/episodes/" + c.image);
+          differ_frac[k] = 1.0;
+          if (stored.data.size() == img.data.size()) {
+            const int bw = (img.cols + 7) / 8, bh = (img.rows + 7) / 8;
+            std::vector<double> sum(static_cast<size_t>(bw) * bh * 3, 0.0), n(sum.size(), 0.0);
+            for (int r = 0; r < img.rows; ++r)
+              for (int q = 0; q < img.cols; ++q)
+                for (int ch = 0; ch < 3; ++ch) {
+                  const size_t p = (static_cast<size_t>(r) * img.cols + q) * 3 + ch;
+                  const size_t b = (static_cast<size_t>(r / 8) * bw + q / 8) * 3 + ch;
+                  sum[b] += static_cast<int>(stored.data[p]) - img.data[p];
+                  n[b] += 1;
+                }
+            int differ = 0;
+            for (size_t b = 0; b < sum.size(); ++b) differ += std::fabs(sum[b] / n[b]) > 10.0;
+            differ_frac[k] = static_cast<double>(differ) / static_cast<double>(sum.size());
+          }
+          if (stored.data.size() != img.data.size() || differ_frac[k] > 0.5) {
+            mismatch[k] = fmt::format(
+                "{}:{}: episodes/{} is not what its pose renders ({:.0f} % of its 8 x 8 blocks "
+                "differ); was the dataset written by another version?",
+                csv, c.line, c.image, 100 * differ_frac[k]);
+            return;
+          }
+          WritePng16Atomic(data + "/episodes/depth/" + c.image, t.rows, t.cols, t.depth_mm);
+          Image8 cls;
+          cls.rows = t.rows;
+          cls.cols = t.cols;
+          cls.channels = 1;
+          cls.data = std::move(t.classes);
+          WritePngAtomic(data + "/episodes/classes/" + c.image, cls);
+        },
+        4);
+    for (const std::string& m : mismatch)
+      if (!m.empty()) throw Error(m);
+    for (size_t k = 0; k < caps.size(); ++k) {
+      if (differ_frac[k] > worst_frac) {
+        worst_frac = differ_frac[k];
+        worst_image = caps[k].image;
+      }
+    }
+    written += static_cast<int>(caps.size());
+    progress.Tick();
+  }
+  progress.Done();
+  if (written == 0) throw Error(fmt::format("{}: no capture of a known floor", csv));
+  spdlog::info(
+      "synth targets: re-rendered captures agree with the stored ones; at most {:.2f} % "
+      "of a capture's 8 x 8 block means differ by more than 10 ({})",
+      100 * worst_frac, worst_image.empty() ? "none" : worst_image);
+  WriteFileAtomic(data + "/classes.yaml", ClassesYaml());
+  // The marker of a finished run (scripts/reproduce.sh's stage output).
+  WriteFileAtomic(data + "/episodes/targets.yaml",
+                  fmt::format("# floc synth targets: per-pixel depth (16-bit PNG, mm along the "
+                              "optical axis) in depth/, class ids (classes.yaml) in classes/\n"
+                              "captures: {}\n",
+                              written));
   return written;
 }
 

@@ -82,5 +82,10 @@ std::string ClassesYaml();
 // in dataset.yaml; throws floc::Error when a rebuilt floor differs from the scene's map.png.
 // Returns the number of rasters written.
 int WriteSemantics(const std::string& data_dir);
+// For a dataset written by WriteSynthDataset: per-pixel depth (episodes/depth/<image>, 16-bit
+// mm along the optical axis) and classes (episodes/classes/<image>) of every capture in
+// episodes/captures.csv, rendered at its pose; throws floc::Error (naming the line) when a stored
+// capture is not what its pose renders. Returns the number of captures.
+int WriteCaptureTargets(const std::string& data_dir, int threads);
 
 }  // namespace floc::synth

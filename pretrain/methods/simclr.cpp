@@ -55,8 +55,7 @@ Batch UniformBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) {
 
 void RetrievalTop1::Add(const torch::Tensor& a, const torch::Tensor& b) {
   const torch::Tensor pick = torch::matmul(a.detach(), b.detach().t()).argmax(1);
-  sum_ += (pick == torch::arange(a.size(0), torch::kLong)).to(torch::kFloat).mean().item<double>();
-  ++steps_;
+  AddRate((pick == torch::arange(a.size(0), torch::kLong)).to(torch::kFloat).mean().item<double>());
 }
 
 double RetrievalTop1::EpochMean(dist::Distributed& dd) {

@@ -36,6 +36,11 @@ class RetrievalTop1 {
     steps_ = 0;
   }
   void Add(const torch::Tensor& a, const torch::Tensor& b);
+  // One step's rate measured by the method itself.
+  void AddRate(double rate) {
+    sum_ += rate;
+    ++steps_;
+  }
   double EpochMean(dist::Distributed& dd);
 
  private:

@@ -1,0 +1,73 @@
+#include "pretrain/correspondence.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "floc/core/error.h"
+
+namespace floc::pretrain {
+
+CameraPoint Unproject(const ViewCamera& cam, double u, double v, double depth_m) {
+  const double f = cam.f_w * cam.width, cx = (cam.width - 1) / 2.0, cy = (cam.height - 1) / 2.0;
+  return {depth_m, depth_m * (cx - u) / f, depth_m * (cy - v) / f};
+}
+
+CameraPoint MoveToView(const CameraPoint& p, const geometry::Pose2& a, const geometry::Pose2& b) {
+  const double ca = std::cos(a.yaw_rad), sa = std::sin(a.yaw_rad);
+  const double x = a.x_m + p.fwd * ca - p.left * sa, y = a.y_m + p.fwd * sa + p.left * ca;
+  const double dx = x - b.x_m, dy = y - b.y_m;
+  const double cb = std::cos(b.yaw_rad), sb = std::sin(b.yaw_rad);
+  return {dx * cb + dy * sb, -dx * sb + dy * cb, p.up};
+}
+
+bool Project(const ViewCamera& cam, const CameraPoint& p, double* u, double* v) {
+  if (!(p.fwd > 0.01)) return false;
+  const double f = cam.f_w * cam.width, cx = (cam.width - 1) / 2.0, cy = (cam.height - 1) / 2.0;
+  *u = cx - f * p.left / p.fwd;
+  *v = cy - f * p.up / p.fwd;
+  return true;
+}
+
+DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int width, int step) {
+  FLOC_CHECK(step >= 1 && static_cast<size_t>(height) * width == depth_mm.size(),
+             "SampleDepth: image size");
+  DepthGrid g;
+  g.step = step;
+  g.offset = step / 2;
+  g.rows = (height - g.offset + step - 1) / step;
+  g.cols = (width - g.offset + step - 1) / step;
+  g.depth_m.resize(static_cast<size_t>(g.rows) * g.cols);
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      const size_t px = static_cast<size_t>(r * step + g.offset) * width + c * step + g.offset;
+      g.depth_m[static_cast<size_t>(r) * g.cols + c] = depth_mm[px] / 1000.0f;
+    }
+  return g;
+}
+
+std::vector<Match> Correspondences(const ViewCamera& cam, const geometry::Pose2& pose_a,
+                                   const DepthGrid& a, const geometry::Pose2& pose_b,
+                                   const DepthGrid& b, const MatchOptions& o) {
+  std::vector<Match> out;
+  const int n = a.rows * a.cols;
+  for (int s = 0; s < n; s += std::max(1, o.every)) {
+    const int r = s / a.cols, c = s % a.cols;
+    const double d = a.At(r, c);
+    if (!(d > 0)) continue;
+    const CameraPoint p = MoveToView(Unproject(cam, a.U(c), a.V(r), d), pose_a, pose_b);
+    double u = 0, v = 0;
+    if (!Project(cam, p, &u, &v)) continue;
+    if (u < -0.5 || v < -0.5 || u > cam.width - 0.5 || v > cam.height - 0.5) continue;
+    // b's nearest sample.
+    const int cb =
+        std::clamp(static_cast<int>(std::lround((u - b.offset) / b.step)), 0, b.cols - 1);
+    const int rb =
+        std::clamp(static_cast<int>(std::lround((v - b.offset) / b.step)), 0, b.rows - 1);
+    const double db = b.At(rb, cb);
+    if (!(db > 0) || std::fabs(db - p.fwd) > std::max(o.tol_abs_m, o.tol_rel * p.fwd)) continue;
+    out.push_back({s, u, v});
+  }
+  return out;
+}
+
+}  // namespace floc::pretrain

@@ -1,0 +1,61 @@
+#pragma once
+// Pixel correspondences between two posed views from their per-pixel depth (the
+// view-invariance term of the 3DP-as-described / Pri3D-style pre-training): unproject a pixel
+// with its depth, move it into the other camera, project it, and keep it where the other view's
+// depth agrees (no occlusion). Torch-free. Written by hand: the renderer's camera convention
+// (floc/synth/renderer.h) is this codebase's own, and no stack library reprojects with it.
+//
+// Camera (as the renderer): pose (x, y, yaw) on the floor plane, forward along yaw, square
+// pixels, principal point at the image centre ((W - 1) / 2, (H - 1) / 2), focal length
+// f = F_W * W pixels; a pixel (u, v) at depth d (along the optical axis) is the camera-frame
+// point forward d, left d (cx - u) / f, up d (cy - v) / f. Every view is at the same height.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "floc/geometry/pose.h"
+
+namespace floc::pretrain {
+
+struct ViewCamera {
+  int width = 128, height = 128;  // full-resolution pixels (the depth images' size)
+  double f_w = 0.5;
+};
+
+// A point in a view's camera frame (metres): forward, left, up.
+struct CameraPoint {
+  double fwd = 0, left = 0, up = 0;
+};
+CameraPoint Unproject(const ViewCamera& cam, double u, double v, double depth_m);
+// The camera-frame point of view `a` in the frame of view `b` (both at the same height).
+CameraPoint MoveToView(const CameraPoint& p, const geometry::Pose2& a, const geometry::Pose2& b);
+// Pixel coordinates of a camera-frame point; false when it is not in front (forward <= 1 cm).
+bool Project(const ViewCamera& cam, const CameraPoint& p, double* u, double* v);
+
+// A view's depth on a regular sample grid: sample (r, c) is the full-resolution pixel
+// (c * step + offset, r * step + offset); 0: no depth.
+struct DepthGrid {
+  int rows = 0, cols = 0, step = 1, offset = 0;
+  std::vector<float> depth_m;  // rows * cols
+  double U(int c) const { return c * step + offset; }
+  double V(int r) const { return r * step + offset; }
+  float At(int r, int c) const { return depth_m[static_cast<size_t>(r) * cols + c]; }
+};
+// Samples every `step` pixels (from pixel step / 2) of a depth image in millimetres.
+DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int width, int step);
+
+struct Match {
+  int sample = 0;       // sample index (r * cols + c) in view a's grid
+  double u = 0, v = 0;  // where it appears in view b (full-resolution pixels)
+};
+struct MatchOptions {
+  double tol_abs_m = 0.05, tol_rel = 0.05;  // agreement: |d_b - d| <= max(abs, rel * d)
+  int every = 1;                            // test every k-th sample of a (1: all)
+};
+// The samples of a seen by b: in front of b, inside its image, and within the depth agreement
+// of b's nearest sample (an occluded or out-of-view point has none).
+std::vector<Match> Correspondences(const ViewCamera& cam, const geometry::Pose2& pose_a,
+                                   const DepthGrid& a, const geometry::Pose2& pose_b,
+                                   const DepthGrid& b, const MatchOptions& o);
+
+}  // namespace floc::pretrain
