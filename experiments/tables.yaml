@@ -85,13 +85,13 @@ table6:
     - {id: simclr, method: SimCLR, paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s{seed}_{set}.json"}
     - {id: crl, method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s{seed}_{set}.json"}
     - {id: ego2map, method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s{seed}_{set}.json"}
-    - {method: ECL, paper: {g: [7.1, 34.8, 40.5, 38.7]}, note: "not implemented (ECL)"}
+    - {id: ecl, method: "ECL-style (ours: 4-heading windows vs a PointNet of their semantic cloud + inverse dynamics; no RL, GT classes)", paper: {g: [7.1, 34.8, 40.5, 38.7]}, result: "eval/ecl_s{seed}_{set}.json"}
     - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
     - {id: pri3d, method: "3DP-as-described (Pri3D-style: cross-view pixel + 2D-3D point contrast; not the authors' code)", paper: {g: [9.4, 37.4, 43.1, 41.5]}, result: "eval/pri3d_s{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, pri3d], [ours_s, depth_align], [none, constant]]
+  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, ecl], [ours_s, pri3d], [ours_s, depth_align], [none, constant]]
 table6_probe:
   title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
   kind: recall
@@ -103,6 +103,7 @@ table6_probe:
     - {id: crl, method: "CRL-style, no RL (frozen)", paper: {}, result: "eval/probe_crl{seed}_{set}.json"}
     - {id: ego2map, method: "Ego2-Map-style (frozen)", paper: {}, result: "eval/probe_ego2map{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment, 3DP-style (frozen)", paper: {}, result: "eval/probe_depth_align{seed}_{set}.json"}
+    - {id: ecl, method: "ECL-style, no RL (frozen)", paper: {}, result: "eval/probe_ecl{seed}_{set}.json"}
     - {id: pri3d, method: "3DP-as-described, Pri3D-style (frozen)", paper: {}, result: "eval/probe_pri3d{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, pri3d], [room_style, depth_align], [none, constant]]
+  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, ecl], [room_style, pri3d], [room_style, depth_align], [none, constant]]

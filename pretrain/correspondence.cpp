@@ -1,9 +1,15 @@
 #include "pretrain/correspondence.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
 #include "floc/core/error.h"
+#include "floc/core/file_io.h"
+#include "floc/core/parallel.h"
+#include "floc/core/png16.h"
+#include "floc/data/dataset.h"
 
 namespace floc::pretrain {
 
@@ -43,6 +49,60 @@ DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int wid
       g.depth_m[static_cast<size_t>(r) * g.cols + c] = depth_mm[px] / 1000.0f;
     }
   return g;
+}
+
+ViewCamera LoadCaptureCamera(const std::string& episodes_dir, const std::string& method) {
+  const data::CameraInfo info = data::LoadCameraInfo(episodes_dir);
+  if (!info.from_file) {
+    throw Error(fmt::format("{}/camera.yaml does not exist: {} needs the capture camera",
+                            episodes_dir, method));
+  }
+  return {info.width, info.height, info.f_w};
+}
+
+std::vector<DepthGrid> LoadCaptureGrids(const std::string& episodes_dir,
+                                        const std::vector<std::string>& images,
+                                        const ViewCamera& cam, int step, bool classes, int threads,
+                                        const std::string& method) {
+  std::vector<DepthGrid> grids(images.size());
+  auto need = [&](const std::string& path, const char* what) {
+    if (!FileExists(path)) {
+      throw Error(fmt::format(
+          "{} does not exist: {} needs the captures' per-pixel {} (floc synth targets --data "
+          "<the dataset>)",
+          path, method, what));
+    }
+  };
+  ParallelFor(
+      static_cast<int64_t>(images.size()), threads,
+      [&](int64_t i) {
+        const std::string& image = images[static_cast<size_t>(i)];
+        const std::string path = episodes_dir + "/depth/" + image;
+        need(path, "depth");
+        int rows = 0, cols = 0;
+        const std::vector<uint16_t> mm = ReadPng16(path, &rows, &cols);
+        if (rows != cam.height || cols != cam.width) {
+          throw Error(fmt::format("{}: {} x {} pixels, the capture camera is {} x {}", path, cols,
+                                  rows, cam.width, cam.height));
+        }
+        DepthGrid g = SampleDepth(mm, rows, cols, step);
+        if (classes) {
+          const std::string cpath = episodes_dir + "/classes/" + image;
+          need(cpath, "classes");
+          const Image8 c = ReadPng(cpath);
+          if (c.rows != rows || c.cols != cols || c.channels != 1)
+            throw Error(
+                fmt::format("{}: not a {} x {} one-channel class image", cpath, cols, rows));
+          g.classes.resize(g.depth_m.size());
+          for (int r = 0; r < g.rows; ++r)
+            for (int q = 0; q < g.cols; ++q)
+              g.classes[static_cast<size_t>(r) * g.cols + q] =
+                  c.data[static_cast<size_t>(g.V(r)) * cols + static_cast<size_t>(g.U(q))];
+        }
+        grids[static_cast<size_t>(i)] = std::move(g);
+      },
+      16);
+  return grids;
 }
 
 std::vector<Match> Correspondences(const ViewCamera& cam, const geometry::Pose2& pose_a,

@@ -11,6 +11,7 @@
 // point forward d, left d (cx - u) / f, up d (cy - v) / f. Every view is at the same height.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "floc/geometry/pose.h"
@@ -36,13 +37,26 @@ bool Project(const ViewCamera& cam, const CameraPoint& p, double* u, double* v);
 // (c * step + offset, r * step + offset); 0: no depth.
 struct DepthGrid {
   int rows = 0, cols = 0, step = 1, offset = 0;
-  std::vector<float> depth_m;  // rows * cols
+  std::vector<float> depth_m;    // rows * cols
+  std::vector<uint8_t> classes;  // rows * cols surface class ids, or empty (not loaded)
   double U(int c) const { return c * step + offset; }
   double V(int r) const { return r * step + offset; }
   float At(int r, int c) const { return depth_m[static_cast<size_t>(r) * cols + c]; }
 };
 // Samples every `step` pixels (from pixel step / 2) of a depth image in millimetres.
 DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int width, int step);
+
+// The capture camera (<episodes_dir>/camera.yaml); an error naming `method` when there is none.
+ViewCamera LoadCaptureCamera(const std::string& episodes_dir, const std::string& method);
+
+// The depth grids of captures (<episodes_dir>/depth/<image>, 16-bit mm, `cam`'s size) sampled
+// every `step` pixels, and with `classes` their class ids (<episodes_dir>/classes/<image>) at
+// the same samples. An error names the file and `method` (what needs them) and how to make them
+// (floc synth targets).
+std::vector<DepthGrid> LoadCaptureGrids(const std::string& episodes_dir,
+                                        const std::vector<std::string>& images,
+                                        const ViewCamera& cam, int step, bool classes, int threads,
+                                        const std::string& method);
 
 struct Match {
   int sample = 0;       // sample index (r * cols + c) in view a's grid

@@ -5,6 +5,7 @@
 #include "floc/core/error.h"
 #include "pretrain/methods/crl.h"
 #include "pretrain/methods/depth_align.h"
+#include "pretrain/methods/ecl.h"
 #include "pretrain/methods/ego2map.h"
 #include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
@@ -25,6 +26,10 @@ const std::vector<MethodEntry>& PretrainMethods() {
        "3DP as described (Pri3D-style): pixel correspondences across views + 2D-3D point "
        "contrast",
        &LoadPri3d},
+      {"ecl",
+       "windows of captures vs a PointNet of their semantic cloud + inverse dynamics (ECL-style, "
+       "no RL)",
+       &LoadEcl},
   };
   return methods;
 }

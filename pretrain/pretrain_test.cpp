@@ -18,6 +18,7 @@
 #include "floc/models/state_dict.h"
 #include "floc/synth/writer.h"
 #include "pretrain/methods/crl.h"
+#include "pretrain/methods/ecl.h"
 #include "pretrain/methods/ego2map.h"
 #include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
@@ -431,7 +432,7 @@ TEST_CASE("pri3d: pairwise InfoNCE of identical matches equals a hand computatio
   CHECK(top1 == Approx(0.0));
   // PointNet: one feature per point, and the cloud's order does not change a point's feature.
   torch::manual_seed(1);
-  PointNet net(16, 8);
+  PointNet net(6, 16, 8);
   const torch::Tensor pts = torch::randn({1, 5, 6});
   const torch::Tensor f = net->forward(pts);
   CHECK(f.sizes() == torch::IntArrayRef({1, 5, 8}));
@@ -440,7 +441,21 @@ TEST_CASE("pri3d: pairwise InfoNCE of identical matches equals a hand computatio
                         1e-6));
 }
 
-TEST_CASE("crl ego2map and pri3d: tiny pre-trainings run and log their columns") {
+TEST_CASE("ecl: windows are one position's captures turning left, other counts left out") {
+  // Position 0 of scene 0: four headings given out of order (yaw 2.0, 0.4, -2.7, -1.2); position
+  // 1: three captures (not a window); position 0 of scene 1: another window.
+  const std::vector<int> scene = {0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1};
+  const std::vector<int> position = {0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0};
+  const std::vector<double> yaw = {2.0, 0.4, -2.7, -1.2, 0, 1, 2, 0.1, 1.7, 3.2, -1.5};
+  const auto w = CaptureWindows(scene, position, yaw, 4);
+  REQUIRE(w.size() == 2);
+  // From the first (2.0) counter-clockwise: 2.0 -> -2.7 (3.58) -> -1.2 (5.08) -> 0.4 (6.68).
+  CHECK(w[0] == std::vector<int64_t>{0, 2, 3, 1});
+  CHECK(w[1] == std::vector<int64_t>{7, 8, 9, 10});
+  CHECK(CaptureWindows(scene, position, yaw, 3).size() == 1);
+}
+
+TEST_CASE("crl ego2map pri3d and ecl: tiny pre-trainings run and log their columns") {
   const std::string& root = EpisodeData();
   const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root +
                              "/synth_f/split.yaml}\n"
@@ -453,7 +468,9 @@ TEST_CASE("crl ego2map and pri3d: tiny pre-trainings run and log their columns")
                       "/synth_f, cells: 16, channels: 8}\n"},
       {"pri3d",
        "method: pri3d\npri3d: {matches: 32, points: 32, point_hidden: 16, "
-       "feature_dim: 16, max_distance_m: 6.0, min_overlap: 0.1}\n"}};
+       "feature_dim: 16, max_distance_m: 6.0, min_overlap: 0.1}\n"},
+      {"ecl",
+       "method: ecl\necl: {projection_dim: 16, hidden: 32, points: 64, point_hidden: 16}\n"}};
   for (const auto& [name, section] : runs) {
     INFO(name);
     const std::string cfg = testing::TempDir("pretrain_new_cfg") + "/" + name + ".yaml";
@@ -463,11 +480,14 @@ TEST_CASE("crl ego2map and pri3d: tiny pre-trainings run and log their columns")
     CHECK(sum.epochs == 2);
     const std::string text = ReadFile(run + "/metrics.jsonl");
     const auto j = nlohmann::json::parse(text.substr(text.rfind('{')));
-    const char* column = name == "crl"     ? "selection_gain"
-                         : name == "pri3d" ? "match_top1"
-                                           : "map_top1";
+    const std::map<std::string, const char*> columns = {{"crl", "selection_gain"},
+                                                        {"ego2map", "map_top1"},
+                                                        {"pri3d", "match_top1"},
+                                                        {"ecl", "window_top1"}};
+    const char* column = columns.at(name);
     CHECK(std::isfinite(j[column].get<double>()));
     if (name == "pri3d") CHECK(std::isfinite(j["point_top1"].get<double>()));
+    if (name == "ecl") CHECK(std::isfinite(j["action_acc"].get<double>()));
     CHECK(std::isfinite(j["loss"].get<double>()));
     CHECK(nlohmann::json::parse(ReadFile(run + "/summary.json"))["method"] == name);
   }

@@ -12,8 +12,6 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/parallel.h"
-#include "floc/core/png16.h"
-#include "floc/data/dataset.h"
 #include "floc/dist/distributed.h"
 #include "pretrain/correspondence.h"
 #include "pretrain/image_bank.h"
@@ -44,10 +42,10 @@ torch::Tensor PairwiseInfoNce(const torch::Tensor& a, const torch::Tensor& b,
   return -((lab * vf).sum() + (lba * vf).sum()) / (2.0 * count);
 }
 
-PointNetImpl::PointNetImpl(int hidden, int out) {
+PointNetImpl::PointNetImpl(int in, int hidden, int out) {
   using torch::nn::Linear;
   using torch::nn::ReLU;
-  local = register_module("local", torch::nn::Sequential(Linear(6, hidden / 2), ReLU(),
+  local = register_module("local", torch::nn::Sequential(Linear(in, hidden / 2), ReLU(),
                                                          Linear(hidden / 2, hidden), ReLU()));
   head = register_module(
       "head", torch::nn::Sequential(Linear(2 * hidden, hidden), ReLU(), Linear(hidden, out)));
@@ -101,39 +99,15 @@ class Pri3d final : public PretrainMethod {
         threads_(s.threads),
         decoder_(LayerChannels(s.options.trunk), 128, p.feature_dim),
         head2d_(p.feature_dim, p.feature_dim),
-        points_(p.point_hidden, p.feature_dim) {
+        points_(6, p.point_hidden, p.feature_dim) {
     const Collection& c = s.collection;
     RequireCapturePoses(c, "pri3d");
-    const data::CameraInfo info = data::LoadCameraInfo(o_.data.episodes_dir);
-    if (!info.from_file) {
-      throw Error(fmt::format("{}/camera.yaml does not exist: pri3d needs the capture camera",
-                              o_.data.episodes_dir));
-    }
-    cam_ = {info.width, info.height, info.f_w};
+    cam_ = LoadCaptureCamera(o_.data.episodes_dir, "pri3d");
     poses_ = c.poses;
     scene_.reserve(c.size());
     for (const ImageMeta& m : c.meta) scene_.push_back(m.scene);
-    grids_.resize(c.size());
-    const std::string dir = o_.data.episodes_dir + "/depth/";
-    ParallelFor(
-        static_cast<int64_t>(c.size()), threads_,
-        [&](int64_t i) {
-          const std::string path = dir + c.images[static_cast<size_t>(i)];
-          if (!FileExists(path)) {
-            throw Error(fmt::format(
-                "{} does not exist: pri3d needs the captures' per-pixel depth (floc synth "
-                "targets --data <the dataset>)",
-                path));
-          }
-          int rows = 0, cols = 0;
-          const std::vector<uint16_t> mm = ReadPng16(path, &rows, &cols);
-          if (rows != cam_.height || cols != cam_.width) {
-            throw Error(fmt::format("{}: {} x {} pixels, the capture camera is {} x {}", path, cols,
-                                    rows, cam_.width, cam_.height));
-          }
-          grids_[static_cast<size_t>(i)] = SampleDepth(mm, rows, cols, p_.depth_step);
-        },
-        16);
+    grids_ = LoadCaptureGrids(o_.data.episodes_dir, c.images, cam_, p_.depth_step, false, threads_,
+                              "pri3d");
   }
 
   std::vector<torch::nn::Module*> Heads() override {

@@ -50,11 +50,12 @@ std::shared_ptr<const MethodSpec> LoadPri3d(const ConfigNode& section,
 torch::Tensor PairwiseInfoNce(const torch::Tensor& a, const torch::Tensor& b,
                               const torch::Tensor& valid, double tau, double* top1 = nullptr);
 
-// PointNet-lite: points [P, N, 6] (xyz, rgb) -> per-point features [P, N, out]: a shared MLP,
-// the cloud's max-pooled feature appended to each point, a second shared MLP.
+// PointNet-lite: points [P, N, in] (xyz and per-point attributes) -> per-point features
+// [P, N, out]: a shared MLP, the cloud's max-pooled feature appended to each point, a second
+// shared MLP.
 class PointNetImpl : public torch::nn::Module {
  public:
-  PointNetImpl(int hidden, int out);
+  PointNetImpl(int in, int hidden, int out);
   torch::Tensor forward(const torch::Tensor& points);
   torch::nn::Sequential local{nullptr}, head{nullptr};
 };
