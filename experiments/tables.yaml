@@ -10,17 +10,18 @@
 # the reference; constant: the no-image baseline at the model's column count),
 # eval/oracle_<histogram|mcl>_<set>, eval/oracle_cols_<model>_<set> (ground-truth depths at the
 # model's column count), eval/track_<model>, eval/track_oracle, eval/pfnet_<set> and eval/laser_<set> (the PF-net and LASER
-# re-implementations, trained on synth_f for f and g, on synth_s3d for s3d) and eval/track_laser. Paper numbers are
+# re-implementations, trained on synth_f for f and g, on synth_s3d for s3d; seed k: pfnet@k_<set>,
+# laser@k_<set>) and eval/track_laser[@k]. Paper numbers are
 # copied from the paper's tables.
 table1:
   title: "Table 1: single-frame, multi-frame and adaptive localization"
   kind: recall
   sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
   rows:
-    - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, 4 views)", paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, result: "eval/pfnet_{set}.json"}
+    - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, 4 views)", paper: {f: [0, 2.0, 6.9, 1.2], g: [1.0, 1.9, 5.6, 1.9]}, result: "eval/pfnet{seed}_{set}.json"}
     - {method: "MCL (F3Loc_s's learned rays, 4 views)", paper: {f: [1.6, 4.9, 12.1, 8.2], g: [2.3, 6.2, 9.7, 7.3]}, result: "eval/mcl_f3loc_s{seed}_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths, 4 views)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
-    - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, result: "eval/laser_{set}.json"}
+    - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {f: [0.4, 6.7, 13.0, 10.4], g: [0.7, 7.0, 11.8, 9.5]}, result: "eval/laser{seed}_{set}.json"}
     - {id: f3loc_s, method: F3Loc_s, paper: {f: [4.7, 28.6, 36.6, 35.1], g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s{seed}_{set}.json"}
     - {id: f3loc_m, method: F3Loc_m, paper: {f: [13.2, 40.9, 45.2, 43.7], g: [9.3, 27.0, 31.0, 29.2]}, result: "eval/f3loc_m{seed}_{set}.json"}
     - {method: "F3Loc_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_f3loc_m{seed}_{set}.json"}
@@ -49,17 +50,17 @@ table2:
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/track_depth_align_s{seed}.json"}
     - {id: ours_s, method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s{seed}.json"}
     - {method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
-    - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser.json"}
+    - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser{seed}.json"}
   comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s]]
 table3:
   title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"
   kind: recall
   sets: {s3d: "synth_s3d (paper: Structured3D (full))"}
   rows:
-    - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, single view)", paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, result: "eval/pfnet_{set}.json"}
+    - {method: "PF-net (re-impl.; 56 x 56 RGB, wall map 0.16 m cells, K = 1000, global init, single view)", paper: {s3d: [0.2, 1.3, 3.2, 0.9]}, result: "eval/pfnet{seed}_{set}.json"}
     - {method: "MCL (F3Loc_s's learned rays, 1 frame)", paper: {s3d: [1.3, 5.2, 7.8, 6.4]}, result: "eval/mcl_s3d_f3loc_s{seed}_{set}.json"}
     - {method: "MCL (oracle: ground-truth depths)", paper: {}, result: "eval/oracle_mcl_{set}.json"}
-    - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, result: "eval/laser_{set}.json"}
+    - {method: "LASER (re-impl.; ResNet-18, D = 64, no semantics, single view)", paper: {s3d: [0.7, 6.4, 10.4, 8.7]}, result: "eval/laser{seed}_{set}.json"}
     - {id: f3loc_s, method: F3Loc_s, paper: {s3d: [1.5, 14.6, 22.4, 21.3]}, result: "eval/s3d_f3loc_s{seed}_{set}.json"}
     - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code)", paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, result: "eval/s3d_pri3d_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s{seed}_{set}.json"}

@@ -280,23 +280,27 @@ baseline_config() {
   echo "$cfg"
 }
 pfnet_res() { if [ "$1" = s3d ]; then echo 0.02; else echo 0.01; fi; }  # map resolution of a set
-pfnet_train() {  # pfnet_train f|s3d
-  local cfg
+# seed_set TAG: the --set of a baseline run's training seed ("" for seed 0, whose commands stay
+# as they were; "@k": train.seed k).
+seed_set() { [ -z "$1" ] || echo --set "train.seed=${1#@}"; }
+pfnet_train() {  # pfnet_train f|s3d [@k]
+  local cfg tag="${2:-}"
   cfg=$(baseline_config pfnet)
-  stage "train_pfnet_$1" "$R/models/pfnet_$1/summary.json" "$floc" pfnet-train --config "$cfg" \
-    --out "$R/models/pfnet_$1" --set "dataset.path=$(set_dir "$1")" \
-    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}"
+  # shellcheck disable=SC2046
+  stage "train_pfnet_$1$tag" "$R/models/pfnet_$1$tag/summary.json" "$floc" pfnet-train --config "$cfg" \
+    --out "$R/models/pfnet_$1$tag" --set "dataset.path=$(set_dir "$1")" \
+    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}" $(seed_set "$tag")
 }
-pfnet_eval() {  # pfnet_eval f|g|s3d: eval/pfnet_SET.json (the f run for f and g)
-  local s="$1" t=f cfg
+pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run for f and g)
+  local s="$1" t=f cfg tag="${2:-}"
   [ "$s" = s3d ] && t=s3d
-  pfnet_train "$t"
-  [ -e "$R/models/pfnet_$t/best.pt" ] || return 0  # --eval-only and not trained
+  pfnet_train "$t" "$tag"
+  [ -e "$R/models/pfnet_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config pfnet)
-  stage "eval_pfnet_$s" "$R/eval/pfnet_$s.json" "$floc" pfnet-eval --config "$cfg" \
-    --checkpoint "$R/models/pfnet_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
+  stage "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "$floc" pfnet-eval --config "$cfg" \
+    --checkpoint "$R/models/pfnet_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
     --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" --split test \
-    --out "$R/eval/pfnet_$s.json" "${PFNET_SET[@]}"
+    --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}"
 }
 
 # LASER (re-implemented, floc/baselines/laser): one run per camera, f (synth_f's single views,
@@ -309,32 +313,33 @@ laser_set() {  # the per-set settings: map resolution and image height
     echo --set dataset.resolution_m_per_px=0.01
   fi
 }
-laser_train() {  # laser_train f|s3d
-  local cfg
+laser_train() {  # laser_train f|s3d [@k]
+  local cfg tag="${2:-}"
   cfg=$(baseline_config laser)
   # shellcheck disable=SC2046
-  stage "train_laser_$1" "$R/models/laser_$1/summary.json" "$floc" laser-train --config "$cfg" \
-    --out "$R/models/laser_$1" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}"
+  stage "train_laser_$1$tag" "$R/models/laser_$1$tag/summary.json" "$floc" laser-train --config "$cfg" \
+    --out "$R/models/laser_$1$tag" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}" \
+    $(seed_set "$tag")
 }
-laser_eval() {  # laser_eval f|g|s3d: eval/laser_SET.json (the f run for f and g)
-  local s="$1" t=f cfg
+laser_eval() {  # laser_eval f|g|s3d [@k]: eval/laser[@k]_SET.json (the f run for f and g)
+  local s="$1" t=f cfg tag="${2:-}"
   [ "$s" = s3d ] && t=s3d
-  laser_train "$t"
-  [ -e "$R/models/laser_$t/best.pt" ] || return 0  # --eval-only and not trained
+  laser_train "$t" "$tag"
+  [ -e "$R/models/laser_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config laser)
   # shellcheck disable=SC2046
-  stage "eval_laser_$s" "$R/eval/laser_$s.json" "$floc" laser-eval --config "$cfg" \
-    --checkpoint "$R/models/laser_$t/best.pt" --set "dataset.path=$(set_dir "$s")" \
-    $(laser_set "$s") --split test --out "$R/eval/laser_$s.json" "${LASER_SET[@]}"
+  stage "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "$floc" laser-eval --config "$cfg" \
+    --checkpoint "$R/models/laser_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
+    $(laser_set "$s") --split test --out "$R/eval/laser${tag}_$s.json" "${LASER_SET[@]}"
 }
-laser_track() {  # eval/track_laser.json: the f run's scores in the histogram filter on synth_t
-  local cfg
-  laser_train f
-  [ -e "$R/models/laser_f/best.pt" ] || return 0  # --eval-only and not trained
+laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t
+  local cfg tag="${1:-}"
+  laser_train f "$tag"
+  [ -e "$R/models/laser_f$tag/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config laser)
-  stage track_laser "$R/eval/track_laser.json" "$floc" laser-track --config "$cfg" \
-    --checkpoint "$R/models/laser_f/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
-    --split test --out "$R/eval/track_laser.json" "${TRACK_SET[@]}" "${LASER_SET[@]}"
+  stage "track_laser$tag" "$R/eval/track_laser$tag.json" "$floc" laser-track --config "$cfg" \
+    --checkpoint "$R/models/laser_f$tag/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
+    --split test --out "$R/eval/track_laser$tag.json" "${TRACK_SET[@]}" "${LASER_SET[@]}"
 }
 
 # produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
@@ -346,7 +351,7 @@ produce() {
     track_oracle)
       stage track_oracle "$R/eval/track_oracle.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
         --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}" ;;
-    track_laser) laser_track ;;
+    track_laser | track_laser@*) laser_track "${b#track_laser}" ;;
     track_*) track "${b#track_}" ;;
     oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
     oracle_*)
@@ -355,8 +360,8 @@ produce() {
     constant_*) rest="${b#constant_}"; constant "${rest%_*}" "${rest##*_}" ;;
     mcl_*) rest="${b#mcl_}"; evaluate "${rest%_*}" "${rest##*_}" mcl --set localization.method=mcl ;;
     posefree_*) rest="${b#posefree_}"; evaluate "${rest%_*}" "${rest##*_}" posefree --sources-at-reference ;;
-    pfnet_*) pfnet_eval "${b#pfnet_}" ;;
-    laser_*) laser_eval "${b#laser_}" ;;
+    pfnet_* | pfnet@*) rest="${b#pfnet}"; pfnet_eval "${rest##*_}" "${rest%_*}" ;;
+    laser_* | laser@*) rest="${b#laser}"; laser_eval "${rest##*_}" "${rest%_*}" ;;
     *) evaluate "${b%_*}" "${b##*_}" ;;
   esac
 }
