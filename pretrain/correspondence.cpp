@@ -51,6 +51,16 @@ DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int wid
   return g;
 }
 
+std::vector<int> ShuffledSamplesWithDepth(const DepthGrid& g, std::mt19937_64& rng,
+                                          const char* none) {
+  std::vector<int> have;
+  for (int s = 0; s < g.rows * g.cols; ++s)
+    if (g.depth_m[static_cast<size_t>(s)] > 0) have.push_back(s);
+  if (have.empty()) throw Error(none);
+  std::shuffle(have.begin(), have.end(), rng);
+  return have;
+}
+
 ViewCamera LoadCaptureCamera(const std::string& episodes_dir, const std::string& method) {
   const data::CameraInfo info = data::LoadCameraInfo(episodes_dir);
   if (!info.from_file) {

@@ -11,6 +11,7 @@
 // point forward d, left d (cx - u) / f, up d (cy - v) / f. Every view is at the same height.
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,11 @@ struct DepthGrid {
   double V(int r) const { return r * step + offset; }
   float At(int r, int c) const { return depth_m[static_cast<size_t>(r) * cols + c]; }
 };
+// The indices of a grid's samples that have a depth, in a random order; `none` is the error
+// message when there is none.
+std::vector<int> ShuffledSamplesWithDepth(const DepthGrid& g, std::mt19937_64& rng,
+                                          const char* none);
+
 // Samples every `step` pixels (from pixel step / 2) of a depth image in millimetres.
 DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int width, int step);
 

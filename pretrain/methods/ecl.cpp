@@ -136,11 +136,8 @@ class Ecl final : public PretrainMethod {
         win_idx.push_back(f + v);
         const size_t iv = static_cast<size_t>(rows[in.begin + f + v]);
         const DepthGrid& d = grids_[iv];
-        std::vector<int> have;
-        for (int s = 0; s < d.rows * d.cols; ++s)
-          if (d.depth_m[static_cast<size_t>(s)] > 0) have.push_back(s);
-        if (have.empty()) throw Error("ecl: a capture without depth in its window");
-        std::shuffle(have.begin(), have.end(), rng);
+        const std::vector<int> have =
+            ShuffledSamplesWithDepth(d, rng, "ecl: a capture without depth in its window");
         for (int j = 0; j < per; ++j, ++n) {
           const int s = have[static_cast<size_t>(j) % have.size()];
           const CameraPoint q = MoveToView(

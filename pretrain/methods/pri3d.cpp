@@ -179,11 +179,8 @@ class Pri3d final : public PretrainMethod {
       int n = 0;
       for (int view = 0; view < 2; ++view) {
         const DepthGrid& d = view == 0 ? da : db;
-        std::vector<int> have;
-        for (int s = 0; s < d.rows * d.cols; ++s)
-          if (d.depth_m[static_cast<size_t>(s)] > 0) have.push_back(s);
-        if (have.empty()) throw Error("pri3d: a capture without depth in its pair");
-        std::shuffle(have.begin(), have.end(), rng);
+        const std::vector<int> have =
+            ShuffledSamplesWithDepth(d, rng, "pri3d: a capture without depth in its pair");
         for (int j = 0; j < N / 2; ++j) {
           const int s = have[static_cast<size_t>(j) % have.size()];
           const int r = s / d.cols, c = s % d.cols;
