@@ -27,6 +27,7 @@ pretrain:
   crl: {config: crl}
   pri3d: {config: pri3d}
   ecl: {config: ecl}
+  spa: {config: spa}
 models:
   f3loc_s: {variant: mono, data: f}
   f3loc_m: {variant: mv, data: f, trunk_from: f3loc_s, method: "F3Loc_m (trunk from F3Loc_s)"}
@@ -39,6 +40,7 @@ models:
   ego2map_s: {variant: mono, data: f, init_from: ego2map, method: "Ego2-Map-style_s"}
   crl_s: {variant: mono, data: f, init_from: crl, method: "CRL-style_s (no RL)"}
   ecl_s: {variant: mono, data: f, init_from: ecl, method: "ECL-style_s (no RL)"}
+  spa_s: {variant: mono, data: f, init_from: spa, method: "SPA-style_s (no teacher)"}
   pri3d_s: {variant: mono, data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; not the authors' code)"}
   pri3d_m: {variant: mv_3dp, data: f, init_from: pri3d, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling from the encoder)"}
   pri3d_f: {variant: comp_3dp, data: f, branches: {mono: pri3d_s, mv: pri3d_m}, method: "3DP-as-described_f (Pri3D-style)"}
@@ -52,6 +54,7 @@ models:
   probe_ego2map: {variant: probe, data: f, init_from: ego2map, method: "Ego2-Map-style"}
   probe_depth_align: {variant: probe, data: f, init_from: depth_align, method: "Image-depth alignment (3DP-style)"}
   probe_ecl: {variant: probe, data: f, init_from: ecl, method: "ECL-style (no RL)"}
+  probe_spa: {variant: probe, data: f, init_from: spa, method: "SPA-style (no teacher)"}
   probe_pri3d: {variant: probe, data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style)"}
   s3d_f3loc_s: {variant: mono_s3d, data: s3d}
   s3d_ours_s: {variant: mono_s3d, data: s3d, init_from: room_style, method: Ours_s}

@@ -87,12 +87,12 @@ table6:
     - {id: crl, method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s{seed}_{set}.json"}
     - {id: ego2map, method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s{seed}_{set}.json"}
     - {id: ecl, method: "ECL-style (ours: 4-heading windows vs a PointNet of their semantic cloud + inverse dynamics; no RL, GT classes)", paper: {g: [7.1, 34.8, 40.5, 38.7]}, result: "eval/ecl_s{seed}_{set}.json"}
-    - {method: SPA, paper: {g: [8.3, 35.7, 41.4, 39.5]}, note: "not implemented (SPA)"}
+    - {id: spa, method: "SPA-style (ours: ResNet-18; voxel unprojection; density volume rendering of RGB + depth; no semantic teacher)", paper: {g: [8.3, 35.7, 41.4, 39.5]}, result: "eval/spa_s{seed}_{set}.json"}
     - {id: pri3d, method: "3DP-as-described (Pri3D-style: cross-view pixel + 2D-3D point contrast; not the authors' code)", paper: {g: [9.4, 37.4, 43.1, 41.5]}, result: "eval/pri3d_s{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, ecl], [ours_s, pri3d], [ours_s, depth_align], [none, constant]]
+  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, ecl], [ours_s, spa], [ours_s, pri3d], [ours_s, depth_align], [none, constant]]
 table6_probe:
   title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
   kind: recall
@@ -106,5 +106,6 @@ table6_probe:
     - {id: depth_align, method: "Image-depth alignment, 3DP-style (frozen)", paper: {}, result: "eval/probe_depth_align{seed}_{set}.json"}
     - {id: ecl, method: "ECL-style, no RL (frozen)", paper: {}, result: "eval/probe_ecl{seed}_{set}.json"}
     - {id: pri3d, method: "3DP-as-described, Pri3D-style (frozen)", paper: {}, result: "eval/probe_pri3d{seed}_{set}.json"}
+    - {id: spa, method: "SPA-style, no teacher (frozen)", paper: {}, result: "eval/probe_spa{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, ecl], [room_style, pri3d], [room_style, depth_align], [none, constant]]
+  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, ecl], [room_style, spa], [room_style, pri3d], [room_style, depth_align], [none, constant]]

@@ -34,6 +34,23 @@ bool Project(const ViewCamera& cam, const CameraPoint& p, double* u, double* v) 
   return true;
 }
 
+CameraPoint VoxelBox::Centre(int64_t index) const {
+  const int64_t x = index % nx, y = index / nx % ny, z = index / (static_cast<int64_t>(nx) * ny);
+  const double e = 2 * half_extent_m;
+  return {-half_extent_m + (x + 0.5) * e / nx, -half_extent_m + (y + 0.5) * e / ny,
+          up_min_m + (z + 0.5) * (up_max_m - up_min_m) / nz};
+}
+
+bool VoxelBox::Contains(const CameraPoint& p) const {
+  return std::abs(p.fwd) < half_extent_m && std::abs(p.left) < half_extent_m && p.up > up_min_m &&
+         p.up < up_max_m;
+}
+
+std::array<float, 3> VoxelBox::Normalized(const CameraPoint& p) const {
+  return {static_cast<float>(p.fwd / half_extent_m), static_cast<float>(p.left / half_extent_m),
+          static_cast<float>((p.up - up_min_m) / (up_max_m - up_min_m) * 2.0 - 1.0)};
+}
+
 DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int width, int step) {
   FLOC_CHECK(step >= 1 && static_cast<size_t>(height) * width == depth_mm.size(),
              "SampleDepth: image size");

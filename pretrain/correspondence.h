@@ -9,6 +9,7 @@
 // pixels, principal point at the image centre ((W - 1) / 2, (H - 1) / 2), focal length
 // f = F_W * W pixels; a pixel (u, v) at depth d (along the optical axis) is the camera-frame
 // point forward d, left d (cx - u) / f, up d (cy - v) / f. Every view is at the same height.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -33,6 +34,21 @@ CameraPoint Unproject(const ViewCamera& cam, double u, double v, double depth_m)
 CameraPoint MoveToView(const CameraPoint& p, const geometry::Pose2& a, const geometry::Pose2& b);
 // Pixel coordinates of a camera-frame point; false when it is not in front (forward <= 1 cm).
 bool Project(const ViewCamera& cam, const CameraPoint& p, double* u, double* v);
+
+// A box of voxels in a view's camera frame (the SPA-style pre-training's volume): forward and
+// left in [-half_extent_m, half_extent_m], up in [up_min_m, up_max_m], nx x ny x nz cells;
+// voxel (x, y, z) (x forward, y left, z up) has index (z * ny + y) * nx + x, the order of a
+// [nz, ny, nx] tensor (Conv3d's D, H, W).
+struct VoxelBox {
+  int nx = 32, ny = 32, nz = 8;
+  double half_extent_m = 4.0, up_min_m = -1.6, up_max_m = 1.3;
+  int64_t Count() const { return static_cast<int64_t>(nx) * ny * nz; }
+  CameraPoint Centre(int64_t index) const;
+  bool Contains(const CameraPoint& p) const;
+  // grid_sample's coordinates of a point (align_corners false: -1 and 1 are the box's faces,
+  // voxel centres at (i + 0.5) / n * 2 - 1), in its order (x: forward, y: left, z: up).
+  std::array<float, 3> Normalized(const CameraPoint& p) const;
+};
 
 // A view's depth on a regular sample grid: sample (r, c) is the full-resolution pixel
 // (c * step + offset, r * step + offset); 0: no depth.

@@ -10,6 +10,7 @@
 #include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
 #include "pretrain/methods/simclr.h"
+#include "pretrain/methods/spa.h"
 
 namespace floc::pretrain {
 
@@ -30,6 +31,9 @@ const std::vector<MethodEntry>& PretrainMethods() {
        "windows of captures vs a PointNet of their semantic cloud + inverse dynamics (ECL-style, "
        "no RL)",
        &LoadEcl},
+      {"spa",
+       "multi-view voxel features rendered to RGB + depth, masked input (SPA-style, no teacher)",
+       &LoadSpa},
   };
   return methods;
 }

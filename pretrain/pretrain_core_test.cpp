@@ -378,3 +378,35 @@ TEST_CASE("correspondence: matches of a rendered pair reproject within a pixel a
       floc::pretrain::Correspondences(vc, a, ga, {a.x_m, a.y_m, a.yaw_rad + M_PI}, gb, {});
   CHECK(away.empty());
 }
+
+TEST_CASE("voxel box: a voxel's centre round-trips through a view and grid_sample coordinates") {
+  using floc::geometry::Pose2;
+  using floc::pretrain::CameraPoint;
+  const floc::pretrain::VoxelBox box{8, 6, 4, 2.0, -1.0, 1.0};
+  REQUIRE(box.Count() == 192);
+  // Voxel (x 5, y 1, z 3): forward -2 + 5.5 * 0.5, left -2 + 1.5 * 4 / 6, up -1 + 3.5 * 0.5.
+  const int64_t index = (3 * 6 + 1) * 8 + 5;
+  const CameraPoint c = box.Centre(index);
+  CHECK(c.fwd == Approx(0.75));
+  CHECK(c.left == Approx(-1.0));
+  CHECK(c.up == Approx(0.75));
+  CHECK(box.Contains(c));
+  CHECK_FALSE(box.Contains({2.5, 0, 0}));
+  CHECK_FALSE(box.Contains({0, 0, 1.2}));
+  const auto n = box.Normalized(c);
+  CHECK(n[0] == Approx((5 + 0.5) / 8 * 2 - 1));
+  CHECK(n[1] == Approx((1 + 0.5) / 6 * 2 - 1));
+  CHECK(n[2] == Approx((3 + 0.5) / 4 * 2 - 1));
+  // Into a view turned 30 degrees left at (0.1, -0.2), projected, unprojected at its depth,
+  // and back: the centre again.
+  const floc::pretrain::ViewCamera cam{64, 48, 0.5};
+  const Pose2 box_pose{0, 0, 0}, view{0.1, -0.2, M_PI / 6};
+  const CameraPoint q = floc::pretrain::MoveToView(c, box_pose, view);
+  double u = 0, v = 0;
+  REQUIRE(floc::pretrain::Project(cam, q, &u, &v));
+  const CameraPoint back =
+      floc::pretrain::MoveToView(floc::pretrain::Unproject(cam, u, v, q.fwd), view, box_pose);
+  CHECK(back.fwd == Approx(c.fwd));
+  CHECK(back.left == Approx(c.left));
+  CHECK(back.up == Approx(c.up));
+}

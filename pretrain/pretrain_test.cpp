@@ -22,6 +22,7 @@
 #include "pretrain/methods/ego2map.h"
 #include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
+#include "pretrain/methods/spa.h"
 #include "pretrain/networks.h"
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
@@ -455,7 +456,68 @@ TEST_CASE("ecl: windows are one position's captures turning left, other counts l
   CHECK(CaptureWindows(scene, position, yaw, 3).size() == 1);
 }
 
-TEST_CASE("crl ego2map pri3d and ecl: tiny pre-trainings run and log their columns") {
+TEST_CASE("spa: volume rendering of a density slab gives its depth and colour") {
+  // Samples every 0.25 m from 0.25 m; an opaque slab from 2 m (sample 7) on, red there.
+  const torch::Tensor t = (torch::arange(1, 17, torch::kFloat) * 0.25).unsqueeze(0).repeat({3, 1});
+  torch::Tensor sigma = torch::zeros({3, 16});
+  sigma[0].slice(0, 7) = 1e4;
+  torch::Tensor rgb = torch::zeros({3, 16, 3});
+  rgb[0].slice(0, 7).select(1, 0) = 1.0;
+  // Ray 1: nothing (the far background); ray 2: one half-opaque sample at 1 m, then nothing.
+  sigma[1] = 0;
+  sigma[2][3] = static_cast<float>(std::log(2.0) / 0.25);
+  rgb[2][3][1] = 1.0;
+  const Rendered r = VolumeRender(sigma, rgb, t, 6.0);
+  CHECK(r.depth[0].item<double>() == Approx(2.0).epsilon(1e-5));
+  CHECK(r.color[0][0].item<double>() == Approx(1.0).epsilon(1e-5));
+  CHECK(r.weights[0].sum().item<double>() == Approx(1.0).epsilon(1e-5));
+  CHECK(r.depth[1].item<double>() == Approx(6.0));
+  CHECK(r.color[1].abs().sum().item<double>() == Approx(0.0).margin(1e-9));
+  CHECK(r.depth[2].item<double>() == Approx(0.5 * 1.0 + 0.5 * 6.0).epsilon(1e-5));
+  CHECK(r.color[2][1].item<double>() == Approx(0.5).epsilon(1e-5));
+  // The depth moves with the slab, and its gradient reaches the densities.
+  torch::Tensor s = sigma.clone().requires_grad_(true);
+  VolumeRender(s, rgb, t, 6.0).depth.sum().backward();
+  CHECK(s.grad().abs().sum().item<double>() > 0);
+}
+
+TEST_CASE("spa: lifting averages the views that see a point and masking blanks half the patches") {
+  // One window of 2 views, constant features 1 and 3; point 0 seen by both, 1 by view 1 only,
+  // 2 by none.
+  torch::Tensor f = torch::ones({1, 2, 2, 4, 4});
+  f[0][1] *= 3.0;
+  const torch::Tensor grid = torch::zeros({1, 2, 3, 2});
+  torch::Tensor seen = torch::zeros({1, 2, 3}, torch::kBool);
+  seen[0][0][0] = true;
+  seen[0][1][0] = true;
+  seen[0][1][1] = true;
+  const torch::Tensor l = LiftToPoints(f, grid, seen);
+  REQUIRE(l.sizes() == torch::IntArrayRef({1, 3, 3}));
+  CHECK(l[0][0][0].item<double>() == Approx(2.0));
+  CHECK(l[0][1][1].item<double>() == Approx(3.0));
+  CHECK(l[0][0][2].item<double>() == Approx(0.0));
+  CHECK(l[0][2][0].item<double>() == Approx(1.0));  // fraction of the views that see it
+  CHECK(l[0][2][1].item<double>() == Approx(0.5));
+  CHECK(l[0][2][2].item<double>() == Approx(0.0));
+  // A feature map that varies: a point at a pixel's centre takes that pixel's value.
+  torch::Tensor g =
+      torch::arange(16, torch::kFloat).reshape({1, 1, 1, 4, 4}).repeat({1, 2, 1, 1, 1});
+  torch::Tensor at = torch::zeros({1, 2, 1, 2});
+  at[0][0][0][0] = (2 + 0.5) / 4 * 2 - 1;  // column 2
+  at[0][0][0][1] = (1 + 0.5) / 4 * 2 - 1;  // row 1
+  CHECK(LiftToPoints(g, at, torch::tensor({true, false}).reshape({1, 2, 1}))[0][0][0]
+            .item<double>() == Approx(6.0));
+  // Masking: 8 x 8 images in 4 x 4 patches, half of the 4 blanked, per image.
+  std::mt19937_64 rng(5);
+  const torch::Tensor m = MaskPatches(torch::ones({3, 2, 8, 8}), 4, 0.5, rng);
+  for (int b = 0; b < 3; ++b) {
+    CHECK(m[b].sum().item<double>() == Approx(2 * 32));
+    CHECK(m[b][0].equal(m[b][1]));
+  }
+  CHECK_FALSE((m[0].equal(m[1]) && m[1].equal(m[2])));
+}
+
+TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their columns") {
   const std::string& root = EpisodeData();
   const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root +
                              "/synth_f/split.yaml}\n"
@@ -469,8 +531,10 @@ TEST_CASE("crl ego2map pri3d and ecl: tiny pre-trainings run and log their colum
       {"pri3d",
        "method: pri3d\npri3d: {matches: 32, points: 32, point_hidden: 16, "
        "feature_dim: 16, max_distance_m: 6.0, min_overlap: 0.1}\n"},
-      {"ecl",
-       "method: ecl\necl: {projection_dim: 16, hidden: 32, points: 64, point_hidden: 16}\n"}};
+      {"ecl", "method: ecl\necl: {projection_dim: 16, hidden: 32, points: 64, point_hidden: 16}\n"},
+      {"spa",
+       "method: spa\nspa: {feature_dim: 8, volume_hidden: 8, voxels_xy: 8, voxels_z: 4, rays: 16, "
+       "samples: 8}\n"}};
   for (const auto& [name, section] : runs) {
     INFO(name);
     const std::string cfg = testing::TempDir("pretrain_new_cfg") + "/" + name + ".yaml";
@@ -483,11 +547,13 @@ TEST_CASE("crl ego2map pri3d and ecl: tiny pre-trainings run and log their colum
     const std::map<std::string, const char*> columns = {{"crl", "selection_gain"},
                                                         {"ego2map", "map_top1"},
                                                         {"pri3d", "match_top1"},
-                                                        {"ecl", "window_top1"}};
+                                                        {"ecl", "window_top1"},
+                                                        {"spa", "depth_l1"}};
     const char* column = columns.at(name);
     CHECK(std::isfinite(j[column].get<double>()));
     if (name == "pri3d") CHECK(std::isfinite(j["point_top1"].get<double>()));
     if (name == "ecl") CHECK(std::isfinite(j["action_acc"].get<double>()));
+    if (name == "spa") CHECK(std::isfinite(j["rgb_l1"].get<double>()));
     CHECK(std::isfinite(j["loss"].get<double>()));
     CHECK(nlohmann::json::parse(ReadFile(run + "/summary.json"))["method"] == name);
   }

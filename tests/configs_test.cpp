@@ -202,7 +202,9 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"s3d_pri3d_s", "s3d_f3loc_s"},
       {"probe_pri3d", "probe_none"},
       {"ecl_s", "f3loc_s"},
-      {"probe_ecl", "probe_none"}};
+      {"probe_ecl", "probe_none"},
+      {"spa_s", "f3loc_s"},
+      {"probe_spa", "probe_none"}};
   // 3DP's multi-view network differs from F3Loc's in its trunk and upsampling only.
   std::set<std::string> network_3dp = model_init;
   network_3dp.insert({"model.mv.trunk", "model.mv.upsample"});
@@ -218,13 +220,15 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
                                            "crl",
                                            "pri3d",
                                            "ecl",
+                                           "spa",
                                            "images.min_crop_scale",
                                            "images.color_jitter"};
   const std::set<std::string> ablation = {"cleaning.enabled", "room_style.refinement.lambda"};
   const std::vector<std::pair<std::string, std::set<std::string>>> pretrainings = {
-      {"simclr", objective},    {"depth_align", objective}, {"ego2map", objective},
-      {"crl", objective},       {"pri3d", objective},       {"ecl", objective},
-      {"clean_only", ablation}, {"refine_only", ablation},  {"neither", ablation}};
+      {"simclr", objective}, {"depth_align", objective}, {"ego2map", objective},
+      {"crl", objective},    {"pri3d", objective},       {"ecl", objective},
+      {"spa", objective},    {"clean_only", ablation},   {"refine_only", ablation},
+      {"neither", ablation}};
   for (const std::string preset : {"cpu", "paper"}) {
     const auto planned = Planned(preset);
     for (const auto& [row, reference] : models) {

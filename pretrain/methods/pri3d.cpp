@@ -81,15 +81,14 @@ torch::Tensor DenseDecoderImpl::forward(const std::vector<torch::Tensor>& layers
   return proj->forward(torch::relu(smooth->forward(x)));
 }
 
-namespace {
-
-// The channels of a torchvision ResNet's layer1..last_layer outputs.
-std::vector<int> LayerChannels(const models::ResNetOptions& t) {
+std::vector<int> ResNetLayerChannels(const models::ResNetOptions& t) {
   const int e = t.depth >= 50 ? 4 : 1;
   std::vector<int> c;
   for (int i = 0; i < t.last_layer; ++i) c.push_back(64 * e << i);
   return c;
 }
+
+namespace {
 
 class Pri3d final : public PretrainMethod {
  public:
@@ -97,7 +96,7 @@ class Pri3d final : public PretrainMethod {
       : p_(p),
         o_(s.options),
         threads_(s.threads),
-        decoder_(LayerChannels(s.options.trunk), 128, p.feature_dim),
+        decoder_(ResNetLayerChannels(s.options.trunk), 128, p.feature_dim),
         head2d_(p.feature_dim, p.feature_dim),
         points_(6, p.point_hidden, p.feature_dim) {
     const Collection& c = s.collection;

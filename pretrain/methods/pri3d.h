@@ -61,6 +61,9 @@ class PointNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(PointNet);
 
+// The channels of a torchvision ResNet's layer1..last_layer outputs (a DenseDecoder's input).
+std::vector<int> ResNetLayerChannels(const models::ResNetOptions& trunk);
+
 // The dense decoder: ResNet layer1..layer4 outputs -> [B, out, H/4, W/4] (FPN: 1x1 laterals,
 // nearest upsampling, sums, a 3x3 conv).
 class DenseDecoderImpl : public torch::nn::Module {
