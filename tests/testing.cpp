@@ -5,11 +5,32 @@
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "floc/core/error.h"
 
 namespace floc::testing {
 namespace fs = std::filesystem;
+
+namespace {
+// The folders TempDir made, removed when the test binary exits (FLOC_KEEP_TEST_DIRS=1 keeps
+// them for a look after a failure).
+struct Made {
+  std::vector<fs::path> dirs;
+  ~Made() {
+    const char* keep = std::getenv("FLOC_KEEP_TEST_DIRS");
+    if (keep && *keep && std::string(keep) != "0") return;
+    std::error_code ec;
+    for (const fs::path& p : dirs) fs::remove_all(p, ec);
+  }
+};
+Made& MadeDirs() {
+  static Made made;
+  return made;
+}
+}  // namespace
 
 std::string TempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
@@ -18,6 +39,11 @@ std::string TempDir(const std::string& tag) {
       ("floc_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   fs::remove_all(p);
   fs::create_directories(p);
+  {
+    static std::mutex mu;
+    std::lock_guard<std::mutex> lock(mu);
+    MadeDirs().dirs.push_back(p);
+  }
   return p.string();
 }
 
