@@ -38,6 +38,57 @@ std::vector<std::vector<int64_t>> CaptureWindows(const std::vector<int>& scene,
   return out;
 }
 
+WindowBatches::WindowBatches(const Collection& c, int window, std::string method)
+    : window_(window), method_(std::move(method)) {
+  RequireCapturePoses(c, method_);
+  for (size_t i = 0; i < c.meta.size(); ++i) {
+    scene_.push_back(c.meta[i].scene);
+    position_.push_back(c.meta[i].position);
+    yaw_.push_back(c.poses[i].yaw_rad);
+  }
+}
+
+int64_t WindowBatches::Begin(const std::vector<int64_t>& bank_rows, std::mt19937_64& rng,
+                             size_t min_windows) {
+  if (windows_.empty()) {
+    std::vector<int> scene, position;
+    std::vector<double> yaw;
+    for (int64_t row : bank_rows) {
+      scene.push_back(scene_[static_cast<size_t>(row)]);
+      position.push_back(position_[static_cast<size_t>(row)]);
+      yaw.push_back(yaw_[static_cast<size_t>(row)]);
+    }
+    windows_ = CaptureWindows(scene, position, yaw, window_);
+    if (windows_.size() < min_windows) {
+      throw Error(fmt::format(
+          "{}: {} capture positions with exactly {} training captures ({}.window; {} needed)",
+          method_, windows_.size(), window_, method_, min_windows));
+    }
+    spdlog::info("pretrain: {} windows: {} positions of {} captures", method_, windows_.size(),
+                 window_);
+    cycle_ = ShuffledCycle(static_cast<int64_t>(windows_.size()), rng);
+  }
+  return static_cast<int64_t>(windows_.size()) * window_;
+}
+
+Batch WindowBatches::Sample(int size, ShuffledCycle& images, std::mt19937_64& rng) {
+  Batch b;
+  while (static_cast<int>(b.items.size()) + window_ <= size) {
+    const auto& w = windows_[static_cast<size_t>(cycle_.Next(rng))];
+    b.items.insert(b.items.end(), w.begin(), w.end());
+  }
+  while (static_cast<int>(b.items.size()) < size) b.items.push_back(images.Next(rng));
+  return b;
+}
+
+std::vector<int64_t> WindowBatches::FirstsInSlice(int64_t begin, int64_t size) const {
+  const int W = window_;
+  std::vector<int64_t> first;
+  for (int64_t g = begin + (W - begin % W) % W; g + W <= begin + size; g += W)
+    first.push_back(g - begin);
+  return first;
+}
+
 namespace {
 
 namespace F = torch::nn::functional;
@@ -47,18 +98,14 @@ class Ecl final : public PretrainMethod {
   Ecl(const EclOptions& e, const MethodSetup& s)
       : e_(e),
         o_(s.options),
+        windows_(s.collection, e.window, "ecl"),
         window_mlp_(torch::nn::Linear(e.window * s.dim, e.hidden), torch::nn::ReLU(),
                     torch::nn::Linear(e.hidden, e.projection_dim)),
         points_(3 + e.classes, e.point_hidden, e.projection_dim),
         action_(torch::nn::Linear(2 * s.dim, 256), torch::nn::ReLU(), torch::nn::Linear(256, 2)) {
     const Collection& c = s.collection;
-    RequireCapturePoses(c, "ecl");
     cam_ = LoadCaptureCamera(o_.data.episodes_dir, "ecl");
     poses_ = c.poses;
-    for (const ImageMeta& m : c.meta) {
-      scene_.push_back(m.scene);
-      position_.push_back(m.position);
-    }
     grids_ = LoadCaptureGrids(o_.data.episodes_dir, c.images, cam_, e_.depth_step, true, s.threads,
                               "ecl");
     for (size_t i = 0; i < grids_.size(); ++i) {
@@ -76,49 +123,21 @@ class Ecl final : public PretrainMethod {
   }
 
   int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& rng) override {
-    if (windows_.empty()) {
-      std::vector<int> scene, position;
-      std::vector<double> yaw;
-      for (int64_t row : ctx.bank_rows) {
-        scene.push_back(scene_[static_cast<size_t>(row)]);
-        position.push_back(position_[static_cast<size_t>(row)]);
-        yaw.push_back(poses_[static_cast<size_t>(row)].yaw_rad);
-      }
-      windows_ = CaptureWindows(scene, position, yaw, e_.window);
-      if (windows_.size() < 2) {
-        throw Error(fmt::format(
-            "ecl: {} capture positions with exactly {} training captures (ecl.window; 2 needed)",
-            windows_.size(), e_.window));
-      }
-      spdlog::info("pretrain: ecl windows: {} positions of {} captures", windows_.size(),
-                   e_.window);
-      cycle_ = ShuffledCycle(static_cast<int64_t>(windows_.size()), rng);
-    }
-    bank_rows_ = ctx.bank_rows;
+    const int64_t images = windows_.Begin(ctx.bank_rows, rng, 2);
     window_top1_.Reset();
     action_acc_.Reset();
-    return static_cast<int64_t>(windows_.size()) * e_.window;
+    return images;
   }
 
-  // Whole windows at positions k * window; a remainder of images that no term reads.
   Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
-    Batch b;
-    while (static_cast<int>(b.items.size()) + e_.window <= size) {
-      const auto& w = windows_[static_cast<size_t>(cycle_.Next(rng))];
-      b.items.insert(b.items.end(), w.begin(), w.end());
-    }
-    while (static_cast<int>(b.items.size()) < size) b.items.push_back(images.Next(rng));
-    return b;
+    return windows_.Sample(size, images, rng);
   }
 
   torch::Tensor Loss(StyleEncoder& enc, const StepInput& in, std::mt19937_64& rng) override {
     const int W = e_.window;
     const torch::Tensor x = Normalize(in.images.narrow(0, in.begin, in.size));
     const torch::Tensor emb = enc->forward(x);  // [n, d]
-    // The windows inside this rank's slice.
-    std::vector<int64_t> first;
-    for (int64_t g = in.begin + (W - in.begin % W) % W; g + W <= in.begin + in.size; g += W)
-      first.push_back(g - in.begin);
+    const std::vector<int64_t> first = windows_.FirstsInSlice(in.begin, in.size);
     const int64_t P = static_cast<int64_t>(first.size());
     if (P < 2) return emb.sum() * 0.0;
     const auto rows = in.bank_rows.accessor<int64_t, 1>();
@@ -182,11 +201,8 @@ class Ecl final : public PretrainMethod {
   const PretrainOptions& o_;
   ViewCamera cam_;
   std::vector<geometry::Pose2> poses_;  // per collection image
-  std::vector<int> scene_, position_;
   std::vector<DepthGrid> grids_;
-  std::vector<std::vector<int64_t>> windows_;  // training rows of each window, in yaw order
-  std::vector<int64_t> bank_rows_;
-  ShuffledCycle cycle_;
+  WindowBatches windows_;
   torch::nn::Sequential window_mlp_;
   PointNet points_;
   torch::nn::Sequential action_;

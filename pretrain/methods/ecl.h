@@ -14,6 +14,8 @@
 // depth and classes (episodes/depth/, episodes/classes/: floc synth targets) and poses.
 // Log columns: window_top1 (a window picks its own cloud among the slice's), action_acc.
 #include <memory>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "pretrain/method.h"
@@ -45,5 +47,29 @@ std::shared_ptr<const MethodSpec> LoadEcl(const ConfigNode& section, const Pretr
 std::vector<std::vector<int64_t>> CaptureWindows(const std::vector<int>& scene,
                                                  const std::vector<int>& position,
                                                  const std::vector<double>& yaw, int size);
+
+// Batches of whole windows of the training rows (what ecl and spa draw): windows at positions
+// k * window of a batch, then a remainder of single images that no term of theirs reads.
+class WindowBatches {
+ public:
+  // An error naming `method` (what needs them) when the captures have no poses.
+  WindowBatches(const Collection& c, int window, std::string method);
+  // On the first call: the windows of the training rows (bank_rows: their collection images),
+  // an error when there are fewer than `min_windows`. Returns the images an epoch covers.
+  int64_t Begin(const std::vector<int64_t>& bank_rows, std::mt19937_64& rng, size_t min_windows);
+  Batch Sample(int size, ShuffledCycle& images, std::mt19937_64& rng);
+  // Where the whole windows of a rank's slice [begin, begin + size) of the batch start,
+  // relative to begin.
+  std::vector<int64_t> FirstsInSlice(int64_t begin, int64_t size) const;
+  int window() const { return window_; }
+
+ private:
+  int window_ = 4;
+  std::string method_;
+  std::vector<int> scene_, position_;  // per collection image
+  std::vector<double> yaw_;
+  std::vector<std::vector<int64_t>> windows_;  // training rows of each window, in yaw order
+  ShuffledCycle cycle_;
+};
 
 }  // namespace floc::pretrain

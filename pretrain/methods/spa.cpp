@@ -76,6 +76,7 @@ class Spa final : public PretrainMethod {
   Spa(const SpaOptions& o, const MethodSetup& s)
       : a_(o),
         o_(s.options),
+        windows_(s.collection, o.window, "spa"),
         decoder_(ResNetLayerChannels(s.options.trunk), 64, o.feature_dim),
         volume_(torch::nn::Conv3d(
                     torch::nn::Conv3dOptions(o.feature_dim + 1, o.volume_hidden, 3).padding(1)),
@@ -85,18 +86,15 @@ class Spa final : public PretrainMethod {
                 torch::nn::ReLU(),
                 torch::nn::Conv3d(torch::nn::Conv3dOptions(o.volume_hidden, 4, 1))) {
     const Collection& c = s.collection;
-    RequireCapturePoses(c, "spa");
     cam_ = LoadCaptureCamera(o_.data.episodes_dir, "spa");
     poses_ = c.poses;
-    for (const ImageMeta& m : c.meta) {
-      scene_.push_back(m.scene);
-      position_.push_back(m.position);
-    }
     grids_ = LoadCaptureGrids(o_.data.episodes_dir, c.images, cam_, a_.depth_step, false, s.threads,
                               "spa");
     box_ = VoxelBox{a_.voxels_xy,     a_.voxels_xy, a_.voxels_z,
                     a_.half_extent_m, a_.up_min_m,  a_.up_max_m};
     far_ = a_.half_extent_m * std::sqrt(2.0);  // cameras sit at the box's centre
+    spdlog::info("pretrain: spa box {}x{}x{} voxels, {:.1f} m across, up {} to {} m", box_.nx,
+                 box_.ny, box_.nz, 2 * a_.half_extent_m, a_.up_min_m, a_.up_max_m);
     centres_.reserve(static_cast<size_t>(box_.Count()));
     for (int64_t j = 0; j < box_.Count(); ++j) centres_.push_back(box_.Centre(j));
   }
@@ -104,37 +102,14 @@ class Spa final : public PretrainMethod {
   std::vector<torch::nn::Module*> Heads() override { return {decoder_.get(), volume_.ptr().get()}; }
 
   int64_t BeginEpoch(const EpochContext& ctx, std::mt19937_64& rng) override {
-    if (windows_.empty()) {
-      std::vector<int> scene, position;
-      std::vector<double> yaw;
-      for (int64_t row : ctx.bank_rows) {
-        scene.push_back(scene_[static_cast<size_t>(row)]);
-        position.push_back(position_[static_cast<size_t>(row)]);
-        yaw.push_back(poses_[static_cast<size_t>(row)].yaw_rad);
-      }
-      windows_ = CaptureWindows(scene, position, yaw, a_.window);
-      if (windows_.empty()) {
-        throw Error(fmt::format(
-            "spa: no capture position has exactly {} training captures (spa.window)", a_.window));
-      }
-      spdlog::info("pretrain: spa windows: {} positions of {} captures, a {}x{}x{} box",
-                   windows_.size(), a_.window, box_.nx, box_.ny, box_.nz);
-      cycle_ = ShuffledCycle(static_cast<int64_t>(windows_.size()), rng);
-    }
+    const int64_t images = windows_.Begin(ctx.bank_rows, rng, 1);
     depth_l1_.Reset();
     rgb_l1_.Reset();
-    return static_cast<int64_t>(windows_.size()) * a_.window;
+    return images;
   }
 
-  // Whole windows at positions k * window; a remainder of images that no term reads.
   Batch SampleBatch(int size, ShuffledCycle& images, std::mt19937_64& rng) override {
-    Batch b;
-    while (static_cast<int>(b.items.size()) + a_.window <= size) {
-      const auto& w = windows_[static_cast<size_t>(cycle_.Next(rng))];
-      b.items.insert(b.items.end(), w.begin(), w.end());
-    }
-    while (static_cast<int>(b.items.size()) < size) b.items.push_back(images.Next(rng));
-    return b;
+    return windows_.Sample(size, images, rng);
   }
 
   torch::Tensor Loss(StyleEncoder& enc, const StepInput& in, std::mt19937_64& rng) override {
@@ -142,9 +117,7 @@ class Spa final : public PretrainMethod {
     const torch::Tensor u8 = in.images.narrow(0, in.begin, in.size);
     const torch::Tensor x = MaskPatches(Normalize(u8), a_.mask_patch, a_.mask_ratio, rng);
     const torch::Tensor dense = decoder_->forward(enc->trunk->ForwardLayers(x));  // [n,C,h,w]
-    std::vector<int64_t> first;
-    for (int64_t g = in.begin + (V - in.begin % V) % V; g + V <= in.begin + in.size; g += V)
-      first.push_back(g - in.begin);
+    const std::vector<int64_t> first = windows_.FirstsInSlice(in.begin, in.size);
     const int64_t P = static_cast<int64_t>(first.size());
     if (P == 0) return dense.sum() * 0.0;
     const auto rows = in.bank_rows.accessor<int64_t, 1>();
@@ -267,10 +240,8 @@ class Spa final : public PretrainMethod {
   double far_ = 0;
   std::vector<CameraPoint> centres_;
   std::vector<geometry::Pose2> poses_;  // per collection image
-  std::vector<int> scene_, position_;
   std::vector<DepthGrid> grids_;
-  std::vector<std::vector<int64_t>> windows_;  // training rows of each window, in yaw order
-  ShuffledCycle cycle_;
+  WindowBatches windows_;
   DenseDecoder decoder_;
   torch::nn::Sequential volume_;
   RetrievalTop1 depth_l1_, rgb_l1_;  // running means of the step values
