@@ -46,9 +46,18 @@ bool VoxelBox::Contains(const CameraPoint& p) const {
          p.up < up_max_m;
 }
 
+std::array<double, 3> VoxelBox::Scale() const {
+  return {1.0 / half_extent_m, 1.0 / half_extent_m, 2.0 / (up_max_m - up_min_m)};
+}
+
+std::array<double, 3> VoxelBox::Shift() const {
+  return {0.0, 0.0, -2.0 * up_min_m / (up_max_m - up_min_m) - 1.0};
+}
+
 std::array<float, 3> VoxelBox::Normalized(const CameraPoint& p) const {
-  return {static_cast<float>(p.fwd / half_extent_m), static_cast<float>(p.left / half_extent_m),
-          static_cast<float>((p.up - up_min_m) / (up_max_m - up_min_m) * 2.0 - 1.0)};
+  const std::array<double, 3> a = Scale(), b = Shift();
+  return {static_cast<float>(p.fwd * a[0] + b[0]), static_cast<float>(p.left * a[1] + b[1]),
+          static_cast<float>(p.up * a[2] + b[2])};
 }
 
 DepthGrid SampleDepth(const std::vector<uint16_t>& depth_mm, int height, int width, int step) {

@@ -23,6 +23,10 @@ namespace floc::pretrain {
 struct ViewCamera {
   int width = 128, height = 128;  // full-resolution pixels (the depth images' size)
   double f_w = 0.5;
+  // grid_sample's coordinates (align_corners false) of a pixel column u and row v, at any
+  // resolution of the same view.
+  float GridU(double u) const { return static_cast<float>((u + 0.5) / width * 2.0 - 1.0); }
+  float GridV(double v) const { return static_cast<float>((v + 0.5) / height * 2.0 - 1.0); }
 };
 
 // A point in a view's camera frame (metres): forward, left, up.
@@ -46,8 +50,11 @@ struct VoxelBox {
   CameraPoint Centre(int64_t index) const;
   bool Contains(const CameraPoint& p) const;
   // grid_sample's coordinates of a point (align_corners false: -1 and 1 are the box's faces,
-  // voxel centres at (i + 0.5) / n * 2 - 1), in its order (x: forward, y: left, z: up).
+  // voxel centres at (i + 0.5) / n * 2 - 1), in its order (x: forward, y: left, z: up):
+  // scale * (forward, left, up) + shift, per axis.
   std::array<float, 3> Normalized(const CameraPoint& p) const;
+  std::array<double, 3> Scale() const;
+  std::array<double, 3> Shift() const;
 };
 
 // A view's depth on a regular sample grid: sample (r, c) is the full-resolution pixel

@@ -192,7 +192,7 @@ cfg_of() {  # cfg_of KIND/NAME -> its composed config, or an error naming it
 }
 needs() {  # needs KIND/NAME: runs what it needs first
   local n
-  [ -n "${CFG[$1]:-}" ] || { echo "reproduce.sh: experiments/runs.yaml has no run $1" >&2; exit 2; }
+  cfg_of "$1" > /dev/null  # an error naming a run that runs.yaml does not have
   for n in ${NEEDS[$1]}; do
     [ "$n" = - ] && continue
     case "$n" in pretrain/*) pretrain "${n#pretrain/}" ;; model/*) train "${n#model/}" ;; esac

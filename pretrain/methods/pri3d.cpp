@@ -156,8 +156,6 @@ class Pri3d final : public PretrainMethod {
     auto gpa = grid_pa.accessor<float, 4>(), gpb = grid_pb.accessor<float, 4>();
     auto va = valid.accessor<bool, 2>();
     auto pts = xyz.accessor<float, 3>();
-    auto nx = [&](double u) { return static_cast<float>((u + 0.5) / cam_.width * 2.0 - 1.0); };
-    auto ny = [&](double v) { return static_cast<float>((v + 0.5) / cam_.height * 2.0 - 1.0); };
     const MatchOptions mo{p_.tol_abs_m, p_.tol_rel, 1};
     for (int64_t k = 0; k < P; ++k) {
       const int64_t g = in.begin + first[static_cast<size_t>(k)];
@@ -167,10 +165,10 @@ class Pri3d final : public PretrainMethod {
       std::shuffle(m.begin(), m.end(), rng);
       for (int j = 0; j < M && j < static_cast<int>(m.size()); ++j) {
         const int r = m[j].sample / da.cols, c = m[j].sample % da.cols;
-        ga[k][0][j][0] = nx(da.U(c));
-        ga[k][0][j][1] = ny(da.V(r));
-        gb[k][0][j][0] = nx(m[j].u);
-        gb[k][0][j][1] = ny(m[j].v);
+        ga[k][0][j][0] = cam_.GridU(da.U(c));
+        ga[k][0][j][1] = cam_.GridV(da.V(r));
+        gb[k][0][j][0] = cam_.GridU(m[j].u);
+        gb[k][0][j][1] = cam_.GridV(m[j].v);
         va[k][j] = true;
       }
       // The pair's cloud in a's camera frame: N / 2 samples with depth from each view.
@@ -189,8 +187,8 @@ class Pri3d final : public PretrainMethod {
           pts[k][n][1] = static_cast<float>(q.left / 5.0);
           pts[k][n][2] = static_cast<float>(q.up / 5.0);
           auto& grid = view == 0 ? gpa : gpb;
-          grid[k][0][j][0] = nx(d.U(c));
-          grid[k][0][j][1] = ny(d.V(r));
+          grid[k][0][j][0] = cam_.GridU(d.U(c));
+          grid[k][0][j][1] = cam_.GridV(d.V(r));
           ++n;
         }
       }

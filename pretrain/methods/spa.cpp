@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -12,7 +13,6 @@
 #include "floc/dist/distributed.h"
 #include "pretrain/correspondence.h"
 #include "pretrain/image_bank.h"
-#include "pretrain/methods/cross_modal.h"
 #include "pretrain/methods/ecl.h"
 #include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/simclr.h"
@@ -133,8 +133,6 @@ class Spa final : public PretrainMethod {
     auto og = origin.accessor<float, 3>(), dr = dir.accessor<float, 3>();
     auto td = target_depth.accessor<float, 2>(), va = valid.accessor<float, 2>();
     auto px = pixel.accessor<float, 4>();
-    auto nx = [&](double u) { return static_cast<float>((u + 0.5) / cam_.width * 2.0 - 1.0); };
-    auto ny = [&](double v) { return static_cast<float>((v + 0.5) / cam_.height * 2.0 - 1.0); };
     std::vector<int64_t> views;
     for (int64_t k = 0; k < P; ++k) {
       const int64_t f = first[static_cast<size_t>(k)];
@@ -148,8 +146,8 @@ class Spa final : public PretrainMethod {
           if (!Project(cam_, MoveToView(centres_[static_cast<size_t>(j)], p0, pv), &u, &w) ||
               u < -0.5 || u > cam_.width - 0.5 || w < -0.5 || w > cam_.height - 0.5)
             continue;
-          lg[k][v][j][0] = nx(u);
-          lg[k][v][j][1] = ny(w);
+          lg[k][v][j][0] = cam_.GridU(u);
+          lg[k][v][j][1] = cam_.GridV(w);
           se[k][v][j] = true;
         }
         // Rays through depth samples whose surface point lies inside the box.
@@ -171,8 +169,8 @@ class Spa final : public PretrainMethod {
           dr[k][i][2] = static_cast<float>(e.up - o.up);
           td[k][i] = depth;
           va[k][i] = 1.0f;
-          px[k * V + v][0][r][0] = nx(u);
-          px[k * V + v][0][r][1] = ny(w);
+          px[k * V + v][0][r][0] = cam_.GridU(u);
+          px[k * V + v][0][r][1] = cam_.GridV(w);
           ++r;
         }
       }
@@ -195,12 +193,10 @@ class Spa final : public PretrainMethod {
     }
     const torch::Tensor pts =
         origin.unsqueeze(2) + t.unsqueeze(3) * dir.unsqueeze(2);  // [P,VR,S,3]
-    const torch::Tensor scale = torch::tensor(
-        {1.0 / a_.half_extent_m, 1.0 / a_.half_extent_m, 2.0 / (a_.up_max_m - a_.up_min_m)},
-        torch::kFloat);
-    const torch::Tensor shift = torch::tensor(
-        {0.0, 0.0, -2.0 * a_.up_min_m / (a_.up_max_m - a_.up_min_m) - 1.0}, torch::kFloat);
-    const torch::Tensor g = pts * scale + shift;  // grid_sample's (x forward, y left, z up)
+    const std::array<double, 3> scale = box_.Scale(), shift = box_.Shift();
+    const torch::Tensor g =  // VoxelBox::Normalized of every sample, batched
+        pts * torch::tensor({scale[0], scale[1], scale[2]}, torch::kFloat) +
+        torch::tensor({shift[0], shift[1], shift[2]}, torch::kFloat);
     const torch::Tensor inside = (g.abs() < 1).all(3).to(torch::kFloat);  // [P,VR,S]
     const torch::Tensor raw = F::grid_sample(out, g.reshape({P, 1, 1, V * R * S, 3}),
                                              F::GridSampleFuncOptions().align_corners(false))
