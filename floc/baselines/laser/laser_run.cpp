@@ -1,5 +1,6 @@
 #include "floc/baselines/laser/laser_run.h"
 
+#include <ATen/Parallel.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -475,31 +476,56 @@ torch::Tensor ScoreGrid(const SceneRings& s, const ImageRing& image, int O) {
   const torch::Tensor bins = torch::nonzero(image.valid).flatten();  // image bins in the FOV
   const int64_t K = bins.size(0);
   FLOC_CHECK(K > 0, "an image ring with no bin in the field of view");
-  // Dot products of every grid bin with every image bin in view: [M, V, K].
+  // Dot products of every grid bin with every image bin in view: [M, V, K] (one BLAS product).
   const torch::Tensor a = image.ring.index_select(0, bins);  // [K, D]
-  const torch::Tensor P = s.grid.descriptors.matmul(a.t());
+  const torch::Tensor P = s.grid.descriptors.matmul(a.t()).contiguous();
   const int64_t M = P.size(0);
-  // View bin k at yaw 2 pi o / O reads world bin k + o V / O: b0 and the weight w of b0 + 1.
+  // View bin k at yaw 2 pi o / O reads world bin k + o V / O: b0 and the weight w of b0 + 1,
+  // per (o, k).
   const torch::Tensor o = torch::arange(O, torch::kFloat).unsqueeze(1);  // [O, 1]
   const torch::Tensor b = bins.to(torch::kFloat).unsqueeze(0) + o * (static_cast<double>(V) / O);
   const torch::Tensor b0f = torch::floor(b);
-  const torch::Tensor w = (b - b0f).flatten();                                   // [O K]
-  const torch::Tensor b0 = torch::remainder(b0f.to(torch::kLong), V).flatten();  // [O K]
-  const torch::Tensor b1 = torch::remainder(b0 + 1, V);
-  const torch::Tensor kk = torch::arange(K, torch::kLong).repeat({O});
-  const torch::Tensor Pf = P.reshape({M, V * K});
-  const torch::Tensor p0 = Pf.index_select(1, b0 * K + kk), p1 = Pf.index_select(1, b1 * K + kk);
-  const torch::Tensor v0 = s.grid.valid.index_select(1, b0), v1 = s.grid.valid.index_select(1, b1);
-  const torch::Tensor x0 = s.cross.index_select(1, b0);
-  const torch::Tensor n0 = v0.to(torch::kFloat), n1 = v1.to(torch::kFloat);
-  // |(1 - w) u0 + w u1| for unit (or zero) u0, u1 with u0 . u1 = x0.
-  const torch::Tensor den = torch::sqrt(
-      torch::clamp_min((1 - w) * (1 - w) * n0 + w * w * n1 + 2 * w * (1 - w) * x0, 0.0));
-  const torch::Tensor num = (1 - w) * p0 + w * p1;
-  const torch::Tensor cosv = num / torch::clamp_min(den, 1e-8);
-  const torch::Tensor ok = ((v0 | (w > 1 - 1e-6)) & (v1 | (w < 1e-6))).to(torch::kFloat);
-  const torch::Tensor sc = (cosv * ok).view({M, O, K}).sum(2);
-  return sc / ok.view({M, O, K}).sum(2).clamp_min(1.0);
+  const torch::Tensor w = (b - b0f).flatten().contiguous();                        // [O K]
+  const torch::Tensor b0 = torch::remainder(b0f.to(torch::kLong), V).flatten().contiguous();
+  const torch::Tensor valid = s.grid.valid.to(torch::kBool).contiguous();  // [M, V]
+  const torch::Tensor cross = s.cross.to(torch::kFloat).contiguous();      // [M, V]
+  torch::Tensor out = torch::empty({M, O}, torch::kFloat);
+  const float* pp = P.data_ptr<float>();
+  const float* wp = w.data_ptr<float>();
+  const int64_t* b0p = b0.data_ptr<int64_t>();
+  const bool* vp = valid.data_ptr<bool>();
+  const float* xp = cross.data_ptr<float>();
+  float* op = out.data_ptr<float>();
+  // Written by hand (no library op fuses this gather): as ~20 tensor ops, each streamed an
+  // [M, O K] temporary through memory; this loop makes one pass over P per cell, on the intra-op
+  // threads. The score is the cosine of the interpolated world bin (1 - w) u0 + w u1, whose
+  // squared norm is (1 - w)^2 n0 + w^2 n1 + 2 w (1 - w) u0 . u1, averaged over the image bins
+  // whose two world neighbours are valid (or carry no weight).
+  at::parallel_for(0, M, 64, [&](int64_t m0, int64_t m1) {
+    for (int64_t m = m0; m < m1; ++m) {
+      const float* pm = pp + m * V * K;
+      const bool* vm = vp + m * V;
+      const float* xm = xp + m * V;
+      for (int64_t oi = 0; oi < O; ++oi) {
+        float sum = 0.0f, count = 0.0f;
+        for (int64_t k = 0; k < K; ++k) {
+          const int64_t j = oi * K + k;
+          const int64_t i0 = b0p[j], i1 = i0 + 1 == V ? 0 : i0 + 1;
+          const float wt = wp[j];
+          const bool v0 = vm[i0], v1 = vm[i1];
+          if (!((v0 || wt > 1 - 1e-6f) && (v1 || wt < 1e-6f))) continue;
+          const float n0 = v0 ? 1.0f : 0.0f, n1 = v1 ? 1.0f : 0.0f;
+          const float den = std::sqrt(std::max(
+              (1 - wt) * (1 - wt) * n0 + wt * wt * n1 + 2 * wt * (1 - wt) * xm[i0], 0.0f));
+          const float num = (1 - wt) * pm[i0 * K + k] + wt * pm[i1 * K + k];
+          sum += num / std::max(den, 1e-8f);
+          count += 1.0f;
+        }
+        op[m * O + oi] = sum / std::max(count, 1.0f);
+      }
+    }
+  });
+  return out;
 }
 
 torch::Tensor Refine(LaserNet& net, const LaserRunOptions& o, const SceneRings& s,

@@ -135,29 +135,51 @@ TEST_CASE("laser: triplet losses on hand-made rings", "[laser]") {
   CHECK(same.per_bin.item<float>() == Approx(0.5));
 }
 
-TEST_CASE("laser: the grid scorer equals rotating every ring and scoring it", "[laser]") {
-  torch::manual_seed(11);
-  const int64_t M = 30, V = 8, D = 5, O = 12;
+namespace {
+
+// The scorer against its plain definition: rotate every grid ring by each yaw (RotateRings) and
+// score it (RingScores).
+void CheckScoreGrid(int64_t M, int64_t V, int64_t D, int64_t O, const torch::Tensor& image_valid,
+                    double grid_valid_fraction) {
   SceneRings s;
   s.grid.descriptors = torch::nn::functional::normalize(
       torch::randn({M, V, D}), torch::nn::functional::NormalizeFuncOptions().dim(-1));
-  s.grid.valid = torch::rand({M, V}) > 0.2;
+  s.grid.valid = torch::rand({M, V}) < grid_valid_fraction;
   s.grid.descriptors = s.grid.descriptors * s.grid.valid.unsqueeze(-1).to(torch::kFloat);
   s.cross = (s.grid.descriptors * s.grid.descriptors.roll(-1, 1)).sum(-1);
   ImageRing img;
-  img.valid = torch::tensor({true, true, false, false, false, false, true, false});
+  img.valid = image_valid;
   img.ring = torch::nn::functional::normalize(
                  torch::randn({V, D}), torch::nn::functional::NormalizeFuncOptions().dim(-1)) *
              img.valid.unsqueeze(-1).to(torch::kFloat);
-  const torch::Tensor fast = ScoreGrid(s, img, O);
+  const torch::Tensor fast = ScoreGrid(s, img, static_cast<int>(O));
   REQUIRE(fast.sizes() == torch::IntArrayRef({M, O}));
   for (int64_t o = 0; o < O; ++o) {
     const Rings view = RotateRings(s.grid, torch::full({M}, 2 * M_PI * o / O));
     const torch::Tensor plain = RingScores(img.ring.unsqueeze(0).expand({M, V, D}), img.valid,
                                            {view.descriptors.unsqueeze(1), view.valid.unsqueeze(1)})
                                     .squeeze(1);
+    INFO("orientation " << o);
     CHECK(torch::allclose(fast.select(1, o), plain, 1e-4, 1e-5));
   }
+}
+
+}  // namespace
+
+TEST_CASE("laser: the grid scorer at the bench's shape equals rotating and scoring", "[laser]") {
+  torch::manual_seed(12);
+  // 64 ring bins, 36 yaws (V / O not an integer: every yaw interpolates), a 16-bin field of view
+  // that wraps past bin 0, a third of the grid bins invalid; several thread blocks of cells.
+  const int64_t V = 64;
+  torch::Tensor valid = torch::zeros({V}, torch::kBool);
+  for (int64_t b = 56; b < 72; ++b) valid[b % V] = true;
+  CheckScoreGrid(300, V, 16, 36, valid, 0.67);
+}
+
+TEST_CASE("laser: the grid scorer equals rotating every ring and scoring it", "[laser]") {
+  torch::manual_seed(11);
+  CheckScoreGrid(30, 8, 5, 12, torch::tensor({true, true, false, false, false, false, true, false}),
+                 0.8);
 }
 
 TEST_CASE("laser: a correction applied in the hypothesis' frame reaches the truth", "[laser]") {
