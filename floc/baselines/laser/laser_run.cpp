@@ -485,7 +485,7 @@ torch::Tensor ScoreGrid(const SceneRings& s, const ImageRing& image, int O) {
   const torch::Tensor o = torch::arange(O, torch::kFloat).unsqueeze(1);  // [O, 1]
   const torch::Tensor b = bins.to(torch::kFloat).unsqueeze(0) + o * (static_cast<double>(V) / O);
   const torch::Tensor b0f = torch::floor(b);
-  const torch::Tensor w = (b - b0f).flatten().contiguous();                        // [O K]
+  const torch::Tensor w = (b - b0f).flatten().contiguous();  // [O K]
   const torch::Tensor b0 = torch::remainder(b0f.to(torch::kLong), V).flatten().contiguous();
   const torch::Tensor valid = s.grid.valid.to(torch::kBool).contiguous();  // [M, V]
   const torch::Tensor cross = s.cross.to(torch::kFloat).contiguous();      // [M, V]
@@ -515,8 +515,8 @@ torch::Tensor ScoreGrid(const SceneRings& s, const ImageRing& image, int O) {
           const bool v0 = vm[i0], v1 = vm[i1];
           if (!((v0 || wt > 1 - 1e-6f) && (v1 || wt < 1e-6f))) continue;
           const float n0 = v0 ? 1.0f : 0.0f, n1 = v1 ? 1.0f : 0.0f;
-          const float den = std::sqrt(std::max(
-              (1 - wt) * (1 - wt) * n0 + wt * wt * n1 + 2 * wt * (1 - wt) * xm[i0], 0.0f));
+          const float den = std::sqrt(
+              std::max((1 - wt) * (1 - wt) * n0 + wt * wt * n1 + 2 * wt * (1 - wt) * xm[i0], 0.0f));
           const float num = (1 - wt) * pm[i0 * K + k] + wt * pm[i1 * K + k];
           sum += num / std::max(den, 1e-8f);
           count += 1.0f;
