@@ -147,4 +147,13 @@ TEST_CASE(
                           "--threads -2 > {} 2>&1",
                           bin, run, run, traj, log)) == 1);
   CHECK_THAT(ReadFile(log), Contains("--threads -2") && Contains("train.threads"));
+  // A tracking result carries its model's convergence, as an evaluation does (Table 2's flag).
+  REQUIRE(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/last.pt --dataset {} "
+                            "--max-scenes 1 --traj-len 13 --json > {}/track.json 2>{}",
+                            bin, run, run, traj, dir, log)) == 0);
+  const auto track = nlohmann::json::parse(ReadFile(dir + "/track.json"));
+  const auto summary = nlohmann::json::parse(ReadFile(run + "/summary.json"));
+  REQUIRE(track.contains("converged"));
+  CHECK(track["converged"] == summary["converged"]);
+  CHECK(track["epochs_run"] == summary["epochs_run"]);
 }

@@ -248,6 +248,7 @@ Runner AddTrack(CLI::App& app) {
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
+    AddTrainingSummary(a->checkpoint, &j);  // Table 2 marks a row whose model has not converged
     Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
     return 0;
   };
