@@ -48,7 +48,10 @@ std::string MethodName(const train::TrainOptions& o) {
   return "F3Loc (hard threshold)";
 }
 
-void Emit(const ModelArgs& a, const nlohmann::json& j, const std::string& table) {
+// Every eval / track result of a trained model carries its convergence (converged, epochs_run,
+// best_epoch from the run's summary.json), which the tables mark.
+void Emit(const ModelArgs& a, nlohmann::json j, const std::string& table) {
+  AddTrainingSummary(a.checkpoint, &j);
   EmitResults(a.out, a.table, a.json, j, table);
 }
 
@@ -192,7 +195,6 @@ Runner AddEval(CLI::App& app) {
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
     j["localizer"] = filters::LocalizerName(lo.localizer.type);
-    AddTrainingSummary(a->checkpoint, &j);
     for (const auto& [k, v] : r.observation.localizer_stats) j[k] = v;
     j["dataset"] = o.dataset;
     j["split"] = a->split;
@@ -248,7 +250,6 @@ Runner AddTrack(CLI::App& app) {
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
-    AddTrainingSummary(a->checkpoint, &j);  // Table 2 marks a row whose model has not converged
     Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
     return 0;
   };
