@@ -9,6 +9,7 @@
 #
 # Usage: scripts/reproduce.sh [--preset tiny|bench|paper] [--only table1,table2,...]
 #                             [--seeds N] [--eval-only] [--data DIR] [--runs DIR]
+#                             [--archive DIR | --no-archive]
 #   --preset  tiny: CI smoke (minutes); bench: this 2-core machine; paper: the paper's settings
 #   --only    a comma-separated subset of the tables of experiments/tables.yaml (default: all)
 #   --seeds   training seeds per learned row (default: the preset's SEEDS); seed k > 0 runs
@@ -17,10 +18,15 @@
 #             runs do not exist say "not run"
 #   --data    an existing data folder (gibson_f/g/t or synth_f/g/t, episodes/); default: generate
 #   --runs    where runs go (default runs/); outputs in <runs>/<preset>
+#   --archive the small outputs (result JSONs, training and pre-training summaries, stage times)
+#             are also kept in DIR, and a result found there, made by the same command and
+#             config, is taken from it instead of being re-made (nor is its model trained), so
+#             a run folder that was lost continues from what was committed (default: the
+#             preset's ARCHIVE, docs/results/bench/run for bench; none for tiny and paper)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-preset=bench only="" data="" runs=runs seeds="" eval_only="" 
+preset=bench only="" data="" runs=runs seeds="" eval_only="" archive="" no_archive=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
@@ -29,7 +35,9 @@ while [ $# -gt 0 ]; do
     --data) data="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
     --eval-only) eval_only=1; shift ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    --archive) archive="$2"; shift 2 ;;
+    --no-archive) no_archive=1; shift ;;
+    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
     *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -40,9 +48,11 @@ if [ -n "$data" ] && [ ! -d "$data" ]; then
   exit 2
 fi
 # shellcheck source=/dev/null
-PFNET_SET=() LASER_SET=() SEEDS=1
+PFNET_SET=() LASER_SET=() SEEDS=1 ARCHIVE=""
 source "$preset_file"
 [ -n "$seeds" ] || seeds="$SEEDS"
+[ -n "$archive" ] || archive="$ARCHIVE"
+[ -z "$no_archive" ] || archive=""
 [[ "$seeds" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --seeds '$seeds' (a positive integer)" >&2; exit 2; }
 R="$runs/$preset"
 # FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
@@ -64,21 +74,25 @@ stages="$R/stages.tsv"
 [ -f "$stages" ] || printf 'stage\tseconds\n' > "$stages"
 
 mkdir -p "$R/hashes"
-# stage_hash CMD...: what makes a stage's output, as a hash: its arguments (not the binary's
-# path, not --resume), the hash of its --config as resolved with its --set overrides, and the
-# size and time of the weights it reads (--checkpoint, and the encoders, trunks and branches its
-# composed config names under the run folder), so that a re-made model re-runs what uses it.
+# stage_hash [--no-deps] CMD...: what makes a stage's output, as a hash: its arguments (not the
+# binary's path, not --resume), the hash of its --config as resolved with its --set overrides,
+# and the size and time of the weights it reads (--checkpoint, and the encoders, trunks and
+# branches its composed config names under the run folder), so that a re-made model re-runs
+# what uses it. --no-deps leaves the weights out: the key of a result in the archive, which
+# outlives the weights that made it.
 stage_hash() {
-  local prev="" x cfg="" args=() sets=() deps=()
+  local prev="" x cfg="" args=() sets=() deps=() nodeps=""
+  [ "$1" = --no-deps ] && { nodeps=1; shift; }
   shift
   for x in "$@"; do
     case "$prev" in --config) cfg="$x" ;; --set) sets+=(--set "$x") ;; --checkpoint) deps+=("$x") ;; esac
     [ "$x" = --resume ] || args+=("$x")
     prev="$x"
   done
-  if [ -n "$cfg" ]; then
+  if [ -n "$cfg" ] && [ -z "$nodeps" ]; then
     while IFS= read -r x; do deps+=("$x"); done < <(grep -o "$R/[^ ,}'\"]*\.pt" "$cfg" || true)
   fi
+  [ -z "$nodeps" ] || deps=()
   {
     printf '%s\n' "${args[@]}"
     if [ -n "$cfg" ]; then "$floc" config-hash --config "$cfg" "${sets[@]}"; fi
@@ -120,6 +134,10 @@ stage() {
   local name="$1" out="$2"
   shift 2
   [ -n "${seen[$name]:-}" ] && [ -e "$out" ] && return 0
+  case "$name" in
+    data | semantics | targets | train_* | pretrain_*) ;;
+    *) from_archive "$name" "$out" "$@" && return 0 ;;
+  esac
   if [ -n "$eval_only" ] && [ ! -e "$out" ] && [[ "$name" == train_* || "$name" == pretrain_* ]]; then
     [ -n "${seen[$name]:-}" ] || echo "[miss] $name (--eval-only: not trained here)"
     seen[$name]=1
@@ -129,7 +147,11 @@ stage() {
   h=$(stage_hash "$@")
   stale "$name" "$out" "$h"
   if [ -e "$out" ]; then
-    [ -n "${seen[$name]:-}" ] || echo "[skip] $name (have $out)"
+    if [ -z "${seen[$name]:-}" ]; then
+      echo "[skip] $name (have $out)"
+      # made before the archive was in use: kept there too
+      [ -z "$archive" ] || [ -e "$archive/${out#"$R"/}" ] || archive_put "$name" "$out" "$(stage_hash --no-deps "$@")"
+    fi
     seen[$name]=1
     return 0
   fi
@@ -153,7 +175,65 @@ stage() {
   echo "$h" > "$R/hashes/$name.tmp" && mv "$R/hashes/$name.tmp" "$R/hashes/$name"
   rm -f "$R/hashes/$name.started"
   printf '%s\t%s\n' "$name" "$dt" >> "$stages"
+  if [ -n "$archive" ]; then
+    [ -f "$archive/stages.tsv" ] || printf 'stage\tseconds\n' > "$archive/stages.tsv"
+    printf '%s\t%s\n' "$name" "$dt" >> "$archive/stages.tsv"
+    archive_put "$name" "$out" "$(stage_hash --no-deps "$@")"
+  fi
   echo "       $name: ${dt} s"
+}
+
+# The archive (--archive): a run folder of the small outputs only, committed for the bench, so
+# that results outlive the run folder and its weights. keys/NAME is each result's stage_hash
+# --no-deps when it was made.
+# archive_put NAME OUT: keeps a finished stage's small outputs in the archive: a result file, or
+# a training run's summary.json (and a pre-training's metrics.csv and pictures).
+archive_put() {
+  [ -n "$archive" ] || return 0
+  local name="$1" out="$2" rel d f
+  rel="${out#"$R"/}"
+  case "$name" in
+    data | semantics | targets) return 0 ;;
+    train_* | pretrain_*)
+      d="$(dirname "$rel")"
+      mkdir -p "$archive/$d"
+      for f in summary.json metrics.csv purity.png cleaning.png; do
+        [ -f "$R/$d/$f" ] && cp "$R/$d/$f" "$archive/$d/$f.tmp" && mv "$archive/$d/$f.tmp" "$archive/$d/$f"
+      done ;;
+    *)
+      mkdir -p "$archive/$(dirname "$rel")" "$archive/keys"
+      cp "$out" "$archive/$rel.tmp" && mv "$archive/$rel.tmp" "$archive/$rel"
+      echo "$3" > "$archive/keys/$name.tmp" && mv "$archive/keys/$name.tmp" "$archive/keys/$name" ;;
+  esac
+}
+# from_archive NAME OUT CMD...: a result that the run folder lacks and the archive has, made by
+# the same command and config (its key), is copied into the run folder (hashes/NAME.archived
+# holds its key): the stage and the training it needs are skipped. Returns 1 where the result
+# is to be made here (the archive has none under this key, or the run folder made its own).
+from_archive() {
+  local name="$1" out="$2" rel key=""
+  shift 2
+  [ -n "$archive" ] || return 1
+  rel="${out#"$R"/}"
+  if [ -e "$out" ]; then
+    [ -f "$R/hashes/$name.archived" ] || return 1
+    key=$(stage_hash --no-deps "$@")
+    [ "$(cat "$R/hashes/$name.archived")" = "$key" ] && return 0
+    rm -f "$out" "$R/hashes/$name.archived"  # restored under another command or config
+  fi
+  [ -f "$archive/$rel" ] || return 1
+  [ -n "$key" ] || key=$(stage_hash --no-deps "$@")
+  if [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "$key" ]; then
+    [ -n "${seen[$name]:-}" ] || echo "[old ] $name: the archived $rel was made by another command or config; re-making it"
+    seen[$name]=1
+    return 1
+  fi
+  mkdir -p "$(dirname "$out")"
+  cp "$archive/$rel" "$out.tmp" && mv "$out.tmp" "$out"
+  echo "$key" > "$R/hashes/$name.archived"
+  echo "[arch] $name (from $archive/$rel)"
+  seen[$name]=1
+  return 0
 }
 
 # Data: generated for synthetic presets, or the given folder.
@@ -223,19 +303,23 @@ evaluate() {
   shift 2
   if [ $# -gt 0 ]; then shift; fi
   out="${variant:+${variant}_}${name}_$s"
+  cfg=$(cfg_of "model/$name")
+  local cmd=("$floc" eval --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
+    --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "$@")
+  from_archive "eval_$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   train "$name"
   [ -e "$R/models/$name/best.pt" ] || return 0  # --eval-only and not trained
-  cfg=$(cfg_of "model/$name")
-  stage "eval_$out" "$R/eval/$out.json" "$floc" eval --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
-    --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "$@"
+  stage "eval_$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 track() {  # track NAME
   local cfg
+  cfg=$(cfg_of "model/$1")
+  local cmd=("$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
+    --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${TRACK_SET[@]}")
+  from_archive "track_$1" "$R/eval/track_$1.json" "${cmd[@]}" && return 0
   train "$1"
   [ -e "$R/models/$1/best.pt" ] || return 0  # --eval-only and not trained
-  cfg=$(cfg_of "model/$1")
-  stage "track_$1" "$R/eval/track_$1.json" "$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
-    --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${TRACK_SET[@]}"
+  stage "track_$1" "$R/eval/track_$1.json" "${cmd[@]}"
 }
 oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
   local name="$1" dir="$2" cfg="$3"
@@ -251,7 +335,7 @@ oracle_config() { if [ "$1" = s3d ]; then echo experiments/oracle/s3d.yaml; else
 oracle_cols() {
   local json="$R/eval/$1_$2.json" cols
   evaluate "$1" "$2"
-  [ -f "$json" ] || return 0  # --eval-only and not trained
+  [ -f "$json" ] || return 0  # --eval-only and not trained (or not archived)
   cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
   [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
   oracle "oracle_cols_$1_$2" "$(set_dir "$2")" "$(oracle_config "$2")" --depth-source map \
@@ -294,13 +378,15 @@ pfnet_train() {  # pfnet_train f|s3d [@k]
 pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run for f and g)
   local s="$1" t=f cfg tag="${2:-}"
   [ "$s" = s3d ] && t=s3d
-  pfnet_train "$t" "$tag"
-  [ -e "$R/models/pfnet_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config pfnet)
-  stage "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "$floc" pfnet-eval --config "$cfg" \
+  local cmd=("$floc" pfnet-eval --config "$cfg" \
     --checkpoint "$R/models/pfnet_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
     --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" --split test \
-    --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}"
+    --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}")
+  from_archive "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}" && return 0
+  pfnet_train "$t" "$tag"
+  [ -e "$R/models/pfnet_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
+  stage "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}"
 }
 
 # LASER (re-implemented, floc/baselines/laser): one run per camera, f (synth_f's single views,
@@ -324,22 +410,26 @@ laser_train() {  # laser_train f|s3d [@k]
 laser_eval() {  # laser_eval f|g|s3d [@k]: eval/laser[@k]_SET.json (the f run for f and g)
   local s="$1" t=f cfg tag="${2:-}"
   [ "$s" = s3d ] && t=s3d
-  laser_train "$t" "$tag"
-  [ -e "$R/models/laser_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
   cfg=$(baseline_config laser)
   # shellcheck disable=SC2046
-  stage "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "$floc" laser-eval --config "$cfg" \
+  local cmd=("$floc" laser-eval --config "$cfg" \
     --checkpoint "$R/models/laser_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
-    $(laser_set "$s") --split test --out "$R/eval/laser${tag}_$s.json" "${LASER_SET[@]}"
+    $(laser_set "$s") --split test --out "$R/eval/laser${tag}_$s.json" "${LASER_SET[@]}")
+  from_archive "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "${cmd[@]}" && return 0
+  laser_train "$t" "$tag"
+  [ -e "$R/models/laser_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
+  stage "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "${cmd[@]}"
 }
 laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t
   local cfg tag="${1:-}"
+  cfg=$(baseline_config laser)
+  local cmd=("$floc" laser-track --config "$cfg" \
+    --checkpoint "$R/models/laser_f$tag/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
+    --split test --out "$R/eval/track_laser$tag.json" "${TRACK_SET[@]}" "${LASER_SET[@]}")
+  from_archive "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}" && return 0
   laser_train f "$tag"
   [ -e "$R/models/laser_f$tag/best.pt" ] || return 0  # --eval-only and not trained
-  cfg=$(baseline_config laser)
-  stage "track_laser$tag" "$R/eval/track_laser$tag.json" "$floc" laser-track --config "$cfg" \
-    --checkpoint "$R/models/laser_f$tag/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
-    --split test --out "$R/eval/track_laser$tag.json" "${TRACK_SET[@]}" "${LASER_SET[@]}"
+  stage "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}"
 }
 
 # produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
@@ -399,6 +489,15 @@ strict=()
 [ "$preset" = tiny ] && strict=(--strict)
 "$floc" tables --run "$R" --seeds "$seeds" "${strict[@]}"
 for p in "$R"/pretrain/*/purity.png; do [ -f "$p" ] && cp "$p" "$R/figures/purity_$(basename "$(dirname "$p")").png"; done
+if [ -n "$archive" ]; then
+  # The archive's own tables: every result it holds, from this and earlier run folders.
+  mkdir -p "$archive/figures"
+  for f in figure3_history.png figure5_maps.png purity_room_style.png; do
+    [ -f "$R/figures/$f" ] && cp "$R/figures/$f" "$archive/figures/$f"
+  done
+  "$floc" tables --run "$archive" --seeds "$seeds"
+  echo "archive: $archive (tables/ over every result it holds; commit it to keep them)"
+fi
 echo
 echo "wall time per stage (s), this and earlier invocations: $stages"
 column -t -s $'\t' "$stages" 2>/dev/null || cat "$stages"
