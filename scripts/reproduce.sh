@@ -308,7 +308,7 @@ evaluate() {
     --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "$@")
   from_archive "eval_$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   train "$name"
-  [ -e "$R/models/$name/best.pt" ] || return 0  # --eval-only and not trained
+  [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "eval_$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 track() {  # track NAME
@@ -318,7 +318,7 @@ track() {  # track NAME
     --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${TRACK_SET[@]}")
   from_archive "track_$1" "$R/eval/track_$1.json" "${cmd[@]}" && return 0
   train "$1"
-  [ -e "$R/models/$1/best.pt" ] || return 0  # --eval-only and not trained
+  [ -e "$R/models/$1/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "track_$1" "$R/eval/track_$1.json" "${cmd[@]}"
 }
 oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
@@ -385,7 +385,7 @@ pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run fo
     --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}")
   from_archive "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}" && return 0
   pfnet_train "$t" "$tag"
-  [ -e "$R/models/pfnet_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
+  [ -e "$R/models/pfnet_$t$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}"
 }
 
@@ -417,7 +417,7 @@ laser_eval() {  # laser_eval f|g|s3d [@k]: eval/laser[@k]_SET.json (the f run fo
     $(laser_set "$s") --split test --out "$R/eval/laser${tag}_$s.json" "${LASER_SET[@]}")
   from_archive "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "${cmd[@]}" && return 0
   laser_train "$t" "$tag"
-  [ -e "$R/models/laser_$t$tag/best.pt" ] || return 0  # --eval-only and not trained
+  [ -e "$R/models/laser_$t$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "${cmd[@]}"
 }
 laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t
@@ -428,7 +428,7 @@ laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scor
     --split test --out "$R/eval/track_laser$tag.json" "${TRACK_SET[@]}" "${LASER_SET[@]}")
   from_archive "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}" && return 0
   laser_train f "$tag"
-  [ -e "$R/models/laser_f$tag/best.pt" ] || return 0  # --eval-only and not trained
+  [ -e "$R/models/laser_f$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}"
 }
 
