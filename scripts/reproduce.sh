@@ -53,8 +53,12 @@ source "$preset_file"
 [ -n "$seeds" ] || seeds="$SEEDS"
 [ -n "$archive" ] || archive="$ARCHIVE"
 [ -z "$no_archive" ] || archive=""
+[ -z "$archive" ] || mkdir -p "$archive"
 [[ "$seeds" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --seeds '$seeds' (a positive integer)" >&2; exit 2; }
 R="$runs/$preset"
+# The absolute forms floc plan writes into composed configs (the working folder's physical path).
+here_abs="$(pwd -P)"
+case "$R" in /*) R_abs="$R" ;; *) R_abs="$here_abs/$R" ;; esac
 # FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
 if [ -n "${FLOC_BIN:-}" ]; then
   floc="$FLOC_BIN"
@@ -86,13 +90,16 @@ stage_hash() {
   shift
   for x in "$@"; do
     case "$prev" in --config) cfg="$x" ;; --set) sets+=(--set "$x") ;; --checkpoint) deps+=("$x") ;; esac
+    if [ -n "$nodeps" ]; then x="${x//"$R_abs"\//<run>/}" x="${x//"$R"\//<run>/}" x="${x//"$here_abs"\//<repo>/}"; fi
     [ "$x" = --resume ] || args+=("$x")
     prev="$x"
   done
   if [ -n "$cfg" ] && [ -z "$nodeps" ]; then
     while IFS= read -r x; do deps+=("$x"); done < <(grep -o "$R/[^ ,}'\"]*\.pt" "$cfg" || true)
   fi
-  [ -z "$nodeps" ] || deps=()
+  # A result's key holds no absolute path (floc plan writes them): it is the same wherever the
+  # checkout and the run folder are.
+  [ -z "$nodeps" ] || { deps=(); sets+=(--relative-to "$R_abs" --relative-to "$here_abs"); }
   {
     printf '%s\n' "${args[@]}"
     if [ -n "$cfg" ]; then "$floc" config-hash --config "$cfg" "${sets[@]}"; fi

@@ -55,16 +55,36 @@ Runner AddPlanCommand(CLI::App& app) {
 
 // floc config-hash: the hash of a config as a command resolves it (file, bases, --set), the
 // provenance.config_hash its results carry; scripts/reproduce.sh re-runs a stage when it changes.
+// --relative-to DIR (repeatable, in order) hashes the text with each "DIR/" removed first: the
+// key of a result that stays the same wherever the run folder and the checkout are (floc plan
+// writes absolute paths).
 Runner AddConfigHashCommand(CLI::App& app) {
   struct Args {
     std::string config;
-    std::vector<std::string> sets;
+    std::vector<std::string> sets, relative_to;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--config", a->config, "YAML config")->required();
   app.add_option("--set", a->sets, "Override a dotted key (KEY=VALUE), as the commands take it");
+  app.add_option("--relative-to", a->relative_to,
+                 "Remove this folder's prefix (DIR/) from the resolved text before hashing; "
+                 "repeatable, applied in order");
   return [a]() {
-    std::cout << ConfigHash(LoadRunConfig(a->config, a->sets, ConfigFlags{}).resolved_yaml) << "\n";
+    std::string text = LoadRunConfig(a->config, a->sets, ConfigFlags{}).resolved_yaml;
+    for (std::string dir : a->relative_to) {
+      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+      if (dir.empty()) throw Error("floc config-hash: --relative-to is empty");
+      dir += '/';
+      std::string out;
+      for (size_t pos = 0;;) {
+        const size_t hit = text.find(dir, pos);
+        out.append(text, pos, hit == std::string::npos ? std::string::npos : hit - pos);
+        if (hit == std::string::npos) break;
+        pos = hit + dir.size();
+      }
+      text = std::move(out);
+    }
+    std::cout << ConfigHash(text) << "\n";
     return 0;
   };
 }
