@@ -325,6 +325,33 @@ TEST_CASE("reproduce.sh: a data path that does not exist, an unknown preset or t
   CHECK(floc::testing::CountEntries(runs) == 0);  // nothing written
 }
 
+TEST_CASE("config-hash --relative-to: the same config in two folders hashes the same", "[cli]") {
+  // As floc plan composes a run's config: absolute bases and a data path under the run folder.
+  const std::string root = floc::testing::TempDir("cli_config_hash");
+  const std::string src = FLOC_SOURCE_DIR;
+  auto compose = [&](const std::string& run) {
+    WriteFileAtomic(run + "/model.yaml", "base: [" + src + "/experiments/presets/cpu/model.yaml, " +
+                                             src + "/experiments/models/mono.yaml]\n" +
+                                             "dataset: {path: " + run + "/data/synth_f}\n");
+    return run + "/model.yaml";
+  };
+  const std::string a = compose(root + "/a/bench"), b = compose(root + "/b/bench");
+  auto hash = [&](const std::string& cfg, const std::string& flags) {
+    const Result r = Run("config-hash --config " + cfg + " " + flags);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    REQUIRE(r.output.size() == 17);  // 16 hex digits and a newline
+    return r.output;
+  };
+  CHECK(hash(a, "") != hash(b, ""));  // the paths differ
+  CHECK(hash(a, "--relative-to " + root + "/a/bench") == hash(b, "--relative-to " + root + "/b/bench"));
+  CHECK(hash(a, "--relative-to " + root + "/a/bench/") == hash(b, "--relative-to " + root + "/b/bench"));
+  // What is left after the prefix still counts.
+  CHECK(hash(a, "--relative-to " + root + "/a/bench --set train.seed=1") !=
+        hash(b, "--relative-to " + root + "/b/bench"));
+  CHECK(hash(a, "--relative-to " + root + "/a") != hash(b, "--relative-to " + root + "/b/bench"));
+}
+
 TEST_CASE("pretrain: bad configs and bad metadata fail with one clear line", "[cli]") {
   const std::string dir = floc::testing::TempDir("cli_pretrain");
   WriteFileAtomic(dir + "/captures.csv",
