@@ -156,8 +156,8 @@ stage() {
   if [ -e "$out" ]; then
     if [ -z "${seen[$name]:-}" ]; then
       echo "[skip] $name (have $out)"
-      # made before the archive was in use: kept there too
-      [ -z "$archive" ] || [ -e "$archive/${out#"$R"/}" ] || archive_put "$name" "$out" "$(stage_hash --no-deps "$@")"
+      # made before the archive was in use, or the archive holds an older one: kept there too
+      [ -z "$archive" ] || [ -f "$R/hashes/$name.archived" ] || archive_sync "$name" "$out" "$@"
     fi
     seen[$name]=1
     return 0
@@ -205,12 +205,28 @@ archive_put() {
       d="$(dirname "$rel")"
       mkdir -p "$archive/$d"
       for f in summary.json metrics.csv purity.png cleaning.png; do
-        [ -f "$R/$d/$f" ] && cp "$R/$d/$f" "$archive/$d/$f.tmp" && mv "$archive/$d/$f.tmp" "$archive/$d/$f"
+        if [ -f "$R/$d/$f" ]; then cp "$R/$d/$f" "$archive/$d/$f.tmp" && mv "$archive/$d/$f.tmp" "$archive/$d/$f"; fi
       done ;;
     *)
       mkdir -p "$archive/$(dirname "$rel")" "$archive/keys"
       cp "$out" "$archive/$rel.tmp" && mv "$archive/$rel.tmp" "$archive/$rel"
       echo "$3" > "$archive/keys/$name.tmp" && mv "$archive/keys/$name.tmp" "$archive/keys/$name" ;;
+  esac
+}
+# archive_sync NAME OUT CMD...: a stage's output that the run folder has (and did not take from
+# the archive) goes into the archive where the archive lacks it or holds another.
+archive_sync() {
+  local name="$1" out="$2" rel key
+  shift 2
+  rel="${out#"$R"/}"
+  case "$name" in
+    data | semantics | targets) return 0 ;;
+    train_* | pretrain_*) cmp -s "$out" "$archive/$rel" || archive_put "$name" "$out" ;;
+    *)
+      key=$(stage_hash --no-deps "$@")
+      if ! cmp -s "$out" "$archive/$rel" || [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "$key" ]; then
+        archive_put "$name" "$out" "$key"
+      fi ;;
   esac
 }
 # from_archive NAME OUT CMD...: a result that the run folder lacks and the archive has, made by
