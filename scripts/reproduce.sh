@@ -193,18 +193,20 @@ stage() {
 # The archive (--archive): a run folder of the small outputs only, committed for the bench, so
 # that results outlive the run folder and its weights. keys/NAME is each result's stage_hash
 # --no-deps when it was made.
-# archive_put NAME OUT: keeps a finished stage's small outputs in the archive: a result file, or
-# a training run's summary.json (and a pre-training's metrics.csv and pictures).
+# archive_put NAME OUT [KEY]: keeps a finished stage's small outputs in the archive: a result
+# file and its KEY, or a training run's summary.json (and a pre-training's metrics.csv).
 archive_put() {
   [ -n "$archive" ] || return 0
-  local name="$1" out="$2" rel d f
+  local name="$1" out="$2" rel d f files
   rel="${out#"$R"/}"
   case "$name" in
     data | semantics | targets) return 0 ;;
     train_* | pretrain_*)
-      d="$(dirname "$rel")"
+      d="$(dirname "$rel")" files=(summary.json metrics.csv)
+      # The pictures the README shows (a few hundred kB each), of the room style run only.
+      [ "$name" != pretrain_room_style ] || files+=(purity.png cleaning.png)
       mkdir -p "$archive/$d"
-      for f in summary.json metrics.csv purity.png cleaning.png; do
+      for f in "${files[@]}"; do
         if [ -f "$R/$d/$f" ]; then cp "$R/$d/$f" "$archive/$d/$f.tmp" && mv "$archive/$d/$f.tmp" "$archive/$d/$f"; fi
       done ;;
     *)
