@@ -344,8 +344,10 @@ TEST_CASE("config-hash --relative-to: the same config in two folders hashes the 
     return r.output;
   };
   CHECK(hash(a, "") != hash(b, ""));  // the paths differ
-  CHECK(hash(a, "--relative-to " + root + "/a/bench") == hash(b, "--relative-to " + root + "/b/bench"));
-  CHECK(hash(a, "--relative-to " + root + "/a/bench/") == hash(b, "--relative-to " + root + "/b/bench"));
+  CHECK(hash(a, "--relative-to " + root + "/a/bench") ==
+        hash(b, "--relative-to " + root + "/b/bench"));
+  CHECK(hash(a, "--relative-to " + root + "/a/bench/") ==
+        hash(b, "--relative-to " + root + "/b/bench"));
   // What is left after the prefix still counts.
   CHECK(hash(a, "--relative-to " + root + "/a/bench --set train.seed=1") !=
         hash(b, "--relative-to " + root + "/b/bench"));
