@@ -134,18 +134,26 @@ stale() {
   esac
   rm -f "$hf" "$hf.started"
 }
+# stage_kind NAME: data (the data stages: not archived), run (a training or pre-training: its
+# summary is archived, its weights are not, and it is never restored from the archive) or
+# result (a result file: archived with its key, and restored from the archive).
+stage_kind() {
+  case "$1" in
+    data | semantics | targets) echo data ;;
+    train_* | pretrain_*) echo run ;;
+    *) echo result ;;
+  esac
+}
 # stage NAME OUTPUT CMD...: runs CMD unless OUTPUT exists (made by the same command and config);
 # logs to logs/NAME.log and times it.
 declare -A seen=()
 stage() {
-  local name="$1" out="$2"
+  local name="$1" out="$2" kind
   shift 2
   [ -n "${seen[$name]:-}" ] && [ -e "$out" ] && return 0
-  case "$name" in
-    data | semantics | targets | train_* | pretrain_*) ;;
-    *) from_archive "$name" "$out" "$@" && return 0 ;;
-  esac
-  if [ -n "$eval_only" ] && [ ! -e "$out" ] && [[ "$name" == train_* || "$name" == pretrain_* ]]; then
+  kind=$(stage_kind "$name")
+  if [ "$kind" = result ]; then from_archive "$name" "$out" "$@" && return 0; fi
+  if [ -n "$eval_only" ] && [ ! -e "$out" ] && [ "$kind" = run ]; then
     [ -n "${seen[$name]:-}" ] || echo "[miss] $name (--eval-only: not trained here)"
     seen[$name]=1
     return 0
@@ -185,7 +193,7 @@ stage() {
   if [ -n "$archive" ]; then
     [ -f "$archive/stages.tsv" ] || printf 'stage\tseconds\n' > "$archive/stages.tsv"
     printf '%s\t%s\n' "$name" "$dt" >> "$archive/stages.tsv"
-    archive_put "$name" "$out" "$(stage_hash --no-deps "$@")"
+    archive_put "$name" "$out" "$@"
   fi
   echo "       $name: ${dt} s"
 }
@@ -193,15 +201,23 @@ stage() {
 # The archive (--archive): a run folder of the small outputs only, committed for the bench, so
 # that results outlive the run folder and its weights. keys/NAME is each result's stage_hash
 # --no-deps when it was made.
-# archive_put NAME OUT [KEY]: keeps a finished stage's small outputs in the archive: a result
-# file and its KEY, or a training run's summary.json (and a pre-training's metrics.csv).
+# result_key NAME CMD...: a result's key (stage_hash --no-deps), once per invocation, in KEY[NAME].
+declare -A KEY=()
+result_key() {
+  local name="$1"
+  shift
+  [ -n "${KEY[$name]:-}" ] || KEY[$name]=$(stage_hash --no-deps "$@")
+}
+# archive_put NAME OUT CMD...: keeps a finished stage's small outputs in the archive: a result
+# file and its key, or a training run's summary.json (and a pre-training's metrics.csv).
 archive_put() {
   [ -n "$archive" ] || return 0
   local name="$1" out="$2" rel d f files
+  shift 2
   rel="${out#"$R"/}"
-  case "$name" in
-    data | semantics | targets) return 0 ;;
-    train_* | pretrain_*)
+  case "$(stage_kind "$name")" in
+    data) return 0 ;;
+    run)
       d="$(dirname "$rel")" files=(summary.json metrics.csv)
       # The pictures the README shows (a few hundred kB each), of the room style run only.
       [ "$name" != pretrain_room_style ] || files+=(purity.png cleaning.png)
@@ -209,53 +225,63 @@ archive_put() {
       for f in "${files[@]}"; do
         if [ -f "$R/$d/$f" ]; then cp "$R/$d/$f" "$archive/$d/$f.tmp" && mv "$archive/$d/$f.tmp" "$archive/$d/$f"; fi
       done ;;
-    *)
+    result)
+      result_key "$name" "$@"
       mkdir -p "$archive/$(dirname "$rel")" "$archive/keys"
       cp "$out" "$archive/$rel.tmp" && mv "$archive/$rel.tmp" "$archive/$rel"
-      echo "$3" > "$archive/keys/$name.tmp" && mv "$archive/keys/$name.tmp" "$archive/keys/$name" ;;
+      echo "${KEY[$name]}" > "$archive/keys/$name.tmp" && mv "$archive/keys/$name.tmp" "$archive/keys/$name" ;;
   esac
 }
 # archive_sync NAME OUT CMD...: a stage's output that the run folder has (and did not take from
 # the archive) goes into the archive where the archive lacks it or holds another.
 archive_sync() {
-  local name="$1" out="$2" rel key
+  local name="$1" out="$2" rel
   shift 2
   rel="${out#"$R"/}"
-  case "$name" in
-    data | semantics | targets) return 0 ;;
-    train_* | pretrain_*) cmp -s "$out" "$archive/$rel" || archive_put "$name" "$out" ;;
-    *)
-      key=$(stage_hash --no-deps "$@")
-      if ! cmp -s "$out" "$archive/$rel" || [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "$key" ]; then
-        archive_put "$name" "$out" "$key"
+  case "$(stage_kind "$name")" in
+    data) return 0 ;;
+    run) cmp -s "$out" "$archive/$rel" || archive_put "$name" "$out" ;;
+    result)
+      result_key "$name" "$@"
+      if ! cmp -s "$out" "$archive/$rel" || [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "${KEY[$name]}" ]; then
+        archive_put "$name" "$out" "$@"
       fi ;;
   esac
 }
 # from_archive NAME OUT CMD...: a result that the run folder lacks and the archive has, made by
 # the same command and config (its key), is copied into the run folder (hashes/NAME.archived
 # holds its key): the stage and the training it needs are skipped. Returns 1 where the result
-# is to be made here (the archive has none under this key, or the run folder made its own).
+# is to be made here (the archive has none under this key, or the run folder made its own); that
+# answer holds for the rest of the invocation (archive_no), so stage() does not ask again what
+# its caller asked.
+declare -A archive_no=()
 from_archive() {
-  local name="$1" out="$2" rel key=""
+  local name="$1" out="$2" rel
   shift 2
   [ -n "$archive" ] || return 1
+  [ -z "${archive_no[$name]:-}" ] || return 1
+  archive_no[$name]=1  # cleared below where the result is the archive's
   rel="${out#"$R"/}"
   if [ -e "$out" ]; then
     [ -f "$R/hashes/$name.archived" ] || return 1
-    key=$(stage_hash --no-deps "$@")
-    [ "$(cat "$R/hashes/$name.archived")" = "$key" ] && return 0
+    result_key "$name" "$@"
+    if [ "$(cat "$R/hashes/$name.archived")" = "${KEY[$name]}" ]; then
+      unset "archive_no[$name]"
+      return 0
+    fi
     rm -f "$out" "$R/hashes/$name.archived"  # restored under another command or config
   fi
   [ -f "$archive/$rel" ] || return 1
-  [ -n "$key" ] || key=$(stage_hash --no-deps "$@")
-  if [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "$key" ]; then
+  result_key "$name" "$@"
+  if [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "${KEY[$name]}" ]; then
     [ -n "${seen[$name]:-}" ] || echo "[old ] $name: the archived $rel was made by another command or config; re-making it"
     seen[$name]=1
     return 1
   fi
+  unset "archive_no[$name]"
   mkdir -p "$(dirname "$out")"
   cp "$archive/$rel" "$out.tmp" && mv "$out.tmp" "$out"
-  echo "$key" > "$R/hashes/$name.archived"
+  echo "${KEY[$name]}" > "$R/hashes/$name.archived"
   echo "[arch] $name (from $archive/$rel)"
   seen[$name]=1
   return 0
@@ -311,13 +337,16 @@ pretrain() {  # pretrain NAME
   stage "pretrain_$1" "$R/pretrain/$1/summary.json" "$floc" pretrain --config "$cfg" --out "$R/pretrain/$1" \
     "${PRETRAIN_SET[@]}"
 }
+# resume_flag DIR: --resume where DIR holds an interrupted training (stage drops it when the run
+# goes stale).
+resume_flag() { [ ! -f "$1/last.pt" ] || echo --resume; }
 train() {  # train NAME (after what it needs)
-  local cfg resume=()
+  local cfg
   needs "model/$1"
   cfg=$(cfg_of "model/$1")
-  [ -f "$R/models/$1/last.pt" ] && resume=(--resume)  # stage drops it when the run goes stale
+  # shellcheck disable=SC2046
   stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
-    "${TRAIN_SET[@]}" "${resume[@]}"
+    "${TRAIN_SET[@]}" $(resume_flag "$R/models/$1")
 }
 set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
 # evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
@@ -393,12 +422,14 @@ pfnet_res() { if [ "$1" = s3d ]; then echo 0.02; else echo 0.01; fi; }  # map re
 # as they were; "@k": train.seed k).
 seed_set() { [ -z "$1" ] || echo --set "train.seed=${1#@}"; }
 pfnet_train() {  # pfnet_train f|s3d [@k]
-  local cfg tag="${2:-}"
+  local cfg tag="${2:-}" d
   cfg=$(baseline_config pfnet)
+  d="$R/models/pfnet_$1$tag"
   # shellcheck disable=SC2046
-  stage "train_pfnet_$1$tag" "$R/models/pfnet_$1$tag/summary.json" "$floc" pfnet-train --config "$cfg" \
-    --out "$R/models/pfnet_$1$tag" --set "dataset.path=$(set_dir "$1")" \
-    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}" $(seed_set "$tag")
+  stage "train_pfnet_$1$tag" "$d/summary.json" "$floc" pfnet-train --config "$cfg" \
+    --out "$d" --set "dataset.path=$(set_dir "$1")" \
+    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}" $(seed_set "$tag") \
+    $(resume_flag "$d")
 }
 pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run for f and g)
   local s="$1" t=f cfg tag="${2:-}"
@@ -425,12 +456,13 @@ laser_set() {  # the per-set settings: map resolution and image height
   fi
 }
 laser_train() {  # laser_train f|s3d [@k]
-  local cfg tag="${2:-}"
+  local cfg tag="${2:-}" d
   cfg=$(baseline_config laser)
+  d="$R/models/laser_$1$tag"
   # shellcheck disable=SC2046
-  stage "train_laser_$1$tag" "$R/models/laser_$1$tag/summary.json" "$floc" laser-train --config "$cfg" \
-    --out "$R/models/laser_$1$tag" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}" \
-    $(seed_set "$tag")
+  stage "train_laser_$1$tag" "$d/summary.json" "$floc" laser-train --config "$cfg" \
+    --out "$d" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}" \
+    $(seed_set "$tag") $(resume_flag "$d")
 }
 laser_eval() {  # laser_eval f|g|s3d [@k]: eval/laser[@k]_SET.json (the f run for f and g)
   local s="$1" t=f cfg tag="${2:-}"

@@ -48,11 +48,13 @@ Runner AddLaserTrainCommand(CLI::App& app) {
   a->flags.Add(app, "--dataset", "dataset.path", "Training set folder (chunks or frames)");
   app.add_option("--set", a->set, "Override a config value (repeatable)");
   a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
-  return [a]() {
+  auto resume = std::make_shared<bool>(false);
+  app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
+  return [a, resume]() {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
     torch::set_num_threads(ResolveThreads(o.threads));
-    const ls::LaserTrainSummary s = ls::TrainLaser(o, a->out, rc.resolved_yaml);
+    const ls::LaserTrainSummary s = ls::TrainLaser(o, a->out, rc.resolved_yaml, *resume);
     spdlog::info(
         "laser train: {} epochs ({} iterations) in {:.1f} s ({:.1f} images/s); best val loss "
         "{:.4f} at epoch {} -> {}/best.pt; {}",

@@ -37,11 +37,13 @@ Runner AddPfNetTrainCommand(CLI::App& app) {
   a->flags.Add(app, "--dataset", "dataset.path", "Training set folder (chunks)");
   app.add_option("--set", a->set, "Override a config value (repeatable)");
   a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
-  return [a]() {
+  auto resume = std::make_shared<bool>(false);
+  app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
+  return [a, resume]() {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const pf::PfNetRunOptions o = pf::LoadPfNetRunOptions(rc.node);
     torch::set_num_threads(ResolveThreads(o.threads));
-    const pf::PfNetTrainSummary s = pf::TrainPfNet(o, a->out, rc.resolved_yaml);
+    const pf::PfNetTrainSummary s = pf::TrainPfNet(o, a->out, rc.resolved_yaml, *resume);
     spdlog::info(
         "pfnet train: {} epochs in {:.1f} s ({:.1f} chunks/s); best val loss {:.4f} at "
         "epoch {} -> {}/best.pt; {}",

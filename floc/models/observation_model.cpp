@@ -7,6 +7,7 @@
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
+#include "floc/models/train_state.h"
 
 namespace floc::models {
 
@@ -60,18 +61,6 @@ int TrunkColumns(const ResNetOptions& t, int w) {
     if (!t.dilate[li - 2]) w = StridedOut(w, 3, 2, 1);
   }
   return w;
-}
-
-std::string Bytes(const torch::Tensor& t) {
-  const torch::Tensor c = t.contiguous().to(torch::kUInt8);
-  return std::string(reinterpret_cast<const char*>(c.data_ptr<uint8_t>()),
-                     static_cast<size_t>(c.numel()));
-}
-
-torch::Tensor FromBytes(const std::string& s) {
-  torch::Tensor t = torch::empty({static_cast<int64_t>(s.size())}, torch::kUInt8);
-  std::memcpy(t.data_ptr<uint8_t>(), s.data(), s.size());
-  return t;
 }
 
 }  // namespace
@@ -218,11 +207,11 @@ ModelOutput ObservationModelImpl::forward(
 void SaveCheckpoint(const std::string& path, const Checkpoint& c) {
   TensorDict d;
   for (const auto& [k, t] : c.model) d["model." + k] = t;
-  if (!c.optimizer.empty()) d["optimizer"] = FromBytes(c.optimizer);
-  d["meta.architecture"] = FromBytes(c.architecture);
+  if (!c.optimizer.empty()) d["optimizer"] = BytesTensor(c.optimizer);
+  d["meta.architecture"] = BytesTensor(c.architecture);
   d["meta.epoch"] = torch::tensor({c.epoch}, torch::kInt64);
   d["meta.best_metric"] = torch::tensor({c.best_metric}, torch::kFloat64);
-  if (!c.torch_rng.empty()) d["meta.torch_rng"] = FromBytes(c.torch_rng);
+  if (!c.torch_rng.empty()) d["meta.torch_rng"] = BytesTensor(c.torch_rng);
   WriteTensorDict(path, d);
 }
 
@@ -237,11 +226,11 @@ Checkpoint LoadCheckpoint(const std::string& path) {
     if (it == d.end()) throw Error(fmt::format("{}: not a floc checkpoint (no '{}')", path, k));
     return it->second;
   };
-  c.architecture = Bytes(need("meta.architecture"));
+  c.architecture = TensorBytes(need("meta.architecture"));
   c.epoch = need("meta.epoch").item<int64_t>();
   c.best_metric = need("meta.best_metric").item<double>();
-  if (d.count("optimizer")) c.optimizer = Bytes(d.at("optimizer"));
-  if (d.count("meta.torch_rng")) c.torch_rng = Bytes(d.at("meta.torch_rng"));
+  if (d.count("optimizer")) c.optimizer = TensorBytes(d.at("optimizer"));
+  if (d.count("meta.torch_rng")) c.torch_rng = TensorBytes(d.at("meta.torch_rng"));
   return c;
 }
 

@@ -20,26 +20,12 @@
 #include "floc/data/dataset_section.h"
 #include "floc/dist/distributed.h"
 #include "floc/eval/model_eval.h"
+#include "floc/models/train_state.h"
 
 namespace floc::train {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string SerializeOptimizer(torch::optim::Optimizer& opt) {
-  std::ostringstream ss;
-  torch::serialize::OutputArchive a;
-  opt.save(a);
-  a.save_to(ss);
-  return ss.str();
-}
-
-void RestoreOptimizer(torch::optim::Optimizer& opt, const std::string& bytes) {
-  std::istringstream ss(bytes);
-  torch::serialize::InputArchive a;
-  a.load_from(ss);
-  opt.load(a);
-}
 
 double LearningRate(const TrainOptions& o, int epoch) {
   if (o.lr_schedule == TrainOptions::LrSchedule::kStep)
@@ -47,19 +33,6 @@ double LearningRate(const TrainOptions& o, int epoch) {
   if (o.lr_schedule == TrainOptions::LrSchedule::kCosine)
     return o.lr * 0.5 * (1 + std::cos(M_PI * epoch / std::max(1, o.epochs)));
   return o.lr;
-}
-
-std::string TorchRngState() {
-  const torch::Tensor s = at::detail::getDefaultCPUGenerator().get_state();
-  return std::string(reinterpret_cast<const char*>(s.data_ptr<uint8_t>()),
-                     static_cast<size_t>(s.numel()));
-}
-
-void SetTorchRngState(const std::string& bytes) {
-  torch::Tensor s = torch::empty({static_cast<int64_t>(bytes.size())}, torch::kUInt8);
-  std::memcpy(s.data_ptr<uint8_t>(), bytes.data(), bytes.size());
-  at::Generator g = at::detail::getDefaultCPUGenerator();
-  g.set_state(s);
 }
 
 // Keeps the frozen branches of comp in eval mode (batch statistics stay those they were trained
@@ -247,8 +220,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
                               last_path, c.architecture, model->Architecture()));
     }
     models::LoadStateDict(*model, c.model, "", true, {}, last_path);
-    RestoreOptimizer(optimizer, c.optimizer);
-    if (!c.torch_rng.empty()) SetTorchRngState(c.torch_rng);
+    models::RestoreOptimizer(optimizer, c.optimizer);
+    if (!c.torch_rng.empty()) models::SetTorchRngState(c.torch_rng);
     first_epoch = static_cast<int>(c.epoch) + 1;
     record = ReadEpochRecord(run_dir + "/metrics.jsonl", o.val_recall, o.min_delta, first_epoch);
     record.best_metric = c.best_metric;
@@ -377,11 +350,11 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
                         {"train_images_per_second", seen / std::max(epoch_sec, 1e-9)}};
     models::Checkpoint c;
     c.model = models::StateDict(*model);
-    c.optimizer = SerializeOptimizer(optimizer);
+    c.optimizer = models::SerializeOptimizer(optimizer);
     c.architecture = model->Architecture();
     c.epoch = epoch;
     c.best_metric = record.best_metric;
-    c.torch_rng = TorchRngState();
+    c.torch_rng = models::TorchRngState();
     if (main_rank) {
       if (improved) models::SaveCheckpoint(best_path, c);
       models::SaveCheckpoint(last_path, c);

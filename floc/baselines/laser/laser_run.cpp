@@ -22,6 +22,7 @@
 #include "floc/data/dataset_section.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/state_dict.h"
+#include "floc/models/train_state.h"
 
 namespace floc::baselines::laser {
 
@@ -299,9 +300,11 @@ StepLoss RunStep(LaserNet& net, const LaserRunOptions& o, const TrainSet& s,
   return l;
 }
 
+// best.pt: the weights and meta.epoch / val_loss / steps. last.pt also keeps what a resumed run
+// needs to go on as an uninterrupted one (`resume`: the optimizer, the engines, the plateau).
 void SaveCheckpoint(LaserNet& net, const std::string& path, int epoch, double val_loss,
-                    int64_t steps) {
-  models::TensorDict d;
+                    int64_t steps, const models::TensorDict& resume = {}) {
+  models::TensorDict d = resume;
   for (const auto& [k, v] : models::StateDict(*net)) d["model." + k] = v;
   d["meta.epoch"] = torch::tensor(static_cast<int64_t>(epoch));
   d["meta.val_loss"] = torch::tensor(val_loss, torch::kDouble);
@@ -326,10 +329,16 @@ int64_t LoadLaserWeights(LaserNet& net, const std::string& checkpoint) {
 }
 
 LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml) {
+                             const std::string& resolved_yaml, bool resume) {
   const auto t_start = Clock::now();
   MakeDirs(out_dir);
-  WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
+  const std::string last_path = out_dir + "/last.pt";
+  if (!resume && FileExists(last_path))
+    throw Error(
+        fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", out_dir));
+  if (resume && !FileExists(last_path))
+    throw Error(fmt::format("{}: nothing to resume (no last.pt)", out_dir));
+  if (!resume) WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
   torch::manual_seed(o.seed);
   const TrainSet train = LoadTrainSet(o, o.train_split, o.max_train_images);
   const TrainSet val = LoadTrainSet(o, o.val_split, o.max_val_images);
@@ -347,12 +356,40 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       out_dir + "/metrics",
       {"epoch", "steps", "train_loss", "val_loss", "val_triplet_bin", "val_triplet_avg",
        "val_refine", "val_rank1", "train_seconds", "train_images_per_second", "seconds"},
-      RunLog::Mode::kFresh);
+      resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
   LaserTrainSummary sum;
   std::mt19937_64 rng(o.seed);
   ValLossPlateau plateau;
-  double images = 0, train_seconds = 0;
-  for (int epoch = 0; epoch < o.epochs; ++epoch) {
+  double images = 0, train_seconds = 0, seconds_before = 0;
+  int first_epoch = 0;
+  if (resume) {
+    const models::TensorDict d = models::ReadTensorDict(last_path);
+    auto need = [&](const char* key) -> const torch::Tensor& {
+      return models::NeedKey(d, key, last_path);
+    };
+    models::LoadStateDict(*net, d, "model.", /*strict=*/true, {"meta."}, last_path);
+    models::RestoreOptimizer(opt, models::TensorBytes(need("meta.optimizer")));
+    models::SetEngineState(rng, models::TensorBytes(need("meta.rng")));
+    models::SetTorchRngState(models::TensorBytes(need("meta.torch_rng")));
+    first_epoch = static_cast<int>(need("meta.epoch").item<int64_t>()) + 1;
+    plateau.best = need("meta.best_val_loss").item<double>();
+    plateau.best_epoch = static_cast<int>(need("meta.best_epoch").item<int64_t>());
+    plateau.epochs = first_epoch;
+    images = need("meta.images").item<double>();
+    train_seconds = need("meta.train_seconds").item<double>();
+    seconds_before = need("meta.seconds").item<double>();
+    sum.epochs_run = first_epoch;
+    sum.steps = need("meta.steps").item<int64_t>();
+    sum.best_epoch = plateau.best_epoch;
+    sum.best_val_loss = plateau.best;
+    sum.last_train_loss = need("meta.train_loss").item<double>();
+    sum.last_val_loss = need("meta.val_loss").item<double>();
+    sum.last_val_rank1 = need("meta.val_rank1").item<double>();
+    spdlog::info("laser train: resuming {} after epoch {}", out_dir, first_epoch);
+  }
+  // A run stopped early before a resume stays stopped.
+  const bool done = resume && plateau.ShouldStop(o.patience);
+  for (int epoch = first_epoch; epoch < o.epochs && !done; ++epoch) {
     const auto batches = MakeBatches(train, o, rng, /*shuffle=*/true);
     net->train();
     const auto t_epoch = Clock::now();
@@ -398,12 +435,23 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
     sum.last_val_loss = val_loss;
     sum.last_val_rank1 = v_rank / v_n;
     const bool improved = plateau.Record(epoch, val_loss, o.min_delta);
-    SaveCheckpoint(net, out_dir + "/last.pt", epoch, val_loss, sum.steps);
     if (improved) {
       sum.best_epoch = epoch;
       sum.best_val_loss = val_loss;
       SaveCheckpoint(net, out_dir + "/best.pt", epoch, val_loss, sum.steps);
     }
+    SaveCheckpoint(
+        net, last_path, epoch, val_loss, sum.steps,
+        {{"meta.optimizer", models::BytesTensor(models::SerializeOptimizer(opt))},
+         {"meta.rng", models::BytesTensor(models::EngineState(rng))},
+         {"meta.torch_rng", models::BytesTensor(models::TorchRngState())},
+         {"meta.best_val_loss", torch::tensor(plateau.best, torch::kDouble)},
+         {"meta.best_epoch", torch::tensor(static_cast<int64_t>(plateau.best_epoch))},
+         {"meta.train_loss", torch::tensor(sum.last_train_loss, torch::kDouble)},
+         {"meta.val_rank1", torch::tensor(sum.last_val_rank1, torch::kDouble)},
+         {"meta.images", torch::tensor(images, torch::kDouble)},
+         {"meta.train_seconds", torch::tensor(train_seconds, torch::kDouble)},
+         {"meta.seconds", torch::tensor(seconds_before + SecondsSince(t_start), torch::kDouble)}});
     log.Append({{"epoch", epoch + 1},
                 {"steps", sum.steps},
                 {"train_loss", sum.last_train_loss},
@@ -414,7 +462,7 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
                 {"val_rank1", v_rank / v_n},
                 {"train_seconds", epoch_s},
                 {"train_images_per_second", static_cast<double>(train.items.size()) / epoch_s},
-                {"seconds", SecondsSince(t_start)}});
+                {"seconds", seconds_before + SecondsSince(t_start)}});
     spdlog::info("laser epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}{}",
                  epoch + 1, o.epochs, sum.last_train_loss, val_loss, v_rank / v_n,
                  improved ? " (best)" : "");
@@ -424,7 +472,8 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
     }
   }
   sum.converged = plateau.Converged(o.patience);
-  sum.seconds = SecondsSince(t_start);
+  sum.stopped_early = sum.stopped_early || (done && sum.epochs_run < o.epochs);
+  sum.seconds = seconds_before + SecondsSince(t_start);
   sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
   return sum;
 }

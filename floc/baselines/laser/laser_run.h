@@ -65,9 +65,12 @@ struct LaserTrainSummary {
   bool converged = false, stopped_early = false;
 };
 // Trains into out_dir: best.pt / last.pt (atomic), metrics.jsonl / .csv, config.yaml. Model
-// selection and early stopping on the validation loss (a fixed draw of negatives).
+// selection and early stopping on the validation loss (a fixed draw of negatives). With resume,
+// continues from out_dir/last.pt (weights, optimizer, the engine that orders the data and draws
+// the negatives, the validation-loss record), so that a killed and resumed run ends as an
+// uninterrupted one; without it, a run folder that holds a last.pt is an error.
 LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml);
+                             const std::string& resolved_yaml, bool resume);
 // Weights of a checkpoint written by TrainLaser (strict); returns its training steps.
 int64_t LoadLaserWeights(LaserNet& net, const std::string& checkpoint);
 

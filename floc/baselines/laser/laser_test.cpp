@@ -1,17 +1,25 @@
 // LASER re-implementation: visibility against a plain loop and on a toy room, rotation as a
 // circular shift of the ring, the persp2equir bins of a 106 deg camera, the triplet losses on
 // hand-made vectors, the grid scorer against RotateRings + RingScores, and the refinement
-// correction. LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+// correction, and a killed and resumed training against an uninterrupted one. LibTorch pulls in
+// glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <cmath>
+#include <regex>
 
 #include "floc/baselines/laser/laser_model.h"
 #include "floc/baselines/laser/laser_render.h"
 #include "floc/baselines/laser/laser_run.h"
+#include "floc/core/config.h"
+#include "floc/core/file_io.h"
 #include "floc/geometry/boundary.h"
 #include "floc/geometry/floorplan.h"
+#include "floc/models/state_dict.h"
+#include "tests/testing.h"
+#include "tests/train_set.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
+using Catch::Matchers::Contains;
 using namespace floc::baselines::laser;
 
 namespace {
@@ -220,4 +228,45 @@ TEST_CASE("laser: the networks give codebooks, rings and corrections of the righ
       RenderRings(code, VisiblePoints(pts, torch::zeros({2, 2}), o.render), o.render);
   const torch::Tensor d = net->refiner(ring, valid, world.descriptors);
   CHECK(d.sizes() == torch::IntArrayRef({2, 3}));
+}
+
+TEST_CASE("laser: a killed and resumed training ends with the weights of an uninterrupted run",
+          "[laser]") {
+  const std::string cfg = floc::testing::TempDir("laser_cfg") + "/laser.yaml";
+  floc::WriteFileAtomic(
+      cfg, "dataset: {path: " + floc::testing::TinyTrainSet() +
+               ", max_train_images: 8, max_val_images: 4}\n"
+               "images: {width: 160, height: 120}\n"
+               "model: {descriptor_dim: 8, ring_bins: 8, render_bins: 32, point_width: 16, "
+               "max_points: 128, trunk: {depth: 18, last_layer: 2}}\n"
+               "train: {epochs: 3, floors_per_batch: 2, images_per_floor: 2, negatives: 6, "
+               "refine_poses: 2, seed: 3, log_every: 100}\n");
+  const LaserRunOptions full = LoadLaserRunOptions(floc::ConfigNode::LoadFile(cfg, {}));
+  LaserRunOptions first = full;
+  first.epochs = 1;  // "killed" after its first epoch: only its checkpoint is there
+  const std::string a = floc::testing::TempDir("laser_a"), b = floc::testing::TempDir("laser_b");
+  const LaserTrainSummary sa = TrainLaser(full, a, "cfg", false);
+  TrainLaser(first, b, "cfg", false);
+  const LaserTrainSummary sb = TrainLaser(full, b, "cfg", true);
+  CHECK(sb.epochs_run == 3);
+  CHECK(sb.steps == sa.steps);
+  CHECK(sb.best_epoch == sa.best_epoch);
+  CHECK(sb.best_val_loss == sa.best_val_loss);
+  CHECK(sb.last_val_rank1 == sa.last_val_rank1);
+  const auto da = floc::models::ReadTensorDict(a + "/last.pt"),
+             db = floc::models::ReadTensorDict(b + "/last.pt");
+  double worst = 0;
+  int compared = 0;
+  for (const auto& [k, t] : da) {
+    if (k.rfind("model.", 0) != 0 || !t.is_floating_point()) continue;
+    worst = std::max(worst, (t - db.at(k)).abs().max().item<double>());
+    ++compared;
+  }
+  CHECK(compared > 10);
+  CHECK(worst == 0.0);
+  // The same losses epoch by epoch (the last three columns are timings).
+  const std::regex timings(",[-0-9.e+]+,[-0-9.e+]+,[-0-9.e+]+\n");
+  CHECK(std::regex_replace(floc::ReadFile(a + "/metrics.csv"), timings, "\n") ==
+        std::regex_replace(floc::ReadFile(b + "/metrics.csv"), timings, "\n"));
+  REQUIRE_THROWS_WITH(TrainLaser(full, a, "cfg", false), Contains("holds a run already"));
 }

@@ -3,4 +3,5 @@
 floc_module(floc_pfnet
   SOURCES pfnet_model.cpp pfnet_filter.cpp pfnet_run.cpp
   DEPS floc_eval floc_data floc_geometry floc_core opencv_imgcodecs opencv_imgproc "${TORCH_LIBRARIES}"
+  TEST_DEPS floc_synth floc_testing_train_set
   TESTS pfnet_test.cpp)

@@ -22,6 +22,7 @@
 #include "floc/data/dataset_section.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/state_dict.h"
+#include "floc/models/train_state.h"
 
 namespace floc::baselines::pfnet {
 
@@ -188,9 +189,11 @@ PfNetLoss RunSegment(PfNetObservationModel& model, const PfNetRunOptions& o, con
   return ComputePfNetLoss(torch::stack(particles), torch::stack(log_w), truth);
 }
 
+// best.pt: the weights and meta.epoch / meta.val_loss. last.pt also keeps what a resumed run
+// needs to go on as an uninterrupted one (`resume`: the optimizer, the engines, the plateau).
 void SaveCheckpoint(PfNetObservationModel& model, const std::string& path, int epoch,
-                    double val_loss) {
-  models::TensorDict d;
+                    double val_loss, const models::TensorDict& resume = {}) {
+  models::TensorDict d = resume;
   for (const auto& [k, v] : models::StateDict(*model)) d["model." + k] = v;
   d["meta.epoch"] = torch::tensor(static_cast<int64_t>(epoch));
   d["meta.val_loss"] = torch::tensor(val_loss, torch::kDouble);
@@ -206,10 +209,16 @@ void LoadPfNetWeights(PfNetObservationModel& model, const std::string& checkpoin
 }
 
 PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml) {
+                             const std::string& resolved_yaml, bool resume) {
   const auto t_start = Clock::now();
   MakeDirs(out_dir);
-  WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
+  const std::string last_path = out_dir + "/last.pt";
+  if (!resume && FileExists(last_path))
+    throw Error(
+        fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", out_dir));
+  if (resume && !FileExists(last_path))
+    throw Error(fmt::format("{}: nothing to resume (no last.pt)", out_dir));
+  if (!resume) WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
   torch::manual_seed(o.seed);
   const ChunkSet train = LoadChunks(o, o.train_split, o.max_train_chunks);
   const ChunkSet val = LoadChunks(o, o.val_split, o.max_val_chunks);
@@ -219,16 +228,44 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
   torch::optim::RMSprop opt(
       model->parameters(),
       torch::optim::RMSpropOptions(o.lr).alpha(o.rmsprop_alpha).weight_decay(o.weight_decay));
-  const RunLog log(out_dir + "/metrics",
-                   {"epoch", "lr", "train_loss", "val_loss", "val_position_m2",
-                    "val_orientation_rad2", "seconds"},
-                   RunLog::Mode::kFresh);
   PfNetTrainSummary sum;
   std::mt19937_64 order_rng(o.seed);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(o.seed);
   ValLossPlateau plateau;
-  double images = 0, train_seconds = 0;
-  for (int epoch = 0; epoch < o.epochs; ++epoch) {
+  double images = 0, train_seconds = 0, seconds_before = 0;
+  int first_epoch = 0;
+  if (resume) {
+    const models::TensorDict d = models::ReadTensorDict(last_path);
+    models::LoadStateDict(*model, d, "model.", /*strict=*/true, {"meta."}, last_path);
+    models::RestoreOptimizer(opt,
+                             models::TensorBytes(models::NeedKey(d, "meta.optimizer", last_path)));
+    models::SetEngineState(order_rng,
+                           models::TensorBytes(models::NeedKey(d, "meta.order_rng", last_path)));
+    models::SetGeneratorState(gen,
+                              models::TensorBytes(models::NeedKey(d, "meta.generator", last_path)));
+    models::SetTorchRngState(models::TensorBytes(models::NeedKey(d, "meta.torch_rng", last_path)));
+    first_epoch = static_cast<int>(models::NeedKey(d, "meta.epoch", last_path).item<int64_t>()) + 1;
+    plateau.best = models::NeedKey(d, "meta.best_val_loss", last_path).item<double>();
+    plateau.best_epoch =
+        static_cast<int>(models::NeedKey(d, "meta.best_epoch", last_path).item<int64_t>());
+    plateau.epochs = first_epoch;
+    images = models::NeedKey(d, "meta.images", last_path).item<double>();
+    train_seconds = models::NeedKey(d, "meta.train_seconds", last_path).item<double>();
+    seconds_before = models::NeedKey(d, "meta.seconds", last_path).item<double>();
+    sum.epochs_run = first_epoch;
+    sum.best_epoch = plateau.best_epoch;
+    sum.best_val_loss = plateau.best;
+    sum.last_train_loss = models::NeedKey(d, "meta.train_loss", last_path).item<double>();
+    sum.last_val_loss = models::NeedKey(d, "meta.val_loss", last_path).item<double>();
+    spdlog::info("pfnet train: resuming {} after epoch {}", out_dir, first_epoch);
+  }
+  const RunLog log(out_dir + "/metrics",
+                   {"epoch", "lr", "train_loss", "val_loss", "val_position_m2",
+                    "val_orientation_rad2", "seconds"},
+                   resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
+  // A run stopped early before a resume stays stopped.
+  const bool done = resume && plateau.ShouldStop(o.patience);
+  for (int epoch = first_epoch; epoch < o.epochs && !done; ++epoch) {
     const double lr = o.lr * std::pow(o.lr_decay, epoch / o.lr_decay_epochs);
     for (auto& g : opt.param_groups())
       static_cast<torch::optim::RMSpropOptions&>(g.options()).lr(lr);
@@ -276,19 +313,30 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
     sum.last_train_loss = loss_sum / std::max(steps, 1);
     sum.last_val_loss = val_loss;
     const bool improved = plateau.Record(epoch, val_loss, o.min_delta);
-    SaveCheckpoint(model, out_dir + "/last.pt", epoch, val_loss);
     if (improved) {
       sum.best_epoch = epoch;
       sum.best_val_loss = val_loss;
       SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
     }
+    SaveCheckpoint(
+        model, last_path, epoch, val_loss,
+        {{"meta.optimizer", models::BytesTensor(models::SerializeOptimizer(opt))},
+         {"meta.order_rng", models::BytesTensor(models::EngineState(order_rng))},
+         {"meta.generator", models::BytesTensor(models::GeneratorState(gen))},
+         {"meta.torch_rng", models::BytesTensor(models::TorchRngState())},
+         {"meta.best_val_loss", torch::tensor(plateau.best, torch::kDouble)},
+         {"meta.best_epoch", torch::tensor(static_cast<int64_t>(plateau.best_epoch))},
+         {"meta.train_loss", torch::tensor(sum.last_train_loss, torch::kDouble)},
+         {"meta.images", torch::tensor(images, torch::kDouble)},
+         {"meta.train_seconds", torch::tensor(train_seconds, torch::kDouble)},
+         {"meta.seconds", torch::tensor(seconds_before + SecondsSince(t_start), torch::kDouble)}});
     log.Append({{"epoch", epoch + 1},
                 {"lr", lr},
                 {"train_loss", sum.last_train_loss},
                 {"val_loss", val_loss},
                 {"val_position_m2", v_pos / v_n},
                 {"val_orientation_rad2", v_ori / v_n},
-                {"seconds", SecondsSince(t_start)}});
+                {"seconds", seconds_before + SecondsSince(t_start)}});
     spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f}{}", epoch + 1, o.epochs,
                  sum.last_train_loss, val_loss, improved ? " (best)" : "");
     if (plateau.ShouldStop(o.patience)) {
@@ -297,7 +345,8 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
     }
   }
   sum.converged = plateau.Converged(o.patience);
-  sum.seconds = SecondsSince(t_start);
+  sum.stopped_early = sum.stopped_early || (done && sum.epochs_run < o.epochs);
+  sum.seconds = seconds_before + SecondsSince(t_start);
   sum.train_chunks_per_second = images / std::max(train_seconds, 1e-9);
   return sum;
 }

@@ -56,9 +56,12 @@ struct PfNetTrainSummary {
   bool converged = false, stopped_early = false;
 };
 // Trains into out_dir: best.pt / last.pt (tensor dicts, atomic), metrics.jsonl / .csv,
-// config.yaml (resolved_yaml). Model selection and early stopping on the validation loss.
+// config.yaml (resolved_yaml). Model selection and early stopping on the validation loss. With
+// resume, continues from out_dir/last.pt (weights, optimizer, data order, particle draws and
+// the validation-loss record), so that a killed and resumed run ends as an uninterrupted one;
+// without it, a run folder that holds a last.pt is an error.
 PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml);
+                             const std::string& resolved_yaml, bool resume);
 // Weights of a checkpoint written by TrainPfNet into a model (strict: every key).
 void LoadPfNetWeights(PfNetObservationModel& model, const std::string& checkpoint);
 

@@ -1,18 +1,26 @@
 // PF-net re-implementation: the map patch geometry on a toy map, the locally connected layer
-// against a plain loop, soft resampling, the transition against geometry::RelativePose, and
-// the loss on hand-computed states. LibTorch pulls in glog, whose CHECK macro would shadow
-// Catch's: Catch comes last.
+// against a plain loop, soft resampling, the transition against geometry::RelativePose, the
+// loss on hand-computed states, and a killed and resumed training against an uninterrupted one.
+// LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <cmath>
+#include <regex>
 
 #include "floc/baselines/pfnet/pfnet_filter.h"
 #include "floc/baselines/pfnet/pfnet_model.h"
+#include "floc/baselines/pfnet/pfnet_run.h"
+#include "floc/core/config.h"
+#include "floc/core/file_io.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/geometry/pose.h"
+#include "floc/models/state_dict.h"
+#include "tests/testing.h"
+#include "tests/train_set.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
+using Catch::Matchers::Contains;
 using namespace floc::baselines::pfnet;
 
 namespace {
@@ -229,4 +237,42 @@ TEST_CASE("pfnet: tracking initialization spreads K particles around the truth",
         Approx(0.3).epsilon(0.05));
   CHECK(s.particles.index({0, torch::indexing::Slice(), 2}).max().item<double>() < M_PI);
   CHECK(torch::allclose(s.log_weights.exp().sum(-1), torch::ones({1}), 1e-5, 1e-5));
+}
+
+TEST_CASE("pfnet: a killed and resumed training ends with the weights of an uninterrupted run",
+          "[pfnet]") {
+  const std::string cfg = floc::testing::TempDir("pfnet_cfg") + "/pfnet.yaml";
+  floc::WriteFileAtomic(cfg, "dataset: {path: " + floc::testing::TinyTrainSet() +
+                                 ", max_train_chunks: 4, max_val_chunks: 2}\n"
+                                 "train: {epochs: 3, batch_size: 2, particles: 8, lr: 0.001, "
+                                 "lr_decay_epochs: 1, seed: 3, log_every: 100}\n");
+  const PfNetRunOptions full = LoadPfNetRunOptions(floc::ConfigNode::LoadFile(cfg, {}));
+  PfNetRunOptions first = full;
+  first.epochs = 1;  // "killed" after its first epoch: only its checkpoint is there
+  const std::string a = floc::testing::TempDir("pfnet_a"), b = floc::testing::TempDir("pfnet_b");
+  const PfNetTrainSummary sa = TrainPfNet(full, a, "cfg", false);
+  TrainPfNet(first, b, "cfg", false);
+  const PfNetTrainSummary sb = TrainPfNet(full, b, "cfg", true);
+  CHECK(sb.epochs_run == 3);
+  CHECK(sb.best_epoch == sa.best_epoch);
+  CHECK(sb.best_val_loss == sa.best_val_loss);
+  CHECK(sb.last_val_loss == sa.last_val_loss);
+  const auto da = floc::models::ReadTensorDict(a + "/last.pt"),
+             db = floc::models::ReadTensorDict(b + "/last.pt");
+  double worst = 0;
+  int compared = 0;
+  for (const auto& [k, t] : da) {
+    if (k.rfind("model.", 0) != 0) continue;
+    worst = std::max(worst, (t - db.at(k)).abs().max().item<double>());
+    ++compared;
+  }
+  CHECK(compared > 10);
+  CHECK(worst == 0.0);
+  // The same losses epoch by epoch (the last column is the wall time).
+  const std::regex seconds(",[-0-9.e+]+\n");
+  CHECK(std::regex_replace(floc::ReadFile(a + "/metrics.csv"), seconds, "\n") ==
+        std::regex_replace(floc::ReadFile(b + "/metrics.csv"), seconds, "\n"));
+  REQUIRE_THROWS_WITH(TrainPfNet(full, a, "cfg", false), Contains("holds a run already"));
+  REQUIRE_THROWS_WITH(TrainPfNet(full, floc::testing::TempDir("pfnet_c"), "cfg", true),
+                      Contains("nothing to resume"));
 }

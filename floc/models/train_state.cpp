@@ -1,0 +1,77 @@
+#include "floc/models/train_state.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <fmt/format.h>
+
+#include <cstring>
+#include <sstream>
+
+#include "floc/core/error.h"
+
+namespace floc::models {
+
+torch::Tensor BytesTensor(const std::string& bytes) {
+  torch::Tensor t = torch::empty({static_cast<int64_t>(bytes.size())}, torch::kUInt8);
+  if (!bytes.empty()) std::memcpy(t.data_ptr<uint8_t>(), bytes.data(), bytes.size());
+  return t;
+}
+
+std::string TensorBytes(const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous().to(torch::kUInt8);
+  return std::string(reinterpret_cast<const char*>(c.data_ptr<uint8_t>()),
+                     static_cast<size_t>(c.numel()));
+}
+
+std::string SerializeOptimizer(torch::optim::Optimizer& opt) {
+  std::ostringstream ss;
+  torch::serialize::OutputArchive a;
+  opt.save(a);
+  a.save_to(ss);
+  return ss.str();
+}
+
+void RestoreOptimizer(torch::optim::Optimizer& opt, const std::string& bytes) {
+  std::istringstream ss(bytes);
+  torch::serialize::InputArchive a;
+  a.load_from(ss);
+  opt.load(a);
+}
+
+std::string GeneratorState(const at::Generator& gen) { return TensorBytes(gen.get_state()); }
+
+void SetGeneratorState(at::Generator& gen, const std::string& bytes) {
+  gen.set_state(BytesTensor(bytes));
+}
+
+std::string TorchRngState() { return GeneratorState(at::detail::getDefaultCPUGenerator()); }
+
+void SetTorchRngState(const std::string& bytes) {
+  at::Generator g = at::detail::getDefaultCPUGenerator();
+  SetGeneratorState(g, bytes);
+}
+
+std::string EngineState(const std::mt19937_64& engine) {
+  std::ostringstream ss;
+  ss << engine;
+  return ss.str();
+}
+
+void SetEngineState(std::mt19937_64& engine, const std::string& bytes) {
+  std::istringstream ss(bytes);
+  ss >> engine;
+  if (!ss) throw Error("not the state of a random-number engine");
+}
+
+const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,
+                             const std::string& path) {
+  const auto it = dict.find(key);
+  if (it == dict.end()) {
+    throw Error(
+        fmt::format("{}: has no '{}' (a checkpoint of an older build cannot be resumed: "
+                    "remove its run folder to train again)",
+                    path, key));
+  }
+  return it->second;
+}
+
+}  // namespace floc::models

@@ -1,0 +1,37 @@
+#pragma once
+// What a training run's last.pt keeps beside the weights so that a resumed run goes on exactly
+// as an uninterrupted one: the optimizer's state, random-number engines and generators, as
+// bytes in a tensor dict. Used by the observation-model trainer and the baselines' trainers.
+#include <torch/torch.h>
+
+#include <random>
+#include <string>
+
+#include "floc/models/state_dict.h"
+
+namespace floc::models {
+
+// Bytes as a 1-D uint8 tensor (how strings travel in a tensor dict) and back.
+torch::Tensor BytesTensor(const std::string& bytes);
+std::string TensorBytes(const torch::Tensor& t);
+
+// torch::optim state (Adam's moments, RMSprop's averages, step counts) by its own archive.
+std::string SerializeOptimizer(torch::optim::Optimizer& opt);
+void RestoreOptimizer(torch::optim::Optimizer& opt, const std::string& bytes);
+
+// LibTorch's default CPU generator, and any CPU generator, as bytes.
+std::string TorchRngState();
+void SetTorchRngState(const std::string& bytes);
+std::string GeneratorState(const at::Generator& gen);
+void SetGeneratorState(at::Generator& gen, const std::string& bytes);
+
+// A standard engine's state (its textual representation, as the standard defines it).
+std::string EngineState(const std::mt19937_64& engine);
+void SetEngineState(std::mt19937_64& engine, const std::string& bytes);
+
+// dict[key], or floc::Error naming the checkpoint and the key (e.g. a last.pt written by a
+// build that did not keep the resume state).
+const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,
+                             const std::string& path);
+
+}  // namespace floc::models
