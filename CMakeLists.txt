@@ -91,7 +91,7 @@ if(FLOC_BUILD_TESTS)
   target_compile_definitions(floc_testing PRIVATE FLOC_DEFAULT_GOLDEN_DIR="${FLOC_GOLDEN_DIR}")
   # The tiny training set shared by floc_train_test, the baselines' tests and tests/train_cli_test.
   add_library(floc_testing_train_set STATIC tests/train_set.cpp)
-  target_link_libraries(floc_testing_train_set PUBLIC floc_testing floc_synth)
+  target_link_libraries(floc_testing_train_set PUBLIC floc_testing floc_synth floc_models)
 endif()
 
 add_subdirectory(floc/core)

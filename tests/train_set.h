@@ -1,6 +1,7 @@
 #pragma once
-// The tiny synthetic training set shared by the trainer's unit tests and the executable's
-// training tests (test support; links floc_synth).
+// The tiny synthetic training set shared by the trainers' unit tests and the executable's
+// training tests, and what those tests compare runs by (test support; links floc_synth and
+// floc_models).
 #include <string>
 
 namespace floc::testing {
@@ -8,5 +9,12 @@ namespace floc::testing {
 // synth_f at 160 x 120 (2 train, 1 val, 1 test scenes, 4 chunks each) and a 30-frame trajectory
 // of the test scene in synth_t, written once per test binary run; returns the synth_f folder.
 const std::string& TinyTrainSet();
+
+// The largest absolute difference between the floating-point "model." tensors of two
+// checkpoints (tensor dicts written by floc's trainers); *compared: how many there were.
+double MaxWeightDifference(const std::string& checkpoint_a, const std::string& checkpoint_b,
+                           int* compared);
+// A run's metrics.csv without its last `timing_columns` columns (the wall times), line by line.
+std::string MetricsWithoutTimings(const std::string& csv_path, int timing_columns);
 
 }  // namespace floc::testing

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "floc/core/error.h"
+#include "floc/core/file_io.h"
 
 namespace floc::models {
 
@@ -60,6 +61,14 @@ void SetEngineState(std::mt19937_64& engine, const std::string& bytes) {
   std::istringstream ss(bytes);
   ss >> engine;
   if (!ss) throw Error("not the state of a random-number engine");
+}
+
+void CheckRunFolder(const std::string& run_dir, bool resume) {
+  const bool has_last = FileExists(run_dir + "/last.pt");
+  if (!resume && has_last)
+    throw Error(
+        fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", run_dir));
+  if (resume && !has_last) throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
 }
 
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,

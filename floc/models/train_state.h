@@ -29,6 +29,10 @@ void SetGeneratorState(at::Generator& gen, const std::string& bytes);
 std::string EngineState(const std::mt19937_64& engine);
 void SetEngineState(std::mt19937_64& engine, const std::string& bytes);
 
+// The run folder check of every trainer: without resume, a folder that holds a last.pt is an
+// error (a run is never overwritten); with resume, one that holds none.
+void CheckRunFolder(const std::string& run_dir, bool resume);
+
 // dict[key], or floc::Error naming the checkpoint and the key (e.g. a last.pt written by a
 // build that did not keep the resume state).
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,

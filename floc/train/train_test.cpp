@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
-#include <regex>
 #include <sstream>
 
 #include "floc/core/config.h"
@@ -94,21 +93,14 @@ TEST_CASE("train: a killed and resumed run ends with the weights of an uninterru
   const auto s_full = train::Train(full, testing::TempDir("run_a2"), false, "cfg");
   CHECK(s.best_epoch == s_full.best_epoch);  // model selection continues across the resume
   CHECK(s.best_val_loss_epoch == s_full.best_val_loss_epoch);
-  const auto ca = models::LoadCheckpoint(a + "/last.pt"),
-             cb = models::LoadCheckpoint(b + "/last.pt");
-  REQUIRE(ca.model.size() == cb.model.size());
-  double worst = 0;
-  for (const auto& [k, t] : ca.model)
-    worst = std::max(
-        worst,
-        (t.to(torch::kFloat64) - cb.model.at(k).to(torch::kFloat64)).abs().max().item<double>());
-  CHECK(worst == 0.0);
-  CHECK(ca.epoch == 2);
+  int compared = 0;
+  CHECK(testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
+  CHECK(compared > 10);
+  CHECK(models::LoadCheckpoint(a + "/last.pt").epoch == 2);
   CHECK(FileExists(a + "/metrics.jsonl"));
   // The same losses and recalls epoch by epoch (the last two columns are timings).
-  const std::regex seconds(",[-0-9.e+]+,[-0-9.e+]+\n");
-  CHECK(std::regex_replace(ReadFile(a + "/metrics.csv"), seconds, "\n") ==
-        std::regex_replace(ReadFile(b + "/metrics.csv"), seconds, "\n"));
+  CHECK(testing::MetricsWithoutTimings(a + "/metrics.csv", 2) ==
+        testing::MetricsWithoutTimings(b + "/metrics.csv", 2));
   // Without --resume an existing run is not overwritten.
   REQUIRE_THROWS_WITH(train::Train(full, a, false, "cfg"), Contains("holds a run already"));
 }

@@ -211,9 +211,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   int first_epoch = 0;
   EpochRecord record;
   const std::string last_path = run_dir + "/last.pt", best_path = run_dir + "/best.pt";
+  models::CheckRunFolder(run_dir, resume);
   if (resume) {
-    if (!FileExists(last_path))
-      throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
     const models::Checkpoint c = models::LoadCheckpoint(last_path);
     if (c.architecture != model->Architecture()) {
       throw Error(fmt::format("{}: checkpoint of another architecture ({}); the config builds {}",
@@ -226,10 +225,6 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     record = ReadEpochRecord(run_dir + "/metrics.jsonl", o.val_recall, o.min_delta, first_epoch);
     record.best_metric = c.best_metric;
     spdlog::info("train: resuming {} after epoch {}", run_dir, c.epoch);
-  } else {
-    if (FileExists(last_path))
-      throw Error(fmt::format("{}: holds a run already (last.pt); pass --resume or another --out",
-                              run_dir));
   }
   if (!resume && main_rank) WriteFileAtomic(run_dir + "/config.yaml", resolved);
   const RunLog log(run_dir + "/metrics",

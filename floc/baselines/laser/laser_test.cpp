@@ -4,7 +4,6 @@
 // correction, and a killed and resumed training against an uninterrupted one. LibTorch pulls in
 // glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <cmath>
-#include <regex>
 
 #include "floc/baselines/laser/laser_model.h"
 #include "floc/baselines/laser/laser_render.h"
@@ -13,7 +12,6 @@
 #include "floc/core/file_io.h"
 #include "floc/geometry/boundary.h"
 #include "floc/geometry/floorplan.h"
-#include "floc/models/state_dict.h"
 #include "tests/testing.h"
 #include "tests/train_set.h"
 #undef CHECK
@@ -253,20 +251,11 @@ TEST_CASE("laser: a killed and resumed training ends with the weights of an unin
   CHECK(sb.best_epoch == sa.best_epoch);
   CHECK(sb.best_val_loss == sa.best_val_loss);
   CHECK(sb.last_val_rank1 == sa.last_val_rank1);
-  const auto da = floc::models::ReadTensorDict(a + "/last.pt"),
-             db = floc::models::ReadTensorDict(b + "/last.pt");
-  double worst = 0;
   int compared = 0;
-  for (const auto& [k, t] : da) {
-    if (k.rfind("model.", 0) != 0 || !t.is_floating_point()) continue;
-    worst = std::max(worst, (t - db.at(k)).abs().max().item<double>());
-    ++compared;
-  }
+  CHECK(floc::testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
   CHECK(compared > 10);
-  CHECK(worst == 0.0);
   // The same losses epoch by epoch (the last three columns are timings).
-  const std::regex timings(",[-0-9.e+]+,[-0-9.e+]+,[-0-9.e+]+\n");
-  CHECK(std::regex_replace(floc::ReadFile(a + "/metrics.csv"), timings, "\n") ==
-        std::regex_replace(floc::ReadFile(b + "/metrics.csv"), timings, "\n"));
+  CHECK(floc::testing::MetricsWithoutTimings(a + "/metrics.csv", 3) ==
+        floc::testing::MetricsWithoutTimings(b + "/metrics.csv", 3));
   REQUIRE_THROWS_WITH(TrainLaser(full, a, "cfg", false), Contains("holds a run already"));
 }

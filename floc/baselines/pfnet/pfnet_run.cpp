@@ -213,11 +213,7 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
   const auto t_start = Clock::now();
   MakeDirs(out_dir);
   const std::string last_path = out_dir + "/last.pt";
-  if (!resume && FileExists(last_path))
-    throw Error(
-        fmt::format("{}: holds a run already (last.pt); pass --resume or another --out", out_dir));
-  if (resume && !FileExists(last_path))
-    throw Error(fmt::format("{}: nothing to resume (no last.pt)", out_dir));
+  models::CheckRunFolder(out_dir, resume);
   if (!resume) WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
   torch::manual_seed(o.seed);
   const ChunkSet train = LoadChunks(o, o.train_split, o.max_train_chunks);

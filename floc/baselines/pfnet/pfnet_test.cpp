@@ -5,7 +5,6 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <cmath>
-#include <regex>
 
 #include "floc/baselines/pfnet/pfnet_filter.h"
 #include "floc/baselines/pfnet/pfnet_model.h"
@@ -14,7 +13,6 @@
 #include "floc/core/file_io.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/geometry/pose.h"
-#include "floc/models/state_dict.h"
 #include "tests/testing.h"
 #include "tests/train_set.h"
 #undef CHECK
@@ -257,21 +255,12 @@ TEST_CASE("pfnet: a killed and resumed training ends with the weights of an unin
   CHECK(sb.best_epoch == sa.best_epoch);
   CHECK(sb.best_val_loss == sa.best_val_loss);
   CHECK(sb.last_val_loss == sa.last_val_loss);
-  const auto da = floc::models::ReadTensorDict(a + "/last.pt"),
-             db = floc::models::ReadTensorDict(b + "/last.pt");
-  double worst = 0;
   int compared = 0;
-  for (const auto& [k, t] : da) {
-    if (k.rfind("model.", 0) != 0) continue;
-    worst = std::max(worst, (t - db.at(k)).abs().max().item<double>());
-    ++compared;
-  }
+  CHECK(floc::testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
   CHECK(compared > 10);
-  CHECK(worst == 0.0);
   // The same losses epoch by epoch (the last column is the wall time).
-  const std::regex seconds(",[-0-9.e+]+\n");
-  CHECK(std::regex_replace(floc::ReadFile(a + "/metrics.csv"), seconds, "\n") ==
-        std::regex_replace(floc::ReadFile(b + "/metrics.csv"), seconds, "\n"));
+  CHECK(floc::testing::MetricsWithoutTimings(a + "/metrics.csv", 1) ==
+        floc::testing::MetricsWithoutTimings(b + "/metrics.csv", 1));
   REQUIRE_THROWS_WITH(TrainPfNet(full, a, "cfg", false), Contains("holds a run already"));
   REQUIRE_THROWS_WITH(TrainPfNet(full, floc::testing::TempDir("pfnet_c"), "cfg", true),
                       Contains("nothing to resume"));
