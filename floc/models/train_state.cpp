@@ -71,6 +71,35 @@ void CheckRunFolder(const std::string& run_dir, bool resume) {
   if (resume && !has_last) throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
 }
 
+void PutRunProgress(const RunProgress& p, double seconds, torch::optim::Optimizer& opt,
+                    TensorDict* d) {
+  (*d)["meta.optimizer"] = BytesTensor(SerializeOptimizer(opt));
+  (*d)["meta.torch_rng"] = BytesTensor(TorchRngState());
+  (*d)["meta.best_val_loss"] = torch::tensor(p.plateau.best, torch::kDouble);
+  (*d)["meta.best_epoch"] = torch::tensor(static_cast<int64_t>(p.plateau.best_epoch));
+  (*d)["meta.train_loss"] = torch::tensor(p.last_train_loss, torch::kDouble);
+  (*d)["meta.images"] = torch::tensor(p.images, torch::kDouble);
+  (*d)["meta.train_seconds"] = torch::tensor(p.train_seconds, torch::kDouble);
+  (*d)["meta.seconds"] = torch::tensor(seconds, torch::kDouble);
+}
+
+RunProgress RestoreRunProgress(const TensorDict& d, const std::string& path,
+                               torch::optim::Optimizer& opt) {
+  auto need = [&](const char* key) -> const torch::Tensor& { return NeedKey(d, key, path); };
+  RestoreOptimizer(opt, TensorBytes(need("meta.optimizer")));
+  SetTorchRngState(TensorBytes(need("meta.torch_rng")));
+  RunProgress p;
+  p.plateau.best = need("meta.best_val_loss").item<double>();
+  p.plateau.best_epoch = static_cast<int>(need("meta.best_epoch").item<int64_t>());
+  p.plateau.epochs = static_cast<int>(need("meta.epoch").item<int64_t>()) + 1;
+  p.last_train_loss = need("meta.train_loss").item<double>();
+  p.last_val_loss = need("meta.val_loss").item<double>();
+  p.images = need("meta.images").item<double>();
+  p.train_seconds = need("meta.train_seconds").item<double>();
+  p.seconds = need("meta.seconds").item<double>();
+  return p;
+}
+
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,
                              const std::string& path) {
   const auto it = dict.find(key);

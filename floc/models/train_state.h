@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "floc/core/plateau.h"
 #include "floc/models/state_dict.h"
 
 namespace floc::models {
@@ -28,6 +29,23 @@ void SetGeneratorState(at::Generator& gen, const std::string& bytes);
 // A standard engine's state (its textual representation, as the standard defines it).
 std::string EngineState(const std::mt19937_64& engine);
 void SetEngineState(std::mt19937_64& engine, const std::string& bytes);
+
+// What the baselines' trainers (PF-net, LASER) keep of a run in last.pt beside the weights and
+// their own engines, and restore on a resume: the validation-loss record, the last epoch's
+// losses, the images trained on, the training and the wall seconds so far. meta.epoch and
+// meta.val_loss are the checkpoint's own keys; the optimizer and LibTorch's default generator
+// travel with the record.
+struct RunProgress {
+  ValLossPlateau plateau;
+  double last_train_loss = 0, last_val_loss = 0, images = 0, train_seconds = 0;
+  double seconds = 0;  // wall seconds of the run up to the checkpoint
+};
+// Adds the record (with `seconds` as its wall time so far), the optimizer and the generator to d.
+void PutRunProgress(const RunProgress& p, double seconds, torch::optim::Optimizer& opt,
+                    TensorDict* d);
+// The record of a last.pt written with PutRunProgress; restores the optimizer and the generator.
+RunProgress RestoreRunProgress(const TensorDict& d, const std::string& path,
+                               torch::optim::Optimizer& opt);
 
 // The run folder check of every trainer: without resume, a folder that holds a last.pt is an
 // error (a run is never overwritten); with resume, one that holds none.

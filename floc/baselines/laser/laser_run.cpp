@@ -15,7 +15,6 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
-#include "floc/core/plateau.h"
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
 #include "floc/data/dataset.h"
@@ -355,37 +354,23 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
   LaserTrainSummary sum;
   std::mt19937_64 rng(o.seed);
-  ValLossPlateau plateau;
-  double images = 0, train_seconds = 0, seconds_before = 0;
-  int first_epoch = 0;
+  models::RunProgress run;
   if (resume) {
     const models::TensorDict d = models::ReadTensorDict(last_path);
     auto need = [&](const char* key) -> const torch::Tensor& {
       return models::NeedKey(d, key, last_path);
     };
     models::LoadStateDict(*net, d, "model.", /*strict=*/true, {"meta."}, last_path);
-    models::RestoreOptimizer(opt, models::TensorBytes(need("meta.optimizer")));
+    run = models::RestoreRunProgress(d, last_path, opt);
     models::SetEngineState(rng, models::TensorBytes(need("meta.rng")));
-    models::SetTorchRngState(models::TensorBytes(need("meta.torch_rng")));
-    first_epoch = static_cast<int>(need("meta.epoch").item<int64_t>()) + 1;
-    plateau.best = need("meta.best_val_loss").item<double>();
-    plateau.best_epoch = static_cast<int>(need("meta.best_epoch").item<int64_t>());
-    plateau.epochs = first_epoch;
-    images = need("meta.images").item<double>();
-    train_seconds = need("meta.train_seconds").item<double>();
-    seconds_before = need("meta.seconds").item<double>();
-    sum.epochs_run = first_epoch;
     sum.steps = need("meta.steps").item<int64_t>();
-    sum.best_epoch = plateau.best_epoch;
-    sum.best_val_loss = plateau.best;
-    sum.last_train_loss = need("meta.train_loss").item<double>();
-    sum.last_val_loss = need("meta.val_loss").item<double>();
     sum.last_val_rank1 = need("meta.val_rank1").item<double>();
-    spdlog::info("laser train: resuming {} after epoch {}", out_dir, first_epoch);
+    spdlog::info("laser train: resuming {} after epoch {}", out_dir, run.plateau.epochs);
   }
+  const double seconds_before = run.seconds;
   // A run stopped early before a resume stays stopped.
-  const bool done = resume && plateau.ShouldStop(o.patience);
-  for (int epoch = first_epoch; epoch < o.epochs && !done; ++epoch) {
+  const bool done = resume && run.plateau.ShouldStop(o.patience);
+  for (int epoch = run.plateau.epochs; epoch < o.epochs && !done; ++epoch) {
     const auto batches = MakeBatches(train, o, rng, /*shuffle=*/true);
     net->train();
     const auto t_epoch = Clock::now();
@@ -399,7 +384,7 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       loss_sum += l.total.item<double>();
       ++steps;
       ++sum.steps;
-      images += static_cast<double>(batch.size());
+      run.images += static_cast<double>(batch.size());
       if (steps % o.log_every == 0 || steps == static_cast<int>(batches.size()))
         spdlog::info(
             "laser epoch {}/{} step {}/{} loss {:.4f} (bins {:.4f}, mean {:.4f}, refine {:.4f}); "
@@ -408,7 +393,7 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
             l.per_bin.item<double>(), l.averaged.item<double>(), l.refine.item<double>(), l.rank1);
     }
     const double epoch_s = SecondsSince(t_epoch);
-    train_seconds += epoch_s;
+    run.train_seconds += epoch_s;
     // Validation: the same losses on a fixed draw of negatives, no rotation.
     net->eval();
     torch::NoGradGuard ng;
@@ -426,31 +411,19 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       v_n += static_cast<int64_t>(batch.size());
     }
     const double val_loss = v_total / v_n;
-    sum.epochs_run = epoch + 1;
-    sum.last_train_loss = loss_sum / std::max(steps, 1);
-    sum.last_val_loss = val_loss;
+    run.last_train_loss = loss_sum / std::max(steps, 1);
+    run.last_val_loss = val_loss;
     sum.last_val_rank1 = v_rank / v_n;
-    const bool improved = plateau.Record(epoch, val_loss, o.min_delta);
-    if (improved) {
-      sum.best_epoch = epoch;
-      sum.best_val_loss = val_loss;
-      SaveCheckpoint(net, out_dir + "/best.pt", epoch, val_loss, sum.steps);
-    }
-    SaveCheckpoint(
-        net, last_path, epoch, val_loss, sum.steps,
-        {{"meta.optimizer", models::BytesTensor(models::SerializeOptimizer(opt))},
-         {"meta.rng", models::BytesTensor(models::EngineState(rng))},
-         {"meta.torch_rng", models::BytesTensor(models::TorchRngState())},
-         {"meta.best_val_loss", torch::tensor(plateau.best, torch::kDouble)},
-         {"meta.best_epoch", torch::tensor(static_cast<int64_t>(plateau.best_epoch))},
-         {"meta.train_loss", torch::tensor(sum.last_train_loss, torch::kDouble)},
-         {"meta.val_rank1", torch::tensor(sum.last_val_rank1, torch::kDouble)},
-         {"meta.images", torch::tensor(images, torch::kDouble)},
-         {"meta.train_seconds", torch::tensor(train_seconds, torch::kDouble)},
-         {"meta.seconds", torch::tensor(seconds_before + SecondsSince(t_start), torch::kDouble)}});
+    const bool improved = run.plateau.Record(epoch, val_loss, o.min_delta);
+    if (improved) SaveCheckpoint(net, out_dir + "/best.pt", epoch, val_loss, sum.steps);
+    models::TensorDict resume_state = {
+        {"meta.rng", models::BytesTensor(models::EngineState(rng))},
+        {"meta.val_rank1", torch::tensor(sum.last_val_rank1, torch::kDouble)}};
+    models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
+    SaveCheckpoint(net, last_path, epoch, val_loss, sum.steps, resume_state);
     log.Append({{"epoch", epoch + 1},
                 {"steps", sum.steps},
-                {"train_loss", sum.last_train_loss},
+                {"train_loss", run.last_train_loss},
                 {"val_loss", val_loss},
                 {"val_triplet_bin", v_bin / v_n},
                 {"val_triplet_avg", v_avg / v_n},
@@ -460,17 +433,19 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
                 {"train_images_per_second", static_cast<double>(train.items.size()) / epoch_s},
                 {"seconds", seconds_before + SecondsSince(t_start)}});
     spdlog::info("laser epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}{}",
-                 epoch + 1, o.epochs, sum.last_train_loss, val_loss, v_rank / v_n,
+                 epoch + 1, o.epochs, run.last_train_loss, val_loss, v_rank / v_n,
                  improved ? " (best)" : "");
-    if (plateau.ShouldStop(o.patience)) {
-      sum.stopped_early = epoch + 1 < o.epochs;
-      break;
-    }
+    if (run.plateau.ShouldStop(o.patience)) break;
   }
-  sum.converged = plateau.Converged(o.patience);
-  sum.stopped_early = sum.stopped_early || (done && sum.epochs_run < o.epochs);
+  sum.epochs_run = run.plateau.epochs;
+  sum.best_epoch = run.plateau.best_epoch;
+  sum.best_val_loss = run.plateau.best;
+  sum.last_train_loss = run.last_train_loss;
+  sum.last_val_loss = run.last_val_loss;
+  sum.converged = run.plateau.Converged(o.patience);
+  sum.stopped_early = run.plateau.ShouldStop(o.patience) && run.plateau.epochs < o.epochs;
   sum.seconds = seconds_before + SecondsSince(t_start);
-  sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
+  sum.train_images_per_second = run.images / std::max(run.train_seconds, 1e-9);
   return sum;
 }
 

@@ -15,7 +15,6 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
-#include "floc/core/plateau.h"
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
 #include "floc/data/dataset.h"
@@ -224,44 +223,27 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
   torch::optim::RMSprop opt(
       model->parameters(),
       torch::optim::RMSpropOptions(o.lr).alpha(o.rmsprop_alpha).weight_decay(o.weight_decay));
-  PfNetTrainSummary sum;
   std::mt19937_64 order_rng(o.seed);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(o.seed);
-  ValLossPlateau plateau;
-  double images = 0, train_seconds = 0, seconds_before = 0;
-  int first_epoch = 0;
+  models::RunProgress run;
   if (resume) {
     const models::TensorDict d = models::ReadTensorDict(last_path);
     models::LoadStateDict(*model, d, "model.", /*strict=*/true, {"meta."}, last_path);
-    models::RestoreOptimizer(opt,
-                             models::TensorBytes(models::NeedKey(d, "meta.optimizer", last_path)));
+    run = models::RestoreRunProgress(d, last_path, opt);
     models::SetEngineState(order_rng,
                            models::TensorBytes(models::NeedKey(d, "meta.order_rng", last_path)));
     models::SetGeneratorState(gen,
                               models::TensorBytes(models::NeedKey(d, "meta.generator", last_path)));
-    models::SetTorchRngState(models::TensorBytes(models::NeedKey(d, "meta.torch_rng", last_path)));
-    first_epoch = static_cast<int>(models::NeedKey(d, "meta.epoch", last_path).item<int64_t>()) + 1;
-    plateau.best = models::NeedKey(d, "meta.best_val_loss", last_path).item<double>();
-    plateau.best_epoch =
-        static_cast<int>(models::NeedKey(d, "meta.best_epoch", last_path).item<int64_t>());
-    plateau.epochs = first_epoch;
-    images = models::NeedKey(d, "meta.images", last_path).item<double>();
-    train_seconds = models::NeedKey(d, "meta.train_seconds", last_path).item<double>();
-    seconds_before = models::NeedKey(d, "meta.seconds", last_path).item<double>();
-    sum.epochs_run = first_epoch;
-    sum.best_epoch = plateau.best_epoch;
-    sum.best_val_loss = plateau.best;
-    sum.last_train_loss = models::NeedKey(d, "meta.train_loss", last_path).item<double>();
-    sum.last_val_loss = models::NeedKey(d, "meta.val_loss", last_path).item<double>();
-    spdlog::info("pfnet train: resuming {} after epoch {}", out_dir, first_epoch);
+    spdlog::info("pfnet train: resuming {} after epoch {}", out_dir, run.plateau.epochs);
   }
+  const double seconds_before = run.seconds;
   const RunLog log(out_dir + "/metrics",
                    {"epoch", "lr", "train_loss", "val_loss", "val_position_m2",
                     "val_orientation_rad2", "seconds"},
                    resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
   // A run stopped early before a resume stays stopped.
-  const bool done = resume && plateau.ShouldStop(o.patience);
-  for (int epoch = first_epoch; epoch < o.epochs && !done; ++epoch) {
+  const bool done = resume && run.plateau.ShouldStop(o.patience);
+  for (int epoch = run.plateau.epochs; epoch < o.epochs && !done; ++epoch) {
     const double lr = o.lr * std::pow(o.lr_decay, epoch / o.lr_decay_epochs);
     for (auto& g : opt.param_groups())
       static_cast<torch::optim::RMSpropOptions&>(g.options()).lr(lr);
@@ -282,12 +264,12 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
       opt.step();
       loss_sum += l.total.item<double>();
       ++steps;
-      images += static_cast<double>(batch.size());
+      run.images += static_cast<double>(batch.size());
       if (steps % o.log_every == 0 || steps == n_steps)
         spdlog::info("pfnet epoch {}/{} step {}/{} loss {:.4f}", epoch + 1, o.epochs, steps,
                      n_steps, l.total.item<double>());
     }
-    train_seconds += SecondsSince(t_epoch);
+    run.train_seconds += SecondsSince(t_epoch);
     // Validation: the same segments from a fixed draw of the initial particles.
     model->eval();
     torch::NoGradGuard ng;
@@ -305,45 +287,36 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
       v_n += static_cast<int>(batch.size());
     }
     const double val_loss = v_total / v_n;
-    sum.epochs_run = epoch + 1;
-    sum.last_train_loss = loss_sum / std::max(steps, 1);
-    sum.last_val_loss = val_loss;
-    const bool improved = plateau.Record(epoch, val_loss, o.min_delta);
-    if (improved) {
-      sum.best_epoch = epoch;
-      sum.best_val_loss = val_loss;
-      SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
-    }
-    SaveCheckpoint(
-        model, last_path, epoch, val_loss,
-        {{"meta.optimizer", models::BytesTensor(models::SerializeOptimizer(opt))},
-         {"meta.order_rng", models::BytesTensor(models::EngineState(order_rng))},
-         {"meta.generator", models::BytesTensor(models::GeneratorState(gen))},
-         {"meta.torch_rng", models::BytesTensor(models::TorchRngState())},
-         {"meta.best_val_loss", torch::tensor(plateau.best, torch::kDouble)},
-         {"meta.best_epoch", torch::tensor(static_cast<int64_t>(plateau.best_epoch))},
-         {"meta.train_loss", torch::tensor(sum.last_train_loss, torch::kDouble)},
-         {"meta.images", torch::tensor(images, torch::kDouble)},
-         {"meta.train_seconds", torch::tensor(train_seconds, torch::kDouble)},
-         {"meta.seconds", torch::tensor(seconds_before + SecondsSince(t_start), torch::kDouble)}});
+    run.last_train_loss = loss_sum / std::max(steps, 1);
+    run.last_val_loss = val_loss;
+    const bool improved = run.plateau.Record(epoch, val_loss, o.min_delta);
+    if (improved) SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
+    models::TensorDict resume_state = {
+        {"meta.order_rng", models::BytesTensor(models::EngineState(order_rng))},
+        {"meta.generator", models::BytesTensor(models::GeneratorState(gen))}};
+    models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
+    SaveCheckpoint(model, last_path, epoch, val_loss, resume_state);
     log.Append({{"epoch", epoch + 1},
                 {"lr", lr},
-                {"train_loss", sum.last_train_loss},
+                {"train_loss", run.last_train_loss},
                 {"val_loss", val_loss},
                 {"val_position_m2", v_pos / v_n},
                 {"val_orientation_rad2", v_ori / v_n},
                 {"seconds", seconds_before + SecondsSince(t_start)}});
     spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f}{}", epoch + 1, o.epochs,
-                 sum.last_train_loss, val_loss, improved ? " (best)" : "");
-    if (plateau.ShouldStop(o.patience)) {
-      sum.stopped_early = epoch + 1 < o.epochs;
-      break;
-    }
+                 run.last_train_loss, val_loss, improved ? " (best)" : "");
+    if (run.plateau.ShouldStop(o.patience)) break;
   }
-  sum.converged = plateau.Converged(o.patience);
-  sum.stopped_early = sum.stopped_early || (done && sum.epochs_run < o.epochs);
+  PfNetTrainSummary sum;
+  sum.epochs_run = run.plateau.epochs;
+  sum.best_epoch = run.plateau.best_epoch;
+  sum.best_val_loss = run.plateau.best;
+  sum.last_train_loss = run.last_train_loss;
+  sum.last_val_loss = run.last_val_loss;
+  sum.converged = run.plateau.Converged(o.patience);
+  sum.stopped_early = run.plateau.ShouldStop(o.patience) && run.plateau.epochs < o.epochs;
   sum.seconds = seconds_before + SecondsSince(t_start);
-  sum.train_chunks_per_second = images / std::max(train_seconds, 1e-9);
+  sum.train_chunks_per_second = run.images / std::max(run.train_seconds, 1e-9);
   return sum;
 }
 
