@@ -546,12 +546,26 @@ strict=()
 [ "$preset" = tiny ] && strict=(--strict)
 "$floc" tables --run "$R" --seeds "$seeds" "${strict[@]}"
 for p in "$R"/pretrain/*/purity.png; do [ -f "$p" ] && cp "$p" "$R/figures/purity_$(basename "$(dirname "$p")").png"; done
+# training_curves DIR: the training curves of every finished training in DIR/models (seeds
+# overlaid; a run moved aside as stale and one still training are left out), the picture behind
+# each summary's `converged`.
+training_curves() {
+  local m curves=()
+  for m in "$1"/models/*/; do
+    [[ "$m" != *.stale-* ]] && [ -f "$m/summary.json" ] && [ -f "$m/metrics.csv" ] && curves+=(--run "${m%/}")
+  done
+  # A picture, not a result: a log it cannot read is said, and the tables are still written.
+  [ ${#curves[@]} -eq 0 ] || "$floc" figure-curves "${curves[@]}" --out "$1/figures/training_curves.png" \
+    || echo "[warn] $1/figures/training_curves.png not written (figure-curves failed, see above)" >&2
+}
+training_curves "$R"
 if [ -n "$archive" ]; then
   # The archive's own tables: every result it holds, from this and earlier run folders.
   mkdir -p "$archive/figures"
   for f in figure3_history.png figure5_maps.png purity_room_style.png; do
     [ -f "$R/figures/$f" ] && cp "$R/figures/$f" "$archive/figures/$f"
   done
+  training_curves "$archive"
   "$floc" tables --run "$archive" --seeds "$seeds"
   echo "archive: $archive (tables/ over every result it holds; commit it to keep them)"
 fi

@@ -1,8 +1,9 @@
-// floc figure-history / figure-compare: the paper's pictures from result files.
+// floc figure-history / figure-compare / figure-curves: pictures from result files.
 //   figure-history: Figure 3, recall versus accuracy threshold after 1, 5, 10, 20 frames of
 //     history, from the history_errors_m of `floc track` / `track-oracle` JSON files.
 //   figure-compare: PNGs side by side under labels (Figures 1 and 5: F3Loc's probability maps
 //     beside Ours for the same trajectory).
+//   figure-curves: the training curves of learned rows (the plateau behind `converged`).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -71,6 +72,24 @@ Runner AddFigureCompareCommand(CLI::App& app) {
     }
     eval::WriteSideBySidePng(*out, *images, *labels);
     spdlog::info("figure-compare: {} images -> {}", images->size(), *out);
+    return 0;
+  };
+}
+
+Runner AddFigureCurvesCommand(CLI::App& app) {
+  auto runs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto columns = std::make_shared<int>(4);
+  app.add_option("--run", *runs,
+                 "Training run folder (metrics.csv, summary.json); <row>@k is seed k of <row>")
+      ->required();
+  app.add_option("--out", *out, "PNG to write")->required();
+  app.add_option("--columns", *columns, "Panels across")->check(CLI::Range(1, 64));
+  return [runs, out, columns]() {
+    const auto rows = eval::LoadTrainingCurves(*runs);
+    eval::WriteTrainingCurvesPng(*out, rows, *columns);
+    spdlog::info("figure-curves: {} row(s) from {} run folder(s) -> {}", rows.size(), runs->size(),
+                 *out);
     return 0;
   };
 }

@@ -24,6 +24,7 @@ Runner AddPlanCommand(CLI::App& app);
 Runner AddConfigHashCommand(CLI::App& app);
 Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
+Runner AddFigureCurvesCommand(CLI::App& app);
 Runner AddPfNetTrainCommand(CLI::App& app);
 Runner AddPfNetEvalCommand(CLI::App& app);
 Runner AddLaserTrainCommand(CLI::App& app);

@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
       floc::cli::AddConfigHashCommand);
   add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
       floc::cli::AddFigureHistoryCommand);
+  add("figure-curves",
+      "Training curves (val and train loss per epoch, seeds overlaid) of learned run folders",
+      floc::cli::AddFigureCurvesCommand);
   add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",
       floc::cli::AddFigureCompareCommand);
   add("pfnet-train", "Train the PF-net baseline (re-implemented) end to end on 4-view chunks",

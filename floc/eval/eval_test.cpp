@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/eval/figures.h"
 #include "floc/eval/image_localizer.h"
 #include "floc/eval/metrics.h"
 #include "floc/eval/oracle.h"
@@ -199,4 +201,63 @@ TEST_CASE("stats: the paired bootstrap against a plain enumeration", "[eval]") {
   // Mismatched outcome counts fail.
   p.b = {{1, 0}};
   CHECK_THROWS_AS(CompareRows(p), floc::InternalError);
+}
+
+TEST_CASE("training curves: run folders group into rows by seed, and bad logs are refused",
+          "[eval]") {
+  const std::string dir = floc::testing::TempDir("training_curves");
+  auto run = [&](const std::string& name, const std::string& csv, const std::string& summary) {
+    floc::MakeDirs(dir + "/" + name);
+    floc::WriteFileAtomic(dir + "/" + name + "/metrics.csv", csv);
+    floc::WriteFileAtomic(dir + "/" + name + "/summary.json", summary);
+    return dir + "/" + name;
+  };
+  // Seed 1 is given before seed 0; the baselines' logs count epochs from 1.
+  const std::string a1 = run("a@1", "epoch,train_loss,val_loss\n1,0.9,0.8\n2,0.5,0.6\n3,0.4,0.7\n",
+                             R"({"best_epoch": 1, "converged": true, "epochs_run": 3,
+                                 "best_metric_name": "-val_loss"})");
+  const std::string b = run("b", "epoch,lr,train_loss,val_loss\n0,1e-3,0.3,\n",
+                            R"({"best_epoch": 0, "converged": false, "epochs_run": 1})");
+  const std::string a0 = run("a", "epoch,train_loss,val_loss\n0,1.0,0.9\n1,0.7,0.65\n",
+                             R"({"best_epoch": 1, "converged": false, "epochs_run": 2})");
+  const auto rows = floc::eval::LoadTrainingCurves({a1, b + "/", a0});
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].name == "a");
+  CHECK(rows[0].best_by == "-val_loss");
+  REQUIRE(rows[0].runs.size() == 2);
+  CHECK(rows[0].runs[0].seed == 0);
+  CHECK(rows[0].runs[0].val_loss == std::vector<double>{0.9, 0.65});
+  CHECK_FALSE(rows[0].runs[0].converged);
+  CHECK(rows[0].runs[1].seed == 1);
+  CHECK(rows[0].runs[1].best_epoch == 1);
+  CHECK(rows[0].runs[1].train_loss == std::vector<double>{0.9, 0.5, 0.4});
+  CHECK(rows[1].name == "b");
+  CHECK(rows[1].best_by == "val_loss");
+  CHECK(std::isnan(rows[1].runs[0].val_loss[0]));
+  const std::string png = dir + "/curves.png";
+  floc::eval::WriteTrainingCurvesPng(png, rows, 4);
+  const floc::Image8 img = floc::ReadPng(png);
+  CHECK(img.cols == 960);  // two panels of 300 px, widened to the header's text
+  CHECK(img.rows == 48 + 230);
+
+  CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({a0, a0}),
+                    Catch::Contains("seed 0 of a is given twice"));
+  const std::string rows_off =
+      run("c", "epoch,train_loss,val_loss\n0,1,1\n", R"({"best_epoch": 0, "converged": true,
+          "epochs_run": 2})");
+  CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({rows_off}), Catch::Contains("2 epochs"));
+  const std::string best_off =
+      run("d", "epoch,train_loss,val_loss\n0,1,1\n", R"({"best_epoch": 1, "converged": true,
+          "epochs_run": 1})");
+  CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({best_off}),
+                    Catch::Contains("best_epoch 1 is outside"));
+  const std::string no_val = run("e", "epoch,loss\n0,1\n", R"({"best_epoch": 0,
+          "converged": true, "epochs_run": 1})");
+  CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({no_val}),
+                    Catch::Contains("no column 'train_loss'"));
+  const std::string bad_seed = run("f@x", "epoch,train_loss,val_loss\n0,1,1\n", "{}");
+  CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({bad_seed}),
+                    Catch::Contains("'x' is not a number"));
+  CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({dir + "/none"}),
+                    Catch::Contains("no such file"));
 }

@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/run_log.h"
 
 namespace floc::eval {
 namespace {
@@ -222,6 +226,163 @@ void WriteSideBySidePng(const std::string& path, const std::vector<std::string>&
   cv::Mat all;
   cv::hconcat(cols, all);
   WritePng(path, all);
+}
+
+std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& run_dirs) {
+  std::vector<TrainingCurves> rows;
+  std::map<std::string, size_t> index;
+  for (std::string dir : run_dirs) {
+    while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+    const std::string base = dir.substr(dir.find_last_of('/') + 1);
+    const size_t at = base.find('@');
+    const std::string name = base.substr(0, at);
+    int seed = 0;
+    if (at != std::string::npos) {
+      const std::string k = base.substr(at + 1);
+      if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos)
+        throw Error(fmt::format("{}: the folder's seed '{}' is not a number", dir, k));
+      seed = std::stoi(k);
+    }
+    const RunLogTable log = ReadRunLogCsv(dir + "/metrics.csv");
+    const std::string summary_path = dir + "/summary.json";
+    if (!FileExists(summary_path)) throw Error(summary_path + ": no such file");
+    nlohmann::json summary;
+    try {
+      summary = nlohmann::json::parse(ReadFile(summary_path));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(fmt::format("{}: not JSON ({})", summary_path, e.what()));
+    }
+    for (const char* key : {"best_epoch", "converged", "epochs_run"}) {
+      if (!summary.contains(key)) throw Error(fmt::format("{}: no '{}'", summary_path, key));
+    }
+    TrainingRun run;
+    run.seed = seed;
+    run.train_loss = log.Numbers("train_loss");
+    run.val_loss = log.Numbers("val_loss");
+    run.best_epoch = summary["best_epoch"].get<int>();
+    run.converged = summary["converged"].get<bool>();
+    // The log has a row per epoch run; its epoch column counts from 0 (floc train) or from 1 (the
+    // baselines' trainers), so the row index is the epoch here.
+    const int epochs = summary["epochs_run"].get<int>();
+    if (epochs != static_cast<int>(run.val_loss.size())) {
+      throw Error(fmt::format("{}: {} rows, but {} says {} epochs were run", log.path,
+                              run.val_loss.size(), summary_path, epochs));
+    }
+    if (run.best_epoch < 0 || run.best_epoch >= epochs) {
+      throw Error(fmt::format("{}: best_epoch {} is outside the {} epochs run", summary_path,
+                              run.best_epoch, epochs));
+    }
+    auto [it, fresh] = index.emplace(name, rows.size());
+    if (fresh) {
+      rows.push_back({name, summary.value("best_metric_name", std::string("val_loss")), {}});
+    }
+    TrainingCurves& row = rows[it->second];
+    for (const TrainingRun& r : row.runs) {
+      if (r.seed == seed)
+        throw Error(fmt::format("{}: seed {} of {} is given twice", dir, seed, name));
+    }
+    row.runs.push_back(std::move(run));
+    std::sort(row.runs.begin(), row.runs.end(),
+              [](const TrainingRun& a, const TrainingRun& b) { return a.seed < b.seed; });
+  }
+  return rows;
+}
+
+void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingCurves>& rows,
+                            int columns) {
+  if (rows.empty()) throw Error("figure: no training runs to draw");
+  FLOC_CHECK(columns > 0, "figure: columns must be positive");
+  // Seeds 0, 1, 2, ...: blue, orange, green, purple, then grey.
+  const cv::Scalar colours[] = {{200, 80, 0}, {0, 120, 230}, {40, 160, 40}, {160, 40, 160}};
+  auto colour = [&](int seed) { return seed < 4 ? colours[seed] : cv::Scalar(120, 120, 120); };
+  const int pw = 300, ph = 230, l = 48, r = 10, t = 40, b = 34;
+  std::vector<cv::Mat> panels;
+  for (const TrainingCurves& row : rows) {
+    cv::Mat img(ph, pw, CV_8UC3, cv::Scalar(255, 255, 255));
+    size_t epochs = 1;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const TrainingRun& run : row.runs) {
+      epochs = std::max(epochs, run.val_loss.size());
+      for (const auto* v : {&run.train_loss, &run.val_loss})
+        for (double x : *v)
+          if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    if (!std::isfinite(lo)) lo = 0, hi = 1;
+    if (hi - lo < 1e-9) hi = lo + 1e-3;
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+    // Epochs from 1 on the x axis.
+    auto px = [&](double e) {
+      return static_cast<int>(l + (epochs > 1 ? (e - 1) / (epochs - 1) : 0.5) * (pw - l - r));
+    };
+    auto py = [&](double v) {
+      return static_cast<int>(ph - b - (v - lo) / (hi - lo) * (ph - t - b));
+    };
+    for (int g = 0; g <= 4; ++g) {
+      const double v = lo + (hi - lo) * g / 4;
+      cv::line(img, {l, py(v)}, {pw - r, py(v)}, {225, 225, 225}, 1);
+      cv::putText(img, fmt::format("{:.3g}", v), {2, py(v) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.33,
+                  {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    const size_t step = std::max<size_t>(1, (epochs + 7) / 8);
+    for (size_t e = 1; e <= epochs; e += step) {
+      cv::putText(img, std::to_string(e), {px(static_cast<double>(e)) - 4, ph - b + 14},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    cv::rectangle(img, {l, t}, {pw - r, ph - b}, {0, 0, 0}, 1);
+    int converged = 0;
+    for (const TrainingRun& run : row.runs) {
+      converged += run.converged ? 1 : 0;
+      auto curve = [&](const std::vector<double>& v, int thickness) {
+        for (size_t e = 1; e < v.size(); ++e) {
+          if (!std::isfinite(v[e - 1]) || !std::isfinite(v[e])) continue;
+          cv::line(img, {px(static_cast<double>(e)), py(v[e - 1])},
+                   {px(static_cast<double>(e + 1)), py(v[e])}, colour(run.seed), thickness,
+                   cv::LINE_AA);
+        }
+      };
+      curve(run.train_loss, 1);
+      curve(run.val_loss, 2);
+      const double best = run.val_loss[static_cast<size_t>(run.best_epoch)];
+      if (std::isfinite(best))
+        cv::circle(img, {px(run.best_epoch + 1.0), py(best)}, 4, colour(run.seed), cv::FILLED,
+                   cv::LINE_AA);
+    }
+    cv::putText(img, row.name, {l, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.48, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img,
+                fmt::format("{} seed{}, {} converged; dot: best by {}", row.runs.size(),
+                            row.runs.size() == 1 ? "" : "s", converged, row.best_by),
+                {l, 32}, cv::FONT_HERSHEY_SIMPLEX, 0.33, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, "epoch", {pw / 2 - 10, ph - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1,
+                cv::LINE_AA);
+    panels.push_back(img);
+  }
+  const int cols = std::min<int>(columns, static_cast<int>(panels.size()));
+  while (panels.size() % cols != 0) panels.emplace_back(ph, pw, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<cv::Mat> lines;
+  for (size_t i = 0; i < panels.size(); i += cols) {
+    cv::Mat line;
+    cv::hconcat(std::vector<cv::Mat>(panels.begin() + i, panels.begin() + i + cols), line);
+    lines.push_back(line);
+  }
+  cv::Mat grid;
+  cv::vconcat(lines, grid);
+  const int header = 48;
+  cv::Mat canvas(grid.rows + header, std::max(grid.cols, 960), CV_8UC3, cv::Scalar(255, 255, 255));
+  grid.copyTo(canvas(cv::Rect(0, header, grid.cols, grid.rows)));
+  cv::putText(canvas,
+              "training curves: validation loss (thick) and training loss (thin) per epoch; a dot "
+              "marks the epoch whose weights were kept",
+              {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  int x = 8;
+  for (int seed = 0; seed < 4; ++seed) {
+    cv::line(canvas, {x, 36}, {x + 24, 36}, colours[seed], 3, cv::LINE_AA);
+    cv::putText(canvas, fmt::format("seed {}", seed), {x + 30, 40}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                {0, 0, 0}, 1, cv::LINE_AA);
+    x += 100;
+  }
+  WritePng(path, canvas);
 }
 
 TrackingObserver ProbabilityMapRecorder(const std::string& path, std::vector<int> steps) {

@@ -44,6 +44,28 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
 void WriteSideBySidePng(const std::string& path, const std::vector<std::string>& images,
                         const std::vector<std::string>& labels);
 
+// Training curves of learned rows: one panel per row (a run folder's name up to '@', e.g.
+// models/f3loc_s and models/f3loc_s@1 are seeds 0 and 1 of f3loc_s), each seed's validation loss
+// (thick) and training loss (thin) per epoch, with a dot at the epoch whose weights it kept.
+struct TrainingRun {
+  int seed = 0;
+  std::vector<double> train_loss, val_loss;  // one per epoch run (NaN where not logged)
+  int best_epoch = 0;                        // from 0, an index into the losses
+  bool converged = false;
+};
+struct TrainingCurves {
+  std::string name;     // the row, e.g. f3loc_s
+  std::string best_by;  // the metric that picked best_epoch (summary.json's best_metric_name)
+  std::vector<TrainingRun> runs;  // by seed
+};
+// Reads each folder's metrics.csv (columns train_loss and val_loss, a row per epoch run) and
+// summary.json (best_epoch, converged, epochs_run); rows in the order they first appear. Errors
+// name the file: a missing file or column, a best epoch outside the log, a seed given twice.
+std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& run_dirs);
+// A grid of `columns` panels across. Written atomically.
+void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingCurves>& rows,
+                            int columns);
+
 // A tracking observer that draws the first tracked piece: likelihood (the frame's prior) and
 // posterior after each of `steps` filter updates (one row each; a step past the piece is
 // dropped) and at the piece's last frame, written to `path` when that piece ends. It draws only
