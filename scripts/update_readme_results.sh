@@ -24,7 +24,7 @@ grep -q '<!-- results:begin -->' "$readme" && grep -q '<!-- results:end -->' "$r
   || { echo "update_readme_results.sh: README.md has no results markers" >&2; exit 2; }
 mkdir -p "$here/docs/results"
 # Only the figures the section shows (the rest stay in the run folder).
-shown=(purity_room_style.png figure3_history.png figure5_maps.png)
+shown=(purity_room_style.png figure3_history.png figure5_maps.png training_curves.png)
 for f in "${shown[@]}"; do
   [ -f "$run/figures/$f" ] && cp "$run/figures/$f" "$here/docs/results/$f"
 done
@@ -104,7 +104,7 @@ block="$(mktemp)"
   echo
   echo "### Figures"
   echo
-  for f in purity_room_style.png cleaning.png figure3_history.png figure5_maps.png; do
+  for f in purity_room_style.png cleaning.png figure3_history.png figure5_maps.png training_curves.png; do
     [ -f "$here/docs/results/$f" ] && echo "![${f%.png}](docs/results/$f)"
   done
   echo

@@ -232,7 +232,7 @@ TEST_CASE("training curves: run folders group into rows by seed, and bad logs ar
   CHECK(rows[0].runs[1].best_epoch == 1);
   CHECK(rows[0].runs[1].train_loss == std::vector<double>{0.9, 0.5, 0.4});
   CHECK(rows[1].name == "b");
-  CHECK(rows[1].best_by == "val_loss");
+  CHECK(rows[1].best_by == "-val_loss");  // the default: the lowest val loss
   CHECK(std::isnan(rows[1].runs[0].val_loss[0]));
   const std::string png = dir + "/curves.png";
   floc::eval::WriteTrainingCurvesPng(png, rows, 4);

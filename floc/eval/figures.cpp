@@ -274,7 +274,7 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
     }
     auto [it, fresh] = index.emplace(name, rows.size());
     if (fresh) {
-      rows.push_back({name, summary.value("best_metric_name", std::string("val_loss")), {}});
+      rows.push_back({name, summary.value("best_metric_name", std::string("-val_loss")), {}});
     }
     TrainingCurves& row = rows[it->second];
     for (const TrainingRun& r : row.runs) {
@@ -350,9 +350,12 @@ void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingC
                    cv::LINE_AA);
     }
     cv::putText(img, row.name, {l, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.48, {0, 0, 0}, 1, cv::LINE_AA);
+    // best_metric_name: "-val_loss" is the lowest val_loss, "val_recall_1m" the highest recall.
+    const std::string kept = row.best_by.rfind('-', 0) == 0 ? "lowest " + row.best_by.substr(1)
+                                                            : "highest " + row.best_by;
     cv::putText(img,
-                fmt::format("{} seed{}, {} converged; dot: best by {}", row.runs.size(),
-                            row.runs.size() == 1 ? "" : "s", converged, row.best_by),
+                fmt::format("{} seed{}, {} converged; dot: {}", row.runs.size(),
+                            row.runs.size() == 1 ? "" : "s", converged, kept),
                 {l, 32}, cv::FONT_HERSHEY_SIMPLEX, 0.33, {0, 0, 0}, 1, cv::LINE_AA);
     cv::putText(img, "epoch", {pw / 2 - 10, ph - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1,
                 cv::LINE_AA);
