@@ -350,9 +350,9 @@ void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingC
                    cv::LINE_AA);
     }
     cv::putText(img, row.name, {l, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.48, {0, 0, 0}, 1, cv::LINE_AA);
-    // best_metric_name: "-val_loss" is the lowest val_loss, "val_recall_1m" the highest recall.
-    const std::string kept = row.best_by.rfind('-', 0) == 0 ? "lowest " + row.best_by.substr(1)
-                                                            : "highest " + row.best_by;
+    // best_metric_name: "-val_loss" kept the lowest val_loss, "val_recall_1m" the highest recall.
+    const std::string kept =
+        row.best_by.rfind('-', 0) == 0 ? "min " + row.best_by.substr(1) : "max " + row.best_by;
     cv::putText(img,
                 fmt::format("{} seed{}, {} converged; dot: {}", row.runs.size(),
                             row.runs.size() == 1 ? "" : "s", converged, kept),
