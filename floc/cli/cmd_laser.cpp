@@ -55,26 +55,12 @@ Runner AddLaserTrainCommand(CLI::App& app) {
     const ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
     torch::set_num_threads(ResolveThreads(o.threads));
     const ls::LaserTrainSummary s = ls::TrainLaser(o, a->out, rc.resolved_yaml, *resume);
-    spdlog::info(
-        "laser train: {} epochs ({} iterations) in {:.1f} s ({:.1f} images/s); best val loss "
-        "{:.4f} at epoch {} -> {}/best.pt; {}",
-        s.epochs_run, s.steps, s.seconds, s.train_images_per_second, s.best_val_loss,
-        s.best_epoch + 1, a->out,
-        s.converged ? "converged (val loss no longer improving)"
-                    : "NOT converged (val loss still improving at the last epoch)");
-    WriteJson(a->out + "/summary.json", {{"epochs_run", s.epochs_run},
-                                         {"steps", s.steps},
-                                         {"best_epoch", s.best_epoch},
-                                         {"best_metric", -s.best_val_loss},
-                                         {"best_metric_name", "-val_loss"},
-                                         {"best_val_loss", s.best_val_loss},
-                                         {"converged", s.converged},
-                                         {"stopped_early", s.stopped_early},
-                                         {"last_train_loss", s.last_train_loss},
-                                         {"last_val_loss", s.last_val_loss},
-                                         {"last_val_rank1", s.last_val_rank1},
-                                         {"seconds", s.seconds},
-                                         {"train_images_per_second", s.train_images_per_second}});
+    spdlog::info("laser train: {} iterations; {}", s.steps,
+                 models::RunSummaryLine(s, "images", a->out));
+    nlohmann::json summary = models::RunSummaryJson(s, "train_images_per_second");
+    summary["steps"] = s.steps;
+    summary["last_val_rank1"] = s.last_val_rank1;
+    WriteJson(a->out + "/summary.json", summary);
     return 0;
   };
 }

@@ -44,24 +44,8 @@ Runner AddPfNetTrainCommand(CLI::App& app) {
     const pf::PfNetRunOptions o = pf::LoadPfNetRunOptions(rc.node);
     torch::set_num_threads(ResolveThreads(o.threads));
     const pf::PfNetTrainSummary s = pf::TrainPfNet(o, a->out, rc.resolved_yaml, *resume);
-    spdlog::info(
-        "pfnet train: {} epochs in {:.1f} s ({:.1f} chunks/s); best val loss {:.4f} at "
-        "epoch {} -> {}/best.pt; {}",
-        s.epochs_run, s.seconds, s.train_chunks_per_second, s.best_val_loss, s.best_epoch + 1,
-        a->out,
-        s.converged ? "converged (val loss no longer improving)"
-                    : "NOT converged (val loss still improving at the last epoch)");
-    WriteJson(a->out + "/summary.json", {{"epochs_run", s.epochs_run},
-                                         {"best_epoch", s.best_epoch},
-                                         {"best_metric", -s.best_val_loss},
-                                         {"best_metric_name", "-val_loss"},
-                                         {"best_val_loss", s.best_val_loss},
-                                         {"converged", s.converged},
-                                         {"stopped_early", s.stopped_early},
-                                         {"last_train_loss", s.last_train_loss},
-                                         {"last_val_loss", s.last_val_loss},
-                                         {"seconds", s.seconds},
-                                         {"train_chunks_per_second", s.train_chunks_per_second}});
+    spdlog::info("pfnet train: {}", models::RunSummaryLine(s, "chunks", a->out));
+    WriteJson(a->out + "/summary.json", models::RunSummaryJson(s, "train_chunks_per_second"));
     return 0;
   };
 }

@@ -3,6 +3,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 
@@ -98,6 +99,38 @@ RunProgress RestoreRunProgress(const TensorDict& d, const std::string& path,
   p.train_seconds = need("meta.train_seconds").item<double>();
   p.seconds = need("meta.seconds").item<double>();
   return p;
+}
+
+RunSummary SummarizeRun(const RunProgress& p, int patience, int max_epochs, double seconds) {
+  RunSummary s;
+  s.epochs_run = p.plateau.epochs;
+  s.best_epoch = p.plateau.best_epoch;
+  s.best_val_loss = p.plateau.best;
+  s.last_train_loss = p.last_train_loss;
+  s.last_val_loss = p.last_val_loss;
+  s.converged = p.plateau.Converged(patience);
+  s.stopped_early = p.plateau.ShouldStop(patience) && p.plateau.epochs < max_epochs;
+  s.seconds = seconds;
+  s.items_per_second = p.images / std::max(p.train_seconds, 1e-9);
+  return s;
+}
+
+nlohmann::json RunSummaryJson(const RunSummary& s, const std::string& rate_key) {
+  return {{"epochs_run", s.epochs_run},       {"best_epoch", s.best_epoch},
+          {"best_metric", -s.best_val_loss},  {"best_metric_name", "-val_loss"},
+          {"best_val_loss", s.best_val_loss}, {"converged", s.converged},
+          {"stopped_early", s.stopped_early}, {"last_train_loss", s.last_train_loss},
+          {"last_val_loss", s.last_val_loss}, {"seconds", s.seconds},
+          {rate_key, s.items_per_second}};
+}
+
+std::string RunSummaryLine(const RunSummary& s, const std::string& unit,
+                           const std::string& out_dir) {
+  return fmt::format(
+      "{} epochs in {:.1f} s ({:.1f} {}/s); best val loss {:.4f} at epoch {} -> {}/best.pt; {}",
+      s.epochs_run, s.seconds, s.items_per_second, unit, s.best_val_loss, s.best_epoch + 1, out_dir,
+      s.converged ? "converged (val loss no longer improving)"
+                  : "NOT converged (val loss still improving at the last epoch)");
 }
 
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,

@@ -4,6 +4,7 @@
 // bytes in a tensor dict. Used by the observation-model trainer and the baselines' trainers.
 #include <torch/torch.h>
 
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 
@@ -46,6 +47,22 @@ void PutRunProgress(const RunProgress& p, double seconds, torch::optim::Optimize
 // The record of a last.pt written with PutRunProgress; restores the optimizer and the generator.
 RunProgress RestoreRunProgress(const TensorDict& d, const std::string& path,
                                torch::optim::Optimizer& opt);
+
+// What the baselines' trainers report at the end, derived from their RunProgress.
+struct RunSummary {
+  int epochs_run = 0, best_epoch = -1;  // best_epoch from 0
+  double best_val_loss = 0, last_train_loss = 0, last_val_loss = 0, seconds = 0;
+  double items_per_second = 0;  // training items (views, chunks) per second of training
+  bool converged = false, stopped_early = false;
+};
+// `seconds`: the run's wall time; `patience` and `max_epochs` as the trainer ran them.
+RunSummary SummarizeRun(const RunProgress& p, int patience, int max_epochs, double seconds);
+// summary.json of such a run: its fields (best_metric is -val_loss), the rate under `rate_key`.
+nlohmann::json RunSummaryJson(const RunSummary& s, const std::string& rate_key);
+// The last line of such a run's log: epochs, time, rate (`unit` per second), the best epoch
+// (counted from 1) and whether it converged.
+std::string RunSummaryLine(const RunSummary& s, const std::string& unit,
+                           const std::string& out_dir);
 
 // The run folder check of every trainer: without resume, a folder that holds a last.pt is an
 // error (a run is never overwritten); with resume, one that holds none.

@@ -437,15 +437,8 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
                  improved ? " (best)" : "");
     if (run.plateau.ShouldStop(o.patience)) break;
   }
-  sum.epochs_run = run.plateau.epochs;
-  sum.best_epoch = run.plateau.best_epoch;
-  sum.best_val_loss = run.plateau.best;
-  sum.last_train_loss = run.last_train_loss;
-  sum.last_val_loss = run.last_val_loss;
-  sum.converged = run.plateau.Converged(o.patience);
-  sum.stopped_early = run.plateau.ShouldStop(o.patience) && run.plateau.epochs < o.epochs;
-  sum.seconds = seconds_before + SecondsSince(t_start);
-  sum.train_images_per_second = run.images / std::max(run.train_seconds, 1e-9);
+  static_cast<models::RunSummary&>(sum) =
+      models::SummarizeRun(run, o.patience, o.epochs, seconds_before + SecondsSince(t_start));
   return sum;
 }
 

@@ -16,6 +16,7 @@
 #include "floc/eval/image_localizer.h"
 #include "floc/eval/oracle.h"
 #include "floc/geometry/boundary.h"
+#include "floc/models/train_state.h"
 
 namespace floc {
 class ConfigNode;
@@ -57,12 +58,10 @@ std::string LaserLabel(const LaserRunOptions& o, int64_t steps);
 // map's checksum).
 FloorPoints LoadFloorPoints(const geometry::Floorplan& floorplan, const LaserRunOptions& o);
 
-struct LaserTrainSummary {
-  int epochs_run = 0, best_epoch = -1;
+// items_per_second: training views per second.
+struct LaserTrainSummary : models::RunSummary {
   int64_t steps = 0;
-  double best_val_loss = 0, last_train_loss = 0, last_val_loss = 0, last_val_rank1 = 0;
-  double seconds = 0, train_images_per_second = 0;
-  bool converged = false, stopped_early = false;
+  double last_val_rank1 = 0;
 };
 // Trains into out_dir: best.pt / last.pt (atomic), metrics.jsonl / .csv, config.yaml. Model
 // selection and early stopping on the validation loss (a fixed draw of negatives). With resume,

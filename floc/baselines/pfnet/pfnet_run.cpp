@@ -307,17 +307,7 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
                  run.last_train_loss, val_loss, improved ? " (best)" : "");
     if (run.plateau.ShouldStop(o.patience)) break;
   }
-  PfNetTrainSummary sum;
-  sum.epochs_run = run.plateau.epochs;
-  sum.best_epoch = run.plateau.best_epoch;
-  sum.best_val_loss = run.plateau.best;
-  sum.last_train_loss = run.last_train_loss;
-  sum.last_val_loss = run.last_val_loss;
-  sum.converged = run.plateau.Converged(o.patience);
-  sum.stopped_early = run.plateau.ShouldStop(o.patience) && run.plateau.epochs < o.epochs;
-  sum.seconds = seconds_before + SecondsSince(t_start);
-  sum.train_chunks_per_second = run.images / std::max(run.train_seconds, 1e-9);
-  return sum;
+  return models::SummarizeRun(run, o.patience, o.epochs, seconds_before + SecondsSince(t_start));
 }
 
 PfNetLocalizer::PfNetLocalizer(PfNetObservationModel model, const PfNetRunOptions& o)

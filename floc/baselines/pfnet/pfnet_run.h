@@ -13,6 +13,7 @@
 #include "floc/baselines/pfnet/pfnet_model.h"
 #include "floc/eval/image_localizer.h"
 #include "floc/eval/oracle.h"
+#include "floc/models/train_state.h"
 
 namespace floc {
 class ConfigNode;
@@ -49,12 +50,8 @@ std::string PfNetLabel(const PfNetRunOptions& o, bool single_view);
 // [-1, 1]: [3, size, size]. Throws floc::Error naming the file when it cannot be read.
 torch::Tensor LoadPfNetImage(const std::string& path, int size);
 
-struct PfNetTrainSummary {
-  int epochs_run = 0, best_epoch = -1;
-  double best_val_loss = 0, last_train_loss = 0, last_val_loss = 0, seconds = 0;
-  double train_chunks_per_second = 0;
-  bool converged = false, stopped_early = false;
-};
+// items_per_second: training chunks per second.
+using PfNetTrainSummary = models::RunSummary;
 // Trains into out_dir: best.pt / last.pt (tensor dicts, atomic), metrics.jsonl / .csv,
 // config.yaml (resolved_yaml). Model selection and early stopping on the validation loss. With
 // resume, continues from out_dir/last.pt (weights, optimizer, data order, particle draws and
