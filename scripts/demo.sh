@@ -49,6 +49,7 @@ echo "== constant depth (no image)"
 "$floc" figure-compare --image "$run/track_f3loc_s.png" --label F3Loc_s --image "$run/track_ours_s.png" --label Ours_s \
   --out "$run/maps_f3loc_vs_ours.png" > /dev/null
 "$floc" figure-history --track "$run/track_f3loc_s.json" --track "$run/track_ours_s.json" --out "$run/history_recall.png" > /dev/null
+"$floc" figure-curves --run "$run/f3loc_s" --run "$run/ours_s" --columns 2 --out "$run/training_curves.png" > /dev/null
 
 # summary.json: recall at 1 m and 0.5 m (fractions) of each row on synth_g's test split.
 key() { sed -n "s/^  \"$2\": \([-0-9.e]*\),\{0,1\}$/\1/p" "$1"; }
@@ -63,7 +64,8 @@ row() {
   row Ours_s "$run/eval_ours_s.json"; echo ","
   row constant "$run/eval_constant.json"; echo ","
   echo '  "figures": {"purity": "'"$run/pretrain/purity.png"'", "cleaning": "'"$run/pretrain/cleaning.png"'",'
-  echo '              "maps": "'"$run/maps_f3loc_vs_ours.png"'", "history": "'"$run/history_recall.png"'"},'
+  echo '              "maps": "'"$run/maps_f3loc_vs_ours.png"'", "history": "'"$run/history_recall.png"'",'
+  echo '              "curves": "'"$run/training_curves.png"'"},'
   echo '  "seconds_after_build": '"$(( $(date +%s) - start ))"
   echo "}"
 } > "$run/summary.json.tmp"
@@ -84,6 +86,7 @@ tail -n 1 "$run/track_ours_s.md"
 echo
 echo "figures: $run/pretrain/purity.png (purity per epoch), $run/pretrain/cleaning.png (dropped / kept),"
 echo "         $run/maps_f3loc_vs_ours.png (likelihood and posterior, F3Loc_s beside Ours_s),"
-echo "         $run/history_recall.png (tracking recall vs accuracy threshold after 1, 5, 10, 20 frames)"
+echo "         $run/history_recall.png (tracking recall vs accuracy threshold after 1, 5, 10, 20 frames),"
+echo "         $run/training_curves.png (val and train loss per epoch of F3Loc_s and Ours_s, 4 epochs; each panel says whether it converged)"
 echo "summary: $run/summary.json"
 echo "demo finished in $(( $(date +%s) - start )) s (after the build)"
