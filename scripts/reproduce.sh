@@ -209,7 +209,7 @@ result_key() {
   [ -n "${KEY[$name]:-}" ] || KEY[$name]=$(stage_hash --no-deps "$@")
 }
 # archive_put NAME OUT CMD...: keeps a finished stage's small outputs in the archive: a result
-# file and its key, or a training run's summary.json (and a pre-training's metrics.csv).
+# file and its key, or a training or pre-training run's summary.json and metrics.csv.
 archive_put() {
   [ -n "$archive" ] || return 0
   local name="$1" out="$2" rel d f files
