@@ -75,7 +75,18 @@ done
 mkdir -p "$R/eval" "$R/figures" "$R/logs"
 start=$(date +%s)
 stages="$R/stages.tsv"
-[ -f "$stages" ] || printf 'stage\tseconds\n' > "$stages"
+# stages.tsv: each stage's wall seconds and CPU seconds (user + system of its processes; unlike
+# the wall time, not inflated while the run is stopped or shares the cores: on 2 threads about
+# twice the wall time of an undisturbed stage). A file from before the CPU column gets it in its
+# header; its older rows have no value there.
+stages_header() {
+  if [ ! -f "$1" ]; then
+    printf 'stage\tseconds\tcpu_seconds\n' > "$1"
+  elif [ "$(head -n 1 "$1")" = $'stage\tseconds' ]; then
+    sed -i '1s/$/\tcpu_seconds/' "$1"
+  fi
+}
+stages_header "$stages"
 
 mkdir -p "$R/hashes"
 # stage_hash [--no-deps] CMD...: what makes a stage's output, as a hash: its arguments (not the
@@ -179,23 +190,24 @@ stage() {
   set -- "${cmd[@]}"
   echo "[run ] $name"
   echo "$h" > "$R/hashes/$name.started"
-  local t0
+  local t0 cpu TIMEFORMAT='%3U %3S'
   t0=$(date +%s)
-  if ! "$@" > "$R/logs/$name.log" 2>&1; then
+  if ! { time "$@" > "$R/logs/$name.log" 2>&1; } 2> "$R/logs/$name.cpu"; then
     echo "reproduce.sh: stage '$name' failed; last lines of $R/logs/$name.log:" >&2
     tail -n 15 "$R/logs/$name.log" >&2
     exit 1
   fi
   local dt=$(( $(date +%s) - t0 ))
+  cpu=$(awk '{ printf "%.0f", $1 + $2 }' "$R/logs/$name.cpu")
   echo "$h" > "$R/hashes/$name.tmp" && mv "$R/hashes/$name.tmp" "$R/hashes/$name"
   rm -f "$R/hashes/$name.started"
-  printf '%s\t%s\n' "$name" "$dt" >> "$stages"
+  printf '%s\t%s\t%s\n' "$name" "$dt" "$cpu" >> "$stages"
   if [ -n "$archive" ]; then
-    [ -f "$archive/stages.tsv" ] || printf 'stage\tseconds\n' > "$archive/stages.tsv"
-    printf '%s\t%s\n' "$name" "$dt" >> "$archive/stages.tsv"
+    stages_header "$archive/stages.tsv"
+    printf '%s\t%s\t%s\n' "$name" "$dt" "$cpu" >> "$archive/stages.tsv"
     archive_put "$name" "$out" "$@"
   fi
-  echo "       $name: ${dt} s"
+  echo "       $name: ${dt} s (CPU ${cpu} s)"
 }
 
 # The archive (--archive): a run folder of the small outputs only, committed for the bench, so
@@ -570,7 +582,7 @@ if [ -n "$archive" ]; then
   echo "archive: $archive (tables/ over every result it holds; commit it to keep them)"
 fi
 echo
-echo "wall time per stage (s), this and earlier invocations: $stages"
+echo "wall and CPU time per stage (s), this and earlier invocations: $stages"
 column -t -s $'\t' "$stages" 2>/dev/null || cat "$stages"
 echo "tables: $R/tables/{${tables// /,}}.md (.csv); figures: $R/figures/"
 echo "reproduce.sh --preset $preset finished in $(( $(date +%s) - start )) s"

@@ -96,11 +96,15 @@ block="$(mktemp)"
       "$(key dropped)" "$(key final_purity)" "$(key final_nmi)" "$(key seconds)"
   done
   echo
-  echo "### Wall time per stage (s)"
+  echo "### Wall and CPU time per stage (s)"
   echo
-  echo "| stage | seconds |"
-  echo "|---|---:|"
-  awk -F'\t' 'NR > 1 { printf "| %s | %s |\n", $1, $2 }' "$run/stages.tsv"
+  echo "CPU seconds: user + system time of the stage's processes (about twice the wall time of a"
+  echo "stage that had both cores to itself; not counted while the bench was stopped). \"-\": a row"
+  echo "logged before stages.tsv had the column."
+  echo
+  echo "| stage | seconds | CPU seconds |"
+  echo "|---|---:|---:|"
+  awk -F'\t' 'NR > 1 { printf "| %s | %s | %s |\n", $1, $2, ($3 == "" ? "-" : $3) }' "$run/stages.tsv"
   echo
   echo "### Figures"
   echo
