@@ -76,9 +76,9 @@ mkdir -p "$R/eval" "$R/figures" "$R/logs"
 start=$(date +%s)
 stages="$R/stages.tsv"
 # stages.tsv: each stage's wall seconds and CPU seconds (user + system of its processes; unlike
-# the wall time, not inflated while the run is stopped or shares the cores: on 2 threads about
-# twice the wall time of an undisturbed stage). A file from before the CPU column gets it in its
-# header; its older rows have no value there.
+# the wall time, not counted while the run is stopped; on 2 threads about twice the wall time of
+# an undisturbed stage; work beside it still costs CPU, as OpenMP threads spin). A file from
+# before the CPU column gets it in its header; its older rows have no value there.
 stages_header() {
   if [ ! -f "$1" ]; then
     printf 'stage\tseconds\tcpu_seconds\n' > "$1"
