@@ -23,7 +23,9 @@ train:
   weight_decay: 0.000004
   rmsprop_alpha: 0.9
   patience: 2       # ours: early stopping on the validation loss, as every learned row
-  min_delta: 0.01
+  min_delta: 0.001  # ours: an epoch is 40 iterations here, and the val loss moves 0.1-1 % per
+                    # epoch; at 0.01 the bench run stopped after 3 epochs (120 iterations) with
+                    # its val loss above the images-ignored level (val_loss_uniform)
   seed: 0
   threads: 0
 filter:

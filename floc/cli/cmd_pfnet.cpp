@@ -45,7 +45,11 @@ Runner AddPfNetTrainCommand(CLI::App& app) {
     torch::set_num_threads(ResolveThreads(o.threads));
     const pf::PfNetTrainSummary s = pf::TrainPfNet(o, a->out, rc.resolved_yaml, *resume);
     spdlog::info("pfnet train: {}", models::RunSummaryLine(s, "chunks", a->out));
-    WriteJson(a->out + "/summary.json", models::RunSummaryJson(s, "train_chunks_per_second"));
+    spdlog::info("pfnet train: val loss with uniform weights (ignoring the images) {:.4f}",
+                 s.val_loss_uniform);
+    nlohmann::json summary = models::RunSummaryJson(s, "train_chunks_per_second");
+    summary["val_loss_uniform"] = s.val_loss_uniform;  // NaN is written as null
+    WriteJson(a->out + "/summary.json", summary);
     return 0;
   };
 }

@@ -213,8 +213,11 @@ TEST_CASE("training curves: run folders group into rows by seed, and bad logs ar
     return dir + "/" + name;
   };
   // Seed 1 is given before seed 0; the baselines' logs count epochs from 1.
-  const std::string a1 = run("a@1", "epoch,train_loss,val_loss\n1,0.9,0.8\n2,0.5,0.6\n3,0.4,0.7\n",
-                             R"({"best_epoch": 1, "converged": true, "epochs_run": 3,
+  const std::string a1 =
+      run("a@1",
+          "epoch,train_loss,val_loss,val_loss_uniform\n1,0.9,0.8,0.75\n2,0.5,0.6,"
+          "0.75\n3,0.4,0.7,0.75\n",
+          R"({"best_epoch": 1, "converged": true, "epochs_run": 3,
                                  "best_metric_name": "-val_loss"})");
   const std::string b = run("b", "epoch,lr,train_loss,val_loss\n0,1e-3,0.3,\n",
                             R"({"best_epoch": 0, "converged": false, "epochs_run": 1})");
@@ -231,6 +234,8 @@ TEST_CASE("training curves: run folders group into rows by seed, and bad logs ar
   CHECK(rows[0].runs[1].seed == 1);
   CHECK(rows[0].runs[1].best_epoch == 1);
   CHECK(rows[0].runs[1].train_loss == std::vector<double>{0.9, 0.5, 0.4});
+  CHECK(rows[0].runs[1].no_image_loss == 0.75);  // PF-net's uniform-weight level
+  CHECK(std::isnan(rows[0].runs[0].no_image_loss));
   CHECK(rows[1].name == "b");
   CHECK(rows[1].best_by == "-val_loss");  // the default: the lowest val loss
   CHECK(std::isnan(rows[1].runs[0].val_loss[0]));

@@ -259,6 +259,10 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
     run.seed = seed;
     run.train_loss = log.Numbers("train_loss");
     run.val_loss = log.Numbers("val_loss");
+    if (log.Has("val_loss_uniform")) {
+      for (double v : log.Numbers("val_loss_uniform"))
+        if (std::isfinite(v)) run.no_image_loss = v;
+    }
     run.best_epoch = summary["best_epoch"].get<int>();
     run.converged = summary["converged"].get<bool>();
     // The log has a row per epoch run; its epoch column counts from 0 (floc train) or from 1 (the
@@ -306,6 +310,8 @@ void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingC
       for (const auto* v : {&run.train_loss, &run.val_loss})
         for (double x : *v)
           if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+      if (std::isfinite(run.no_image_loss))
+        lo = std::min(lo, run.no_image_loss), hi = std::max(hi, run.no_image_loss);
     }
     if (!std::isfinite(lo)) lo = 0, hi = 1;
     if (hi - lo < 1e-9) hi = lo + 1e-3;
@@ -332,6 +338,17 @@ void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingC
     }
     cv::rectangle(img, {l, t}, {pw - r, ph - b}, {0, 0, 0}, 1);
     int converged = 0;
+    bool no_image = false;
+    for (const TrainingRun& run : row.runs) {
+      if (!std::isfinite(run.no_image_loss)) continue;
+      cv::line(img, {l, py(run.no_image_loss)}, {pw - r, py(run.no_image_loss)}, {150, 150, 150}, 1,
+               cv::LINE_AA);
+      no_image = true;
+    }
+    if (no_image) {
+      cv::putText(img, "grey: images ignored", {l + 4, ph - b - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.33,
+                  {110, 110, 110}, 1, cv::LINE_AA);
+    }
     for (const TrainingRun& run : row.runs) {
       converged += run.converged ? 1 : 0;
       auto curve = [&](const std::vector<double>& v, int thickness) {

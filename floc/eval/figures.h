@@ -1,6 +1,7 @@
 #pragma once
 // Pictures a person looks at: likelihood and posterior maps over the floorplan with the
 // ground truth (green) and the estimate (red) drawn as arrows.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -46,12 +47,16 @@ void WriteSideBySidePng(const std::string& path, const std::vector<std::string>&
 
 // Training curves of learned rows: one panel per row (a run folder's name up to '@', e.g.
 // models/f3loc_s and models/f3loc_s@1 are seeds 0 and 1 of f3loc_s), each seed's validation loss
-// (thick) and training loss (thin) per epoch, with a dot at the epoch whose weights it kept.
+// (thick) and training loss (thin) per epoch, with a dot at the epoch whose weights it kept, and
+// the no-image level where the log has one.
 struct TrainingRun {
   int seed = 0;
   std::vector<double> train_loss, val_loss;  // one per epoch run (NaN where not logged)
   int best_epoch = 0;                        // from 0, an index into the losses
   bool converged = false;
+  // The validation loss of a model that ignores the images (PF-net's val_loss_uniform: uniform
+  // particle weights), drawn as a grey line; NaN where the log has none.
+  double no_image_loss = std::numeric_limits<double>::quiet_NaN();
 };
 struct TrainingCurves {
   std::string name;     // the row, e.g. f3loc_s

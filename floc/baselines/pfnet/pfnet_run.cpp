@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -145,9 +146,13 @@ ChunkSet LoadChunks(const PfNetRunOptions& o, const std::string& split, int max_
 }
 
 // One BPTT segment over a batch of chunks: the filter runs through the views in order from the
-// tracking initialization around the first view's pose; returns PF-net's loss.
+// tracking initialization around the first view's pose; returns PF-net's loss. `uniform`, when
+// given, gets the loss of the same particles with uniform weights: without resampling and
+// transition noise (training) the particles do not depend on the weights, so that is the loss
+// of a filter that ignores the images (the level a useful observation model must get below).
 PfNetLoss RunSegment(PfNetObservationModel& model, const PfNetRunOptions& o, const ChunkSet& c,
-                     const std::vector<size_t>& batch, at::Generator& gen) {
+                     const std::vector<size_t>& batch, at::Generator& gen,
+                     PfNetLoss* uniform = nullptr) {
   const int64_t B = static_cast<int64_t>(batch.size()), V = c.views, K = o.train_particles;
   std::vector<torch::Tensor> imgs, poses;
   for (size_t i : batch) {
@@ -185,7 +190,12 @@ PfNetLoss RunSegment(PfNetObservationModel& model, const PfNetRunOptions& o, con
     particles.push_back(s.particles);
     log_w.push_back(s.log_weights);
   }
-  return ComputePfNetLoss(torch::stack(particles), torch::stack(log_w), truth);
+  const torch::Tensor all = torch::stack(particles), all_w = torch::stack(log_w);
+  if (uniform != nullptr) {
+    *uniform =
+        ComputePfNetLoss(all, torch::full_like(all_w, -std::log(static_cast<double>(K))), truth);
+  }
+  return ComputePfNetLoss(all, all_w, truth);
 }
 
 // best.pt: the weights and meta.epoch / meta.val_loss. last.pt also keeps what a resumed run
@@ -226,6 +236,7 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
   std::mt19937_64 order_rng(o.seed);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(o.seed);
   models::RunProgress run;
+  double val_loss_uniform = std::numeric_limits<double>::quiet_NaN();
   if (resume) {
     const models::TensorDict d = models::ReadTensorDict(last_path);
     models::LoadStateDict(*model, d, "model.", /*strict=*/true, {"meta."}, last_path);
@@ -234,12 +245,15 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
                            models::TensorBytes(models::NeedKey(d, "meta.order_rng", last_path)));
     models::SetGeneratorState(gen,
                               models::TensorBytes(models::NeedKey(d, "meta.generator", last_path)));
+    // A last.pt of a build before this key: the next validation computes it again.
+    if (d.count("meta.val_loss_uniform"))
+      val_loss_uniform = d.at("meta.val_loss_uniform").item<double>();
     spdlog::info("pfnet train: resuming {} after epoch {}", out_dir, run.plateau.epochs);
   }
   const double seconds_before = run.seconds;
   const RunLog log(out_dir + "/metrics",
                    {"epoch", "lr", "train_loss", "val_loss", "val_position_m2",
-                    "val_orientation_rad2", "seconds"},
+                    "val_orientation_rad2", "val_loss_uniform", "seconds"},
                    resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
   // A run stopped early before a resume stays stopped.
   const bool done = resume && run.plateau.ShouldStop(o.patience);
@@ -274,26 +288,30 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
     model->eval();
     torch::NoGradGuard ng;
     auto val_gen = at::make_generator<at::CPUGeneratorImpl>(o.seed + 1);
-    double v_total = 0, v_pos = 0, v_ori = 0;
+    double v_total = 0, v_pos = 0, v_ori = 0, v_uniform = 0;
     int v_n = 0;
     for (size_t at = 0; at < val.size(); at += o.batch_size) {
       std::vector<size_t> batch;
       for (size_t i = at; i < std::min(val.size(), at + o.batch_size); ++i) batch.push_back(i);
-      const PfNetLoss l = RunSegment(model, o, val, batch, val_gen);
+      PfNetLoss u;
+      const PfNetLoss l = RunSegment(model, o, val, batch, val_gen, &u);
       const double w = static_cast<double>(batch.size());
+      v_uniform += w * u.total.item<double>();
       v_total += w * l.total.item<double>();
       v_pos += w * l.position.item<double>();
       v_ori += w * l.orientation.item<double>();
       v_n += static_cast<int>(batch.size());
     }
     const double val_loss = v_total / v_n;
+    val_loss_uniform = v_uniform / v_n;
     run.last_train_loss = loss_sum / std::max(steps, 1);
     run.last_val_loss = val_loss;
     const bool improved = run.plateau.Record(epoch, val_loss, o.min_delta);
     if (improved) SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
     models::TensorDict resume_state = {
         {"meta.order_rng", models::BytesTensor(models::EngineState(order_rng))},
-        {"meta.generator", models::BytesTensor(models::GeneratorState(gen))}};
+        {"meta.generator", models::BytesTensor(models::GeneratorState(gen))},
+        {"meta.val_loss_uniform", torch::tensor(val_loss_uniform, torch::kDouble)}};
     models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
     SaveCheckpoint(model, last_path, epoch, val_loss, resume_state);
     log.Append({{"epoch", epoch + 1},
@@ -302,12 +320,18 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
                 {"val_loss", val_loss},
                 {"val_position_m2", v_pos / v_n},
                 {"val_orientation_rad2", v_ori / v_n},
+                {"val_loss_uniform", val_loss_uniform},
                 {"seconds", seconds_before + SecondsSince(t_start)}});
-    spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f}{}", epoch + 1, o.epochs,
-                 run.last_train_loss, val_loss, improved ? " (best)" : "");
+    spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f} (uniform weights {:.4f}){}",
+                 epoch + 1, o.epochs, run.last_train_loss, val_loss, val_loss_uniform,
+                 improved ? " (best)" : "");
     if (run.plateau.ShouldStop(o.patience)) break;
   }
-  return models::SummarizeRun(run, o.patience, o.epochs, seconds_before + SecondsSince(t_start));
+  PfNetTrainSummary sum;
+  static_cast<models::RunSummary&>(sum) =
+      models::SummarizeRun(run, o.patience, o.epochs, seconds_before + SecondsSince(t_start));
+  sum.val_loss_uniform = val_loss_uniform;
+  return sum;
 }
 
 PfNetLocalizer::PfNetLocalizer(PfNetObservationModel model, const PfNetRunOptions& o)

@@ -50,8 +50,12 @@ std::string PfNetLabel(const PfNetRunOptions& o, bool single_view);
 // [-1, 1]: [3, size, size]. Throws floc::Error naming the file when it cannot be read.
 torch::Tensor LoadPfNetImage(const std::string& path, int size);
 
-// items_per_second: training chunks per second.
-using PfNetTrainSummary = models::RunSummary;
+// items_per_second: training chunks per second. val_loss_uniform: the validation loss of the
+// same particles with uniform weights (a filter that ignores the images; NaN if no validation
+// ran in this process and the last.pt predates it).
+struct PfNetTrainSummary : models::RunSummary {
+  double val_loss_uniform = 0;
+};
 // Trains into out_dir: best.pt / last.pt (tensor dicts, atomic), metrics.jsonl / .csv,
 // config.yaml (resolved_yaml). Model selection and early stopping on the validation loss. With
 // resume, continues from out_dir/last.pt (weights, optimizer, data order, particle draws and

@@ -11,6 +11,7 @@
 #include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
+#include "floc/core/run_log.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/geometry/pose.h"
 #include "tests/testing.h"
@@ -237,6 +238,24 @@ TEST_CASE("pfnet: tracking initialization spreads K particles around the truth",
   CHECK(torch::allclose(s.log_weights.exp().sum(-1), torch::ones({1}), 1e-5, 1e-5));
 }
 
+TEST_CASE("pfnet: with uniform weights the loss is the tracking spread over K", "[pfnet]") {
+  // The level that training reports as val_loss_uniform: the weighted mean of K particles drawn
+  // around the truth with uniform weights misses it by 2 std_m^2 / K (m^2) in expectation, and
+  // its yaw by std_rad^2 / K (rad^2).
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(9);
+  const int64_t B = 4000, K = 30;
+  const double std_m = 0.3, std_rad = 30 * M_PI / 180;
+  torch::Tensor truth = torch::zeros({B, 3});
+  truth.index_put_({torch::indexing::Slice(), 2}, 1.0);
+  const ParticleState s = TrackingInit(truth, K, std_m, std_rad, gen);
+  const PfNetLoss l =
+      ComputePfNetLoss(s.particles.unsqueeze(0), s.log_weights.unsqueeze(0), truth.unsqueeze(0));
+  CHECK(l.position.item<double>() == Approx(2 * std_m * std_m / K).epsilon(0.05));
+  CHECK(l.orientation.item<double>() == Approx(std_rad * std_rad / K).epsilon(0.05));
+  CHECK(l.total.item<double>() ==
+        Approx(l.position.item<double>() + 0.36 * l.orientation.item<double>()));
+}
+
 TEST_CASE("pfnet: a killed and resumed training ends with the weights of an uninterrupted run",
           "[pfnet]") {
   const std::string cfg = floc::testing::TempDir("pfnet_cfg") + "/pfnet.yaml";
@@ -255,6 +274,13 @@ TEST_CASE("pfnet: a killed and resumed training ends with the weights of an unin
   CHECK(sb.best_epoch == sa.best_epoch);
   CHECK(sb.best_val_loss == sa.best_val_loss);
   CHECK(sb.last_val_loss == sa.last_val_loss);
+  // The images-ignored level: the same fixed validation draws every epoch, so one value.
+  CHECK(std::isfinite(sa.val_loss_uniform));
+  CHECK(sb.val_loss_uniform == sa.val_loss_uniform);
+  const auto uniform = floc::ReadRunLogCsv(a + "/metrics.csv").Numbers("val_loss_uniform");
+  REQUIRE(uniform.size() == 3);
+  CHECK(uniform[0] == sa.val_loss_uniform);
+  CHECK(uniform[2] == sa.val_loss_uniform);
   int compared = 0;
   CHECK(floc::testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
   CHECK(compared > 10);
