@@ -1,12 +1,8 @@
 #include "floc/core/run_log.h"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <set>
-#include <sstream>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -58,72 +54,6 @@ void RunLog::Append(const nlohmann::json& row) const {
     header += "\n";
   }
   AppendLine(csv_path(), header + csv);
-}
-
-bool RunLogTable::Has(const std::string& column) const {
-  for (const std::string& c : columns)
-    if (c == column) return true;
-  return false;
-}
-
-std::vector<double> RunLogTable::Numbers(const std::string& column) const {
-  size_t k = 0;
-  while (k < columns.size() && columns[k] != column) ++k;
-  if (k == columns.size()) throw Error(fmt::format("{}: no column '{}'", path, column));
-  std::vector<double> out;
-  out.reserve(rows.size());
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const std::string& cell = rows[r][k];
-    if (cell.empty()) {
-      out.push_back(std::numeric_limits<double>::quiet_NaN());
-      continue;
-    }
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(cell, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != cell.size()) {
-      throw Error(
-          fmt::format("{}:{}: column '{}': '{}' is not a number", path, lines[r], column, cell));
-    }
-    out.push_back(v);
-  }
-  return out;
-}
-
-RunLogTable ReadRunLogCsv(const std::string& path) {
-  if (!FileExists(path)) throw Error(path + ": no such file");
-  RunLogTable t;
-  t.path = path;
-  std::istringstream in(ReadFile(path));
-  auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    size_t start = 0;
-    for (size_t i = 0; i <= line.size(); ++i) {
-      if (i == line.size() || line[i] == ',') {
-        cells.push_back(line.substr(start, i - start));
-        start = i + 1;
-      }
-    }
-    return cells;
-  };
-  std::string line;
-  if (!std::getline(in, line) || line.empty()) throw Error(path + ": empty (no header line)");
-  t.columns = split(line);
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    auto cells = split(line);
-    if (cells.size() != t.columns.size()) {
-      throw Error(fmt::format("{}:{}: {} cells, the header has {}", path, n, cells.size(),
-                              t.columns.size()));
-    }
-    t.rows.push_back(std::move(cells));
-    t.lines.push_back(n);
-  }
-  return t;
 }
 
 }  // namespace floc

@@ -29,19 +29,4 @@ class RunLog {
   std::vector<std::string> columns_;
 };
 
-// A CSV that RunLog wrote, read back: its columns and its rows as text. Hand-written (no library
-// of the stack reads CSV): RunLog's cells hold no comma, quote or newline.
-struct RunLogTable {
-  std::string path;
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;  // each as long as `columns`
-  std::vector<int> lines;                      // each row's line in the file (from 1)
-
-  bool Has(const std::string& column) const;
-  // One column as numbers, an empty cell as NaN; errors name the file, line and column.
-  std::vector<double> Numbers(const std::string& column) const;
-};
-// Errors name the file (missing, empty) and the line (a row with another cell count).
-RunLogTable ReadRunLogCsv(const std::string& path);
-
 }  // namespace floc

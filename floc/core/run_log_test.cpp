@@ -59,33 +59,3 @@ TEST_CASE("run log: the validation-loss plateau stops and converges by patience 
   CHECK(p.Record(4, 0.5, 0.01));
   CHECK_FALSE(p.Converged(0));
 }
-
-TEST_CASE("run log: the CSV reads back, and a bad file is refused with its line", "[run_log]") {
-  const std::string dir = floc::testing::TempDir("run_log_read");
-  const std::string stem = dir + "/metrics";
-  {
-    const RunLog log(stem, {"epoch", "loss", "acc"}, RunLog::Mode::kFresh);
-    log.Append({{"epoch", 0}, {"loss", 0.5}, {"acc", std::numeric_limits<double>::quiet_NaN()}});
-    log.Append({{"epoch", 1}, {"loss", 0.25}, {"acc", 0.75}});
-  }
-  const floc::RunLogTable t = floc::ReadRunLogCsv(stem + ".csv");
-  CHECK(t.columns == std::vector<std::string>{"epoch", "loss", "acc"});
-  REQUIRE(t.rows.size() == 2);
-  CHECK(t.Has("loss"));
-  CHECK_FALSE(t.Has("los"));
-  CHECK(t.Numbers("loss") == std::vector<double>{0.5, 0.25});
-  const auto acc = t.Numbers("acc");
-  CHECK(std::isnan(acc[0]));
-  CHECK(acc[1] == 0.75);
-  CHECK_THROWS_WITH(t.Numbers("los"), Catch::Contains("no column 'los'"));
-
-  floc::WriteFileAtomic(dir + "/short.csv", "epoch,loss\n0,1\n1\n");
-  CHECK_THROWS_WITH(floc::ReadRunLogCsv(dir + "/short.csv"),
-                    Catch::Contains("short.csv:3: 1 cells, the header has 2"));
-  floc::WriteFileAtomic(dir + "/text.csv", "epoch,loss\n0,1\n1,x1\n");
-  CHECK_THROWS_WITH(floc::ReadRunLogCsv(dir + "/text.csv").Numbers("loss"),
-                    Catch::Contains("text.csv:3: column 'loss': 'x1' is not a number"));
-  floc::WriteFileAtomic(dir + "/empty.csv", "");
-  CHECK_THROWS_WITH(floc::ReadRunLogCsv(dir + "/empty.csv"), Catch::Contains("empty"));
-  CHECK_THROWS_WITH(floc::ReadRunLogCsv(dir + "/none.csv"), Catch::Contains("no such file"));
-}

@@ -260,6 +260,11 @@ TEST_CASE("training curves: run folders group into rows by seed, and bad logs ar
           "converged": true, "epochs_run": 1})");
   CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({no_val}),
                     Catch::Contains("no column 'train_loss'"));
+  const std::string text = run("g", "epoch,train_loss,val_loss\n0,1,x1\n", R"({"best_epoch": 0,
+          "converged": true, "epochs_run": 1})");
+  CHECK_THROWS_WITH(
+      floc::eval::LoadTrainingCurves({text}),
+      Catch::Contains("metrics.csv:2: column 'val_loss': 'x1' is not a finite number"));
   const std::string bad_seed = run("f@x", "epoch,train_loss,val_loss\n0,1,1\n", "{}");
   CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({bad_seed}),
                     Catch::Contains("'x' is not a number"));

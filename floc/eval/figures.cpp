@@ -13,7 +13,7 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
-#include "floc/core/run_log.h"
+#include "floc/data/text_io.h"
 
 namespace floc::eval {
 namespace {
@@ -90,6 +90,20 @@ void WritePng(const std::string& path, const cv::Mat& img) {
 cv::Mat PadTo(const cv::Mat& m, int width, int height) {
   cv::Mat out(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   m.copyTo(out(cv::Rect(0, 0, m.cols, m.rows)));
+  return out;
+}
+
+// A column of a per-epoch log (RunLog's CSV) as numbers; an empty cell (RunLog's NaN) as NaN.
+std::vector<double> LogColumn(const data::CsvRows& csv, const std::string& column,
+                              const std::string& path) {
+  const int c = data::CsvColumn(csv, column, path);
+  std::vector<double> out;
+  for (const auto& [line, fields] : csv.rows) {
+    const std::string& cell = fields[static_cast<size_t>(c)];
+    out.push_back(cell.empty() ? std::numeric_limits<double>::quiet_NaN()
+                               : data::ParseFiniteField(
+                                     cell, fmt::format("{}:{}: column '{}'", path, line, column)));
+  }
   return out;
 }
 
@@ -243,7 +257,8 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
         throw Error(fmt::format("{}: the folder's seed '{}' is not a number", dir, k));
       seed = std::stoi(k);
     }
-    const RunLogTable log = ReadRunLogCsv(dir + "/metrics.csv");
+    const std::string log_path = dir + "/metrics.csv";
+    const data::CsvRows log = data::ReadCsv(log_path);
     const std::string summary_path = dir + "/summary.json";
     if (!FileExists(summary_path)) throw Error(summary_path + ": no such file");
     nlohmann::json summary;
@@ -257,10 +272,10 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
     }
     TrainingRun run;
     run.seed = seed;
-    run.train_loss = log.Numbers("train_loss");
-    run.val_loss = log.Numbers("val_loss");
-    if (log.Has("val_loss_uniform")) {
-      for (double v : log.Numbers("val_loss_uniform"))
+    run.train_loss = LogColumn(log, "train_loss", log_path);
+    run.val_loss = LogColumn(log, "val_loss", log_path);
+    if (data::OptionalCsvColumn(log, "val_loss_uniform") >= 0) {
+      for (double v : LogColumn(log, "val_loss_uniform", log_path))
         if (std::isfinite(v)) run.no_image_loss = v;
     }
     run.best_epoch = summary["best_epoch"].get<int>();
@@ -269,7 +284,7 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
     // baselines' trainers), so the row index is the epoch here.
     const int epochs = summary["epochs_run"].get<int>();
     if (epochs != static_cast<int>(run.val_loss.size())) {
-      throw Error(fmt::format("{}: {} rows, but {} says {} epochs were run", log.path,
+      throw Error(fmt::format("{}: {} rows, but {} says {} epochs were run", log_path,
                               run.val_loss.size(), summary_path, epochs));
     }
     if (run.best_epoch < 0 || run.best_epoch >= epochs) {

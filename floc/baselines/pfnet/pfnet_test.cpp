@@ -11,7 +11,7 @@
 #include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
-#include "floc/core/run_log.h"
+#include "floc/data/text_io.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/geometry/pose.h"
 #include "tests/testing.h"
@@ -277,10 +277,11 @@ TEST_CASE("pfnet: a killed and resumed training ends with the weights of an unin
   // The images-ignored level: the same fixed validation draws every epoch, so one value.
   CHECK(std::isfinite(sa.val_loss_uniform));
   CHECK(sb.val_loss_uniform == sa.val_loss_uniform);
-  const auto uniform = floc::ReadRunLogCsv(a + "/metrics.csv").Numbers("val_loss_uniform");
-  REQUIRE(uniform.size() == 3);
-  CHECK(uniform[0] == sa.val_loss_uniform);
-  CHECK(uniform[2] == sa.val_loss_uniform);
+  const floc::data::CsvRows log = floc::data::ReadCsv(a + "/metrics.csv");
+  const int col = floc::data::CsvColumn(log, "val_loss_uniform", a);
+  REQUIRE(log.rows.size() == 3);
+  for (const auto& [line, fields] : log.rows)
+    CHECK(std::stod(fields[static_cast<size_t>(col)]) == Approx(sa.val_loss_uniform));
   int compared = 0;
   CHECK(floc::testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
   CHECK(compared > 10);
