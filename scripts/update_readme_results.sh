@@ -23,8 +23,9 @@ done
 grep -q '<!-- results:begin -->' "$readme" && grep -q '<!-- results:end -->' "$readme" \
   || { echo "update_readme_results.sh: README.md has no results markers" >&2; exit 2; }
 mkdir -p "$here/docs/results"
-# Only the figures the section shows (the rest stay in the run folder).
-shown=(purity_room_style.png figure3_history.png figure5_maps.png training_curves.png)
+# Only the figures the section shows, in its order (the rest stay in the run folder; cleaning.png
+# comes from the room style run's folder, below).
+shown=(purity_room_style.png cleaning.png figure3_history.png figure5_maps.png training_curves.png)
 for f in "${shown[@]}"; do
   [ -f "$run/figures/$f" ] && cp "$run/figures/$f" "$here/docs/results/$f"
 done
@@ -108,7 +109,7 @@ block="$(mktemp)"
   echo
   echo "### Figures"
   echo
-  for f in purity_room_style.png cleaning.png figure3_history.png figure5_maps.png training_curves.png; do
+  for f in "${shown[@]}"; do
     [ -f "$here/docs/results/$f" ] && echo "![${f%.png}](docs/results/$f)"
   done
   echo

@@ -6,6 +6,7 @@
 // view with the odometry between views, the weighted mean as the estimate.
 #include <torch/torch.h>
 
+#include <limits>
 #include <map>
 #include <string>
 
@@ -54,7 +55,7 @@ torch::Tensor LoadPfNetImage(const std::string& path, int size);
 // same particles with uniform weights (a filter that ignores the images; NaN if no validation
 // ran in this process and the last.pt predates it).
 struct PfNetTrainSummary : models::RunSummary {
-  double val_loss_uniform = 0;
+  double val_loss_uniform = std::numeric_limits<double>::quiet_NaN();
 };
 // Trains into out_dir: best.pt / last.pt (tensor dicts, atomic), metrics.jsonl / .csv,
 // config.yaml (resolved_yaml). Model selection and early stopping on the validation loss. With
