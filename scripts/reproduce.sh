@@ -9,7 +9,7 @@
 #
 # Usage: scripts/reproduce.sh [--preset tiny|bench|paper] [--only table1,table2,...]
 #                             [--seeds N] [--eval-only] [--data DIR] [--runs DIR]
-#                             [--archive DIR | --no-archive]
+#                             [--archive DIR | --no-archive] [--results GLOB,...]
 #   --preset  tiny: CI smoke (minutes); bench: this 2-core machine; paper: the paper's settings
 #   --only    a comma-separated subset of the tables of experiments/tables.yaml (default: all)
 #   --seeds   training seeds per learned row (default: the preset's SEEDS); seed k > 0 runs
@@ -23,10 +23,14 @@
 #             config, is taken from it instead of being re-made (nor is its model trained), so
 #             a run folder that was lost continues from what was committed (default: the
 #             preset's ARCHIVE, docs/results/bench/run for bench; none for tiny and paper)
+#   --results only the result files of the chosen tables whose name (as experiments/tables.yaml
+#             gives it, e.g. eval/pfnet_f.json) matches one of these shell globs, and what they
+#             need: e.g. --only table1 --results 'eval/pfnet*' re-makes PF-net's cells alone
+#             (the tables are still written over every result there is)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-preset=bench only="" data="" runs=runs seeds="" eval_only="" archive="" no_archive=""
+preset=bench only="" data="" runs=runs seeds="" eval_only="" archive="" no_archive="" globs=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
@@ -37,7 +41,8 @@ while [ $# -gt 0 ]; do
     --eval-only) eval_only=1; shift ;;
     --archive) archive="$2"; shift 2 ;;
     --no-archive) no_archive=1; shift ;;
-    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
+    --results) globs="$2"; shift 2 ;;
+    -h|--help) sed -n '2,31p' "$0"; exit 0 ;;
     *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -525,9 +530,21 @@ produce() {
   esac
 }
 
+# wanted RESULT: whether --results (if given) selects it.
+wanted() {
+  local g gs
+  [ -n "$globs" ] || return 0
+  IFS=, read -ra gs <<< "$globs"  # not word-split unquoted: a glob must not expand to files here
+  for g in "${gs[@]}"; do
+    # shellcheck disable=SC2053
+    [[ "$1" == $g ]] && return 0
+  done
+  return 1
+}
 # Every table's result files, each produced once; a table whose data set is absent is skipped
 # (its rows then say so).
 declare -A produced=()
+n_wanted=0
 for t in ${only//,/ }; do
   results=$("$floc" tables --results "$t" --seeds "$seeds")
   case "$t" in
@@ -536,6 +553,8 @@ for t in ${only//,/ }; do
   esac
   for r in $results; do
     [ -n "${produced[$r]:-}" ] && continue
+    wanted "$r" || continue
+    n_wanted=$((n_wanted + 1))
     produce "$r"
     produced[$r]=1
   done
@@ -554,8 +573,13 @@ for t in ${only//,/ }; do
   fi
 done
 
+if [ -n "$globs" ] && [ "$n_wanted" -eq 0 ]; then
+  echo "reproduce.sh: --results '$globs' matches no result file of --only '$only' (see floc tables --results TABLE)" >&2
+  exit 2
+fi
 strict=()
-[ "$preset" = tiny ] && strict=(--strict)
+# (a --results run leaves other rows as they are: they may have no result)
+if [ "$preset" = tiny ] && [ -z "$globs" ]; then strict=(--strict); fi
 "$floc" tables --run "$R" --seeds "$seeds" "${strict[@]}"
 for p in "$R"/pretrain/*/purity.png; do [ -f "$p" ] && cp "$p" "$R/figures/purity_$(basename "$(dirname "$p")").png"; done
 # training_curves DIR: the training curves of every finished training in DIR/models (seeds
