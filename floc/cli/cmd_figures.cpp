@@ -12,6 +12,7 @@
 #include "floc/cli/commands.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/json_file.h"
 #include "floc/eval/figures.h"
 
 namespace floc::cli {
@@ -28,13 +29,7 @@ Runner AddFigureHistoryCommand(CLI::App& app) {
   return [tracks, out, max_t]() {
     std::vector<eval::HistoryCurves> curves;
     for (const std::string& path : *tracks) {
-      if (!FileExists(path)) throw Error(fmt::format("{}: no such file", path));
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(ReadFile(path));
-      } catch (const nlohmann::json::exception& e) {
-        throw Error(fmt::format("{}: not JSON ({})", path, e.what()));
-      }
+      const nlohmann::json j = ReadJsonFile(path);
       if (!j.contains("history_frames") || !j.contains("history_errors_m")) {
         throw Error(fmt::format(
             "{}: no history_frames / history_errors_m (written by floc track and track-oracle)",

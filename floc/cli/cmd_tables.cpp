@@ -15,7 +15,9 @@
 #include "floc/cli/commands.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/json_file.h"
 #include "floc/core/log.h"
+#include "floc/core/seed_name.h"
 #include "floc/eval/metrics.h"
 #include "floc/eval/stats.h"
 
@@ -64,11 +66,9 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s;
 }
 
-// "{seed}" in a row's result names the training seed: "" for seed 0 (the first seed keeps the
-// plain name), "@<k>" for seed k (the runs reproduce.sh makes for --seeds).
-std::string SeedTag(int seed) { return seed == 0 ? "" : fmt::format("@{}", seed); }
-
-// The result file (relative to the run folder) a row reads for the column group `set` and seed.
+// The result file (relative to the run folder) a row reads for the column group `set` and seed:
+// "{seed}" in its result is the training seed's tag (floc/core/seed_name.h: "" for seed 0, "@k"
+// for the runs reproduce.sh makes for --seeds).
 std::string ResultPath(const YAML::Node& row, const std::string& set, int seed) {
   return Replace(Replace(row["result"].as<std::string>(), "{set}", set), "{seed}", SeedTag(seed));
 }
@@ -325,7 +325,7 @@ Runner AddTables(CLI::App& app) {
                 missing.push_back(fmt::format("{} / {} / {}: {}", name, method, key, path));
                 continue;
               }
-              cell.results.push_back(nlohmann::json::parse(ReadFile(path)));
+              cell.results.push_back(ReadJsonFile(path));
               cell.paths.push_back(rel);
               const auto& r = cell.results.back();
               commits[CommitOf(r)].push_back(rel);

@@ -267,7 +267,7 @@ TEST_CASE("training curves: run folders group into rows by seed, and bad logs ar
       Catch::Contains("metrics.csv:2: column 'val_loss': 'x1' is not a finite number"));
   const std::string bad_seed = run("f@x", "epoch,train_loss,val_loss\n0,1,1\n", "{}");
   CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({bad_seed}),
-                    Catch::Contains("'x' is not a number"));
+                    Catch::Contains("the seed 'x' after '@' is not a number"));
   CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({dir + "/none"}),
                     Catch::Contains("no such file"));
 }

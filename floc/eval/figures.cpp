@@ -13,6 +13,8 @@
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/json_file.h"
+#include "floc/core/seed_name.h"
 #include "floc/data/text_io.h"
 
 namespace floc::eval {
@@ -248,25 +250,13 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
   for (std::string dir : run_dirs) {
     while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
     const std::string base = dir.substr(dir.find_last_of('/') + 1);
-    const size_t at = base.find('@');
-    const std::string name = base.substr(0, at);
-    int seed = 0;
-    if (at != std::string::npos) {
-      const std::string k = base.substr(at + 1);
-      if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos)
-        throw Error(fmt::format("{}: the folder's seed '{}' is not a number", dir, k));
-      seed = std::stoi(k);
-    }
+    const SeededRun seeded = ParseSeededName(base, dir);
+    const std::string& name = seeded.name;
+    const int seed = seeded.seed;
     const std::string log_path = dir + "/metrics.csv";
     const data::CsvRows log = data::ReadCsv(log_path);
     const std::string summary_path = dir + "/summary.json";
-    if (!FileExists(summary_path)) throw Error(summary_path + ": no such file");
-    nlohmann::json summary;
-    try {
-      summary = nlohmann::json::parse(ReadFile(summary_path));
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(fmt::format("{}: not JSON ({})", summary_path, e.what()));
-    }
+    const nlohmann::json summary = ReadJsonFile(summary_path);
     for (const char* key : {"best_epoch", "converged", "epochs_run"}) {
       if (!summary.contains(key)) throw Error(fmt::format("{}: no '{}'", summary_path, key));
     }
@@ -280,8 +270,9 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
     }
     run.best_epoch = summary["best_epoch"].get<int>();
     run.converged = summary["converged"].get<bool>();
-    // The log has a row per epoch run; its epoch column counts from 0 (floc train) or from 1 (the
-    // baselines' trainers), so the row index is the epoch here.
+    // The log has a row per epoch run, and the row index is the epoch here: every trainer now
+    // counts its epoch column from 0, but the logs of PF-net and LASER made before 2026-12-20
+    // count from 1.
     const int epochs = summary["epochs_run"].get<int>();
     if (epochs != static_cast<int>(run.val_loss.size())) {
       throw Error(fmt::format("{}: {} rows, but {} says {} epochs were run", log_path,

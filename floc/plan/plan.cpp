@@ -9,6 +9,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/seed_name.h"
 
 namespace floc::plan {
 namespace {
@@ -41,11 +42,6 @@ std::string Compose(const std::string& what, const std::vector<std::string>& bas
   e << YAML::EndMap;
   return "# " + what + ", composed by floc plan: the bases in order, then these keys.\n" +
          std::string(e.c_str()) + "\n";
-}
-
-// The run `name` of seed k: name@k (k > 0).
-std::string Seeded(const std::string& name, int seed) {
-  return seed == 0 ? name : fmt::format("{}@{}", name, seed);
 }
 
 }  // namespace
@@ -88,7 +84,7 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
     r.Finish();
     runs.push_back(
         {"pretrain",
-         Seeded(name, seed),
+         SeededName(name, seed),
          Compose("pre-training " + name, {Absolute(preset_pretrain), Absolute(file)}, overlay),
          {}});
   }
@@ -109,8 +105,8 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
       if (!has(pretrain_names, from))
         r.Fail("init_from", fmt::format("'{}' is not a pre-training of the manifest", from));
       overlay["model"]["trunk_init"] =
-          in.run_dir + "/pretrain/" + Seeded(from, seed) + "/encoder.pt";
-      needs.push_back("pretrain/" + Seeded(from, seed));
+          in.run_dir + "/pretrain/" + SeededName(from, seed) + "/encoder.pt";
+      needs.push_back("pretrain/" + SeededName(from, seed));
     }
     if (r.Has("trunk_from")) {
       // The trunk of another model run of the manifest (a single-frame run's best.pt): the
@@ -120,9 +116,10 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
         r.Fail("trunk_from", fmt::format("'{}' is not another model of the manifest", from));
       if (r.Has("init_from"))
         r.Fail("trunk_from", "a trunk comes from init_from or from trunk_from, not both");
-      overlay["model"]["trunk_init"] = in.run_dir + "/models/" + Seeded(from, seed) + "/best.pt";
+      overlay["model"]["trunk_init"] =
+          in.run_dir + "/models/" + SeededName(from, seed) + "/best.pt";
       overlay["model"]["trunk_init_prefix"] = "model.mono.depth_feature.resnet.0.";
-      needs.push_back("model/" + Seeded(from, seed));
+      needs.push_back("model/" + SeededName(from, seed));
     }
     if (r.Has("branches")) {
       const ConfigNode b = r.Child("branches");
@@ -131,15 +128,15 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
         if (!has(model_names, run) || run == name)
           b.Fail(branch, fmt::format("'{}' is not another model of the manifest", run));
         overlay["model"][std::string(branch) + "_checkpoint"] =
-            in.run_dir + "/models/" + Seeded(run, seed) + "/best.pt";
-        needs.push_back("model/" + Seeded(run, seed));
+            in.run_dir + "/models/" + SeededName(run, seed) + "/best.pt";
+        needs.push_back("model/" + SeededName(run, seed));
       }
       b.Finish();
     }
     if (seed > 0) overlay["train"]["seed"] = seed;
     r.Finish();
-    runs.push_back({"model", Seeded(name, seed),
-                    Compose("model " + Seeded(name, seed), bases, overlay), needs});
+    runs.push_back({"model", SeededName(name, seed),
+                    Compose("model " + SeededName(name, seed), bases, overlay), needs});
   }
   pretrain.Finish();
   models.Finish();
