@@ -421,7 +421,7 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
         {"meta.val_rank1", torch::tensor(sum.last_val_rank1, torch::kDouble)}};
     models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
     SaveCheckpoint(net, last_path, epoch, val_loss, sum.steps, resume_state);
-    log.Append({{"epoch", epoch + 1},
+    log.Append({{"epoch", epoch},  // from 0, as floc train and best_epoch
                 {"steps", sum.steps},
                 {"train_loss", run.last_train_loss},
                 {"val_loss", val_loss},

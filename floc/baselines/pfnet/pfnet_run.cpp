@@ -314,7 +314,7 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
         {"meta.val_loss_uniform", torch::tensor(val_loss_uniform, torch::kDouble)}};
     models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
     SaveCheckpoint(model, last_path, epoch, val_loss, resume_state);
-    log.Append({{"epoch", epoch + 1},
+    log.Append({{"epoch", epoch},  // from 0, as floc train and best_epoch
                 {"lr", lr},
                 {"train_loss", run.last_train_loss},
                 {"val_loss", val_loss},
