@@ -6,7 +6,8 @@
 #include "floc/core/seed_name.h"
 #include "tests/testing.h"
 
-TEST_CASE("json file: read whole; a missing or malformed file is an error naming it", "[json]") {
+TEST_CASE("json file: read whole, and a missing or malformed file is an error naming it",
+          "[json]") {
   const std::string dir = floc::testing::TempDir("json_file");
   floc::WriteFileAtomic(dir + "/ok.json", "{\"n\": 3, \"x\": [1.5]}");
   const nlohmann::json j = floc::ReadJsonFile(dir + "/ok.json");
@@ -20,7 +21,7 @@ TEST_CASE("json file: read whole; a missing or malformed file is an error naming
                     Catch::Equals(dir + "/none.json: no such file"));
 }
 
-TEST_CASE("seed names: name@k for seed k > 0, parsed back; a bad seed is an error", "[seed]") {
+TEST_CASE("seed names: name@k for seed k > 0, parsed back, and a bad seed is an error", "[seed]") {
   CHECK(floc::SeededName("ours_s", 0) == "ours_s");
   CHECK(floc::SeededName("ours_s", 2) == "ours_s@2");
   CHECK(floc::SeedTag(0).empty());
