@@ -82,13 +82,19 @@ start=$(date +%s)
 stages="$R/stages.tsv"
 # stages.tsv: each stage's wall seconds and CPU seconds (user + system of its processes; unlike
 # the wall time, not counted while the run is stopped; on 2 threads about twice the wall time of
-# an undisturbed stage; work beside it still costs CPU, as OpenMP threads spin). A file from
-# before the CPU column gets it in its header; its older rows have no value there.
+# an undisturbed stage; work beside it still costs CPU, as OpenMP threads spin) and the machine
+# it ran on (a run folder or archive can outlive its machine, and the next one may differ: the
+# bench's F3Loc_s epochs took 2.5x longer on the machine of 2026-12-20 than on the one before).
+# A file from before a column gets it in its header; its older rows have no value there.
+machine="$(sed -n 's/^model name[[:space:]]*: *//p' /proc/cpuinfo 2>/dev/null | head -n 1 | tr -s ' \t' ' ')"
+machine="${machine:-unknown CPU}, $(nproc) cores, $(grep -q -w avx512f /proc/cpuinfo 2>/dev/null && echo AVX-512 || echo 'no AVX-512')"
 stages_header() {
   if [ ! -f "$1" ]; then
-    printf 'stage\tseconds\tcpu_seconds\n' > "$1"
+    printf 'stage\tseconds\tcpu_seconds\tmachine\n' > "$1"
   elif [ "$(head -n 1 "$1")" = $'stage\tseconds' ]; then
-    sed -i '1s/$/\tcpu_seconds/' "$1"
+    sed -i '1s/$/\tcpu_seconds\tmachine/' "$1"
+  elif [ "$(head -n 1 "$1")" = $'stage\tseconds\tcpu_seconds' ]; then
+    sed -i '1s/$/\tmachine/' "$1"
   fi
 }
 stages_header "$stages"
@@ -206,10 +212,10 @@ stage() {
   cpu=$(awk '{ printf "%.0f", $1 + $2 }' "$R/logs/$name.cpu")
   echo "$h" > "$R/hashes/$name.tmp" && mv "$R/hashes/$name.tmp" "$R/hashes/$name"
   rm -f "$R/hashes/$name.started"
-  printf '%s\t%s\t%s\n' "$name" "$dt" "$cpu" >> "$stages"
+  printf '%s\t%s\t%s\t%s\n' "$name" "$dt" "$cpu" "$machine" >> "$stages"
   if [ -n "$archive" ]; then
     stages_header "$archive/stages.tsv"
-    printf '%s\t%s\t%s\n' "$name" "$dt" "$cpu" >> "$archive/stages.tsv"
+    printf '%s\t%s\t%s\t%s\n' "$name" "$dt" "$cpu" "$machine" >> "$archive/stages.tsv"
     archive_put "$name" "$out" "$@"
   fi
   echo "       $name: ${dt} s (CPU ${cpu} s)"

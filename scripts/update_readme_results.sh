@@ -100,12 +100,13 @@ block="$(mktemp)"
   echo "### Wall and CPU time per stage (s)"
   echo
   echo "CPU seconds: user + system time of the stage's processes (about twice the wall time of a"
-  echo "stage that had both cores to itself; not counted while the bench was stopped). \"-\": a row"
-  echo "logged before stages.tsv had the column."
+  echo "stage that had both cores to itself; not counted while the bench was stopped). Machine: the"
+  echo "CPU it ran on (times of two machines do not compare). \"-\": a row logged before stages.tsv"
+  echo "had the column."
   echo
-  echo "| stage | seconds | CPU seconds |"
-  echo "|---|---:|---:|"
-  awk -F'\t' 'NR > 1 { printf "| %s | %s | %s |\n", $1, $2, ($3 == "" ? "-" : $3) }' "$run/stages.tsv"
+  echo "| stage | seconds | CPU seconds | machine |"
+  echo "|---|---:|---:|---|"
+  awk -F'\t' 'NR > 1 { printf "| %s | %s | %s | %s |\n", $1, $2, ($3 == "" ? "-" : $3), ($4 == "" ? "-" : $4) }' "$run/stages.tsv"
   echo
   echo "### Figures"
   echo
