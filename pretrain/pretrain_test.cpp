@@ -342,10 +342,16 @@ void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std:
 
 // The guard of the pre-training refactor: each method at seed 0, one thread, on a small synthetic
 // set gives the encoder tensors and per-epoch metrics recorded in
-// tests/golden/pretrain/fingerprint.json, which was written by the code before the methods moved
-// behind the registry (65134c4). Floating-point kernels differ between CPU generations, so on
-// another machine the figures may move beyond the tolerance; FLOC_UPDATE_FINGERPRINT=1 rewrites
-// the file from the current code (do that only where the code is trusted).
+// tests/golden/pretrain/fingerprint_<class>.json. LibTorch's kernels take other paths with and
+// without AVX-512, and two epochs of training carry the rounding differences far beyond any
+// tolerance (running means 0.67 against 0.60), so each CPU class has its own file:
+// - avx512: written by the code before the methods moved behind the registry (65134c4), on an
+//   AMD EPYC with AVX-512; the code since has passed it there (CI up to ce2d1fe).
+// - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512, from code that passed
+//   the avx512 file (the pre-training code is the same as at the last CI pass).
+// A machine of a class with no file fails, saying how to record one: FLOC_UPDATE_FINGERPRINT=1
+// writes the file of this machine's class from the current code (do that only with code that
+// passes another class's file).
 TEST_CASE("crl: per-image NT-Xent averages to NT-Xent, and the loss-driven draw") {
   torch::manual_seed(4);
   const torch::Tensor z1 = torch::randn({6, 5}), z2 = torch::randn({6, 5});
@@ -584,12 +590,17 @@ TEST_CASE("each pre-training method reproduces its recorded encoder and metrics 
     Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), run, "");
     got[name] = RunFingerprint(run);
   }
-  const std::string file = testing::GoldenDir() + "/pretrain/fingerprint.json";
+  const std::string cpu_class = __builtin_cpu_supports("avx512f") ? "avx512"
+                                : __builtin_cpu_supports("avx2")  ? "avx2"
+                                                                  : "baseline";
+  const std::string file = testing::GoldenDir() + "/pretrain/fingerprint_" + cpu_class + ".json";
   if (std::getenv("FLOC_UPDATE_FINGERPRINT")) {
     MakeDirs(testing::GoldenDir() + "/pretrain");
     WriteFileAtomic(file, got.dump(1) + "\n");
     WARN("wrote " << file);
   }
+  INFO("no fingerprint for this CPU class (" << cpu_class << "): " << file
+                                             << "; see the comment above the test");
   REQUIRE(FileExists(file));
   const nlohmann::json want = nlohmann::json::parse(ReadFile(file));
   for (const auto& [name, section] : methods) CheckSame(want.at(name), got.at(name), name);
