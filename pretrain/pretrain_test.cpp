@@ -346,9 +346,9 @@ void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std:
 // without AVX-512, and two epochs of training carry the rounding differences far beyond any
 // tolerance (running means 0.67 against 0.60), so each CPU class has its own file:
 // - avx512: written by the code before the methods moved behind the registry (65134c4), on an
-//   AMD EPYC with AVX-512; the code since has passed it there (CI up to ce2d1fe).
-// - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512, from code that passed
-//   the avx512 file (the pre-training code is the same as at the last CI pass).
+//   AMD EPYC with AVX-512; the code since passed it there (the last CI run there: a531db5).
+// - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512; its pre-training code
+//   and the libraries it uses are a531db5's (only floc/core gained files since).
 // A machine of a class with no file fails, saying how to record one: FLOC_UPDATE_FINGERPRINT=1
 // writes the file of this machine's class from the current code (do that only with code that
 // passes another class's file).
