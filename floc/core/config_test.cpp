@@ -120,6 +120,15 @@ TEST_CASE("provenance: the build commit and a hash of the resolved config", "[co
   CHECK(j["config_hash"] == floc::HexU64(floc::Fnv1a64("a: 1\n", 5)));
   CHECK(floc::ConfigHash("a: 1\n") != floc::ConfigHash("a: 2\n"));
   CHECK_FALSE(floc::ProvenanceJson("").contains("config_hash"));
+  // the machine: its CPU model, core count and whether it has AVX-512
+  const std::string machine = j["machine"];
+  CHECK(machine == floc::MachineDescription());
+  CHECK(machine.find(" cores, ") != std::string::npos);
+  auto ends_with = [&](const std::string& tail) {
+    return machine.size() >= tail.size() &&
+           machine.compare(machine.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  CHECK((ends_with(", AVX-512") || ends_with(", no AVX-512")));
   floc::SetCommandConfig("b: 2\n");
   CHECK(floc::CommandProvenance()["config_hash"] == floc::ConfigHash("b: 2\n"));
 }
