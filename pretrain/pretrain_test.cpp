@@ -345,8 +345,10 @@ void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std:
 // tests/golden/pretrain/fingerprint_<class>.json. LibTorch's kernels take other paths with and
 // without AVX-512, and two epochs of training carry the rounding differences far beyond any
 // tolerance (running means 0.67 against 0.60), so each CPU class has its own file:
-// - avx512: written by the code before the methods moved behind the registry (65134c4), on an
-//   AMD EPYC with AVX-512; the code since passed it there (the last CI run there: a531db5).
+// - avx512: written by the code before the methods moved behind the registry (65134c4); the
+//   code since passed it on the machines of those sessions (the last CI run there: a531db5).
+//   Their CPU was not recorded; the README's bench-core figures name one, an AMD EPYC with
+//   AVX-512, and the file fails on an AMD EPYC without it.
 // - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512; its pre-training code
 //   and the libraries it uses are a531db5's (only floc/core gained files since).
 // A machine of a class with no file fails, saying how to record one: FLOC_UPDATE_FINGERPRINT=1

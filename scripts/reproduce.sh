@@ -84,7 +84,7 @@ stages="$R/stages.tsv"
 # the wall time, not counted while the run is stopped; on 2 threads about twice the wall time of
 # an undisturbed stage; work beside it still costs CPU, as OpenMP threads spin) and the machine
 # it ran on (a run folder or archive can outlive its machine, and the next one may differ: the
-# bench's F3Loc_s epochs took 2.5x longer on the machine of 2026-12-20 than on the one before).
+# bench's F3Loc_s epochs took 1.9-2.5x longer on the machine of 2026-12-20 than on the one before).
 # A file from before a column gets it in its header; its older rows have no value there.
 machine="$(sed -n 's/^model name[[:space:]]*: *//p' /proc/cpuinfo 2>/dev/null | head -n 1 | tr -s ' \t' ' ')"
 machine="${machine:-unknown CPU}, $(nproc) cores, $(grep -q -w avx512f /proc/cpuinfo 2>/dev/null && echo AVX-512 || echo 'no AVX-512')"
