@@ -13,6 +13,7 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/core/json_file.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/state_dict.h"
@@ -604,6 +605,6 @@ TEST_CASE("each pre-training method reproduces its recorded encoder and metrics 
   INFO("no fingerprint for this CPU class (" << cpu_class << "): " << file
                                              << "; see the comment above the test");
   REQUIRE(FileExists(file));
-  const nlohmann::json want = nlohmann::json::parse(ReadFile(file));
+  const nlohmann::json want = ReadJsonFile(file);
   for (const auto& [name, section] : methods) CheckSame(want.at(name), got.at(name), name);
 }

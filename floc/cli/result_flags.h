@@ -11,6 +11,7 @@
 
 #include "floc/cli/common.h"
 #include "floc/core/file_io.h"
+#include "floc/core/json_file.h"
 
 namespace floc::cli {
 
@@ -39,7 +40,7 @@ inline void AddTrainingSummary(const std::string& checkpoint, nlohmann::json* j)
   const std::string summary =
       std::filesystem::path(checkpoint).parent_path().string() + "/summary.json";
   if (!FileExists(summary)) return;
-  const auto s = nlohmann::json::parse(ReadFile(summary));
+  const nlohmann::json s = ReadJsonFile(summary);
   for (const char* k : {"converged", "epochs_run", "best_epoch"}) {
     if (s.contains(k)) (*j)[k] = s[k];
   }
