@@ -53,6 +53,12 @@ class LocallyConnected2dImpl : public torch::nn::Module {
   torch::Tensor Partial(const torch::Tensor& x, int first_channel);
   // bias as [1, Cout, H, W].
   torch::Tensor BiasMap() const;
+  // The evaluation's form of Partial: WeightByOffset(first, C) is the weight of input channels
+  // [first, first + C) with its rows in (dy, dx, channel) order, made once per batch of
+  // particles; PartialByPosition(x, it) is Partial(x, first) as [H * W, N, Cout], position
+  // major. Equal to Partial up to rounding (pfnet_test); no gradient through its windows.
+  torch::Tensor WeightByOffset(int first_channel, int channels) const;
+  torch::Tensor PartialByPosition(const torch::Tensor& x, const torch::Tensor& weight_by_offset);
   torch::Tensor weight;  // [H * W, Cin * k * k, Cout]
   torch::Tensor bias;    // [H * W, Cout]
   int kernel() const { return kernel_; }
@@ -69,6 +75,11 @@ class PfNetObservationModelImpl : public torch::nn::Module {
   torch::Tensor ImageFeatures(const torch::Tensor& images);
   // local maps [B * K, 1, P, P] -> features [B * K, 8, 14, 14].
   torch::Tensor MapFeatures(const torch::Tensor& local_maps);
+  // The same with map_convs2 merged into one convolution (weight channels-last, bias), as
+  // MergedMapConvs2 gives once per forward.
+  torch::Tensor MapFeatures(const torch::Tensor& local_maps,
+                            const std::pair<torch::Tensor, torch::Tensor>& convs2);
+  std::pair<torch::Tensor, torch::Tensor> MergedMapConvs2();
   // The log-likelihood of each of the K particles of each image: [B, K].
   torch::Tensor forward(const torch::Tensor& image_features, const torch::Tensor& local_maps,
                         int64_t particles_per_image);

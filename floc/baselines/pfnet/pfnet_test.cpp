@@ -40,6 +40,47 @@ floc::geometry::Floorplan LMap() {
 
 float At(const torch::Tensor& patch, int r, int c) { return patch[0][0][r][c].item<float>(); }
 
+namespace F = torch::nn::functional;
+
+torch::Tensor PlainConvs(torch::nn::ModuleList& convs, const torch::Tensor& x) {
+  std::vector<torch::Tensor> outs;
+  for (const auto& c : *convs) outs.push_back(c->as<torch::nn::Conv2d>()->forward(x));
+  return torch::cat(outs, 1);
+}
+
+// TensorFlow's layer_norm written out: statistics over C x H x W, then scale and offset.
+torch::Tensor PlainLayerNorm(const torch::Tensor& x, const torch::Tensor& g,
+                             const torch::Tensor& b) {
+  const torch::Tensor n =
+      F::layer_norm(x, F::LayerNormFuncOptions({x.size(1), x.size(2), x.size(3)}).eps(1e-5));
+  return n * g.view({1, -1, 1, 1}) + b.view({1, -1, 1, 1});
+}
+
+torch::Tensor PlainPool(const torch::Tensor& x, int k, int s) {
+  return F::max_pool2d(x, F::MaxPool2dFuncOptions(k).stride(s).padding(k / 2));
+}
+
+// The two CNNs of BASELINES.md section 3 in their plain form, against which the model's
+// (fused layer norm, channels-last pooling, merged second map convolution) is checked.
+torch::Tensor PlainMapFeatures(PfNetObservationModel& m, const torch::Tensor& local) {
+  torch::Tensor x =
+      torch::relu(PlainLayerNorm(PlainConvs(m->map_convs, local), m->map_gamma, m->map_beta));
+  return torch::relu(PlainConvs(m->map_convs2, PlainPool(x, 3, 2)));
+}
+
+torch::Tensor PlainImageFeatures(PfNetObservationModel& m, const torch::Tensor& images) {
+  torch::Tensor x = PlainPool(PlainConvs(m->obs_convs, images), 3, 2);
+  x = torch::relu(PlainLayerNorm(x, m->obs_gamma, m->obs_beta));
+  return torch::relu(PlainPool(m->obs_conv2->forward(x), 3, 2));
+}
+
+// Layer-norm parameters away from their initial ones and 0, some negative.
+void RandomizeNorms(PfNetObservationModel& m) {
+  torch::NoGradGuard ng;
+  for (torch::Tensor* t : {&m->map_gamma, &m->map_beta, &m->obs_gamma, &m->obs_beta})
+    t->uniform_(-1.5, 1.5);
+}
+
 }  // namespace
 
 TEST_CASE("pfnet: the map patch at a pose shows the L-shaped walls ahead, left and right",
@@ -113,6 +154,16 @@ TEST_CASE("pfnet: the locally connected layer equals a plain loop, and splits by
   const torch::Tensor split =
       lc->Partial(x.narrow(1, 0, 1), 0) + lc->Partial(x.narrow(1, 1, 2), 1) + lc->BiasMap();
   CHECK((split - y).abs().max().item<double>() < 1e-5);
+  // The evaluation's position-major form of the same blocks: [H * W, N, Cout].
+  torch::NoGradGuard ng;
+  for (const auto& [first, count] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{0, 3}}) {
+    const torch::Tensor part = lc->Partial(x.narrow(1, first, count), first);
+    const torch::Tensor by_position =
+        lc->PartialByPosition(x.narrow(1, first, count), lc->WeightByOffset(first, count));
+    REQUIRE(by_position.sizes() == torch::IntArrayRef({H * W, N, O}));
+    CHECK((by_position.permute({1, 2, 0}).reshape(part.sizes()) - part).abs().max().item<double>() <
+          1e-5);
+  }
 }
 
 TEST_CASE(
@@ -121,6 +172,7 @@ TEST_CASE(
     "[pfnet]") {
   torch::manual_seed(2);
   PfNetObservationModel m;
+  RandomizeNorms(m);
   const CoarseMap map = MakeCoarseMap(LMap(), 0.16);
   const int B = 2, K = 3;
   const torch::Tensor images = torch::rand({B, 3, 56, 56}) * 2 - 1;
@@ -133,7 +185,10 @@ TEST_CASE(
   // The plain form: the observation features copied to every particle, one concatenation.
   const torch::Tensor obs =
       feat.unsqueeze(1).expand({B, K, 16, 14, 14}).reshape({B * K, 16, 14, 14});
-  const torch::Tensor joint = torch::cat({m->MapFeatures(local), obs}, 1);
+  CHECK((PlainImageFeatures(m, images) - feat).abs().max().item<double>() < 1e-5);
+  const torch::Tensor map_feat = PlainMapFeatures(m, local);
+  CHECK((m->MapFeatures(local) - map_feat).abs().max().item<double>() < 1e-5);
+  const torch::Tensor joint = torch::cat({map_feat, obs}, 1);
   torch::Tensor x =
       torch::relu(torch::cat({m->joint3->forward(joint), m->joint5->forward(joint)}, 1));
   x = torch::nn::functional::max_pool2d(
@@ -146,10 +201,13 @@ TEST_CASE(
   CHECK(m->obs_conv2->weight.grad().abs().sum().item<double>() > 0);
 }
 
-TEST_CASE("pfnet: without autograd the particles are scored in chunks, with the same scores",
-          "[pfnet]") {
+TEST_CASE(
+    "pfnet: without autograd the particles are scored in chunks and the joint layers by "
+    "position, with the same scores",
+    "[pfnet]") {
   torch::manual_seed(8);
   PfNetObservationModel m;
+  RandomizeNorms(m);
   const CoarseMap map = MakeCoarseMap(LMap(), 0.16);
   const int B = 2, K = 70;  // 140 particles: three chunks of at most 64
   const torch::Tensor feat = m->ImageFeatures(torch::rand({B, 3, 56, 56}) * 2 - 1).detach();
