@@ -86,8 +86,8 @@ stages="$R/stages.tsv"
 # it ran on (a run folder or archive can outlive its machine, and the next one may differ: the
 # bench's F3Loc_s epochs took 1.9-2.5x longer on the machine of 2026-12-20 than on the one before).
 # A file from before a column gets it in its header; its older rows have no value there.
-machine="$(sed -n 's/^model name[[:space:]]*: *//p' /proc/cpuinfo 2>/dev/null | head -n 1 | tr -s ' \t' ' ')"
-machine="${machine:-unknown CPU}, $(nproc) cores, $(grep -q -w avx512f /proc/cpuinfo 2>/dev/null && echo AVX-512 || echo 'no AVX-512')"
+# The machine as the results' provenance names it (floc/core/provenance.cpp).
+machine="$("$floc" machine)"
 stages_header() {
   if [ ! -f "$1" ]; then
     printf 'stage\tseconds\tcpu_seconds\tmachine\n' > "$1"

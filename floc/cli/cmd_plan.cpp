@@ -53,6 +53,16 @@ Runner AddPlanCommand(CLI::App& app) {
   };
 }
 
+// floc machine: the machine as results' provenance.machine and stages.tsv name it (CPU model,
+// cores, AVX-512 or not), so that scripts/reproduce.sh writes the same string as the results.
+Runner AddMachineCommand(CLI::App& app) {
+  (void)app;
+  return [] {
+    std::cout << MachineDescription() << std::endl;
+    return 0;
+  };
+}
+
 // floc config-hash: the hash of a config as a command resolves it (file, bases, --set), the
 // provenance.config_hash its results carry; scripts/reproduce.sh re-runs a stage when it changes.
 // --relative-to DIR (repeatable, in order) hashes the text with each "DIR/" removed first: the

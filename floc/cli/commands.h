@@ -22,6 +22,7 @@ Runner AddBenchClusterCommand(CLI::App& app);
 Runner AddTablesCommand(CLI::App& app);
 Runner AddPlanCommand(CLI::App& app);
 Runner AddConfigHashCommand(CLI::App& app);
+Runner AddMachineCommand(CLI::App& app);
 Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
 Runner AddFigureCurvesCommand(CLI::App& app);
