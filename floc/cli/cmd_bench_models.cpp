@@ -33,6 +33,20 @@
 namespace floc::cli {
 namespace {
 
+// The `top` ops of a profile, with their share of its self time.
+nlohmann::json TopOps(const std::vector<models::OpTime>& ops, int top) {
+  double all = 0;
+  for (const auto& op : ops) all += op.self_ms;
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t k = 0; k < ops.size() && static_cast<int>(k) < top; ++k) {
+    out.push_back({{"op", ops[k].name},
+                   {"self_ms", ops[k].self_ms},
+                   {"calls", ops[k].calls},
+                   {"share", ops[k].self_ms / std::max(all, 1e-9)}});
+  }
+  return out;
+}
+
 // Cores busy with other work over half a second (from /proc/stat): with OpenMP threads that
 // spin-wait, a 2-thread figure taken beside other work means little.
 double BusyCores() {
@@ -150,16 +164,7 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
       models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0).total.backward();
       opt.step();
     });
-    double all = 0;
-    for (const auto& op : ops) all += op.self_ms;
-    nlohmann::json top = nlohmann::json::array();
-    for (size_t k = 0; k < ops.size() && static_cast<int>(k) < profile_top; ++k) {
-      top.push_back({{"op", ops[k].name},
-                     {"self_ms", ops[k].self_ms},
-                     {"calls", ops[k].calls},
-                     {"share", ops[k].self_ms / std::max(all, 1e-9)}});
-    }
-    j["train_profile"] = top;
+    j["train_profile"] = TopOps(ops, profile_top);
   }
   return j;
 }
@@ -187,8 +192,9 @@ double DecodeMs(int width, int height, int repeats) {
 // at the CPU preset's settings with untrained weights on a 10 x 10 m floor of four rooms: PF-net
 // one observation update of K particles (image features, local maps, likelihoods, resampling);
 // LASER one frame (image ring, all cells x 36 orientations of the 0.1 m grid, 3 refinements) and
-// the rendering of the floor's grid that it does once per floor.
-nlohmann::json BenchLocalizers(int repeats) {
+// the rendering of the floor's grid that it does once per floor. profile_top > 0: one more of
+// each under the profiler, its `profile_top` costliest ops.
+nlohmann::json BenchLocalizers(int repeats, int profile_top) {
   const int n = 1000;
   std::vector<uint8_t> v(static_cast<size_t>(n) * n, 255);
   for (int r = 0; r < n; ++r)
@@ -225,6 +231,13 @@ nlohmann::json BenchLocalizers(int repeats) {
     }
     j["pfnet_ms_per_view"] = Median(ms);
     j["pfnet_particles"] = o.particles;
+    if (profile_top > 0) {
+      j["pfnet_profile"] = TopOps(models::ProfileOps([&] {
+                                    loc.Begin(0);
+                                    loc.Observe(observed);
+                                  }),
+                                  profile_top);
+    }
   }
   {
     baselines::laser::LaserRunOptions o;
@@ -240,6 +253,9 @@ nlohmann::json BenchLocalizers(int repeats) {
       if (i > 0) ms.push_back(MsSince(t1));
     }
     j["laser_ms_per_frame"] = Median(ms);
+    if (profile_top > 0) {
+      j["laser_profile"] = TopOps(models::ProfileOps([&] { loc.Observe(observed); }), profile_top);
+    }
   }
   std::filesystem::remove_all(dir);
   return j;
@@ -262,7 +278,8 @@ Runner AddBenchModelsCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   app.add_option("--set", args->set, "Override a config key of --config (key=value), repeatable");
   app.add_option("--profile", args->profile,
-                 "Also list the N ops that take most of a training step (self time)")
+                 "Also list the N ops that take most of a training step (self time), and with "
+                 "--localizers of a PF-net view and a LASER frame")
       ->check(CLI::Range(0, 1000));
   app.add_flag("--json", args->json, "Print one JSON object");
   app.add_flag("--localizers", args->localizers,
@@ -344,7 +361,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
       }
     }
     if (args->localizers) {
-      const nlohmann::json l = BenchLocalizers(args->repeats);
+      const nlohmann::json l = BenchLocalizers(args->repeats, args->profile);
       j["localizers"] = l;
       text += fmt::format(
           "localizers (10 x 10 m floor, {} grid cells): PF-net {:.1f} ms per view at K = {}; "
@@ -352,6 +369,15 @@ Runner AddBenchModelsCommand(CLI::App& app) {
           l["laser_grid_cells"].get<int>(), l["pfnet_ms_per_view"].get<double>(),
           l["pfnet_particles"].get<int>(), l["laser_ms_per_frame"].get<double>(),
           l["laser_render_ms_per_floor"].get<double>());
+      for (const char* key : {"pfnet_profile", "laser_profile"}) {
+        if (!l.contains(key)) continue;
+        text += fmt::format("  {}:\n", key);
+        for (const auto& op : l[key]) {
+          text += fmt::format("       {:5.1f} % {:8.1f} ms {:5d} x {}\n",
+                              100 * op["share"].get<double>(), op["self_ms"].get<double>(),
+                              op["calls"].get<int>(), op["op"].get<std::string>());
+        }
+      }
     }
     if (args->json) {
       std::cout << j.dump() << std::endl;

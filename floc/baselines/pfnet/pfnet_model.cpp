@@ -1,8 +1,12 @@
 #include "floc/baselines/pfnet/pfnet_model.h"
 
+#include <ATen/Parallel.h>
 #include <fmt/format.h>
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "floc/core/error.h"
 #include "floc/geometry/floorplan.h"
@@ -102,23 +106,94 @@ torch::Tensor LocallyConnected2dImpl::WeightByOffset(int first_channel, int chan
       .reshape({height_ * width_, kernel_ * kernel_ * channels, out_});
 }
 
+namespace {
+
+// out[pos, n, :] = sum over the k x k window and the C channels of xt[row + dy, col + dx, n, c]
+// * w[pos, (dy, dx, c), :], for one output position. Written by hand: LibTorch has no locally
+// connected layer, and its bmm over 196 positions of [64, 200] x [200, 8] products runs them one
+// by one (three selects and an addmm each: 19 % of a PF-net view). Eight outputs are one Eigen
+// vector (one AVX2 register) and eight particles share each weight load (measured on the k = 5
+// layer of 16 chunks of 64, one thread: 225 ms with a plain loop, 34 ms one particle at a time,
+// 13 ms eight).
+template <int kOut, int kBlock>
+void WindowProductFixed(const float* xt, const float* w, float* out, int64_t row, int64_t col,
+                        int64_t padded_cols, int64_t N, int64_t C, int64_t k) {
+  using Vec = Eigen::Matrix<float, kOut, 1>;
+  for (int64_t n = 0; n < N; n += kBlock) {
+    const int64_t block = std::min<int64_t>(kBlock, N - n);
+    Vec acc[kBlock];
+    for (auto& a : acc) a.setZero();
+    for (int64_t dy = 0; dy < k; ++dy) {
+      for (int64_t dx = 0; dx < k; ++dx) {
+        const float* x = xt + (((row + dy) * padded_cols + col + dx) * N + n) * C;
+        const float* wr = w + (dy * k + dx) * C * kOut;
+        for (int64_t c = 0; c < C; ++c) {
+          const Eigen::Map<const Vec> wc(wr + c * kOut);
+          if (block == kBlock) {
+            for (int b = 0; b < kBlock; ++b) acc[b].noalias() += x[b * C + c] * wc;
+          } else {
+            for (int64_t b = 0; b < block; ++b) acc[b].noalias() += x[b * C + c] * wc;
+          }
+        }
+      }
+    }
+    for (int64_t b = 0; b < block; ++b) Eigen::Map<Vec>(out + (n + b) * kOut) = acc[b];
+  }
+}
+
+// The same for any number of outputs, plainly.
+void WindowProductAny(const float* xt, const float* w, float* out, int64_t row, int64_t col,
+                      int64_t padded_cols, int64_t N, int64_t C, int64_t k, int64_t O) {
+  for (int64_t n = 0; n < N; ++n) {
+    float* acc = out + n * O;
+    std::fill_n(acc, O, 0.f);
+    for (int64_t dy = 0; dy < k; ++dy) {
+      for (int64_t dx = 0; dx < k; ++dx) {
+        const float* x = xt + (((row + dy) * padded_cols + col + dx) * N + n) * C;
+        const float* wr = w + (dy * k + dx) * C * O;
+        for (int64_t c = 0; c < C; ++c) {
+          for (int64_t o = 0; o < O; ++o) acc[o] += x[c] * wr[c * O + o];
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 torch::Tensor LocallyConnected2dImpl::PartialByPosition(const torch::Tensor& x,
                                                         const torch::Tensor& weight_by_offset) {
   const int64_t N = x.size(0), C = x.size(1), p = kernel_ / 2, k = kernel_;
   FLOC_CHECK(x.dim() == 4 && x.size(2) == height_ && x.size(3) == width_ &&
-                 weight_by_offset.size(1) == k * k * C,
-             "pfnet: PartialByPosition wants [N, C, H, W] and WeightByOffset(first, C)");
-  // Zero-padded input with the particles and channels innermost: [H + 2p, W + 2p, N, C]. Each
-  // position's k x k window is then a strided view, read by one copy into the [H * W, N, k k C]
-  // rows of the batched product. unfold's [N, C k k, H * W] needs a transposing copy instead,
-  // which was the slowest step of the evaluation (measured: 16 of 72 ms per 64 particles).
+                 x.scalar_type() == torch::kFloat && weight_by_offset.size(1) == k * k * C &&
+                 !torch::GradMode::is_enabled(),
+             "pfnet: PartialByPosition wants float [N, C, H, W], WeightByOffset(first, C) and no "
+             "autograd");
+  // Zero-padded input with the particles and channels innermost, [H + 2p, W + 2p, N, C], so
+  // that each position's window is read in runs of C floats. (unfold's [N, C k k, H * W] needed
+  // a transposing copy that took 16 of 72 ms per 64 particles.)
   const torch::Tensor xt =
       F::pad(x, F::PadFuncOptions({p, p, p, p})).permute({2, 3, 0, 1}).contiguous();
-  const int64_t s_row = xt.stride(0), s_col = xt.stride(1);
-  const torch::Tensor cols =
-      xt.as_strided({height_, width_, N, k, k, C}, {s_row, s_col, C, s_row, s_col, 1})
-          .reshape({static_cast<int64_t>(height_) * width_, N, k * k * C});
-  return torch::bmm(cols, weight_by_offset);  // [H * W, N, Cout]
+  const torch::Tensor w = weight_by_offset.contiguous();
+  const int64_t positions = static_cast<int64_t>(height_) * width_, O = out_;
+  torch::Tensor out = torch::empty({positions, N, O}, x.options());
+  const float* xp = xt.data_ptr<float>();
+  const float* wp = w.data_ptr<float>();
+  float* op = out.data_ptr<float>();
+  const int64_t padded_cols = width_ + 2 * p;
+  at::parallel_for(0, positions, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t pos = begin; pos < end; ++pos) {
+      const int64_t row = pos / width_, col = pos % width_;
+      const float* wpos = wp + pos * k * k * C * O;
+      float* opos = op + pos * N * O;
+      if (O == 8) {
+        WindowProductFixed<8, 8>(xp, wpos, opos, row, col, padded_cols, N, C, k);
+      } else {
+        WindowProductAny(xp, wpos, opos, row, col, padded_cols, N, C, k, O);
+      }
+    }
+  });
+  return out;  // [H * W, N, Cout]
 }
 
 torch::Tensor LocallyConnected2dImpl::BiasMap() const {

@@ -56,7 +56,8 @@ class LocallyConnected2dImpl : public torch::nn::Module {
   // The evaluation's form of Partial: WeightByOffset(first, C) is the weight of input channels
   // [first, first + C) with its rows in (dy, dx, channel) order, made once per batch of
   // particles; PartialByPosition(x, it) is Partial(x, first) as [H * W, N, Cout], position
-  // major. Equal to Partial up to rounding (pfnet_test); no gradient through its windows.
+  // major, by a hand-written window kernel (LibTorch's bmm runs the 196 small products one by
+  // one). Equal to Partial up to rounding (pfnet_test); without autograd only.
   torch::Tensor WeightByOffset(int first_channel, int channels) const;
   torch::Tensor PartialByPosition(const torch::Tensor& x, const torch::Tensor& weight_by_offset);
   torch::Tensor weight;  // [H * W, Cin * k * k, Cout]

@@ -164,6 +164,15 @@ TEST_CASE("pfnet: the locally connected layer equals a plain loop, and splits by
     CHECK((by_position.permute({1, 2, 0}).reshape(part.sizes()) - part).abs().max().item<double>() <
           1e-5);
   }
+  // The kernel's fixed-size path (8 outputs, PF-net's joint layers), with a 5 x 5 window.
+  LocallyConnected2d lc8(4, 8, 5, 6, 7);
+  const torch::Tensor x8 = torch::randn({3, 4, 6, 7});
+  const torch::Tensor part8 = lc8->Partial(x8.narrow(1, 1, 3), 1);
+  const torch::Tensor by_position8 =
+      lc8->PartialByPosition(x8.narrow(1, 1, 3), lc8->WeightByOffset(1, 3));
+  CHECK(
+      (by_position8.permute({1, 2, 0}).reshape(part8.sizes()) - part8).abs().max().item<double>() <
+      1e-5);
 }
 
 TEST_CASE(
