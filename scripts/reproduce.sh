@@ -602,13 +602,15 @@ training_curves() {
 }
 training_curves "$R"
 if [ -n "$archive" ]; then
-  # The archive's own tables: every result it holds, from this and earlier run folders.
+  # The archive's own tables: every result it holds, from this and earlier run folders, over
+  # the preset's seeds (or more, if asked): an invocation for fewer seeds (e.g. --seeds 1 for one
+  # row) does not hide the other seeds' results, and a row short of seeds says "k of N seeds".
   mkdir -p "$archive/figures"
   for f in figure3_history.png figure5_maps.png purity_room_style.png; do
     [ -f "$R/figures/$f" ] && cp "$R/figures/$f" "$archive/figures/$f"
   done
   training_curves "$archive"
-  "$floc" tables --run "$archive" --seeds "$seeds"
+  "$floc" tables --run "$archive" --seeds "$(( seeds > SEEDS ? seeds : SEEDS ))"
   echo "archive: $archive (tables/ over every result it holds; commit it to keep them)"
 fi
 echo
