@@ -221,7 +221,8 @@ torch::Tensor RunAll(nn::ModuleList& convs, const torch::Tensor& x) {
 
 // TensorFlow's layer_norm (statistics over C x H x W, scale and offset per channel) with its
 // affine part inside LibTorch's kernel: the per-channel parameters expanded to [C, H, W] make it
-// one pass over x instead of three (measured: 2.8 against 21 ms on [64, 64, 28, 28], one thread).
+// one pass over x instead of three (measured with PyTorch 1.13's ATen, the same kernels: 2.8
+// against 21 ms on [64, 64, 28, 28], one thread).
 torch::Tensor LayerNorm(const torch::Tensor& x, const torch::Tensor& gamma,
                         const torch::Tensor& beta) {
   const std::vector<int64_t> shape = {x.size(1), x.size(2), x.size(3)};
@@ -232,8 +233,8 @@ torch::Tensor LayerNorm(const torch::Tensor& x, const torch::Tensor& gamma,
 }
 
 // relu, the result in channels-last layout: LibTorch 1.13's CPU max pooling is vectorized for
-// that layout only (measured: 3.2 against 25 ms on [64, 64, 28, 28], one thread, plus 4 ms for
-// the conversion), and the convolution after it keeps the layout.
+// that layout only (measured as above: 3.2 against 25 ms on [64, 64, 28, 28], one thread, plus
+// 4 ms for the conversion), and the convolution after it keeps the layout.
 torch::Tensor ReluChannelsLast(const torch::Tensor& x) {
   if (torch::GradMode::is_enabled()) {
     return torch::relu(x).contiguous(torch::MemoryFormat::ChannelsLast);
@@ -284,7 +285,8 @@ torch::Tensor PfNetObservationModelImpl::MapFeatures(const torch::Tensor& local_
 
 std::pair<torch::Tensor, torch::Tensor> PfNetObservationModelImpl::MergedMapConvs2() {
   // The 3 x 3 kernels padded with zeros to 5 x 5 ('same' padding 2 then gives the same sums):
-  // one convolution of 8 outputs instead of two of 4 (measured: 2.1x faster).
+  // one convolution of 8 outputs instead of two of 4 (measured as for LayerNorm, 64 particles:
+  // 10.9 against 13.1 ms on one thread, 5.2 against 7.5 ms on two).
   const nn::Conv2dImpl *c3 = map_convs2[0]->as<nn::Conv2d>(), *c5 = map_convs2[1]->as<nn::Conv2d>();
   FLOC_CHECK(c3->options.kernel_size()->at(0) == 3 && c5->options.kernel_size()->at(0) == 5,
              "pfnet: map_convs2 are a 3 x 3 and a 5 x 5 convolution");
@@ -315,8 +317,8 @@ torch::Tensor PfNetObservationModelImpl::forward(const torch::Tensor& image_feat
   const torch::Tensor obs5 = joint5->Partial(image_features, 8) + joint5->BiasMap();
   const std::pair<torch::Tensor, torch::Tensor> convs2 = MergedMapConvs2();
   if (torch::GradMode::is_enabled()) {
-    // Training: one pass over all particles, the joint layers by unfold (the gradient of the
-    // strided windows below would scatter into overlapping memory).
+    // Training: one pass over all particles, the joint layers by unfold and bmm (the window
+    // kernel below has no gradient).
     const torch::Tensor map_feat = MapFeatures(local_maps, convs2);  // [N, 8, 14, 14]
     const torch::Tensor image = torch::arange(N, torch::kLong).div(K, "floor");
     torch::Tensor x =
