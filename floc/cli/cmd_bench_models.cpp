@@ -47,6 +47,17 @@ nlohmann::json TopOps(const std::vector<models::OpTime>& ops, int top) {
   return out;
 }
 
+// TopOps' entries as indented text lines: share, self time, calls, op.
+std::string OpLines(const nlohmann::json& ops) {
+  std::string text;
+  for (const auto& op : ops) {
+    text += fmt::format("       {:5.1f} % {:8.1f} ms {:5d} x {}\n", 100 * op["share"].get<double>(),
+                        op["self_ms"].get<double>(), op["calls"].get<int>(),
+                        op["op"].get<std::string>());
+  }
+  return text;
+}
+
 // Cores busy with other work over half a second (from /proc/stat): with OpenMP threads that
 // spin-wait, a 2-thread figure taken beside other work means little.
 double BusyCores() {
@@ -350,13 +361,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
             n["train_backward_ms"].get<double>(), n["train_optimizer_ms"].get<double>(),
             n["train_samples_per_s"].get<double>(), n["train_gflops"].get<double>(),
             100 * n["train_fraction_of_roofline"].get<double>());
-        if (n.contains("train_profile")) {
-          for (const auto& op : n["train_profile"]) {
-            text += fmt::format("       {:5.1f} % {:8.1f} ms {:5d} x {}\n",
-                                100 * op["share"].get<double>(), op["self_ms"].get<double>(),
-                                op["calls"].get<int>(), op["op"].get<std::string>());
-          }
-        }
+        if (n.contains("train_profile")) text += OpLines(n["train_profile"]);
         spdlog::info("bench-models: {} {} done", s.name, type);
       }
     }
@@ -371,12 +376,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
           l["laser_render_ms_per_floor"].get<double>());
       for (const char* key : {"pfnet_profile", "laser_profile"}) {
         if (!l.contains(key)) continue;
-        text += fmt::format("  {}:\n", key);
-        for (const auto& op : l[key]) {
-          text += fmt::format("       {:5.1f} % {:8.1f} ms {:5d} x {}\n",
-                              100 * op["share"].get<double>(), op["self_ms"].get<double>(),
-                              op["calls"].get<int>(), op["op"].get<std::string>());
-        }
+        text += fmt::format("  {}:\n", key) + OpLines(l[key]);
       }
     }
     if (args->json) {

@@ -28,7 +28,7 @@ std::string MachineDescription() {
       if (line.rfind("model name", 0) != 0) continue;
       const size_t colon = line.find(':');
       if (colon == std::string::npos) break;
-      // the text after ": ", runs of blanks as one space (as reproduce.sh's tr -s)
+      // the text after ": ", runs of blanks as one space
       std::string m;
       for (char c : line.substr(colon + 1)) {
         if (c == '\t') c = ' ';
