@@ -78,6 +78,51 @@ TEST_CASE("resnet18.pt: torchvision ResNet-18 trunk, every layer", "[parity][mod
   }
 }
 
+TEST_CASE("ResNet-18 trunk: its channels-last run equals the plain NCHW one, values and gradients",
+          "[models]") {
+  torch::manual_seed(5);
+  ResNet net(ResNetOptions{18, {false, false, false}, 2, false});
+  net->train();  // batch statistics, as in training
+  const torch::Tensor x = torch::randn({3, 3, 56, 72});
+  // The plain form: the same modules, one after another, on NCHW tensors.
+  auto plain = [&](const torch::Tensor& in) {
+    torch::Tensor y = torch::relu(net->bn1->forward(net->conv1->forward(in.contiguous())));
+    y = torch::max_pool2d(y, 3, 2, 1);
+    std::vector<torch::Tensor> outs;
+    for (int li = 0; li < 2; ++li) {
+      y = net->layers[li]->forward(y);
+      REQUIRE(y.is_contiguous());
+      outs.push_back(y);
+    }
+    return outs;
+  };
+  auto grads = [&] {
+    std::vector<torch::Tensor> g;
+    for (const torch::Tensor& p : net->parameters()) {
+      g.push_back(p.grad().clone());
+      p.mutable_grad().zero_();
+    }
+    return g;
+  };
+  const std::vector<torch::Tensor> ref = plain(x);
+  (ref[0].square().sum() + ref[1].sum()).backward();
+  const std::vector<torch::Tensor> g_ref = grads();
+  const std::vector<torch::Tensor> outs = net->ForwardLayers(x);
+  REQUIRE(outs.size() == 2);
+  (outs[0].square().sum() + outs[1].sum()).backward();
+  const std::vector<torch::Tensor> g = grads();
+  for (int i = 0; i < 2; ++i) {
+    CHECK(outs[i].is_contiguous());  // handed back in NCHW layout
+    CHECK(RelErr(outs[i], ref[i]) < 1e-5);
+  }
+  CHECK(RelErr(net->forward(x), ref[1]) < 1e-5);
+  REQUIRE(g.size() == g_ref.size());
+  for (size_t i = 0; i < g.size(); ++i) {
+    INFO("parameter " << i);
+    CHECK(RelErr(g[i], g_ref[i]) < 1e-4);
+  }
+}
+
 TEST_CASE("bottleneck_dilated.pt: one dilated Bottleneck with a 1x1 downsample",
           "[parity][models]") {
   torch::NoGradGuard ng;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -401,11 +402,15 @@ void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingC
               "training curves: validation loss (thick) and training loss (thin) per epoch; a dot "
               "marks the epoch whose weights were kept",
               {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  // The legend: the seeds drawn, one entry per colour (seeds from 4 on share the grey one).
+  std::set<int> drawn;
+  for (const TrainingCurves& row : rows)
+    for (const TrainingRun& run : row.runs) drawn.insert(std::min(run.seed, 4));
   int x = 8;
-  for (int seed = 0; seed < 4; ++seed) {
-    cv::line(canvas, {x, 36}, {x + 24, 36}, colours[seed], 3, cv::LINE_AA);
-    cv::putText(canvas, fmt::format("seed {}", seed), {x + 30, 40}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
-                {0, 0, 0}, 1, cv::LINE_AA);
+  for (int seed : drawn) {
+    cv::line(canvas, {x, 36}, {x + 24, 36}, colour(seed), 3, cv::LINE_AA);
+    cv::putText(canvas, seed < 4 ? fmt::format("seed {}", seed) : std::string("seed 4+"),
+                {x + 30, 40}, cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1, cv::LINE_AA);
     x += 100;
   }
   WritePng(path, canvas);

@@ -117,18 +117,35 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
   }
 }
 
-std::vector<torch::Tensor> ResNetImpl::ForwardLayers(torch::Tensor x) {
+// The trunk of BasicBlocks (ResNet-18/34) runs in channels-last layout inside, and hands its
+// outputs back in the usual NCHW layout. Measured on ResNet-18 with `floc bench-models --threads 2
+// --config` (bench configs, AMD EPYC with AVX-512, idle, two paired runs each): CPU-preset
+// training steps single-frame 84.6 / 85.3 -> 99.2 / 100.1 samples/s, multi-view 20.3 / 19.4 ->
+// 24.7 / 22.1; in the profile oneDNN's convolutions got faster and max pooling 10x faster.
+// ResNet-50 stays NCHW: at the paper's shapes (`floc bench-models`, one run each) channels-last
+// made its multi-view training step twice as slow (4.5 -> 9.1 s) and its single-frame one no
+// faster.
+bool ResNetImpl::ChannelsLast() const { return options_.depth != 50; }
+
+std::vector<torch::Tensor> ResNetImpl::Layers(torch::Tensor x, bool all) {
+  if (ChannelsLast()) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
   x = torch::relu(bn1->forward(conv1->forward(x)));
   x = torch::max_pool2d(x, 3, 2, 1);
   std::vector<torch::Tensor> outs;
   for (int li = 0; li < options_.last_layer; ++li) {
     x = layers[li]->forward(x);
-    outs.push_back(x);
+    if (all || li + 1 == options_.last_layer) outs.push_back(x.contiguous());
   }
   return outs;
 }
 
-torch::Tensor ResNetImpl::forward(torch::Tensor x) { return ForwardLayers(std::move(x)).back(); }
+std::vector<torch::Tensor> ResNetImpl::ForwardLayers(torch::Tensor x) {
+  return Layers(std::move(x), /*all=*/true);
+}
+
+torch::Tensor ResNetImpl::forward(torch::Tensor x) {
+  return Layers(std::move(x), /*all=*/false).back();
+}
 
 int ResNetImpl::OutChannels() const {
   const int expansion = options_.depth == 50 ? 4 : 1;

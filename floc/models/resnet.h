@@ -53,6 +53,10 @@ class ResNetImpl : public torch::nn::Module {
   torch::nn::Linear fc{nullptr};
 
  private:
+  bool ChannelsLast() const;  // the layout inside the trunk (resnet.cpp says why)
+  // The outputs of layer1..last_layer (all), or of last_layer alone, in NCHW layout.
+  std::vector<torch::Tensor> Layers(torch::Tensor x, bool all);
+
   ResNetOptions options_;
 };
 TORCH_MODULE(ResNet);
