@@ -16,6 +16,7 @@
 #include "floc/core/json_file.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/observation_model.h"
+#include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
 #include "floc/synth/writer.h"
 #include "pretrain/methods/crl.h"
@@ -354,7 +355,7 @@ void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std:
 //   and the libraries it uses are a531db5's (only floc/core gained files since).
 // A machine of a class with no file fails, saying how to record one: FLOC_UPDATE_FINGERPRINT=1
 // writes the file of this machine's class from the current code (do that only with code that
-// passes another class's file).
+// passes another class's file). The run uses NCHW trunks, as when the files were recorded.
 TEST_CASE("crl: per-image NT-Xent averages to NT-Xent, and the loss-driven draw") {
   torch::manual_seed(4);
   const torch::Tensor z1 = torch::randn({6, 5}), z2 = torch::randn({6, 5});
@@ -569,6 +570,9 @@ TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their c
 }
 
 TEST_CASE("each pre-training method reproduces its recorded encoder and metrics at seed 0") {
+  // The files were recorded with NCHW trunks (before b708747); the channels-last trunk rounds
+  // otherwise, and models_parity_test compares it with the NCHW one.
+  const models::ScopedTrunkLayout nchw(/*channels_last=*/false);
   const std::string& root = EpisodeData();
   const std::string common =
       "data: {episodes: " + root + "/episodes, split_file: " + root +

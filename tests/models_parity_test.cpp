@@ -104,7 +104,15 @@ TEST_CASE("ResNet-18 trunk: its channels-last run equals the plain NCHW one, val
     }
     return g;
   };
+  // The NCHW form inside ForwardLayers gives the same values too.
+  std::vector<torch::Tensor> nchw;
+  {
+    const ScopedTrunkLayout layout(/*channels_last=*/false);
+    torch::NoGradGuard ng;
+    nchw = net->ForwardLayers(x);
+  }
   const std::vector<torch::Tensor> ref = plain(x);
+  for (int i = 0; i < 2; ++i) CHECK(RelErr(nchw[i], ref[i]) < 1e-6);
   (ref[0].square().sum() + ref[1].sum()).backward();
   const std::vector<torch::Tensor> g_ref = grads();
   const std::vector<torch::Tensor> outs = net->ForwardLayers(x);

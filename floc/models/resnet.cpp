@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+
 #include "floc/core/error.h"
 
 namespace floc::models {
@@ -125,7 +127,15 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
 // ResNet-50 stays NCHW: at the paper's shapes (`floc bench-models`, one run each) channels-last
 // made its multi-view training step twice as slow (4.5 -> 9.1 s) and its single-frame one no
 // faster.
-bool ResNetImpl::ChannelsLast() const { return options_.depth != 50; }
+namespace {
+std::atomic<bool> channels_last_trunks{true};
+}  // namespace
+
+ScopedTrunkLayout::ScopedTrunkLayout(bool channels_last)
+    : previous_(channels_last_trunks.exchange(channels_last)) {}
+ScopedTrunkLayout::~ScopedTrunkLayout() { channels_last_trunks = previous_; }
+
+bool ResNetImpl::ChannelsLast() const { return options_.depth != 50 && channels_last_trunks; }
 
 std::vector<torch::Tensor> ResNetImpl::Layers(torch::Tensor x, bool all) {
   if (ChannelsLast()) x = x.contiguous(torch::MemoryFormat::ChannelsLast);

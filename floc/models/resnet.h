@@ -38,6 +38,20 @@ class BottleneckImpl : public torch::nn::Module {
 };
 TORCH_MODULE(Bottleneck);
 
+// Whether the ResNet-18/34 trunks run in channels-last layout inside (the default; resnet.cpp
+// says why). Only for tests whose recorded numbers were made with NCHW trunks: sets the layout
+// for the whole process while it lives (not thread-safe against trunks running meanwhile).
+class ScopedTrunkLayout {
+ public:
+  explicit ScopedTrunkLayout(bool channels_last);
+  ~ScopedTrunkLayout();
+  ScopedTrunkLayout(const ScopedTrunkLayout&) = delete;
+  ScopedTrunkLayout& operator=(const ScopedTrunkLayout&) = delete;
+
+ private:
+  bool previous_;
+};
+
 class ResNetImpl : public torch::nn::Module {
  public:
   explicit ResNetImpl(const ResNetOptions& options);
