@@ -56,18 +56,26 @@ TEST_CASE("data parallel: 2 ranks with batch B equal 1 process with batch 2B (c1
   const auto a = models::LoadCheckpoint(one + "/last.pt").model,
              b = models::LoadCheckpoint(two + "/last.pt").model;
   REQUIRE(a.size() == b.size());
-  double worst = 0;
+  std::vector<torch::Tensor> diffs;
   for (const auto& [k, t] : a) {
     REQUIRE(b.count(k));
     if (!t.is_floating_point()) continue;
-    worst = std::max(worst, (t - b.at(k)).abs().max().item<double>());
+    diffs.push_back((t - b.at(k)).abs().flatten().to(torch::kDouble));
   }
-  INFO("largest parameter difference " << worst);
-  // The gradients agree to rounding (the losses below to 1e-5), but Adam divides by sqrt(v):
-  // on a coordinate whose gradient is ~0, rounding alone moves it by up to lr per step. A wrong
-  // reduction (a missing or double-counted shard) moves every coordinate by ~lr; bound the
-  // difference at 5 % of the largest possible movement, lr (1e-3) x 4 steps.
-  CHECK(worst < 0.05 * 1e-3 * 4);
+  const torch::Tensor d = torch::cat(diffs);
+  // The gradients agree to rounding (the losses below to 1e-5), but Adam divides by sqrt(v): on
+  // a coordinate whose gradient is ~0, rounding alone moves it by up to lr per step. A wrong
+  // reduction (a missing shard) moves nearly every coordinate by a good part of lr per step. So
+  // the typical coordinate must agree to 1 % of lr (1e-3), and all but 0.1 % of them to 5 % of
+  // the largest possible movement, lr x 4 steps. Measured at 9647e84 (channels-last trunks,
+  // whose oneDNN kernels round otherwise at batch 2 than at 4): median 5e-8, 156 of 896,800
+  // coordinates beyond 2e-4, the largest 1.4e-3.
+  const double median = d.median().item<double>(),
+               beyond = (d > 0.05 * 1e-3 * 4).to(torch::kDouble).mean().item<double>();
+  INFO("median parameter difference " << median << ", fraction beyond 2e-4 " << beyond
+                                      << ", largest " << d.max().item<double>());
+  CHECK(median < 0.01 * 1e-3);
+  CHECK(beyond < 1e-3);
   // The per-epoch training losses (all-reduced over the ranks) agree too.
   std::istringstream la(ReadFile(one + "/metrics.jsonl")), lb(ReadFile(two + "/metrics.jsonl"));
   std::string x, y;
