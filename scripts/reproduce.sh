@@ -53,7 +53,7 @@ if [ -n "$data" ] && [ ! -d "$data" ]; then
   exit 2
 fi
 # shellcheck source=/dev/null
-PFNET_SET=() LASER_SET=() SEEDS=1 ARCHIVE=""
+PFNET_SET=() LASER_SET=() PFNET_S3D_SET=() LASER_S3D_SET=() SEEDS=1 ARCHIVE=""
 source "$preset_file"
 [ -n "$seeds" ] || seeds="$SEEDS"
 [ -n "$archive" ] || archive="$ARCHIVE"
@@ -441,6 +441,9 @@ baseline_config() {
   echo "$cfg"
 }
 pfnet_res() { if [ "$1" = s3d ]; then echo 0.02; else echo 0.01; fi; }  # map resolution of a set
+# pfnet_s3d_set SET: the preset's PFNET_S3D_SET for s3d (its training and evaluation commands, so
+# that a change re-makes both), nothing for the other sets (their commands stay as they were).
+pfnet_s3d_set() { if [ "$1" = s3d ]; then echo "${PFNET_S3D_SET[@]}"; fi; }
 # seed_set TAG: the --set of a baseline run's training seed ("" for seed 0, whose commands stay
 # as they were; "@k": train.seed k).
 seed_set() { [ -z "$1" ] || echo --set "train.seed=${1#@}"; }
@@ -451,7 +454,8 @@ pfnet_train() {  # pfnet_train f|s3d [@k]
   # shellcheck disable=SC2046
   stage "train_pfnet_$1$tag" "$d/summary.json" "$floc" pfnet-train --config "$cfg" \
     --out "$d" --set "dataset.path=$(set_dir "$1")" \
-    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" "${PFNET_SET[@]}" $(seed_set "$tag") \
+    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" $(pfnet_s3d_set "$1") "${PFNET_SET[@]}" \
+    $(seed_set "$tag") \
     $(resume_flag "$d")
 }
 pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run for f and g)
@@ -460,7 +464,7 @@ pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run fo
   cfg=$(baseline_config pfnet)
   local cmd=("$floc" pfnet-eval --config "$cfg" \
     --checkpoint "$R/models/pfnet_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
-    --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" --split test \
+    --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" $(pfnet_s3d_set "$s") --split test \
     --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}")
   from_archive "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}" && return 0
   pfnet_train "$t" "$tag"
@@ -471,9 +475,9 @@ pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run fo
 # LASER (re-implemented, floc/baselines/laser): one run per camera, f (synth_f's single views,
 # for Tables 1 and 2: synth_g and synth_t share its camera) and s3d (synth_s3d, Table 3), from
 # experiments/baselines/laser.yaml under the preset's laser.yaml; LASER_SET from the preset.
-laser_set() {  # the per-set settings: map resolution and image height
+laser_set() {  # the per-set settings: map resolution and image height (s3d: and LASER_S3D_SET)
   if [ "$1" = s3d ]; then
-    echo --set dataset.resolution_m_per_px=0.02 --set images.height=90
+    echo --set dataset.resolution_m_per_px=0.02 --set images.height=90 "${LASER_S3D_SET[@]}"
   else
     echo --set dataset.resolution_m_per_px=0.01
   fi
