@@ -65,7 +65,8 @@ table3:
     - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code)", paper: {s3d: [5.6, 27.4, 55.5, 24.0]}, result: "eval/s3d_pri3d_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s{seed}_{set}.json"}
     - {method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_histogram_{set}.json"}
-  comparisons: [[ours_s, f3loc_s]]
+    - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_s3d_f3loc_s_{set}.json"}
+  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant]]
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"
   kind: recall
