@@ -440,10 +440,15 @@ baseline_config() {
     "$here/experiments/baselines/$1.yaml" "$here/$PRESET_DIR/$1.yaml" > "$cfg"
   echo "$cfg"
 }
-pfnet_res() { if [ "$1" = s3d ]; then echo 0.02; else echo 0.01; fi; }  # map resolution of a set
-# pfnet_s3d_set SET: the preset's PFNET_S3D_SET for s3d (its training and evaluation commands, so
-# that a change re-makes both), nothing for the other sets (their commands stay as they were).
-pfnet_s3d_set() { if [ "$1" = s3d ]; then echo "${PFNET_S3D_SET[@]}"; fi; }
+# pfnet_set SET: the per-set settings of its training and evaluation commands (so that a change
+# re-makes both): map resolution, and for s3d the preset's PFNET_S3D_SET.
+pfnet_set() {
+  if [ "$1" = s3d ]; then
+    echo --set dataset.resolution_m_per_px=0.02 "${PFNET_S3D_SET[@]}"
+  else
+    echo --set dataset.resolution_m_per_px=0.01
+  fi
+}
 # seed_set TAG: the --set of a baseline run's training seed ("" for seed 0, whose commands stay
 # as they were; "@k": train.seed k).
 seed_set() { [ -z "$1" ] || echo --set "train.seed=${1#@}"; }
@@ -454,17 +459,16 @@ pfnet_train() {  # pfnet_train f|s3d [@k]
   # shellcheck disable=SC2046
   stage "train_pfnet_$1$tag" "$d/summary.json" "$floc" pfnet-train --config "$cfg" \
     --out "$d" --set "dataset.path=$(set_dir "$1")" \
-    --set "dataset.resolution_m_per_px=$(pfnet_res "$1")" $(pfnet_s3d_set "$1") "${PFNET_SET[@]}" \
-    $(seed_set "$tag") \
-    $(resume_flag "$d")
+    $(pfnet_set "$1") "${PFNET_SET[@]}" $(seed_set "$tag") $(resume_flag "$d")
 }
 pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run for f and g)
   local s="$1" t=f cfg tag="${2:-}"
   [ "$s" = s3d ] && t=s3d
   cfg=$(baseline_config pfnet)
+  # shellcheck disable=SC2207
   local cmd=("$floc" pfnet-eval --config "$cfg" \
     --checkpoint "$R/models/pfnet_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
-    --set "dataset.resolution_m_per_px=$(pfnet_res "$s")" $(pfnet_s3d_set "$s") --split test \
+    $(pfnet_set "$s") --split test \
     --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}")
   from_archive "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}" && return 0
   pfnet_train "$t" "$tag"
@@ -495,7 +499,7 @@ laser_eval() {  # laser_eval f|g|s3d [@k]: eval/laser[@k]_SET.json (the f run fo
   local s="$1" t=f cfg tag="${2:-}"
   [ "$s" = s3d ] && t=s3d
   cfg=$(baseline_config laser)
-  # shellcheck disable=SC2046
+  # shellcheck disable=SC2046,SC2207
   local cmd=("$floc" laser-eval --config "$cfg" \
     --checkpoint "$R/models/laser_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
     $(laser_set "$s") --split test --out "$R/eval/laser${tag}_$s.json" "${LASER_SET[@]}")
