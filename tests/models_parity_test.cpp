@@ -1,17 +1,21 @@
 // Parity of the LibTorch observation networks with the F3Loc reference (tests/golden/f3loc),
 // parameters loaded by name from the fixtures (stored, or regenerated from their seeded recipe).
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "floc/models/blocks.h"
 #include "floc/models/depth_nets.h"
 #include "floc/models/observation_model.h"
+#include "floc/models/precision.h"
 #include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
 #include "tests/golden_params.h"
 #include "tests/testing.h"
 #undef CHECK
+#include <ATen/autocast_mode.h>
+
 #include <catch2/catch.hpp>
 
 using namespace floc::models;
@@ -322,4 +326,77 @@ TEST_CASE("mv net with 3DP's upsampling: full trunk, transposed convolutions bac
   REQUIRE(reps.size() == 1);
   CHECK(torch::equal(model->mv->depth_feature->resnet->layers[3]->named_parameters()[0].value(),
                      enc->layers[3]->named_parameters()[0].value()));
+}
+
+TEST_CASE("mixed precision: a bf16 training step stays near float32, in float32 weights and grads",
+          "[models]") {
+  for (const ModelType type : {ModelType::kMono, ModelType::kMv}) {
+    INFO("model " << ModelTypeName(type));
+    torch::manual_seed(4);
+    ModelOptions mo;
+    mo.type = type;
+    mo.mono.trunk.depth = mo.mv.trunk.depth = 18;
+    mo.mono.trunk.dilate = {false, false, false};
+    mo.mono.trunk.last_layer = mo.mv.trunk.last_layer = 2;
+    mo.mono.position_code_quirk = false;
+    ObservationModel model(mo);
+    model->train();
+    const int N = 2, L = mo.source_frames;
+    torch::Tensor ref = torch::randn({N, 3, 120, 160}), src = torch::randn({N, L, 3, 120, 160}),
+                  ref_pose = torch::zeros({N, 3});
+    const torch::Tensor src_pose =
+        torch::tensor({-0.3f, 0.f, 0.f, -0.2f, 0.f, 0.1f, -0.1f, 0.05f, 0.f})
+            .reshape({1, L, 3})
+            .repeat({N, 1, 1});
+    const torch::Tensor gt = torch::rand({N, 20}) * 4 + 1;
+    // One forward and backward at `p`, as the trainer runs it: the loss in float32.
+    auto step = [&](Precision p) {
+      for (const torch::Tensor& w : model->parameters())
+        if (w.grad().defined()) w.mutable_grad().zero_();
+      torch::Tensor depth;
+      {
+        const ScopedTrunkPrecision trunks(p);
+        CHECK(TrunkPrecision() == p);
+        depth = model->forward(ref, src, ref_pose, src_pose).depth;
+        CHECK_FALSE(at::autocast::is_cpu_enabled());  // only inside the trunks
+        CHECK(depth.scalar_type() == torch::kFloat);
+      }
+      CHECK(TrunkPrecision() == Precision::kFp32);  // the scope restores the state
+      ComputeDepthLoss(depth, gt, 1.0).total.backward();
+      std::vector<torch::Tensor> grads;
+      for (const torch::Tensor& w : model->parameters()) {
+        REQUIRE(w.grad().defined());
+        CHECK(w.grad().scalar_type() == torch::kFloat);
+        grads.push_back(w.grad().clone());
+      }
+      return std::make_pair(depth.detach(), grads);
+    };
+    const auto [d32, g32] = step(Precision::kFp32);
+    const auto [d16, g16] = step(Precision::kBf16);
+    // The yardstick: how far float32's own gradient moves when the images change by bfloat16's
+    // rounding (relative 2^-8). At random initialization, with batch statistics, the gradients
+    // are ill-conditioned (sums of many opposite terms): that alone moves them by 7 % (mono) and
+    // 20 % (mv) here, and bf16 by 9 % and 35 %.
+    const torch::Tensor ref0 = ref.clone();
+    ref = ref0 * (1 + std::ldexp(1.0, -8) * torch::randn_like(ref0));
+    const auto [dp, gp] = step(Precision::kFp32);
+    ref = ref0;
+    for (const torch::Tensor& w : model->parameters()) CHECK(w.scalar_type() == torch::kFloat);
+    // bfloat16 keeps 8 bits of mantissa: near, and not equal (the bf16 path really ran).
+    CHECK(RelErr(d16, d32) < 2e-2);
+    CHECK(RelErr(d16, d32) > 1e-5);
+    auto flat = [](const std::vector<torch::Tensor>& gs) {
+      std::vector<torch::Tensor> f;
+      for (const auto& g : gs) f.push_back(g.flatten());
+      return torch::cat(f);
+    };
+    const torch::Tensor all32 = flat(g32), all16 = flat(g16), perturbed = flat(gp);
+    // Gradients as a whole, against the yardstick.
+    const double err16 = ((all16 - all32).norm() / all32.norm()).item<double>();
+    const double err_noise = ((perturbed - all32).norm() / all32.norm()).item<double>();
+    INFO("gradient: bf16 relative norm error " << err16 << ", float32 with rounded images "
+                                               << err_noise);
+    CHECK(err16 < 2.5 * err_noise);
+    CHECK(torch::cosine_similarity(all16, all32, 0).item<double>() > 0.9);
+  }
 }

@@ -27,6 +27,7 @@
 #include "floc/geometry/desdf.h"
 #include "floc/models/depth_nets.h"
 #include "floc/models/observation_model.h"
+#include "floc/models/precision.h"
 #include "floc/models/profile.h"
 #include "floc/train/trainer.h"
 
@@ -105,9 +106,11 @@ models::ModelOptions Net(models::ModelType type, int depth, std::array<bool, 3> 
 }
 
 // One network at one shape: forward latency (batch 1), and a training step of `batch` samples
-// split into forward (with the loss), backward and optimizer, with its GFLOP/s.
+// split into forward (with the loss), backward and optimizer, with its GFLOP/s. The training
+// step's forward runs at `precision`, as the trainer's (the latency forward stays float32).
 nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int height, int batch,
-                            int repeats, double roofline_gflops, int profile_top) {
+                            int repeats, double roofline_gflops, int profile_top,
+                            models::Precision precision) {
   models::ObservationModel m(mo);
   const int L = mo.source_frames;
   auto inputs = [&](int b) {
@@ -132,11 +135,19 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
   torch::optim::Adam opt(m->parameters(), torch::optim::AdamOptions(1e-3));
   auto [r, sr, rp, sp] = inputs(batch);
   const torch::Tensor gt = torch::rand({batch, m->OutputColumns(width)}) * 5 + 1;
+  auto train_forward = [&] {
+    torch::Tensor depth;
+    {
+      const models::ScopedTrunkPrecision trunks(precision);
+      depth = m->forward(r, sr, rp, sp).depth;
+    }
+    return models::ComputeDepthLoss(depth.to(torch::kFloat), gt, 1.0);
+  };
   std::vector<double> fwd, bwd, step_ms;
   for (int i = 0; i <= repeats; ++i) {  // the first is a warm-up
     auto t0 = std::chrono::steady_clock::now();
     opt.zero_grad();
-    const auto loss = models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0);
+    const auto loss = train_forward();
     loss.total.item<double>();
     const double f = MsSince(t0);
     t0 = std::chrono::steady_clock::now();
@@ -152,7 +163,8 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
   }
   const double f = Median(fwd), b = Median(bwd), o = Median(step_ms), total = f + b + o;
   // A training step's arithmetic: the forward's flops (counted at this batch) and a backward
-  // of about twice that (gradients of the inputs and of the weights of each layer).
+  // of about twice that (gradients of the inputs and of the weights of each layer). At bf16 the
+  // same count is set against the float32 roofline.
   const double train_gflop = 3.0 * models::CountFlops([&] {
                                torch::NoGradGuard ng;
                                m->forward(r, sr, rp, sp);
@@ -160,6 +172,7 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
                              1e9;
   const double gflops = train_gflop / (total / 1e3);
   j["train_batch"] = batch;
+  j["train_precision"] = models::PrecisionName(precision);
   j["train_forward_ms"] = f;
   j["train_backward_ms"] = b;
   j["train_optimizer_ms"] = o;
@@ -172,7 +185,7 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
     // One more training step under the profiler: the ops that take its time.
     const auto ops = models::ProfileOps([&] {
       opt.zero_grad();
-      models::ComputeDepthLoss(m->forward(r, sr, rp, sp).depth, gt, 1.0).total.backward();
+      train_forward().total.backward();
       opt.step();
     });
     j["train_profile"] = TopOps(ops, profile_top);
@@ -276,7 +289,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
   struct Args {
     int threads = 0, repeats = 3, profile = 0;
     bool json = false, only_cpu = false, localizers = false;
-    std::string config;
+    std::string config, precision;
     std::vector<std::string> set;
   };
   auto args = std::make_shared<Args>();
@@ -288,6 +301,10 @@ Runner AddBenchModelsCommand(CLI::App& app) {
                  "Bench the model of this run config (mono or mv) instead of the preset shapes")
       ->check(CLI::ExistingFile);
   app.add_option("--set", args->set, "Override a config key of --config (key=value), repeatable");
+  app.add_option("--precision", args->precision,
+                 "Training step precision, fp32 or bf16 (default: the config's train.precision, "
+                 "fp32 for the preset shapes)")
+      ->check(CLI::IsMember({"fp32", "bf16"}));
   app.add_option("--profile", args->profile,
                  "Also list the N ops that take most of a training step (self time), and with "
                  "--localizers of a PF-net view and a LASER frame")
@@ -306,6 +323,8 @@ Runner AddBenchModelsCommand(CLI::App& app) {
     const double roofline = models::MatmulGflops(2048, std::max(args->repeats, 3));
     j["matmul_2048_gflops"] = roofline;
     std::vector<Shape> shapes;
+    models::Precision precision =
+        args->precision == "bf16" ? models::Precision::kBf16 : models::Precision::kFp32;
     if (!args->config.empty()) {
       // The model a config trains, at its image size and batch (comp/hard train only a selector
       // over loaded branches: bench those branches' configs instead).
@@ -315,6 +334,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
         throw std::runtime_error(fmt::format(
             "{}: model.type {} is not benchmarked (its branches are mono and mv configs)",
             args->config, models::ModelTypeName(o.model.type)));
+      if (args->precision.empty()) precision = o.precision;
       shapes.push_back({"config",
                         o.images.width,
                         o.images.height,
@@ -337,16 +357,22 @@ Runner AddBenchModelsCommand(CLI::App& app) {
     }
     std::string text = fmt::format(
         "threads {}, {:.1f} of {} cores busy at the start; roofline (2048^3 matmul) {:.1f} "
-        "GFLOP/s\n",
-        torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline);
+        "GFLOP/s; training steps at {}{}\n",
+        torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline,
+        models::PrecisionName(precision),
+        precision == models::Precision::kBf16 && !models::CpuHasBf16()
+            ? " (this CPU has no bfloat16 instructions: emulated)"
+            : "");
+    j["precision"] = models::PrecisionName(precision);
+    j["cpu_has_bf16"] = models::CpuHasBf16();
     for (const Shape& s : shapes) {
       const double decode = DecodeMs(s.width, s.height, args->repeats);
       j[fmt::format("decode_ms_per_image_{}", s.name)] = decode;
       text += fmt::format("{} shape ({} x {}): decode {:.2f} ms/image\n", s.name, s.width, s.height,
                           decode);
       for (const auto& [type, model, batch] : s.nets) {
-        const nlohmann::json n =
-            BenchNetwork(model, s.width, s.height, batch, args->repeats, roofline, args->profile);
+        const nlohmann::json n = BenchNetwork(model, s.width, s.height, batch, args->repeats,
+                                              roofline, args->profile, precision);
         j[fmt::format("{}_{}", type, s.name)] = n;
         // The keys of earlier versions, kept for scripts that read them.
         j[fmt::format("{}_forward_ms_{}", type, s.name)] = n["forward_ms"];

@@ -5,6 +5,7 @@
 #include <atomic>
 
 #include "floc/core/error.h"
+#include "floc/models/precision.h"
 
 namespace floc::models {
 namespace nn = torch::nn;
@@ -138,13 +139,15 @@ ScopedTrunkLayout::~ScopedTrunkLayout() { channels_last_trunks = previous_; }
 bool ResNetImpl::ChannelsLast() const { return options_.depth != 50 && channels_last_trunks; }
 
 std::vector<torch::Tensor> ResNetImpl::Layers(torch::Tensor x, bool all) {
+  // train.precision bf16: the trunk under autocast, its features handed back in float32.
+  const ScopedAutocast autocast(TrunkPrecision());
   if (ChannelsLast()) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
   x = torch::relu(bn1->forward(conv1->forward(x)));
   x = torch::max_pool2d(x, 3, 2, 1);
   std::vector<torch::Tensor> outs;
   for (int li = 0; li < options_.last_layer; ++li) {
     x = layers[li]->forward(x);
-    if (all || li + 1 == options_.last_layer) outs.push_back(x.contiguous());
+    if (all || li + 1 == options_.last_layer) outs.push_back(x.contiguous().to(torch::kFloat));
   }
   return outs;
 }

@@ -1,6 +1,7 @@
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -158,6 +159,32 @@ TEST_CASE("encoder probe: a frozen trunk keeps its weights and BatchNorm statist
   // Only the single-frame model has a probe.
   CHECK_THROWS_WITH(TinyOptions({"train.freeze_trunk=true", "model.type=mv"}),
                     Contains("freeze_trunk"));
+}
+
+TEST_CASE("train.precision bf16: mixed-precision steps train float32 weights; fp16 is refused",
+          "[train]") {
+  train::TrainOptions o = TinyOptions({"train.epochs=1", "train.precision=bf16"});
+  CHECK(o.precision == models::Precision::kBf16);
+  CHECK(TinyOptions().precision == models::Precision::kFp32);
+  o.max_steps_per_epoch = 2;
+  torch::manual_seed(o.seed);
+  models::ObservationModel before(o.model);
+  const std::string run = testing::TempDir("run_bf16");
+  const train::TrainSummary s = train::Train(o, run, false, "cfg");
+  CHECK(std::isfinite(s.last_train_loss));
+  CHECK(s.last_train_loss > 0);
+  const models::Checkpoint c = models::LoadCheckpoint(run + "/last.pt");
+  models::ObservationModel after(o.model);
+  models::LoadStateDict(*after, c.model, "", true, {}, "");
+  const auto p0 = before->parameters(), p1 = after->parameters();
+  REQUIRE(p0.size() == p1.size());
+  int changed = 0;
+  for (size_t k = 0; k < p0.size(); ++k) {
+    CHECK(p1[k].scalar_type() == torch::kFloat);
+    changed += !torch::equal(p0[k], p1[k]);
+  }
+  CHECK(changed > 0);
+  CHECK_THROWS_WITH(TinyOptions({"train.precision=fp16"}), Contains("precision"));
 }
 
 TEST_CASE("single-frame training takes every labelled view and decodes only it", "[train]") {

@@ -146,6 +146,9 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.patience = t.GetInt("patience", o.patience, 0, 100000);
   o.min_epochs = t.GetInt("min_epochs", o.min_epochs, 0, 100000);
   o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
+  o.precision = t.GetChoice("precision", "fp32", {"fp32", "bf16"}) == "bf16"
+                    ? models::Precision::kBf16
+                    : models::Precision::kFp32;
   t.Finish();
   const ConfigNode loc = n.Child("localization");
   o.localization = eval::LoadModelLocalizationOptions(loc);
@@ -235,6 +238,15 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   spdlog::info("train: {} ({} train / {} val samples, {} columns, {} threads)",
                model->Architecture(), train_ds.size(), val_ds.size(), columns,
                torch::get_num_threads());
+  if (o.precision == models::Precision::kBf16) {
+    spdlog::info(
+        "train: mixed precision: the forward in bfloat16 under CPU autocast, weights, "
+        "gradients and optimizer in float32");
+    if (!models::CpuHasBf16())
+      spdlog::warn(
+          "train: this CPU has no bfloat16 instructions (avx512_bf16, amx_bf16): oneDNN "
+          "emulates them and train.precision bf16 is slower than fp32 here");
+  }
   TrainSummary sum;
   double images = 0, train_seconds = 0;
   for (int epoch = first_epoch; epoch < o.epochs; ++epoch) {
@@ -276,9 +288,16 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       optimizer.zero_grad();
       models::DepthLoss loss;
       if (local_n > 0) {
-        const auto out =
-            model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask);
-        loss = models::ComputeDepthLoss(out.depth, b.ref_depth, o.model.loss_shape_weight);
+        torch::Tensor depth;
+        {
+          const models::ScopedTrunkPrecision trunks(o.precision);
+          depth =
+              model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask)
+                  .depth;
+        }
+        // The loss in float32 (a no-op at fp32).
+        loss = models::ComputeDepthLoss(depth.to(torch::kFloat), b.ref_depth,
+                                        o.model.loss_shape_weight);
         if (!std::isfinite(loss.total.item<double>()))
           throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
         loss.total.backward();

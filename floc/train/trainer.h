@@ -9,6 +9,7 @@
 #include "floc/dist/dist_options.h"
 #include "floc/eval/oracle.h"
 #include "floc/models/observation_model.h"
+#include "floc/models/precision.h"
 
 namespace floc {
 class ConfigNode;
@@ -55,6 +56,10 @@ struct TrainOptions {
   // The encoder probe: the single-frame model's trunk keeps its initialization (no gradient,
   // eval mode); only the rest (attention, depth head) trains.
   bool freeze_trunk = false;
+  // train.precision: fp32, or bf16 (mixed precision: the forward's convolutions and matrix
+  // products in bfloat16 under CPU autocast, weights, gradients and optimizer in float32; see
+  // floc/models/precision.h). Validation and evaluation run in float32 either way.
+  models::Precision precision = models::Precision::kFp32;
   eval::OracleOptions localization;  // DESDF, rays, likelihood for the recall
 };
 // Reads `dataset`, `images`, `model`, `optim`, `train` sections (see experiments/models/).

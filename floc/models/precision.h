@@ -1,0 +1,51 @@
+#pragma once
+// Mixed precision for training (train.precision: bf16): LibTorch's CPU autocast runs the ops it
+// lists as safe in lower precision (convolutions, matrix products, linear layers) in bfloat16 and
+// keeps the rest (batch-norm statistics, reductions, losses) in float32; the weights, their
+// gradients and the optimizer state stay float32. bfloat16 has float32's exponent range, so no
+// loss scaling is needed. A thin wrapper of ATen's autocast state: LibTorch 1.13's C++ API has no
+// scoped guard of its own.
+#include <string>
+
+namespace floc::models {
+
+enum class Precision { kFp32, kBf16 };
+const char* PrecisionName(Precision p);  // "fp32" | "bf16"
+
+// While alive with Precision::kBf16, this thread's CPU ops autocast to bfloat16. On destruction
+// the previous state comes back and autocast's cache of cast weights is dropped (the optimizer
+// changes the weights before the next forward). With kFp32 it does nothing.
+class ScopedAutocast {
+ public:
+  explicit ScopedAutocast(Precision p);
+  ~ScopedAutocast();
+  ScopedAutocast(const ScopedAutocast&) = delete;
+  ScopedAutocast& operator=(const ScopedAutocast&) = delete;
+
+ private:
+  bool active_ = false, prev_enabled_ = false;
+  int prev_dtype_ = 0;  // at::ScalarType, kept as int to keep ATen out of this header
+};
+
+// The precision of the ResNet trunks on this thread while alive (the trainer sets
+// train.precision): at bf16 each trunk runs under ScopedAutocast and hands back float32 features,
+// so the heads (cost volume, attention, depth distribution) stay float32. Autocasting the whole
+// multi-view forward moved its gradients by 40 % (norm), the trunks alone by a few per cent
+// (tests/models_parity_test.cpp); the trunks hold nearly all of a step's arithmetic.
+class ScopedTrunkPrecision {
+ public:
+  explicit ScopedTrunkPrecision(Precision p);
+  ~ScopedTrunkPrecision();
+  ScopedTrunkPrecision(const ScopedTrunkPrecision&) = delete;
+  ScopedTrunkPrecision& operator=(const ScopedTrunkPrecision&) = delete;
+
+ private:
+  Precision previous_;
+};
+Precision TrunkPrecision();  // this thread's, kFp32 unless a ScopedTrunkPrecision says otherwise
+
+// Whether this CPU has bfloat16 arithmetic (the avx512_bf16 or amx_bf16 flag in /proc/cpuinfo).
+// Without it oneDNN emulates bfloat16 and a bf16 step is slower than float32.
+bool CpuHasBf16();
+
+}  // namespace floc::models
