@@ -400,3 +400,36 @@ TEST_CASE("mixed precision: a bf16 training step stays near float32, in float32 
     CHECK(torch::cosine_similarity(all16, all32, 0).item<double>() > 0.9);
   }
 }
+
+TEST_CASE("SampleColumns equals grid_sample on the one-pixel-wide map, values and gradients",
+          "[models]") {
+  torch::manual_seed(6);
+  const int64_t B = 3, C = 5, W = 8, Wq = 8, D = 6;
+  const torch::Tensor feat = torch::randn({B, C, W}).requires_grad_(true);
+  torch::Tensor g = torch::rand({B, Wq, D}) * 2.6 - 1.3;  // inside and outside (-1, 1)
+  g.index_put_({0, 0, 0}, -1.0);                          // the outer edges ...
+  g.index_put_({0, 0, 1}, 1.0);
+  g.index_put_({0, 0, 2}, 1.0 / W - 1);                             // ... a column centre ...
+  g.index_put_({0, 0, 3}, std::numeric_limits<float>::infinity());  // ... and no position
+  g.index_put_({0, 0, 4}, std::numeric_limits<float>::quiet_NaN());
+  namespace F = torch::nn::functional;
+  // The plain form: F3Loc's call.
+  const torch::Tensor grid = torch::stack({torch::zeros_like(g), g}, -1);  // [B, Wq, D, 2]
+  const torch::Tensor ref = F::grid_sample(feat.reshape({B, C, W, 1}), grid,
+                                           F::GridSampleFuncOptions()
+                                               .mode(torch::kBilinear)
+                                               .padding_mode(torch::kZeros)
+                                               .align_corners(false));
+  const torch::Tensor out = SampleColumns(feat, g);
+  REQUIRE(out.sizes() == ref.sizes());
+  CHECK(torch::isfinite(out).all().item<bool>());
+  // grid_sample reads nothing at an infinite position; a NaN one it does not define: not compared.
+  const torch::Tensor keep = torch::isfinite(g).unsqueeze(1).expand_as(ref);
+  CHECK(RelErr(out.masked_select(keep), ref.masked_select(keep)) < 1e-6);
+  const torch::Tensor w = torch::randn_like(ref).masked_fill(keep.logical_not(), 0);
+  const torch::Tensor g_ref =
+      torch::autograd::grad({(ref.masked_fill(keep.logical_not(), 0) * w).sum()}, {feat})[0];
+  const torch::Tensor g_out = torch::autograd::grad({(out * w).sum()}, {feat})[0];
+  CHECK(RelErr(g_out, g_ref) < 1e-6);
+  CHECK_THROWS(SampleColumns(feat, g.requires_grad_(true)));
+}

@@ -254,6 +254,34 @@ torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tenso
   return -y_src / x_src * focal + centre;  // [N, L, W, D]
 }
 
+// Written by hand as a matrix product because grid_sample's backward (a scatter into the feature
+// map, one grid point at a time) took 11 % of a multi-view training step at 40 columns (`floc
+// bench-models --profile`); the product's backward is another product. The matrix has two
+// non-zeros per grid point, so the sums are grid_sample's up to the order of additions.
+torch::Tensor SampleColumns(const torch::Tensor& feat, const torch::Tensor& g) {
+  FLOC_CHECK(feat.dim() == 3 && g.dim() == 3 && g.size(0) == feat.size(0),
+             "SampleColumns: feat [B, C, W] and positions [B, W', D]");
+  FLOC_CHECK(!g.requires_grad(), "SampleColumns: the positions take no gradient");
+  const int64_t B = feat.size(0), C = feat.size(1), W = feat.size(2), Q = g.size(1) * g.size(2);
+  // Pixel coordinates; a position that is not finite (a point at the source's camera plane) or
+  // far outside reads zero, as in grid_sample.
+  const torch::Tensor p =
+      torch::nan_to_num(((g.reshape({B, 1, Q}).to(torch::kFloat) + 1) * W - 1) / 2, -2.0, -2.0,
+                        -2.0)
+          .clamp(-2, W + 1);
+  const torch::Tensor i0 = p.floor();
+  const torch::Tensor w1 = p - i0, w0 = 1 - w1;
+  auto inside = [&](const torch::Tensor& i) {
+    return torch::logical_and(i >= 0, i <= W - 1).to(torch::kFloat);
+  };
+  const torch::Tensor lo = i0.clamp(0, W - 1).to(torch::kLong),
+                      hi = (i0 + 1).clamp(0, W - 1).to(torch::kLong);
+  torch::Tensor m = torch::zeros({B, W, Q}, feat.options().dtype(torch::kFloat));
+  m.scatter_add_(1, lo, w0 * inside(i0));
+  m.scatter_add_(1, hi, w1 * inside(i0 + 1));
+  return torch::bmm(feat, m.to(feat.scalar_type())).reshape({B, C, g.size(1), g.size(2)});
+}
+
 MvDepthNetImpl::MvDepthNetImpl(const MvNetOptions& o) : options_(o) {
   depth_feature = register_module("depth_feature", MvFeature(o));
   cost_filter = register_module("cost_filter", CostFilter(o.feature_channels));
@@ -280,13 +308,9 @@ MvIntermediates MvDepthNetImpl::ForwardFeatures(const torch::Tensor& feats,
   // F3Loc normalizes by W (not W - 1) and samples with align_corners = false: kept for parity.
   torch::Tensor g = w_src / static_cast<double>(fW) * 2 - 1;
   torch::Tensor valid_src = torch::logical_and(g > -1, g < 1);
-  torch::Tensor grid = torch::stack({torch::zeros_like(g), g}, -1).reshape({N * L, fW, D, 2});
-  torch::Tensor sampled = F::grid_sample(src_feat.reshape({N * L, C, fW, 1}), grid,
-                                         F::GridSampleFuncOptions()
-                                             .mode(torch::kBilinear)
-                                             .padding_mode(torch::kZeros)
-                                             .align_corners(false));
-  sampled = sampled.reshape({N, L, C, fW, D});
+  torch::Tensor sampled =
+      SampleColumns(src_feat.reshape({N * L, C, fW}), g.reshape({N * L, fW, D}).detach())
+          .reshape({N, L, C, fW, D});
   // Variance over the valid views (the reference is always valid), without the [N, L+1, C, fW,
   // D] volume of every view: the reference enters by broadcast. keep_volumes also returns that
   // volume and its mask, F3Loc's intermediates, which the parity test compares.

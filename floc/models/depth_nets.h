@@ -164,6 +164,12 @@ TORCH_MODULE(MvDepthNet);
 // Reference-frame points (column w, depth d) seen from each source frame: [N, L, W, D] columns.
 torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tensor& src_pose,
                                const torch::Tensor& d_vals, int64_t width, double f_w);
+// Column features [B, C, W] read at normalized column positions g [B, W, D] (-1 and 1 the outer
+// edges of the first and last column) by linear interpolation, zero outside: what F3Loc's
+// grid_sample (bilinear, zero padding, align_corners false) computes on the one-pixel-wide
+// feature map, as a batch of products with a sparse interpolation matrix. The positions take no
+// gradient (they come from the poses). [B, C, W, D]
+torch::Tensor SampleColumns(const torch::Tensor& feat, const torch::Tensor& g);
 // get_rel_pose: sources relative to the reference, yaw wrapped to [-pi, pi). [N, L, 3]
 torch::Tensor RelativePoses(const torch::Tensor& ref_pose, const torch::Tensor& src_pose);
 
