@@ -257,6 +257,10 @@ TEST_CASE("bench-models --json: a training step broken down and set against the 
   // The CPU preset's nets: both ResNet-18 trunks end at layer2, 20 columns at 160 px.
   CHECK(j["mono_cpu"]["columns"] == 20);
   CHECK(j["mv_cpu"]["columns"] == 20);
+  CHECK(j["precision"] == "fp32");  // the default; --precision bf16 times the trainer's bf16 step
+  CHECK(j["mv_cpu"]["train_precision"] == "fp32");
+  CHECK(j["cpu_has_bf16"].is_boolean());
+  CHECK(Run("bench-models --precision fp16", false).exit_code != 0);
 }
 
 TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle and track-oracle",
