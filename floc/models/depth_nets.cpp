@@ -257,7 +257,9 @@ torch::Tensor ProjectToSources(const torch::Tensor& ref_pose, const torch::Tenso
 // Written by hand as a matrix product because grid_sample's backward (a scatter into the feature
 // map, one grid point at a time) took 11 % of a multi-view training step at 40 columns (`floc
 // bench-models --profile`); the product's backward is another product. The matrix has two
-// non-zeros per grid point, so the sums are grid_sample's up to the order of additions.
+// non-zeros per grid point, so the sums are grid_sample's up to the order of additions. Being
+// dense, the product does W times the arithmetic of the two-term sums: small at the CPU preset's
+// 20-40 columns; at the paper preset's multi-view shape it was not timed against grid_sample.
 torch::Tensor SampleColumns(const torch::Tensor& feat, const torch::Tensor& g) {
   FLOC_CHECK(feat.dim() == 3 && g.dim() == 3 && g.size(0) == feat.size(0),
              "SampleColumns: feat [B, C, W] and positions [B, W', D]");

@@ -240,8 +240,8 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
                torch::get_num_threads());
   if (o.precision == models::Precision::kBf16) {
     spdlog::info(
-        "train: mixed precision: the forward in bfloat16 under CPU autocast, weights, "
-        "gradients and optimizer in float32");
+        "train: mixed precision: the ResNet trunks in bfloat16 under CPU autocast; heads, "
+        "loss, weights, gradients and optimizer in float32");
     if (!models::CpuHasBf16())
       spdlog::warn(
           "train: this CPU has no bfloat16 instructions (avx512_bf16, amx_bf16): oneDNN "
