@@ -161,7 +161,7 @@ TEST_CASE("encoder probe: a frozen trunk keeps its weights and BatchNorm statist
                     Contains("freeze_trunk"));
 }
 
-TEST_CASE("train.precision bf16: mixed-precision steps train float32 weights; fp16 is refused",
+TEST_CASE("train.precision bf16: mixed-precision steps train float32 weights, fp16 is refused",
           "[train]") {
   train::TrainOptions o = TinyOptions({"train.epochs=1", "train.precision=bf16"});
   CHECK(o.precision == models::Precision::kBf16);
