@@ -29,9 +29,13 @@ class ScopedAutocast {
 
 // The precision of the ResNet trunks on this thread while alive (the trainer sets
 // train.precision): at bf16 each trunk runs under ScopedAutocast and hands back float32 features,
-// so the heads (cost volume, attention, depth distribution) stay float32. Autocasting the whole
-// multi-view forward moved its gradients by 40 % (norm), the trunks alone by a few per cent
-// (tests/models_parity_test.cpp); the trunks hold nearly all of a step's arithmetic.
+// so the heads (cost volume, attention, depth distribution) stay float32. The trunks hold nearly
+// all of a step's arithmetic. Autocasting the whole multi-view forward instead was slower (33.4
+// against 35.8 samples/s for the CPU preset's F3Loc_m step: the heads' element-wise ops on
+// bfloat16 and mixed tensors, e.g. aten::add 16.5 ms against 3.2 at float32), and it moved a
+// step's gradient a little more (40 % against 35 % relative norm at random initialization;
+// float32 itself moves 20 % when the images are rounded to bfloat16's precision, see
+// tests/models_parity_test.cpp).
 class ScopedTrunkPrecision {
  public:
   explicit ScopedTrunkPrecision(Precision p);
