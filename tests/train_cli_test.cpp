@@ -164,4 +164,5 @@ TEST_CASE(
   REQUIRE(track.contains("converged"));
   CHECK(track["converged"] == summary["converged"]);
   CHECK(track["epochs_run"] == summary["epochs_run"]);
+  CHECK(summary["precision"] == "fp32");  // train.precision, as the run trained
 }

@@ -114,7 +114,8 @@ Runner AddTrain(CLI::App& app) {
                         {"last_train_loss", s.last_train_loss},
                         {"last_val_loss", s.last_val_loss},
                         {"seconds", s.seconds},
-                        {"train_images_per_second", s.train_images_per_second}};
+                        {"train_images_per_second", s.train_images_per_second},
+                        {"precision", models::PrecisionName(o.precision)}};
     WriteJson(a->out + "/summary.json", j);
     return 0;
   };
