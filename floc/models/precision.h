@@ -1,10 +1,11 @@
 #pragma once
 // Mixed precision for training (train.precision: bf16): LibTorch's CPU autocast runs the ops it
-// lists as safe in lower precision (convolutions, matrix products, linear layers) in bfloat16 and
-// keeps the rest (batch-norm statistics, reductions, losses) in float32; the weights, their
-// gradients and the optimizer state stay float32. bfloat16 has float32's exponent range, so no
-// loss scaling is needed. A thin wrapper of ATen's autocast state: LibTorch 1.13's C++ API has no
-// scoped guard of its own.
+// lists as safe in lower precision (convolutions, matrix products, linear layers) in bfloat16 on
+// bfloat16 copies of their weights; the ops between them (batch norm, ReLU, additions) then see
+// bfloat16 tensors, batch norm keeping its statistics and affine weights in float32. The weights,
+// their gradients and the optimizer state stay float32. bfloat16 has float32's exponent range,
+// so no loss scaling is needed. A thin wrapper of ATen's autocast state: LibTorch 1.13's C++ API
+// has no scoped guard of its own.
 #include <string>
 
 namespace floc::models {
