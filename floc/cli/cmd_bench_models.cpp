@@ -141,7 +141,7 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
       const models::ScopedTrunkPrecision trunks(precision);
       depth = m->forward(r, sr, rp, sp).depth;
     }
-    return models::ComputeDepthLoss(depth.to(torch::kFloat), gt, 1.0);
+    return models::ComputeDepthLoss(depth, gt, 1.0);
   };
   std::vector<double> fwd, bwd, step_ms;
   for (int i = 0; i <= repeats; ++i) {  // the first is a warm-up
@@ -355,16 +355,17 @@ Runner AddBenchModelsCommand(CLI::App& app) {
                           {{"mono", Net(ModelType::kMono, 50, {false, false, true}, 4), 4},
                            {"mv", Net(ModelType::kMv, 50, {false, false, false}, 1), 4}}});
     }
+    const bool has_bf16 = models::CpuHasBf16();
     std::string text = fmt::format(
         "threads {}, {:.1f} of {} cores busy at the start; roofline (2048^3 matmul) {:.1f} "
         "GFLOP/s; training steps at {}{}\n",
         torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline,
         models::PrecisionName(precision),
-        precision == models::Precision::kBf16 && !models::CpuHasBf16()
+        precision == models::Precision::kBf16 && !has_bf16
             ? " (this CPU has no bfloat16 instructions: emulated)"
             : "");
     j["precision"] = models::PrecisionName(precision);
-    j["cpu_has_bf16"] = models::CpuHasBf16();
+    j["cpu_has_bf16"] = has_bf16;
     for (const Shape& s : shapes) {
       const double decode = DecodeMs(s.width, s.height, args->repeats);
       j[fmt::format("decode_ms_per_image_{}", s.name)] = decode;

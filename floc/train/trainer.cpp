@@ -290,14 +290,14 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
       if (local_n > 0) {
         torch::Tensor depth;
         {
+          // At bf16 only the trunks run in bfloat16; they hand back float32 features, so the
+          // depths and the loss are float32.
           const models::ScopedTrunkPrecision trunks(o.precision);
           depth =
               model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose, b.ref_mask, b.src_mask)
                   .depth;
         }
-        // The loss in float32 (a no-op at fp32).
-        loss = models::ComputeDepthLoss(depth.to(torch::kFloat), b.ref_depth,
-                                        o.model.loss_shape_weight);
+        loss = models::ComputeDepthLoss(depth, b.ref_depth, o.model.loss_shape_weight);
         if (!std::isfinite(loss.total.item<double>()))
           throw Error(fmt::format("train: loss is not finite at epoch {} step {}", epoch, s));
         loss.total.backward();
