@@ -231,8 +231,59 @@ result_key() {
   shift
   [ -n "${KEY[$name]:-}" ] || KEY[$name]=$(stage_hash --no-deps "$@")
 }
+# A result's key leaves out the weights it reads (they do not outlive the run folder), so a model
+# or pre-training re-made under another config would not make what uses it stale in the
+# archive: a fusion row's key does not change when its multi-view branch is re-trained under
+# another checkpoint rule. keys/NAME.deps lists, for each run whose weights the result's config
+# names (model and pre-training runs under the run folder, and the runs that those read in turn),
+# the hash of that run's composed config; a result whose list differs is made again. A result
+# archived before these lists were kept has none, and is taken as it is.
+# dep_keys CFG: fills DEPKEYS[CFG] with those lines for one composed config, sorted, in this
+# shell (it and CFGHASH cache them for the invocation).
+declare -A DEPKEYS=() CFGHASH=()
+dep_keys() {
+  local cfg="$1" p rel kind name dcfg lines=""
+  [ -z "${DEPKEYS[$cfg]+x}" ] || return 0
+  while IFS= read -r p; do
+    rel="${p#"$R"/}"
+    case "$rel" in models/*) kind=model ;; pretrain/*) kind=pretrain ;; *) continue ;; esac
+    name="${rel#*/}" name="${name%%/*}" dcfg="$R/configs/$kind/$name.yaml"
+    [ -f "$dcfg" ] || continue
+    [ -n "${CFGHASH[$dcfg]:-}" ] ||
+      CFGHASH[$dcfg]=$("$floc" config-hash --config "$dcfg" --relative-to "$R_abs" --relative-to "$here_abs")
+    dep_keys "$dcfg"
+    lines+="$kind/$name ${CFGHASH[$dcfg]}"$'\n'"${DEPKEYS[$dcfg]}"$'\n'
+  done < <(grep -o "$R/[^ ,}'\"]*\.pt" "$cfg" 2>/dev/null | sort -u)
+  DEPKEYS[$cfg]=$(printf '%s' "$lines" | sed '/^$/d' | sort -u)
+}
+# result_deps NAME CMD...: the dependencies' lines of a result (dep_keys of its --config; none
+# without one), in DEPS[NAME].
+declare -A DEPS=()
+result_deps() {
+  local name="$1" prev="" x
+  shift
+  [ -z "${DEPS[$name]+x}" ] || return 0
+  DEPS[$name]=""
+  for x in "$@"; do
+    if [ "$prev" = --config ]; then
+      dep_keys "$x"
+      DEPS[$name]="${DEPKEYS[$x]}"
+      return 0
+    fi
+    prev="$x"
+  done
+}
+# deps_differ NAME CMD...: whether the archive's keys/NAME.deps differs from the result's
+# dependencies now (a missing file differs).
+deps_differ() {
+  local name="$1"
+  result_deps "$@"
+  [ -f "$archive/keys/$name.deps" ] || return 0
+  [ "$(cat "$archive/keys/$name.deps")" != "${DEPS[$name]}" ]
+}
 # archive_put NAME OUT CMD...: keeps a finished stage's small outputs in the archive: a result
-# file and its key, or a training or pre-training run's summary.json and metrics.csv.
+# file, its key and its dependencies' keys (keys/NAME.deps), or a training or pre-training run's
+# summary.json and metrics.csv.
 archive_put() {
   [ -n "$archive" ] || return 0
   local name="$1" out="$2" rel d f files
@@ -252,7 +303,10 @@ archive_put() {
       result_key "$name" "$@"
       mkdir -p "$archive/$(dirname "$rel")" "$archive/keys"
       cp "$out" "$archive/$rel.tmp" && mv "$archive/$rel.tmp" "$archive/$rel"
-      echo "${KEY[$name]}" > "$archive/keys/$name.tmp" && mv "$archive/keys/$name.tmp" "$archive/keys/$name" ;;
+      echo "${KEY[$name]}" > "$archive/keys/$name.tmp" && mv "$archive/keys/$name.tmp" "$archive/keys/$name"
+      result_deps "$name" "$@"
+      if [ -n "${DEPS[$name]}" ]; then printf '%s\n' "${DEPS[$name]}"; fi > "$archive/keys/$name.deps.tmp"
+      mv "$archive/keys/$name.deps.tmp" "$archive/keys/$name.deps" ;;
   esac
 }
 # archive_sync NAME OUT CMD...: a stage's output that the run folder has (and did not take from
@@ -266,7 +320,8 @@ archive_sync() {
     run) cmp -s "$out" "$archive/$rel" || archive_put "$name" "$out" ;;
     result)
       result_key "$name" "$@"
-      if ! cmp -s "$out" "$archive/$rel" || [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "${KEY[$name]}" ]; then
+      if ! cmp -s "$out" "$archive/$rel" || [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "${KEY[$name]}" ] ||
+        deps_differ "$name" "$@"; then
         archive_put "$name" "$out" "$@"
       fi ;;
   esac
@@ -298,6 +353,11 @@ from_archive() {
   result_key "$name" "$@"
   if [ "$(cat "$archive/keys/$name" 2>/dev/null)" != "${KEY[$name]}" ]; then
     [ -n "${seen[$name]:-}" ] || echo "[old ] $name: the archived $rel was made by another command or config; re-making it"
+    seen[$name]=1
+    return 1
+  fi
+  if [ -f "$archive/keys/$name.deps" ] && deps_differ "$name" "$@"; then
+    [ -n "${seen[$name]:-}" ] || echo "[old ] $name: the archived $rel was made from weights of runs configured otherwise ($archive/keys/$name.deps); re-making it"
     seen[$name]=1
     return 1
   fi

@@ -277,6 +277,20 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
   CHECK(Budget(changed, model_init) != Budget(planned.at("model/f3loc_s"), model_init));
 }
 
+TEST_CASE("the CPU preset's multi-view rows keep the checkpoint of best val loss") {
+  // experiments/presets/cpu/mv.yaml says why; the rows compared with each other keep theirs
+  // alike (the budget test above), the single-frame rows by val recall at 1 m.
+  const auto planned = Planned("cpu");
+  auto val_recall = [&](const std::string& run) {
+    const YAML::Node n = ConfigNode::LoadFile(planned.at("model/" + run)).node();
+    INFO(run);
+    REQUIRE(n["train"]["val_recall"].IsDefined());
+    return n["train"]["val_recall"].as<bool>();
+  };
+  for (const char* m : {"f3loc_m", "ours_m", "pri3d_m"}) CHECK_FALSE(val_recall(m));
+  for (const char* s : {"f3loc_s", "ours_s", "pri3d_s"}) CHECK(val_recall(s));
+}
+
 TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_from)") {
   const auto planned = Planned("cpu");
   for (const auto& [m, s] : {std::pair{"f3loc_m", "f3loc_s"}, std::pair{"ours_m", "ours_s"}}) {
