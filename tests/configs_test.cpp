@@ -283,12 +283,18 @@ TEST_CASE("the CPU preset's multi-view rows keep the checkpoint of best val loss
   const auto planned = Planned("cpu");
   auto val_recall = [&](const std::string& run) {
     const YAML::Node n = ConfigNode::LoadFile(planned.at("model/" + run)).node();
-    INFO(run);
     REQUIRE(n["train"]["val_recall"].IsDefined());
     return n["train"]["val_recall"].as<bool>();
   };
-  for (const char* m : {"f3loc_m", "ours_m", "pri3d_m"}) CHECK_FALSE(val_recall(m));
-  for (const char* s : {"f3loc_s", "ours_s", "pri3d_s"}) CHECK(val_recall(s));
+  // INFO here, not in the lambda: a message lives only in the scope that logs it.
+  for (const char* m : {"f3loc_m", "ours_m", "pri3d_m"}) {
+    INFO(m);
+    CHECK_FALSE(val_recall(m));
+  }
+  for (const char* s : {"f3loc_s", "ours_s", "pri3d_s"}) {
+    INFO(s);
+    CHECK(val_recall(s));
+  }
 }
 
 TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_from)") {
