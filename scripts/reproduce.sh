@@ -100,6 +100,9 @@ stages_header() {
 stages_header "$stages"
 
 mkdir -p "$R/hashes"
+# weights_of CFG: the weights under the run folder that a composed config names (encoders,
+# trunks, branches), one path a line, in the order the config names them.
+weights_of() { grep -o "$R/[^ ,}'\"]*\.pt" "$1" 2>/dev/null || true; }
 # stage_hash [--no-deps] CMD...: what makes a stage's output, as a hash: its arguments (not the
 # binary's path, not --resume), the hash of its --config as resolved with its --set overrides,
 # and the size and time of the weights it reads (--checkpoint, and the encoders, trunks and
@@ -117,7 +120,7 @@ stage_hash() {
     prev="$x"
   done
   if [ -n "$cfg" ] && [ -z "$nodeps" ]; then
-    while IFS= read -r x; do deps+=("$x"); done < <(grep -o "$R/[^ ,}'\"]*\.pt" "$cfg" || true)
+    while IFS= read -r x; do deps+=("$x"); done < <(weights_of "$cfg")
   fi
   # A result's key holds no absolute path (floc plan writes them): it is the same wherever the
   # checkout and the run folder are.
@@ -253,7 +256,7 @@ dep_keys() {
       CFGHASH[$dcfg]=$("$floc" config-hash --config "$dcfg" --relative-to "$R_abs" --relative-to "$here_abs")
     dep_keys "$dcfg"
     lines+="$kind/$name ${CFGHASH[$dcfg]}"$'\n'"${DEPKEYS[$dcfg]}"$'\n'
-  done < <(grep -o "$R/[^ ,}'\"]*\.pt" "$cfg" 2>/dev/null | sort -u)
+  done < <(weights_of "$cfg" | sort -u)
   DEPKEYS[$cfg]=$(printf '%s' "$lines" | sed '/^$/d' | sort -u)
 }
 # result_deps NAME CMD...: the dependencies' lines of a result (dep_keys of its --config; none
