@@ -41,15 +41,10 @@ ls::LaserNet LoadNet(const ls::LaserRunOptions& o, const std::string& checkpoint
 
 Runner AddLaserTrainCommand(CLI::App& app) {
   auto a = std::make_shared<LaserArgs>();
-  app.add_option("--config", a->config, "LASER config (experiments/baselines/laser.yaml)")
-      ->required();
-  app.add_option("--out", a->out, "Run folder (best.pt, last.pt, metrics, config.yaml)")
-      ->required();
-  a->flags.Add(app, "--dataset", "dataset.path", "Training set folder (chunks or frames)");
-  app.add_option("--set", a->set, "Override a config value (repeatable)");
-  a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
   auto resume = std::make_shared<bool>(false);
-  app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
+  AddTrainFlags(app, {&a->config, &a->out, resume.get(), &a->set, &a->flags},
+                "LASER config (experiments/baselines/laser.yaml)",
+                "Training set folder (chunks or frames)");
   return [a, resume]() {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
@@ -80,27 +75,15 @@ Runner AddLaserEvalCommand(CLI::App& app) {
     torch::set_num_threads(ResolveThreads(o.threads));
     std::string method;
     ls::LaserNet net = LoadNet(o, a->checkpoint, &method);
-    const data::FrameSet set = data::FrameSet::Open(o.dataset, "auto", 3, o.resolution_m_per_px);
-    if (set.layout() == data::SetLayout::kTrajectory)
-      throw Error(
-          fmt::format("{}: laser-eval localizes chunks or single frames; laser-track "
-                      "runs trajectories",
-                      o.dataset));
-    o.localization.layout = data::LayoutName(set.layout());
-    o.localization.source_frames = set.source_frames();
+    const data::FrameSet set = OpenLocalizerSet(o.dataset, o.resolution_m_per_px, "laser-eval",
+                                                "laser-track runs them", &o.localization);
     ls::LaserLocalizer localizer(net, o, set.camera().f_w);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     // LASER localizes one image: the reference view of each chunk.
     const eval::ObservationResult r =
         eval::EvaluateImageLocalizer(localizer, set, a->split, o.localization, cache, 1);
-    nlohmann::json j = eval::ObservationJson(r);
-    j["method"] = method;
-    j["localizer"] = "laser";
-    j["views"] = 1;
-    AddTrainingSummary(a->checkpoint, &j);
-    for (const auto& [k, v] : r.localizer_stats) j[k] = v;
-    j["dataset"] = o.dataset;
-    j["split"] = a->split;
+    const nlohmann::json j =
+        LocalizerResultJson(r, method, "laser", 1, a->checkpoint, o.dataset, a->split);
     EmitResults(a->out, a->table, a->json, j,
                 eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics));
     return 0;

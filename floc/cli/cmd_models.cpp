@@ -81,13 +81,8 @@ models::ObservationModel BuildForEval(const train::TrainOptions& o, const std::s
 Runner AddTrain(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   auto resume = std::make_shared<bool>(false);
-  app.add_option("--config", a->config, "Model config (experiments/models/*.yaml)")->required();
-  app.add_option("--out", a->out, "Run folder (checkpoints, metrics.jsonl/csv, config.yaml)")
-      ->required();
-  app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
-  a->flags.Add(app, "--dataset", "dataset.path", "Training set folder");
-  app.add_option("--set", a->set, "Override a config value: --set train.epochs=3 (repeatable)");
-  a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
+  AddTrainFlags(app, {&a->config, &a->out, resume.get(), &a->set, &a->flags},
+                "Model config (experiments/models/*.yaml)", "Training set folder");
   auto dist = std::make_shared<DistFlags>();
   AddDistFlags(app, dist.get());
   return [a, resume, dist]() {

@@ -30,15 +30,9 @@ struct PfNetArgs {
 
 Runner AddPfNetTrainCommand(CLI::App& app) {
   auto a = std::make_shared<PfNetArgs>();
-  app.add_option("--config", a->config, "PF-net config (experiments/baselines/pfnet.yaml)")
-      ->required();
-  app.add_option("--out", a->out, "Run folder (best.pt, last.pt, metrics, config.yaml)")
-      ->required();
-  a->flags.Add(app, "--dataset", "dataset.path", "Training set folder (chunks)");
-  app.add_option("--set", a->set, "Override a config value (repeatable)");
-  a->flags.Add(app, "--threads", "train.threads", "Intra-op threads (0: all cores)");
   auto resume = std::make_shared<bool>(false);
-  app.add_flag("--resume", *resume, "Continue the run in --out from its last.pt");
+  AddTrainFlags(app, {&a->config, &a->out, resume.get(), &a->set, &a->flags},
+                "PF-net config (experiments/baselines/pfnet.yaml)", "Training set folder (chunks)");
   return [a, resume]() {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const pf::PfNetRunOptions o = pf::LoadPfNetRunOptions(rc.node);
@@ -71,26 +65,16 @@ Runner AddPfNetEvalCommand(CLI::App& app) {
     pf::PfNetObservationModel model(o.model);
     pf::LoadPfNetWeights(model, a->checkpoint);
     // Chunks of 4 views, or Structured3D frames (one view each: a single update).
-    const data::FrameSet set = data::FrameSet::Open(o.dataset, "auto", 3, o.resolution_m_per_px);
-    if (set.layout() == data::SetLayout::kTrajectory)
-      throw Error(fmt::format("{}: pfnet-eval localizes chunks or single frames, not trajectories",
-                              o.dataset));
-    o.localization.layout = data::LayoutName(set.layout());
-    o.localization.source_frames = set.source_frames();
+    const data::FrameSet set =
+        OpenLocalizerSet(o.dataset, o.resolution_m_per_px, "pfnet-eval", "", &o.localization);
     const int views = set.source_frames() + 1;
     pf::PfNetLocalizer localizer(model, o);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     const eval::ObservationResult r =
         eval::EvaluateImageLocalizer(localizer, set, a->split, o.localization, cache, views);
     const std::string method = pf::PfNetLabel(o, views == 1);
-    nlohmann::json j = eval::ObservationJson(r);
-    j["method"] = method;
-    j["localizer"] = "pfnet";
-    j["views"] = views;
-    AddTrainingSummary(a->checkpoint, &j);
-    for (const auto& [k, v] : r.localizer_stats) j[k] = v;
-    j["dataset"] = o.dataset;
-    j["split"] = a->split;
+    const nlohmann::json j =
+        LocalizerResultJson(r, method, "pfnet", views, a->checkpoint, o.dataset, a->split);
     EmitResults(a->out, a->table, a->json, j,
                 eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics));
     return 0;
