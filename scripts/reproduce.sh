@@ -515,28 +515,33 @@ pfnet_set() {
 # seed_set TAG: the --set of a baseline run's training seed ("" for seed 0, whose commands stay
 # as they were; "@k": train.seed k).
 seed_set() { [ -z "$1" ] || echo --set "train.seed=${1#@}"; }
-pfnet_train() {  # pfnet_train f|s3d [@k]
-  local cfg tag="${2:-}" d
-  cfg=$(baseline_config pfnet)
-  d="$R/models/pfnet_$1$tag"
+# baseline_train pfnet|laser f|s3d [@k]: a learned localizer's training on one set, with its
+# per-set settings (pfnet_set / laser_set) and the preset's PFNET_SET / LASER_SET.
+baseline_train() {
+  local name="$1" t="$2" tag="${3:-}" cfg d
+  local -n preset_set="${name^^}_SET"
+  cfg=$(baseline_config "$name")
+  d="$R/models/${name}_$t$tag"
   # shellcheck disable=SC2046
-  stage "train_pfnet_$1$tag" "$d/summary.json" "$floc" pfnet-train --config "$cfg" \
-    --out "$d" --set "dataset.path=$(set_dir "$1")" \
-    $(pfnet_set "$1") "${PFNET_SET[@]}" $(seed_set "$tag") $(resume_flag "$d")
+  stage "train_${name}_$t$tag" "$d/summary.json" "$floc" "$name-train" --config "$cfg" \
+    --out "$d" --set "dataset.path=$(set_dir "$t")" $("${name}_set" "$t") "${preset_set[@]}" \
+    $(seed_set "$tag") $(resume_flag "$d")
 }
-pfnet_eval() {  # pfnet_eval f|g|s3d [@k]: eval/pfnet[@k]_SET.json (the f run for f and g)
-  local s="$1" t=f cfg tag="${2:-}"
+# baseline_eval pfnet|laser f|g|s3d [@k]: eval/NAME[@k]_SET.json (the f run for f and g)
+baseline_eval() {
+  local name="$1" s="$2" t=f cfg tag="${3:-}" out
+  local -n preset_set="${name^^}_SET"
   [ "$s" = s3d ] && t=s3d
-  cfg=$(baseline_config pfnet)
-  # shellcheck disable=SC2207
-  local cmd=("$floc" pfnet-eval --config "$cfg" \
-    --checkpoint "$R/models/pfnet_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
-    $(pfnet_set "$s") --split test \
-    --out "$R/eval/pfnet${tag}_$s.json" "${PFNET_SET[@]}")
-  from_archive "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}" && return 0
-  pfnet_train "$t" "$tag"
-  [ -e "$R/models/pfnet_$t$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
-  stage "eval_pfnet${tag}_$s" "$R/eval/pfnet${tag}_$s.json" "${cmd[@]}"
+  cfg=$(baseline_config "$name")
+  out="$R/eval/$name${tag}_$s.json"
+  # shellcheck disable=SC2046,SC2207
+  local cmd=("$floc" "$name-eval" --config "$cfg" \
+    --checkpoint "$R/models/${name}_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
+    $("${name}_set" "$s") --split test --out "$out" "${preset_set[@]}")
+  from_archive "eval_$name${tag}_$s" "$out" "${cmd[@]}" && return 0
+  baseline_train "$name" "$t" "$tag"
+  [ -e "$R/models/${name}_$t$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
+  stage "eval_$name${tag}_$s" "$out" "${cmd[@]}"
 }
 
 # LASER (re-implemented, floc/baselines/laser): one run per camera, f (synth_f's single views,
@@ -549,28 +554,6 @@ laser_set() {  # the per-set settings: map resolution and image height (s3d: and
     echo --set dataset.resolution_m_per_px=0.01
   fi
 }
-laser_train() {  # laser_train f|s3d [@k]
-  local cfg tag="${2:-}" d
-  cfg=$(baseline_config laser)
-  d="$R/models/laser_$1$tag"
-  # shellcheck disable=SC2046
-  stage "train_laser_$1$tag" "$d/summary.json" "$floc" laser-train --config "$cfg" \
-    --out "$d" --set "dataset.path=$(set_dir "$1")" $(laser_set "$1") "${LASER_SET[@]}" \
-    $(seed_set "$tag") $(resume_flag "$d")
-}
-laser_eval() {  # laser_eval f|g|s3d [@k]: eval/laser[@k]_SET.json (the f run for f and g)
-  local s="$1" t=f cfg tag="${2:-}"
-  [ "$s" = s3d ] && t=s3d
-  cfg=$(baseline_config laser)
-  # shellcheck disable=SC2046,SC2207
-  local cmd=("$floc" laser-eval --config "$cfg" \
-    --checkpoint "$R/models/laser_$t$tag/best.pt" --set "dataset.path=$(set_dir "$s")" \
-    $(laser_set "$s") --split test --out "$R/eval/laser${tag}_$s.json" "${LASER_SET[@]}")
-  from_archive "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "${cmd[@]}" && return 0
-  laser_train "$t" "$tag"
-  [ -e "$R/models/laser_$t$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
-  stage "eval_laser${tag}_$s" "$R/eval/laser${tag}_$s.json" "${cmd[@]}"
-}
 laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t
   local cfg tag="${1:-}"
   cfg=$(baseline_config laser)
@@ -578,7 +561,7 @@ laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scor
     --checkpoint "$R/models/laser_f$tag/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
     --split test --out "$R/eval/track_laser$tag.json" "${TRACK_SET[@]}" "${LASER_SET[@]}")
   from_archive "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}" && return 0
-  laser_train f "$tag"
+  baseline_train laser f "$tag"
   [ -e "$R/models/laser_f$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}"
 }
@@ -601,8 +584,8 @@ produce() {
     constant_*) rest="${b#constant_}"; constant "${rest%_*}" "${rest##*_}" ;;
     mcl_*) rest="${b#mcl_}"; evaluate "${rest%_*}" "${rest##*_}" mcl --set localization.method=mcl ;;
     posefree_*) rest="${b#posefree_}"; evaluate "${rest%_*}" "${rest##*_}" posefree --sources-at-reference ;;
-    pfnet_* | pfnet@*) rest="${b#pfnet}"; pfnet_eval "${rest##*_}" "${rest%_*}" ;;
-    laser_* | laser@*) rest="${b#laser}"; laser_eval "${rest##*_}" "${rest%_*}" ;;
+    pfnet_* | pfnet@*) rest="${b#pfnet}"; baseline_eval pfnet "${rest##*_}" "${rest%_*}" ;;
+    laser_* | laser@*) rest="${b#laser}"; baseline_eval laser "${rest##*_}" "${rest%_*}" ;;
     *) evaluate "${b%_*}" "${b##*_}" ;;
   esac
 }
