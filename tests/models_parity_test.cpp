@@ -3,6 +3,7 @@
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "floc/models/blocks.h"
@@ -251,21 +252,154 @@ TEST_CASE("ResNet-50 (dilated layer4) state-dict keys and shapes equal torchvisi
   CHECK(ours == ref);
 }
 
-TEST_CASE("attention: one query per column by broadcast equals the batched matrix product",
+namespace {
+
+// F3Loc's multi-view head as written (mv_depth_feature_res): the features concatenated with the
+// row code, a key and a value for every position, one query per column. MvHeadImpl::forward
+// projects the query instead (the same sums in another order).
+std::pair<torch::Tensor, torch::Tensor> PlainMvHead(MvHeadImpl& h, const torch::Tensor& feat,
+                                                    const torch::Tensor& mask) {
+  namespace F = torch::nn::functional;
+  torch::Tensor x = h.conv->forward(feat);
+  const int64_t B = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
+  torch::Tensor query, attn_mask;
+  if (mask.defined()) {
+    const torch::Tensor m =
+        F::interpolate(
+            mask.to(torch::kFloat).unsqueeze(1),
+            F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest))
+            .squeeze(1) > 0.5;
+    query = (x * m.unsqueeze(1)).sum(-2) / m.sum(-2).unsqueeze(-2);
+    query = torch::nan_to_num(query, 0.0, 0.0, 0.0);
+    attn_mask = torch::logical_not(m).permute({0, 2, 1}).reshape({B * fW, 1, fH});
+  } else {
+    query = x.mean(2);
+  }
+  query = query.permute({0, 2, 1});
+  x = x.reshape({B, C, fH * fW}).permute({0, 2, 1});
+  const torch::Tensor pos_y = torch::linspace(0, 1, fH, x.options()) - 0.5;
+  const torch::Tensor pos = h.pos_mlp_1d->forward(pos_y.unsqueeze(1))
+                                .unsqueeze(1)
+                                .expand({fH, fW, 32})
+                                .reshape({fH * fW, 32});
+  x = torch::cat({x, pos.unsqueeze(0).expand({B, fH * fW, 32})}, -1);
+  const torch::Tensor q = h.q_proj->forward(query).reshape({B * fW, 1, C});
+  auto columns = [&](const torch::Tensor& t) {
+    return t.reshape({B, fH, fW, C}).permute({0, 2, 1, 3}).reshape({B * fW, fH, C});
+  };
+  const torch::Tensor k = columns(h.k_proj->forward(x)), v = columns(h.v_proj->forward(x));
+  torch::Tensor qk = torch::einsum("nld,nsd->nls", {q, k});
+  if (attn_mask.defined()) qk = qk.masked_fill(attn_mask, -std::numeric_limits<float>::infinity());
+  const torch::Tensor w = torch::softmax(qk / (double(C) * C), 2);
+  const torch::Tensor out = torch::einsum("nsd,nls->nld", {v, w});
+  return {out.reshape({B, fW, C}), w.reshape({B, fW, fH})};
+}
+
+// F3Loc's single-frame head as written (depth_feature_res): keys and values for every position of
+// the features concatenated with the 2-D code. MonoHeadImpl::forward projects the query instead.
+std::pair<torch::Tensor, torch::Tensor> PlainMonoHead(MonoHeadImpl& h, bool quirk,
+                                                      const torch::Tensor& feat,
+                                                      const torch::Tensor& mask) {
+  namespace F = torch::nn::functional;
+  torch::Tensor x = h.conv->forward(feat);
+  const int64_t N = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
+  torch::Tensor query = x.mean(2).permute({0, 2, 1});
+  x = x.reshape({N, C, fH * fW}).permute({0, 2, 1});
+  const torch::Tensor pos_x = torch::linspace(0, 1, fW, x.options()) - 0.5,
+                      pos_y = torch::linspace(0, 1, fH, x.options()) - 0.5;
+  torch::Tensor grid;
+  if (quirk) {
+    auto g = torch::meshgrid({pos_x, pos_y}, "ij");
+    grid = torch::stack({g[0], g[1]}, -1).reshape({fW * fH, 2});
+  } else {
+    auto g = torch::meshgrid({pos_y, pos_x}, "ij");
+    grid = torch::stack({g[1], g[0]}, -1).reshape({fH * fW, 2});
+  }
+  x = torch::cat({x, h.pos_mlp_2d->forward(grid).unsqueeze(0).expand({N, fH * fW, 32})}, -1);
+  query = torch::cat(
+      {query, h.pos_mlp_1d->forward(pos_x.reshape({fW, 1})).unsqueeze(0).expand({N, fW, 32})}, -1);
+  torch::Tensor attn_mask;
+  if (mask.defined()) {
+    const torch::Tensor m =
+        F::interpolate(
+            mask.to(torch::kFloat).unsqueeze(1),
+            F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest))
+            .squeeze(1) > 0.5;
+    attn_mask = torch::logical_not(m).reshape({N, 1, fH * fW}).expand({N, fW, fH * fW});
+  }
+  const torch::Tensor q = h.q_proj->forward(query), k = h.k_proj->forward(x),
+                      v = h.v_proj->forward(x);
+  torch::Tensor qk = torch::einsum("nld,nsd->nls", {q, k});
+  if (attn_mask.defined()) qk = qk.masked_fill(attn_mask, -std::numeric_limits<float>::infinity());
+  const torch::Tensor w = torch::softmax(qk / (double(C) * C), 2);
+  return {torch::einsum("nsd,nls->nld", {v, w}), w};
+}
+
+// Values, the input's gradient and every parameter's gradient of a head against its plain form.
+// A conv bias that feeds a batch norm has a zero gradient up to rounding: it is held to an
+// absolute bound at the scale of the others.
+template <typename Head, typename Fast, typename Plain>
+void CompareHeads(Head& head, const torch::Tensor& feat0, Fast fast_fn, Plain plain_fn) {
+  auto run = [&](bool plain) {
+    head->zero_grad();
+    const torch::Tensor feat = feat0.clone().requires_grad_();
+    const auto [out, w] = plain ? plain_fn(feat) : fast_fn(feat);
+    // A loss that reads every output and the attention weights.
+    const torch::Tensor g = torch::linspace(-1, 1, out.numel()).reshape(out.sizes());
+    ((out * g).sum() + (w * w).sum()).backward();
+    std::vector<torch::Tensor> r = {out.detach(), w.detach(), feat.grad()};
+    for (const auto& p : head->parameters()) r.push_back(p.grad().clone());
+    return r;
+  };
+  const auto fast = run(false), plain = run(true);
+  REQUIRE(fast.size() == plain.size());
+  const auto names = head->named_parameters().keys();
+  for (size_t i = 0; i < fast.size(); ++i) {
+    const std::string name = i < 3 ? std::string("out, w, feat grad") : names[i - 3];
+    INFO("tensor " << i << " (" << name << "): max " << plain[i].abs().max().item().toDouble());
+    REQUIRE(fast[i].sizes() == plain[i].sizes());
+    if (name == "conv.convbn.convbn.0.bias")
+      CHECK((fast[i] - plain[i]).abs().max().item().toDouble() < 1e-5);
+    else
+      CHECK(RelErr(fast[i], plain[i]) < 1e-5);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("mv head: the projected query equals F3Loc's keys and values, values and gradients",
           "[models]") {
-  torch::manual_seed(3);
-  const torch::Tensor q = torch::randn({12, 1, 16}), k = torch::randn({12, 7, 16}),
-                      v = torch::randn({12, 7, 16});
-  const torch::Tensor mask = torch::rand({12, 1, 7}) < 0.3;
-  for (const torch::Tensor& m : {torch::Tensor(), mask}) {
-    const auto [x, w] = Attention(q, k, v, m);
-    // The plain form: einsum products, as the multi-query path (and F3Loc) computes them.
-    torch::Tensor qk = torch::einsum("nld,nsd->nls", {q, k});
-    if (m.defined()) qk = qk.masked_fill(m, -std::numeric_limits<float>::infinity());
-    const torch::Tensor w_ref = torch::softmax(qk / (16.0 * 16.0), 2);
-    const torch::Tensor x_ref = torch::einsum("nsd,nls->nld", {v, w_ref});
-    CHECK(RelErr(w, w_ref) < 1e-6);
-    CHECK(RelErr(x, x_ref) < 1e-6);
+  torch::manual_seed(5);
+  MvHead head(32, 16);
+  const torch::Tensor feat = torch::randn({3, 32, 6, 10});
+  torch::Tensor mask = torch::ones({3, 24, 40});
+  mask.index_put_({0, torch::indexing::Slice(0, 8)}, 0);  // rows 0-1 of the feature grid
+  mask.index_put_({1, torch::indexing::Slice(0, 12), torch::indexing::Slice(0, 12)}, 0);
+  for (const bool masked : {false, true}) {
+    INFO("masked " << masked);
+    const torch::Tensor m = masked ? mask : torch::Tensor();
+    CompareHeads(
+        head, feat, [&](const torch::Tensor& x) { return head->forward(x, m); },
+        [&](const torch::Tensor& x) { return PlainMvHead(*head, x, m); });
+  }
+}
+
+TEST_CASE("mono head: the projected query equals F3Loc's keys and values, values and gradients",
+          "[models]") {
+  torch::manual_seed(6);
+  const torch::Tensor feat = torch::randn({3, 24, 5, 8});
+  torch::Tensor mask = torch::ones({3, 20, 32});
+  mask.index_put_({0, torch::indexing::Slice(0, 8)}, 0);
+  mask.index_put_({2, torch::indexing::Slice(), torch::indexing::Slice(0, 12)}, 0);
+  for (const bool quirk : {true, false}) {
+    MonoHead head(24, 16, quirk);
+    for (const bool masked : {false, true}) {
+      INFO("quirk " << quirk << ", masked " << masked);
+      const torch::Tensor m = masked ? mask : torch::Tensor();
+      CompareHeads(
+          head, feat, [&](const torch::Tensor& x) { return head->forward(x, m); },
+          [&](const torch::Tensor& x) { return PlainMonoHead(*head, quirk, x, m); });
+    }
   }
 }
 

@@ -1,11 +1,15 @@
 #include "floc/data/torch_dataset.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <functional>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <unordered_map>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
@@ -22,6 +26,7 @@ ImageOptions LoadImageOptions(const ConfigNode& n) {
   o.resize = n.Get<bool>("resize", o.resize);
   o.max_roll_deg = n.GetDouble("max_roll_deg", o.max_roll_deg, 0.0, 45.0);
   o.max_pitch_deg = n.GetDouble("max_pitch_deg", o.max_pitch_deg, 0.0, 45.0);
+  o.cache_mb = n.GetInt("cache_mb", o.cache_mb, 0, 1 << 24);
   n.Finish();
   return o;
 }
@@ -62,6 +67,45 @@ void ToTensor(const cv::Mat& bgr, const uint8_t* mask, float* out) {
 }
 
 }  // namespace
+
+// The decoded images of a dataset, kept up to a budget. A training run reads each image once
+// per epoch; decoding a 160 x 120 PNG took 0.34 ms (`floc bench-models`), and the loader thread
+// that does it shares the cores with the training step: a multi-view run (16 images per step)
+// did about 8 % more steps per second with every batch decoded in advance. The images are read
+// only, so one decoded copy serves every thread.
+class ChunkDataset::ImageCache {
+ public:
+  explicit ImageCache(size_t budget_bytes) : budget_(budget_bytes) {}
+  cv::Mat Get(int scene, int chunk, int view, const std::function<cv::Mat()>& read) {
+    const uint64_t key = (static_cast<uint64_t>(scene) << 40) |
+                         (static_cast<uint64_t>(chunk) << 8) | static_cast<uint64_t>(view);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = images_.find(key);
+      if (it != images_.end()) return it->second;
+    }
+    cv::Mat m = read();
+    const size_t bytes = m.total() * m.elemSize();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (used_ + bytes <= budget_) {
+      if (images_.emplace(key, m).second) used_ += bytes;
+    } else if (!full_logged_) {
+      full_logged_ = true;
+      spdlog::info(
+          "data: the image cache is full ({} MiB, images.cache_mb): later images are "
+          "decoded each time",
+          used_ >> 20);
+    }
+    return m;
+  }
+
+ private:
+  const size_t budget_;
+  std::mutex mutex_;
+  std::unordered_map<uint64_t, cv::Mat> images_;
+  size_t used_ = 0;
+  bool full_logged_ = false;
+};
 
 torch::Tensor LoadImageTensor(const std::string& path, const ImageOptions& o) {
   const cv::Mat m = ReadBgr(path, o);
@@ -109,7 +153,11 @@ ChunkDataset ChunkDataset::Shard(int rank, int world) const {
 ChunkDataset::ChunkDataset(const FrameSet& set, const std::string& split,
                            const ImageOptions& images, int columns, double resolution,
                            int max_samples, const ChunkSampling& sampling)
-    : set_(&set), images_(images), L_(set.source_frames()), sampling_(sampling) {
+    : set_(&set),
+      images_(images),
+      L_(set.source_frames()),
+      sampling_(sampling),
+      cache_(std::make_shared<ImageCache>(static_cast<size_t>(images.cache_mb) << 20)) {
   FLOC_CHECK(!(sampling.every_view && sampling.sources),
              "every view as a sample has no source views before it");
   if (set.layout() == SetLayout::kTrajectory)
@@ -183,7 +231,9 @@ ChunkBatch ChunkDataset::Get(const std::vector<int>& idx, int threads, int64_t a
     for (int64_t v = 0; v <= L; ++v) {  // the sources (if decoded), then the sample's view
       const bool is_ref = v == L;
       const int view = is_ref ? it.view : static_cast<int>(v);
-      const cv::Mat bgr = ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, view), images_);
+      const cv::Mat bgr = cache_->Get(it.scene, it.chunk, view, [&] {
+        return ReadBgr(set_->ChunkImagePath(scenes_[it.scene], it.chunk, view), images_);
+      });
       float* dst = is_ref ? b.ref_img[i].data_ptr<float>() : b.src_img[i][v].data_ptr<float>();
       if (augment) {
         std::vector<uint8_t> in(bgr.data, bgr.data + bgr.total() * 3), out, mask;

@@ -24,6 +24,9 @@ struct ImageOptions {
   bool resize = false;            // resize images of another size instead of failing
   double max_roll_deg = 0.0;      // training augmentation (gravity misalignment); 0: off
   double max_pitch_deg = 0.0;
+  // Decoded (and resized) images a dataset keeps in memory for its later epochs, in MiB; once
+  // full, the rest are decoded each time they are read. 0: none kept.
+  int cache_mb = 1024;
 };
 ImageOptions LoadImageOptions(const ConfigNode& node);
 
@@ -88,6 +91,8 @@ class ChunkDataset {
   ChunkSampling sampling_;
   std::vector<std::string> scenes_;
   std::vector<Item> items_;
+  class ImageCache;  // torch_dataset.cpp; shared by copies and shards of a dataset
+  std::shared_ptr<ImageCache> cache_;
 };
 
 // Warps an image as if the camera had the given roll and pitch and then was gravity-aligned

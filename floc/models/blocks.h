@@ -40,14 +40,6 @@ TORCH_MODULE(ConvTransBnReLU);
 // Linear(in, hidden) -> Tanh -> Linear(hidden, hidden) -> Tanh: the position-code MLPs.
 torch::nn::Sequential PositionMlp(int in, int hidden);
 
-// F3Loc's single-head attention: softmax(Q K^T / D^2) over S (D = Q's last dim, squared as the
-// reference does); masked positions (true in attn_mask) get -inf.
-// Q [N, L, D], K [N, S, D], V [N, S, D], attn_mask [N, L, S] bool or undefined.
-// Returns {values [N, L, D], weights [N, L, S]}.
-std::pair<torch::Tensor, torch::Tensor> Attention(const torch::Tensor& q, const torch::Tensor& k,
-                                                  const torch::Tensor& v,
-                                                  const torch::Tensor& attn_mask);
-
 // linspace(d_min^h, d_max^h, D)^(1/h): depth hypotheses, denser near the camera for h < 0.
 torch::Tensor DepthHypotheses(double d_min, double d_max, double d_hyp, int64_t D);
 

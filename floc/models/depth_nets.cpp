@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include "floc/core/error.h"
 
 namespace floc::models {
@@ -33,12 +35,17 @@ MonoHeadImpl::MonoHeadImpl(int in_channels, int channels, bool quirk) : quirk_(q
       register_module("v_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
 }
 
+// As in MvHeadImpl::forward (which says why), the query is projected instead of every position:
+// q k = (q Wk_x) x + (q Wk_p) pos2d, sum w v = (sum w x) Wv_x + (sum w pos2d) Wv_p. Forward and
+// backward on [8, 128, 15, 20] (the CPU preset's batch), 2 threads: 16.1 -> 12.3 ms. The plain
+// form (F3Loc's) is in tests/models_parity_test.cpp, which compares values and gradients.
 std::pair<torch::Tensor, torch::Tensor> MonoHeadImpl::forward(const torch::Tensor& feat,
                                                               const torch::Tensor& mask) {
-  torch::Tensor x = conv->forward(feat);  // [N, C, fH, fW]
-  const int64_t N = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
-  torch::Tensor query = x.mean(2).permute({0, 2, 1});  // [N, fW, C]
-  x = x.reshape({N, C, fH * fW}).permute({0, 2, 1});   // [N, fH*fW, C], row-major (h, w)
+  const torch::Tensor x4 = conv->forward(feat.contiguous(torch::MemoryFormat::ChannelsLast));
+  const int64_t N = x4.size(0), C = x4.size(1), fH = x4.size(2), fW = x4.size(3);
+  const torch::Tensor xhw = x4.permute({0, 2, 3, 1});    // [N, fH, fW, C], a view
+  torch::Tensor query = xhw.mean(1);                     // [N, fW, C]
+  const torch::Tensor x = xhw.reshape({N, fH * fW, C});  // row-major (h, w)
   const auto opts = x.options();
   torch::Tensor pos_x = torch::linspace(0, 1, fW, opts) - 0.5,
                 pos_y = torch::linspace(0, 1, fH, opts) - 0.5;
@@ -52,19 +59,23 @@ std::pair<torch::Tensor, torch::Tensor> MonoHeadImpl::forward(const torch::Tenso
     auto g = torch::meshgrid({pos_y, pos_x}, "ij");  // [fH, fW]: feature (h, w) gets (x_w, y_h)
     grid = torch::stack({g[1], g[0]}, -1).reshape({fH * fW, 2});
   }
-  torch::Tensor pos2d = pos_mlp_2d->forward(grid).unsqueeze(0).expand({N, fH * fW, 32});
-  x = torch::cat({x, pos2d}, -1);
-  torch::Tensor pos1d =
+  const torch::Tensor pos2d = pos_mlp_2d->forward(grid);  // [fH fW, 32]
+  const torch::Tensor pos1d =
       pos_mlp_1d->forward(pos_x.reshape({fW, 1})).unsqueeze(0).expand({N, fW, 32});
   query = torch::cat({query, pos1d}, -1);
-  torch::Tensor q = q_proj->forward(query), k = k_proj->forward(x), v = v_proj->forward(x);
-  torch::Tensor attn_mask;
+  const torch::Tensor q = q_proj->forward(query);                // [N, fW, C]
+  const torch::Tensor wk = k_proj->weight, wv = v_proj->weight;  // [C, C + 32]
+  torch::Tensor qk = torch::bmm(torch::matmul(q, wk.narrow(1, 0, C)), x.transpose(1, 2)) +
+                     torch::matmul(torch::matmul(q, wk.narrow(1, C, 32)), pos2d.t());
   if (mask.defined()) {
-    attn_mask = torch::logical_not(ResizeMask(mask, fH, fW))
-                    .reshape({N, 1, fH * fW})
-                    .expand({N, fW, fH * fW});
+    qk = qk.masked_fill(torch::logical_not(ResizeMask(mask, fH, fW)).reshape({N, 1, fH * fW}),
+                        -std::numeric_limits<float>::infinity());
   }
-  return Attention(q, k, v, attn_mask);
+  const double d = static_cast<double>(C);
+  const torch::Tensor w = torch::softmax(qk / (d * d), 2);  // [N, fW, fH fW]
+  const torch::Tensor out = torch::matmul(torch::bmm(w, x), wv.narrow(1, 0, C).t()) +
+                            torch::matmul(torch::matmul(w, pos2d), wv.narrow(1, C, 32).t());
+  return {out, w};
 }
 
 MonoFeatureImpl::MonoFeatureImpl(const MonoNetOptions& o) {
@@ -126,34 +137,46 @@ MvHeadImpl::MvHeadImpl(int in_channels, int channels) : channels_(channels) {
       register_module("v_proj", nn::Linear(nn::LinearOptions(channels + 32, channels).bias(false)));
 }
 
+// F3Loc's head projects every feature position to a key and a value (k_proj, v_proj over the
+// features concatenated with a row code) and lets each column's one query attend over its rows.
+// Both projections are linear without bias, so the query is projected instead: q k = (q Wk_x) x +
+// (q Wk_p) pos, and the weighted sum of values is Wv_x (sum w x) + Wv_p (sum w pos). That is the
+// same arithmetic up to the order of additions, without the [B, fH fW, C + 32] concatenation, the
+// two projections of every position and their column-major copies. Forward and backward of the
+// head, 2 threads, median of 12: 37.0 -> 17.2 ms on [16, 64, 30, 40] (40 columns, 47c06ef's
+// multi-view shape), 13.6 -> 9.4 ms on [16, 128, 15, 20] (the CPU preset's 20). The plain form is
+// in tests/models_parity_test.cpp, which compares values and gradients. The conv runs in
+// channels-last layout, in which [B, fH, fW, C] is a view.
 std::pair<torch::Tensor, torch::Tensor> MvHeadImpl::forward(const torch::Tensor& feat,
                                                             const torch::Tensor& mask) {
-  torch::Tensor x = conv->forward(feat);  // [B, C, fH, fW]
-  const int64_t B = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
-  torch::Tensor query, attn_mask;
+  const torch::Tensor x4 = conv->forward(feat.contiguous(torch::MemoryFormat::ChannelsLast));
+  const int64_t fH = x4.size(2), fW = x4.size(3);
+  const torch::Tensor x = x4.permute({0, 2, 3, 1});  // [B, fH, fW, C]
+  torch::Tensor query, m;
   if (mask.defined()) {
-    const torch::Tensor m = ResizeMask(mask, fH, fW);  // [B, fH, fW]
-    query = (x * m.unsqueeze(1)).sum(-2) / m.sum(-2).unsqueeze(-2);
+    m = ResizeMask(mask, fH, fW);  // [B, fH, fW]
+    const torch::Tensor mf = m.to(x.scalar_type());
+    query = (x * mf.unsqueeze(-1)).sum(1) / mf.sum(1).unsqueeze(-1);
     query = torch::nan_to_num(query, 0.0, 0.0, 0.0);
-    attn_mask = torch::logical_not(m).permute({0, 2, 1}).reshape({B * fW, 1, fH});
   } else {
-    query = x.mean(2);  // [B, C, fW]
+    query = x.mean(1);  // [B, fW, C]
   }
-  query = query.permute({0, 2, 1});                   // [B, fW, C]
-  x = x.reshape({B, C, fH * fW}).permute({0, 2, 1});  // [B, fH*fW, C]
-  torch::Tensor pos_y = torch::linspace(0, 1, fH, x.options()) - 0.5;
-  torch::Tensor pos = pos_mlp_1d->forward(pos_y.unsqueeze(1))
-                          .unsqueeze(1)
-                          .expand({fH, fW, 32})
-                          .reshape({fH * fW, 32});
-  x = torch::cat({x, pos.unsqueeze(0).expand({B, fH * fW, 32})}, -1);
-  torch::Tensor q = q_proj->forward(query).reshape({B * fW, 1, channels_});
-  auto columns = [&](const torch::Tensor& t) {
-    return t.reshape({B, fH, fW, channels_}).permute({0, 2, 1, 3}).reshape({B * fW, fH, channels_});
-  };
-  torch::Tensor k = columns(k_proj->forward(x)), v = columns(v_proj->forward(x));
-  auto [out, w] = Attention(q, k, v, attn_mask);
-  return {out.reshape({B, fW, channels_}), w.reshape({B, fW, fH})};
+  const torch::Tensor q = q_proj->forward(query);  // [B, fW, C]
+  const torch::Tensor pos_y = torch::linspace(0, 1, fH, x.options()) - 0.5;
+  const torch::Tensor pos = pos_mlp_1d->forward(pos_y.unsqueeze(1));      // [fH, 32]
+  const torch::Tensor wk = k_proj->weight, wv = v_proj->weight;           // [C, C + 32]
+  const torch::Tensor qx = torch::matmul(q, wk.narrow(1, 0, channels_)),  // [B, fW, C]
+      qp = torch::matmul(q, wk.narrow(1, channels_, 32));                 // [B, fW, 32]
+  torch::Tensor qk = (x * qx.unsqueeze(1)).sum(-1) + torch::matmul(pos, qp.transpose(1, 2));
+  if (m.defined())
+    qk = qk.masked_fill(torch::logical_not(m), -std::numeric_limits<float>::infinity());
+  const double d = static_cast<double>(channels_);
+  const torch::Tensor w = torch::softmax(qk / (d * d), 1);  // [B, fH, fW], over the rows
+  const torch::Tensor xa = (x * w.unsqueeze(-1)).sum(1);    // [B, fW, C]
+  const torch::Tensor wt = w.transpose(1, 2);               // [B, fW, fH]
+  const torch::Tensor out = torch::matmul(xa, wv.narrow(1, 0, channels_).t()) +
+                            torch::matmul(torch::matmul(wt, pos), wv.narrow(1, channels_, 32).t());
+  return {out, wt.contiguous()};
 }
 
 MvFeatureImpl::MvFeatureImpl(const MvNetOptions& o) {

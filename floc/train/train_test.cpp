@@ -211,6 +211,34 @@ TEST_CASE("single-frame training takes every labelled view and decodes only it",
                       Contains("dataset.train_views") && Contains("single-frame"));
 }
 
+TEST_CASE("images.cache_mb: a dataset decodes each image once and keeps it for later epochs",
+          "[train]") {
+  const train::TrainOptions o = TinyOptions();
+  REQUIRE(o.images.cache_mb > 0);  // on by default
+  // A private copy of the set, since one of its images is deleted below.
+  const std::string dir = testing::TempDir("image_cache") + "/set";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(testing::TinyTrainSet(), dir, std::filesystem::copy_options::recursive);
+  const data::FrameSet set = data::FrameSet::Open(dir, "chunks");
+  data::ImageOptions none = o.images;
+  none.cache_mb = 0;
+  const data::ChunkDataset cached(set, "train", o.images, 40, 0.01, 0, {false, true});
+  const data::ChunkDataset plain(set, "train", none, 40, 0.01, 0, {false, true});
+  const auto a = cached.Get({0, 1}, 2), b = plain.Get({0, 1}, 1);
+  CHECK(torch::equal(a.ref_img, b.ref_img));
+  CHECK(torch::equal(a.src_img, b.src_img));
+  // Once read, an image comes from memory: deleting its file changes nothing for the cached
+  // dataset (and its shards), while the uncached one fails naming the file.
+  const std::string path = set.ChunkImagePath(cached.scene_of(0), cached.chunk_of(0), 0);
+  REQUIRE(std::filesystem::remove(path));
+  const auto again = cached.Get({0, 1}, 2);
+  CHECK(torch::equal(again.ref_img, a.ref_img));
+  CHECK(torch::equal(again.src_img, a.src_img));
+  CHECK(torch::equal(cached.Shard(0, 1).Get({0}, 1).src_img[0], a.src_img[0]));
+  CHECK_THROWS_WITH(plain.Get({0}, 1), Contains(path));
+  CHECK_THROWS_WITH(TinyOptions({"images.cache_mb=-1"}), Contains("cache_mb"));
+}
+
 TEST_CASE("constant-depth baseline: the per-column training mean for every frame, localized",
           "[train]") {
   const train::TrainOptions o = TinyOptions();
