@@ -254,21 +254,25 @@ TEST_CASE("ResNet-50 (dilated layer4) state-dict keys and shapes equal torchvisi
 
 namespace {
 
+// An image mask [N, H, W] at the feature grid, true where valid (nearest neighbour, as F3Loc).
+torch::Tensor PlainResizeMask(const torch::Tensor& mask, int64_t fH, int64_t fW) {
+  namespace F = torch::nn::functional;
+  return F::interpolate(
+             mask.to(torch::kFloat).unsqueeze(1),
+             F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest))
+             .squeeze(1) > 0.5;
+}
+
 // F3Loc's multi-view head as written (mv_depth_feature_res): the features concatenated with the
 // row code, a key and a value for every position, one query per column. MvHeadImpl::forward
 // projects the query instead (the same sums in another order).
 std::pair<torch::Tensor, torch::Tensor> PlainMvHead(MvHeadImpl& h, const torch::Tensor& feat,
                                                     const torch::Tensor& mask) {
-  namespace F = torch::nn::functional;
   torch::Tensor x = h.conv->forward(feat);
   const int64_t B = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
   torch::Tensor query, attn_mask;
   if (mask.defined()) {
-    const torch::Tensor m =
-        F::interpolate(
-            mask.to(torch::kFloat).unsqueeze(1),
-            F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest))
-            .squeeze(1) > 0.5;
+    const torch::Tensor m = PlainResizeMask(mask, fH, fW);
     query = (x * m.unsqueeze(1)).sum(-2) / m.sum(-2).unsqueeze(-2);
     query = torch::nan_to_num(query, 0.0, 0.0, 0.0);
     attn_mask = torch::logical_not(m).permute({0, 2, 1}).reshape({B * fW, 1, fH});
@@ -300,7 +304,6 @@ std::pair<torch::Tensor, torch::Tensor> PlainMvHead(MvHeadImpl& h, const torch::
 std::pair<torch::Tensor, torch::Tensor> PlainMonoHead(MonoHeadImpl& h, bool quirk,
                                                       const torch::Tensor& feat,
                                                       const torch::Tensor& mask) {
-  namespace F = torch::nn::functional;
   torch::Tensor x = h.conv->forward(feat);
   const int64_t N = x.size(0), C = x.size(1), fH = x.size(2), fW = x.size(3);
   torch::Tensor query = x.mean(2).permute({0, 2, 1});
@@ -320,11 +323,7 @@ std::pair<torch::Tensor, torch::Tensor> PlainMonoHead(MonoHeadImpl& h, bool quir
       {query, h.pos_mlp_1d->forward(pos_x.reshape({fW, 1})).unsqueeze(0).expand({N, fW, 32})}, -1);
   torch::Tensor attn_mask;
   if (mask.defined()) {
-    const torch::Tensor m =
-        F::interpolate(
-            mask.to(torch::kFloat).unsqueeze(1),
-            F::InterpolateFuncOptions().size(std::vector<int64_t>{fH, fW}).mode(torch::kNearest))
-            .squeeze(1) > 0.5;
+    const torch::Tensor m = PlainResizeMask(mask, fH, fW);
     attn_mask = torch::logical_not(m).reshape({N, 1, fH * fW}).expand({N, fW, fH * fW});
   }
   const torch::Tensor q = h.q_proj->forward(query), k = h.k_proj->forward(x),
