@@ -5,15 +5,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/json_file.h"
+#include "floc/core/provenance.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/observation_model.h"
 #include "floc/models/resnet.h"
@@ -306,56 +309,61 @@ nlohmann::json RunFingerprint(const std::string& run) {
   return f;
 }
 
-// a and b agree to a relative 1e-4 in every number; a null or absent value in `want` matches a
-// null or absent one in `got`.
-void CheckSame(const nlohmann::json& want, const nlohmann::json& got, const std::string& where) {
+// Where `got` differs from `want`, one line each ("where: want X, got Y"): numbers beyond a
+// relative 1e-4, other values that are not equal, keys missing from `got`, and keys new in `got`
+// outside the metrics; a null or absent value in `want` matches a null or absent one in `got`.
+void Differences(const nlohmann::json& want, const nlohmann::json& got, const std::string& where,
+                 std::vector<std::string>* out) {
   if (want.is_object()) {
+    if (!got.is_object()) return out->push_back(where + ": want an object, got " + got.dump());
     for (const auto& [k, v] : want.items()) {
       if (v.is_null()) {
-        INFO(where << "." << k);
-        CHECK((!got.contains(k) || got[k].is_null()));
+        if (got.contains(k) && !got[k].is_null()) out->push_back(where + "." + k + ": want null");
+      } else if (!got.contains(k)) {
+        out->push_back(where + "." + k + ": missing");
       } else {
-        INFO(where << "." << k);
-        REQUIRE(got.contains(k));
-        CheckSame(v, got[k], where + "." + k);
+        Differences(v, got[k], where + "." + k, out);
       }
     }
-    for (const auto& [k, v] : got.items()) {
-      INFO(where << "." << k << " is new");
-      CHECK((want.contains(k) || v.is_null() || where.find("metrics") != std::string::npos));
-    }
+    for (const auto& [k, v] : got.items())
+      if (!want.contains(k) && !v.is_null() && where.find("metrics") == std::string::npos)
+        out->push_back(where + "." + k + " is new");
   } else if (want.is_array()) {
-    REQUIRE(got.is_array());
-    REQUIRE(got.size() == want.size());
+    if (!got.is_array() || got.size() != want.size())
+      return out->push_back(where + ": want " + std::to_string(want.size()) + " items, got " +
+                            (got.is_array() ? std::to_string(got.size()) : got.dump()));
     for (size_t i = 0; i < want.size(); ++i)
-      CheckSame(want[i], got[i], where + "[" + std::to_string(i) + "]");
+      Differences(want[i], got[i], where + "[" + std::to_string(i) + "]", out);
   } else if (want.is_number()) {
-    INFO(where << ": want " << want.dump() << ", got " << got.dump());
-    REQUIRE(got.is_number());
-    const double w = want.get<double>(), g = got.get<double>();
-    CHECK(std::abs(w - g) <= 1e-4 * std::max(1.0, std::abs(w)));
-  } else {
-    INFO(where);
-    CHECK(want == got);
+    const bool same = got.is_number() && std::abs(want.get<double>() - got.get<double>()) <=
+                                             1e-4 * std::max(1.0, std::abs(want.get<double>()));
+    if (!same) out->push_back(where + ": want " + want.dump() + ", got " + got.dump());
+  } else if (want != got) {
+    out->push_back(where + ": want " + want.dump() + ", got " + got.dump());
   }
 }
 
 }  // namespace
 
 // The guard of the pre-training refactor: each method at seed 0, one thread, on a small synthetic
-// set gives the encoder tensors and per-epoch metrics recorded in
-// tests/golden/pretrain/fingerprint_<class>.json. LibTorch's kernels take other paths with and
-// without AVX-512, and two epochs of training carry the rounding differences far beyond any
-// tolerance (running means 0.67 against 0.60), so each CPU class has its own file:
+// set gives the encoder tensors and per-epoch metrics recorded in a file of
+// tests/golden/pretrain/. LibTorch's kernels take other paths on other CPUs, and two epochs of
+// training carry the rounding differences far beyond any tolerance (running means 0.67 against
+// 0.60), so each CPU class (avx512, avx2, baseline) has one or more files, fingerprint_<class>.json
+// and fingerprint_<class>_<family>_<model>.json, and a run passes when it matches one of them:
 // - avx512: written by the code before the methods moved behind the registry (65134c4); the
-//   code since passed it on the machines of those sessions (the last CI run there: a531db5).
-//   Their CPU was not recorded; the README's bench-core figures name one, an AMD EPYC with
-//   AVX-512, and the file fails on an AMD EPYC without it.
+//   code since passed it on the machines of those sessions (the last CI run there: a531db5, and
+//   later 61325f0's). Their CPU family and model were not recorded; the README's bench-core
+//   figures name an AMD EPYC with AVX-512, and the file fails on an AMD EPYC without it.
 // - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512; its pre-training code
 //   and the libraries it uses are a531db5's (only floc/core gained files since).
-// A machine of a class with no file fails, saying how to record one: FLOC_UPDATE_FINGERPRINT=1
-// writes the file of this machine's class from the current code (do that only with code that
-// passes another class's file). The run uses NCHW trunks, as when the files were recorded.
+// - avx512_family25_model17: written on 2026-12-21 on an AMD EPYC with AVX-512 (family 25, model
+//   17, KVM), where avx512 failed in 431 of 3175 numbers (e.g. SimCLR's epoch-2 loss 1.820
+//   against 1.866); its pre-training code is 61325f0's, which passed avx512 in CI.
+// A machine that matches no file of its class fails, listing the differences from the closest
+// file and saying how to record one: FLOC_UPDATE_FINGERPRINT=1 writes this machine's
+// fingerprint_<class>_<family>_<model>.json from the current code (do that only with code that
+// passes another machine's file). The run uses NCHW trunks, as when the files were recorded.
 TEST_CASE("crl: per-image NT-Xent averages to NT-Xent, and the loss-driven draw") {
   torch::manual_seed(4);
   const torch::Tensor z1 = torch::randn({6, 5}), z2 = torch::randn({6, 5});
@@ -600,15 +608,57 @@ TEST_CASE("each pre-training method reproduces its recorded encoder and metrics 
   const std::string cpu_class = __builtin_cpu_supports("avx512f") ? "avx512"
                                 : __builtin_cpu_supports("avx2")  ? "avx2"
                                                                   : "baseline";
-  const std::string file = testing::GoldenDir() + "/pretrain/fingerprint_" + cpu_class + ".json";
-  if (std::getenv("FLOC_UPDATE_FINGERPRINT")) {
-    MakeDirs(testing::GoldenDir() + "/pretrain");
-    WriteFileAtomic(file, got.dump(1) + "\n");
-    WARN("wrote " << file);
+  std::string signature;  // "family 25 model 17" -> "family25_model17"
+  {
+    std::istringstream in(CpuSignature());
+    std::string key, value;
+    while (in >> key >> value) signature += (signature.empty() ? "" : "_") + key + value;
   }
-  INFO("no fingerprint for this CPU class (" << cpu_class << "): " << file
-                                             << "; see the comment above the test");
-  REQUIRE(FileExists(file));
-  const nlohmann::json want = ReadJsonFile(file);
-  for (const auto& [name, section] : methods) CheckSame(want.at(name), got.at(name), name);
+  const std::string dir = testing::GoldenDir() + "/pretrain";
+  const std::string own =
+      dir + "/fingerprint_" + cpu_class + (signature.empty() ? "" : "_" + signature) + ".json";
+  if (std::getenv("FLOC_UPDATE_FINGERPRINT")) {
+    MakeDirs(dir);
+    WriteFileAtomic(own, got.dump(1) + "\n");
+    WARN("wrote " << own);
+  }
+  // Every recorded file of this class; the run must match one of them.
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string(), stem = "fingerprint_" + cpu_class;
+    if (f == stem + ".json" ||
+        (f.rfind(stem + "_", 0) == 0 && f.size() > 5 && f.compare(f.size() - 5, 5, ".json") == 0))
+      files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  {
+    INFO("no fingerprint for this CPU class (" << cpu_class << ") in " << dir
+                                               << "; see the comment above the test");
+    REQUIRE_FALSE(files.empty());
+  }
+  std::string closest;
+  std::vector<std::string> closest_diffs;
+  for (const std::string& f : files) {
+    const nlohmann::json want = ReadJsonFile(f);
+    std::vector<std::string> diffs;
+    for (const auto& [name, section] : methods) {
+      if (!want.contains(name)) {
+        diffs.push_back(name + ": not in the file");
+        continue;
+      }
+      Differences(want.at(name), got.at(name), name, &diffs);
+    }
+    if (closest.empty() || diffs.size() < closest_diffs.size()) {
+      closest = f;
+      closest_diffs = std::move(diffs);
+    }
+  }
+  std::string listed;
+  for (size_t i = 0; i < closest_diffs.size() && i < 20; ++i) listed += "\n  " + closest_diffs[i];
+  INFO("this machine (" << MachineDescription() << ") matches none of the " << files.size()
+                        << " file(s) of its class; the closest, " << closest << ", differs in "
+                        << closest_diffs.size() << " values:" << listed
+                        << "\nrecord this machine's file with FLOC_UPDATE_FINGERPRINT=1 (see the "
+                           "comment above the test)");
+  CHECK(closest_diffs.empty());
 }

@@ -54,7 +54,8 @@ Runner AddPlanCommand(CLI::App& app) {
 }
 
 // floc machine: the machine as results' provenance.machine and stages.tsv name it (CPU model,
-// cores, AVX-512 or not), so that scripts/reproduce.sh writes the same string as the results.
+// its family and model numbers, cores, AVX-512 or not), so that scripts/reproduce.sh writes the
+// same string as the results.
 Runner AddMachineCommand(CLI::App& app) {
   (void)app;
   return [] {

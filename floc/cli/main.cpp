@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
       "Print the hash of a config as resolved (the provenance.config_hash of results)",
       floc::cli::AddConfigHashCommand);
   add("machine",
-      "Print the machine as results record it (provenance.machine, stages.tsv): CPU, cores, "
-      "AVX-512",
+      "Print the machine as results record it (provenance.machine, stages.tsv): CPU, its family "
+      "and model, cores, AVX-512",
       floc::cli::AddMachineCommand);
   add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
       floc::cli::AddFigureHistoryCommand);

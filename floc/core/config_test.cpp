@@ -129,6 +129,13 @@ TEST_CASE("provenance: the build commit and a hash of the resolved config", "[co
            machine.compare(machine.size() - tail.size(), tail.size(), tail) == 0;
   };
   CHECK((ends_with(", AVX-512") || ends_with(", no AVX-512")));
+  // the family and model numbers, where /proc/cpuinfo gives them, in parentheses after the name
+  const std::string signature = floc::CpuSignature();
+  if (!signature.empty()) {
+    CHECK(signature.rfind("family ", 0) == 0);
+    CHECK(signature.find(" model ") != std::string::npos);
+    CHECK(machine.find(" (" + signature + "), ") != std::string::npos);
+  }
   floc::SetCommandConfig("b: 2\n");
   CHECK(floc::CommandProvenance()["config_hash"] == floc::ConfigHash("b: 2\n"));
 }

@@ -13,8 +13,13 @@ namespace floc {
 const char* BuildCommit();
 // FNV-1a 64 of the resolved config text, as 16 hex digits.
 std::string ConfigHash(const std::string& resolved_yaml);
-// The CPU: "<model name>, <n> cores, AVX-512" or "..., no AVX-512" (reproduce.sh's stages.tsv
-// writes the same string).
+// The CPU's family and model numbers as /proc/cpuinfo gives them ("family 25 model 17"; "" where
+// it gives none). Machines of one model name can differ in them, and in speed and rounding: on
+// 2026-12-21 two AMD EPYC with AVX-512 ran the same convolutions at 2x apart, and the pre-training
+// fingerprint test needs a file per such machine.
+std::string CpuSignature();
+// The CPU: "<model name> (<signature>), <n> cores, AVX-512" or "..., no AVX-512" (reproduce.sh's
+// stages.tsv writes the same string; results up to 2026-12-21 have it without the signature).
 std::string MachineDescription();
 // {"git_commit": ..., "config_hash": ..., "machine": ...}; the hash is left out for an empty
 // config.
