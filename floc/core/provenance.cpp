@@ -21,16 +21,16 @@ std::string ConfigHash(const std::string& yaml) {
 }
 
 namespace {
-// The value of the first /proc/cpuinfo line that starts with `key`, runs of blanks as one space
-// ("" when there is none).
+// The value of the first /proc/cpuinfo line whose key is `key`, runs of blanks as one space (""
+// when there is none).
 std::string CpuInfoField(const std::string& key) {
   std::ifstream in("/proc/cpuinfo");
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind(key, 0) != 0) continue;
     const size_t colon = line.find(':');
-    // "model" is also the start of "model name": the key must be all that precedes the colon
     if (colon == std::string::npos) continue;
+    // the whole key before the colon: "model" is also the start of "model name"
     std::string k = line.substr(0, colon);
     while (!k.empty() && (k.back() == ' ' || k.back() == '\t')) k.pop_back();
     if (k != key) continue;
