@@ -10,7 +10,6 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
@@ -345,25 +344,6 @@ void Differences(const nlohmann::json& want, const nlohmann::json& got, const st
 
 }  // namespace
 
-// The guard of the pre-training refactor: each method at seed 0, one thread, on a small synthetic
-// set gives the encoder tensors and per-epoch metrics recorded in a file of
-// tests/golden/pretrain/. LibTorch's kernels take other paths on other CPUs, and two epochs of
-// training carry the rounding differences far beyond any tolerance (running means 0.67 against
-// 0.60), so each CPU class (avx512, avx2, baseline) has one or more files, fingerprint_<class>.json
-// and fingerprint_<class>_<family>_<model>.json, and a run passes when it matches one of them:
-// - avx512: written by the code before the methods moved behind the registry (65134c4); the
-//   code since passed it on the machines of those sessions (the last CI run there: a531db5, and
-//   later 61325f0's). Their CPU family and model were not recorded; the README's bench-core
-//   figures name an AMD EPYC with AVX-512, and the file fails on an AMD EPYC without it.
-// - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512; its pre-training code
-//   and the libraries it uses are a531db5's (only floc/core gained files since).
-// - avx512_family25_model17: written on 2026-12-21 on an AMD EPYC with AVX-512 (family 25, model
-//   17, KVM), where avx512 failed in 431 of 3175 numbers (e.g. SimCLR's epoch-2 loss 1.820
-//   against 1.866); its pre-training code is 61325f0's, which passed avx512 in CI.
-// A machine that matches no file of its class fails, listing the differences from the closest
-// file and saying how to record one: FLOC_UPDATE_FINGERPRINT=1 writes this machine's
-// fingerprint_<class>_<family>_<model>.json from the current code (do that only with code that
-// passes another machine's file). The run uses NCHW trunks, as when the files were recorded.
 TEST_CASE("crl: per-image NT-Xent averages to NT-Xent, and the loss-driven draw") {
   torch::manual_seed(4);
   const torch::Tensor z1 = torch::randn({6, 5}), z2 = torch::randn({6, 5});
@@ -577,6 +557,25 @@ TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their c
   }
 }
 
+// The guard of the pre-training refactor: each method at seed 0, one thread, on a small synthetic
+// set gives the encoder tensors and per-epoch metrics recorded in a file of
+// tests/golden/pretrain/. LibTorch's kernels take other paths on other CPUs, and two epochs of
+// training carry the rounding differences far beyond any tolerance (running means 0.67 against
+// 0.60), so each CPU class (avx512, avx2, baseline) has one or more files, fingerprint_<class>.json
+// and fingerprint_<class>_family_<f>_model_<m>.json, and a run passes when it matches one of them:
+// - avx512: written by the code before the methods moved behind the registry (65134c4); the
+//   code since passed it on the machines of those sessions (the last CI run there: a531db5, and
+//   later 61325f0's). Their CPU family and model were not recorded; the README's bench-core
+//   figures name an AMD EPYC with AVX-512, and the file fails on an AMD EPYC without it.
+// - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512; its pre-training code
+//   and the libraries it uses are a531db5's (only floc/core gained files since).
+// - avx512_family_25_model_17: written on 2026-12-21 on an AMD EPYC with AVX-512 (family 25, model
+//   17, KVM), where avx512 failed in 431 of 3175 numbers (e.g. SimCLR's epoch-2 loss 1.820
+//   against 1.866); its pre-training code is 61325f0's, which passed avx512 in CI.
+// A machine that matches no file of its class fails, listing the differences from the closest
+// file and saying how to record one: FLOC_UPDATE_FINGERPRINT=1 writes this machine's
+// fingerprint_<class>_family_<f>_model_<m>.json from the current code (do that only with code that
+// passes another machine's file). The run uses NCHW trunks, as when the files were recorded.
 TEST_CASE("each pre-training method reproduces its recorded encoder and metrics at seed 0") {
   // The files were recorded with NCHW trunks (before b708747); the channels-last trunk rounds
   // otherwise, and models_parity_test compares it with the NCHW one.
@@ -608,12 +607,8 @@ TEST_CASE("each pre-training method reproduces its recorded encoder and metrics 
   const std::string cpu_class = __builtin_cpu_supports("avx512f") ? "avx512"
                                 : __builtin_cpu_supports("avx2")  ? "avx2"
                                                                   : "baseline";
-  std::string signature;  // "family 25 model 17" -> "family25_model17"
-  {
-    std::istringstream in(CpuSignature());
-    std::string key, value;
-    while (in >> key >> value) signature += (signature.empty() ? "" : "_") + key + value;
-  }
+  std::string signature = CpuSignature();  // "family 25 model 17" -> "family_25_model_17"
+  std::replace(signature.begin(), signature.end(), ' ', '_');
   const std::string dir = testing::GoldenDir() + "/pretrain";
   const std::string own =
       dir + "/fingerprint_" + cpu_class + (signature.empty() ? "" : "_" + signature) + ".json";
@@ -625,9 +620,8 @@ TEST_CASE("each pre-training method reproduces its recorded encoder and metrics 
   // Every recorded file of this class; the run must match one of them.
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string f = e.path().filename().string(), stem = "fingerprint_" + cpu_class;
-    if (f == stem + ".json" ||
-        (f.rfind(stem + "_", 0) == 0 && f.size() > 5 && f.compare(f.size() - 5, 5, ".json") == 0))
+    const std::string stem = e.path().stem().string(), want = "fingerprint_" + cpu_class;
+    if (e.path().extension() == ".json" && (stem == want || stem.rfind(want + "_", 0) == 0))
       files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());

@@ -50,11 +50,11 @@ def main():
         rows = list(csv.reader(f, delimiter="\t"))
     if not rows or rows[0][:2] != ["stage", "seconds"]:
         sys.exit(f"stage_budget.py: {a.stages}:1: expected a header 'stage<TAB>seconds...'")
-    has_cpu = len(rows[0]) > 2 and rows[0][2] == "cpu_seconds"
-    if not has_cpu:
+    if len(rows[0]) < 3 or rows[0][2] != "cpu_seconds":
         sys.exit(f"stage_budget.py: {a.stages}:1: no cpu_seconds column")
 
-    last = {}  # (kind, seed) -> CPU seconds / threads of the last usable line
+    # kind -> {seed: CPU seconds / threads of its last usable line}
+    per_kind = defaultdict(dict)
     skipped = set()
     for i, r in enumerate(rows[1:], start=2):
         if len(r) < 2:
@@ -72,11 +72,7 @@ def main():
             v = float(cpu)
         except ValueError:
             sys.exit(f"stage_budget.py: {a.stages}:{i}: cpu_seconds '{cpu}' is not a number")
-        last[(kind, seed)] = v / a.threads
-
-    per_kind = defaultdict(dict)
-    for (kind, seed), v in last.items():
-        per_kind[kind][seed] = v
+        per_kind[kind][seed] = v / a.threads
 
     def group_of(kind):
         for label, subs in groups.items():

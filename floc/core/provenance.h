@@ -14,9 +14,9 @@ const char* BuildCommit();
 // FNV-1a 64 of the resolved config text, as 16 hex digits.
 std::string ConfigHash(const std::string& resolved_yaml);
 // The CPU's family and model numbers as /proc/cpuinfo gives them ("family 25 model 17"; "" where
-// it gives none). Machines of one model name can differ in them, and in speed and rounding: on
-// 2026-12-21 two AMD EPYC with AVX-512 ran the same convolutions at 2x apart, and the pre-training
-// fingerprint test needs a file per such machine.
+// it gives none). Machines of one model name can differ in speed and rounding: on 2026-12-21 two
+// "AMD EPYC, 2 cores, AVX-512" ran the same training steps 1.5-2.1x apart, and the pre-training
+// fingerprint test needed a file for the second (family 25 model 17).
 std::string CpuSignature();
 // The CPU: "<model name> (<signature>), <n> cores, AVX-512" or "..., no AVX-512" (reproduce.sh's
 // stages.tsv writes the same string; results up to 2026-12-21 have it without the signature).
