@@ -18,6 +18,7 @@ Usage: scripts/stage_budget.py STAGES.TSV [--threads 2] [--exclude-machine TEXT]
 """
 import argparse
 import csv
+import math
 import re
 import statistics
 import sys
@@ -72,6 +73,8 @@ def main():
             v = float(cpu)
         except ValueError:
             sys.exit(f"stage_budget.py: {a.stages}:{i}: cpu_seconds '{cpu}' is not a number")
+        if not math.isfinite(v) or v < 0:
+            sys.exit(f"stage_budget.py: {a.stages}:{i}: cpu_seconds '{cpu}' is not a time")
         per_kind[kind][seed] = v / a.threads
 
     def group_of(kind):
