@@ -1,7 +1,8 @@
 floc_module(floc_filters
-  SOURCES likelihood.cpp histogram_filter.cpp mcl.cpp localizer.cpp
+  SOURCES likelihood.cpp histogram_filter.cpp mcl.cpp localizer.cpp histogram_localizer.cpp
+    mcl_localizer.cpp room_prior.cpp
   DEPS floc_geometry
-  TESTS filters_test.cpp
+  TESTS filters_test.cpp room_prior_test.cpp
   SLOW_TESTS)
 # GCC 12 reports a false "maybe uninitialized" inside its own AVX-512 headers for Eigen's exp.
 set_source_files_properties(likelihood.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

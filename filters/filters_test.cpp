@@ -263,7 +263,7 @@ TEST_CASE("localizer: histogram and MCL behind the interface equal the filters d
   CheckSamePose(h->Estimate(), ArgmaxPose(b.prob_2d.data(), b.argmax_o.data(), rows, cols, O));
 
   // MCL: episode e is a fresh particle set seeded with seed + e.
-  opt.type = LocalizerType::kMcl;
+  opt.method = "mcl";
   opt.mcl.num_particles = 500;
   opt.mcl.seed = 7;
   const std::vector<uint8_t> free_cells(static_cast<size_t>(rows) * cols, 1);
@@ -281,10 +281,13 @@ TEST_CASE("localizer: histogram and MCL behind the interface equal the filters d
   manual.Update(b);
   CheckSamePose(m->Estimate(), manual.Estimate());
   CHECK(m->Stats().at("mcl_reinitializations") == 0);
-  CHECK(NeedsFreeCells(LocalizerType::kMcl));
-  CHECK_FALSE(NeedsFreeCells(LocalizerType::kHistogram));
-  CHECK(ParseLocalizerType("mcl", "x") == LocalizerType::kMcl);
-  REQUIRE_THROWS_WITH(
-      ParseLocalizerType("particles", "cfg.yaml:3: key 'method'"),
-      Catch::Matchers::Contains("particles") && Catch::Matchers::Contains("cfg.yaml:3"));
+  CHECK(FindLocalizer("mcl").needs_free_cells);
+  CHECK(FindLocalizer("mcl").multi_frame);
+  CHECK_FALSE(FindLocalizer("histogram").needs_free_cells);
+  CHECK_FALSE(FindLocalizer("histogram").multi_frame);
+  CHECK(LocalizerNames() == std::vector<std::string>{"histogram", "mcl"});
+  REQUIRE_THROWS_WITH(FindLocalizer("particles", "cfg.yaml:3: key 'method'"),
+                      Catch::Matchers::Contains("particles") &&
+                          Catch::Matchers::Contains("cfg.yaml:3") &&
+                          Catch::Matchers::Contains("histogram, mcl"));
 }

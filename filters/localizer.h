@@ -1,9 +1,10 @@
 #pragma once
 // One interface for the pose filters over the DESDF grid that are fed ray likelihood volumes
-// (the histogram filter of F3Loc and MCL; a room-consistency prior would be a third), and one
-// factory. Evaluation drives every localizer the same way: Reset at the start of an episode (a
-// chunk, a single frame, a tracking piece), Update per observed frame, Predict with the
-// odometry between frames, Estimate after each update.
+// (the histogram filter of F3Loc and MCL), and one registry (localizer_registry.cpp: a name,
+// its traits and a factory per localizer; each localizer lives in a file of its own). Evaluation
+// drives every localizer the same way: Reset at the start of an episode (a chunk, a single frame, a
+// tracking piece), Update per observed frame, Predict with the odometry between frames, Estimate
+// after each update.
 //
 // Not covered: learned localizers that go from images to pose scores without a ray likelihood
 // (PF-net, LASER in Table 1). They sit beside the ray provider at the evaluator level
@@ -21,20 +22,13 @@
 
 namespace floc::filters {
 
-enum class LocalizerType { kHistogram, kMcl };
-// "histogram" | "mcl" (the YAML names); anything else throws naming `where`.
-LocalizerType ParseLocalizerType(const std::string& name, const std::string& where);
-const char* LocalizerName(LocalizerType type);
-// The YAML names of every type, for GetChoice.
-std::vector<std::string> LocalizerNames();
-
 struct GridSpec {
   int rows = 0, cols = 0, orientations = 0;
   double cell_size_m = 0.1;
 };
 
 struct LocalizerOptions {
-  LocalizerType type = LocalizerType::kHistogram;
+  std::string method = "histogram";  // a name of the registry (Localizers())
   MotionModelOptions motion;  // histogram: its cell_size_m is the grid's (set by MakeLocalizer)
   MclOptions mcl;             // mcl: episode e runs with seed mcl.seed + e
 };
@@ -55,10 +49,38 @@ class Localizer {
 };
 
 // free_cells: [rows * cols] mask of the cells whose map pixel is free (MCL places particles
-// there; the histogram filter does not read it and accepts an empty mask).
+// there; a localizer whose entry has needs_free_cells false accepts an empty mask).
+using LocalizerFactory = std::unique_ptr<Localizer> (*)(const LocalizerOptions& options,
+                                                        const GridSpec& grid,
+                                                        std::vector<uint8_t> free_cells);
+
+// What the evaluators need to know of a localizer, so that none of them names one.
+struct LocalizerEntry {
+  const char* name;         // the YAML name (localization.method)
+  const char* description;  // one line, for --help and docs
+  const char* label;        // appended to a row's method as " + <label>"; "" for none
+  // A single-frame estimate integrates the last `mcl_frames` views of a chunk with the
+  // odometry between them (MCL's protocol in F3Loc's Table 1), not the reference view alone.
+  bool multi_frame = false;
+  bool needs_free_cells = false;  // the factory reads the free-cell mask
+  LocalizerFactory make = nullptr;
+};
+
+// Every localizer, in the order --help lists them.
+const std::vector<LocalizerEntry>& Localizers();
+// The entry of `name`; an unknown name throws naming `where` and the known ones.
+const LocalizerEntry& FindLocalizer(const std::string& name, const std::string& where = "");
+// The YAML names of every entry, for GetChoice.
+std::vector<std::string> LocalizerNames();
+// The entry of options.method, then its factory.
 std::unique_ptr<Localizer> MakeLocalizer(const LocalizerOptions& options, const GridSpec& grid,
                                          std::vector<uint8_t> free_cells);
-// Whether MakeLocalizer needs the free-cell mask for this type.
-bool NeedsFreeCells(LocalizerType type);
+
+// The factories of the registry's entries (each defined beside its localizer).
+std::unique_ptr<Localizer> MakeHistogramLocalizer(const LocalizerOptions& options,
+                                                  const GridSpec& grid,
+                                                  std::vector<uint8_t> free_cells);
+std::unique_ptr<Localizer> MakeMclLocalizer(const LocalizerOptions& options, const GridSpec& grid,
+                                            std::vector<uint8_t> free_cells);
 
 }  // namespace floc::filters

@@ -7,7 +7,7 @@ depth_columns: 40           # depth40.txt (single-frame net) or depth160.txt (mu
 depth_source: file          # file: depthN.txt | map: cast on map.png
 max_depth_m: 15.0           # cap for depths cast on the map
 method: histogram           # histogram (F3Loc) | mcl (Monte Carlo localization)
-mcl_frames: 4               # single-frame MCL integrates this many views of each chunk
+mcl_frames: 4               # a multi-frame localizer (mcl) integrates this many views of each chunk
 traj_len: 100               # tracking: frames per trajectory piece (the last 10 are scored)
 max_scenes: 0               # 0: every scene of the split
 threads: 0                  # 0: all cores (DESDF, likelihood, motion update: no nested key)
@@ -33,3 +33,7 @@ mcl:
   resample_min_ess: 0.5
   estimate_radius_m: 0.5
   seed: 0
+room_prior:                 # room-type evidence as a factor on the likelihood (filters/room_prior.h)
+  source: none              # none | truth (one-hot at the true room's type: the upper bound)
+  eps: 0.1                  # factor floor, (0, 1]; 1 is the identity
+  beta: 1.0                 # exponent of (eps + (1 - eps) q)

@@ -131,14 +131,17 @@ Runner AddEval(CLI::App& app) {
   return [a, constant, posefree]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
-    const bool mcl = o.localization.localizer.type == filters::LocalizerType::kMcl;
-    if (mcl && o.model.type != models::ModelType::kMono) {
+    const filters::LocalizerEntry& localizer =
+        filters::FindLocalizer(o.localization.localizer.method);
+    // A multi-frame localizer (MCL) integrates every view of a chunk.
+    const bool multi_frame = localizer.multi_frame;
+    if (multi_frame && o.model.type != models::ModelType::kMono) {
       rc.config.node.Child("localization")
           .Fail("method",
-                fmt::format("mcl in floc eval runs on the rays a single-frame model predicts from "
-                            "each view of a chunk; model.type is {} (floc track runs MCL with "
+                fmt::format("{} in floc eval runs on the rays a single-frame model predicts from "
+                            "each view of a chunk; model.type is {} (floc track runs it with "
                             "any model)",
-                            models::ModelTypeName(o.model.type)));
+                            localizer.name, models::ModelTypeName(o.model.type)));
     }
     torch::set_num_threads(ResolveThreads(o.threads));
     if (*constant && !a->checkpoint.empty())
@@ -152,7 +155,7 @@ Runner AddEval(CLI::App& app) {
     images.max_roll_deg = images.max_pitch_deg = 0;
     // MCL integrates every view of a chunk: a single-frame model predicts each from its image.
     const data::ChunkDataset ds(set, a->split, images, columns, o.resolution_m_per_px, 0,
-                                {mcl, model->uses_sources() && !*constant && !mcl});
+                                {multi_frame, model->uses_sources() && !*constant && !multi_frame});
     const eval::OracleOptions& lo = o.localization;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(o.dataset) : a->cache;
     // What predicts the depths: the no-image baseline, the diagnostic, or the model.
@@ -185,12 +188,14 @@ Runner AddEval(CLI::App& app) {
     }
     const eval::ModelEvalResult r = eval::EvaluateDepths(
         predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size, o.data_threads);
-    if (mcl)
-      method += fmt::format(" + MCL ({} views)", std::min(lo.mcl_frames, set.source_frames() + 1));
+    if (*localizer.label)
+      method += fmt::format(" + {} ({} views)", localizer.label,
+                            eval::ChunkFrames(lo, set.source_frames() + 1));
     nlohmann::json j = eval::ObservationJson(r.observation);
+    eval::AddRoomPrior(lo, &j, &method);
     j["method"] = method;
     j["architecture"] = *constant ? "constant" : model->Architecture();
-    j["localizer"] = filters::LocalizerName(lo.localizer.type);
+    j["localizer"] = lo.localizer.method;
     for (const auto& [k, v] : r.observation.localizer_stats) j[k] = v;
     j["dataset"] = o.dataset;
     j["split"] = a->split;
@@ -236,10 +241,12 @@ Runner AddTrack(CLI::App& app) {
         a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps), provider);
     nlohmann::json j = eval::TrackingResultJson(r);
     // The filter is named where it is not the histogram filter of F3Loc.
-    const bool mcl = lo.localizer.type == filters::LocalizerType::kMcl;
-    const std::string label = MethodName(o) + (mcl ? " + MCL" : "");
+    const filters::LocalizerEntry& localizer = filters::FindLocalizer(lo.localizer.method);
+    std::string label =
+        MethodName(o) + (*localizer.label ? std::string(" + ") + localizer.label : "");
+    eval::AddRoomPrior(lo, &j, &label);
     j["method"] = label;
-    j["localizer"] = filters::LocalizerName(lo.localizer.type);
+    j["localizer"] = lo.localizer.method;
     j["dataset"] = traj;
     j["traj_len"] = lo.traj_len;
     j["network_ms_per_frame"] = r.provider_ms_per_frame;

@@ -61,16 +61,18 @@ Runner AddEvalOracleCommand(CLI::App& app) {
         data::FrameSet::Open(a->dataset, o.layout, o.source_frames, o.resolution_m_per_px),
         a->split, o, cache);
     nlohmann::json j = eval::ObservationJson(r);
-    const std::string localizer = filters::LocalizerName(o.localizer.type);
-    j["method"] = "oracle-" + localizer;
+    const std::string& localizer = o.localizer.method;
+    std::string label = "Oracle (" + localizer + ")", suffix;
+    eval::AddRoomPrior(o, &j, &suffix);
+    label += suffix;
+    j["method"] = "oracle-" + localizer + suffix;
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["depth_columns"] = o.depth_columns;
     j["depth_source"] = o.depth_source == eval::OracleOptions::DepthSource::kMap ? "map" : "file";
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
-    const std::string table =
-        eval::RecallTableHeader() + eval::RecallTableRow("Oracle (" + localizer + ")", r.metrics);
+    const std::string table = eval::RecallTableHeader() + eval::RecallTableRow(label, r.metrics);
     spdlog::info("eval-oracle: {} frames, likelihood {:.2f} ms/frame", r.metrics.n,
                  r.likelihood_ms_per_frame);
     Emit(*a, j, table);
@@ -95,16 +97,19 @@ Runner AddTrackOracleCommand(CLI::App& app) {
         set, a->split, o, cache,
         a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps));
     nlohmann::json j = eval::TrackingResultJson(r);
-    const std::string localizer = filters::LocalizerName(o.localizer.type);
-    j["method"] = "oracle-" + localizer;
+    const std::string& localizer = o.localizer.method;
+    std::string label = "Oracle (" + localizer + ")", suffix;
+    eval::AddRoomPrior(o, &j, &suffix);
+    label += suffix;
+    j["method"] = "oracle-" + localizer + suffix;
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["traj_len"] = o.traj_len;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
-    const std::string table = eval::TrackingTableHeader() +
-                              eval::TrackingTableRow("Oracle (" + localizer + ")", r.metrics);
+    const std::string table =
+        eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics);
     spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame",
                  r.metrics.n, r.likelihood_ms_per_frame, r.filter_ms_per_frame);
     if (!a->figure.empty()) spdlog::info("track-oracle: probability map written to {}", a->figure);

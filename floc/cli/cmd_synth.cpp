@@ -58,6 +58,16 @@ Runner AddSemantics(CLI::App& app) {
   };
 }
 
+Runner AddRooms(CLI::App& app) {
+  auto data = std::make_shared<std::string>();
+  app.add_option("--data", *data, "A dataset folder written by `floc synth dataset`")->required();
+  return [data]() {
+    const int n = synth::WriteRoomRasters(*data);
+    spdlog::info("synth rooms: {} room-type rasters (rooms.png, rooms.yaml) in {}", n, *data);
+    return 0;
+  };
+}
+
 Runner AddTargets(CLI::App& app) {
   struct Args {
     std::string data;
@@ -218,6 +228,9 @@ Runner AddSynthCommand(CLI::App& app) {
   add("semantics",
       "Write each floor's top-down class raster (semantics.png) into an existing dataset",
       AddSemantics);
+  add("rooms",
+      "Write each floor's room-type raster (rooms.png, rooms.yaml) into an existing dataset",
+      AddRooms);
   add("targets",
       "Write per-pixel depth and classes of every capture (episodes/depth/, episodes/classes/) "
       "into an existing dataset",

@@ -1,5 +1,5 @@
 floc_module(floc_data
-  SOURCES text_io.cpp dataset.cpp dataset_section.cpp
+  SOURCES text_io.cpp dataset.cpp dataset_section.cpp rooms.cpp
   DEPS floc_geometry opencv_imgproc opencv_imgcodecs
   TEST_DEPS floc_synth
   TESTS data_test.cpp)

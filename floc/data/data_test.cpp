@@ -3,6 +3,7 @@
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/data/dataset.h"
+#include "floc/data/rooms.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
 #include "floc/synth/builtin_scene.h"
@@ -122,4 +123,34 @@ TEST_CASE("Structured3D scene: five values per pose line", "[data]") {
   CHECK(s.frames[0].pitch_rad == Approx(-0.02));
   WriteFileAtomic(dir + "/poses_map.txt", "100 200 0.5\n");
   REQUIRE_THROWS_WITH(LoadS3dScene(dir, 0), Contains("poses_map.txt:1") && Contains("expected 5"));
+}
+
+TEST_CASE("rooms.png and rooms.yaml: round trip, and bad tables or images name the file",
+          "[data]") {
+  const std::string dir = floc::testing::TempDir("rooms");
+  CHECK_FALSE(HasRoomRaster(dir));
+  CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("no rooms.png") && Contains(dir));
+  RoomRaster r;
+  r.rows = 2;
+  r.cols = 3;
+  r.ids = {0, 1, 1, 2, 2, 0};
+  r.names = {{1, "bedroom"}, {2, "kitchen"}, {4, "storage"}};
+  SaveRoomRaster(dir, r);
+  REQUIRE(HasRoomRaster(dir));
+  const RoomRaster back = LoadRoomRaster(dir, 2, 3);
+  CHECK(back.ids == r.ids);
+  CHECK(back.names == r.names);
+  CHECK(back.NumIds() == 5);
+  CHECK(back.IdAt(1, 0) == 2);
+  CHECK(back.IdAt(5, 0) == 0);
+  CHECK_THROWS_WITH(LoadRoomRaster(dir, 3, 3), Contains("rooms.png") && Contains("map.png"));
+  const std::string yaml = dir + "/rooms.yaml";
+  WriteFileAtomic(yaml, "types:\n  1: bedroom\n  300: kitchen\n");
+  CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("rooms.yaml:3") && Contains("1..255"));
+  WriteFileAtomic(yaml, "types:\n  1: bedroom\n  2: bedroom\n");
+  CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("rooms.yaml") && Contains("named twice"));
+  WriteFileAtomic(yaml, "types:\n  1: bedroom\n");
+  CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("id 2 occurs in the image"));
+  WriteFileAtomic(yaml, "types:\n  1: bedroom\n  2: kitchen\ncolours: {}\n");
+  CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("colours"));
 }

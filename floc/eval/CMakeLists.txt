@@ -1,8 +1,8 @@
 floc_module(floc_eval
-  SOURCES metrics.cpp oracle.cpp frame_localizer.cpp figures.cpp report.cpp stats.cpp
+  SOURCES metrics.cpp oracle.cpp frame_localizer.cpp figures.cpp report.cpp stats.cpp tables.cpp
   DEPS floc_filters floc_data nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs
   TEST_DEPS floc_synth
-  TESTS eval_test.cpp)
+  TESTS eval_test.cpp tables_test.cpp)
 
 # Evaluation of learned observation models (LibTorch); the oracle path above stays torch-free.
 floc_module(floc_eval_models

@@ -1,9 +1,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <random>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/data/dataset.h"
 #include "floc/eval/figures.h"
 #include "floc/eval/image_localizer.h"
 #include "floc/eval/metrics.h"
@@ -11,6 +14,10 @@
 #include "floc/eval/report.h"
 #include "floc/eval/stats.h"
 #include "floc/synth/builtin_scene.h"
+#include "floc/synth/layout.h"
+#include "floc/synth/navigation.h"
+#include "floc/synth/scene.h"
+#include "floc/synth/writer.h"
 #include "tests/testing.h"
 
 using namespace floc::eval;
@@ -270,4 +277,78 @@ TEST_CASE("training curves: run folders group into rows by seed, and bad logs ar
                     Catch::Contains("the seed 'x' after '@' is not a number"));
   CHECK_THROWS_WITH(floc::eval::LoadTrainingCurves({dir + "/none"}),
                     Catch::Contains("no such file"));
+}
+
+namespace {
+
+// A corridor of type `corridor` with two rooms of the same shape above it, each with its door at
+// the same place, of types `left` and `right`, rendered into a one-scene Gibson-layout set (chunks
+// of 4 views).
+std::string TwinRoomSet(const std::string& tag, const std::string& corridor,
+                        const std::string& left, const std::string& right) {
+  floc::synth::Layout l;
+  l.name = "twins";
+  l.rooms.push_back({0, corridor, {{0, 0}, {8, 0}, {8, 1.4}, {0, 1.4}}});
+  l.rooms.push_back({1, left, {{0, 1.4}, {4, 1.4}, {4, 4.6}, {0, 4.6}}});
+  l.rooms.push_back({2, right, {{4, 1.4}, {8, 1.4}, {8, 4.6}, {4, 4.6}}});
+  l.doors.push_back({{1.6, 1.4}, {2.4, 1.4}});
+  l.doors.push_back({{5.6, 1.4}, {6.4, 1.4}});
+  const floc::synth::Scene scene = floc::synth::BuildScene(l, 5, 0.01);
+  floc::synth::CameraModel cam;
+  cam.width = 32;
+  cam.height = 24;
+  std::mt19937_64 rng(11);
+  const auto poses = floc::synth::SampleChunks(scene.floorplan, scene.clearance_m, 24, {}, rng);
+  const std::string dir = floc::testing::TempDir(tag);
+  floc::synth::WriteGibsonScene(dir + "/twins", scene, poses, 4, cam, 0.0, 1, 1);
+  floc::WriteFileAtomic(dir + "/split.yaml", "train: []\nval: []\ntest:\n  - twins\n");
+  floc::WriteFileAtomic(dir + "/camera.yaml", "F_W: 0.375\nwidth: 32\nheight: 24\n");
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("oracle + room prior (true type): on twin rooms of two types at least the recall without",
+          "[eval][room_prior]") {
+  const std::string dir = TwinRoomSet("twins_typed", "corridor", "bedroom", "kitchen");
+  const auto set = floc::data::FrameSet::Open(dir, "chunks");
+  OracleOptions o;
+  o.threads = 1;
+  const std::string cache = floc::testing::TempDir("twins_cache");
+  const ObservationResult plain = EvaluateOracleObservation(set, "test", o, cache);
+  o.room_prior.source = "truth";
+  o.room_prior.options = {0.1, 1.0};
+  const ObservationResult prior = EvaluateOracleObservation(set, "test", o, cache);
+  REQUIRE(prior.metrics.n == plain.metrics.n);
+  CHECK(prior.metrics.recall_1m >= plain.metrics.recall_1m);
+  CHECK(prior.metrics.recall_0_5m >= plain.metrics.recall_0_5m);
+  // Every frame whose true pose lies in a room got the evidence.
+  CHECK(prior.localizer_stats.at("room_prior_frames") > 0);
+  // The same floor with one type everywhere: the prior changes nothing, frame by frame.
+  const std::string same = TwinRoomSet("twins_same", "office", "office", "office");
+  const auto same_set = floc::data::FrameSet::Open(same, "chunks");
+  OracleOptions off;
+  off.threads = 1;
+  const auto a = EvaluateOracleObservation(same_set, "test", off, cache + "_same");
+  const auto b = EvaluateOracleObservation(same_set, "test", o, cache + "_same");
+  REQUIRE(a.frames.size() == b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) CHECK(a.frames[i].error_m == b.frames[i].error_m);
+  // Without rooms.png the prior is an error naming the scene; off, the set reads as before.
+  std::filesystem::remove(same + "/twins/rooms.png");
+  CHECK_THROWS_WITH(
+      EvaluateOracleObservation(same_set, "test", o, cache + "_same"),
+      Catch::Matchers::Contains("twins") && Catch::Matchers::Contains("no rooms.png"));
+  CHECK(EvaluateOracleObservation(same_set, "test", off, cache + "_same").metrics.n == a.metrics.n);
+}
+
+TEST_CASE("oracle options: the room prior's keys are range-checked", "[eval][room_prior]") {
+  const auto c = floc::ConfigNode::FromString("room_prior:\n  source: truth\n  eps: 0\n", "o.yaml");
+  CHECK_THROWS_WITH(LoadOracleOptions(c), Catch::Matchers::Contains("room_prior.eps"));
+  const auto d = floc::ConfigNode::FromString("room_prior:\n  source: labels\n", "o.yaml");
+  CHECK_THROWS_WITH(LoadOracleOptions(d), Catch::Matchers::Contains("room_prior.source"));
+  const auto e = floc::ConfigNode::FromString("room_prior: {source: truth, beta: 2}\n", "o.yaml");
+  const OracleOptions o = LoadOracleOptions(e);
+  CHECK(o.room_prior.on());
+  CHECK(o.room_prior.options.beta == 2.0);
+  CHECK(o.room_prior.options.eps == 0.1);
 }

@@ -9,6 +9,8 @@
 
 #include "filters/likelihood.h"
 #include "filters/localizer.h"
+#include "filters/room_prior.h"
+#include "floc/data/rooms.h"
 #include "floc/geometry/camera.h"
 #include "floc/geometry/desdf.h"
 #include "floc/geometry/floorplan.h"
@@ -18,13 +20,20 @@ namespace floc::eval {
 
 struct OracleOptions;
 
-// A scene's map and DESDF, and the free-cell mask where the localizer needs one.
+// A scene's map and DESDF, the free-cell mask where the localizer needs one, and its room types
+// where the room prior is on.
 struct SceneMaps {
   geometry::Floorplan floorplan;
   geometry::Desdf desdf;
   std::vector<uint8_t> free_cells;
+  data::RoomRaster rooms;           // rooms.png beside map.png
+  std::vector<uint8_t> room_cells;  // [rows * cols] of the DESDF: the id at each cell's pixel
 };
-// Loads map.png at options.resolution_m_per_px and its DESDF (cached under cache_dir/<name>).
+// The value of a map-resolution raster at each DESDF cell's pixel, [rows * cols] (0 outside).
+std::vector<uint8_t> SampleOnCells(const std::vector<uint8_t>& raster, int raster_rows,
+                                   int raster_cols, const geometry::Desdf& desdf);
+// Loads map.png at options.resolution_m_per_px and its DESDF (cached under cache_dir/<name>),
+// and rooms.png where options.room_prior is on (an error naming the scene when it has none).
 SceneMaps LoadSceneMaps(const std::string& map_path, const std::string& name,
                         const OracleOptions& options, const std::string& cache_dir);
 
@@ -47,12 +56,17 @@ class FrameLocalizer {
   // from images, LASER in Table 2): taken over (swapped with this step's buffer), then the
   // update; the estimate after it.
   filters::CellPose ObserveVolume(filters::LikelihoodVolume* volume);
+  // The ground-truth pose of the next observed frame. Only the room prior's "truth" source (the
+  // upper-bound row) reads it: the room type there becomes that frame's one-hot evidence.
+  void SetTruePose(const geometry::Pose2& pose);
   // The odometry from world pose `from` to `to`, as the localizer's prediction.
   void Move(const geometry::Pose2& from, const geometry::Pose2& to);
 
   const filters::LikelihoodVolume& likelihood() const { return volume_; }
   const filters::Localizer& localizer() const { return *localizer_; }
-  filters::LocalizerType type() const { return options_.type; }
+  // The room prior on this step's volume, then the evidence cleared (ObserveRays and
+  // ObserveVolume call it).
+  void ApplyRoomEvidence();
   // Summed over every localizer this step has driven (one per scene).
   std::map<std::string, double> Stats() const;
   double likelihood_ms() const { return likelihood_ms_; }
@@ -62,6 +76,10 @@ class FrameLocalizer {
  private:
   filters::LocalizerOptions options_;
   filters::LikelihoodOptions likelihood_options_;
+  std::string room_source_;
+  filters::RoomPriorOptions room_options_;
+  std::vector<float> room_evidence_;  // of the next frame; empty: none
+  int room_prior_frames_ = 0;         // frames whose likelihood the prior changed
   geometry::RayOptions rays_;
   const SceneMaps* maps_ = nullptr;
   std::unique_ptr<filters::Localizer> localizer_;

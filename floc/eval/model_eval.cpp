@@ -147,6 +147,7 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
       step.Begin(static_cast<uint64_t>(chunk));  // the oracle's episode numbers
       filters::CellPose pred;
       for (int64_t row = std::max(begin, ref + 1 - needed); row <= ref; ++row) {
+        step.SetTruePose(pose(row));
         pred = step.Observe(depth[row].data_ptr<float>(), static_cast<int>(depth.size(1)));
         if (row < ref) step.Move(pose(row), pose(row + 1));
       }

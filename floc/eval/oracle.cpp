@@ -105,9 +105,7 @@ namespace {
 // The keys shared by the oracle and by learned models (`localization:` of a model config).
 void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   OracleOptions& o = *out;
-  o.localizer.type = filters::ParseLocalizerType(
-      n.GetChoice("method", filters::LocalizerName(o.localizer.type), filters::LocalizerNames()),
-      n.Where("method"));
+  o.localizer.method = n.GetChoice("method", o.localizer.method, filters::LocalizerNames());
   o.traj_len = n.GetInt("traj_len", o.traj_len, 2, 1000000);
   o.max_scenes = n.GetInt("max_scenes", o.max_scenes, 0, 1000000);
   const std::string threads_why = "threads are set by the top-level `threads` key";
@@ -117,6 +115,9 @@ void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   o.likelihood = filters::LoadLikelihoodOptions(n.Child("likelihood"));
   o.localizer.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.localizer.motion);
   o.localizer.mcl = filters::LoadMclOptions(n.Child("mcl"));
+  const ConfigNode rp = n.Child("room_prior");
+  o.room_prior.source = rp.GetChoice("source", o.room_prior.source, {"none", "truth"});
+  o.room_prior.options = filters::LoadRoomPriorOptions(rp, o.room_prior.options);
 }
 
 }  // namespace
@@ -164,7 +165,7 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
 }
 
 int ChunkFrames(const OracleOptions& o, int views) {
-  return o.localizer.type == filters::LocalizerType::kMcl ? std::min(o.mcl_frames, views) : 1;
+  return filters::FindLocalizer(o.localizer.method).multi_frame ? std::min(o.mcl_frames, views) : 1;
 }
 
 ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std::string& split,
@@ -187,6 +188,7 @@ void RayFrameLocalizer::UseScene(const SceneMaps& maps) {
 filters::CellPose RayFrameLocalizer::Observe(const ObservedFrame& f) {
   FLOC_CHECK(maps_ != nullptr, "RayFrameLocalizer::UseScene first");
   const std::vector<float> depth = FrameDepths(*maps_, f.scene, options_, f_w_, f.index);
+  step_.SetTruePose(f.scene.poses[f.index]);
   return step_.Observe(depth.data(), static_cast<int>(depth.size()));
 }
 
@@ -283,6 +285,7 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
       std::vector<double> errors;
       for (int t = L; t < o.traj_len; ++t) {
         const size_t i = base + t;
+        step.SetTruePose(ctx.data.poses[i]);
         const filters::CellPose est = observe(step, ctx, i, &provider_ms);
         const auto truth = TruthCell(d, ctx.maps.floorplan, ctx.data.poses[i]);
         const double err = CellErrorM(d, est, truth);

@@ -9,6 +9,7 @@
 
 #include "filters/likelihood.h"
 #include "filters/localizer.h"
+#include "filters/room_prior.h"
 #include "floc/data/dataset.h"
 #include "floc/eval/frame_localizer.h"
 #include "floc/eval/metrics.h"
@@ -34,14 +35,21 @@ struct OracleOptions {
   double max_depth_m = 15.0;  // cap for depths cast on the map
   // localization.method: histogram (F3Loc) or mcl, with the motion model (histogram) and the
   // particle options (mcl).
-  filters::LocalizerOptions localizer = {
-      filters::LocalizerType::kHistogram, filters::TrackingMotionOptions(), {}};
-  int mcl_frames = 4;  // single-frame MCL: views of the chunk it integrates
+  filters::LocalizerOptions localizer = {"histogram", filters::TrackingMotionOptions(), {}};
+  int mcl_frames = 4;  // a multi-frame localizer (MCL): views of the chunk it integrates
   int traj_len = 100;  // tracking: frames per piece
   int max_scenes = 0;  // 0: all scenes of the split
   geometry::DesdfOptions desdf;
   geometry::RayOptions rays;  // f_w is replaced by the set's camera F_W
   filters::LikelihoodOptions likelihood;
+  // localization.room_prior: each frame's room-type evidence as a factor on its likelihood
+  // (filters/room_prior.h). source "none": off; "truth": one-hot at the room type of the
+  // ground-truth pose (the upper bound of the prior; needs room-labelled floorplans, rooms.png).
+  struct RoomPrior {
+    std::string source = "none";
+    filters::RoomPriorOptions options;
+    bool on() const { return source != "none"; }
+  } room_prior;
   int threads = 0;  // 0: all cores (desdf, likelihood, motion)
 };
 OracleOptions LoadOracleOptions(const ConfigNode& node);
@@ -109,9 +117,9 @@ void CheckPosesInside(const geometry::Floorplan& floorplan, const data::SceneDat
 double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a,
                   const filters::CellPose& b);
 
-// How many views of a chunk of `views` feed the localizer: the reference alone for the
-// histogram filter (F3Loc's single-frame localization), the last mcl_frames for MCL (with the
-// ground-truth odometry between them).
+// How many views of a chunk of `views` feed the localizer: the reference alone for a
+// single-frame one (the histogram filter: F3Loc's single-frame localization), the last
+// mcl_frames for a multi-frame one (MCL; with the ground-truth odometry between them).
 int ChunkFrames(const OracleOptions& options, int views);
 
 // Rays (left to right) for frame `index` of a scene; the oracle casts them from ground-truth

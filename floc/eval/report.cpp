@@ -73,6 +73,14 @@ nlohmann::json HistoryJson(const std::vector<std::vector<double>>& pieces,
   return {{"history_frames", frames}, {"history_errors_m", errors}};
 }
 
+void AddRoomPrior(const OracleOptions& o, nlohmann::json* j, std::string* label) {
+  if (!o.room_prior.on()) return;
+  (*j)["room_prior"] = {{"source", o.room_prior.source},
+                        {"eps", o.room_prior.options.eps},
+                        {"beta", o.room_prior.options.beta}};
+  *label += o.room_prior.source == "truth" ? " + room prior (true type)" : " + room prior";
+}
+
 std::string RecallTableHeader() {
   return "| method | n | R@0.1m | R@0.5m | R@1m | R@1m 30deg |\n|---|---:|---:|---:|---:|---:|\n";
 }

@@ -27,6 +27,11 @@ nlohmann::json TrackingResultJson(const TrackingResult& r);
 nlohmann::json HistoryJson(const std::vector<std::vector<double>>& piece_errors_m,
                            const std::vector<int>& history = {1, 5, 10, 20});
 
+// The room prior a result ran with ("room_prior": source, eps, beta) and the suffix its method
+// label gets (" + room prior (true type)"); nothing when it was off.
+struct OracleOptions;
+void AddRoomPrior(const OracleOptions& options, nlohmann::json* result, std::string* label);
+
 std::string RecallTableHeader();
 std::string RecallTableRow(const std::string& method, const RecallMetrics& m);
 std::string TrackingTableHeader();

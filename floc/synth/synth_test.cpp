@@ -8,6 +8,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/png16.h"
 #include "floc/data/dataset.h"
+#include "floc/data/rooms.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
 #include "floc/geometry/floorplan.h"
@@ -217,6 +218,31 @@ TEST_CASE("dataset: same seed gives the same bytes, readers accept it, depths ma
     }
   }
   CHECK(floc::data::FrameSet::Open(a + "/synth_t").layout() == floc::data::SetLayout::kTrajectory);
+  // Every scene carries its room-type raster; the type at each pose is the room of that pose.
+  for (const char* set : {"synth_f", "synth_g", "synth_t"}) {
+    const auto s = floc::data::FrameSet::Open(a + "/" + set);
+    for (const auto& scene : s.AllScenes()) {
+      const auto fp = floc::geometry::Floorplan::LoadPng(s.MapPath(scene), 0.01);
+      const auto rooms = floc::data::LoadRoomRaster(s.SceneDir(scene), fp.rows(), fp.cols());
+      CHECK(rooms.names.at(1) == RoomTypes()[0]);
+      const auto lines = floc::data::ReadLines(s.SceneDir(scene) + "/rooms_eval_only.txt");
+      const auto sd = s.LoadScene(scene, 0);
+      REQUIRE(lines.size() == sd.poses.size());
+      for (size_t i = 0; i < sd.poses.size(); ++i) {
+        const int id = rooms.IdAt(static_cast<int>(std::floor(fp.WorldToRow(sd.poses[i].y_m))),
+                                  static_cast<int>(std::floor(fp.WorldToCol(sd.poses[i].x_m))));
+        const std::string type = lines[i].substr(lines[i].find(' ') + 1);
+        CHECK((id == 0 ? std::string("outside") : rooms.names.at(id)) == type);
+      }
+    }
+  }
+  CHECK(floc::FileExists(a + "/synth_s3d/scene_00000/rooms.png"));
+  // Rebuilt from the layouts (a set written without them), the same bytes.
+  const std::string rooms_png = a + "/synth_g/scene_00001/rooms.png";
+  const std::string rooms_bytes = floc::ReadFile(rooms_png);
+  std::filesystem::remove(rooms_png);
+  CHECK(WriteRoomRasters(a) == 2 * 3 + 1);
+  CHECK(floc::ReadFile(rooms_png) == rooms_bytes);
   const auto s3 = floc::data::LoadS3dScene(a + "/synth_s3d/scene_00000", 40);
   CHECK(s3.frames.size() == 2);
   CHECK_FALSE(floc::FileExists(a + "/synth_f/scene_00000/depth/00001-2.png"));

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <random>
 
@@ -235,7 +236,12 @@ Scene RebuildScene(const std::string& data, const SynthDatasetOptions& o, int i,
 
 }  // namespace
 
-int WriteSemantics(const std::string& data) {
+namespace {
+
+// Calls `write(dir, scene)` for every scene folder of synth_f / g / t / s3d with the floor
+// rebuilt at that set's resolution (checked against the folder's map.png); returns the count.
+int ForEachSceneFolder(const std::string& data,
+                       const std::function<void(const std::string&, const Scene&)>& write) {
   const SynthDatasetOptions o = DatasetOptionsOf(data);
   const int total = o.train_scenes + o.val_scenes + o.test_scenes;
   int written = 0;
@@ -248,12 +254,45 @@ int WriteSemantics(const std::string& data) {
     for (const auto& [set, res] : sets) {
       const std::string dir = data + "/" + set + "/" + name;
       if (!DirExists(dir)) continue;
-      WritePngAtomic(dir + "/semantics.png", SemanticRaster(RebuildScene(data, o, i, res, dir)));
+      write(dir, RebuildScene(data, o, i, res, dir));
       ++written;
     }
   }
+  return written;
+}
+
+}  // namespace
+
+int WriteSemantics(const std::string& data) {
+  const int written = ForEachSceneFolder(data, [](const std::string& dir, const Scene& scene) {
+    WritePngAtomic(dir + "/semantics.png", SemanticRaster(scene));
+  });
   WriteFileAtomic(data + "/classes.yaml", ClassesYaml());
   return written;
+}
+
+data::RoomRaster RoomRasterOf(const Scene& scene) {
+  data::RoomRaster r;
+  r.rows = scene.floorplan.rows();
+  r.cols = scene.floorplan.cols();
+  const auto& types = RoomTypes();
+  // Ids are RoomTypes() positions + 1 on every floor, so that one id means one type set-wide.
+  for (size_t t = 0; t < types.size(); ++t) r.names[static_cast<int>(t) + 1] = types[t];
+  std::vector<uint8_t> id_of_room;
+  for (const Room& room : scene.layout.rooms)
+    id_of_room.push_back(static_cast<uint8_t>(RoomTypeIndex(room.type) + 1));
+  r.ids.resize(scene.room_px.size());
+  for (size_t i = 0; i < r.ids.size(); ++i) {
+    const int room = scene.room_px[i];
+    r.ids[i] = room >= 0 ? id_of_room[static_cast<size_t>(room)] : 0;
+  }
+  return r;
+}
+
+int WriteRoomRasters(const std::string& data) {
+  return ForEachSceneFolder(data, [](const std::string& dir, const Scene& scene) {
+    data::SaveRoomRaster(dir, RoomRasterOf(scene));
+  });
 }
 
 int WriteCaptureTargets(const std::string& data, int threads) {
@@ -406,6 +445,7 @@ int WriteGibsonScene(const std::string& dir, const Scene& scene,
   std::vector<Pose2> poses;
   for (const Pose2& p : exact_poses) poses.push_back(data::QuantizePose(p));
   scene.floorplan.SavePng(dir + "/map.png");
+  data::SaveRoomRaster(dir, RoomRasterOf(scene));
   data::SavePoses(dir + "/poses.txt", poses);
   for (int n : {40, 160}) {
     std::vector<std::vector<float>> depths(poses.size());
@@ -498,6 +538,7 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
       const std::string dir = out + "/synth_s3d/" + name;
       MakeDirs(dir + "/imgs");
       s3.floorplan.SavePng(dir + "/map.png");
+      data::SaveRoomRaster(dir, RoomRasterOf(s3));
       if (o.targets) {
         MakeDirs(dir + "/depth");
         MakeDirs(dir + "/classes");

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "floc/data/rooms.h"
 #include "floc/geometry/desdf.h"
 #include "floc/synth/generator.h"
 #include "floc/synth/renderer.h"
@@ -65,8 +66,8 @@ uint64_t SceneSeed(uint64_t seed, int index);
 
 // Writes one Gibson-layout scene folder: map.png, poses.txt, depth40/160.txt, rgb/ images named
 // chunk-view (chunk_views > 0) or step (chunk_views == 0), and the evaluation-only room of each
-// pose; with `targets`, depth/ and classes/ beside rgb/ and semantics.png. Returns the number of
-// images.
+// pose, and the room-type raster (rooms.png, rooms.yaml); with `targets`, depth/ and classes/
+// beside rgb/ and semantics.png. Returns the number of images.
 int WriteGibsonScene(const std::string& dir, const Scene& scene,
                      const std::vector<geometry::Pose2>& poses, int chunk_views,
                      const CameraModel& camera, double noise_sigma, uint64_t seed, int threads,
@@ -82,6 +83,12 @@ std::string ClassesYaml();
 // in dataset.yaml; throws floc::Error when a rebuilt floor differs from the scene's map.png.
 // Returns the number of rasters written.
 int WriteSemantics(const std::string& data_dir);
+// The room-type raster of a floor (data/rooms.h): RoomTypes() position + 1 of the room of each
+// map pixel, 0 outside every room; the table names every type.
+data::RoomRaster RoomRasterOf(const Scene& scene);
+// rooms.png and rooms.yaml in every scene folder of a dataset written by WriteSynthDataset
+// (written without them), rebuilt as WriteSemantics does. Returns the number of folders.
+int WriteRoomRasters(const std::string& data_dir);
 // For a dataset written by WriteSynthDataset: per-pixel depth (episodes/depth/<image>, 16-bit
 // mm along the optical axis) and classes (episodes/classes/<image>) of every capture in
 // episodes/captures.csv, rendered at its pose; throws floc::Error (naming the line) when a stored

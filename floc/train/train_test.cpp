@@ -269,7 +269,7 @@ TEST_CASE("MCL on predicted depths equals the oracle's MCL when the predictions 
   const train::TrainOptions o = TinyOptions();
   const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks");
   eval::OracleOptions lo = o.localization;
-  lo.localizer.type = filters::LocalizerType::kMcl;
+  lo.localizer.method = "mcl";
   lo.localizer.mcl.num_particles = 2000;
   const data::ChunkDataset every(set, "test", o.images, lo.depth_columns, 0.01, 0, {true, false});
   const auto truth = [](const data::ChunkBatch& b) { return b.ref_depth; };

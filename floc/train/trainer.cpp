@@ -329,7 +329,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     // Its threads are train.threads (loader); the validation recall is F3Loc's single-frame
     // localization (histogram filter on the reference view) whatever localization.method says.
     eval::OracleOptions lo = o.localization;
-    lo.localizer.type = filters::LocalizerType::kHistogram;
+    lo.localizer.method = "histogram";
     const data::ChunkDataset val_shard = val_ds.Shard(dd.rank(), dd.world());
     auto v = eval::EvaluateModel(*model, set, val_shard, lo, run_dir + "/cache/desdf", o.batch_size,
                                  o.data_threads);

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""The README's results summary, generated from the bench's committed tables.
+
+Reads docs/results/<preset>/table1.csv and comparisons.csv (written by `floc tables`, copied by
+scripts/update_readme_results.sh) and prints a Markdown block: the main rows of Table 1 at R@1 m
+(mean +- std over seeds, n frames and floors) and the headline comparisons with their verdicts,
+which follow from each interval (above 0: supported, below: contradicted, else not resolved).
+Usage: scripts/readme_summary.py docs/results/bench
+"""
+import csv
+import sys
+
+ROWS = ["F3Loc_s", "Ours_s", "F3Loc_m", "Ours_m", "F3Loc_f", "Ours_f"]
+REFERENCE = ("Constant depth", "Oracle at F3Loc_s")
+PAIRS = [("Ours_s", "F3Loc_s"), ("Ours_m", "F3Loc_m"), ("Ours_f", "F3Loc_f")]
+
+
+def fail(msg):
+    sys.stderr.write(f"readme_summary.py: {msg}\n")
+    sys.exit(2)
+
+
+def read(path):
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+
+
+def cell(rows, method, s):
+    for r in rows:
+        if r["method"] == method and r["set"] == s and r["metric"] == "recall_1m":
+            seeded = r["seeds"] != "1"
+            std = f" ± {float(r['std']):.1f}" if seeded else ""
+            seeds = f"{r['seeds']} seeds, " if seeded else ""
+            return f"{float(r['mean']):.1f}{std} ({seeds}n {r['n']}, {r['floors']} floors)"
+    return "-"
+
+
+def verdict(lo, hi):
+    return "supported" if lo > 0 else "contradicted" if hi < 0 else "not resolved"
+
+
+def main():
+    if len(sys.argv) != 2:
+        fail("usage: readme_summary.py docs/results/<preset>")
+    d = sys.argv[1]
+    t1 = read(f"{d}/table1.csv")
+    comp = read(f"{d}/comparisons.csv")
+    methods = ROWS + sorted({r["method"] for r in t1 if r["method"].startswith(REFERENCE)})
+    print("| Table 1, R@1 m (%) | synth_f | synth_g |")
+    print("|---|---:|---:|")
+    for m in methods:
+        print(f"| {m} | {cell(t1, m, 'f')} | {cell(t1, m, 'g')} |")
+    print()
+    print("| claim (R@1 m, A − B, points) | synth_f | synth_g |")
+    print("|---|---|---|")
+    for a, b in PAIRS:
+        out = []
+        for s in ("f", "g"):
+            hit = [r for r in comp if r["table"] == "table1" and r["set"] == s
+                   and r["metric"] == "recall_1m" and r["method_a"] == a and r["method_b"] == b]
+            if not hit:
+                out.append("no comparison")
+                continue
+            r = hit[0]
+            lo, hi = float(r["ci_low"]), float(r["ci_high"])
+            out.append(f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}]: {verdict(lo, hi)}")
+        print(f"| {a} > {b} | {out[0]} | {out[1]} |")
+
+
+main()
