@@ -3,7 +3,8 @@
 # with styled rooms and navigation episodes, 4 test floors), within 10 minutes on 2 cores after
 # the build: pre-train the room style encoder (cleaning, constraints, InfoMap pseudo-labels),
 # fine-tune the single-frame localizer from it (Ours_s) and from scratch (F3Loc_s) with the same
-# budget and seed, evaluate both beside the constant-depth row (no image) on synth_g, track the
+# budget and seed, evaluate both beside the constant-depth row (no image) and F3Loc_s with the
+# room prior at the true room type on synth_g, track the
 # test trajectories with each, print the tables and the figures' paths, and write
 # <RUN_DIR>/summary.json. The benchmark numbers come from scripts/reproduce.sh --preset bench.
 # Usage: scripts/demo.sh [RUN_DIR]   (default runs/demo)
@@ -42,12 +43,25 @@ for m in f3loc_s ours_s; do
   "$floc" track --config "$cfg" --checkpoint "$run/$m/best.pt" --split test --dataset "$data/synth_t" \
     --out "$run/track_$m.json" --table "$run/track_$m.md" --figure "$run/track_$m.png" "${budget[@]}" "${extra[@]}" > /dev/null
 done
+# The room prior at the true room type (the prior's upper bound; the demo's floors carry
+# rooms.png): F3Loc_s's rays with each frame's likelihood multiplied by the room factor, in
+# single-frame localization and in tracking.
+prior=(--set localization.room_prior.source=truth --set localization.room_prior.eps=0.3)
+echo "== F3Loc_s + room prior (true type)"
+"$floc" eval --config "$cfg" --checkpoint "$run/f3loc_s/best.pt" --split test --dataset "$data/synth_g" \
+  --out "$run/eval_f3loc_s_prior.json" --table "$run/eval_f3loc_s_prior.md" "${budget[@]}" "${prior[@]}" > /dev/null
+"$floc" track --config "$cfg" --checkpoint "$run/f3loc_s/best.pt" --split test --dataset "$data/synth_t" \
+  --out "$run/track_f3loc_s_prior.json" --table "$run/track_f3loc_s_prior.md" --figure "$run/track_f3loc_s_prior.png" \
+  "${budget[@]}" "${prior[@]}" > /dev/null
 echo "== constant depth (no image)"
 "$floc" eval --config "$cfg" --constant-depth --split test --dataset "$data/synth_g" \
   --out "$run/eval_constant.json" --table "$run/eval_constant.md" "${budget[@]}" > /dev/null
 
 "$floc" figure-compare --image "$run/track_f3loc_s.png" --label F3Loc_s --image "$run/track_ours_s.png" --label Ours_s \
   --out "$run/maps_f3loc_vs_ours.png" > /dev/null
+"$floc" figure-compare --image "$run/track_f3loc_s.png" --label "F3Loc_s" \
+  --image "$run/track_f3loc_s_prior.png" --label "F3Loc_s + room prior (true type)" \
+  --out "$run/maps_room_prior.png" > /dev/null
 "$floc" figure-history --track "$run/track_f3loc_s.json" --track "$run/track_ours_s.json" --out "$run/history_recall.png" > /dev/null
 "$floc" figure-curves --run "$run/f3loc_s" --run "$run/ours_s" --columns 2 --out "$run/training_curves.png" > /dev/null
 
@@ -62,10 +76,11 @@ row() {
   echo '  "dataset": "'"$data/synth_g"'", "split": "test",'
   row F3Loc_s "$run/eval_f3loc_s.json"; echo ","
   row Ours_s "$run/eval_ours_s.json"; echo ","
+  row F3Loc_s_room_prior "$run/eval_f3loc_s_prior.json"; echo ","
   row constant "$run/eval_constant.json"; echo ","
   echo '  "figures": {"purity": "'"$run/pretrain/purity.png"'", "cleaning": "'"$run/pretrain/cleaning.png"'",'
   echo '              "maps": "'"$run/maps_f3loc_vs_ours.png"'", "history": "'"$run/history_recall.png"'",'
-  echo '              "curves": "'"$run/training_curves.png"'"},'
+  echo '              "curves": "'"$run/training_curves.png"'", "room_prior": "'"$run/maps_room_prior.png"'"},'
   echo '  "seconds_after_build": '"$(( $(date +%s) - start ))"
   echo "}"
 } > "$run/summary.json.tmp"
@@ -78,14 +93,17 @@ echo
 echo "Single-frame localization on synth_g (test split, recall in %):"
 cat "$run/eval_f3loc_s.md"
 tail -n 1 "$run/eval_ours_s.md"
+tail -n 1 "$run/eval_f3loc_s_prior.md"
 tail -n 1 "$run/eval_constant.md"
 echo
 echo "Tracking with the histogram filter on synth_t (pieces of 100 frames, %):"
 cat "$run/track_f3loc_s.md"
 tail -n 1 "$run/track_ours_s.md"
+tail -n 1 "$run/track_f3loc_s_prior.md"
 echo
 echo "figures: $run/pretrain/purity.png (purity per epoch), $run/pretrain/cleaning.png (dropped / kept),"
 echo "         $run/maps_f3loc_vs_ours.png (likelihood and posterior, F3Loc_s beside Ours_s),"
+echo "         $run/maps_room_prior.png (F3Loc_s's likelihood and posterior along a piece, without and with the room prior),"
 echo "         $run/history_recall.png (tracking recall vs accuracy threshold after 1, 5, 10, 20 frames),"
 echo "         $run/training_curves.png (val and train loss per epoch of F3Loc_s and Ours_s, 4 epochs; each panel says whether it converged)"
 echo "summary: $run/summary.json"

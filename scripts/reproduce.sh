@@ -434,6 +434,12 @@ train() {  # train NAME (after what it needs)
   stage "train_$1" "$R/models/$1/summary.json" "$floc" train --config "$cfg" --out "$R/models/$1" \
     "${TRAIN_SET[@]}" $(resume_flag "$R/models/$1")
 }
+# The room prior of the "+ room prior (true type)" rows: the true room's type as one-hot evidence
+# (the upper bound of the prior), eps from the validation sweep (scripts/room_prior_sweep.sh:
+# the largest eps of its grid at the best validation R@1 m of the oracle).
+ROOM_PRIOR_EPS=0.3
+ORACLE_ROOM_PRIOR=(--set room_prior.source=truth --set "room_prior.eps=$ROOM_PRIOR_EPS")
+MODEL_ROOM_PRIOR=(--set localization.room_prior.source=truth --set "localization.room_prior.eps=$ROOM_PRIOR_EPS")
 set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
 # evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
 # floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
@@ -451,15 +457,18 @@ evaluate() {
   [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   stage "eval_$out" "$R/eval/$out.json" "${cmd[@]}"
 }
-track() {  # track NAME
-  local cfg
-  cfg=$(cfg_of "model/$1")
-  local cmd=("$floc" track --config "$cfg" --checkpoint "$R/models/$1/best.pt" \
-    --split test --dataset "$ST" --out "$R/eval/track_$1.json" --figure "$R/figures/track_$1.png" "${TRACK_SET[@]}")
-  from_archive "track_$1" "$R/eval/track_$1.json" "${cmd[@]}" && return 0
-  train "$1"
-  [ -e "$R/models/$1/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
-  stage "track_$1" "$R/eval/track_$1.json" "${cmd[@]}"
+track() {  # track NAME [VARIANT FLAG...]: eval/track_NAME.json, or eval/track_VARIANT_NAME.json
+  local name="$1" variant="${2:-}" cfg out
+  shift
+  if [ $# -gt 0 ]; then shift; fi
+  out="track_${variant:+${variant}_}$name"
+  cfg=$(cfg_of "model/$name")
+  local cmd=("$floc" track --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
+    --split test --dataset "$ST" --out "$R/eval/$out.json" --figure "$R/figures/$out.png" "${TRACK_SET[@]}" "$@")
+  from_archive "$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
+  train "$name"
+  [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
+  stage "$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
   local name="$1" dir="$2" cfg="$3"
@@ -471,15 +480,19 @@ oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localizatio
 oracle_config() { if [ "$1" = s3d ]; then echo experiments/oracle/s3d.yaml; else echo experiments/oracle/default.yaml; fi; }
 
 # The ground-truth-depth oracle at the column count a model outputs (what its rays can reach):
-# oracle_cols MODEL SET, after MODEL's evaluation on that set.
+# oracle_cols MODEL SET [PREFIX FLAG...], after MODEL's evaluation on that set: eval/
+# oracle_cols_MODEL_SET.json, or with a prefix (its FLAGs given to eval-oracle)
+# eval/PREFIX_oracle_cols_MODEL_SET.json.
 oracle_cols() {
-  local json="$R/eval/$1_$2.json" cols
-  evaluate "$1" "$2"
+  local json="$R/eval/$1_$2.json" cols model="$1" s="$2" prefix="${3:-}"
+  shift 2
+  if [ $# -gt 0 ]; then shift; fi
+  evaluate "$model" "$s"
   [ -f "$json" ] || return 0  # --eval-only and not trained (or not archived)
   cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
   [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
-  oracle "oracle_cols_$1_$2" "$(set_dir "$2")" "$(oracle_config "$2")" --depth-source map \
-    --set "depth_columns=$cols"
+  oracle "${prefix:+${prefix}_}oracle_cols_${model}_$s" "$(set_dir "$s")" "$(oracle_config "$s")" \
+    --depth-source map --set "depth_columns=$cols" "$@"
 }
 
 # The no-image baseline at MODEL's column count: the per-column mean depth of the training
@@ -572,11 +585,21 @@ produce() {
   local b="${1#eval/}" rest set model
   b="${b%.json}"
   case "$b" in
-    track_oracle)
-      stage track_oracle "$R/eval/track_oracle.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
-        --dataset "$ST" --split test --out "$R/eval/track_oracle.json" "${TRACK_SET[@]}" ;;
+    track_oracle | track_roomprior_oracle)
+      local flags=()
+      [ "$b" = track_oracle ] || flags=("${ORACLE_ROOM_PRIOR[@]}")
+      stage "$b" "$R/eval/$b.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
+        --dataset "$ST" --split test --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${flags[@]}" ;;
     track_laser | track_laser@*) laser_track "${b#track_laser}" ;;
+    track_roomprior_*) track "${b#track_roomprior_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
     track_*) track "${b#track_}" ;;
+    roomprior_oracle_cols_*)
+      rest="${b#roomprior_oracle_cols_}"
+      oracle_cols "${rest%_*}" "${rest##*_}" roomprior "${ORACLE_ROOM_PRIOR[@]}" ;;
+    roomprior_oracle_*)
+      rest="${b#roomprior_oracle_}"; set="${rest##*_}"
+      oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "${rest%_*}" "${ORACLE_ROOM_PRIOR[@]}" ;;
+    roomprior_*) rest="${b#roomprior_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
     oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
     oracle_*)
       rest="${b#oracle_}"; set="${rest##*_}"

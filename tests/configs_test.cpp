@@ -14,6 +14,7 @@
 #include "floc/plan/plan.h"
 #include "floc/synth/writer.h"
 #include "floc/train/trainer.h"
+#include "pretrain/method_registry.h"
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
 #undef CHECK
@@ -213,22 +214,14 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
   // Pre-trainings compared in Tables 5 and 6: the same images, encoder and schedule. Table 6
   // rows differ in their objective (the method's section and its augmentation); Table 5
   // ablations in cleaning and refinement only.
-  const std::set<std::string> objective = {"room_style",
-                                           "simclr",
-                                           "depth_align",
-                                           "ego2map",
-                                           "crl",
-                                           "pri3d",
-                                           "ecl",
-                                           "spa",
-                                           "images.min_crop_scale",
-                                           "images.color_jitter"};
+  // The methods come from the registry, so that a new method is checked without touching this.
+  std::set<std::string> objective = {"images.min_crop_scale", "images.color_jitter"};
+  for (const auto& m : floc::pretrain::PretrainMethods()) objective.insert(m.name);
   const std::set<std::string> ablation = {"cleaning.enabled", "room_style.refinement.lambda"};
-  const std::vector<std::pair<std::string, std::set<std::string>>> pretrainings = {
-      {"simclr", objective}, {"depth_align", objective}, {"ego2map", objective},
-      {"crl", objective},    {"pri3d", objective},       {"ecl", objective},
-      {"spa", objective},    {"clean_only", ablation},   {"refine_only", ablation},
-      {"neither", ablation}};
+  std::vector<std::pair<std::string, std::set<std::string>>> pretrainings = {
+      {"clean_only", ablation}, {"refine_only", ablation}, {"neither", ablation}};
+  for (const auto& m : floc::pretrain::PretrainMethods())
+    if (std::string(m.name) != "room_style") pretrainings.emplace_back(m.name, objective);
   for (const std::string preset : {"cpu", "paper"}) {
     const auto planned = Planned(preset);
     for (const auto& [row, reference] : models) {

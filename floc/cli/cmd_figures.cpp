@@ -4,6 +4,8 @@
 //   figure-compare: PNGs side by side under labels (Figures 1 and 5: F3Loc's probability maps
 //     beside Ours for the same trajectory).
 //   figure-curves: the training curves of learned rows (the plateau behind `converged`).
+//   figure-bands: lines with interval bands from a CSV (x, series, mean, low, high), e.g. R@1 m
+//     against layout.repetition.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -85,6 +87,25 @@ Runner AddFigureCurvesCommand(CLI::App& app) {
     eval::WriteTrainingCurvesPng(*out, rows, *columns);
     spdlog::info("figure-curves: {} row(s) from {} run folder(s) -> {}", rows.size(), runs->size(),
                  *out);
+    return 0;
+  };
+}
+
+Runner AddFigureBandsCommand(CLI::App& app) {
+  struct Args {
+    std::string csv, out, title, x_label = "x", y_label = "%";
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--csv", a->csv, "CSV with columns x, series, mean, low, high (fractions)")
+      ->required();
+  app.add_option("--out", a->out, "PNG to write")->required();
+  app.add_option("--title", a->title, "Title above the plot");
+  app.add_option("--x-label", a->x_label, "Label of the x axis");
+  app.add_option("--y-label", a->y_label, "Label of the y axis");
+  return [a]() {
+    const auto series = eval::LoadBandSeriesCsv(a->csv);
+    eval::WriteBandPlotPng(a->out, a->title, a->x_label, a->y_label, series);
+    spdlog::info("figure-bands: {} series -> {}", series.size(), a->out);
     return 0;
   };
 }

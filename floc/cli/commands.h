@@ -26,6 +26,7 @@ Runner AddMachineCommand(CLI::App& app);
 Runner AddFigureHistoryCommand(CLI::App& app);
 Runner AddFigureCompareCommand(CLI::App& app);
 Runner AddFigureCurvesCommand(CLI::App& app);
+Runner AddFigureBandsCommand(CLI::App& app);
 Runner AddPfNetTrainCommand(CLI::App& app);
 Runner AddPfNetEvalCommand(CLI::App& app);
 Runner AddLaserTrainCommand(CLI::App& app);

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
       floc::cli::AddFigureCurvesCommand);
   add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",
       floc::cli::AddFigureCompareCommand);
+  add("figure-bands", "Lines with interval bands from a CSV (x, series, mean, low, high)",
+      floc::cli::AddFigureBandsCommand);
   add("pfnet-train", "Train the PF-net baseline (re-implemented) end to end on 4-view chunks",
       floc::cli::AddPfNetTrainCommand);
   add("pfnet-eval", "Evaluate a PF-net checkpoint as a localizer (global initialization)",

@@ -352,3 +352,25 @@ TEST_CASE("oracle options: the room prior's keys are range-checked", "[eval][roo
   CHECK(o.room_prior.options.beta == 2.0);
   CHECK(o.room_prior.options.eps == 0.1);
 }
+
+TEST_CASE("band plots: series from a CSV, and bad lines name the file and line", "[eval]") {
+  const std::string dir = floc::testing::TempDir("bands");
+  const std::string csv = dir + "/r.csv";
+  floc::WriteFileAtomic(csv,
+                        "x,series,mean,low,high\n1,oracle,0.5,0.4,0.6\n0,oracle,0.7,0.6,0.8\n"
+                        "0,prior,0.9,0.85,0.95\n");
+  const auto s = LoadBandSeriesCsv(csv);
+  REQUIRE(s.size() == 2);
+  CHECK(s[0].name == "oracle");
+  CHECK(s[0].x == std::vector<double>{0, 1});  // sorted by x
+  CHECK(s[0].mean == std::vector<double>{0.7, 0.5});
+  WriteBandPlotPng(dir + "/r.png", "t", "repetition", "R@1 m (%)", s);
+  CHECK(floc::ReadPng(dir + "/r.png").cols > 0);
+  floc::WriteFileAtomic(csv, "x,series,mean,low,high\n0,a,0.5,0.6,0.7\n");
+  CHECK_THROWS_WITH(LoadBandSeriesCsv(csv), Catch::Matchers::Contains("r.csv:2"));
+  floc::WriteFileAtomic(csv, "x,series,mean,low,high\n0,a,0.5,0.4,0.7\n0,a,0.5,0.4,0.7\n");
+  CHECK_THROWS_WITH(LoadBandSeriesCsv(csv),
+                    Catch::Matchers::Contains("r.csv:3") && Catch::Matchers::Contains("twice"));
+  floc::WriteFileAtomic(csv, "x,series,mean,low\n0,a,0.5,0.4\n");
+  CHECK_THROWS_WITH(LoadBandSeriesCsv(csv), Catch::Matchers::Contains("high"));
+}

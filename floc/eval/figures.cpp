@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -445,6 +446,100 @@ TrackingObserver ProbabilityMapRecorder(const std::string& path, std::vector<int
       state->done = true;
     }
   };
+}
+
+void WriteBandPlotPng(const std::string& path, const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<BandSeries>& series) {
+  if (series.empty()) throw Error(fmt::format("{}: no series to draw", path));
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
+  for (const auto& s : series) {
+    FLOC_CHECK(!s.x.empty() && s.x.size() == s.mean.size() && s.x.size() == s.low.size() &&
+                   s.x.size() == s.high.size(),
+               "a band series has one mean, low and high per x");
+    x0 = std::min(x0, s.x.front());
+    x1 = std::max(x1, s.x.back());
+  }
+  if (x1 <= x0) x1 = x0 + 1;
+  const cv::Scalar colours[] = {{200, 80, 0},   {0, 120, 230}, {40, 160, 40},
+                                {160, 40, 160}, {0, 0, 0},     {120, 120, 0}};
+  const int w = 560, h = 380, l = 56, r = 16, t = 40, b = 50, legend = 20 * series.size() + 8;
+  cv::Mat img(h + static_cast<int>(legend), w, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](double v) { return static_cast<int>(l + (v - x0) / (x1 - x0) * (w - l - r)); };
+  auto py = [&](double v) { return static_cast<int>(h - b - v * (h - t - b)); };
+  for (int g = 0; g <= 5; ++g) {
+    cv::line(img, {l, py(g / 5.0)}, {w - r, py(g / 5.0)}, {225, 225, 225}, 1);
+    cv::putText(img, fmt::format("{:.0f}", 20.0 * g), {20, py(g / 5.0) + 4},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  std::vector<double> ticks;
+  for (const auto& s : series) ticks.insert(ticks.end(), s.x.begin(), s.x.end());
+  std::sort(ticks.begin(), ticks.end());
+  ticks.erase(std::unique(ticks.begin(), ticks.end()), ticks.end());
+  for (double x : ticks)
+    cv::putText(img, fmt::format("{:g}", x), {px(x) - 8, h - b + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                {0, 0, 0}, 1, cv::LINE_AA);
+  cv::rectangle(img, {l, t}, {w - r, h - b}, {0, 0, 0}, 1);
+  cv::putText(img, title, {l, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, x_label, {w / 2 - 60, h - 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+              cv::LINE_AA);
+  cv::putText(img, y_label, {4, t - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+  for (size_t k = 0; k < series.size(); ++k) {
+    const BandSeries& s = series[k];
+    const cv::Scalar c = colours[k % 6];
+    // The band: the polygon of the upper bounds left to right, then the lower ones back.
+    std::vector<cv::Point> band;
+    for (size_t i = 0; i < s.x.size(); ++i) band.emplace_back(px(s.x[i]), py(s.high[i]));
+    for (size_t i = s.x.size(); i-- > 0;) band.emplace_back(px(s.x[i]), py(s.low[i]));
+    cv::Mat layer = img.clone();
+    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, c, cv::LINE_AA);
+    cv::addWeighted(layer, 0.18, img, 0.82, 0, img);
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      const cv::Point p(px(s.x[i]), py(s.mean[i]));
+      cv::circle(img, p, 3, c, cv::FILLED, cv::LINE_AA);
+      if (i > 0) cv::line(img, {px(s.x[i - 1]), py(s.mean[i - 1])}, p, c, 2, cv::LINE_AA);
+    }
+    const int y = h + 14 + 20 * static_cast<int>(k);
+    cv::line(img, {l, y - 4}, {l + 24, y - 4}, c, 2, cv::LINE_AA);
+    cv::putText(img, s.name, {l + 32, y}, cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1,
+                cv::LINE_AA);
+  }
+  std::vector<uint8_t> buf;
+  if (!cv::imencode(".png", img, buf)) throw Error(fmt::format("{}: PNG encoding failed", path));
+  WriteFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+std::vector<BandSeries> LoadBandSeriesCsv(const std::string& path) {
+  const data::CsvRows csv = data::ReadCsv(path);
+  const int cx = data::CsvColumn(csv, "x", path), cs = data::CsvColumn(csv, "series", path),
+            cm = data::CsvColumn(csv, "mean", path), cl = data::CsvColumn(csv, "low", path),
+            ch = data::CsvColumn(csv, "high", path);
+  std::vector<BandSeries> out;
+  std::map<std::string, std::map<double, std::array<double, 3>>> points;
+  std::vector<std::string> order;
+  for (const auto& [line, f] : csv.rows) {
+    const std::string where = fmt::format("{}:{}", path, line);
+    const double x = data::ParseFiniteField(f[cx], where), m = data::ParseFiniteField(f[cm], where),
+                 lo = data::ParseFiniteField(f[cl], where),
+                 hi = data::ParseFiniteField(f[ch], where);
+    if (!(lo <= m && m <= hi))
+      throw Error(fmt::format("{}: low {} <= mean {} <= high {} does not hold", where, lo, m, hi));
+    if (!points.count(f[cs])) order.push_back(f[cs]);
+    if (!points[f[cs]].emplace(x, std::array<double, 3>{m, lo, hi}).second)
+      throw Error(fmt::format("{}: series '{}' has x = {:g} twice", where, f[cs], x));
+  }
+  if (order.empty()) throw Error(fmt::format("{}: no data line", path));
+  for (const auto& name : order) {
+    BandSeries s;
+    s.name = name;
+    for (const auto& [x, v] : points[name]) {
+      s.x.push_back(x);
+      s.mean.push_back(v[0]);
+      s.low.push_back(v[1]);
+      s.high.push_back(v[2]);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 }  // namespace floc::eval

@@ -71,6 +71,19 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
 void WriteTrainingCurvesPng(const std::string& path, const std::vector<TrainingCurves>& rows,
                             int columns);
 
+// A line per series over a numeric x axis with its interval as a band (e.g. R@1 m against
+// layout.repetition, with the seeds' spread or a Wilson interval); y in [0, 1] drawn in %.
+struct BandSeries {
+  std::string name;
+  std::vector<double> x, mean, low, high;  // one entry per point, x ascending
+};
+void WriteBandPlotPng(const std::string& path, const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<BandSeries>& series);
+// Reads the series from a CSV with columns x, series, mean, low, high (fractions), one row per
+// point; errors name the file and line (a non-number, low > mean or mean > high, a point given
+// twice).
+std::vector<BandSeries> LoadBandSeriesCsv(const std::string& path);
+
 // A tracking observer that draws the first tracked piece: likelihood (the frame's prior) and
 // posterior after each of `steps` filter updates (one row each; a step past the piece is
 // dropped) and at the piece's last frame, written to `path` when that piece ends. It draws only
