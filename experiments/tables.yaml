@@ -13,7 +13,8 @@
 # re-implementations, trained on synth_f for f and g, on synth_s3d for s3d; seed k: pfnet@k_<set>,
 # laser@k_<set>) and eval/track_laser[@k]; the prefix roomprior_ (eval/roomprior_<result>,
 # eval/track_roomprior_<model|oracle>) is the same result with the room prior at the true room
-# type (reproduce.sh's ROOM_PRIOR flags). Paper numbers are
+# type (reproduce.sh's ROOM_PRIOR flags), and roomprior0_ the same models' result without it
+# (their own evaluation, paired with the prior's). Paper numbers are
 # copied from the paper's tables.
 table1:
   title: "Table 1: single-frame, multi-frame and adaptive localization"
@@ -42,10 +43,11 @@ table1:
     - {id: oracle_s, method: "Oracle at F3Loc_s's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_s_{set}.json"}
     - {method: "Oracle at F3Loc_m's column count (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_m_{set}.json"}
     - {id: oracle_s_prior, method: "Oracle at F3Loc_s's column count + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_oracle_cols_f3loc_s_{set}.json"}
+    - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_f3loc_s{seed}_{set}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_f3loc_s{seed}_{set}.json"}
     - {method: "F3Loc_s + room prior (classifier trained on the map's room labels)", paper: {}, note: "not implemented"}
     - {method: "Ours_s + room prior (unsupervised room discriminator)", paper: {}, note: "not implemented"}
-  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s]]
+  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior]]
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
@@ -57,9 +59,10 @@ table2:
     - {id: ours_s, method: Ours_s, paper: {t: [67.6, 94.6, 0.13, 0.51]}, result: "eval/track_ours_s{seed}.json"}
     - {id: oracle, method: Oracle (ground-truth depths), paper: {}, result: "eval/track_oracle.json"}
     - {id: oracle_prior, method: "Oracle + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomprior_oracle.json"}
+    - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/track_roomprior0_f3loc_s{seed}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomprior_f3loc_s{seed}.json"}
     - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser{seed}.json"}
-  comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s]]
+  comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior]]
 table3:
   title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"
   kind: recall
@@ -74,9 +77,10 @@ table3:
     - {id: ours_s, method: Ours_s, paper: {s3d: [6.4, 28.6, 56.9, 25.2]}, result: "eval/s3d_ours_s{seed}_{set}.json"}
     - {id: oracle, method: Oracle, paper: {s3d: [61.0, 93.8, 94.9, 94.6]}, result: "eval/oracle_histogram_{set}.json"}
     - {id: oracle_prior, method: "Oracle + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_oracle_histogram_{set}.json"}
+    - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_s3d_f3loc_s{seed}_{set}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_s3d_f3loc_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_s3d_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s]]
+  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior]]
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"
   kind: recall

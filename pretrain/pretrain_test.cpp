@@ -567,11 +567,11 @@ TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their c
 //   code since passed it on the machines of those sessions (the last CI run there: a531db5, and
 //   later 61325f0's). Their CPU family and model were not recorded; the README's bench-core
 //   figures name an AMD EPYC with AVX-512, and the file fails on an AMD EPYC without it.
-// - avx2: written on 2026-12-20 by ce2d1fe, on an AMD EPYC without AVX-512; its pre-training code
-//   and the libraries it uses are a531db5's (only floc/core gained files since).
-// - avx512_family_25_model_17: written on 2026-12-21 on an AMD EPYC with AVX-512 (family 25, model
-//   17, KVM), where avx512 failed in 431 of 3175 numbers (e.g. SimCLR's epoch-2 loss 1.820
-//   against 1.866); its pre-training code is 61325f0's, which passed avx512 in CI.
+// - avx2: written by ce2d1fe on an AMD EPYC without AVX-512; its pre-training code and the
+//   libraries it uses are a531db5's (only floc/core gained files since).
+// - avx512_family_25_model_17: written on an AMD EPYC with AVX-512 (family 25, model 17, KVM),
+//   where avx512 failed in 431 of 3175 numbers (e.g. SimCLR's epoch-2 loss 1.820 against 1.866);
+//   its pre-training code is 61325f0's, which passed avx512 in CI.
 // A machine that matches no file of its class fails, listing the differences from the closest
 // file and saying how to record one: FLOC_UPDATE_FINGERPRINT=1 writes this machine's
 // fingerprint_<class>_family_<f>_model_<m>.json from the current code (do that only with code that

@@ -440,6 +440,10 @@ train() {  # train NAME (after what it needs)
 ROOM_PRIOR_EPS=0.3
 ORACLE_ROOM_PRIOR=(--set room_prior.source=truth --set "room_prior.eps=$ROOM_PRIOR_EPS")
 MODEL_ROOM_PRIOR=(--set localization.room_prior.source=truth --set "localization.room_prior.eps=$ROOM_PRIOR_EPS")
+# The same models without it (roomprior0_ results): their own evaluation, so that a comparison
+# with the prior pairs the same weights even where the plain row's result is an archived one made
+# from an earlier training of the same config.
+MODEL_ROOM_PRIOR_OFF=(--set localization.room_prior.source=none)
 set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
 # evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
 # floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
@@ -591,6 +595,7 @@ produce() {
       stage "$b" "$R/eval/$b.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
         --dataset "$ST" --split test --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${flags[@]}" ;;
     track_laser | track_laser@*) laser_track "${b#track_laser}" ;;
+    track_roomprior0_*) track "${b#track_roomprior0_}" roomprior0 "${MODEL_ROOM_PRIOR_OFF[@]}" ;;
     track_roomprior_*) track "${b#track_roomprior_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
     track_*) track "${b#track_}" ;;
     roomprior_oracle_cols_*)
@@ -599,6 +604,7 @@ produce() {
     roomprior_oracle_*)
       rest="${b#roomprior_oracle_}"; set="${rest##*_}"
       oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "${rest%_*}" "${ORACLE_ROOM_PRIOR[@]}" ;;
+    roomprior0_*) rest="${b#roomprior0_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior0 "${MODEL_ROOM_PRIOR_OFF[@]}" ;;
     roomprior_*) rest="${b#roomprior_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
     oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
     oracle_*)

@@ -166,3 +166,26 @@ TEST_CASE(
   CHECK(track["epochs_run"] == summary["epochs_run"]);
   CHECK(summary["precision"] == "fp32");  // train.precision, as the run trained
 }
+
+TEST_CASE("results record the hash of the config that ran: eval --constant-depth --dataset X",
+          "[train]") {
+  const std::string dir = testing::TempDir("provenance"), bin = FLOC_BINARY;
+  const std::string cfg = fmt::format("{}/experiments/models/tiny_mono.yaml", FLOC_SOURCE_DIR);
+  const std::string set = testing::TinyTrainSet();
+  // --constant-depth reads the training split of the config's own dataset as well: the result's
+  // hash must still be that of the config with --dataset applied, which is what ran.
+  REQUIRE(Shell(fmt::format("{} eval --config {} --set dataset.path={} --constant-depth --split "
+                            "test --dataset {} --threads 1 --out {}/c.json > {}/c.log 2>&1",
+                            bin, cfg, set, set, dir, dir)) == 0);
+  const auto r = nlohmann::json::parse(ReadFile(dir + "/c.json"));
+  REQUIRE(Shell(fmt::format("{} config-hash --config {} --set dataset.path={} --set "
+                            "dataset.path={} --set train.threads=1 > {}/h.txt",
+                            bin, cfg, set, set, dir)) == 0);
+  std::string want = ReadFile(dir + "/h.txt");
+  want.erase(want.find_last_not_of("\n") + 1);
+  CHECK(r["provenance"]["config_hash"] == want);
+  // Without --dataset the config differs, and so does the hash.
+  REQUIRE(Shell(fmt::format("{} config-hash --config {} --set dataset.path={} > {}/h0.txt", bin,
+                            cfg, set, dir)) == 0);
+  CHECK(r["provenance"]["config_hash"] != ReadFile(dir + "/h0.txt").substr(0, 16));
+}

@@ -55,7 +55,7 @@ Runner AddLaserTrainCommand(CLI::App& app) {
     nlohmann::json summary = models::RunSummaryJson(s, "train_images_per_second");
     summary["steps"] = s.steps;
     summary["last_val_rank1"] = s.last_val_rank1;
-    WriteJson(a->out + "/summary.json", summary);
+    WriteJson(a->out + "/summary.json", summary, rc);
     return 0;
   };
 }
@@ -85,7 +85,7 @@ Runner AddLaserEvalCommand(CLI::App& app) {
     const nlohmann::json j =
         LocalizerResultJson(r, method, "laser", 1, a->checkpoint, o.dataset, a->split);
     EmitResults(a->out, a->table, a->json, j,
-                eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics));
+                eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics), rc);
     return 0;
   };
 }
@@ -134,7 +134,7 @@ Runner AddLaserTrackCommand(CLI::App& app) {
     AddTrainingSummary(a->checkpoint, &j);
     j["split"] = a->split;
     EmitResults(a->out, a->table, a->json, j,
-                eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
+                eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics), rc);
     return 0;
   };
 }

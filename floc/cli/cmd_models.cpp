@@ -50,9 +50,9 @@ std::string MethodName(const train::TrainOptions& o) {
 
 // Every eval / track result of a trained model carries its convergence (converged, epochs_run,
 // best_epoch from the run's summary.json), which the tables mark.
-void Emit(const ModelArgs& a, nlohmann::json j, const std::string& table) {
+void Emit(const ModelArgs& a, nlohmann::json j, const std::string& table, const RunConfig& ran) {
   AddTrainingSummary(a.checkpoint, &j);
-  EmitResults(a.out, a.table, a.json, j, table);
+  EmitResults(a.out, a.table, a.json, j, table, ran);
 }
 
 // Flags shared by eval and track.
@@ -111,7 +111,7 @@ Runner AddTrain(CLI::App& app) {
                         {"seconds", s.seconds},
                         {"train_images_per_second", s.train_images_per_second},
                         {"precision", models::PrecisionName(o.precision)}};
-    WriteJson(a->out + "/summary.json", j);
+    WriteJson(a->out + "/summary.json", j, rc.config);
     return 0;
   };
 }
@@ -205,7 +205,8 @@ Runner AddEval(CLI::App& app) {
     j["shape"] = r.shape;
     j["network_ms_per_frame"] = r.network_ms_per_frame;
     j["matching_ms_per_frame"] = r.matching_ms_per_frame;
-    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(method, r.observation.metrics));
+    Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(method, r.observation.metrics),
+         rc.config);
     return 0;
   };
 }
@@ -227,7 +228,8 @@ Runner AddTrack(CLI::App& app) {
   return [a, steps, batch]() {
     const std::string& traj = a->trajectories;
     // The config's dataset stays the model's; the trajectories come from --dataset.
-    const train::TrainOptions o = Options(*a).options;
+    const ResolvedModelConfig rc = Options(*a);
+    const train::TrainOptions& o = rc.options;
     torch::set_num_threads(ResolveThreads(o.threads));
     models::ObservationModel model = BuildForEval(o, a->checkpoint);
     const data::FrameSet set = data::FrameSet::Open(traj, "trajectory", o.model.source_frames);
@@ -253,7 +255,7 @@ Runner AddTrack(CLI::App& app) {
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
-    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics));
+    Emit(*a, j, eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics), rc.config);
     return 0;
   };
 }

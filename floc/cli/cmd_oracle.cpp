@@ -40,12 +40,14 @@ void AddCommon(CLI::App& app, OracleArgs* a) {
 }
 
 // Flags and --set go through the config, so the loader checks them (and names the flag).
-eval::OracleOptions ResolveOptions(const OracleArgs& a) {
-  return eval::LoadOracleOptions(LoadRunConfig(a.config, a.set, a.flags).node);
-}
-
-void Emit(const OracleArgs& a, const nlohmann::json& j, const std::string& table) {
-  EmitResults(a.out, a.table, a.json, j, table);
+struct ResolvedOracle {
+  RunConfig config;
+  eval::OracleOptions options;
+};
+ResolvedOracle ResolveOptions(const OracleArgs& a) {
+  RunConfig rc = LoadRunConfig(a.config, a.set, a.flags);
+  eval::OracleOptions o = eval::LoadOracleOptions(rc.node);
+  return {std::move(rc), std::move(o)};
 }
 
 }  // namespace
@@ -54,7 +56,8 @@ Runner AddEvalOracleCommand(CLI::App& app) {
   auto a = std::make_shared<OracleArgs>();
   AddCommon(app, a.get());
   return [a]() {
-    const eval::OracleOptions o = ResolveOptions(*a);
+    const ResolvedOracle ro = ResolveOptions(*a);
+    const eval::OracleOptions& o = ro.options;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
     // A Structured3D-layout set (poses_map.txt) is localized frame by frame.
     const auto r = eval::EvaluateOracleObservation(
@@ -75,7 +78,7 @@ Runner AddEvalOracleCommand(CLI::App& app) {
     const std::string table = eval::RecallTableHeader() + eval::RecallTableRow(label, r.metrics);
     spdlog::info("eval-oracle: {} frames, likelihood {:.2f} ms/frame", r.metrics.n,
                  r.likelihood_ms_per_frame);
-    Emit(*a, j, table);
+    EmitResults(a->out, a->table, a->json, j, table, ro.config);
     return 0;
   };
 }
@@ -89,7 +92,8 @@ Runner AddTrackOracleCommand(CLI::App& app) {
       "PNG of the likelihood and posterior of the first piece (rows: --figure-steps, last frame)");
   const auto steps = AddFigureStepsFlag(app);
   return [a, steps]() {
-    const eval::OracleOptions o = ResolveOptions(*a);
+    const ResolvedOracle ro = ResolveOptions(*a);
+    const eval::OracleOptions& o = ro.options;
     const auto set =
         data::FrameSet::Open(a->dataset, o.layout, o.source_frames, o.resolution_m_per_px);
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(a->dataset) : a->cache;
@@ -113,7 +117,7 @@ Runner AddTrackOracleCommand(CLI::App& app) {
     spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame",
                  r.metrics.n, r.likelihood_ms_per_frame, r.filter_ms_per_frame);
     if (!a->figure.empty()) spdlog::info("track-oracle: probability map written to {}", a->figure);
-    Emit(*a, j, table);
+    EmitResults(a->out, a->table, a->json, j, table, ro.config);
     return 0;
   };
 }

@@ -43,7 +43,7 @@ Runner AddPfNetTrainCommand(CLI::App& app) {
                  s.val_loss_uniform);
     nlohmann::json summary = models::RunSummaryJson(s, "train_chunks_per_second");
     summary["val_loss_uniform"] = s.val_loss_uniform;  // NaN is written as null
-    WriteJson(a->out + "/summary.json", summary);
+    WriteJson(a->out + "/summary.json", summary, rc);
     return 0;
   };
 }
@@ -76,7 +76,7 @@ Runner AddPfNetEvalCommand(CLI::App& app) {
     const nlohmann::json j =
         LocalizerResultJson(r, method, "pfnet", views, a->checkpoint, o.dataset, a->split);
     EmitResults(a->out, a->table, a->json, j,
-                eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics));
+                eval::RecallTableHeader() + eval::RecallTableRow(method, r.metrics), rc);
     return 0;
   };
 }

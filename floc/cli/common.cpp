@@ -77,7 +77,6 @@ RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>&
   for (auto& f : flags.Given()) overrides.push_back(std::move(f));
   RunConfig rc{ConfigNode::Load(path, overrides), ""};
   rc.resolved_yaml = YAML::Dump(rc.node.node()) + "\n";
-  SetCommandConfig(rc.resolved_yaml);
   return rc;
 }
 
@@ -88,22 +87,23 @@ std::string DefaultDesdfCache(const std::string& set_dir) {
 }
 
 namespace {
-// The JSON with the command's provenance (commit, config hash) added.
-nlohmann::json WithProvenance(const nlohmann::json& j) {
+// The JSON with the provenance (commit, config hash, machine) of the config that ran added.
+nlohmann::json WithProvenance(const nlohmann::json& j, const RunConfig& ran) {
   nlohmann::json out = j;
-  if (out.is_object() && !out.contains("provenance")) out["provenance"] = CommandProvenance();
+  if (out.is_object() && !out.contains("provenance"))
+    out["provenance"] = ProvenanceJson(ran.resolved_yaml);
   return out;
 }
 }  // namespace
 
-void WriteJson(const std::string& path, const nlohmann::json& j) {
-  WriteFileAtomic(path, WithProvenance(j).dump(2) + "\n");
+void WriteJson(const std::string& path, const nlohmann::json& j, const RunConfig& ran) {
+  WriteFileAtomic(path, WithProvenance(j, ran).dump(2) + "\n");
 }
 
 void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json,
-                 const nlohmann::json& in, const std::string& table) {
-  const nlohmann::json j = WithProvenance(in);
-  if (!json_path.empty()) WriteJson(json_path, j);
+                 const nlohmann::json& in, const std::string& table, const RunConfig& ran) {
+  const nlohmann::json j = WithProvenance(in, ran);
+  if (!json_path.empty()) WriteFileAtomic(json_path, j.dump(2) + "\n");
   if (!table_path.empty()) WriteFileAtomic(table_path, table);
   if (print_json) {
     std::cout << j.dump(2) << std::endl;

@@ -50,12 +50,13 @@ RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>&
                         const ConfigFlags& flags);
 // Default DESDF cache for a dataset folder: runs/cache/desdf/<set name>-<hash of its path>.
 std::string DefaultDesdfCache(const std::string& set_dir);
-// Writes JSON atomically with a trailing newline.
-void WriteJson(const std::string& path, const nlohmann::json& j);
-// Results of an evaluation: JSON to json_path and the Markdown table to table_path (each when
-// not empty), and on stdout the JSON (print_json) or the table.
+// Writes JSON atomically with a trailing newline, with the provenance of the config that ran
+// (commit, hash of `ran.resolved_yaml`, machine) added as "provenance".
+void WriteJson(const std::string& path, const nlohmann::json& j, const RunConfig& ran);
+// Results of an evaluation: JSON (with the provenance of `ran`) to json_path and the Markdown
+// table to table_path (each when not empty), and on stdout the JSON (print_json) or the table.
 void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json,
-                 const nlohmann::json& j, const std::string& table);
+                 const nlohmann::json& j, const std::string& table, const RunConfig& ran);
 
 // Data-parallel flags (--rank, --world-size, --master-addr, --master-port); unset flags take
 // the launcher environment (RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT).

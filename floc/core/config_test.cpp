@@ -136,6 +136,6 @@ TEST_CASE("provenance: the build commit and a hash of the resolved config", "[co
     CHECK(signature.find(" model ") != std::string::npos);
     CHECK(machine.find(" (" + signature + "), ") != std::string::npos);
   }
-  floc::SetCommandConfig("b: 2\n");
-  CHECK(floc::CommandProvenance()["config_hash"] == floc::ConfigHash("b: 2\n"));
+  CHECK(floc::ProvenanceJson("b: 2\n")["config_hash"] == floc::ConfigHash("b: 2\n"));
+  CHECK_FALSE(floc::ProvenanceJson("").contains("config_hash"));
 }

@@ -272,9 +272,9 @@ std::vector<TrainingCurves> LoadTrainingCurves(const std::vector<std::string>& r
     }
     run.best_epoch = summary["best_epoch"].get<int>();
     run.converged = summary["converged"].get<bool>();
-    // The log has a row per epoch run, and the row index is the epoch here: every trainer now
-    // counts its epoch column from 0, but the logs of PF-net and LASER made before 2026-12-20
-    // count from 1.
+    // The log has a row per epoch run, and the row index is the epoch here (every trainer counts
+    // its epoch column from 0; older PF-net and LASER logs in the archive count from 1, which the
+    // row index does not read).
     const int epochs = summary["epochs_run"].get<int>();
     if (epochs != static_cast<int>(run.val_loss.size())) {
       throw Error(fmt::format("{}: {} rows, but {} says {} epochs were run", log_path,

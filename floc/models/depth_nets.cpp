@@ -142,10 +142,9 @@ MvHeadImpl::MvHeadImpl(int in_channels, int channels) : channels_(channels) {
 // Both projections are linear without bias, so the query is projected instead: q k = (q Wk_x) x +
 // (q Wk_p) pos, and the weighted sum of values is Wv_x (sum w x) + Wv_p (sum w pos). That is the
 // same arithmetic up to the order of additions, without the [B, fH fW, C + 32] concatenation, the
-// two projections of every position and their column-major copies. Forward and backward of the
-// head, 2 threads, median of 12: 37.0 -> 17.2 ms on [16, 64, 30, 40] (40 columns, 47c06ef's
-// multi-view shape), 13.6 -> 9.4 ms on [16, 128, 15, 20] (the CPU preset's 20). The plain form is
-// in tests/models_parity_test.cpp, which compares values and gradients. The conv runs in
+// two projections of every position and their column-major copies, which halves the head's
+// forward and backward time at 40 columns (docs/PERFORMANCE.md). The plain form is in
+// tests/models_parity_test.cpp, which compares values and gradients. The conv runs in
 // channels-last layout, in which [B, fH, fW, C] is a view.
 std::pair<torch::Tensor, torch::Tensor> MvHeadImpl::forward(const torch::Tensor& feat,
                                                             const torch::Tensor& mask) {

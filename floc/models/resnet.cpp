@@ -121,13 +121,10 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
 }
 
 // The trunk of BasicBlocks (ResNet-18/34) runs in channels-last layout inside, and hands its
-// outputs back in the usual NCHW layout. Measured on ResNet-18 with `floc bench-models --threads 2
-// --config` (bench configs, AMD EPYC with AVX-512, idle, two paired runs each): CPU-preset
-// training steps single-frame 84.6 / 85.3 -> 99.2 / 100.1 samples/s, multi-view 20.3 / 19.4 ->
-// 24.7 / 22.1; in the profile oneDNN's convolutions got faster and max pooling 10x faster.
-// ResNet-50 stays NCHW: at the paper's shapes (`floc bench-models`, one run each) channels-last
-// made its multi-view training step twice as slow (4.5 -> 9.1 s) and its single-frame one no
-// faster.
+// outputs back in the usual NCHW layout: oneDNN's convolutions and max pooling are faster so at
+// the CPU preset's shapes (docs/PERFORMANCE.md gives the training steps measured). ResNet-50
+// stays NCHW: at the paper's shapes channels-last made its multi-view training step twice as
+// slow and its single-frame one no faster.
 namespace {
 std::atomic<bool> channels_last_trunks{true};
 }  // namespace

@@ -3,8 +3,8 @@ images: {width: 160, height: 90}
 # synth_s3d's training split holds 480 frames, an eighth of the 3,840 views a synth_f epoch
 # trains on, so its epochs, learning-rate steps and stopping rule are 8 times model.yaml's: a
 # Table 3 row sees as many samples, at each learning rate, as a Table 1 row. At model.yaml's
-# epochs (bench, seed 2, 2026-12-20) the three rows stopped after 10 epochs (600 steps) with a
-# training loss of 0.70-0.78 against 0.12 on synth_f, L1 0.68-0.77 m on the test split.
+# epochs (bench, seed 2) the three rows stopped after 10 epochs (600 steps) with a training loss
+# of 0.70-0.78 against 0.12 on synth_f, L1 0.68-0.77 m on the test split.
 optim: {lr_step_epochs: 32}
 # The kept checkpoint is the one of best val loss, not of best val recall at 1 m: the split's
 # 80 val frames put a recall near 5 % at 4 frames, and at seed 2 that rule kept epoch 8 of 88
