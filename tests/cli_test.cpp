@@ -229,10 +229,22 @@ TEST_CASE("bench-core --json prints the documented keys", "[cli]") {
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
   for (const char* k :
-       {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads", "desdf_cells"}) {
+       {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads", "desdf_cells",
+        "likelihood_gbps", "likelihood_gflops", "motion_update_gbps", "motion_update_gflops",
+        "machine_copy_gbps", "machine_fma_gflops"}) {
     REQUIRE(j.contains(k));
   }
   CHECK(j["threads"] == 1);
+  // The counts follow from the grid: 250 x 200 cells x 36 orientations, 11 rays.
+  const double elems = 250.0 * 200 * 36;
+  CHECK(j["likelihood_flops"].get<double>() == Approx(elems * 34));
+  CHECK(j["likelihood_bytes"].get<double>() == Approx(elems * 8 + 250.0 * 200 * 8));
+  CHECK(j["motion_update_flops"].get<double>() == Approx(elems * 2 * (2 * 7 + 7)));
+  // Achieved rates are below the limits measured in the same run.
+  CHECK(j["likelihood_fraction_of_fma_peak"].get<double>() < 1.0);
+  CHECK(j["motion_update_fraction_of_bandwidth"].get<double>() < 1.0);
+  // A negative thread count is refused, not replaced by the defaults.
+  CHECK(Run("bench-core --threads -3", false).exit_code != 0);
 }
 
 TEST_CASE("bench-models --json: a training step broken down and set against the roofline",

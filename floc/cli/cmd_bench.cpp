@@ -1,9 +1,16 @@
 // bench-core: times the CPU core on a 20 x 25 m floor with rooms at 0.01 m/px (a 200 x 250
-// cell, 36-orientation DESDF), fast paths against the plain reference implementations.
+// cell, 36-orientation DESDF), fast paths against the plain reference implementations, and reads
+// the likelihood and the motion update against the machine's limits measured in the same run
+// (a streaming copy for memory bandwidth, an FMA loop for the arithmetic peak of the cores used).
 #include <fmt/format.h>
 
+#include <omp.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -18,6 +25,48 @@
 
 namespace floc::cli {
 namespace {
+
+// The machine's limits, measured by hand-written loops (no library of the stack measures them):
+// the bandwidth of a streaming copy of a buffer far larger than the caches (bytes read + written
+// per second), and the single-precision FMA peak (2 flops per FMA) of `threads` cores, each
+// running independent chains of vector FMAs that the compiler keeps in registers.
+double CopyGbps(int threads, int repeats) {
+  const size_t n = size_t{64} << 20;  // 64 Mi floats: 256 MiB per buffer
+  std::vector<float> a(n, 1.0f), b(n, 0.0f);
+  const double ms = MedianMs(std::max(1, repeats / 3), [&] {
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int64_t k = 0; k < 64; ++k) {
+      const size_t chunk = n / 64;
+      std::memcpy(b.data() + k * chunk, a.data() + k * chunk, chunk * sizeof(float));
+    }
+  });
+  if (b[n / 2] != 1.0f) throw Error("bench-core: the copy did not copy");
+  return 2.0 * static_cast<double>(n) * sizeof(float) / (ms * 1e6);
+}
+
+double FmaGflops(int threads, int repeats) {
+  using V = Eigen::Array<float, 16, 1>;
+  constexpr int kChains = 8;
+  const int64_t iters = 20'000'000;
+  std::vector<float> sink(static_cast<size_t>(threads), 0.0f);
+  const double ms = MedianMs(std::max(1, repeats / 3), [&] {
+#pragma omp parallel num_threads(threads)
+    {
+      V acc[kChains];
+      for (int c = 0; c < kChains; ++c) acc[c] = V::Constant(1.0f + 1e-3f * c);
+      const V m = V::Constant(0.999999f), add = V::Constant(1e-7f);
+      for (int64_t i = 0; i < iters; ++i)
+        for (int c = 0; c < kChains; ++c) acc[c] = acc[c] * m + add;
+      float t = 0;
+      for (int c = 0; c < kChains; ++c) t += acc[c].sum();
+      sink[static_cast<size_t>(omp_get_thread_num())] = t;
+    }
+  });
+  float total = 0;
+  for (float x : sink) total += x;
+  if (!std::isfinite(total)) throw Error("bench-core: the FMA loop diverged");
+  return 2.0 * 16 * kChains * static_cast<double>(iters) * threads / (ms * 1e6);
+}
 
 nlohmann::json RunBench(int threads, int repeats, bool plain) {
   const auto fp = synth::MakeBuiltinFloorplan(11, 20.0, 25.0, 0.01);
@@ -48,6 +97,21 @@ nlohmann::json RunBench(int threads, int repeats, bool plain) {
     filters::MotionUpdate(in.data(), d.rows, d.cols, d.orientations, motion, mopt, out.data());
   });
 
+  // What one call reads and writes at the least (each input once, each output once) and the
+  // arithmetic it does. Likelihood: per cell and orientation V subtractions, absolute values and
+  // additions and the scale by -1/lambda (the exp counted apart); reads the DESDF, writes the
+  // volume, its 2-D maximum and argmax. Motion update: per cell and orientation the row and the
+  // column pass of the separable translation kernel (t multiply-adds each) and the rotation
+  // kernel (r); reads the belief and writes it.
+  const double cells = static_cast<double>(d.rows) * d.cols, vol_elems = cells * d.orientations;
+  const double like_bytes = 2 * vol_elems * sizeof(float) + cells * 8;
+  const double like_flops = vol_elems * (3.0 * 11 + 1);
+  const double motion_bytes = 2 * vol_elems * sizeof(float);
+  const double motion_flops =
+      vol_elems * 2.0 * (2 * mopt.trans_kernel_size + mopt.rot_kernel_size);
+  const double copy_gbps = CopyGbps(threads, repeats), fma_gflops = FmaGflops(threads, repeats);
+  auto rate = [](double amount, double ms) { return amount / (ms * 1e6); };
+
   nlohmann::json j = {{"threads", threads},
                       {"map_px", {fp.rows(), fp.cols()}},
                       {"desdf_cells", {d.rows, d.cols}},
@@ -57,7 +121,24 @@ nlohmann::json RunBench(int threads, int repeats, bool plain) {
                       {"desdf_total_ms", desdf_ms},
                       {"desdf_us_per_ray", desdf_ms * 1000.0 / rays},
                       {"likelihood_ms", like_ms},
-                      {"motion_update_ms", motion_ms}};
+                      {"motion_update_ms", motion_ms},
+                      {"likelihood_bytes", like_bytes},
+                      {"likelihood_flops", like_flops},
+                      {"likelihood_exps", vol_elems},
+                      {"likelihood_gbps", rate(like_bytes, like_ms)},
+                      {"likelihood_gflops", rate(like_flops, like_ms)},
+                      {"motion_update_bytes", motion_bytes},
+                      {"motion_update_flops", motion_flops},
+                      {"motion_update_gbps", rate(motion_bytes, motion_ms)},
+                      {"motion_update_gflops", rate(motion_flops, motion_ms)},
+                      {"machine_copy_gbps", copy_gbps},
+                      {"machine_fma_gflops", fma_gflops},
+                      {"likelihood_fraction_of_bandwidth", rate(like_bytes, like_ms) / copy_gbps},
+                      {"likelihood_fraction_of_fma_peak", rate(like_flops, like_ms) / fma_gflops},
+                      {"motion_update_fraction_of_bandwidth",
+                       rate(motion_bytes, motion_ms) / copy_gbps},
+                      {"motion_update_fraction_of_fma_peak",
+                       rate(motion_flops, motion_ms) / fma_gflops}};
   if (plain) {
     // Plain versions on one thread: one CastRayPx per ray on 10 cell rows, the naive L1 loops,
     // the full 2-D kernels.
@@ -92,7 +173,8 @@ Runner AddBenchCoreCommand(CLI::App& app) {
     bool json = false, plain = false;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--threads", a->threads, "Thread count (default: 1 and all cores)");
+  app.add_option("--threads", a->threads, "Thread count (default: 1 and all cores)")
+      ->check(CLI::Range(0, 4096));
   app.add_option("--repeats", a->repeats, "Timed repetitions (median reported)")
       ->check(CLI::Range(1, 1000));
   app.add_flag("--json", a->json, "Print one JSON object per thread setting");
@@ -120,6 +202,19 @@ Runner AddBenchCoreCommand(CLI::App& app) {
           j["likelihood_ms"].get<double>(), j["motion_kernel"][0].get<int>(),
           j["motion_kernel"][0].get<int>(), j["motion_kernel"][1].get<int>(),
           j["motion_update_ms"].get<double>());
+      std::cout << fmt::format(
+          "  limits measured now: copy {:.1f} GB/s, FMA peak {:.1f} GFLOP/s; likelihood {:.1f} "
+          "GB/s ({:.0f} % of the copy), {:.1f} GFLOP/s ({:.0f} % of the peak) + {:.2g} exp; "
+          "motion update {:.1f} GB/s ({:.0f} %), {:.1f} GFLOP/s ({:.0f} %)\n",
+          j["machine_copy_gbps"].get<double>(), j["machine_fma_gflops"].get<double>(),
+          j["likelihood_gbps"].get<double>(),
+          100 * j["likelihood_fraction_of_bandwidth"].get<double>(),
+          j["likelihood_gflops"].get<double>(),
+          100 * j["likelihood_fraction_of_fma_peak"].get<double>(),
+          j["likelihood_exps"].get<double>(), j["motion_update_gbps"].get<double>(),
+          100 * j["motion_update_fraction_of_bandwidth"].get<double>(),
+          j["motion_update_gflops"].get<double>(),
+          100 * j["motion_update_fraction_of_fma_peak"].get<double>());
       if (a->plain) {
         std::cout << fmt::format(
             "  plain reference implementations: DESDF {:.3f} us/ray; likelihood {:.1f} ms; motion "
