@@ -3,16 +3,19 @@
 
 Reads docs/results/<preset>/table1.csv and comparisons.csv (written by `floc tables`, copied by
 scripts/update_readme_results.sh) and prints a Markdown block: the main rows of Table 1 at R@1 m
-(mean +- std over seeds, n frames and floors) and the headline comparisons with their verdicts,
-which follow from each interval (above 0: supported, below: contradicted, else not resolved).
+(mean +- std over seeds, n frames and floors), the headline comparisons with their verdicts,
+which follow from each interval (above 0: supported, below: contradicted, else not resolved),
+and the room prior's comparisons (every table, against the same weights without the prior).
 Usage: scripts/readme_summary.py docs/results/bench
 """
 import csv
 import sys
 
 ROWS = ["F3Loc_s", "Ours_s", "F3Loc_m", "Ours_m", "F3Loc_f", "Ours_f"]
-REFERENCE = ("Constant depth", "Oracle at F3Loc_s")
+REFERENCE = ("Constant depth", "Oracle at F3Loc_s", "F3Loc_s + room prior", "F3Loc_s, the weights")
 PAIRS = [("Ours_s", "F3Loc_s"), ("Ours_m", "F3Loc_m"), ("Ours_f", "F3Loc_f")]
+PRIOR_METRICS = {"recall_1m": "R@1 m", "success_0.2m": "success at 0.2 m",
+                 "success_1.0m_h10": "R@1 m after 10 frames"}
 
 
 def fail(msg):
@@ -68,6 +71,16 @@ def main():
             lo, hi = float(r["ci_low"]), float(r["ci_high"])
             out.append(f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}]: {verdict(lo, hi)}")
         print(f"| {a} > {b} | {out[0]} | {out[1]} |")
+    prior = [r for r in comp if "room prior" in r["method_a"] and r["metric"] in PRIOR_METRICS]
+    if prior:
+        print()
+        print("| the room prior (true type), A − B in points | set | metric | A − B [95 % interval] | verdict |")
+        print("|---|---|---|---|---|")
+        for r in prior:
+            lo, hi = float(r["ci_low"]), float(r["ci_high"])
+            print(f"| {r['table']}: {r['method_a']} − {r['method_b']} | {r['set']} | "
+                  f"{PRIOR_METRICS[r['metric']]} | {float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}] | "
+                  f"{verdict(lo, hi)} |")
 
 
 main()

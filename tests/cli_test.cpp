@@ -228,10 +228,9 @@ TEST_CASE("bench-core --json prints the documented keys", "[cli]") {
   const Result r = Run("bench-core --threads 1 --repeats 1 --json", false);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
-  for (const char* k :
-       {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads", "desdf_cells",
-        "likelihood_gbps", "likelihood_gflops", "motion_update_gbps", "motion_update_gflops",
-        "machine_copy_gbps", "machine_fma_gflops"}) {
+  for (const char* k : {"desdf_us_per_ray", "likelihood_ms", "motion_update_ms", "threads",
+                        "desdf_cells", "likelihood_gbps", "likelihood_gflops", "motion_update_gbps",
+                        "motion_update_gflops", "machine_copy_gbps", "machine_fma_gflops"}) {
     REQUIRE(j.contains(k));
   }
   CHECK(j["threads"] == 1);

@@ -3,7 +3,6 @@
 // the likelihood and the motion update against the machine's limits measured in the same run
 // (a streaming copy for memory bandwidth, an FMA loop for the arithmetic peak of the cores used).
 #include <fmt/format.h>
-
 #include <omp.h>
 
 #include <Eigen/Core>
@@ -107,38 +106,36 @@ nlohmann::json RunBench(int threads, int repeats, bool plain) {
   const double like_bytes = 2 * vol_elems * sizeof(float) + cells * 8;
   const double like_flops = vol_elems * (3.0 * 11 + 1);
   const double motion_bytes = 2 * vol_elems * sizeof(float);
-  const double motion_flops =
-      vol_elems * 2.0 * (2 * mopt.trans_kernel_size + mopt.rot_kernel_size);
+  const double motion_flops = vol_elems * 2.0 * (2 * mopt.trans_kernel_size + mopt.rot_kernel_size);
   const double copy_gbps = CopyGbps(threads, repeats), fma_gflops = FmaGflops(threads, repeats);
   auto rate = [](double amount, double ms) { return amount / (ms * 1e6); };
 
-  nlohmann::json j = {{"threads", threads},
-                      {"map_px", {fp.rows(), fp.cols()}},
-                      {"desdf_cells", {d.rows, d.cols}},
-                      {"orientations", d.orientations},
-                      {"rays", 11},
-                      {"motion_kernel", {mopt.trans_kernel_size, mopt.rot_kernel_size}},
-                      {"desdf_total_ms", desdf_ms},
-                      {"desdf_us_per_ray", desdf_ms * 1000.0 / rays},
-                      {"likelihood_ms", like_ms},
-                      {"motion_update_ms", motion_ms},
-                      {"likelihood_bytes", like_bytes},
-                      {"likelihood_flops", like_flops},
-                      {"likelihood_exps", vol_elems},
-                      {"likelihood_gbps", rate(like_bytes, like_ms)},
-                      {"likelihood_gflops", rate(like_flops, like_ms)},
-                      {"motion_update_bytes", motion_bytes},
-                      {"motion_update_flops", motion_flops},
-                      {"motion_update_gbps", rate(motion_bytes, motion_ms)},
-                      {"motion_update_gflops", rate(motion_flops, motion_ms)},
-                      {"machine_copy_gbps", copy_gbps},
-                      {"machine_fma_gflops", fma_gflops},
-                      {"likelihood_fraction_of_bandwidth", rate(like_bytes, like_ms) / copy_gbps},
-                      {"likelihood_fraction_of_fma_peak", rate(like_flops, like_ms) / fma_gflops},
-                      {"motion_update_fraction_of_bandwidth",
-                       rate(motion_bytes, motion_ms) / copy_gbps},
-                      {"motion_update_fraction_of_fma_peak",
-                       rate(motion_flops, motion_ms) / fma_gflops}};
+  nlohmann::json j = {
+      {"threads", threads},
+      {"map_px", {fp.rows(), fp.cols()}},
+      {"desdf_cells", {d.rows, d.cols}},
+      {"orientations", d.orientations},
+      {"rays", 11},
+      {"motion_kernel", {mopt.trans_kernel_size, mopt.rot_kernel_size}},
+      {"desdf_total_ms", desdf_ms},
+      {"desdf_us_per_ray", desdf_ms * 1000.0 / rays},
+      {"likelihood_ms", like_ms},
+      {"motion_update_ms", motion_ms},
+      {"likelihood_bytes", like_bytes},
+      {"likelihood_flops", like_flops},
+      {"likelihood_exps", vol_elems},
+      {"likelihood_gbps", rate(like_bytes, like_ms)},
+      {"likelihood_gflops", rate(like_flops, like_ms)},
+      {"motion_update_bytes", motion_bytes},
+      {"motion_update_flops", motion_flops},
+      {"motion_update_gbps", rate(motion_bytes, motion_ms)},
+      {"motion_update_gflops", rate(motion_flops, motion_ms)},
+      {"machine_copy_gbps", copy_gbps},
+      {"machine_fma_gflops", fma_gflops},
+      {"likelihood_fraction_of_bandwidth", rate(like_bytes, like_ms) / copy_gbps},
+      {"likelihood_fraction_of_fma_peak", rate(like_flops, like_ms) / fma_gflops},
+      {"motion_update_fraction_of_bandwidth", rate(motion_bytes, motion_ms) / copy_gbps},
+      {"motion_update_fraction_of_fma_peak", rate(motion_flops, motion_ms) / fma_gflops}};
   if (plain) {
     // Plain versions on one thread: one CastRayPx per ray on 10 cell rows, the naive L1 loops,
     // the full 2-D kernels.

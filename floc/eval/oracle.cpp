@@ -133,11 +133,8 @@ OracleOptions LoadModelLocalizationOptions(const ConfigNode& n) {
   n.Refuse("max_depth_m", "the model's depth range (model.d_max) caps its depths");
   o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
   LoadLocalizationKeys(n, &o);
-  if (o.traj_len < o.source_frames + 10) {
-    n.Fail("traj_len", fmt::format("must be >= {} so that 10 frames are scored after the {} "
-                                   "source frames",
-                                   o.source_frames + 10, o.source_frames));
-  }
+  // Checked with the default source_frames here; the trainer checks it again with the model's.
+  if (const std::string p = TrajLenProblem(o); !p.empty()) n.Fail("traj_len", p);
   n.Finish();
   return o;
 }
@@ -155,13 +152,17 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
   o.threads = n.GetInt("threads", o.threads, 0, 4096);
   LoadLocalizationKeys(n, &o);
-  if (o.traj_len <= o.source_frames + 10 - 1) {
-    n.Fail("traj_len",
-           fmt::format("must exceed source_frames + 9 = {} so that 10 frames are scored",
-                       o.source_frames + 9));
-  }
+  if (const std::string p = TrajLenProblem(o); !p.empty()) n.Fail("traj_len", p);
   n.Finish();
   return o;
+}
+
+std::string TrajLenProblem(const OracleOptions& o) {
+  if (o.traj_len > o.source_frames + 9) return "";
+  return fmt::format(
+      "must exceed source_frames + 9 = {} so that 10 frames are scored after the {} "
+      "source frames (got {})",
+      o.source_frames + 9, o.source_frames, o.traj_len);
 }
 
 int ChunkFrames(const OracleOptions& o, int views) {
@@ -256,12 +257,7 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
   }
-  if (o.traj_len < o.source_frames + 10) {
-    throw Error(
-        fmt::format("tracking: traj_len {} must be >= source_frames + 10 = {} (the last "
-                    "10 frames of a piece are scored)",
-                    o.traj_len, o.source_frames + 10));
-  }
+  if (const std::string p = TrajLenProblem(o); !p.empty()) throw Error("tracking: traj_len " + p);
   FrameLocalizer step(o, set.camera().f_w);
   const int L = o.source_frames, window = 10;
   TrackingResult result;

@@ -117,6 +117,11 @@ void CheckPosesInside(const geometry::Floorplan& floorplan, const data::SceneDat
 double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a,
                   const filters::CellPose& b);
 
+// The rule of tracking pieces, in one place: a piece scores its last 10 frames after its L =
+// source_frames source frames, so traj_len must exceed L + 9. Empty when `options` keeps it,
+// else what is wrong ("must exceed source_frames + 9 = 12 ..."), for a loader's Fail or an Error.
+std::string TrajLenProblem(const OracleOptions& options);
+
 // How many views of a chunk of `views` feed the localizer: the reference alone for a
 // single-frame one (the histogram filter: F3Loc's single-frame localization), the last
 // mcl_frames for a multi-frame one (MCL; with the ground-truth odometry between them).

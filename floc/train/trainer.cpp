@@ -156,11 +156,9 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
   o.localization.source_frames = o.model.source_frames;
   o.localization.threads = o.threads;
-  if (o.localization.traj_len < o.model.source_frames + 10) {
-    loc.Fail("traj_len", fmt::format("must be >= model.source_frames + 10 = {} so that 10 frames "
-                                     "are scored",
-                                     o.model.source_frames + 10));
-  }
+  // The tracking rule again, now with the model's source frames.
+  if (const std::string p = eval::TrajLenProblem(o.localization); !p.empty())
+    loc.Fail("traj_len", p + " (source_frames: model.source_frames)");
   n.Finish();
   return o;
 }
