@@ -24,7 +24,8 @@ tag() { if [ "$1" -eq 0 ]; then echo ""; else echo "@$1"; fi; }
 for s in $(seq 0 $((seeds - 1))); do
   [ -f "$run/models/f3loc_s$(tag "$s")/best.pt" ] || { echo "room_prior_sweep.sh: $run/models/f3loc_s$(tag "$s")/best.pt missing" >&2; exit 2; }
 done
-mkdir -p "$out/eval" "$out/data"
+# The generated test floors are data, not results: they go to the run folder.
+mkdir -p "$out/eval" "$run/room_prior_data"
 cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$run/eval/f3loc_s_f.json" 2>/dev/null || true)
 cols="${cols:-20}"
 oracle() {  # oracle SET_DIR SPLIT OUT [flags]
@@ -53,7 +54,7 @@ echo "room_prior_sweep.sh: eps $chosen (validation, $sel)"
 spec="$out/tables.yaml"
 : > "$spec.tmp"
 for rep in 0 0.5 1; do
-  data="$out/data/rep_$rep"
+  data="$run/room_prior_data/rep_$rep"
   [ -f "$data/dataset.yaml" ] || "$floc" synth dataset --config "$here/experiments/data/repetition.yaml" \
     --set "layout.repetition=$rep" --out "$data"
   for src in none truth; do
@@ -102,6 +103,6 @@ for rep in ("0", "0.5", "1"):
 PY
 mv "$out/repetition.csv.tmp" "$out/repetition.csv"
 "$floc" figure-bands --csv "$out/repetition.csv" --out "$out/repetition.png" \
-  --title "R@1 m on synth_f test floors against layout.repetition (models trained at 0.5)" \
+  --title "R@1 m on 12 new synth_f test floors against layout.repetition (models trained at 0.5)" \
   --x-label "layout.repetition" --y-label "R@1 m (%)"
 echo "room_prior_sweep.sh: $out/repetition.csv, $out/repetition.png, $out/tables/"

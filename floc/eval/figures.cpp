@@ -462,7 +462,7 @@ void WriteBandPlotPng(const std::string& path, const std::string& title, const s
   if (x1 <= x0) x1 = x0 + 1;
   const cv::Scalar colours[] = {{200, 80, 0},   {0, 120, 230}, {40, 160, 40},
                                 {160, 40, 160}, {0, 0, 0},     {120, 120, 0}};
-  const int w = 560, h = 380, l = 56, r = 16, t = 40, b = 50, legend = 20 * series.size() + 8;
+  const int w = 680, h = 400, l = 56, r = 28, t = 56, b = 50, legend = 20 * series.size() + 8;
   cv::Mat img(h + static_cast<int>(legend), w, CV_8UC3, cv::Scalar(255, 255, 255));
   auto px = [&](double v) { return static_cast<int>(l + (v - x0) / (x1 - x0) * (w - l - r)); };
   auto py = [&](double v) { return static_cast<int>(h - b - v * (h - t - b)); };
@@ -479,7 +479,7 @@ void WriteBandPlotPng(const std::string& path, const std::string& title, const s
     cv::putText(img, fmt::format("{:g}", x), {px(x) - 8, h - b + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 {0, 0, 0}, 1, cv::LINE_AA);
   cv::rectangle(img, {l, t}, {w - r, h - b}, {0, 0, 0}, 1);
-  cv::putText(img, title, {l, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, title, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, x_label, {w / 2 - 60, h - 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
               cv::LINE_AA);
   cv::putText(img, y_label, {4, t - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
