@@ -82,5 +82,21 @@ def main():
                   f"{PRIOR_METRICS[r['metric']]} | {float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}] | "
                   f"{verdict(lo, hi)} |")
 
+    sweep = f"{d}/room_prior/tables/comparisons.csv"
+    try:
+        rows = list(csv.DictReader(open(sweep, newline="")))
+    except OSError:
+        rows = []
+    if rows:
+        print()
+        print("| layout.repetition of the test floors | A − B | R@1 m, A − B [95 % interval] | verdict |")
+        print("|---|---|---|---|")
+        for r in rows:
+            if r["metric"] != "recall_1m":
+                continue
+            lo, hi = float(r["ci_low"]), float(r["ci_high"])
+            print(f"| {r['table'].removeprefix('rep_')} | {r['method_a']} − {r['method_b']} | "
+                  f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}] | {verdict(lo, hi)} |")
+
 
 main()
