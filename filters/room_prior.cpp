@@ -49,12 +49,20 @@ std::vector<float> RoomPriorFactors(const std::vector<float>& p,
 
 bool ApplyRoomPrior(const std::vector<uint8_t>& cell_types, const std::vector<float>& type_prob,
                     const RoomPriorOptions& o, LikelihoodVolume* v) {
+  return ApplyRoomPrior(cell_types,
+                        PresentRoomTypes(cell_types, static_cast<int>(type_prob.size())), type_prob,
+                        o, v);
+}
+
+bool ApplyRoomPrior(const std::vector<uint8_t>& cell_types, const std::vector<uint8_t>& present,
+                    const std::vector<float>& type_prob, const RoomPriorOptions& o,
+                    LikelihoodVolume* v) {
   const size_t cells = static_cast<size_t>(v->rows) * v->cols;
   FLOC_CHECK(cell_types.size() == cells, "room types on the likelihood's grid");
   FLOC_CHECK(v->prob.size() == cells * v->orientations && v->prob_2d.size() == cells,
              "a computed likelihood volume");
   const int types = static_cast<int>(type_prob.size());
-  const std::vector<float> f = RoomPriorFactors(type_prob, PresentRoomTypes(cell_types, types), o);
+  const std::vector<float> f = RoomPriorFactors(type_prob, present, o);
   if (f.empty()) return false;
   const int O = v->orientations;
   for (size_t c = 0; c < cells; ++c) {

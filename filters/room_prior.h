@@ -48,5 +48,10 @@ std::vector<uint8_t> PresentRoomTypes(const std::vector<uint8_t>& cell_types, in
 // no evidence.
 bool ApplyRoomPrior(const std::vector<uint8_t>& cell_types, const std::vector<float>& type_prob,
                     const RoomPriorOptions& options, LikelihoodVolume* volume);
+// The same with the floor's types given (PresentRoomTypes(cell_types, type_prob.size()), made
+// once per floor instead of once per frame).
+bool ApplyRoomPrior(const std::vector<uint8_t>& cell_types, const std::vector<uint8_t>& present,
+                    const std::vector<float>& type_prob, const RoomPriorOptions& options,
+                    LikelihoodVolume* volume);
 
 }  // namespace floc::filters

@@ -29,14 +29,10 @@ struct ModelArgs {
 
 // The config that runs: file, --set, then the config flags, loaded once and checked by the
 // loader; `resolved_yaml` is what a run writes as its config.yaml.
-struct ResolvedModelConfig {
-  RunConfig config;
-  train::TrainOptions options;
-};
+using ResolvedModelConfig = Resolved<train::TrainOptions>;
 ResolvedModelConfig Options(const ModelArgs& a) {
-  RunConfig rc = LoadRunConfig(a.config, a.set, a.flags);
-  train::TrainOptions o = train::LoadTrainOptions(rc.node);
-  return {std::move(rc), std::move(o)};
+  return Resolve<train::TrainOptions>(
+      a.config, a.set, a.flags, [](const ConfigNode& n) { return train::LoadTrainOptions(n); });
 }
 
 std::string MethodName(const train::TrainOptions& o) {

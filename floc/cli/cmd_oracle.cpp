@@ -40,14 +40,19 @@ void AddCommon(CLI::App& app, OracleArgs* a) {
 }
 
 // Flags and --set go through the config, so the loader checks them (and names the flag).
-struct ResolvedOracle {
-  RunConfig config;
-  eval::OracleOptions options;
-};
+using ResolvedOracle = Resolved<eval::OracleOptions>;
 ResolvedOracle ResolveOptions(const OracleArgs& a) {
-  RunConfig rc = LoadRunConfig(a.config, a.set, a.flags);
-  eval::OracleOptions o = eval::LoadOracleOptions(rc.node);
-  return {std::move(rc), std::move(o)};
+  return Resolve<eval::OracleOptions>(
+      a.config, a.set, a.flags, [](const ConfigNode& n) { return eval::LoadOracleOptions(n); });
+}
+
+// The result's method ("oracle-<localizer>", with the room prior's suffix and settings where it
+// ran with one); returns the label of its table row.
+std::string LabelOracleResult(const eval::OracleOptions& o, nlohmann::json* j) {
+  std::string suffix;
+  eval::AddRoomPrior(o, j, &suffix);
+  (*j)["method"] = "oracle-" + o.localizer.method + suffix;
+  return "Oracle (" + o.localizer.method + ")" + suffix;
 }
 
 }  // namespace
@@ -64,11 +69,7 @@ Runner AddEvalOracleCommand(CLI::App& app) {
         data::FrameSet::Open(a->dataset, o.layout, o.source_frames, o.resolution_m_per_px),
         a->split, o, cache);
     nlohmann::json j = eval::ObservationJson(r);
-    const std::string& localizer = o.localizer.method;
-    std::string label = "Oracle (" + localizer + ")", suffix;
-    eval::AddRoomPrior(o, &j, &suffix);
-    label += suffix;
-    j["method"] = "oracle-" + localizer + suffix;
+    const std::string label = LabelOracleResult(o, &j);
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["depth_columns"] = o.depth_columns;
@@ -101,11 +102,7 @@ Runner AddTrackOracleCommand(CLI::App& app) {
         set, a->split, o, cache,
         a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps));
     nlohmann::json j = eval::TrackingResultJson(r);
-    const std::string& localizer = o.localizer.method;
-    std::string label = "Oracle (" + localizer + ")", suffix;
-    eval::AddRoomPrior(o, &j, &suffix);
-    label += suffix;
-    j["method"] = "oracle-" + localizer + suffix;
+    const std::string label = LabelOracleResult(o, &j);
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["traj_len"] = o.traj_len;

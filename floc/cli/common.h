@@ -48,6 +48,20 @@ struct RunConfig {
 };
 RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
                         const ConfigFlags& flags);
+// A command's config as it ran and the options its loader made of it, loaded once: the result's
+// provenance and the command read the same config.
+template <typename Options>
+struct Resolved {
+  RunConfig config;
+  Options options;
+};
+template <typename Options, typename Load>
+Resolved<Options> Resolve(const std::string& path, const std::vector<std::string>& sets,
+                          const ConfigFlags& flags, Load load) {
+  RunConfig rc = LoadRunConfig(path, sets, flags);
+  Options o = load(rc.node);
+  return {std::move(rc), std::move(o)};
+}
 // Default DESDF cache for a dataset folder: runs/cache/desdf/<set name>-<hash of its path>.
 std::string DefaultDesdfCache(const std::string& set_dir);
 // Writes JSON atomically with a trailing newline, with the provenance of the config that ran

@@ -42,6 +42,7 @@ SceneMaps LoadSceneMaps(const std::string& map_path, const std::string& name,
     const std::string dir = map_path.substr(0, map_path.rfind('/'));
     m.rooms = data::LoadRoomRaster(dir, m.floorplan.rows(), m.floorplan.cols());
     m.room_cells = SampleOnCells(m.rooms.ids, m.rooms.rows, m.rooms.cols, m.desdf);
+    m.room_present = filters::PresentRoomTypes(m.room_cells, m.rooms.NumIds());
   }
   return m;
 }
@@ -126,7 +127,8 @@ void FrameLocalizer::SetTruePose(const geometry::Pose2& pose) {
 
 void FrameLocalizer::ApplyRoomEvidence() {
   if (room_evidence_.empty()) return;
-  if (filters::ApplyRoomPrior(maps_->room_cells, room_evidence_, room_options_, &volume_))
+  if (filters::ApplyRoomPrior(maps_->room_cells, maps_->room_present, room_evidence_, room_options_,
+                              &volume_))
     ++room_prior_frames_;
   room_evidence_.clear();
 }

@@ -26,8 +26,9 @@ struct SceneMaps {
   geometry::Floorplan floorplan;
   geometry::Desdf desdf;
   std::vector<uint8_t> free_cells;
-  data::RoomRaster rooms;           // rooms.png beside map.png
-  std::vector<uint8_t> room_cells;  // [rows * cols] of the DESDF: the id at each cell's pixel
+  data::RoomRaster rooms;             // rooms.png beside map.png
+  std::vector<uint8_t> room_cells;    // [rows * cols] of the DESDF: the id at each cell's pixel
+  std::vector<uint8_t> room_present;  // [rooms.NumIds()]: the ids that occur in room_cells
 };
 // The value of a map-resolution raster at each DESDF cell's pixel, [rows * cols] (0 outside).
 std::vector<uint8_t> SampleOnCells(const std::vector<uint8_t>& raster, int raster_rows,
@@ -64,9 +65,6 @@ class FrameLocalizer {
 
   const filters::LikelihoodVolume& likelihood() const { return volume_; }
   const filters::Localizer& localizer() const { return *localizer_; }
-  // The room prior on this step's volume, then the evidence cleared (ObserveRays and
-  // ObserveVolume call it).
-  void ApplyRoomEvidence();
   // Summed over every localizer this step has driven (one per scene).
   std::map<std::string, double> Stats() const;
   double likelihood_ms() const { return likelihood_ms_; }
@@ -74,6 +72,10 @@ class FrameLocalizer {
   int updates() const { return updates_; }
 
  private:
+  // The room prior on this step's volume, then the evidence cleared (ObserveRays and
+  // ObserveVolume call it).
+  void ApplyRoomEvidence();
+
   filters::LocalizerOptions options_;
   filters::LikelihoodOptions likelihood_options_;
   std::string room_source_;

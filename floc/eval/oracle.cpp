@@ -68,13 +68,9 @@ filters::CellPose TruthCell(const geometry::Desdf& d, const geometry::Floorplan&
 }
 
 std::vector<uint8_t> FreeCells(const geometry::Floorplan& floorplan, const geometry::Desdf& d) {
-  std::vector<uint8_t> m(static_cast<size_t>(d.rows) * d.cols);
-  for (int r = 0; r < d.rows; ++r)
-    for (int c = 0; c < d.cols; ++c) {
-      const int row = static_cast<int>(d.CellYToRow(r)), col = static_cast<int>(d.CellXToCol(c));
-      m[static_cast<size_t>(r) * d.cols + c] =
-          floorplan.InBounds(row, col) && floorplan.IsFree(row, col);
-    }
+  // The map value at each cell's pixel (0, blocked, outside the map), then free or not.
+  std::vector<uint8_t> m = SampleOnCells(floorplan.values(), floorplan.rows(), floorplan.cols(), d);
+  for (uint8_t& v : m) v = v == 255;
   return m;
 }
 

@@ -546,11 +546,14 @@ TablesOutput MakeTables(const std::vector<TableSpec>& specs, const ResultReader&
       "| table | set | A | B | metric | A − B | 95 % interval | p (McNemar) | seeds A / B | "
       "n (floors) | verdict |\n|---|---|---|---|---|---:|---|---:|---:|---:|---|\n";
   for (const TableSpec& spec : specs) {
-    TableState t{spec,  TableMetrics(spec.kind),
-                 seeds, {},
-                 {},    Header(spec, TableMetrics(spec.kind), run_label),
-                 ""};
-    t.csv = "table,method,set,metric,mean,std,min,max,seeds,n,floors,converged\n";
+    const std::vector<TableMetric>& metrics = TableMetrics(spec.kind);
+    TableState t{spec,
+                 metrics,
+                 seeds,
+                 {},
+                 {},
+                 Header(spec, metrics, run_label),
+                 "table,method,set,metric,mean,std,min,max,seeds,n,floors,converged\n"};
     for (const TableRow& row : spec.rows) AddRow(&t, row, read, &out);
     if (t.commits.size() > 1) {
       std::string what;

@@ -234,10 +234,6 @@ Scene RebuildScene(const std::string& data, const SynthDatasetOptions& o, int i,
   return scene;
 }
 
-}  // namespace
-
-namespace {
-
 // Calls `write(dir, scene)` for every scene folder of synth_f / g / t / s3d with the floor
 // rebuilt at that set's resolution (checked against the folder's map.png); returns the count.
 int ForEachSceneFolder(const std::string& data,
