@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numeric>
@@ -7,6 +8,7 @@
 #include "filters/likelihood.h"
 #include "filters/localizer.h"
 #include "filters/mcl.h"
+#include "filters/packet_span.h"
 #include "floc/core/error.h"
 
 using namespace floc::filters;
@@ -43,6 +45,74 @@ TEST_CASE("likelihood: fast path equals plain loops (O = 36 and a generic O)", "
       CHECK(MaxRel(fast.prob, plain.prob, 1e-30) < 1e-5);
       CHECK(fast.argmax_o == plain.argmax_o);
     }
+  }
+}
+
+// The packet spans against plain loops at lengths that end on every tail of the packet chain
+// (16 / 8 / 4 lanes and scalars), with ties and a maximum in the tail.
+template <int N>
+void CheckSpan() {
+  INFO("N " << N);
+  auto x = RandomVolume(1, 1, N + 12, 40 + N, -2.f, 2.f);
+  const auto w = RandomVolume(1, 1, N, 80 + N, 0.f, 1.f);
+  for (int i = 0; i < N; i += 3) x[i] = std::round(x[i]);  // ties
+  simd::Regs<simd::Packet, N> acc;
+  acc.Zero();
+  acc.Fma(w.data(), x.data());
+  acc.Fma(0.5f, x.data() + 1);
+  acc.AbsDiffAdd(x.data() + 2, 0.25f);
+  std::vector<float> got(N), sum(N, 1.f);
+  acc.Store(got.data());
+  simd::Span<N>::Add(sum.data(), x.data());
+  for (int i = 0; i < N; ++i) {
+    const float want = ((0.f + w[i] * x[i]) + 0.5f * x[i + 1]) + std::fabs(x[i + 2] - 0.25f);
+    CHECK(got[i] == Approx(want).margin(1e-6));
+    CHECK(sum[i] == 1.f + x[i]);
+  }
+  for (int shift : {0, 5}) {
+    std::vector<float> v(x.begin() + shift, x.begin() + shift + N);
+    if (shift == 5) v[N - 1] = 9.f;  // the maximum in the last lane
+    const float m = *std::max_element(v.begin(), v.end());
+    const int first = static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+    CHECK(simd::Span<N>::Max(v.data()) == m);
+    CHECK(simd::Span<N>::FirstIndexOf(v.data(), m) == first);
+    CHECK(simd::Span<N>::FirstIndexOf(v.data(), 100.f) == simd::Span<N>::kNone);
+  }
+}
+
+TEST_CASE("packet spans equal plain loops at every tail length", "[likelihood]") {
+  CheckSpan<1>();
+  CheckSpan<3>();
+  CheckSpan<4>();
+  CheckSpan<7>();
+  CheckSpan<8>();
+  CheckSpan<13>();
+  CheckSpan<16>();
+  CheckSpan<20>();
+  CheckSpan<29>();
+  CheckSpan<36>();
+  CheckSpan<37>();
+}
+
+TEST_CASE("argmax over orientation: the first maximum on ties, O = 36 and a generic O",
+          "[likelihood]") {
+  for (int O : {36, 24}) {
+    INFO("O " << O);
+    auto vol = RandomVolume(4, 5, O, 17 + O, 0.f, 1.f);
+    // Cell 0: all equal (first = 0); cell 1: two equal maxima (first = 3); cell 7: the maximum
+    // only in the last orientation; the winning cell is 7.
+    std::fill(vol.begin(), vol.begin() + O, 0.5f);
+    vol[O + 3] = vol[O + O - 2] = 1.5f;
+    vol[7 * O + O - 1] = 2.f;
+    const CellPose p = ArgmaxPoseOfVolume(vol.data(), 4, 5, O);
+    CHECK(p.x_cell == 2);
+    CHECK(p.y_cell == 1);
+    CHECK(p.yaw_rad == Approx((O - 1) * 2 * M_PI / O));
+    vol[7 * O + O - 1] = 0.f;
+    const CellPose q = ArgmaxPoseOfVolume(vol.data(), 4, 5, O);
+    CHECK(q.x_cell == 1);
+    CHECK(q.y_cell == 0);
+    CHECK(q.yaw_rad == Approx(3 * 2 * M_PI / O));
   }
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "filters/numeric.h"
+#include "filters/packet_span.h"
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 
@@ -135,56 +136,35 @@ namespace {
 
 // Output rows [y0, y1) of the motion update, unnormalized; returns their mass. The row pass
 // (along columns) fills a ring of t rows, so each input row is read once per band and the
-// column pass and the rotation kernel run on data in cache. kO > 0 fixes O at compile time.
-// Orientation counts up to this use stack accumulators.
-constexpr int kMaxLocal = 512;
-
-// acc += w * x over O contiguous floats, through Eigen maps so that the compiler emits straight
-// SIMD code (plain loops were versioned for aliasing and ran scalar). kO > 0: compile-time size.
-template <int kO>
-inline void Fma(float* acc, const float* w, const float* x, int O) {
-  if constexpr (kO > 0) {
-    using A = Eigen::Array<float, kO, 1>;
-    Eigen::Map<A>(acc) += Eigen::Map<const A>(w) * Eigen::Map<const A>(x);
-  } else {
-    Eigen::Map<Eigen::ArrayXf>(acc, O) +=
-        Eigen::Map<const Eigen::ArrayXf>(w, O) * Eigen::Map<const Eigen::ArrayXf>(x, O);
-  }
+// column pass and the rotation kernel run on data in cache.
+// acc += w * x over O contiguous floats, through Eigen maps (the generic orientation count).
+inline void FmaGeneric(float* acc, const float* w, const float* x, int O) {
+  Eigen::Map<Eigen::ArrayXf>(acc, O) +=
+      Eigen::Map<const Eigen::ArrayXf>(w, O) * Eigen::Map<const Eigen::ArrayXf>(x, O);
 }
-template <int kO>
-inline void Fma(float* acc, float w, const float* x, int O) {
-  if constexpr (kO > 0) {
-    using A = Eigen::Array<float, kO, 1>;
-    Eigen::Map<A>(acc) += w * Eigen::Map<const A>(x);
-  } else {
-    Eigen::Map<Eigen::ArrayXf>(acc, O) += w * Eigen::Map<const Eigen::ArrayXf>(x, O);
-  }
+inline void FmaGeneric(float* acc, float w, const float* x, int O) {
+  Eigen::Map<Eigen::ArrayXf>(acc, O) += w * Eigen::Map<const Eigen::ArrayXf>(x, O);
 }
 
-template <int kO>
-double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kernels& k, int t,
-                  int r, int y0, int y1, float* out) {
-  const int O = kO > 0 ? kO : O_runtime;
+double MotionBandGeneric(const float* in, int rows, int cols, int O, const Kernels& k, int t, int r,
+                         int y0, int y1, float* out) {
   const int th = k.th, rh = k.rh;
   const size_t plane = static_cast<size_t>(cols) * O;
   std::vector<float> ring(static_cast<size_t>(t) * plane);
   std::vector<float> col(O + 2 * rh);
-  std::vector<float> row_mass(O, 0.f);
+  std::vector<float> acc(O);
   auto row_pass = [&](int ys) {
     // tmp(ys, x) = sum_dx kx(dx) in(ys, x - dx): a true convolution (mass moves by +dx).
     const float* src = in + ys * plane;
     float* dst = ring.data() + static_cast<size_t>(ys % t) * plane;
     for (int x = 0; x < cols; ++x) {
-      // A local accumulator (registers for kO = 36) instead of read-modify-write through memory.
-      float acc[kMaxLocal];
-      for (int o = 0; o < O; ++o) acc[o] = 0.f;
+      float* d = dst + static_cast<size_t>(x) * O;
+      std::fill(d, d + O, 0.f);
       const int j0 = std::max(0, x + th - (cols - 1)), j1 = std::min(t - 1, x + th);
       for (int j = j0; j <= j1; ++j) {
-        Fma<kO>(acc, k.kx.data() + static_cast<size_t>(j) * O,
-                src + static_cast<size_t>(x - (j - th)) * O, O);
+        FmaGeneric(d, k.kx.data() + static_cast<size_t>(j) * O,
+                   src + static_cast<size_t>(x - (j - th)) * O, O);
       }
-      float* __restrict d = dst + static_cast<size_t>(x) * O;
-      for (int o = 0; o < O; ++o) d[o] = acc[o];
     }
   };
   double mass = 0;
@@ -195,38 +175,90 @@ double MotionBand(const float* in, int rows, int cols, int O_runtime, const Kern
     float* dst = out + y * plane;
     for (int x = 0; x < cols; ++x) {
       float* c = col.data() + rh;
-      float acc[kMaxLocal];
-      for (int o = 0; o < O; ++o) acc[o] = 0.f;
+      std::fill(c, c + O, 0.f);
       for (int i = i0; i <= i1; ++i) {
         const int ys = y - (i - th);
-        Fma<kO>(acc, k.ky.data() + static_cast<size_t>(i) * O,
-                ring.data() + static_cast<size_t>(ys % t) * plane + static_cast<size_t>(x) * O, O);
+        FmaGeneric(c, k.ky.data() + static_cast<size_t>(i) * O,
+                   ring.data() + static_cast<size_t>(ys % t) * plane + static_cast<size_t>(x) * O,
+                   O);
       }
-      for (int o = 0; o < O; ++o) c[o] = acc[o];
       for (int i = 0; i < rh; ++i) {
         col[i] = c[O - rh + i];
         col[rh + O + i] = c[i];
       }
       // out(o) = sum_k kr(k) in(o - k), k = -rh..rh: mass at o moves to o + k.
-      float* __restrict d = dst + static_cast<size_t>(x) * O;
-      float a[kMaxLocal];
-      for (int o = 0; o < O; ++o) a[o] = 0.f;
-      for (int i = 0; i < r; ++i) {
-        Fma<kO>(a, k.kr[i], c - (i - rh), O);
+      float* d = dst + static_cast<size_t>(x) * O;
+      std::fill(d, d + O, 0.f);
+      for (int i = 0; i < r; ++i) FmaGeneric(d, k.kr[i], c - (i - rh), O);
+      for (int o = 0; o < O; ++o) mass += d[o];
+    }
+  }
+  return mass;
+}
+
+// The same for a compile-time orientation count (36, the common case): accumulators in
+// registers (simd::Regs, no scalar tail), and the rotation pass runs over a whole row after
+// the column pass has written it with its circular pads, so that its unaligned loads never
+// wait on the stores that wrote them.
+template <int kO>
+double MotionBand(const float* in, int rows, int cols, const Kernels& k, int t, int r, int y0,
+                  int y1, float* out) {
+  using Acc = simd::Regs<simd::Packet, kO>;
+  const int th = k.th, rh = k.rh;
+  const size_t plane = static_cast<size_t>(cols) * kO;
+  const int width = kO + 2 * rh;  // one padded column of the rotation pass
+  std::vector<float> ring(static_cast<size_t>(t) * plane);
+  std::vector<float> padded(static_cast<size_t>(cols) * width);
+  alignas(64) float row_mass[kO];
+  auto row_pass = [&](int ys) {
+    // tmp(ys, x) = sum_dx kx(dx) in(ys, x - dx): a true convolution (mass moves by +dx).
+    const float* src = in + ys * plane;
+    float* dst = ring.data() + static_cast<size_t>(ys % t) * plane;
+    for (int x = 0; x < cols; ++x) {
+      Acc acc;
+      acc.Zero();
+      const int j0 = std::max(0, x + th - (cols - 1)), j1 = std::min(t - 1, x + th);
+      for (int j = j0; j <= j1; ++j) {
+        acc.Fma(k.kx.data() + static_cast<size_t>(j) * kO,
+                src + static_cast<size_t>(x - (j - th)) * kO);
       }
-      // Per-orientation mass accumulators keep the reduction vectorized (a running scalar sum
-      // would serialize 36 dependent adds per cell).
-      float* m = row_mass.data();
-#pragma omp simd
-      for (int o = 0; o < O; ++o) {
-        d[o] = a[o];
-        m[o] += a[o];
+      acc.Store(dst + static_cast<size_t>(x) * kO);
+    }
+  };
+  double mass = 0;
+  int next = std::max(0, y0 - th);
+  for (int y = y0; y < y1; ++y) {
+    for (; next <= std::min(rows - 1, y + th); ++next) row_pass(next);
+    const int i0 = std::max(0, y + th - (rows - 1)), i1 = std::min(t - 1, y + th);
+    for (int x = 0; x < cols; ++x) {
+      Acc acc;
+      acc.Zero();
+      for (int i = i0; i <= i1; ++i) {
+        const int ys = y - (i - th);
+        acc.Fma(k.ky.data() + static_cast<size_t>(i) * kO,
+                ring.data() + static_cast<size_t>(ys % t) * plane + static_cast<size_t>(x) * kO);
+      }
+      float* c = padded.data() + static_cast<size_t>(x) * width + rh;
+      acc.Store(c);
+      for (int i = 0; i < rh; ++i) {
+        c[i - rh] = c[kO - rh + i];
+        c[kO + i] = c[i];
       }
     }
-    for (int o = 0; o < O; ++o) {
-      mass += row_mass[o];
-      row_mass[o] = 0.f;
+    // out(o) = sum_k kr(k) in(o - k), k = -rh..rh: mass at o moves to o + k. Per-orientation
+    // mass accumulators keep the reduction vectorized.
+    float* dst = out + y * plane;
+    std::fill(row_mass, row_mass + kO, 0.f);
+    for (int x = 0; x < cols; ++x) {
+      const float* c = padded.data() + static_cast<size_t>(x) * width + rh;
+      Acc acc;
+      acc.Zero();
+      for (int i = 0; i < r; ++i) acc.Fma(k.kr[i], c - (i - rh));
+      float* d = dst + static_cast<size_t>(x) * kO;
+      acc.Store(d);
+      simd::Span<kO>::Add(row_mass, d);
     }
+    for (int o = 0; o < kO; ++o) mass += row_mass[o];
   }
   return mass;
 }
@@ -237,8 +269,6 @@ void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Po
                   const MotionModelOptions& options, float* out) {
   CheckMotion(motion);
   const Kernels k = BuildKernels(O, motion, options, false);
-  if (O > kMaxLocal)
-    throw Error(fmt::format("motion update: at most {} orientations (got {})", kMaxLocal, O));
   if (k.rh > O)
     throw Error(fmt::format("motion model: rot_kernel_size {} exceeds 2 O + 1 for O = {}",
                             options.rot_kernel_size, O));
@@ -253,8 +283,8 @@ void MotionUpdate(const float* in, int rows, int cols, int O, const geometry::Po
     const int y0 = static_cast<int>(static_cast<int64_t>(rows) * id / nt);
     const int y1 = static_cast<int>(static_cast<int64_t>(rows) * (id + 1) / nt);
     if (y1 > y0) {
-      mass += O == 36 ? MotionBand<36>(in, rows, cols, O, k, t, r, y0, y1, out)
-                      : MotionBand<0>(in, rows, cols, O, k, t, r, y0, y1, out);
+      mass += O == 36 ? MotionBand<36>(in, rows, cols, k, t, r, y0, y1, out)
+                      : MotionBandGeneric(in, rows, cols, O, k, t, r, y0, y1, out);
     }
   }
   if (!(mass > 0) || !std::isfinite(mass)) {

@@ -4,8 +4,10 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
+#include "filters/packet_span.h"
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 
@@ -45,13 +47,19 @@ void MaxOverOrientation(const float* p, int O, float* best, int32_t* best_o) {
   *best_o = mo;
 }
 
-// One row of cells. kO > 0 fixes the orientation count at compile time (36, the common case)
-// so that the per-cell cost vector stays in registers; kO == 0 is the generic path.
+// The same for a compile-time orientation count, with packet reductions.
 template <int kO>
-void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float* rev, int V,
-                   float neg_inv_lambda, float* pad, float* row_prob, float* row_2d,
-                   int32_t* row_arg) {
-  const int O = kO > 0 ? kO : O_runtime;
+void MaxOverOrientation(const float* p, float* best, int32_t* best_o) {
+  const float m = simd::Span<kO>::Max(p);
+  const float first = simd::Span<kO>::FirstIndexOf(p, m);
+  *best = m;
+  *best_o = first < kO ? static_cast<int32_t>(first) : 0;  // a NaN maximum matches nothing
+}
+
+// One row of cells, generic orientation count: Eigen maps over the cost vector.
+void LikelihoodRowGeneric(const float* desdf_row, int cols, int O, const float* rev, int V,
+                          float neg_inv_lambda, float* pad, float* row_prob, float* row_2d,
+                          int32_t* row_arg) {
   const int front = V / 2;
   for (int c = 0; c < cols; ++c) {
     const float* cell = desdf_row + static_cast<size_t>(c) * O;
@@ -59,31 +67,49 @@ void LikelihoodRow(const float* desdf_row, int cols, int O_runtime, const float*
     for (int j = 0; j < front; ++j) pad[j] = cell[O - front + j];
     for (int j = 0; j < O; ++j) pad[front + j] = cell[j];
     for (int j = 0; j < V - front; ++j) pad[front + O + j] = cell[j % O];
-    float cost[kO > 0 ? kO : 1];
-    float* acc = kO > 0 ? cost : row_prob + static_cast<size_t>(c) * O;
-    for (int o = 0; o < O; ++o) acc[o] = 0.f;
-    // Eigen maps give straight SIMD code (plain loops were versioned for aliasing).
-    for (int v = 0; v < V; ++v) {
-      if constexpr (kO > 0) {
-        using A = Eigen::Array<float, kO, 1>;
-        Eigen::Map<A>(acc) += (Eigen::Map<const A>(pad + v) - rev[v]).abs();
-      } else {
-        Eigen::Map<Eigen::ArrayXf>(acc, O) +=
-            (Eigen::Map<const Eigen::ArrayXf>(pad + v, O) - rev[v]).abs();
-      }
-    }
-    float* dst = row_prob + static_cast<size_t>(c) * O;
-    if (kO > 0) {
-      for (int o = 0; o < O; ++o) dst[o] = acc[o] * neg_inv_lambda;
-    } else {
-      for (int o = 0; o < O; ++o) dst[o] *= neg_inv_lambda;
-    }
+    float* acc = row_prob + static_cast<size_t>(c) * O;
+    Eigen::Map<Eigen::ArrayXf> cost(acc, O);
+    cost.setZero();
+    for (int v = 0; v < V; ++v)
+      cost += (Eigen::Map<const Eigen::ArrayXf>(pad + v, O) - rev[v]).abs();
+    cost *= neg_inv_lambda;
   }
-  // Vectorized exp over the whole row (Eigen's packet math).
   Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * O);
   row = row.exp();
   for (int c = 0; c < cols; ++c)
     MaxOverOrientation(row_prob + static_cast<size_t>(c) * O, O, &row_2d[c], &row_arg[c]);
+}
+
+// One row of cells for a compile-time orientation count (36, the common case). The circular
+// pads of the whole row are built first, so that the cost loop's unaligned packet loads never
+// wait on the stores that built them (a load spanning several recent stores cannot be
+// forwarded and stalls); the cost vector stays in registers (simd::Regs); the exp runs over
+// the whole row; max and first argmax are packet reductions.
+template <int kO>
+void LikelihoodRow(const float* desdf_row, int cols, const float* rev, int V, float neg_inv_lambda,
+                   float* pad, float* row_prob, float* row_2d, int32_t* row_arg) {
+  const int front = V / 2, width = kO + V;
+  for (int c = 0; c < cols; ++c) {
+    const float* cell = desdf_row + static_cast<size_t>(c) * kO;
+    float* p = pad + static_cast<size_t>(c) * width;
+    std::memcpy(p, cell + kO - front, sizeof(float) * front);
+    std::memcpy(p + front, cell, sizeof(float) * kO);
+    for (int j = 0; j < V - front; ++j) p[front + kO + j] = cell[j % kO];
+  }
+  for (int c = 0; c < cols; ++c) {
+    const float* p = pad + static_cast<size_t>(c) * width;
+    simd::Regs<simd::Packet, kO> cost;
+    cost.Zero();
+    for (int v = 0; v < V; ++v) cost.AbsDiffAdd(p + v, rev[v]);
+    float* dst = row_prob + static_cast<size_t>(c) * kO;
+    cost.Store(dst);
+    simd::Span<kO>::Scale(dst, dst, neg_inv_lambda);
+  }
+  Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * kO);
+  row = row.exp();
+  for (int c = 0; c < cols; ++c) {
+    MaxOverOrientation<kO>(row_prob + static_cast<size_t>(c) * kO, &row_2d[c], &row_arg[c]);
+  }
 }
 
 }  // namespace
@@ -105,18 +131,18 @@ void ComputeLikelihood(const float* desdf, int rows, int cols, int O, const floa
   const float neg_inv_lambda = static_cast<float>(-1.0 / options.lambda);
 #pragma omp parallel num_threads(ResolveThreads(options.threads))
   {
-    std::vector<float> pad(O + V);
+    std::vector<float> pad(static_cast<size_t>(O == 36 ? cols : 1) * (O + V));
 #pragma omp for schedule(static)
     for (int r = 0; r < rows; ++r) {
       const size_t cell0 = static_cast<size_t>(r) * cols;
       const float* drow = desdf + cell0 * O;
       float* prow = out->prob.data() + cell0 * O;
       if (O == 36) {
-        LikelihoodRow<36>(drow, cols, O, rev.data(), V, neg_inv_lambda, pad.data(), prow,
+        LikelihoodRow<36>(drow, cols, rev.data(), V, neg_inv_lambda, pad.data(), prow,
                           &out->prob_2d[cell0], &out->argmax_o[cell0]);
       } else {
-        LikelihoodRow<0>(drow, cols, O, rev.data(), V, neg_inv_lambda, pad.data(), prow,
-                         &out->prob_2d[cell0], &out->argmax_o[cell0]);
+        LikelihoodRowGeneric(drow, cols, O, rev.data(), V, neg_inv_lambda, pad.data(), prow,
+                             &out->prob_2d[cell0], &out->argmax_o[cell0]);
       }
     }
   }
@@ -159,7 +185,13 @@ CellPose ArgmaxPose(const float* prob_2d, const int32_t* argmax_o, int rows, int
 CellPose ArgmaxPoseOfVolume(const float* volume, int rows, int cols, int O) {
   std::vector<float> m(static_cast<size_t>(rows) * cols);
   std::vector<int32_t> a(m.size());
-  for (size_t i = 0; i < m.size(); ++i) MaxOverOrientation(volume + i * O, O, &m[i], &a[i]);
+  if (O == 36) {
+    for (size_t i = 0; i < m.size(); ++i) {
+      MaxOverOrientation<36>(volume + i * O, &m[i], &a[i]);
+    }
+  } else {
+    for (size_t i = 0; i < m.size(); ++i) MaxOverOrientation(volume + i * O, O, &m[i], &a[i]);
+  }
   return ArgmaxPose(m.data(), a.data(), rows, cols, O);
 }
 

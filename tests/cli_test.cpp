@@ -1,10 +1,13 @@
 // End-to-end tests of the floc executable: the JSON contracts outside scripts rely on, and bad
 // input failing with one clear message, a non-zero exit and nothing written.
+#include <fmt/format.h>
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "floc/core/file_io.h"
 #include "floc/synth/builtin_scene.h"
@@ -96,11 +99,14 @@ TEST_CASE("track-oracle: tracking keys and a probability-map PNG", "[cli]") {
                        false);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
-  for (const char* k : {"n", "success_1.0m", "success_0.5m", "success_0.3m", "success_0.2m",
-                        "rmse_s_m", "rmse_a_m"}) {
+  for (const char* k :
+       {"n", "success_1.0m", "success_0.5m", "success_0.3m", "success_0.2m", "rmse_s_m", "rmse_a_m",
+        "filter_ms_per_frame", "filter_frames_per_second"}) {
     REQUIRE(j.contains(k));
   }
   CHECK(j["n"] == 1);
+  CHECK(j["filter_frames_per_second"].get<double>() ==
+        Approx(1e3 / j["filter_ms_per_frame"].get<double>()));
   CHECK(FileExists(t + "/../fig.png"));
 }
 
@@ -251,17 +257,20 @@ TEST_CASE("bench-models --json: a training step broken down and set against the 
   const Result r = Run("bench-models --threads 1 --repeats 1 --cpu-only --profile 3 --json", false);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
-  for (const char* k : {"threads", "busy_cores_at_start", "matmul_2048_gflops",
-                        "decode_ms_per_image_cpu", "mono_forward_ms_cpu"}) {
+  for (const char* k : {"threads", "busy_cores_at_start", "matmul_2048_gflops", "fma_peak_gflops",
+                        "conv3x3_gflops", "decode_ms_per_image_cpu", "mono_forward_ms_cpu"}) {
     REQUIRE(j.contains(k));
   }
   for (const char* net : {"mono_cpu", "mv_cpu"}) {
     INFO(net);
     const auto& n = j[net];
-    for (const char* k : {"forward_gflop", "train_forward_ms", "train_backward_ms",
-                          "train_optimizer_ms", "train_gflops", "train_fraction_of_roofline"}) {
+    for (const char* k :
+         {"forward_gflop", "train_forward_ms", "train_backward_ms", "train_optimizer_ms",
+          "train_gflops", "train_fraction_of_roofline", "train_fraction_of_best_kernel"}) {
       REQUIRE(n.contains(k));
     }
+    // The roofline is the FMA peak of the threads used: no step reaches it.
+    CHECK(n["train_fraction_of_roofline"].get<double>() < 1.0);
     CHECK(n["forward_gflop"].get<double>() > 0.1);  // ResNet-18 layers at 160 x 120
     CHECK(n["train_profile"].size() == 3);
   }
@@ -284,6 +293,13 @@ TEST_CASE("synth dataset: the tiny preset is read unchanged by info, eval-oracle
   r = Run("info --dataset " + out + "/synth_f");
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.output, Contains("chunks") && Contains("scene_00004"));
+  // A Structured3D-layout set: its maps are 0.02 m/px, and the layout info prints is one that
+  // --layout takes.
+  r = Run("info --dataset " + out + "/synth_s3d");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("layout   frames") && Contains("maps     0.02 m/px"));
+  CHECK(Run("info --layout frames --dataset " + out + "/synth_s3d").exit_code == 0);
   r = Run(
       "eval-oracle --dataset " + out + "/synth_f --split test --json --cache " + out + "/../cache",
       false);
@@ -531,4 +547,165 @@ TEST_CASE("tables: a tracking table reads success after 10 frames from the piece
   CHECK_THAT(cmp, Contains(",0.0625\n"));
   CHECK_THAT(ReadFile(run + "/tables/comparisons.md"),
              Contains("| R@1 m after 10 frames | +50.0 |"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The error promise: a failing command exits 1 with one line naming the culprit, and leaves no
+// new file or folder behind (the listing of its working folder is the same before and after).
+
+namespace {
+
+std::set<std::string> Listing(const std::string& root) {
+  std::set<std::string> paths;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
+    paths.insert(std::filesystem::relative(e.path(), root).string());
+  return paths;
+}
+
+// Runs `args` in a folder `root` (under which the command's outputs go), expecting exit 1, a
+// message holding every one of `messages`, and the listing of `root` unchanged.
+void ExpectCleanFailure(const std::string& root, const std::string& args,
+                        const std::vector<std::string>& messages) {
+  const auto before = Listing(root);
+  const Result r = Run(args);
+  INFO(args << "\n" << r.output);
+  CHECK(r.exit_code == 1);
+  for (const auto& m : messages) CHECK_THAT(r.output, Contains(m));
+  CHECK(Listing(root) == before);
+}
+
+}  // namespace
+
+TEST_CASE("error promise: a failed train leaves no run folder", "[cli]") {
+  const std::string root = floc::testing::TempDir("err_train");
+  REQUIRE(Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR +
+              "/experiments/data/tiny.yaml --set synth_s3d.enabled=false --out " + root + "/tiny")
+              .exit_code == 0);
+  const std::string set = root + "/tiny/synth_f";
+  const std::string train = std::string("train --config ") + FLOC_SOURCE_DIR +
+                            "/experiments/models/tiny_mono.yaml --threads 1 --out " + root +
+                            "/run --set dataset.path=";
+  ExpectCleanFailure(root, train + set + " --set model.trunk_init=/nonexistent.pt",
+                     {"/nonexistent.pt"});
+  ExpectCleanFailure(
+      root, train + set + " --set model.trunk_init=", {"no value for key 'model.trunk_init'"});
+  // The set's parent folder instead of the set.
+  ExpectCleanFailure(root, train + root + "/tiny", {"split.yaml"});
+}
+
+TEST_CASE("error promise: synth preview with an unknown scene writes no picture", "[cli]") {
+  const std::string root = floc::testing::TempDir("err_preview");
+  const std::string out = root + "/tiny";
+  REQUIRE(Run(std::string("synth dataset --config ") + FLOC_SOURCE_DIR +
+              "/experiments/data/tiny.yaml --set synth_s3d.enabled=false --out " + out)
+              .exit_code == 0);
+  std::filesystem::create_directories(root + "/pics");
+  ExpectCleanFailure(root,
+                     "synth preview --dataset " + out + " --out-dir " + root + "/pics --scene nope",
+                     {"nope"});
+}
+
+TEST_CASE("error promise: command-line errors exit 1 and name the culprit", "[cli]") {
+  const std::string root = floc::testing::TempDir("err_parse");
+  ExpectCleanFailure(root, "evall", {"unknown command 'evall'", "did you mean 'eval'"});
+  ExpectCleanFailure(root, "synth previw",
+                     {"floc synth: unknown command 'previw'", "did you mean 'preview'"});
+  ExpectCleanFailure(root, "synth", {"floc synth: a command is required", "render-layout"});
+  ExpectCleanFailure(root, "eval-oracle --dataset " + root + " --bogus",
+                     {"floc eval-oracle:", "--bogus"});
+  ExpectCleanFailure(root, "bench-core --threads -3", {"--threads", "negative"});
+  ExpectCleanFailure(root, "bench-core --threads 100000", {"hardware threads"});
+  ExpectCleanFailure(root, "synth render-layout --layout x.json --out " + root + "/o --noise -5",
+                     {"--noise"});
+  // --help is not an error.
+  CHECK(Run("eval --help").exit_code == 0);
+}
+
+TEST_CASE("error promise: errors in a config with base name the file and line", "[cli]") {
+  const std::string set = MakeSet("err_base");
+  const std::string root = set + "/..";
+  WriteFileAtomic(root + "/top.yaml",
+                  std::string("base: ") + FLOC_SOURCE_DIR +
+                      "/experiments/models/tiny_mono.yaml\ntrain:\n  epochs: -2\n");
+  ExpectCleanFailure(
+      root, "train --config " + root + "/top.yaml --out " + root + "/run --set dataset.path=" + set,
+      {"top.yaml:3: key 'train.epochs'"});
+  WriteFileAtomic(root + "/typo.yaml", std::string("base: ") + FLOC_SOURCE_DIR +
+                                           "/experiments/models/tiny_mono.yaml\n\n\n\ntrain:\n"
+                                           "  epohcs: 3\n");
+  ExpectCleanFailure(
+      root,
+      "train --config " + root + "/typo.yaml --out " + root + "/run --set dataset.path=" + set,
+      {"typo.yaml:6: unknown key 'train.epohcs'", "did you mean 'epochs'"});
+}
+
+TEST_CASE("a user's own 4-room floor: render-layout, oracle, training, eval and track", "[cli]") {
+  const std::string dir = floc::testing::TempDir("own_floor");
+  // Four rooms, three doors; the same floor under three names for the train / val / test splits.
+  auto layout = [](const std::string& name) {
+    return "{\"format\": \"floc-layout-1\", \"name\": \"" + name +
+           "\", \"rooms\": ["
+           "{\"id\": 0, \"type\": \"living_room\", \"polygon\": [[0,0],[5,0],[5,4],[0,4]]},"
+           "{\"id\": 1, \"type\": \"kitchen\", \"polygon\": [[5,0],[8,0],[8,4],[5,4]]},"
+           "{\"id\": 2, \"type\": \"bedroom\", \"polygon\": [[0,4],[4,4],[4,7],[0,7]]},"
+           "{\"id\": 3, \"type\": \"bathroom\", \"polygon\": [[4,4],[8,4],[8,7],[4,7]]}],"
+           "\"doors\": [{\"a\": [5,1.5], \"b\": [5,2.5]}, {\"a\": [1.5,4], \"b\": [2.5,4]},"
+           "{\"a\": [4,5], \"b\": [4,6]}]}";
+  };
+  const std::string set = dir + "/home_f", set_t = dir + "/home_t";
+  int seed = 1;
+  for (const auto& [name, split] : std::vector<std::pair<std::string, std::string>>{
+           {"home_a", "train"}, {"home_b", "val"}, {"home_c", "test"}}) {
+    WriteFileAtomic(dir + "/" + name + ".json", layout(name));
+    const Result r =
+        Run(fmt::format("synth render-layout --layout {}/{}.json --out {} --chunks 6 "
+                        "--split {} --seed {}",
+                        dir, name, set, split, seed++));
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+  }
+  // The second and third renders were added beside the first.
+  CHECK(ReadFile(set + "/split.yaml") ==
+        "train:\n  - home_a\nval:\n  - home_b\ntest:\n  - home_c\n");
+  // Re-rendering with fewer chunks replaces the scene: no stale images.
+  REQUIRE(Run("synth render-layout --layout " + dir + "/home_c.json --out " + set +
+              " --chunks 4 --seed 3")
+              .exit_code == 0);
+  CHECK_FALSE(FileExists(set + "/home_c/rgb/00005-0.png"));
+  CHECK(FileExists(set + "/home_c/rgb/00003-3.png"));
+  // A trajectory set; a trajectory cannot join the chunk set.
+  Result r =
+      Run("synth render-layout --layout " + dir + "/home_c.json --out " + set + " --trajectory 60");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("holds chunks"));
+  REQUIRE(Run("synth render-layout --layout " + dir + "/home_c.json --out " + set_t +
+              " --trajectory 60 --seed 4")
+              .exit_code == 0);
+  const std::string cache = " --cache " + dir + "/cache";
+  r = Run("eval-oracle --dataset " + set + " --split test --json" + cache, false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.output)["n"] == 4);
+  r = Run("track-oracle --dataset " + set_t + " --split test --traj-len 30 --json --figure " + dir +
+              "/track.png" + cache,
+          false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.output)["n"] == 2);
+  CHECK(FileExists(dir + "/track.png"));
+  // A tiny training on the floor, then eval and track with it.
+  const std::string run = dir + "/run";
+  r = Run(std::string("train --config ") + FLOC_SOURCE_DIR +
+          "/experiments/models/tiny_mono.yaml --threads 1 --out " + run + " --set dataset.path=" +
+          set + " --set train.epochs=1 --set train.min_epochs=1 --set train.val_recall=false");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  r = Run("eval --config " + run + "/config.yaml --checkpoint " + run + "/best.pt --dataset " +
+              set + " --split test --json",
+          false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.output)["n"] == 4);
+  r = Run("track --config " + run + "/config.yaml --checkpoint " + run + "/best.pt --dataset " +
+              set_t + " --split test --traj-len 30 --json",
+          false);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.output)["n"] == 2);
 }

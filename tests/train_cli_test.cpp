@@ -96,7 +96,7 @@ TEST_CASE("data parallel: killing one rank makes the other exit non-zero within 
   const std::string args = TrainArgs(dir + "/run", 2) + " --set train.epochs=1000";
   const int rc = Shell(fmt::format(
       "{0} RANK=0 {1} {2} > {3}/r0.log 2>&1 & a=$!; {0} RANK=1 {1} {2} > {3}/r1.log 2>&1 & b=$!; "
-      "for i in $(seq 600); do grep -q \"epoch 1/1000\" {3}/r0.log && break; sleep 0.1; done; "
+      "for i in $(seq 600); do grep -q \"epoch 0 of 1000\" {3}/r0.log && break; sleep 0.1; done; "
       "kill -9 $b; t0=$(date +%s); wait $a; rc=$?; echo $rc $(( $(date +%s) - t0 )) > {3}/result",
       env, FLOC_BINARY, args, dir));
   (void)rc;

@@ -18,54 +18,13 @@
 #include "filters/likelihood.h"
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/cli/machine_limits.h"
 #include "floc/core/config.h"
 #include "floc/geometry/desdf.h"
 #include "floc/synth/builtin_scene.h"
 
 namespace floc::cli {
 namespace {
-
-// The machine's limits, measured by hand-written loops (no library of the stack measures them):
-// the bandwidth of a streaming copy of a buffer far larger than the caches (bytes read + written
-// per second), and the single-precision FMA peak (2 flops per FMA) of `threads` cores, each
-// running independent chains of vector FMAs that the compiler keeps in registers.
-double CopyGbps(int threads, int repeats) {
-  const size_t n = size_t{64} << 20;  // 64 Mi floats: 256 MiB per buffer
-  std::vector<float> a(n, 1.0f), b(n, 0.0f);
-  const double ms = MedianMs(std::max(1, repeats / 3), [&] {
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (int64_t k = 0; k < 64; ++k) {
-      const size_t chunk = n / 64;
-      std::memcpy(b.data() + k * chunk, a.data() + k * chunk, chunk * sizeof(float));
-    }
-  });
-  if (b[n / 2] != 1.0f) throw Error("bench-core: the copy did not copy");
-  return 2.0 * static_cast<double>(n) * sizeof(float) / (ms * 1e6);
-}
-
-double FmaGflops(int threads, int repeats) {
-  using V = Eigen::Array<float, 16, 1>;
-  constexpr int kChains = 8;
-  const int64_t iters = 20'000'000;
-  std::vector<float> sink(static_cast<size_t>(threads), 0.0f);
-  const double ms = MedianMs(std::max(1, repeats / 3), [&] {
-#pragma omp parallel num_threads(threads)
-    {
-      V acc[kChains];
-      for (int c = 0; c < kChains; ++c) acc[c] = V::Constant(1.0f + 1e-3f * c);
-      const V m = V::Constant(0.999999f), add = V::Constant(1e-7f);
-      for (int64_t i = 0; i < iters; ++i)
-        for (int c = 0; c < kChains; ++c) acc[c] = acc[c] * m + add;
-      float t = 0;
-      for (int c = 0; c < kChains; ++c) t += acc[c].sum();
-      sink[static_cast<size_t>(omp_get_thread_num())] = t;
-    }
-  });
-  float total = 0;
-  for (float x : sink) total += x;
-  if (!std::isfinite(total)) throw Error("bench-core: the FMA loop diverged");
-  return 2.0 * 16 * kChains * static_cast<double>(iters) * threads / (ms * 1e6);
-}
 
 nlohmann::json RunBench(int threads, int repeats, bool plain) {
   const auto fp = synth::MakeBuiltinFloorplan(11, 20.0, 25.0, 0.01);
@@ -170,8 +129,7 @@ Runner AddBenchCoreCommand(CLI::App& app) {
     bool json = false, plain = false;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--threads", a->threads, "Thread count (default: 1 and all cores)")
-      ->check(CLI::Range(0, 4096));
+  AddThreadsFlag(app, &a->threads, "Thread count (default: 1 and all cores)");
   app.add_option("--repeats", a->repeats, "Timed repetitions (median reported)")
       ->check(CLI::Range(1, 1000));
   app.add_flag("--json", a->json, "Print one JSON object per thread setting");

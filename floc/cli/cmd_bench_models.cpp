@@ -1,7 +1,9 @@
 // floc bench-models: forward latency and the cost of a training step of each observation
 // network at the CPU preset's and the paper's shapes, broken down (image decoding, forward,
-// backward, optimizer) and set against the machine's practical roofline (a large matrix product
-// on the same threads). A benchmark that prints figures, not a timed test.
+// backward, optimizer) and set against the machine's limits measured on the same threads: the
+// FMA peak of the cores in use (the roofline: no step can exceed it) and the best that LibTorch's
+// own kernels reach (a 2048^3 matrix product, a ResNet-shaped oneDNN convolution). A benchmark
+// that prints figures, not a timed test.
 #include <fmt/format.h>
 #include <torch/torch.h>
 #include <unistd.h>
@@ -20,6 +22,7 @@
 #include "floc/baselines/pfnet/pfnet_run.h"
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/cli/machine_limits.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/data/torch_dataset.h"
@@ -109,8 +112,8 @@ models::ModelOptions Net(models::ModelType type, int depth, std::array<bool, 3> 
 // split into forward (with the loss), backward and optimizer, with its GFLOP/s. The training
 // step's forward runs at `precision`, as the trainer's (the latency forward stays float32).
 nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int height, int batch,
-                            int repeats, double roofline_gflops, int profile_top,
-                            models::Precision precision) {
+                            int repeats, double roofline_gflops, double kernel_gflops,
+                            int profile_top, models::Precision precision) {
   models::ObservationModel m(mo);
   const int L = mo.source_frames;
   auto inputs = [&](int b) {
@@ -181,6 +184,7 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
   j["train_gflop_per_step"] = train_gflop;
   j["train_gflops"] = gflops;
   j["train_fraction_of_roofline"] = gflops / roofline_gflops;
+  j["train_fraction_of_best_kernel"] = gflops / kernel_gflops;
   if (profile_top > 0) {
     // One more training step under the profiler: the ops that take its time.
     const auto ops = models::ProfileOps([&] {
@@ -293,7 +297,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
     std::vector<std::string> set;
   };
   auto args = std::make_shared<Args>();
-  app.add_option("--threads", args->threads, "Intra-op threads (0: all cores)");
+  AddThreadsFlag(app, &args->threads, "Intra-op threads (0: all cores)");
   app.add_option("--repeats", args->repeats, "Timed repetitions (median)")
       ->check(CLI::Range(1, 100));
   app.add_flag("--cpu-only", args->only_cpu, "Only the CPU preset's shapes (skip 640 x 480)");
@@ -320,8 +324,17 @@ Runner AddBenchModelsCommand(CLI::App& app) {
                         {"cores", std::thread::hardware_concurrency()}};
     if (busy > 0.5)
       spdlog::warn("bench-models: {:.1f} cores were busy at the start: the figures are low", busy);
-    const double roofline = models::MatmulGflops(2048, std::max(args->repeats, 3));
-    j["matmul_2048_gflops"] = roofline;
+    // The roofline is the FMA peak of the cores in use; the best of LibTorch's GEMM and oneDNN
+    // convolution is what its kernels reach in practice (the part of the gap no schedule of
+    // floc's can close).
+    const int limit_repeats = std::max(args->repeats, 3);
+    const double roofline = FmaGflops(torch::get_num_threads(), limit_repeats);
+    const double matmul = models::MatmulGflops(2048, limit_repeats);
+    const double conv = models::ConvGflops(limit_repeats);
+    const double best_kernel = std::max(matmul, conv);
+    j["fma_peak_gflops"] = roofline;
+    j["matmul_2048_gflops"] = matmul;
+    j["conv3x3_gflops"] = conv;
     std::vector<Shape> shapes;
     models::Precision precision =
         args->precision == "bf16" ? models::Precision::kBf16 : models::Precision::kFp32;
@@ -357,10 +370,11 @@ Runner AddBenchModelsCommand(CLI::App& app) {
     }
     const bool has_bf16 = models::CpuHasBf16();
     std::string text = fmt::format(
-        "threads {}, {:.1f} of {} cores busy at the start; roofline (2048^3 matmul) {:.1f} "
-        "GFLOP/s; training steps at {}{}\n",
-        torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline,
-        models::PrecisionName(precision),
+        "threads {}, {:.1f} of {} cores busy at the start; roofline (FMA peak) {:.1f} GFLOP/s, "
+        "best kernel {:.1f} GFLOP/s (2048^3 matmul {:.1f}, 3x3 convolution {:.1f}); training "
+        "steps at {}{}\n",
+        torch::get_num_threads(), busy, std::thread::hardware_concurrency(), roofline, best_kernel,
+        matmul, conv, models::PrecisionName(precision),
         precision == models::Precision::kBf16 && !has_bf16
             ? " (this CPU has no bfloat16 instructions: emulated)"
             : "");
@@ -373,7 +387,7 @@ Runner AddBenchModelsCommand(CLI::App& app) {
                           decode);
       for (const auto& [type, model, batch] : s.nets) {
         const nlohmann::json n = BenchNetwork(model, s.width, s.height, batch, args->repeats,
-                                              roofline, args->profile, precision);
+                                              roofline, best_kernel, args->profile, precision);
         j[fmt::format("{}_{}", type, s.name)] = n;
         // The keys of earlier versions, kept for scripts that read them.
         j[fmt::format("{}_forward_ms_{}", type, s.name)] = n["forward_ms"];
@@ -381,13 +395,14 @@ Runner AddBenchModelsCommand(CLI::App& app) {
         text += fmt::format(
             "  {:4} {} cols: forward {:.1f} ms ({:.2f} GFLOP); training batch {}: {:.1f} ms "
             "(forward {:.1f}, backward {:.1f}, optimizer {:.1f}) = {:.2f} samples/s, {:.1f} "
-            "GFLOP/s = {:.0f} % of the roofline\n",
+            "GFLOP/s = {:.0f} % of the roofline, {:.0f} % of the best kernel\n",
             type, n["columns"].get<int>(), n["forward_ms"].get<double>(),
             n["forward_gflop"].get<double>(), n["train_batch"].get<int>(),
             n["train_step_ms"].get<double>(), n["train_forward_ms"].get<double>(),
             n["train_backward_ms"].get<double>(), n["train_optimizer_ms"].get<double>(),
             n["train_samples_per_s"].get<double>(), n["train_gflops"].get<double>(),
-            100 * n["train_fraction_of_roofline"].get<double>());
+            100 * n["train_fraction_of_roofline"].get<double>(),
+            100 * n["train_fraction_of_best_kernel"].get<double>());
         if (n.contains("train_profile")) text += OpLines(n["train_profile"]);
         spdlog::info("bench-models: {} {} done", s.name, type);
       }

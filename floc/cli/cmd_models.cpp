@@ -90,10 +90,10 @@ Runner AddTrain(CLI::App& app) {
     const std::string best = o.val_recall
                                  ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_metric)
                                  : fmt::format("best val loss {:.4f}", -s.best_metric);
-    spdlog::info("train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} -> {}/best.pt; {}",
-                 s.epochs_run, s.seconds, s.train_images_per_second, best, s.best_epoch + 1, a->out,
-                 s.converged ? "converged (val loss no longer improving)"
-                             : "NOT converged (val loss still improving at the last epoch)");
+    spdlog::info(
+        "train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} (from 0) -> {}/best.pt; {}",
+        s.epochs_run, s.seconds, s.train_images_per_second, best, s.best_epoch, a->out,
+        s.convergence);
     nlohmann::json j = {{"epochs_run", s.epochs_run},
                         {"best_epoch", s.best_epoch},
                         {"best_metric", s.best_metric},

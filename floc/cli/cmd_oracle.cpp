@@ -108,11 +108,17 @@ Runner AddTrackOracleCommand(CLI::App& app) {
     j["traj_len"] = o.traj_len;
     j["likelihood_ms_per_frame"] = r.likelihood_ms_per_frame;
     j["filter_ms_per_frame"] = r.filter_ms_per_frame;
+    // The filter alone (Bayes update, motion update, estimate): the rate a tracker runs at once
+    // its likelihoods are given.
+    const double filter_fps = r.filter_ms_per_frame > 0 ? 1e3 / r.filter_ms_per_frame : 0.0;
+    j["filter_frames_per_second"] = filter_fps;
     for (const auto& [k, v] : r.localizer_stats) j[k] = v;
     const std::string table =
         eval::TrackingTableHeader() + eval::TrackingTableRow(label, r.metrics);
-    spdlog::info("track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame",
-                 r.metrics.n, r.likelihood_ms_per_frame, r.filter_ms_per_frame);
+    spdlog::info(
+        "track-oracle: {} pieces, likelihood {:.2f} ms/frame, filter {:.2f} ms/frame ({:.0f} "
+        "frames/s)",
+        r.metrics.n, r.likelihood_ms_per_frame, r.filter_ms_per_frame, filter_fps);
     if (!a->figure.empty()) spdlog::info("track-oracle: probability map written to {}", a->figure);
     EmitResults(a->out, a->table, a->json, j, table, ro.config);
     return 0;

@@ -66,10 +66,11 @@ Runner AddBenchCluster(CLI::App& app) {
   app.add_option("--dim", a->dim, "Embedding size (ResNet-18: 512, ResNet-50: 2048)")
       ->check(CLI::Range(1, 100000));
   app.add_option("--clusters", a->clusters, "Planted clusters")->check(CLI::Range(1, 10000000));
-  app.add_option("--noise", a->noise, "Noise scale around each cluster direction");
+  app.add_option("--noise", a->noise, "Noise scale around each cluster direction")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_option("--k", a->k, "Neighbours per image")->check(CLI::Range(1, 1000));
-  app.add_option("--lambda", a->lambda, "Refinement strength");
-  app.add_option("--threads", a->threads, "Threads (0: all cores)");
+  app.add_option("--lambda", a->lambda, "Refinement strength")->check(CLI::Range(0.0, 10.0));
+  AddThreadsFlag(app, &a->threads, "Threads (0: all cores)");
   app.add_flag("--json", a->json, "Print JSON");
   return [a]() {
     std::mt19937_64 rng(0);

@@ -14,6 +14,7 @@
 #include "floc/synth/generator.h"
 #include "floc/synth/navigation.h"
 #include "floc/synth/preview.h"
+#include "floc/synth/render_layout.h"
 #include "floc/synth/renderer.h"
 #include "floc/synth/writer.h"
 
@@ -75,8 +76,7 @@ Runner AddTargets(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("--data", a->data, "A dataset folder written by `floc synth dataset`")->required();
-  app.add_option("--threads", a->threads, "Render threads (0: all cores)")
-      ->check(CLI::Range(0, 1024));
+  AddThreadsFlag(app, &a->threads, "Render threads (0: all cores)");
   return [a]() {
     const int n = synth::WriteCaptureTargets(a->data, a->threads);
     spdlog::info("synth targets: per-pixel depth and classes of {} captures in {}/episodes", n,
@@ -107,43 +107,36 @@ Runner AddLayout(CLI::App& app) {
 }
 
 Runner AddRenderLayout(CLI::App& app) {
-  struct Args {
-    std::string layout, out;
-    int chunks = 20, width = 160, height = 120, threads = 0;
-    double f_w = 3.0 / 8.0, noise = 2.0;
-    uint64_t seed = 0;
-  };
-  auto a = std::make_shared<Args>();
-  app.add_option("--layout", a->layout, "Layout JSON (format floc-layout-1)")->required();
-  app.add_option("--out", a->out,
-                 "Set folder to write (Gibson layout: split.yaml, camera.yaml, <name>/...)")
+  auto o = std::make_shared<synth::RenderLayoutOptions>();
+  o->camera.width = 160;
+  o->camera.height = 120;
+  o->camera.f_w = 3.0 / 8.0;
+  app.add_option("--layout", o->layout_path, "Layout JSON (format floc-layout-1)")->required();
+  app.add_option("--out", o->set_dir,
+                 "Set folder to write or add to (Gibson layout: split.yaml, camera.yaml, "
+                 "<layout name>/...)")
       ->required();
-  app.add_option("--chunks", a->chunks, "Chunks of 4 views")->check(CLI::Range(1, 1000000));
-  app.add_option("--width", a->width, "Image width")->check(CLI::Range(8, 8192));
-  app.add_option("--height", a->height, "Image height")->check(CLI::Range(8, 8192));
-  app.add_option("--f-w", a->f_w, "Focal length / width")->check(CLI::PositiveNumber);
-  app.add_option("--noise", a->noise, "Pixel noise sigma (0..255 units)");
-  app.add_option("--seed", a->seed, "Seed for furniture, styles and poses");
-  app.add_option("--threads", a->threads, "Threads (0: all cores)");
-  return [a]() {
-    const synth::Layout layout = synth::LoadLayout(a->layout);
-    const synth::Scene scene = synth::BuildScene(layout, a->seed, 0.01);
-    synth::CameraModel cam;
-    cam.width = a->width;
-    cam.height = a->height;
-    cam.f_w = a->f_w;
-    std::mt19937_64 rng(a->seed);
-    const auto poses = synth::SampleChunks(scene.floorplan, scene.clearance_m, a->chunks, {}, rng);
-    const std::string name = layout.name;
-    const int n = synth::WriteGibsonScene(a->out + "/" + name, scene, poses, 4, cam, a->noise,
-                                          a->seed, a->threads);
-    synth::SaveLayout(a->out + "/" + name + "/layout.json", scene.layout);
-    WriteFileAtomic(a->out + "/split.yaml", "train: []\nval: []\ntest:\n  - " + name + "\n");
-    WriteFileAtomic(a->out + "/camera.yaml",
-                    fmt::format("F_W: {}\nwidth: {}\nheight: {}\ncamera_height_m: {}\n", cam.f_w,
-                                cam.width, cam.height, cam.height_m));
-    spdlog::info("render-layout: {} images of '{}' (layout recentred on its bounds) -> {}", n, name,
-                 a->out);
+  app.add_option("--split", o->split, "Split the scene goes to")
+      ->check(CLI::IsMember({"train", "val", "test"}));
+  app.add_option("--chunks", o->chunks, "Chunks of 4 views")->check(CLI::Range(1, 1000000));
+  app.add_option("--trajectory", o->trajectory_frames,
+                 "Render a trajectory of this many frames (a walk through the rooms, as "
+                 "synth_t) instead of chunks")
+      ->check(CLI::Range(20, 10000000));
+  app.add_option("--width", o->camera.width, "Image width")->check(CLI::Range(8, 8192));
+  app.add_option("--height", o->camera.height, "Image height")->check(CLI::Range(8, 8192));
+  app.add_option("--f-w", o->camera.f_w, "Focal length / width")->check(CLI::PositiveNumber);
+  app.add_option("--noise", o->noise_sigma, "Pixel noise sigma (0..255 units)")
+      ->check(CLI::Range(0.0, 255.0));
+  app.add_option("--seed", o->seed, "Seed for furniture, styles and poses");
+  AddThreadsFlag(app, &o->threads, "Threads (0: all cores)");
+  return [o]() {
+    const synth::RenderLayoutResult r = synth::RenderLayoutIntoSet(*o);
+    spdlog::info(
+        "render-layout: {} images of '{}' ({}, split {}; layout recentred on its "
+        "bounds){} -> {}",
+        r.images, r.scene, o->trajectory_frames > 0 ? "a trajectory" : "chunks", o->split,
+        r.replaced ? ", replacing the earlier render" : "", o->set_dir);
     return 0;
   };
 }
@@ -158,9 +151,10 @@ Runner AddPreview(CLI::App& app) {
       ->required();
   app.add_option("--scene", a->scene, "Scene for the floorplan picture");
   return [a]() {
-    synth::WriteContactSheet(a->dataset, a->out_dir + "/contact_sheet.png");
+    // The floorplan picture first: it is the one that checks --scene.
     synth::WriteFloorplanPreview(a->dataset, a->scene,
                                  a->out_dir + "/floorplan_" + a->scene + ".png");
+    synth::WriteContactSheet(a->dataset, a->out_dir + "/contact_sheet.png");
     spdlog::info("preview: {}/contact_sheet.png, {}/floorplan_{}.png", a->out_dir, a->out_dir,
                  a->scene);
     return 0;

@@ -51,15 +51,16 @@ Runner AddTables(CLI::App& app) {
     const std::string out = a->out.empty() ? a->run + "/tables" : a->out;
     const eval::TablesOutput t =
         eval::MakeTables(specs, eval::RunFolderReader(a->run), a->run, a->seeds);
-    eval::WriteTables(t, out);
-    for (const auto& table : t.tables) spdlog::info("tables: {}/{}.md and .csv", out, table.name);
     for (const auto& m : t.mixed) spdlog::warn("tables: {}", m);
     for (const auto& m : t.missing) spdlog::warn("tables: no result for {}", m);
+    // --strict refuses before anything is written.
     if (a->strict && !t.missing.empty())
       throw Error(fmt::format("tables: {} results are missing (see above)", t.missing.size()));
     if (a->strict && !t.mixed.empty())
       throw Error(
           fmt::format("tables --strict: {} (re-run its evaluations with one build)", t.mixed[0]));
+    eval::WriteTables(t, out);
+    for (const auto& table : t.tables) spdlog::info("tables: {}/{}.md and .csv", out, table.name);
     return 0;
   };
 }

@@ -5,8 +5,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
@@ -110,6 +112,22 @@ void EmitResults(const std::string& json_path, const std::string& table_path, bo
   } else {
     std::cout << table;
   }
+}
+
+CLI::Option* AddThreadsFlag(CLI::App& app, int* threads, const std::string& help) {
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return app.add_option("--threads", *threads, help)
+      ->check(CLI::Validator(
+          [hw](std::string& value) -> std::string {
+            int n = 0;
+            if (!CLI::detail::lexical_cast(value, n)) return "not a whole number: " + value;
+            if (n < 0) return fmt::format("{} is negative (0 means all cores)", n);
+            if (n > hw) {
+              return fmt::format("{} threads, but this machine has {} hardware threads", n, hw);
+            }
+            return std::string();
+          },
+          fmt::format("0..{}", hw)));
 }
 
 }  // namespace floc::cli

@@ -86,6 +86,11 @@ dist::DistOptions ResolveDist(const DistFlags& flags);
 // gets a row (default 1, 10, 20).
 std::shared_ptr<std::vector<int>> AddFigureStepsFlag(CLI::App& app);
 
+// A --threads flag: 0 (all cores) up to the hardware threads of this machine (a larger count
+// on the command line is a typo or a flag copied from a bigger machine: refused, naming both).
+// Config files keep `threads` up to 4096, as they travel between machines.
+CLI::Option* AddThreadsFlag(CLI::App& app, int* threads, const std::string& help);
+
 // Median wall time of `repeats` calls, in milliseconds.
 template <typename F>
 double MedianMs(int repeats, F&& f) {

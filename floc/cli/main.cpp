@@ -6,12 +6,128 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "floc/cli/commands.h"
 #include "floc/core/allocator.h"
+#include "floc/core/config.h"
 #include "floc/core/error.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> SubcommandNames(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; }))
+    names.push_back(s->get_name());
+  return names;
+}
+
+// The message of a command-line error, naming the culprit: an unknown (sub)command with the
+// closest known name, a missing subcommand with the choices, or CLI11's own message prefixed
+// with the command it concerns.
+std::string ParseErrorMessage(CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+  CLI::App* cur = &app;
+  std::string path = "floc";
+  for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
+    const std::vector<std::string> names = SubcommandNames(*cur);
+    if (names.empty()) break;
+    CLI::App* sub = nullptr;
+    for (CLI::App* s : cur->get_subcommands([](CLI::App*) { return true; }))
+      if (s->get_name() == argv[i]) sub = s;
+    if (sub == nullptr) {
+      return fmt::format("{}: unknown command '{}'{}; the commands are: {}", path, argv[i],
+                         floc::DidYouMean(argv[i], names), fmt::join(names, ", "));
+    }
+    cur = sub;
+    path += std::string(" ") + argv[i];
+  }
+  const std::vector<std::string> names = SubcommandNames(*cur);
+  if (!names.empty() && cur->get_subcommands().empty() && cur->get_require_subcommand_min() > 0)
+    return fmt::format("{}: a command is required, one of: {}", path, fmt::join(names, ", "));
+  return fmt::format("{}: {} (see {} --help)", path, e.what(), path);
+}
+
+// The deepest subcommand that was parsed (the one that runs).
+CLI::App* Deepest(CLI::App* app) {
+  for (CLI::App* s : app->get_subcommands()) return Deepest(s);
+  return app;
+}
+
+bool HoldsCheckpoint(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_directory(p, ec)) return p.extension() == ".pt";
+  for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    if (it->path().extension() == ".pt") return true;
+  }
+  return false;
+}
+
+// The outputs a command names (--out, --out-dir) as they were before it ran, so that a failed
+// command leaves nothing new there: a path it created is removed, and so are the entries it
+// created inside a folder that existed. What holds a checkpoint (*.pt: a training interrupted
+// after an epoch, which --resume continues) is kept and said so.
+class OutputGuard {
+ public:
+  explicit OutputGuard(CLI::App* cmd) {
+    for (const char* flag : {"--out", "--out-dir"}) {
+      const CLI::Option* opt = cmd->get_option_no_throw(flag);
+      if (opt == nullptr || opt->count() == 0) continue;
+      Output o{fs::path(opt->as<std::string>()), false, {}};
+      std::error_code ec;
+      o.existed = fs::exists(o.path, ec);
+      if (o.existed && fs::is_directory(o.path, ec)) {
+        for (const auto& e : fs::directory_iterator(o.path, ec)) o.before.insert(e.path());
+      }
+      outputs_.push_back(std::move(o));
+    }
+  }
+  void Clean() const {
+    for (const Output& o : outputs_) {
+      std::error_code ec;
+      if (!o.existed) {
+        Remove(o.path);
+      } else if (fs::is_directory(o.path, ec)) {
+        std::vector<fs::path> created;
+        for (const auto& e : fs::directory_iterator(o.path, ec))
+          if (!o.before.count(e.path())) created.push_back(e.path());
+        for (const fs::path& p : created) Remove(p);
+      }
+    }
+  }
+
+ private:
+  struct Output {
+    fs::path path;
+    bool existed;
+    std::set<fs::path> before;
+  };
+  static void Remove(const fs::path& p) {
+    std::error_code ec;
+    if (!fs::exists(p, ec)) return;
+    if (HoldsCheckpoint(p)) {
+      spdlog::warn("kept {}: it holds a checkpoint (continue with --resume, or remove it)",
+                   p.string());
+      return;
+    }
+    fs::remove_all(p, ec);
+    if (ec) {
+      spdlog::warn("could not remove {}: {}", p.string(), ec.message());
+    } else {
+      spdlog::info("removed {}, written before the error", p.string());
+    }
+  }
+  std::vector<Output> outputs_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("floc");
@@ -86,18 +202,28 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help prints and exits 0; every other command-line error is bad input: exit 1.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    spdlog::error("{}", ParseErrorMessage(app, argc, argv, e));
+    return 1;
   }
   if (verbose) spdlog::set_level(spdlog::level::debug);
+  const OutputGuard outputs(Deepest(&app));
   try {
     for (auto& [sub, run] : runners) {
-      if (sub->parsed()) return run();
+      if (sub->parsed()) {
+        const int rc = run();
+        if (rc != 0) outputs.Clean();
+        return rc;
+      }
     }
   } catch (const floc::Error& e) {
     spdlog::error("{}", e.what());
+    outputs.Clean();
     return 1;
   } catch (const std::exception& e) {  // floc::InternalError (FLOC_CHECK) and anything else
     spdlog::error("internal error (a bug in floc, please report it): {}", e.what());
+    outputs.Clean();
     return 2;
   }
   return 1;

@@ -26,18 +26,33 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+std::string DidYouMean(const std::string& name, const std::vector<std::string>& known) {
+  std::string hint;
+  size_t best = 3;
+  for (const auto& k : known) {
+    const size_t d = EditDistance(name, k);
+    if (d < best) {
+      best = d;
+      hint = fmt::format(" (did you mean '{}'?)", k);
+    }
+  }
+  return hint;
+}
+
 ConfigNode::ConfigNode()
     : node_(YAML::NodeType::Map),
       file_("<defaults>"),
       used_(std::make_shared<std::set<std::string>>()),
-      origins_(std::make_shared<std::map<std::string, std::string>>()) {}
+      origins_(std::make_shared<std::map<std::string, std::string>>()),
+      locations_(std::make_shared<std::map<std::string, std::string>>()) {}
 
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)),
       file_(std::move(file)),
       path_(std::move(path)),
       used_(std::make_shared<std::set<std::string>>()),
-      origins_(std::make_shared<std::map<std::string, std::string>>()) {
+      origins_(std::make_shared<std::map<std::string, std::string>>()),
+      locations_(std::make_shared<std::map<std::string, std::string>>()) {
   if (node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Map);
   if (!node_.IsMap()) {
     throw Error(fmt::format("{}:{}: '{}' must be a map of keys", file_, node_.Mark().line + 1,
@@ -58,7 +73,22 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
-YAML::Node LoadWithBase(const std::string& path, int depth) {
+using Locations = std::map<std::string, std::string>;
+
+// Records "file:line" of every key of `node` (a map of this file) under its dotted path.
+void RecordLocations(const YAML::Node& node, const std::string& file, const std::string& prefix,
+                     Locations* out) {
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    const std::string full = prefix.empty() ? k : prefix + "." + k;
+    (*out)[full] = fmt::format("{}:{}", file, kv.first.Mark().line + 1);
+    if (kv.second.IsMap()) RecordLocations(kv.second, file, full, out);
+  }
+}
+
+// Loads `path` with its `base:` files merged under it; `locations` gets where each key was
+// written (the bases first, then this file's keys over them, as the merge does).
+YAML::Node LoadWithBase(const std::string& path, int depth, Locations* locations) {
   std::ifstream in(path);
   if (!in) throw Error(fmt::format("{}: cannot open config file", path));
   if (depth > 16) throw Error(fmt::format("{}: 'base' chain deeper than 16 (a cycle?)", path));
@@ -68,7 +98,10 @@ YAML::Node LoadWithBase(const std::string& path, int depth) {
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
   }
-  if (!node.IsMap() || !node["base"]) return node;
+  if (!node.IsMap() || !node["base"]) {
+    if (node.IsMap()) RecordLocations(node, path, "", locations);
+    return node;
+  }
   // `base: other.yaml` or `base: [a.yaml, b.yaml]` (relative to this file): the bases merge in
   // order, then this file's keys override them.
   const YAML::Node bases = node["base"];
@@ -88,17 +121,22 @@ YAML::Node LoadWithBase(const std::string& path, int depth) {
   YAML::Node merged;
   for (const std::string& rel : rels) {
     const std::string base_path = !rel.empty() && rel[0] == '/' ? rel : dir + "/" + rel;
-    const YAML::Node base = LoadWithBase(base_path, depth + 1);
+    const YAML::Node base = LoadWithBase(base_path, depth + 1, locations);
     merged = merged.IsDefined() && !merged.IsNull() ? Merge(merged, base) : base;
   }
   node.remove("base");
+  RecordLocations(node, path, "", locations);
   return merged.IsDefined() && !merged.IsNull() ? Merge(merged, node) : node;
 }
 
 }  // namespace
 
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
-  return ConfigNode(LoadWithBase(path, 0), path, "");
+  // Where each key was written: a merged config's nodes know no lines (YAML::Clone drops them).
+  Locations locations;
+  ConfigNode c(LoadWithBase(path, 0, &locations), path, "");
+  *c.locations_ = std::move(locations);
+  return c;
 }
 
 ConfigNode ConfigNode::LoadFile(const std::string& path,
@@ -120,6 +158,10 @@ void ConfigNode::ApplyOverride(const Override& ov) {
   if (eq == std::string::npos || eq == 0)
     throw Error(fmt::format("{} '{}': expected key.path=value", ov.origin, o));
   const std::string key = o.substr(0, eq);
+  if (eq + 1 == o.size()) {
+    throw Error(fmt::format("{} '{}': no value for key '{}' (for an empty string write {}=\"\")",
+                            ov.origin, o, key, key));
+  }
   YAML::Node value;
   try {
     value = YAML::Load(o.substr(eq + 1));
@@ -163,6 +205,7 @@ ConfigNode ConfigNode::Child(const std::string& key) const {
   if (Has(key) && !node_[key].IsMap() && !node_[key].IsNull()) Fail(key, "must be a map of keys");
   ConfigNode child(Has(key) ? node_[key] : YAML::Node(YAML::NodeType::Map), file_, FullKey(key));
   child.origins_ = origins_;
+  child.locations_ = locations_;
   return child;
 }
 
@@ -176,6 +219,8 @@ std::string ConfigNode::Where(const std::string& key) const {
     if (file_ == "<defaults>") return fmt::format("{}: key '{}'", origin->second, FullKey(key));
     return fmt::format("{} (over {}): key '{}'", origin->second, file_, FullKey(key));
   }
+  if (const auto loc = locations_->find(FullKey(key)); loc != locations_->end())
+    return fmt::format("{}: key '{}'", loc->second, FullKey(key));
   int line = node_.Mark().line + 1;
   if (Has(key)) line = node_[key].Mark().line + 1;
   if (line <= 0) return fmt::format("{}: key '{}'", file_, FullKey(key));
@@ -221,19 +266,13 @@ void ConfigNode::Finish() const {
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     if (used_->count(key)) continue;
-    std::string hint;
-    size_t best = 3;
-    for (const auto& known : *used_) {
-      const size_t d = EditDistance(key, known);
-      if (d < best) {
-        best = d;
-        hint = fmt::format(" (did you mean '{}'?)", known);
-      }
-    }
+    const std::string hint = DidYouMean(key, {used_->begin(), used_->end()});
     const auto origin = origins_->find(FullKey(key));
     if (origin != origins_->end()) {
       throw Error(fmt::format("{}: unknown key '{}'{}", origin->second, FullKey(key), hint));
     }
+    if (const auto loc = locations_->find(FullKey(key)); loc != locations_->end())
+      throw Error(fmt::format("{}: unknown key '{}'{}", loc->second, FullKey(key), hint));
     throw Error(fmt::format("{}:{}: unknown key '{}'{}", file_, kv.first.Mark().line + 1,
                             FullKey(key), hint));
   }

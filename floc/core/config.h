@@ -16,6 +16,10 @@
 
 namespace floc {
 
+// " (did you mean 'x'?)" for the name in `known` closest to `name` (edit distance at most 2),
+// or "" when none is that close: the hint of every "unknown key / command" error.
+std::string DidYouMean(const std::string& name, const std::vector<std::string>& known);
+
 class ConfigNode {
  public:
   // An empty map, for callers that use defaults only.
@@ -85,12 +89,18 @@ class ConfigNode {
   std::shared_ptr<std::set<std::string>> used_;
   // Dotted keys set by an override -> "--flag value" (shared with every child of the root).
   std::shared_ptr<std::map<std::string, std::string>> origins_;
+  // Dotted keys -> "file:line" where the value was written (the file of a `base:` chain that
+  // set it: merged nodes carry no position); empty for configs not read from a file.
+  std::shared_ptr<std::map<std::string, std::string>> locations_;
 };
 
 template <typename T>
 T ConfigNode::Require(const std::string& key) const {
   MarkUsed(key);
   if (!Has(key)) Fail(key, "is required but missing");
+  // `key:` with nothing after it, `~` or `null`: no setting reads a null as a value (as a
+  // string it would read "null").
+  if (node_[key].IsNull()) Fail(key, "has no value (null); for an empty string write \"\"");
   try {
     return node_[key].as<T>();
   } catch (const YAML::Exception&) {

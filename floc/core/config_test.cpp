@@ -63,6 +63,16 @@ TEST_CASE("config: command-line overrides replace nested values and are still ch
   REQUIRE_THROWS_WITH(tsub.Finish(), Contains("unknown key 'sub.bb'"));
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/o.yaml", {"novalue"}),
                       Contains("expected key.path=value"));
+  // `--set key=` is refused naming the key; an empty string is written as "".
+  REQUIRE_THROWS_WITH(
+      ConfigNode::LoadFile(dir + "/o.yaml", {"model.trunk_init="}),
+      Contains("--set 'model.trunk_init='") && Contains("no value for key 'model.trunk_init'"));
+  auto empty = ConfigNode::LoadFile(dir + "/o.yaml", {"name=\"\""});
+  CHECK(empty.Get<std::string>("name", "x").empty());
+  // A null (`~`, `null`) is no value for any setting, not the string "null".
+  auto null = ConfigNode::LoadFile(dir + "/o.yaml", {"name=~"});
+  REQUIRE_THROWS_WITH(null.Get<std::string>("name", "x"),
+                      Contains("--set name=~") && Contains("has no value (null)"));
 }
 
 TEST_CASE("config: a flag given as an override is range-checked and named in the message",
@@ -110,6 +120,30 @@ TEST_CASE("config: 'base' files compose by override, maps merging key by key", "
   CHECK(both.Get<int>("d", 0) == 8);
   floc::WriteFileAtomic(dir + "/bad.yaml", "base: {a: 1}\n");
   REQUIRE_THROWS_WITH(ConfigNode::LoadFile(dir + "/bad.yaml"), Contains("list of file names"));
+}
+
+TEST_CASE("config: errors in a config with 'base' name the file and line of the value",
+          "[config]") {
+  const std::string dir = floc::testing::TempDir("cfg_lines");
+  floc::WriteFileAtomic(dir + "/base.yaml", "train:\n  epochs: 5\n  lr: 0.1\n");
+  // epochs on line 3, a misspelled key on line 6 (the user's case).
+  floc::WriteFileAtomic(dir + "/top.yaml",
+                        "base: base.yaml\ntrain:\n  epochs: -2\n\nmodel:\n  widht: 3\n");
+  auto c = ConfigNode::LoadFile(dir + "/top.yaml");
+  auto train = c.Child("train");
+  REQUIRE_THROWS_WITH(train.GetInt("epochs", 1, 1, 100),
+                      Contains("top.yaml:3: key 'train.epochs'") && Contains("got -2"));
+  // A key the base set is reported in the base file.
+  REQUIRE_THROWS_WITH(train.GetDouble("lr", 0.01, 0.0, 0.05),
+                      Contains("base.yaml:3: key 'train.lr'"));
+  auto model = c.Child("model");
+  model.Get<int>("width", 1);
+  REQUIRE_THROWS_WITH(model.Finish(), Contains("top.yaml:6: unknown key 'model.widht'") &&
+                                          Contains("did you mean 'width'"));
+  // An override still names the flag.
+  auto o = ConfigNode::LoadFile(dir + "/top.yaml", {"train.epochs=-3"});
+  REQUIRE_THROWS_WITH(o.Child("train").GetInt("epochs", 1, 1, 100),
+                      Contains("--set train.epochs=-3"));
 }
 
 TEST_CASE("provenance: the build commit and a hash of the resolved config", "[config]") {

@@ -59,3 +59,27 @@ TEST_CASE("run log: the validation-loss plateau stops and converges by patience 
   CHECK(p.Record(4, 0.5, 0.01));
   CHECK_FALSE(p.Converged(0));
 }
+
+TEST_CASE("run log: the convergence text says whether the loss improved, plateaued or got worse",
+          "[run_log]") {
+  using Catch::Matchers::Contains;
+  floc::ValLossPlateau p;
+  CHECK_THAT(p.ConvergenceText(3, 0), Contains("no epoch ran"));
+  p.Record(0, 1.603, 0.01);
+  CHECK_THAT(p.ConvergenceText(3, 1.603), Contains("still improving"));
+  // The case a user met: the loss went up after the best epoch, fewer epochs than patience.
+  p.Record(1, 1.909, 0.01);
+  const std::string worse = p.ConvergenceText(3, 1.909);
+  CHECK_THAT(worse, Contains("NOT converged") && Contains("got worse after epoch 0") &&
+                        Contains("1.6030 -> 1.9090") && Contains("patience 3"));
+  CHECK_THAT(worse, !Contains("still improving"));
+  floc::ValLossPlateau flat;
+  flat.Record(0, 1.0, 0.01);
+  flat.Record(1, 0.995, 0.01);
+  CHECK_THAT(flat.ConvergenceText(3, 0.995), Contains("plateaued after epoch 0"));
+  flat.Record(2, 0.999, 0.01);
+  flat.Record(3, 0.998, 0.01);
+  CHECK(flat.Converged(3));
+  CHECK_THAT(flat.ConvergenceText(3, 0.998),
+             Contains("converged") && Contains("3 epochs after epoch 0"));
+}

@@ -90,4 +90,26 @@ double MatmulGflops(int n, int repeats) {
   return 2.0 * n * n * n / seconds[seconds.size() / 2] / 1e9;
 }
 
+double ConvGflops(int repeats) {
+  torch::NoGradGuard no_grad;
+  const int64_t n = 8, c = 128, hw = 56, k = 3;
+  const double flops = 2.0 * n * c * hw * hw * c * k * k;
+  double best = 0;
+  for (const auto format : {c10::MemoryFormat::Contiguous, c10::MemoryFormat::ChannelsLast}) {
+    const torch::Tensor x = torch::randn({n, c, hw, hw}).contiguous(format);
+    const torch::Tensor w = torch::randn({c, c, k, k}).contiguous(format);
+    torch::Tensor y = torch::conv2d(x, w, {}, 1, 1);  // warm-up
+    std::vector<double> seconds;
+    for (int i = 0; i < repeats; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      y = torch::conv2d(x, w, {}, 1, 1);
+      seconds.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(seconds.begin(), seconds.end());
+    best = std::max(best, flops / seconds[seconds.size() / 2] / 1e9);
+  }
+  return best;
+}
+
 }  // namespace floc::models

@@ -22,7 +22,11 @@ struct OpTime {
 std::vector<OpTime> ProfileOps(const std::function<void()>& fn);
 
 // GFLOP/s of an n x n x n float matrix product on the current intra-op threads (median of
-// `repeats`): the practical peak that a training step is compared with.
+// `repeats`): one of the practical limits a training step is compared with.
 double MatmulGflops(int n, int repeats);
+// GFLOP/s of a 3 x 3 convolution, 128 -> 128 channels on a batch of 8 at 56 x 56 (a ResNet
+// layer's shape, through LibTorch's oneDNN path), in NCHW and channels-last; the better of the
+// two, median of `repeats`.
+double ConvGflops(int repeats);
 
 }  // namespace floc::models

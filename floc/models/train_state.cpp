@@ -109,6 +109,7 @@ RunSummary SummarizeRun(const RunProgress& p, int patience, int max_epochs, doub
   s.last_train_loss = p.last_train_loss;
   s.last_val_loss = p.last_val_loss;
   s.converged = p.plateau.Converged(patience);
+  s.convergence = p.plateau.ConvergenceText(patience, p.last_val_loss);
   s.stopped_early = p.plateau.ShouldStop(patience) && p.plateau.epochs < max_epochs;
   s.seconds = seconds;
   s.items_per_second = p.images / std::max(p.train_seconds, 1e-9);
@@ -127,10 +128,10 @@ nlohmann::json RunSummaryJson(const RunSummary& s, const std::string& rate_key) 
 std::string RunSummaryLine(const RunSummary& s, const std::string& unit,
                            const std::string& out_dir) {
   return fmt::format(
-      "{} epochs in {:.1f} s ({:.1f} {}/s); best val loss {:.4f} at epoch {} -> {}/best.pt; {}",
-      s.epochs_run, s.seconds, s.items_per_second, unit, s.best_val_loss, s.best_epoch + 1, out_dir,
-      s.converged ? "converged (val loss no longer improving)"
-                  : "NOT converged (val loss still improving at the last epoch)");
+      "{} epochs in {:.1f} s ({:.1f} {}/s); best val loss {:.4f} at epoch {} (from 0) -> "
+      "{}/best.pt; {}",
+      s.epochs_run, s.seconds, s.items_per_second, unit, s.best_val_loss, s.best_epoch, out_dir,
+      s.convergence);
 }
 
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,

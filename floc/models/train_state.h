@@ -54,13 +54,14 @@ struct RunSummary {
   double best_val_loss = 0, last_train_loss = 0, last_val_loss = 0, seconds = 0;
   double items_per_second = 0;  // training items (views, chunks) per second of training
   bool converged = false, stopped_early = false;
+  std::string convergence;  // ValLossPlateau::ConvergenceText
 };
 // `seconds`: the run's wall time; `patience` and `max_epochs` as the trainer ran them.
 RunSummary SummarizeRun(const RunProgress& p, int patience, int max_epochs, double seconds);
 // summary.json of such a run: its fields (best_metric is -val_loss), the rate under `rate_key`.
 nlohmann::json RunSummaryJson(const RunSummary& s, const std::string& rate_key);
 // The last line of such a run's log: epochs, time, rate (`unit` per second), the best epoch
-// (counted from 1) and whether it converged.
+// (counted from 0, as summary.json) and what the validation loss did.
 std::string RunSummaryLine(const RunSummary& s, const std::string& unit,
                            const std::string& out_dir);
 

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 
@@ -36,6 +38,77 @@ double PointSegmentDistance(const P& p, const P& a, const P& b) {
 std::vector<P> Distinct(std::vector<P> poly) {
   if (poly.size() > 1 && poly.front() == poly.back()) poly.pop_back();
   return poly;
+}
+
+double SignedArea(const std::vector<P>& poly) {
+  double a = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const P& p = poly[i];
+    const P& q = poly[(i + 1) % poly.size()];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return a / 2;
+}
+
+double BoundaryDistance(const P& p, const std::vector<P>& poly) {
+  double d = 1e300;
+  for (size_t i = 0; i < poly.size(); ++i)
+    d = std::min(d, PointSegmentDistance(p, poly[i], poly[(i + 1) % poly.size()]));
+  return d;
+}
+
+// Even-odd rule; points on the boundary may fall either way (callers keep off it).
+bool Inside(const P& p, const std::vector<P>& poly) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const P &a = poly[i], &b = poly[j];
+    if ((a[1] > p[1]) != (b[1] > p[1]) &&
+        p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
+      in = !in;
+  }
+  return in;
+}
+
+bool StrictlyInside(const P& p, const std::vector<P>& poly) {
+  return BoundaryDistance(p, poly) > 1e-6 && Inside(p, poly);
+}
+
+// Whether the interiors of two simple polygons overlap: an edge of one crosses an edge of the
+// other, or a point of one's interior (a vertex, or a point just inside the middle of an edge)
+// lies strictly inside the other. Neighbours that share edges or vertices do not overlap; a
+// polygon inside another, or the same polygon twice, does.
+bool InteriorsOverlap(const std::vector<P>& a, const std::vector<P>& b) {
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j)
+      if (SegmentsIntersect(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return true;
+  auto probes = [](const std::vector<P>& poly) {
+    std::vector<P> pts(poly.begin(), poly.end());
+    const double s = SignedArea(poly) > 0 ? 1.0 : -1.0;  // counter-clockwise: inside is left
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const P &p = poly[i], &q = poly[(i + 1) % poly.size()];
+      const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+      if (len <= 0) continue;
+      const double e = 1e-3;  // 1 mm inside the edge's middle
+      pts.push_back({(p[0] + q[0]) / 2 - s * e * (q[1] - p[1]) / len,
+                     (p[1] + q[1]) / 2 + s * e * (q[0] - p[0]) / len});
+    }
+    return pts;
+  };
+  for (const P& p : probes(a))
+    if (StrictlyInside(p, b)) return true;
+  for (const P& p : probes(b))
+    if (StrictlyInside(p, a)) return true;
+  return false;
+}
+
+// Whether segment [c, d] lies on an edge of `poly` (both ends within 1 cm of one edge).
+bool OnWallOf(const P& c, const P& d, const std::vector<P>& poly) {
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const P& a = poly[i];
+    const P& b = poly[(i + 1) % poly.size()];
+    if (PointSegmentDistance(c, a, b) < 0.01 && PointSegmentDistance(d, a, b) < 0.01) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -100,6 +173,25 @@ void ValidateLayout(const Layout& L, const std::string& src) {
       }
     }
   }
+  std::vector<std::vector<P>> polys;
+  for (const Room& r : L.rooms) polys.push_back(Distinct(r.polygon));
+  auto who = [&](size_t k) { return fmt::format("room {} ({})", L.rooms[k].id, L.rooms[k].type); };
+  for (size_t i = 0; i < polys.size(); ++i) {
+    for (size_t j = i + 1; j < polys.size(); ++j) {
+      if (InteriorsOverlap(polys[i], polys[j])) {
+        throw Error(fmt::format(
+            "{}: {} and {} overlap (a room inside another, or the same room twice); rooms may "
+            "share walls but not floor",
+            src, who(i), who(j)));
+      }
+    }
+  }
+  // Rooms connect through doors: a door joins every room on whose wall it lies.
+  std::vector<int> component(L.rooms.size());
+  for (size_t k = 0; k < component.size(); ++k) component[k] = static_cast<int>(k);
+  std::function<int(int)> find = [&](int k) {
+    return component[k] == k ? k : component[k] = find(component[k]);
+  };
   for (size_t d = 0; d < L.doors.size(); ++d) {
     const Door& door = L.doors[d];
     if (!std::isfinite(door.a[0]) || !std::isfinite(door.a[1]) || !std::isfinite(door.b[0]) ||
@@ -109,21 +201,27 @@ void ValidateLayout(const Layout& L, const std::string& src) {
     if (std::hypot(door.b[0] - door.a[0], door.b[1] - door.a[1]) < 0.3) {
       throw Error(fmt::format("{}: door {} is narrower than 0.3 m", src, d));
     }
-    bool on_wall = false;
-    for (const Room& r : L.rooms) {
-      const auto poly = Distinct(r.polygon);
-      for (size_t i = 0; i < poly.size() && !on_wall; ++i) {
-        const P& a = poly[i];
-        const P& b = poly[(i + 1) % poly.size()];
-        on_wall =
-            PointSegmentDistance(door.a, a, b) < 0.01 && PointSegmentDistance(door.b, a, b) < 0.01;
+    int first = -1;
+    for (size_t k = 0; k < polys.size(); ++k) {
+      if (!OnWallOf(door.a, door.b, polys[k])) continue;
+      if (first < 0) {
+        first = static_cast<int>(k);
+      } else {
+        component[find(static_cast<int>(k))] = find(first);
       }
-      if (on_wall) break;
     }
-    if (!on_wall) {
+    if (first < 0) {
       throw Error(
           fmt::format("{}: door {} ({:.2f}, {:.2f})-({:.2f}, {:.2f}) does not lie on any wall", src,
                       d, door.a[0], door.a[1], door.b[0], door.b[1]));
+    }
+  }
+  for (size_t k = 1; k < component.size(); ++k) {
+    if (find(static_cast<int>(k)) != find(0)) {
+      throw Error(fmt::format(
+          "{}: {} cannot be reached from {}: no chain of doors connects them (a door is a "
+          "segment on a wall both rooms share)",
+          src, who(k), who(0)));
     }
   }
 }
@@ -162,20 +260,51 @@ Layout LayoutFromJson(const std::string& text, const std::string& src) {
     L.name = j.value("name", L.name);
     L.wall_thickness_m = j.value("wall_thickness_m", L.wall_thickness_m);
     L.ceiling_height_m = j.value("ceiling_height_m", L.ceiling_height_m);
+    if (!j.contains("rooms") || !j.at("rooms").is_array())
+      throw Error(fmt::format("{}: missing field 'rooms' (a list of rooms)", src));
+    size_t index = 0;
     for (const auto& r : j.at("rooms")) {
+      // The room as a message names it: its position, and its id and type where they parse.
+      std::string who = fmt::format("{}: rooms[{}]", src, index++);
+      if (!r.is_object()) throw Error(who + ": a room must be an object");
+      if (r.contains("id") && r.at("id").is_number_integer())
+        who += fmt::format(" (id {})", r.at("id").get<int>());
       for (const auto& [k, v] : r.items()) {
-        if (k != "id" && k != "type" && k != "polygon")
-          throw Error(fmt::format("{}: room: unknown key '{}'", src, k));
+        if (k != "id" && k != "type" && k != "polygon") {
+          throw Error(fmt::format("{}: unknown key '{}'{}", who, k,
+                                  DidYouMean(k, {"id", "type", "polygon"})));
+        }
+      }
+      for (const char* field : {"id", "type", "polygon"}) {
+        if (!r.contains(field)) throw Error(fmt::format("{}: missing field '{}'", who, field));
       }
       Room room;
-      room.id = r.at("id").get<int>();
-      room.type = r.at("type").get<std::string>();
-      room.polygon = r.at("polygon").get<std::vector<P>>();
+      try {
+        room.id = r.at("id").get<int>();
+        room.type = r.at("type").get<std::string>();
+        room.polygon = r.at("polygon").get<std::vector<P>>();
+      } catch (const nlohmann::json::exception&) {
+        throw Error(who +
+                    ": 'id' must be an integer, 'type' a string and 'polygon' a list of "
+                    "[x, y] pairs");
+      }
       L.rooms.push_back(std::move(room));
     }
     if (j.contains("doors")) {
-      for (const auto& d : j.at("doors"))
-        L.doors.push_back({d.at("a").get<P>(), d.at("b").get<P>()});
+      index = 0;
+      for (const auto& d : j.at("doors")) {
+        const std::string who = fmt::format("{}: doors[{}]", src, index++);
+        if (!d.is_object() || !d.contains("a") || !d.contains("b"))
+          throw Error(who + ": a door needs fields 'a' and 'b' ([x, y] ends on a wall)");
+        for (const auto& [k, v] : d.items()) {
+          if (k != "a" && k != "b") throw Error(fmt::format("{}: unknown key '{}'", who, k));
+        }
+        try {
+          L.doors.push_back({d.at("a").get<P>(), d.at("b").get<P>()});
+        } catch (const nlohmann::json::exception&) {
+          throw Error(who + ": 'a' and 'b' must be [x, y] pairs");
+        }
+      }
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: malformed layout: {}", src, e.what()));

@@ -10,9 +10,18 @@
 //     "doors": [ {"a": [x, y], "b": [x, y]}, ... ]
 //   }
 //
+// Fields: `format` and `rooms` are required; `name` (default "layout"), `wall_thickness_m`
+// (0.1), `ceiling_height_m` (2.7) and `doors` (none) are optional. Each room needs `id` (unique
+// integer), `type` (one of RoomTypes(): bedroom, bathroom, kitchen, living_room, office,
+// corridor, meeting_room, storage) and `polygon` (at least 3 distinct [x, y] vertices in
+// metres). Coordinates are the map's: x grows along map.png's columns (to the right), y along
+// its rows (downwards), and rendering centres the layout's bounds on the map's centre.
+//
 // Every room edge is a wall (shared edges of neighbouring rooms are one wall). A door is a
-// segment lying on a wall; it is cut through the wall's full thickness. Polygons are closed
-// implicitly (a repeated first vertex at the end is accepted).
+// segment lying on a wall; it is cut through the wall's full thickness. Rooms connect only
+// through doors: every room must be reachable from every other. Rooms may share edges but not
+// overlap, nest or repeat. Polygons are closed implicitly (a repeated first vertex at the end
+// is accepted).
 #include <array>
 #include <string>
 #include <vector>
@@ -42,8 +51,9 @@ struct Layout {
 };
 
 // Throws floc::Error naming the room or door and what is wrong: fewer than 3 distinct
-// vertices (an open room), zero area, self-intersection, unknown type, duplicate id, a door
-// not on any wall, non-finite numbers.
+// vertices (an open room), zero area, self-intersection, unknown type, duplicate id, two rooms
+// that overlap (one inside the other, or the same room twice), a door not on any wall, a room
+// that no door connects to the others, non-finite numbers.
 void ValidateLayout(const Layout& layout, const std::string& source);
 
 std::string LayoutToJson(const Layout& layout);

@@ -79,6 +79,52 @@ TEST_CASE("layout: bad layouts fail with clear messages", "[synth]") {
   REQUIRE_THROWS_WITH(LayoutFromJson("{not json", "y.json"), Contains("y.json: invalid JSON"));
 }
 
+TEST_CASE("layout: overlapping, nested, repeated and unreachable rooms name the rooms", "[synth]") {
+  Layout overlap = Square();
+  overlap.rooms[1].polygon = {{3, 0}, {7, 0}, {7, 3}, {3, 3}};  // 1 m into room 0
+  REQUIRE_THROWS_WITH(ValidateLayout(overlap, "f.json"),
+                      Contains("room 0 (bedroom) and room 1 (kitchen) overlap"));
+  Layout nested = Square();
+  nested.rooms.push_back({2, "storage", {{1, 1}, {2, 1}, {2, 2}, {1, 2}}});  // a box in room 0
+  REQUIRE_THROWS_WITH(ValidateLayout(nested, "f.json"),
+                      Contains("room 0 (bedroom) and room 2 (storage) overlap"));
+  Layout twice = Square();
+  twice.rooms.push_back({2, "kitchen", {{4, 0}, {7, 0}, {7, 3}, {4, 3}}});
+  REQUIRE_THROWS_WITH(ValidateLayout(twice, "f.json"),
+                      Contains("room 1 (kitchen) and room 2 (kitchen) overlap"));
+  Layout closed = Square();
+  closed.rooms.push_back({2, "office", {{7, 0}, {9, 0}, {9, 3}, {7, 3}}});  // no door to it
+  REQUIRE_THROWS_WITH(ValidateLayout(closed, "f.json"),
+                      Contains("room 2 (office) cannot be reached from room 0 (bedroom)"));
+  closed.doors.push_back({{7, 1}, {7, 2}});
+  ValidateLayout(closed, "f.json");  // a door on the shared wall connects it
+  // Neighbours sharing a wall, and a T-junction, are fine.
+  Layout t = Square();
+  t.rooms.push_back({2, "corridor", {{0, 3}, {7, 3}, {7, 5}, {0, 5}}});
+  t.doors.push_back({{1, 3}, {2, 3}});
+  ValidateLayout(t, "f.json");
+}
+
+TEST_CASE("layout: missing fields and misspelled keys name the room", "[synth]") {
+  const std::string head = "{\"format\": \"floc-layout-1\", \"rooms\": [";
+  REQUIRE_THROWS_WITH(
+      LayoutFromJson(head + "{\"id\": 4, \"polygon\": [[0,0],[1,0],[1,1]]}]}", "x.json"),
+      Contains("x.json: rooms[0] (id 4): missing field 'type'"));
+  REQUIRE_THROWS_WITH(
+      LayoutFromJson(head + "{\"id\": 4, \"type\": \"office\", \"polygn\": []}]}", "x.json"),
+      Contains("rooms[0] (id 4): unknown key 'polygn' (did you mean 'polygon'?)"));
+  REQUIRE_THROWS_WITH(
+      LayoutFromJson(head + "{\"id\": \"a\", \"type\": \"office\", \"polygon\": []}]}", "x.json"),
+      Contains("rooms[0]: 'id' must be an integer"));
+  REQUIRE_THROWS_WITH(LayoutFromJson("{\"format\": \"floc-layout-1\"}", "x.json"),
+                      Contains("missing field 'rooms'"));
+  REQUIRE_THROWS_WITH(
+      LayoutFromJson(head + "{\"id\": 0, \"type\": \"office\", \"polygon\": [[0,0],[2,0],[2,2]]}], "
+                            "\"doors\": [{\"a\": [0, 0]}]}",
+                     "x.json"),
+      Contains("x.json: doors[0]: a door needs fields 'a' and 'b'"));
+}
+
 TEST_CASE("generator: deterministic, 4-15 rooms, at least 6 room types over seeds", "[synth]") {
   GeneratorOptions o;
   o.min_rooms = 4;

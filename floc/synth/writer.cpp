@@ -42,6 +42,13 @@ CameraModel LoadCamera(const ConfigNode& n, CameraModel c, bool fov_key) {
   return c;
 }
 
+std::string RoomLine(const Scene& s, double x, double y) {
+  const int r = s.RoomAtWorld(x, y);
+  return fmt::format("{} {}\n", r, r >= 0 ? s.layout.rooms[r].type : "outside");
+}
+
+}  // namespace
+
 std::string SplitYaml(const std::vector<std::string>& train, const std::vector<std::string>& val,
                       const std::vector<std::string>& test) {
   auto list = [](const std::vector<std::string>& v) {
@@ -58,13 +65,6 @@ void WriteCamera(const std::string& set_dir, const CameraModel& c) {
                   fmt::format("F_W: {}\nwidth: {}\nheight: {}\ncamera_height_m: {}\n", c.f_w,
                               c.width, c.height, c.height_m));
 }
-
-std::string RoomLine(const Scene& s, double x, double y) {
-  const int r = s.RoomAtWorld(x, y);
-  return fmt::format("{} {}\n", r, r >= 0 ? s.layout.rooms[r].type : "outside");
-}
-
-}  // namespace
 
 SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& n) {
   SynthDatasetOptions o;

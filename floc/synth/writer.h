@@ -54,6 +54,12 @@ struct SynthDatasetSummary {
   double seconds = 0;
 };
 
+// split.yaml of a set: the scenes of each split.
+std::string SplitYaml(const std::vector<std::string>& train, const std::vector<std::string>& val,
+                      const std::vector<std::string>& test);
+// <set_dir>/camera.yaml (F_W, width, height, camera_height_m), atomically.
+void WriteCamera(const std::string& set_dir, const CameraModel& camera);
+
 // Writes everything under out_dir (which must not hold a previous dataset unless overwrite).
 SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& options,
                                       const std::string& out_dir,

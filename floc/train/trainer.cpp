@@ -310,9 +310,9 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
         const double eta = (steps - s - 1) * o.batch_size / std::max(ips, 1e-9) +
                            (o.epochs - epoch - 1) * steps * o.batch_size / std::max(ips, 1e-9);
         spdlog::info(
-            "epoch {}/{} step {}/{} loss {:.4f} (l1 {:.3f}, shape {:.3f}) {:.1f} img/s ETA {:.0f} "
-            "s",
-            epoch + 1, o.epochs, s + 1, steps, loss.total.item<double>(), loss.l1.item<double>(),
+            "epoch {} of {} step {}/{} loss {:.4f} (l1 {:.3f}, shape {:.3f}) {:.1f} img/s ETA "
+            "{:.0f} s",
+            epoch, o.epochs, s + 1, steps, loss.total.item<double>(), loss.l1.item<double>(),
             loss.shape.item<double>(), ips, eta);
       }
     }
@@ -375,17 +375,17 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
     dd.Barrier();  // checkpoints are on disk before any rank moves on
     if (main_rank)
       spdlog::info(
-          "epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: "
+          "epoch {} of {}: train loss {:.4f}, val loss {:.4f}, val recall 0.1/0.5/1 m: "
           "{:.1f}/{:.1f}/{:.1f} %{}",
-          epoch + 1, o.epochs, sum.last_train_loss, v.loss, 100 * m.recall_0_1m,
-          100 * m.recall_0_5m, 100 * m.recall_1m, improved ? " (best)" : "");
+          epoch, o.epochs, sum.last_train_loss, v.loss, 100 * m.recall_0_1m, 100 * m.recall_0_5m,
+          100 * m.recall_1m, improved ? " (best)" : "");
     if (epoch + 1 >= o.min_epochs && record.val_loss.ShouldStop(o.patience)) {
       sum.stopped_early = true;
       if (main_rank)
         spdlog::info(
             "train: val loss has not improved for {} epochs (best {:.4f} at epoch {}); "
             "stopping",
-            o.patience, record.val_loss.best, record.val_loss.best_epoch + 1);
+            o.patience, record.val_loss.best, record.val_loss.best_epoch);
       break;
     }
   }
@@ -396,6 +396,7 @@ TrainSummary Train(const TrainOptions& o, const std::string& run_dir, bool resum
   sum.best_val_loss = record.val_loss.best;
   sum.best_val_loss_epoch = record.val_loss.best_epoch;
   sum.converged = record.val_loss.Converged(o.patience);
+  sum.convergence = record.val_loss.ConvergenceText(o.patience, sum.last_val_loss);
   sum.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   sum.train_images_per_second = images / std::max(train_seconds, 1e-9);
   return sum;

@@ -76,6 +76,7 @@ struct TrainSummary {
   // on best_val_loss (true when early stopping ended the run). A model whose best epoch is its
   // last epoch has not converged.
   bool converged = false;
+  std::string convergence;  // ValLossPlateau::ConvergenceText: what happened, for the log
   bool stopped_early = false;
   double last_train_loss = 0, last_val_loss = 0;
   double seconds = 0, train_images_per_second = 0;

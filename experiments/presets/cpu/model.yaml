@@ -1,8 +1,10 @@
 # CPU preset: what every observation model of the bench and tiny presets shares (160 x 120
 # images, ResNet-18 trunks), under the variant (experiments/models/<variant>.yaml) and this
 # preset's settings of that variant (<variant>.yaml here, where present). floc plan composes
-# them per run (experiments/runs.yaml) and sets dataset.path; by hand:
-#   base: [experiments/presets/cpu/model.yaml, experiments/models/mono.yaml] + --set dataset.path=...
+# them per run (experiments/runs.yaml) and sets dataset.path. By hand, in a file of your own
+# (paths in `base:` are relative to the file that holds them; this one from the repository root):
+#   base: [experiments/presets/cpu/model.yaml, experiments/models/mono.yaml]
+# then `floc train --config that.yaml --set dataset.path=...`.
 dataset:
   train_split: train
   val_split: val

@@ -387,9 +387,10 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       run.images += static_cast<double>(batch.size());
       if (steps % o.log_every == 0 || steps == static_cast<int>(batches.size()))
         spdlog::info(
-            "laser epoch {}/{} step {}/{} loss {:.4f} (bins {:.4f}, mean {:.4f}, refine {:.4f}); "
+            "laser epoch {} of {} step {}/{} loss {:.4f} (bins {:.4f}, mean {:.4f}, refine "
+            "{:.4f}); "
             "rank-1 {:.2f}",
-            epoch + 1, o.epochs, steps, batches.size(), l.total.item<double>(),
+            epoch, o.epochs, steps, batches.size(), l.total.item<double>(),
             l.per_bin.item<double>(), l.averaged.item<double>(), l.refine.item<double>(), l.rank1);
     }
     const double epoch_s = SecondsSince(t_epoch);
@@ -432,8 +433,8 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
                 {"train_seconds", epoch_s},
                 {"train_images_per_second", static_cast<double>(train.items.size()) / epoch_s},
                 {"seconds", seconds_before + SecondsSince(t_start)}});
-    spdlog::info("laser epoch {}/{}: train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}{}",
-                 epoch + 1, o.epochs, run.last_train_loss, val_loss, v_rank / v_n,
+    spdlog::info("laser epoch {} of {}: train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}{}",
+                 epoch, o.epochs, run.last_train_loss, val_loss, v_rank / v_n,
                  improved ? " (best)" : "");
     if (run.plateau.ShouldStop(o.patience)) break;
   }

@@ -280,8 +280,8 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
       ++steps;
       run.images += static_cast<double>(batch.size());
       if (steps % o.log_every == 0 || steps == n_steps)
-        spdlog::info("pfnet epoch {}/{} step {}/{} loss {:.4f}", epoch + 1, o.epochs, steps,
-                     n_steps, l.total.item<double>());
+        spdlog::info("pfnet epoch {} of {} step {}/{} loss {:.4f}", epoch, o.epochs, steps, n_steps,
+                     l.total.item<double>());
     }
     run.train_seconds += SecondsSince(t_epoch);
     // Validation: the same segments from a fixed draw of the initial particles.
@@ -322,9 +322,10 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
                 {"val_orientation_rad2", v_ori / v_n},
                 {"val_loss_uniform", val_loss_uniform},
                 {"seconds", seconds_before + SecondsSince(t_start)}});
-    spdlog::info("pfnet epoch {}/{}: train loss {:.4f}, val loss {:.4f} (uniform weights {:.4f}){}",
-                 epoch + 1, o.epochs, run.last_train_loss, val_loss, val_loss_uniform,
-                 improved ? " (best)" : "");
+    spdlog::info(
+        "pfnet epoch {} of {}: train loss {:.4f}, val loss {:.4f} (uniform weights {:.4f}){}",
+        epoch, o.epochs, run.last_train_loss, val_loss, val_loss_uniform,
+        improved ? " (best)" : "");
     if (run.plateau.ShouldStop(o.patience)) break;
   }
   PfNetTrainSummary sum;
