@@ -14,8 +14,10 @@
 # laser@k_<set>) and eval/track_laser[@k]; the prefix roomprior_ (eval/roomprior_<result>,
 # eval/track_roomprior_<model|oracle>) is the same result with the room prior at the true room
 # type (reproduce.sh's ROOM_PRIOR flags), and roomprior0_ the same models' result without it
-# (their own evaluation, paired with the prior's). Paper numbers are
-# copied from the paper's tables.
+# (their own evaluation, paired with the prior's); the prefix track_hard_ (eval/track_hard_<model|
+# oracle|laser>, track_hard_exact_oracle, track_hard_roomprior_oracle) is tracking on the hard
+# set (reproduce.sh's HARD_TRACK_CONFIG) with noisy odometry. Paper numbers are copied from the
+# paper's tables.
 table1:
   title: "Table 1: single-frame, multi-frame and adaptive localization"
   kind: recall
@@ -63,6 +65,19 @@ table2:
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomprior_f3loc_s{seed}.json"}
     - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser{seed}.json"}
   comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior]]
+table2h:
+  title: "Table 2 on a harder set: 12-15-room floors with repeated geometry, noisy odometry (not in the paper)"
+  kind: tracking
+  sets: {t: "synth_t hard (experiments/data/track_hard.yaml; odometry: experiments/oracle/track_noisy.yaml)"}
+  rows:
+    - {id: f3loc_s, method: "F3Loc_s (noisy odometry)", paper: {}, result: "eval/track_hard_f3loc_s{seed}.json"}
+    - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code; noisy odometry)", paper: {}, result: "eval/track_hard_pri3d_s{seed}.json"}
+    - {id: ours_s, method: "Ours_s (noisy odometry)", paper: {}, result: "eval/track_hard_ours_s{seed}.json"}
+    - {id: laser, method: "LASER scores + F3Loc histogram filter (re-impl.; noisy odometry)", paper: {}, result: "eval/track_hard_laser{seed}.json"}
+    - {id: oracle, method: "Oracle (ground-truth depths; noisy odometry)", paper: {}, result: "eval/track_hard_oracle.json"}
+    - {id: oracle_exact, method: "Oracle (ground-truth depths; exact odometry, the diagnostic)", paper: {}, result: "eval/track_hard_exact_oracle.json"}
+    - {id: oracle_prior, method: "Oracle + room prior (true type; noisy odometry)", paper: {}, result: "eval/track_hard_roomprior_oracle.json"}
+  comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [laser, f3loc_s], [oracle, oracle_exact], [oracle_prior, oracle]]
 table3:
   title: "Table 3: single-frame localization, Structured3D-like split (80 deg FOV)"
   kind: recall

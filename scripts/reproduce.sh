@@ -164,7 +164,7 @@ stale() {
 # result (a result file: archived with its key, and restored from the archive).
 stage_kind() {
   case "$1" in
-    data | semantics | targets) echo data ;;
+    data | data_hard | semantics | targets) echo data ;;
     train_* | pretrain_*) echo run ;;
     *) echo result ;;
   esac
@@ -444,6 +444,15 @@ MODEL_ROOM_PRIOR=(--set localization.room_prior.source=truth --set "localization
 # with the prior pairs the same weights even where the plain row's result is an archived one made
 # from an earlier training of the same config.
 MODEL_ROOM_PRIOR_OFF=(--set localization.room_prior.source=none)
+# Table 2h: tracking on the hard set with noisy odometry (the defaults of floc/eval/oracle.h, as
+# experiments/oracle/track_noisy.yaml gives them to the oracle).
+MODEL_ODOMETRY_NOISE=(--set localization.odometry.noise=gaussian)
+# hard_set: the hard tracking set (HARD_TRACK_CONFIG of the preset), generated on first use.
+SH="$R/data_hard/synth_t"
+hard_set() {
+  [ -n "${HARD_TRACK_CONFIG:-}" ] || { echo "reproduce.sh: preset $preset has no HARD_TRACK_CONFIG (the hard tracking set)" >&2; exit 2; }
+  stage data_hard "$R/data_hard/dataset.yaml" "$floc" synth dataset --config "$HARD_TRACK_CONFIG" --out "$R/data_hard"
+}
 set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
 # evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
 # floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
@@ -462,13 +471,15 @@ evaluate() {
   stage "eval_$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 track() {  # track NAME [VARIANT FLAG...]: eval/track_NAME.json, or eval/track_VARIANT_NAME.json
-  local name="$1" variant="${2:-}" cfg out
+  # (variant hard: on the hard set, $SH; the FLAGs then give the noisy odometry)
+  local name="$1" variant="${2:-}" cfg out dir="$ST"
   shift
   if [ $# -gt 0 ]; then shift; fi
   out="track_${variant:+${variant}_}$name"
+  [ "$variant" = hard ] && { hard_set; dir="$SH"; }
   cfg=$(cfg_of "model/$name")
   local cmd=("$floc" track --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
-    --split test --dataset "$ST" --out "$R/eval/$out.json" --figure "$R/figures/$out.png" "${TRACK_SET[@]}" "$@")
+    --split test --dataset "$dir" --out "$R/eval/$out.json" --figure "$R/figures/$out.png" "${TRACK_SET[@]}" "$@")
   from_archive "$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   train "$name"
   [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
@@ -571,16 +582,21 @@ laser_set() {  # the per-set settings: map resolution and image height (s3d: and
     echo --set dataset.resolution_m_per_px=0.01
   fi
 }
-laser_track() {  # laser_track [@k]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t
-  local cfg tag="${1:-}"
+laser_track() {  # laser_track [@k] [hard]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t (hard: eval/track_hard_laser[@k].json on $SH, noisy odometry)
+  local cfg tag="${1:-}" out dir="$ST" extra=()
+  out="track_laser$tag"
+  if [ "${2:-}" = hard ]; then
+    hard_set
+    out="track_hard_laser$tag" dir="$SH" extra=("${MODEL_ODOMETRY_NOISE[@]}")
+  fi
   cfg=$(baseline_config laser)
   local cmd=("$floc" laser-track --config "$cfg" \
-    --checkpoint "$R/models/laser_f$tag/best.pt" --set "dataset.path=$SF" --dataset "$ST" \
-    --split test --out "$R/eval/track_laser$tag.json" "${TRACK_SET[@]}" "${LASER_SET[@]}")
-  from_archive "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}" && return 0
+    --checkpoint "$R/models/laser_f$tag/best.pt" --set "dataset.path=$SF" --dataset "$dir" \
+    --split test --out "$R/eval/$out.json" "${TRACK_SET[@]}" "${LASER_SET[@]}" "${extra[@]}")
+  from_archive "$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   baseline_train laser f "$tag"
   [ -e "$R/models/laser_f$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
-  stage "track_laser$tag" "$R/eval/track_laser$tag.json" "${cmd[@]}"
+  stage "$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 
 # produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
@@ -589,6 +605,15 @@ produce() {
   local b="${1#eval/}" rest set model
   b="${b%.json}"
   case "$b" in
+    track_hard_oracle | track_hard_exact_oracle | track_hard_roomprior_oracle)
+      local hflags=() hcfg=experiments/oracle/track_noisy.yaml
+      [ "$b" = track_hard_exact_oracle ] && hcfg=experiments/oracle/default.yaml
+      [ "$b" = track_hard_roomprior_oracle ] && hflags=("${ORACLE_ROOM_PRIOR[@]}")
+      hard_set
+      stage "$b" "$R/eval/$b.json" "$floc" track-oracle --config "$hcfg" \
+        --dataset "$SH" --split test --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${hflags[@]}" ;;
+    track_hard_laser | track_hard_laser@*) laser_track "${b#track_hard_laser}" hard ;;
+    track_hard_*) track "${b#track_hard_}" hard "${MODEL_ODOMETRY_NOISE[@]}" ;;
     track_oracle | track_roomprior_oracle)
       local flags=()
       [ "$b" = track_oracle ] || flags=("${ORACLE_ROOM_PRIOR[@]}")
@@ -639,6 +664,7 @@ for t in ${only//,/ }; do
   case "$t" in
     table2) [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; } ;;
     table3) [ -d "$SS" ] || { echo "[note] $SS does not exist: Table 3 rows say 'not run'"; continue; } ;;
+    table2h) [ -n "${HARD_TRACK_CONFIG:-}" ] || { echo "[note] preset $preset has no hard tracking set: Table 2h rows say 'not run'"; continue; } ;;
   esac
   for r in $results; do
     [ -n "${produced[$r]:-}" ] && continue
@@ -647,14 +673,18 @@ for t in ${only//,/ }; do
     produce "$r"
     produced[$r]=1
   done
-  if [ "$t" = table2 ]; then
+  if [ "$t" = table2 ] || [ "$t" = table2h ]; then
     # Figure 3 (recall vs threshold per history length) over the table's tracks, and Figures 1 / 5
     # (F3Loc beside Ours).
     history=()
     for r in $results; do  # seed 0, what exists (--eval-only)
       [[ "$r" == *@* ]] || [ ! -f "$R/$r" ] || history+=(--track "$R/$r")
     done
-    [ ${#history[@]} -eq 0 ] || "$floc" figure-history "${history[@]}" --out "$R/figures/figure3_history.png"
+    fig=figure3_history.png
+    [ "$t" = table2 ] || fig=figure3_history_hard.png
+    [ ${#history[@]} -eq 0 ] || "$floc" figure-history "${history[@]}" --out "$R/figures/$fig"
+  fi
+  if [ "$t" = table2 ]; then
     if [ -f "$R/figures/track_f3loc_s.png" ] && [ -f "$R/figures/track_ours_s.png" ]; then
       "$floc" figure-compare --image "$R/figures/track_f3loc_s.png" --label "F3Loc_s" \
         --image "$R/figures/track_ours_s.png" --label "Ours_s" --out "$R/figures/figure5_maps.png"

@@ -37,3 +37,10 @@ room_prior:                 # room-type evidence as a factor on the likelihood (
   source: none              # none | truth (one-hot at the true room's type: the upper bound)
   eps: 0.1                  # factor floor, (0, 1]; 1 is the identity
   beta: 1.0                 # exponent of (eps + (1 - eps) q)
+odometry:                   # the ego-motion of tracking's motion update (floc/eval/oracle.h)
+  noise: none               # none (exact relative poses) | gaussian
+  trans_frac: 0.15          # gaussian: sigma per axis = trans_frac |step| + trans_m
+  trans_m: 0.015
+  yaw_frac: 0.15            # sigma of the rotation = yaw_frac |dyaw| + yaw_rad
+  yaw_rad: 0.015
+  seed: 0                   # with the scene and the piece, seeds each piece's noise

@@ -12,3 +12,4 @@ ARCHIVE=docs/results/bench/run  # results and summaries kept in the repository (
 # PF-net 20 against 40 (2x the epochs, decay steps and patience).
 LASER_S3D_SET=(--set train.epochs=128 --set train.patience=16)
 PFNET_S3D_SET=(--set train.epochs=24 --set train.lr_decay_epochs=8 --set train.patience=4)
+HARD_TRACK_CONFIG=experiments/data/track_hard.yaml  # Table 2h: the hard tracking set (test floors only)

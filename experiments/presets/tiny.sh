@@ -11,3 +11,4 @@ PFNET_SET=(--set train.epochs=1 --set dataset.max_train_chunks=8 --set dataset.m
 LASER_SET=(--set train.epochs=1 --set dataset.max_train_images=8 --set dataset.max_val_images=4
            --set train.negatives=6 --set train.refine_poses=2 --set model.max_points=256)
 SEEDS=2  # two seeds: the seed runs (@1), the seed columns and the comparisons run in CI
+HARD_TRACK_CONFIG=experiments/data/track_hard_tiny.yaml  # Table 2h, cut down

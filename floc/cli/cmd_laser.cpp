@@ -122,8 +122,9 @@ Runner AddLaserTrackCommand(CLI::App& app) {
         set, a->split, o.localization, cache, nullptr,
         [&](const eval::SceneMaps& maps, const data::SceneData& scene, size_t i,
             filters::LikelihoodVolume* out) { volumes(maps, scene, i, out); });
-    const std::string label = method + " scores + F3Loc histogram filter";
+    std::string label = method + " scores + F3Loc histogram filter";
     nlohmann::json j = eval::TrackingResultJson(r);
+    eval::AddOdometry(o.localization, &j, &label);
     j["method"] = label;
     j["localizer"] = "histogram";
     j["dataset"] = traj;

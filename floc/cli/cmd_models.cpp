@@ -243,6 +243,7 @@ Runner AddTrack(CLI::App& app) {
     std::string label =
         MethodName(o) + (*localizer.label ? std::string(" + ") + localizer.label : "");
     eval::AddRoomPrior(lo, &j, &label);
+    eval::AddOdometry(lo, &j, &label);
     j["method"] = label;
     j["localizer"] = lo.localizer.method;
     j["dataset"] = traj;

@@ -102,7 +102,8 @@ Runner AddTrackOracleCommand(CLI::App& app) {
         set, a->split, o, cache,
         a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps));
     nlohmann::json j = eval::TrackingResultJson(r);
-    const std::string label = LabelOracleResult(o, &j);
+    std::string label = LabelOracleResult(o, &j);
+    eval::AddOdometry(o, &j, &label);
     j["dataset"] = a->dataset;
     j["split"] = a->split;
     j["traj_len"] = o.traj_len;

@@ -143,17 +143,21 @@ Runner AddRenderLayout(CLI::App& app) {
 
 Runner AddPreview(CLI::App& app) {
   struct Args {
-    std::string dataset, out_dir, scene = "scene_00000";
+    std::string dataset, out_dir, scene = "scene_00000", set = "synth_f";
   };
   auto a = std::make_shared<Args>();
   app.add_option("--dataset", a->dataset, "Folder written by 'floc synth dataset'")->required();
   app.add_option("--out-dir", a->out_dir, "Where contact_sheet.png and floorplan_<scene>.png go")
       ->required();
   app.add_option("--scene", a->scene, "Scene for the floorplan picture");
+  app.add_option("--set", a->set,
+                 "Whose poses the floorplan picture draws: synth_f, synth_g (arrows) or synth_t "
+                 "(the trajectory)")
+      ->check(CLI::IsMember({"synth_f", "synth_g", "synth_t"}));
   return [a]() {
     // The floorplan picture first: it is the one that checks --scene.
     synth::WriteFloorplanPreview(a->dataset, a->scene,
-                                 a->out_dir + "/floorplan_" + a->scene + ".png");
+                                 a->out_dir + "/floorplan_" + a->scene + ".png", a->set);
     synth::WriteContactSheet(a->dataset, a->out_dir + "/contact_sheet.png");
     spdlog::info("preview: {}/contact_sheet.png, {}/floorplan_{}.png", a->out_dir, a->out_dir,
                  a->scene);

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "floc/core/config.h"
@@ -13,6 +14,7 @@
 #include "floc/eval/oracle.h"
 #include "floc/eval/report.h"
 #include "floc/eval/stats.h"
+#include "floc/geometry/pose.h"
 #include "floc/synth/builtin_scene.h"
 #include "floc/synth/layout.h"
 #include "floc/synth/navigation.h"
@@ -87,6 +89,48 @@ TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the
   // Chunked sets cannot be tracked and vice versa.
   REQUIRE_THROWS_AS(EvaluateOracleTracking(f, "test", to, root + "/c"), floc::Error);
   REQUIRE_THROWS_AS(EvaluateOracleObservation(t, "test", to, root + "/c"), floc::Error);
+  // Noisy odometry: the same draws on every run (they depend on seed, scene and piece alone),
+  // other draws with another seed, and errors that differ from the exact odometry's.
+  OracleOptions noisy = to;
+  noisy.odometry.noise = "gaussian";
+  const auto n1 = EvaluateOracleTracking(t, "test", noisy, root + "/cache_t");
+  const auto n2 = EvaluateOracleTracking(t, "test", noisy, root + "/cache_t");
+  CHECK(n1.piece_errors_m == n2.piece_errors_m);
+  CHECK(n1.piece_errors_m != tr.piece_errors_m);
+  noisy.odometry.seed = 1;
+  CHECK(EvaluateOracleTracking(t, "test", noisy, root + "/cache_t").piece_errors_m !=
+        n1.piece_errors_m);
+  // The result's keys beyond the paper's: success after k updates, updates to convergence.
+  const nlohmann::json j = TrackingResultJson(n1);
+  for (const char* k : {"success_0.2m_after_5", "success_0.5m_after_10", "success_1.0m_after_20"})
+    CHECK(j.contains(k));
+  CHECK(j["frames_to_convergence"]["pieces"] == 2);
+  CHECK(j["frames_to_convergence"]["threshold_m"] == 0.5);
+}
+
+TEST_CASE("odometry: exact without noise and Gaussian noise with the configured sigmas", "[eval]") {
+  const floc::geometry::Pose2 a{1.0, 2.0, 0.3}, b{1.15, 2.02, 0.35};
+  OracleOptions::Odometry o;
+  std::mt19937_64 rng(5);
+  const auto exact = OdometryMotion(o, a, b, rng);
+  const auto rel = floc::geometry::RelativePose(a, b);
+  CHECK(exact.x_m == rel.x_m);
+  CHECK(exact.y_m == rel.y_m);
+  CHECK(exact.yaw_rad == rel.yaw_rad);
+  o.noise = "gaussian";
+  const double st = o.trans_frac * std::hypot(rel.x_m, rel.y_m) + o.trans_m;
+  const double sy = o.yaw_frac * std::fabs(rel.yaw_rad) + o.yaw_rad;
+  double sx = 0, sxx = 0, syy = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const auto m = OdometryMotion(o, a, b, rng);
+    sx += m.x_m - rel.x_m;
+    sxx += (m.x_m - rel.x_m) * (m.x_m - rel.x_m);
+    syy += (m.yaw_rad - rel.yaw_rad) * (m.yaw_rad - rel.yaw_rad);
+  }
+  CHECK(std::fabs(sx / n) < 4 * st / std::sqrt(n));  // zero mean
+  CHECK(std::sqrt(sxx / n) == Approx(st).epsilon(0.03));
+  CHECK(std::sqrt(syy / n) == Approx(sy).epsilon(0.03));
 }
 
 namespace {

@@ -134,8 +134,12 @@ void FrameLocalizer::ApplyRoomEvidence() {
 }
 
 void FrameLocalizer::Move(const geometry::Pose2& from, const geometry::Pose2& to) {
+  MoveBy(geometry::RelativePose(from, to));
+}
+
+void FrameLocalizer::MoveBy(const geometry::Pose2& motion) {
   const auto t0 = Clock::now();
-  localizer_->Predict(geometry::RelativePose(from, to));
+  localizer_->Predict(motion);
   filter_ms_ += Ms(t0, Clock::now());
 }
 

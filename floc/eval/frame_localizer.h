@@ -62,6 +62,8 @@ class FrameLocalizer {
   void SetTruePose(const geometry::Pose2& pose);
   // The odometry from world pose `from` to `to`, as the localizer's prediction.
   void Move(const geometry::Pose2& from, const geometry::Pose2& to);
+  // The motion update by an ego-motion in the robot frame (what odometry reports).
+  void MoveBy(const geometry::Pose2& motion);
 
   const filters::LikelihoodVolume& likelihood() const { return volume_; }
   const filters::Localizer& localizer() const { return *localizer_; }

@@ -114,6 +114,14 @@ void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   const ConfigNode rp = n.Child("room_prior");
   o.room_prior.source = rp.GetChoice("source", o.room_prior.source, {"none", "truth"});
   o.room_prior.options = filters::LoadRoomPriorOptions(rp, o.room_prior.options);
+  const ConfigNode od = n.Child("odometry");
+  o.odometry.noise = od.GetChoice("noise", o.odometry.noise, {"none", "gaussian"});
+  o.odometry.trans_frac = od.GetDouble("trans_frac", o.odometry.trans_frac, 0.0, 10.0);
+  o.odometry.trans_m = od.GetDouble("trans_m", o.odometry.trans_m, 0.0, 10.0);
+  o.odometry.yaw_frac = od.GetDouble("yaw_frac", o.odometry.yaw_frac, 0.0, 10.0);
+  o.odometry.yaw_rad = od.GetDouble("yaw_rad", o.odometry.yaw_rad, 0.0, 3.2);
+  o.odometry.seed = static_cast<uint64_t>(od.GetInt("seed", 0, 0, 1 << 30));
+  od.Finish();
 }
 
 }  // namespace
@@ -151,6 +159,19 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   if (const std::string p = TrajLenProblem(o); !p.empty()) n.Fail("traj_len", p);
   n.Finish();
   return o;
+}
+
+geometry::Pose2 OdometryMotion(const OracleOptions::Odometry& o, const geometry::Pose2& from,
+                               const geometry::Pose2& to, std::mt19937_64& rng) {
+  geometry::Pose2 m = geometry::RelativePose(from, to);
+  if (!o.on()) return m;
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double st = o.trans_frac * std::hypot(m.x_m, m.y_m) + o.trans_m;
+  const double sy = o.yaw_frac * std::fabs(m.yaw_rad) + o.yaw_rad;
+  m.x_m += st * n(rng);
+  m.y_m += st * n(rng);
+  m.yaw_rad += sy * n(rng);
+  return m;
 }
 
 std::string TrajLenProblem(const OracleOptions& o) {
@@ -273,6 +294,11 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
     for (int p = 0; p < n_pieces; ++p) {
       const size_t base = static_cast<size_t>(p) * o.traj_len;
       step.Begin(static_cast<uint64_t>(p));
+      // The odometry's noise of this piece: from (seed, scene, piece) alone.
+      std::seed_seq seq{static_cast<uint32_t>(o.odometry.seed),
+                        static_cast<uint32_t>(std::hash<std::string>{}(scene)),
+                        static_cast<uint32_t>(p)};
+      std::mt19937_64 odometry_rng(seq);
       PieceErrors piece;
       std::vector<double> errors;
       for (int t = L; t < o.traj_len; ++t) {
@@ -286,7 +312,10 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
           observer({scene, p, t - L + 1, last, ctx.maps, step.likelihood(), step.localizer(), truth,
                     est, err});
         }
-        if (!last) step.Move(ctx.data.poses[i], ctx.data.poses[i + 1]);
+        if (!last) {
+          step.MoveBy(
+              OdometryMotion(o.odometry, ctx.data.poses[i], ctx.data.poses[i + 1], odometry_rng));
+        }
         if (t >= o.traj_len - window) piece.last_errors_m.push_back(err);
         errors.push_back(err);
         result.frames.push_back(

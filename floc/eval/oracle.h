@@ -4,6 +4,7 @@
 // filter (or MCL) along trajectories with ground-truth odometry.
 #include <functional>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,30 @@ struct OracleOptions {
     filters::RoomPriorOptions options;
     bool on() const { return source != "none"; }
   } room_prior;
+  // localization.odometry: the ego-motion the filter's motion update gets along a trajectory.
+  // noise "none": the exact relative pose of consecutive ground-truth poses; "gaussian": each
+  // step's translation and rotation get independent zero-mean Gaussian errors with sigma =
+  // frac x the step's size + a floor (translation per axis in the robot frame, in metres;
+  // rotation in radians), drawn from (seed, scene, piece) alone, so every row tracking the same
+  // pieces gets the same noise.
+  struct Odometry {
+    std::string noise = "none";
+    // A stated choice (neither F3Loc nor the paper models odometry noise: both track with the
+    // ground-truth relative poses): on the trajectories' 0.15 m steps, sigma_xy is 3.75 cm per
+    // step, 12 cm (8 % of the distance) over 10 steps as a random walk, within the range of
+    // wheel odometry's drift.
+    double trans_frac = 0.15, trans_m = 0.015;  // sigma_xy = 0.15 |t| + 0.015 m
+    double yaw_frac = 0.15, yaw_rad = 0.015;    // sigma_yaw = 0.15 |dyaw| + 0.015 rad
+    uint64_t seed = 0;
+    bool on() const { return noise != "none"; }
+  } odometry;
   int threads = 0;  // 0: all cores (desdf, likelihood, motion)
 };
 OracleOptions LoadOracleOptions(const ConfigNode& node);
+// The ego-motion from `from` to `to` as the odometry of `o` reports it: exact, or with the
+// configured noise drawn from `rng`.
+geometry::Pose2 OdometryMotion(const OracleOptions::Odometry& o, const geometry::Pose2& from,
+                               const geometry::Pose2& to, std::mt19937_64& rng);
 // The `localization:` map of a model config: method, mcl_frames, traj_len, max_scenes, desdf,
 // rays, likelihood, motion, mcl. The keys that the model, its dataset or train.threads decide
 // (resolution_m_per_px, layout, source_frames, depth_columns, depth_source, max_depth_m,

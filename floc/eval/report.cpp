@@ -53,6 +53,40 @@ nlohmann::json ObservationJson(const ObservationResult& r) {
 nlohmann::json TrackingResultJson(const TrackingResult& r) {
   nlohmann::json j = TrackingJson(r.metrics);
   j.update(HistoryJson(r.piece_errors_m));
+  // What separates methods before a piece ends: success at tau after k filter updates (the
+  // error after the k-th update below tau), and the updates until the error first falls below
+  // 0.5 m (pieces that never get there are counted apart).
+  size_t shortest = r.piece_errors_m.empty() ? 0 : r.piece_errors_m[0].size();
+  for (const auto& p : r.piece_errors_m) shortest = std::min(shortest, p.size());
+  const double n = static_cast<double>(r.piece_errors_m.size());
+  const std::pair<double, const char*> taus[] = {{0.2, "0.2"}, {0.5, "0.5"}, {1.0, "1.0"}};
+  for (int k : {5, 10, 20}) {
+    if (static_cast<size_t>(k) > shortest || n == 0) continue;
+    for (const auto& [tau, name] : taus) {
+      int ok = 0;
+      for (const auto& p : r.piece_errors_m) ok += PieceSucceeds(p[k - 1], tau);
+      j[fmt::format("success_{}m_after_{}", name, k)] = ok / n;
+    }
+  }
+  std::vector<double> first;
+  for (const auto& p : r.piece_errors_m) {
+    for (size_t h = 0; h < p.size(); ++h) {
+      if (PieceSucceeds(p[h], 0.5)) {
+        first.push_back(static_cast<double>(h + 1));
+        break;
+      }
+    }
+  }
+  nlohmann::json conv = {
+      {"threshold_m", 0.5}, {"pieces", r.piece_errors_m.size()}, {"converged", first.size()}};
+  if (!first.empty()) {
+    std::sort(first.begin(), first.end());
+    conv["median_frames"] = first[first.size() / 2];
+    double sum = 0;
+    for (double f : first) sum += f;
+    conv["mean_frames"] = sum / first.size();
+  }
+  j["frames_to_convergence"] = conv;
   j["floors"] = DistinctCount(r.piece_scenes);
   j["pieces"] = {{"scene", r.piece_scenes}, {"worst_last_m", r.piece_worst_m}};
   return j;
@@ -79,6 +113,14 @@ void AddRoomPrior(const OracleOptions& o, nlohmann::json* j, std::string* label)
                         {"eps", o.room_prior.options.eps},
                         {"beta", o.room_prior.options.beta}};
   *label += o.room_prior.source == "truth" ? " + room prior (true type)" : " + room prior";
+}
+
+void AddOdometry(const OracleOptions& o, nlohmann::json* j, std::string* label) {
+  if (!o.odometry.on()) return;
+  (*j)["odometry"] = {{"noise", o.odometry.noise},     {"trans_frac", o.odometry.trans_frac},
+                      {"trans_m", o.odometry.trans_m}, {"yaw_frac", o.odometry.yaw_frac},
+                      {"yaw_rad", o.odometry.yaw_rad}, {"seed", o.odometry.seed}};
+  *label += " (noisy odometry)";
 }
 
 std::string RecallTableHeader() {

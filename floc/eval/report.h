@@ -31,6 +31,8 @@ nlohmann::json HistoryJson(const std::vector<std::vector<double>>& piece_errors_
 // label gets (" + room prior (true type)"); nothing when it was off.
 struct OracleOptions;
 void AddRoomPrior(const OracleOptions& options, nlohmann::json* result, std::string* label);
+// A tracking result's odometry (`odometry` key and a label suffix) when it is noisy.
+void AddOdometry(const OracleOptions& options, nlohmann::json* result, std::string* label);
 
 std::string RecallTableHeader();
 std::string RecallTableRow(const std::string& method, const RecallMetrics& m);

@@ -74,9 +74,14 @@ void WriteContactSheet(const std::string& dataset_dir, const std::string& out_pn
 }
 
 void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& scene_name,
-                           const std::string& out_png) {
+                           const std::string& out_png, const std::string& set) {
+  if (set != "synth_f" && set != "synth_g" && set != "synth_t")
+    throw Error(
+        fmt::format("preview: the poses come from synth_f, synth_g or synth_t (got '{}')", set));
   const Layout layout = LoadLayout(dataset_dir + "/layouts/" + scene_name + ".json");
-  const std::string dir = dataset_dir + "/synth_f/" + scene_name;
+  const std::string dir = dataset_dir + "/" + set + "/" + scene_name;
+  if (!FileExists(dir + "/poses.txt"))
+    throw Error(fmt::format("{}: no poses.txt (is scene '{}' in {}?)", dir, scene_name, set));
   const auto fp = geometry::Floorplan::LoadPng(dir + "/map.png", 0.01);
   const Scene scene = BuildScene(layout, 0, 0.01);
   if (scene.floorplan.rows() != fp.rows() || scene.floorplan.cols() != fp.cols()) {
@@ -91,11 +96,21 @@ void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& sc
       img.at<cv::Vec3b>(r, c) = cv::Vec3b(col[0], col[1], col[2]);
     }
   const auto poses = data::LoadPoses(dir + "/poses.txt");
-  for (size_t i = 0; i < poses.size(); ++i) {
+  if (set == "synth_t") {
+    // A trajectory: its path, an arrow every 25 frames, the first 100-frame piece in red.
+    for (size_t i = 0; i + 1 < poses.size(); ++i) {
+      const cv::Point2d a(fp.WorldToCol(poses[i].x_m), fp.WorldToRow(poses[i].y_m));
+      const cv::Point2d b(fp.WorldToCol(poses[i + 1].x_m), fp.WorldToRow(poses[i + 1].y_m));
+      cv::line(img, a, b, i < 100 ? cv::Scalar(0, 0, 220) : cv::Scalar(200, 60, 0), 3, cv::LINE_AA);
+    }
+  }
+  for (size_t i = 0; i < poses.size(); i += set == "synth_t" ? 25 : 1) {
     const cv::Point2d a(fp.WorldToCol(poses[i].x_m), fp.WorldToRow(poses[i].y_m));
     const cv::Point2d b =
         a + cv::Point2d(std::cos(poses[i].yaw_rad), std::sin(poses[i].yaw_rad)) * 25.0;
-    cv::arrowedLine(img, a, b, i % 4 == 3 ? cv::Scalar(0, 0, 220) : cv::Scalar(200, 60, 0), 2,
+    // Chunks: the reference view (the last of 4) red; a trajectory: every arrow blue.
+    const bool reference = set != "synth_t" && i % 4 == 3;
+    cv::arrowedLine(img, a, b, reference ? cv::Scalar(0, 0, 220) : cv::Scalar(200, 60, 0), 2,
                     cv::LINE_AA, 0, 0.35);
   }
   for (size_t k = 0; k < layout.rooms.size(); ++k) {

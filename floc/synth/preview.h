@@ -8,8 +8,10 @@ namespace floc::synth {
 // Up to `per_type` reference frames of synth_f per room type, in a grid.
 void WriteContactSheet(const std::string& dataset_dir, const std::string& out_png,
                        int per_type = 2);
-// One scene of synth_f: rooms coloured by type, walls from map.png, every pose as an arrow.
+// One scene: rooms coloured by type, walls from map.png, the poses of `set` (synth_f or synth_g:
+// every pose as an arrow; synth_t: the trajectory's path, its first 100-frame piece in red, an
+// arrow every 25 frames).
 void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& scene,
-                           const std::string& out_png);
+                           const std::string& out_png, const std::string& set = "synth_f");
 
 }  // namespace floc::synth
