@@ -52,9 +52,11 @@ std::vector<float> RaysFromColumnDepths(const float* d, int width, const RayOpti
     if (w > width - 1 && w <= width - 0.5 + 1e-9) w = width - 1;
     if (!(w >= 0.0 && w <= width - 1)) {
       throw Error(fmt::format(
-          "rays: the ray at {:.1f} deg falls at column {:.2f}, outside 0..{} of the image "
-          "(a camera with F_W {} sees too narrow a field for {} rays {} deg apart)",
-          a * 180 / M_PI, w, width - 1, o.f_w, o.num_rays, o.ray_step_deg));
+          "rays: the ray at {:.1f} deg falls outside the image: a camera with F_W {} ({:.0f} "
+          "deg wide) is too narrow for {} rays {} deg apart; set rays.num_rays (a Structured3D-"
+          "layout set, 80 deg: --config experiments/oracle/s3d.yaml, 9 rays)",
+          a * 180 / M_PI, o.f_w, 2 * std::atan(0.5 / o.f_w) * 180 / M_PI, o.num_rays,
+          o.ray_step_deg));
     }
     const int i0 = std::min(static_cast<int>(std::floor(w)), width - 2);
     const double frac = w - i0;

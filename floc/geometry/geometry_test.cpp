@@ -91,7 +91,7 @@ TEST_CASE("camera: rays outside the image are an error, not NaN", "[geometry]") 
   std::vector<float> d(40, 2.0f);
   RayOptions o;
   o.f_w = 0.6;  // a narrow camera: the outer rays fall outside the image
-  REQUIRE_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o), Contains("outside"));
+  REQUIRE_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o), Contains("outside the image"));
   d[20] = std::nanf("");
   REQUIRE_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, {}), Contains("not finite"));
 }
@@ -137,8 +137,10 @@ TEST_CASE("rays at the image border take the edge column, and beyond it they are
   REQUIRE(rays.size() == 9);
   CHECK(rays[0] == Approx(d[0] / std::cos(40.0 * M_PI / 180.0)));
   CHECK(rays[8] == Approx(d[39] / std::cos(40.0 * M_PI / 180.0)));
-  o.num_rays = 11;  // 50 deg: a whole column outside
-  CHECK_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o), Contains("outside 0..39"));
+  o.num_rays = 11;  // 50 deg: a whole column outside; the message gives the fix
+  CHECK_THROWS_WITH(RaysFromColumnDepths(d.data(), 40, o),
+                    Contains("falls outside the image") && Contains("(80 deg wide)") &&
+                        Contains("experiments/oracle/s3d.yaml"));
 }
 
 TEST_CASE("boundary: points sit on walls, normals point into free space, both faces kept",
