@@ -476,13 +476,14 @@ track() {  # track NAME [VARIANT FLAG...]: eval/track_NAME.json, or eval/track_V
   shift
   if [ $# -gt 0 ]; then shift; fi
   out="track_${variant:+${variant}_}$name"
-  [ "$variant" = hard ] && { hard_set; dir="$SH"; }
+  [ "$variant" = hard ] && dir="$SH"
   cfg=$(cfg_of "model/$name")
   local cmd=("$floc" track --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
     --split test --dataset "$dir" --out "$R/eval/$out.json" --figure "$R/figures/$out.png" "${TRACK_SET[@]}" "$@")
   from_archive "$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   train "$name"
   [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
+  [ "$dir" = "$ST" ] || hard_set  # the hard set is made only where a result must be
   stage "$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
@@ -586,7 +587,6 @@ laser_track() {  # laser_track [@k] [hard]: eval/track_laser[@k].json, the f run
   local cfg tag="${1:-}" out dir="$ST" extra=()
   out="track_laser$tag"
   if [ "${2:-}" = hard ]; then
-    hard_set
     out="track_hard_laser$tag" dir="$SH" extra=("${MODEL_ODOMETRY_NOISE[@]}")
   fi
   cfg=$(baseline_config laser)
@@ -596,6 +596,7 @@ laser_track() {  # laser_track [@k] [hard]: eval/track_laser[@k].json, the f run
   from_archive "$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   baseline_train laser f "$tag"
   [ -e "$R/models/laser_f$tag/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
+  [ "$dir" = "$ST" ] || hard_set
   stage "$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 
@@ -609,9 +610,9 @@ produce() {
       local hflags=() hcfg=experiments/oracle/track_noisy.yaml
       [ "$b" = track_hard_exact_oracle ] && hcfg=experiments/oracle/default.yaml
       [ "$b" = track_hard_roomprior_oracle ] && hflags=("${ORACLE_ROOM_PRIOR[@]}")
-      hard_set
-      stage "$b" "$R/eval/$b.json" "$floc" track-oracle --config "$hcfg" \
-        --dataset "$SH" --split test --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${hflags[@]}" ;;
+      local hcmd=("$floc" track-oracle --config "$hcfg" --dataset "$SH" --split test \
+        --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${hflags[@]}")
+      from_archive "$b" "$R/eval/$b.json" "${hcmd[@]}" || { hard_set; stage "$b" "$R/eval/$b.json" "${hcmd[@]}"; } ;;
     track_hard_laser | track_hard_laser@*) laser_track "${b#track_hard_laser}" hard ;;
     track_hard_*) track "${b#track_hard_}" hard "${MODEL_ODOMETRY_NOISE[@]}" ;;
     track_oracle | track_roomprior_oracle)
