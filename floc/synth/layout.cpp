@@ -126,15 +126,7 @@ int RoomTypeIndex(const std::string& type) {
   return it == t.end() ? -1 : static_cast<int>(it - t.begin());
 }
 
-double PolygonArea(const std::vector<P>& poly) {
-  double a = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const P& p = poly[i];
-    const P& q = poly[(i + 1) % poly.size()];
-    a += p[0] * q[1] - q[0] * p[1];
-  }
-  return std::fabs(a) / 2;
-}
+double PolygonArea(const std::vector<P>& poly) { return std::fabs(SignedArea(poly)); }
 
 void ValidateLayout(const Layout& L, const std::string& src) {
   if (!(L.wall_thickness_m > 0 && L.wall_thickness_m < 2)) {
@@ -147,6 +139,8 @@ void ValidateLayout(const Layout& L, const std::string& src) {
   }
   if (L.rooms.empty()) throw Error(fmt::format("{}: the layout has no rooms", src));
   std::set<int> ids;
+  std::vector<std::vector<P>> polys;  // each room's distinct vertices
+  polys.reserve(L.rooms.size());
   for (const Room& r : L.rooms) {
     const std::string who = fmt::format("{}: room {} ({})", src, r.id, r.type);
     if (!ids.insert(r.id).second) throw Error(fmt::format("{}: duplicate room id {}", src, r.id));
@@ -158,7 +152,7 @@ void ValidateLayout(const Layout& L, const std::string& src) {
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
         throw Error(who + ": a vertex is not finite");
     }
-    const auto poly = Distinct(r.polygon);
+    const auto& poly = polys.emplace_back(Distinct(r.polygon));
     std::set<P> unique(poly.begin(), poly.end());
     if (unique.size() < 3) throw Error(who + ": the room is open (fewer than 3 distinct vertices)");
     if (PolygonArea(poly) < 1e-4) throw Error(who + ": the room encloses no area");
@@ -173,8 +167,6 @@ void ValidateLayout(const Layout& L, const std::string& src) {
       }
     }
   }
-  std::vector<std::vector<P>> polys;
-  for (const Room& r : L.rooms) polys.push_back(Distinct(r.polygon));
   auto who = [&](size_t k) { return fmt::format("room {} ({})", L.rooms[k].id, L.rooms[k].type); };
   for (size_t i = 0; i < polys.size(); ++i) {
     for (size_t j = i + 1; j < polys.size(); ++j) {
