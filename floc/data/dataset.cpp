@@ -71,6 +71,19 @@ const char* LayoutName(SetLayout layout) {
   return "?";
 }
 
+std::optional<SetLayout> SceneImageLayout(const std::string& scene_dir) {
+  const std::string rgb = scene_dir + "/rgb";
+  if (!DirExists(rgb)) return std::nullopt;
+  static const std::regex chunk_re("[0-9]{5}-[0-9]+\\.png"), step_re("[0-9]{5}\\.png");
+  for (const auto& e : fs::directory_iterator(rgb)) {
+    const std::string n = e.path().filename().string();
+    if (std::regex_match(n, chunk_re)) return SetLayout::kChunks;
+    if (std::regex_match(n, step_re)) return SetLayout::kTrajectory;
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 // A Structured3D set: its first scene has poses_map.txt.
@@ -121,18 +134,11 @@ FrameSet FrameSet::Open(const std::string& set_dir, const std::string& layout, i
     s.layout_ = SetLayout::kTrajectory;
   } else if (layout == "auto") {
     int votes_chunk = 0, votes_traj = 0;
-    const std::regex chunk_re("[0-9]{5}-[0-9]+\\.png"), step_re("[0-9]{5}\\.png");
     for (const auto& scene : s.AllScenes()) {
-      const std::string rgb = s.SceneDir(scene) + "/rgb";
-      if (!DirExists(rgb)) continue;
-      for (const auto& e : fs::directory_iterator(rgb)) {
-        const std::string n = e.path().filename().string();
-        if (std::regex_match(n, chunk_re))
-          ++votes_chunk;
-        else if (std::regex_match(n, step_re))
-          ++votes_traj;
-        break;
-      }
+      if (!DirExists(s.SceneDir(scene) + "/rgb")) continue;
+      const auto kind = SceneImageLayout(s.SceneDir(scene));
+      votes_chunk += kind == SetLayout::kChunks;
+      votes_traj += kind == SetLayout::kTrajectory;
       break;
     }
     const std::string base = fs::path(s.dir_).filename().string();

@@ -16,6 +16,7 @@
 //   <set>/<scene>/poses_map.txt      "x_px y_px yaw roll pitch" per image (map pixels)
 //   <set>/<scene>/imgs/NNN.png, depth40.txt, map.png (0.02 m/px)
 // Images are never read here; callers ask for their paths.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ enum class SetLayout {
   kFrames,      // independent single views (Structured3D); source_frames() is 0
 };
 const char* LayoutName(SetLayout layout);
+// What a Gibson-layout scene's images say of its kind: rgb/NNNNN-V.png are chunks, rgb/NNNNN.png
+// trajectory steps (the first image decides); nullopt without such images.
+std::optional<SetLayout> SceneImageLayout(const std::string& scene_dir);
 
 struct SceneData {
   std::string name, dir;

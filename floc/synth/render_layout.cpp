@@ -21,16 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool IsTrajectoryScene(const std::string& dir) {
-  // A trajectory scene's images are rgb/<step>.png; a chunk scene's rgb/<chunk>-<view>.png.
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir + "/rgb", ec)) {
-    const std::string stem = e.path().stem().string();
-    return stem.find('-') == std::string::npos;
-  }
-  return false;
-}
-
 void CheckCompatibleSet(const RenderLayoutOptions& o, const std::string& scene,
                         data::Split* split) {
   if (!FileExists(o.set_dir + "/split.yaml")) return;
@@ -46,8 +36,9 @@ void CheckCompatibleSet(const RenderLayoutOptions& o, const std::string& scene,
   const bool want_trajectory = o.trajectory_frames > 0;
   for (const auto* list : {&split->train, &split->val, &split->test}) {
     for (const std::string& other : *list) {
-      if (other == scene || !DirExists(o.set_dir + "/" + other)) continue;
-      if (IsTrajectoryScene(o.set_dir + "/" + other) != want_trajectory) {
+      if (other == scene) continue;
+      const auto kind = data::SceneImageLayout(o.set_dir + "/" + other);
+      if (kind && (*kind == data::SetLayout::kTrajectory) != want_trajectory) {
         throw Error(fmt::format(
             "{}: scene '{}' holds {}, and a set holds one kind: render the {} into another set",
             o.set_dir, other, want_trajectory ? "chunks" : "a trajectory",
