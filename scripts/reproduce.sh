@@ -675,11 +675,11 @@ for t in ${only//,/ }; do
     produced[$r]=1
   done
   if [ "$t" = table2 ] || [ "$t" = table2h ]; then
-    # Figure 3 (recall vs threshold per history length) over the table's tracks, and Figures 1 / 5
-    # (F3Loc beside Ours).
+    # Figure 3 (recall vs threshold per history length, every seed of a row: bands over floors
+    # and seeds) over the table's tracks, with its CSV, and Figures 1 / 5 (F3Loc beside Ours).
     history=()
-    for r in $results; do  # seed 0, what exists (--eval-only)
-      [[ "$r" == *@* ]] || [ ! -f "$R/$r" ] || history+=(--track "$R/$r")
+    for r in $results; do  # what exists (--eval-only)
+      [ ! -f "$R/$r" ] || history+=(--track "$R/$r")
     done
     fig=figure3_history.png
     [ "$t" = table2 ] || fig=figure3_history_hard.png
@@ -720,7 +720,8 @@ if [ -n "$archive" ]; then
   # the preset's seeds (or more, if asked): an invocation for fewer seeds (e.g. --seeds 1 for one
   # row) does not hide the other seeds' results, and a row short of seeds says "k of N seeds".
   mkdir -p "$archive/figures"
-  for f in figure3_history.png figure5_maps.png purity_room_style.png; do
+  for f in figure3_history.png figure3_history.csv figure3_history_hard.png figure3_history_hard.csv \
+    figure5_maps.png purity_room_style.png; do
     [ -f "$R/figures/$f" ] && cp "$R/figures/$f" "$archive/figures/$f"
   done
   training_curves "$archive"

@@ -28,7 +28,8 @@ grep -q '<!-- summary:begin -->' "$here/README.md" && grep -q '<!-- summary:end 
 mkdir -p "$here/docs/results"
 # Only the figures the section shows, in its order (the rest stay in the run folder; cleaning.png
 # comes from the room style run's folder, below).
-shown=(purity_room_style.png cleaning.png figure3_history.png figure5_maps.png training_curves.png)
+shown=(purity_room_style.png cleaning.png figure3_history.png figure3_history_hard.png figure5_maps.png
+  training_curves.png)
 for f in "${shown[@]}"; do
   [ -f "$run/figures/$f" ] && cp "$run/figures/$f" "$here/docs/results/$f"
 done

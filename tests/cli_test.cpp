@@ -549,6 +549,49 @@ TEST_CASE("tables: a tracking table reads success after 10 frames from the piece
              Contains("| R@1 m after 10 frames | +50.0 |"));
 }
 
+TEST_CASE("figure-history: results of one method are its seeds, with a band and a CSV", "[cli]") {
+  const std::string dir = floc::testing::TempDir("cli_figure_history");
+  auto track = [&](const std::string& name, const std::string& method, double miss) {
+    nlohmann::json scene = nlohmann::json::array(), h1 = nlohmann::json::array(),
+                   h5 = nlohmann::json::array();
+    for (int i = 0; i < 6; ++i) {
+      scene.push_back("floor" + std::to_string(i / 3));
+      h1.push_back(i == 0 ? miss : 0.1);
+      h5.push_back(0.1);
+    }
+    WriteFileAtomic(dir + "/" + name, nlohmann::json{{"method", method},
+                                                     {"pieces", {{"scene", scene}}},
+                                                     {"history_frames", {1, 5}},
+                                                     {"history_errors_m", {{"1", h1}, {"5", h5}}}}
+                                          .dump());
+  };
+  track("a.json", "A", 3.0);
+  track("a1.json", "A", 0.1);
+  track("b.json", "B", 3.0);
+  Result r = Run("figure-history --track " + dir + "/a.json --track " + dir + "/a1.json --track " +
+                 dir + "/b.json --out " + dir + "/fig.png --max-threshold 1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(floc::FileExists(dir + "/fig.png"));
+  const std::string csv = ReadFile(dir + "/fig.csv");
+  CHECK_THAT(csv, Contains("method,history,threshold_m,mean,low,high,seeds,pieces,floors\n"));
+  // A's two seeds: 5 of 6 and 6 of 6 pieces within 1 m after 1 frame; B's one seed 5 of 6.
+  CHECK_THAT(csv, Contains("\"A\",1,1.00,0.9167,"));
+  CHECK_THAT(csv, Contains(",2,6,2\n"));
+  CHECK_THAT(csv, Contains("\"B\",1,1.00,0.8333,"));
+  CHECK_THAT(csv, Contains("\"B\",5,1.00,1.0000,1.0000,1.0000,1,6,2\n"));
+  // A second seed with other pieces is refused, naming the file.
+  WriteFileAtomic(dir + "/bad.json",
+                  nlohmann::json{{"method", "A"},
+                                 {"history_frames", {1, 5}},
+                                 {"history_errors_m", {{"1", {0.1}}, {"5", {0.1}}}}}
+                      .dump());
+  r = Run("figure-history --track " + dir + "/a.json --track " + dir + "/bad.json --out " + dir +
+          "/fig2.png");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("bad.json: another seed of 'A'"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // The error promise: a failing command exits 1 with one line naming the culprit, and leaves no
 // new file or folder behind (the listing of its working folder is the same before and after).

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "floc/cli/commands.h"
@@ -19,38 +20,69 @@
 
 namespace floc::cli {
 
+namespace {
+
+// One tracking result's history errors and the floor of each piece, into the curves of its
+// method (results of one method name are its seeds; they must hold the same pieces).
+void AddHistoryResult(const std::string& path, std::vector<eval::HistoryCurves>* curves) {
+  const nlohmann::json j = ReadJsonFile(path);
+  if (!j.contains("history_frames") || !j.contains("history_errors_m")) {
+    throw Error(fmt::format(
+        "{}: no history_frames / history_errors_m (written by floc track and track-oracle)", path));
+  }
+  const std::string method = j.value("method", path);
+  std::vector<int> history;
+  std::vector<std::vector<double>> errors;
+  for (const auto& h : j["history_frames"]) {
+    history.push_back(h.get<int>());
+    errors.push_back(
+        j["history_errors_m"][std::to_string(history.back())].get<std::vector<double>>());
+  }
+  if (history.empty())
+    throw Error(fmt::format("{}: history_frames is empty (pieces too short)", path));
+  std::vector<int> floor;
+  if (j.contains("pieces") && j["pieces"].contains("scene")) {
+    std::map<std::string, int> ids;
+    for (const auto& s : j["pieces"]["scene"])
+      floor.push_back(
+          ids.emplace(s.get<std::string>(), static_cast<int>(ids.size())).first->second);
+    if (floor.size() != errors[0].size())
+      throw Error(fmt::format("{}: {} pieces.scene entries for {} pieces", path, floor.size(),
+                              errors[0].size()));
+  }
+  for (auto& c : *curves) {
+    if (c.method != method) continue;
+    if (c.history != history || c.floor != floor || c.pieces() != errors[0].size())
+      throw Error(fmt::format("{}: another seed of '{}' with other pieces or history lengths", path,
+                              method));
+    c.errors.push_back(std::move(errors));
+    return;
+  }
+  curves->push_back({method, history, {std::move(errors)}, floor});
+}
+
+}  // namespace
+
 Runner AddFigureHistoryCommand(CLI::App& app) {
   auto tracks = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
+  auto csv = std::make_shared<std::string>();
   auto max_t = std::make_shared<double>(2.0);
-  app.add_option("--track", *tracks, "Tracking result JSON (floc track --out), one per method")
+  app.add_option("--track", *tracks,
+                 "Tracking result JSON (floc track --out); results of one method are its seeds")
       ->required();
   app.add_option("--out", *out, "PNG to write")->required();
+  app.add_option("--csv", *csv, "CSV of the curves and bands (default: --out with .csv)");
   app.add_option("--max-threshold", *max_t, "Largest accuracy threshold on the x axis (m)")
       ->check(CLI::Range(0.01, 100.0));
-  return [tracks, out, max_t]() {
+  return [tracks, out, csv, max_t]() {
     std::vector<eval::HistoryCurves> curves;
-    for (const std::string& path : *tracks) {
-      const nlohmann::json j = ReadJsonFile(path);
-      if (!j.contains("history_frames") || !j.contains("history_errors_m")) {
-        throw Error(fmt::format(
-            "{}: no history_frames / history_errors_m (written by floc track and track-oracle)",
-            path));
-      }
-      eval::HistoryCurves c;
-      c.method = j.value("method", path);
-      for (const auto& h : j["history_frames"]) {
-        c.history.push_back(h.get<int>());
-        const auto& e = j["history_errors_m"][std::to_string(c.history.back())];
-        c.errors.push_back(e.get<std::vector<double>>());
-      }
-      if (c.history.empty())
-        throw Error(fmt::format("{}: history_frames is empty (pieces too short)", path));
-      curves.push_back(std::move(c));
-    }
+    for (const std::string& path : *tracks) AddHistoryResult(path, &curves);
     eval::WriteHistoryRecallPng(*out, curves, *max_t);
-    spdlog::info("figure-history: {} method(s), history {} -> {}", curves.size(),
-                 fmt::join(curves[0].history, ", "), *out);
+    const std::string csv_path = !csv->empty() ? *csv : out->substr(0, out->rfind('.')) + ".csv";
+    eval::WriteHistoryRecallCsv(csv_path, curves, *max_t);
+    spdlog::info("figure-history: {} method(s), history {} -> {} and {}", curves.size(),
+                 fmt::join(curves[0].history, ", "), *out, csv_path);
     return 0;
   };
 }

@@ -418,3 +418,37 @@ TEST_CASE("band plots: series from a CSV, and bad lines name the file and line",
   floc::WriteFileAtomic(csv, "x,series,mean,low\n0,a,0.5,0.4\n");
   CHECK_THROWS_WITH(LoadBandSeriesCsv(csv), Catch::Matchers::Contains("high"));
 }
+
+TEST_CASE("figure 3 bands: seed-mean recall, a floor bootstrap that is tight where floors agree",
+          "[eval]") {
+  using floc::eval::HistoryCurves;
+  // 4 pieces on 2 floors, history lengths 1 and 10; two seeds.
+  HistoryCurves c;
+  c.method = "M";
+  c.history = {1, 10};
+  c.floor = {0, 0, 1, 1};
+  c.errors = {{{0.1, 3.0, 0.1, 3.0}, {0.1, 0.1, 0.1, 0.1}},   // seed 0
+              {{0.1, 0.1, 3.0, 3.0}, {0.1, 0.1, 0.1, 3.0}}};  // seed 1
+  floc::eval::CheckHistoryCurves({c});
+  const std::vector<double> th = {0.05, 0.5, 5.0};
+  const floc::eval::RecallCurve h1 = floc::eval::HistoryRecall(c, 0, th, 500, 3);
+  CHECK(h1.mean == std::vector<double>{0.0, 0.5, 1.0});
+  // Every resample's recall at 0.05 m and 5 m is 0 and 1: the band is the mean there.
+  CHECK(h1.low[0] == 0.0);
+  CHECK(h1.high[0] == 0.0);
+  CHECK(h1.low[2] == 1.0);
+  CHECK(h1.high[2] == 1.0);
+  // At 0.5 m the floors and seeds disagree (floor 0: 1/2 and 1, floor 1: 1/2 and 0).
+  CHECK(h1.low[1] < 0.5);
+  CHECK(h1.high[1] > 0.5);
+  CHECK(h1.low[1] >= 0.0);
+  CHECK(h1.high[1] <= 1.0);
+  const floc::eval::RecallCurve h10 = floc::eval::HistoryRecall(c, 1, th, 500, 3);
+  CHECK(h10.mean[1] == Approx(7.0 / 8));
+  // Deterministic for a seed.
+  CHECK(floc::eval::HistoryRecall(c, 0, th, 500, 3).low == h1.low);
+  // A seed with other pieces is refused.
+  HistoryCurves bad = c;
+  bad.errors[1][0].pop_back();
+  CHECK_THROWS_WITH(floc::eval::CheckHistoryCurves({bad}), Catch::Contains("other pieces"));
+}

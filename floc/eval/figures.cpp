@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 #include <set>
 
 #include "floc/core/error.h"
@@ -144,19 +145,127 @@ void WriteProbabilityMapPng(const std::string& path,
   WritePng(path, all);
 }
 
-void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods,
-                           double max_t) {
+void CheckHistoryCurves(const std::vector<HistoryCurves>& methods) {
   if (methods.empty()) throw Error("figure: no methods to draw");
   const std::vector<int>& hist = methods[0].history;
   for (const auto& m : methods) {
-    if (m.history != hist || m.errors.size() != hist.size()) {
+    if (m.history != hist)
       throw Error(fmt::format("figure: method {} has other history lengths than {}", m.method,
                               methods[0].method));
+    if (m.errors.empty()) throw Error(fmt::format("figure: method {} has no seeds", m.method));
+    for (const auto& seed : m.errors) {
+      if (seed.size() != hist.size())
+        throw Error(
+            fmt::format("figure: method {}: a seed without every history length", m.method));
+      for (const auto& e : seed)
+        if (e.size() != m.pieces())
+          throw Error(fmt::format("figure: method {}: its seeds have other pieces", m.method));
+    }
+    if (!m.floor.empty() && m.floor.size() != m.pieces())
+      throw Error(fmt::format("figure: method {}: {} floors given for {} pieces", m.method,
+                              m.floor.size(), m.pieces()));
+  }
+}
+
+RecallCurve HistoryRecall(const HistoryCurves& c, size_t k, const std::vector<double>& thresholds,
+                          int resamples, uint64_t rng_seed) {
+  const size_t S = c.errors.size(), T = thresholds.size(), n = c.pieces();
+  FLOC_CHECK(S > 0 && k < c.history.size() && n > 0, "HistoryRecall: no pieces");
+  std::vector<int> floor = c.floor;
+  if (floor.empty()) {
+    floor.resize(n);
+    for (size_t i = 0; i < n; ++i) floor[i] = static_cast<int>(i);
+  }
+  const int F = *std::max_element(floor.begin(), floor.end()) + 1;
+  // hits[s][f][t]: seed s's pieces of floor f with error < thresholds[t]; size[f]: pieces.
+  std::vector<std::vector<std::vector<double>>> hits(
+      S, std::vector<std::vector<double>>(F, std::vector<double>(T, 0.0)));
+  std::vector<double> size(F, 0.0);
+  for (size_t i = 0; i < n; ++i) size[floor[i]] += 1;
+  for (size_t s = 0; s < S; ++s)
+    for (size_t i = 0; i < n; ++i)
+      for (size_t t = 0; t < T; ++t)
+        if (c.errors[s][k][i] < thresholds[t]) hits[s][floor[i]][t] += 1;
+  auto recall = [&](const std::vector<int>& floors, const std::vector<size_t>& seeds, size_t t) {
+    double h = 0, total = 0;
+    for (size_t s : seeds)
+      for (int f : floors) h += hits[s][f][t];
+    for (int f : floors) total += size[f];
+    return total > 0 ? h / (total * seeds.size()) : 0.0;
+  };
+  std::vector<int> all_floors;
+  for (int f = 0; f < F; ++f)
+    if (size[f] > 0) all_floors.push_back(f);
+  std::vector<size_t> all_seeds(S);
+  for (size_t s = 0; s < S; ++s) all_seeds[s] = s;
+  RecallCurve r;
+  r.threshold = thresholds;
+  for (size_t t = 0; t < T; ++t) r.mean.push_back(recall(all_floors, all_seeds, t));
+  std::mt19937_64 rng(rng_seed);
+  std::vector<std::vector<double>> draws(T);
+  std::vector<int> floors(all_floors.size());
+  std::vector<size_t> seeds(S);
+  for (int b = 0; b < resamples; ++b) {
+    for (auto& f : floors) f = all_floors[rng() % all_floors.size()];
+    for (auto& s : seeds) s = rng() % S;
+    for (size_t t = 0; t < T; ++t) draws[t].push_back(recall(floors, seeds, t));
+  }
+  for (size_t t = 0; t < T; ++t) {
+    std::vector<double>& d = draws[t];
+    std::sort(d.begin(), d.end());
+    const auto at = [&](double q) {
+      return d.empty() ? r.mean[t] : d[static_cast<size_t>(q * (d.size() - 1) + 0.5)];
+    };
+    r.low.push_back(std::min(at(0.025), r.mean[t]));
+    r.high.push_back(std::max(at(0.975), r.mean[t]));
+  }
+  return r;
+}
+
+namespace {
+
+std::vector<double> ThresholdGrid(double max_t, int steps) {
+  std::vector<double> t;
+  for (int s = 0; s <= steps; ++s) t.push_back(max_t * s / steps);
+  return t;
+}
+
+std::string HistoryLabel(const HistoryCurves& m) {
+  return m.errors.size() > 1
+             ? fmt::format("{} ({} pieces, {} seeds)", m.method, m.pieces(), m.errors.size())
+             : fmt::format("{} ({} pieces)", m.method, m.pieces());
+}
+
+}  // namespace
+
+void WriteHistoryRecallCsv(const std::string& path, const std::vector<HistoryCurves>& methods,
+                           double max_t) {
+  CheckHistoryCurves(methods);
+  const std::vector<double> grid =
+      ThresholdGrid(max_t, static_cast<int>(std::lround(max_t / 0.05)));
+  std::string csv = "method,history,threshold_m,mean,low,high,seeds,pieces,floors\n";
+  for (const auto& m : methods) {
+    const int floors = m.floor.empty() ? static_cast<int>(m.pieces())
+                                       : *std::max_element(m.floor.begin(), m.floor.end()) + 1;
+    for (size_t k = 0; k < m.history.size(); ++k) {
+      const RecallCurve r = HistoryRecall(m, k, grid);
+      for (size_t t = 0; t < grid.size(); ++t)
+        csv += fmt::format("\"{}\",{},{:.2f},{:.4f},{:.4f},{:.4f},{},{},{}\n", m.method,
+                           m.history[k], grid[t], r.mean[t], r.low[t], r.high[t], m.errors.size(),
+                           m.pieces(), floors);
     }
   }
+  WriteFileAtomic(path, csv);
+}
+
+void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods,
+                           double max_t) {
+  CheckHistoryCurves(methods);
+  const std::vector<int>& hist = methods[0].history;
   const cv::Scalar colours[] = {{200, 80, 0},   {0, 120, 230}, {40, 160, 40},
                                 {160, 40, 160}, {0, 0, 0},     {120, 120, 0}};
   const int pw = 300, ph = 240, l = 44, r = 10, t = 26, b = 36;
+  const std::vector<double> grid = ThresholdGrid(max_t, 100);
   std::vector<cv::Mat> panels;
   for (size_t k = 0; k < hist.size(); ++k) {
     cv::Mat img(ph, pw, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -175,20 +284,17 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
     cv::putText(img, "accuracy threshold (m)", {pw / 2 - 60, ph - 8}, cv::FONT_HERSHEY_SIMPLEX,
                 0.38, {0, 0, 0}, 1, cv::LINE_AA);
     for (size_t m = 0; m < methods.size(); ++m) {
-      std::vector<double> e = methods[m].errors[k];
-      if (e.empty()) continue;
-      std::sort(e.begin(), e.end());
-      cv::Point prev;
-      const int steps = 200;
-      for (int s = 0; s <= steps; ++s) {
-        const double th = max_t * s / steps;
-        const double rec =
-            static_cast<double>(std::lower_bound(e.begin(), e.end(), th) - e.begin()) /
-            e.size();  // error < th
-        const cv::Point p(px(th), py(rec));
-        if (s > 0) cv::line(img, prev, p, colours[m % 6], 2, cv::LINE_AA);
-        prev = p;
-      }
+      const RecallCurve rc = HistoryRecall(methods[m], k, grid);
+      const cv::Scalar c = colours[m % 6];
+      std::vector<cv::Point> band;
+      for (size_t i = 0; i < grid.size(); ++i) band.emplace_back(px(grid[i]), py(rc.high[i]));
+      for (size_t i = grid.size(); i-- > 0;) band.emplace_back(px(grid[i]), py(rc.low[i]));
+      cv::Mat layer = img.clone();
+      cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, c, cv::LINE_AA);
+      cv::addWeighted(layer, 0.15, img, 0.85, 0, img);
+      for (size_t i = 1; i < grid.size(); ++i)
+        cv::line(img, {px(grid[i - 1]), py(rc.mean[i - 1])}, {px(grid[i]), py(rc.mean[i])}, c, 2,
+                 cv::LINE_AA);
     }
     panels.push_back(img);
   }
@@ -198,8 +304,7 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
   std::vector<std::pair<cv::Point, size_t>> items;
   int x = 8, line = 1;
   for (size_t m = 0; m < methods.size(); ++m) {
-    const std::string label =
-        fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size());
+    const std::string label = HistoryLabel(methods[m]);
     const int w =
         36 + cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, nullptr).width + 18;
     if (x + w > row.cols && x > 8) {
@@ -214,13 +319,12 @@ void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCur
   row.copyTo(canvas(cv::Rect(0, header, row.cols, row.rows)));
   cv::putText(canvas,
               "tracking: recall (share of pieces with position error < threshold) vs accuracy "
-              "threshold, per history length",
+              "threshold, per history length; bands: 95 % bootstrap over test floors and seeds",
               {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   for (const auto& [p, m] : items) {
     cv::line(canvas, {p.x, p.y - 4}, {p.x + 28, p.y - 4}, colours[m % 6], 3, cv::LINE_AA);
-    cv::putText(canvas,
-                fmt::format("{} ({} pieces)", methods[m].method, methods[m].errors[0].size()),
-                {p.x + 36, p.y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(canvas, HistoryLabel(methods[m]), {p.x + 36, p.y}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                {0, 0, 0}, 1, cv::LINE_AA);
   }
   WritePng(path, canvas);
 }

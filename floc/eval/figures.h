@@ -31,13 +31,32 @@ void WriteProbabilityMapPng(const std::string& path, const ProbabilityMapFigure&
 void WriteProbabilityMapPng(const std::string& path, const std::vector<ProbabilityMapFigure>& rows);
 
 // Figure 3: recall (fraction of pieces with position error < threshold) versus the threshold,
-// one panel per history length, one curve per method.
+// one panel per history length, one curve per method with its 95 % band.
 struct HistoryCurves {
   std::string method;
-  std::vector<int> history;                 // frames of history, e.g. 1, 5, 10, 20
-  std::vector<std::vector<double>> errors;  // per history length: the pieces' position errors (m)
+  std::vector<int> history;  // frames of history, e.g. 1, 5, 10, 20
+  // errors[s][k]: training seed s's pieces' position errors (m) after history[k] frames; every
+  // seed has the same pieces in the same order (one entry for a row without seeds, the oracle).
+  std::vector<std::vector<std::vector<double>>> errors;
+  std::vector<int> floor;  // per piece: its test floor, in [0, floors); empty: one per piece
+  size_t pieces() const { return errors.empty() || errors[0].empty() ? 0 : errors[0][0].size(); }
 };
+// Recall at each threshold after history[k] frames: the mean over seeds, and the 95 % percentile
+// band of a bootstrap that resamples test floors with replacement (all pieces of a drawn floor,
+// which keeps the correlation of one floor's pieces) and, independently, seeds, as the tables'
+// comparisons do. Deterministic for a given rng_seed.
+struct RecallCurve {
+  std::vector<double> threshold, mean, low, high;
+};
+RecallCurve HistoryRecall(const HistoryCurves& c, size_t k, const std::vector<double>& thresholds,
+                          int resamples = 1000, uint64_t rng_seed = 0);
+// Checks that every method has the same history lengths and consistent seeds and floors.
+void CheckHistoryCurves(const std::vector<HistoryCurves>& methods);
 void WriteHistoryRecallPng(const std::string& path, const std::vector<HistoryCurves>& methods,
+                           double max_threshold_m);
+// The curves of the figure as CSV (method,history,threshold_m,mean,low,high,seeds,pieces,floors)
+// at thresholds 0, 0.05, ... max_threshold_m. Written atomically.
+void WriteHistoryRecallCsv(const std::string& path, const std::vector<HistoryCurves>& methods,
                            double max_threshold_m);
 
 // PNG images side by side (top-aligned, white padding), each under its label. Errors name the
