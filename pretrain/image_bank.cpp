@@ -8,14 +8,17 @@
 #include "floc/core/error.h"
 #include "floc/core/parallel.h"
 #include "floc/core/progress.h"
+#include "floc/data/torch_dataset.h"
 
 namespace floc::pretrain {
 namespace {
 
 // [B,3,H,W] float RGB in [0, 1] -> ImageNet mean / std normalized.
 torch::Tensor ImageNetNormalize(const torch::Tensor& x) {
-  const torch::Tensor mean = torch::tensor({0.485f, 0.456f, 0.406f}).view({1, 3, 1, 1});
-  const torch::Tensor std = torch::tensor({0.229f, 0.224f, 0.225f}).view({1, 3, 1, 1});
+  const auto& m = data::kImageNetMean;
+  const auto& sd = data::kImageNetStd;
+  const torch::Tensor mean = torch::tensor({m[0], m[1], m[2]}).view({1, 3, 1, 1});
+  const torch::Tensor std = torch::tensor({sd[0], sd[1], sd[2]}).view({1, 3, 1, 1});
   return (x - mean) / std;
 }
 

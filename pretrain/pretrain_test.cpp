@@ -577,15 +577,14 @@ TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their c
 // fingerprint_<class>_family_<f>_model_<m>.json from the current code (do that only with code that
 // passes another machine's file). The run uses NCHW trunks, as when the files were recorded.
 TEST_CASE("each pre-training method reproduces its recorded encoder and metrics at seed 0") {
-  // The files were recorded with NCHW trunks (before b708747); the channels-last trunk rounds
-  // otherwise, and models_parity_test compares it with the NCHW one.
-  const models::ScopedTrunkLayout nchw(/*channels_last=*/false);
+  // The files were recorded with NCHW trunks (trunk.layout: nchw); the channels-last trunk
+  // rounds otherwise, and models_parity_test compares it with the NCHW one.
   const std::string& root = EpisodeData();
   const std::string common =
       "data: {episodes: " + root + "/episodes, split_file: " + root +
       "/synth_f/split.yaml, holdout_fraction: 0.4}\n"
       "images: {width: 32, height: 32, color_jitter: 0.2}\n"
-      "cleaning: {enabled: true, min_segments: 2}\nencoder: {trunk: {depth: 18}}\n"
+      "cleaning: {enabled: true, min_segments: 2}\nencoder: {trunk: {depth: 18, layout: nchw}}\n"
       "clustering: {min_cluster_size: 2}\n"
       "train: {epochs: 2, batch_size: 8, threads: 1, seed: 0}\n";
   const std::map<std::string, std::string> methods = {

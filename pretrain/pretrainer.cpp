@@ -18,6 +18,7 @@
 #include "floc/core/progress.h"
 #include "floc/core/provenance.h"
 #include "floc/core/run_log.h"
+#include "floc/core/stopwatch.h"
 #include "floc/dist/distributed.h"
 #include "floc/models/state_dict.h"
 #include "pretrain/embedding.h"
@@ -41,11 +42,6 @@ int64_t ShuffledCycle::Next(std::mt19937_64& rng) {
 }
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // Cluster purity and NMI per epoch (the clustering at the start of each epoch, then the final
 // one) as a line chart, written atomically.
@@ -139,6 +135,93 @@ Rows CollectRows(const PretrainOptions& o, const std::string& run_dir, bool main
   return r;
 }
 
+// What trains: the encoder's and the method's heads' parameters, the modules, and the
+// floating-point buffers (BatchNorm statistics) that data-parallel ranks average.
+struct Trainable {
+  std::vector<torch::Tensor> params;
+  std::vector<torch::nn::Module*> modules;
+  std::vector<torch::Tensor> float_buffers;
+};
+Trainable CollectTrainable(StyleEncoder& enc, PretrainMethod& method, dist::Distributed& dd) {
+  Trainable t;
+  t.params = enc->parameters();
+  t.modules = {enc.get()};
+  for (torch::nn::Module* head : method.Heads()) {
+    t.modules.push_back(head);
+    for (const auto& p : head->parameters()) t.params.push_back(p);
+  }
+  // Data parallel: every rank starts from rank 0's weights. Each rank computes everything
+  // (embedding shards gathered, clustering, sampling, augmentation of the global batch) the same
+  // way and only the forward/backward of its slice of the global batch differs; gradients are
+  // summed weighted by slice share. BatchNorm: per-rank batch statistics while training, running
+  // statistics averaged over the ranks after every epoch.
+  for (auto* m : t.modules) {
+    for (const auto& b : m->buffers()) {
+      if (b.is_floating_point()) t.float_buffers.push_back(b);
+    }
+  }
+  if (dd.active()) {
+    std::vector<torch::Tensor> state = t.params;
+    for (const auto& b : enc->buffers()) state.push_back(b);
+    dd.Broadcast(state);
+  }
+  return t;
+}
+
+// One epoch's training steps on the method's batches (this rank's slice of each global batch,
+// gradients all-reduced); adds the losses to *loss_sum and returns the steps run.
+int TrainSteps(const PretrainOptions& o, int epoch, int steps, int global_batch, const Rows& rows,
+               const torch::Tensor& bank, PretrainMethod& method, StyleEncoder& enc,
+               torch::optim::Adam& opt, std::vector<torch::Tensor>& params, dist::Distributed& dd,
+               std::mt19937_64& rng, double* loss_sum) {
+  const int world = dd.world();
+  ShuffledCycle images(static_cast<int64_t>(rows.train.size()), rng);
+  int steps_done = 0;
+  Progress progress(fmt::format("epoch {}/{}", epoch + 1, o.epochs), steps);
+  for (int step = 0; step < steps; ++step) {
+    const Batch batch = method.SampleBatch(global_batch, images, rng);
+    std::vector<int64_t> bank_rows;
+    for (int64_t i : batch.items) bank_rows.push_back(rows.train[i]);
+    const torch::Tensor row_index = torch::tensor(bank_rows);
+    const torch::Tensor u8 = bank.index_select(0, row_index);
+    // This rank's slice [a, a + n) of the global batch.
+    const int64_t gn = static_cast<int64_t>(bank_rows.size()), share = (gn + world - 1) / world;
+    const int64_t a = std::min(gn, dd.rank() * share), n = std::min(gn, a + share) - a;
+    const StepInput in{batch, u8, row_index, a, n, gn, dd.rank(), world};
+    opt.zero_grad();
+    const torch::Tensor loss = method.Loss(enc, in, rng);
+    loss.backward();
+    dd.ReduceGradients(params, n, gn);
+    opt.step();
+    method.AfterStep(in, dd);
+    const double lv = loss.item<double>();
+    if (!std::isfinite(lv))
+      throw Error(fmt::format("pretrain: epoch {} step {}: loss is {}", epoch + 1, step, lv));
+    *loss_sum += lv;
+    ++steps_done;
+    progress.Tick();
+  }
+  progress.Done();
+  return steps_done;
+}
+
+// summary.json of a pre-training run (written atomically).
+void WritePretrainSummary(const PretrainOptions& o, const PretrainSummary& sum,
+                          const std::string& run_dir, const std::string& resolved) {
+  const nlohmann::json s = {{"method", o.method},
+                            {"images", sum.images},
+                            {"dropped", sum.dropped},
+                            {"epochs", sum.epochs},
+                            {"final_purity", sum.final_purity},
+                            {"final_nmi", sum.final_nmi},
+                            {"final_clusters", sum.final_clusters},
+                            {"lambda", sum.lambda},
+                            {"seconds", sum.seconds},
+                            {"encoder", run_dir + "/encoder.pt"},
+                            {"provenance", ProvenanceJson(resolved)}};
+  WriteFileAtomic(run_dir + "/summary.json", s.dump(2) + "\n");
+}
+
 }  // namespace
 
 PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
@@ -163,29 +246,9 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
     spdlog::info("pretrain: encoder initialized from {} ({} tensors)", o.init, rep.loaded);
   }
   const std::unique_ptr<PretrainMethod> method = o.spec->Build({o, rows.col, enc->dim(), threads});
-  std::vector<torch::Tensor> params = enc->parameters();
-  std::vector<torch::nn::Module*> modules = {enc.get()};
-  for (torch::nn::Module* head : method->Heads()) {
-    modules.push_back(head);
-    for (const auto& p : head->parameters()) params.push_back(p);
-  }
+  Trainable tr = CollectTrainable(enc, *method, dd);
+  std::vector<torch::Tensor>& params = tr.params;
   torch::optim::Adam opt(params, torch::optim::AdamOptions(o.lr).weight_decay(o.weight_decay));
-  // Data parallel: every rank starts from rank 0's weights. Each rank computes everything
-  // (embedding shards gathered, clustering, sampling, augmentation of the global batch) the same
-  // way and only the forward/backward of its slice of the global batch differs; gradients are
-  // summed weighted by slice share. BatchNorm: per-rank batch statistics while training, running
-  // statistics averaged over the ranks after every epoch.
-  std::vector<torch::Tensor> float_buffers;
-  for (auto* m : modules) {
-    for (const auto& b : m->buffers()) {
-      if (b.is_floating_point()) float_buffers.push_back(b);
-    }
-  }
-  if (dd.active()) {
-    std::vector<torch::Tensor> state = params;
-    for (const auto& b : enc->buffers()) state.push_back(b);
-    dd.Broadcast(state);
-  }
   const int world = dd.world();
 
   std::vector<std::string> columns = {"epoch", "clusters", "outliers", "purity",
@@ -212,7 +275,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
       for (size_t i = 0; i < cl.labels.size(); ++i)
         cl.labels[i] = static_cast<int>(lab[i].item<int64_t>());
     }
-    const double cluster_s = Since(tc);
+    const double cluster_s = SecondsSince(tc);
     const ClusterQuality q = EvaluateClusters(cl.labels, rows.train_rooms);
     purity_log.push_back(q.purity);
     nmi_log.push_back(q.nmi);
@@ -228,42 +291,17 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
     const double lambda_used = knn.lambda;
     const int64_t pool = method->BeginEpoch({epoch, f, cl, graph, rows.meta, rows.train}, rng);
     enc->train();
-    for (auto* m : modules) m->train();
+    for (auto* m : tr.modules) m->train();
     const int global_batch = o.batch_size * world;
     const int steps = o.steps_per_epoch > 0
                           ? o.steps_per_epoch
                           : static_cast<int>(std::max<int64_t>(1, pool / global_batch));
-    ShuffledCycle images(static_cast<int64_t>(rows.train.size()), rng);
     double loss_sum = 0;
-    int steps_done = 0;
-    Progress progress(fmt::format("epoch {}/{}", epoch + 1, o.epochs), steps);
-    for (int step = 0; step < steps; ++step) {
-      const Batch batch = method->SampleBatch(global_batch, images, rng);
-      std::vector<int64_t> bank_rows;
-      for (int64_t i : batch.items) bank_rows.push_back(rows.train[i]);
-      const torch::Tensor row_index = torch::tensor(bank_rows);
-      const torch::Tensor u8 = bank.index_select(0, row_index);
-      // This rank's slice [a, a + n) of the global batch.
-      const int64_t gn = static_cast<int64_t>(bank_rows.size()), share = (gn + world - 1) / world;
-      const int64_t a = std::min(gn, dd.rank() * share), n = std::min(gn, a + share) - a;
-      const StepInput in{batch, u8, row_index, a, n, gn, dd.rank(), world};
-      opt.zero_grad();
-      const torch::Tensor loss = method->Loss(enc, in, rng);
-      loss.backward();
-      dd.ReduceGradients(params, n, gn);
-      opt.step();
-      method->AfterStep(in, dd);
-      const double lv = loss.item<double>();
-      if (!std::isfinite(lv))
-        throw Error(fmt::format("pretrain: epoch {} step {}: loss is {}", epoch + 1, step, lv));
-      loss_sum += lv;
-      ++steps_done;
-      progress.Tick();
-    }
-    progress.Done();
+    const int steps_done = TrainSteps(o, epoch, steps, global_batch, rows, bank, *method, enc, opt,
+                                      params, dd, rng, &loss_sum);
     if (dd.active()) {
-      dd.AllReduceSum(float_buffers);
-      for (auto& bf : float_buffers) bf.detach().div_(world);
+      dd.AllReduceSum(tr.float_buffers);
+      for (auto& bf : tr.float_buffers) bf.detach().div_(world);
       loss_sum = dd.AllReduceSum(std::vector<double>{loss_sum})[0] / world;
     }
     const EpochEnd end{
@@ -281,7 +319,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
                           {"images", static_cast<int64_t>(rows.train.size())},
                           {"knn_edges", static_cast<int64_t>(graph.edges())},
                           {"cluster_seconds", cluster_s},
-                          {"seconds", Since(te)}};
+                          {"seconds", SecondsSince(te)}};
     std::string extra_text;
     for (size_t k = 0; k < extra.size(); ++k) {
       row[method->LogColumns()[k]] = extra[k];
@@ -293,7 +331,7 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
         "pretrain: epoch {}/{}: {} clusters ({} outliers), purity {:.3f}, NMI {:.3f}, lambda "
         "{:.3f}, loss {:.4f}{}, clustering {:.1f} s, epoch {:.1f} s",
         epoch + 1, o.epochs, cl.clusters, cl.outliers, q.purity, q.nmi, lambda_used,
-        loss_sum / std::max(1, steps_done), extra_text, cluster_s, Since(te));
+        loss_sum / std::max(1, steps_done), extra_text, cluster_s, SecondsSince(te));
     if (main_rank) {
       models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
       method->Save(run_dir);
@@ -302,19 +340,8 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
   }
   if (rows.rooms_known && main_rank) WritePurityPlot(run_dir + "/purity.png", purity_log, nmi_log);
   sum.lambda = method->ClusteringLambda();
-  sum.seconds = Since(t0);
-  const nlohmann::json s = {{"method", o.method},
-                            {"images", sum.images},
-                            {"dropped", sum.dropped},
-                            {"epochs", sum.epochs},
-                            {"final_purity", sum.final_purity},
-                            {"final_nmi", sum.final_nmi},
-                            {"final_clusters", sum.final_clusters},
-                            {"lambda", sum.lambda},
-                            {"seconds", sum.seconds},
-                            {"encoder", run_dir + "/encoder.pt"},
-                            {"provenance", ProvenanceJson(resolved)}};
-  if (main_rank) WriteFileAtomic(run_dir + "/summary.json", s.dump(2) + "\n");
+  sum.seconds = SecondsSince(t0);
+  if (main_rank) WritePretrainSummary(o, sum, run_dir, resolved);
   return sum;
 }
 

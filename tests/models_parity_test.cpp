@@ -18,6 +18,7 @@
 #include <ATen/autocast_mode.h>
 
 #include <catch2/catch.hpp>
+#include <set>
 
 using namespace floc::models;
 
@@ -109,12 +110,20 @@ TEST_CASE("ResNet-18 trunk: its channels-last run equals the plain NCHW one, val
     }
     return g;
   };
-  // The NCHW form inside ForwardLayers gives the same values too.
+  // The NCHW form inside ForwardLayers (trunk.layout: nchw, the same weights) gives the same
+  // values too.
   std::vector<torch::Tensor> nchw;
   {
-    const ScopedTrunkLayout layout(/*channels_last=*/false);
+    ResNetOptions no = net->options();
+    no.channels_last = false;
+    ResNet nchw_net(no);
+    nchw_net->train();
     torch::NoGradGuard ng;
-    nchw = net->ForwardLayers(x);
+    const auto src = net->named_parameters(), dst = nchw_net->named_parameters();
+    for (const auto& kv : src) dst[kv.key()].copy_(kv.value());
+    const auto bsrc = net->named_buffers(), bdst = nchw_net->named_buffers();
+    for (const auto& kv : bsrc) bdst[kv.key()].copy_(kv.value());
+    nchw = nchw_net->ForwardLayers(x);
   }
   const std::vector<torch::Tensor> ref = plain(x);
   for (int i = 0; i < 2; ++i) CHECK(RelErr(nchw[i], ref[i]) < 1e-6);
@@ -482,19 +491,27 @@ TEST_CASE("mixed precision: a bf16 training step stays near float32, in float32 
             .reshape({1, L, 3})
             .repeat({N, 1, 1});
     const torch::Tensor gt = torch::rand({N, 20}) * 4 + 1;
+    // The precisions of the model's ResNet trunks.
+    auto trunk_precisions = [&] {
+      std::set<std::string> ps;
+      for (const auto& m : model->modules(false))
+        if (const auto* r = m->as<ResNetImpl>()) ps.insert(PrecisionName(r->precision()));
+      return ps;
+    };
     // One forward and backward at `p`, as the trainer runs it: the loss in float32.
     auto step = [&](Precision p) {
       for (const torch::Tensor& w : model->parameters())
         if (w.grad().defined()) w.mutable_grad().zero_();
       torch::Tensor depth;
       {
-        const ScopedTrunkPrecision trunks(p);
-        CHECK(TrunkPrecision() == p);
+        const ScopedTrunkPrecision trunks(*model, p);
+        CHECK(trunk_precisions() == std::set<std::string>{PrecisionName(p)});
         depth = model->forward(ref, src, ref_pose, src_pose).depth;
         CHECK_FALSE(at::autocast::is_cpu_enabled());  // only inside the trunks
         CHECK(depth.scalar_type() == torch::kFloat);
       }
-      CHECK(TrunkPrecision() == Precision::kFp32);  // the scope restores the state
+      // the scope restores the state
+      CHECK(trunk_precisions() == std::set<std::string>{"fp32"});
       ComputeDepthLoss(depth, gt, 1.0).total.backward();
       std::vector<torch::Tensor> grads;
       for (const torch::Tensor& w : model->parameters()) {

@@ -25,6 +25,7 @@
 #include "floc/cli/machine_limits.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
+#include "floc/core/stopwatch.h"
 #include "floc/data/torch_dataset.h"
 #include "floc/eval/oracle.h"
 #include "floc/geometry/desdf.h"
@@ -85,10 +86,6 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // The networks benchmarked at one image size: the preset shapes, or the model of one config.
 struct Shape {
   std::string name;
@@ -141,7 +138,7 @@ nlohmann::json BenchNetwork(const models::ModelOptions& mo, int width, int heigh
   auto train_forward = [&] {
     torch::Tensor depth;
     {
-      const models::ScopedTrunkPrecision trunks(precision);
+      const models::ScopedTrunkPrecision trunks(*m, precision);
       depth = m->forward(r, sr, rp, sp).depth;
     }
     return models::ComputeDepthLoss(depth, gt, 1.0);
@@ -289,6 +286,49 @@ nlohmann::json BenchLocalizers(int repeats, int profile_top) {
   return j;
 }
 
+namespace {
+
+// The shapes to bench: the model of a run config (and its train.precision unless --precision
+// says), or the presets' networks; *precision is the training steps' precision.
+std::vector<Shape> ShapesToBench(const std::string& config, const std::vector<std::string>& sets,
+                                 bool only_cpu, const std::string& precision_flag,
+                                 models::Precision* precision) {
+  std::vector<Shape> shapes;
+  *precision = precision_flag == "bf16" ? models::Precision::kBf16 : models::Precision::kFp32;
+  if (!config.empty()) {
+    // The model a config trains, at its image size and batch (comp/hard train only a selector
+    // over loaded branches: bench those branches' configs instead).
+    const train::TrainOptions o = train::LoadTrainOptions(LoadRunConfig(config, sets, {}).node);
+    if (o.model.type != models::ModelType::kMono && o.model.type != models::ModelType::kMv)
+      throw std::runtime_error(
+          fmt::format("{}: model.type {} is not benchmarked (its branches are mono and mv configs)",
+                      config, models::ModelTypeName(o.model.type)));
+    if (precision_flag.empty()) *precision = o.precision;
+    shapes.push_back({"config",
+                      o.images.width,
+                      o.images.height,
+                      {{models::ModelTypeName(o.model.type), o.model, o.batch_size}}});
+  } else {
+    using models::ModelType;
+    // The presets' networks (experiments/presets/{cpu,paper}/model.yaml): at 160 x 120 both
+    // ResNet-18 trunks end at layer2 (20 columns).
+    shapes.push_back({"cpu",
+                      160,
+                      120,
+                      {{"mono", Net(ModelType::kMono, 18, {false, false, false}, 2), 8},
+                       {"mv", Net(ModelType::kMv, 18, {false, false, false}, 2), 4}}});
+    if (!only_cpu)
+      shapes.push_back({"paper",
+                        640,
+                        480,
+                        {{"mono", Net(ModelType::kMono, 50, {false, false, true}, 4), 4},
+                         {"mv", Net(ModelType::kMv, 50, {false, false, false}, 1), 4}}});
+  }
+  return shapes;
+}
+
+}  // namespace
+
 Runner AddBenchModelsCommand(CLI::App& app) {
   struct Args {
     int threads = 0, repeats = 3, profile = 0;
@@ -335,39 +375,9 @@ Runner AddBenchModelsCommand(CLI::App& app) {
     j["fma_peak_gflops"] = roofline;
     j["matmul_2048_gflops"] = matmul;
     j["conv3x3_gflops"] = conv;
-    std::vector<Shape> shapes;
-    models::Precision precision =
-        args->precision == "bf16" ? models::Precision::kBf16 : models::Precision::kFp32;
-    if (!args->config.empty()) {
-      // The model a config trains, at its image size and batch (comp/hard train only a selector
-      // over loaded branches: bench those branches' configs instead).
-      const train::TrainOptions o =
-          train::LoadTrainOptions(LoadRunConfig(args->config, args->set, {}).node);
-      if (o.model.type != models::ModelType::kMono && o.model.type != models::ModelType::kMv)
-        throw std::runtime_error(fmt::format(
-            "{}: model.type {} is not benchmarked (its branches are mono and mv configs)",
-            args->config, models::ModelTypeName(o.model.type)));
-      if (args->precision.empty()) precision = o.precision;
-      shapes.push_back({"config",
-                        o.images.width,
-                        o.images.height,
-                        {{models::ModelTypeName(o.model.type), o.model, o.batch_size}}});
-    } else {
-      using models::ModelType;
-      // The presets' networks (experiments/presets/{cpu,paper}/model.yaml): at 160 x 120 both
-      // ResNet-18 trunks end at layer2 (20 columns).
-      shapes.push_back({"cpu",
-                        160,
-                        120,
-                        {{"mono", Net(ModelType::kMono, 18, {false, false, false}, 2), 8},
-                         {"mv", Net(ModelType::kMv, 18, {false, false, false}, 2), 4}}});
-      if (!args->only_cpu)
-        shapes.push_back({"paper",
-                          640,
-                          480,
-                          {{"mono", Net(ModelType::kMono, 50, {false, false, true}, 4), 4},
-                           {"mv", Net(ModelType::kMv, 50, {false, false, false}, 1), 4}}});
-    }
+    models::Precision precision = models::Precision::kFp32;
+    const std::vector<Shape> shapes =
+        ShapesToBench(args->config, args->set, args->only_cpu, args->precision, &precision);
     const bool has_bf16 = models::CpuHasBf16();
     std::string text = fmt::format(
         "threads {}, {:.1f} of {} cores busy at the start; roofline (FMA peak) {:.1f} GFLOP/s, "

@@ -49,24 +49,17 @@ Runner AddLaserTrainCommand(CLI::App& app) {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
     torch::set_num_threads(ResolveThreads(o.threads));
-    const ls::LaserTrainSummary s = ls::TrainLaser(o, a->out, rc.resolved_yaml, *resume);
-    spdlog::info("laser train: {} iterations; {}", s.steps,
-                 models::RunSummaryLine(s, "images", a->out));
-    nlohmann::json summary = models::RunSummaryJson(s, "train_images_per_second");
-    summary["steps"] = s.steps;
-    summary["last_val_rank1"] = s.last_val_rank1;
-    WriteJson(a->out + "/summary.json", summary, rc);
+    const RunSummary s = ls::TrainLaser(o, a->out, rc.resolved_yaml, *resume);
+    spdlog::info("laser train: {} iterations; {}", s.extra.at("steps").get<int64_t>(),
+                 RunSummaryLine(s, "images", a->out));
+    WriteJson(a->out + "/summary.json", RunSummaryJson(s, "train_images_per_second"), rc);
     return 0;
   };
 }
 
 Runner AddLaserEvalCommand(CLI::App& app) {
   auto a = std::make_shared<LaserArgs>();
-  app.add_option("--config", a->config, "LASER config the checkpoint was trained with")->required();
-  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a laser-train run")
-      ->required();
-  app.add_option("--split", a->split, "train, val or test")
-      ->check(CLI::IsMember({"train", "val", "test"}));
+  AddCheckpointFlags(app, "LASER", "laser-train", &a->config, &a->checkpoint, &a->split);
   a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
   AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
   return [a]() {
@@ -92,13 +85,9 @@ Runner AddLaserEvalCommand(CLI::App& app) {
 
 Runner AddLaserTrackCommand(CLI::App& app) {
   auto a = std::make_shared<LaserArgs>();
-  app.add_option("--config", a->config, "LASER config the checkpoint was trained with")->required();
-  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a laser-train run")
-      ->required();
+  AddCheckpointFlags(app, "LASER", "laser-train", &a->config, &a->checkpoint, &a->split);
   app.add_option("--dataset", a->trajectories, "Trajectory set (gibson_t / synth_t layout)")
       ->required();
-  app.add_option("--split", a->split, "train, val or test")
-      ->check(CLI::IsMember({"train", "val", "test"}));
   AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
   a->flags.Add(app, "--traj-len", "localization.traj_len", "Frames per piece (default 100)");
   a->flags.Add(app, "--max-scenes", "localization.max_scenes", "At most this many scenes");

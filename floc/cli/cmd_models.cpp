@@ -87,26 +87,8 @@ Runner AddTrain(CLI::App& app) {
     const dist::DistOptions d = ResolveDist(*dist);
     const auto s = train::Train(o, a->out, *resume, rc.config.resolved_yaml, d);
     if (d.rank != 0) return 0;  // rank 0 reports and writes
-    const std::string best = o.val_recall
-                                 ? fmt::format("best val recall@1m {:.1f} %", 100 * s.best_metric)
-                                 : fmt::format("best val loss {:.4f}", -s.best_metric);
-    spdlog::info(
-        "train: {} epochs in {:.1f} s ({:.1f} img/s); {} at epoch {} (from 0) -> {}/best.pt; {}",
-        s.epochs_run, s.seconds, s.train_images_per_second, best, s.best_epoch, a->out,
-        s.convergence);
-    nlohmann::json j = {{"epochs_run", s.epochs_run},
-                        {"best_epoch", s.best_epoch},
-                        {"best_metric", s.best_metric},
-                        {"best_metric_name", s.best_metric_name},
-                        {"best_val_loss", s.best_val_loss},
-                        {"best_val_loss_epoch", s.best_val_loss_epoch},
-                        {"converged", s.converged},
-                        {"stopped_early", s.stopped_early},
-                        {"last_train_loss", s.last_train_loss},
-                        {"last_val_loss", s.last_val_loss},
-                        {"seconds", s.seconds},
-                        {"train_images_per_second", s.train_images_per_second},
-                        {"precision", models::PrecisionName(o.precision)}};
+    spdlog::info("train: {}", RunSummaryLine(s, "img", a->out));
+    const nlohmann::json j = RunSummaryJson(s, "train_images_per_second");
     WriteJson(a->out + "/summary.json", j, rc.config);
     return 0;
   };

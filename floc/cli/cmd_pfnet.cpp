@@ -37,25 +37,18 @@ Runner AddPfNetTrainCommand(CLI::App& app) {
     const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
     const pf::PfNetRunOptions o = pf::LoadPfNetRunOptions(rc.node);
     torch::set_num_threads(ResolveThreads(o.threads));
-    const pf::PfNetTrainSummary s = pf::TrainPfNet(o, a->out, rc.resolved_yaml, *resume);
-    spdlog::info("pfnet train: {}", models::RunSummaryLine(s, "chunks", a->out));
+    const RunSummary s = pf::TrainPfNet(o, a->out, rc.resolved_yaml, *resume);
+    spdlog::info("pfnet train: {}", RunSummaryLine(s, "chunks", a->out));
     spdlog::info("pfnet train: val loss with uniform weights (ignoring the images) {:.4f}",
-                 s.val_loss_uniform);
-    nlohmann::json summary = models::RunSummaryJson(s, "train_chunks_per_second");
-    summary["val_loss_uniform"] = s.val_loss_uniform;  // NaN is written as null
-    WriteJson(a->out + "/summary.json", summary, rc);
+                 s.extra.at("val_loss_uniform").get<double>());
+    WriteJson(a->out + "/summary.json", RunSummaryJson(s, "train_chunks_per_second"), rc);
     return 0;
   };
 }
 
 Runner AddPfNetEvalCommand(CLI::App& app) {
   auto a = std::make_shared<PfNetArgs>();
-  app.add_option("--config", a->config, "PF-net config the checkpoint was trained with")
-      ->required();
-  app.add_option("--checkpoint", a->checkpoint, "best.pt / last.pt of a pfnet-train run")
-      ->required();
-  app.add_option("--split", a->split, "train, val or test")
-      ->check(CLI::IsMember({"train", "val", "test"}));
+  AddCheckpointFlags(app, "PF-net", "pfnet-train", &a->config, &a->checkpoint, &a->split);
   a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
   AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
   return [a]() {

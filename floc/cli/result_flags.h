@@ -29,6 +29,18 @@ struct ResultFlags {
   ConfigFlags* flags;
 };
 
+// --config (what the checkpoint was trained with), --checkpoint (best.pt / last.pt of a run of
+// `trainer`) and --split: what every baseline's evaluation command asks first. `what` names the
+// config (e.g. "LASER").
+inline void AddCheckpointFlags(CLI::App& app, const std::string& what, const std::string& trainer,
+                               std::string* config, std::string* checkpoint, std::string* split) {
+  app.add_option("--config", *config, what + " config the checkpoint was trained with")->required();
+  app.add_option("--checkpoint", *checkpoint, "best.pt / last.pt of a " + trainer + " run")
+      ->required();
+  app.add_option("--split", *split, "train, val or test")
+      ->check(CLI::IsMember({"train", "val", "test"}));
+}
+
 inline void AddResultFlags(CLI::App& app, const ResultFlags& f) {
   app.add_option("--out", *f.out, "Results JSON");
   app.add_option("--table", *f.table, "Markdown table row file");

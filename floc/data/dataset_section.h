@@ -1,5 +1,5 @@
 #pragma once
-// The `dataset:` section that the run configs share (observation models, PF-net): the set
+// The `dataset:` section that the run configs share (observation models, PF-net, LASER): the set
 // folder, which must exist, the training and validation splits and the maps' resolution.
 #include <string>
 
@@ -12,9 +12,21 @@ namespace floc::data {
 struct DatasetSection {
   std::string path, train_split = "train", val_split = "val";
   double resolution_m_per_px = 0.01;
+  int max_train = 0, max_val = 0;  // max_train_<items> / max_val_<items> (0: all)
 };
-// Reads those keys of `node`; the caller reads its own keys and calls node.Finish(). A missing
-// or non-existent path is an error naming the key.
-DatasetSection LoadDatasetSection(const ConfigNode& node);
+// Reads those keys of `node`, the limits as max_train_<items> and max_val_<items> (e.g. items
+// "chunks"); the caller reads its own keys and calls node.Finish(). A missing or non-existent
+// path is an error naming the key.
+DatasetSection LoadDatasetSection(const ConfigNode& node, const std::string& items);
+
+// The section's folder, splits and resolution into a run's options (every trainer's options
+// name them dataset, train_split, val_split, resolution_m_per_px).
+template <class RunOptions>
+void ApplyDatasetSection(const DatasetSection& s, RunOptions* o) {
+  o->dataset = s.path;
+  o->train_split = s.train_split;
+  o->val_split = s.val_split;
+  o->resolution_m_per_px = s.resolution_m_per_px;
+}
 
 }  // namespace floc::data

@@ -52,7 +52,8 @@ cv::Mat ReadBgr(const std::string& path, const ImageOptions& o) {
 // BGR uint8 -> [3, H, W] RGB float, ImageNet-normalized; masked-out pixels are 0 after
 // normalization, as the reference crops them.
 void ToTensor(const cv::Mat& bgr, const uint8_t* mask, float* out) {
-  static const float mean[3] = {0.485f, 0.456f, 0.406f}, stdv[3] = {0.229f, 0.224f, 0.225f};
+  const float* mean = kImageNetMean;
+  const float* stdv = kImageNetStd;
   const int H = bgr.rows, W = bgr.cols;
   for (int c = 0; c < 3; ++c) {
     float* plane = out + static_cast<size_t>(c) * H * W;

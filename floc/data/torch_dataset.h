@@ -19,6 +19,11 @@ class ConfigNode;
 
 namespace floc::data {
 
+// The ImageNet statistics that every RGB input is normalized with (RGB order), as torchvision's
+// pre-trained ResNets expect: (x / 255 - mean) / std.
+inline constexpr float kImageNetMean[3] = {0.485f, 0.456f, 0.406f};
+inline constexpr float kImageNetStd[3] = {0.229f, 0.224f, 0.225f};
+
 struct ImageOptions {
   int width = 160, height = 120;  // network input size
   bool resize = false;            // resize images of another size instead of failing

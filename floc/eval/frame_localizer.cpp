@@ -4,18 +4,10 @@
 #include <cmath>
 
 #include "floc/core/error.h"
+#include "floc/core/stopwatch.h"
 #include "floc/eval/oracle.h"
 
 namespace floc::eval {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-}  // namespace
-
 std::vector<uint8_t> SampleOnCells(const std::vector<uint8_t>& raster, int raster_rows,
                                    int raster_cols, const geometry::Desdf& d) {
   std::vector<uint8_t> m(static_cast<size_t>(d.rows) * d.cols, 0);

@@ -10,15 +10,11 @@
 #include "filters/likelihood.h"
 #include "floc/core/error.h"
 #include "floc/core/progress.h"
+#include "floc/core/stopwatch.h"
 #include "floc/eval/frame_localizer.h"
 
 namespace floc::eval {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 using MapCache = std::map<std::string, std::unique_ptr<SceneMaps>>;
 

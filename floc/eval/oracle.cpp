@@ -11,15 +11,11 @@
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/core/progress.h"
+#include "floc/core/stopwatch.h"
 #include "floc/eval/image_localizer.h"
 
 namespace floc::eval {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 struct SceneContext {
   SceneMaps maps;

@@ -30,6 +30,8 @@ ResNetOptions LoadResNetOptions(const ConfigNode& n, ResNetOptions o) {
   if (dil.size() != 3) n.Fail("dilate", "must list 3 booleans (layer2, layer3, layer4)");
   o.dilate = {dil[0], dil[1], dil[2]};
   o.last_layer = n.GetInt("last_layer", o.last_layer, 1, 4);
+  o.channels_last =
+      n.GetChoice("layout", o.channels_last ? "auto" : "nchw", {"auto", "nchw"}) == "auto";
   n.Finish();
   if (o.depth != 18 && o.depth != 34 && o.depth != 50) n.Fail("depth", "must be 18, 34 or 50");
   if (o.depth != 50 && (o.dilate[0] || o.dilate[1] || o.dilate[2])) {

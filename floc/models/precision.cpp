@@ -26,16 +26,6 @@ ScopedAutocast::~ScopedAutocast() {
   at::autocast::set_autocast_cpu_dtype(static_cast<at::ScalarType>(prev_dtype_));
 }
 
-namespace {
-thread_local Precision trunk_precision = Precision::kFp32;
-}  // namespace
-
-ScopedTrunkPrecision::ScopedTrunkPrecision(Precision p) : previous_(trunk_precision) {
-  trunk_precision = p;
-}
-ScopedTrunkPrecision::~ScopedTrunkPrecision() { trunk_precision = previous_; }
-Precision TrunkPrecision() { return trunk_precision; }
-
 bool CpuHasBf16() {
   std::ifstream in("/proc/cpuinfo");
   std::string line;

@@ -28,27 +28,6 @@ class ScopedAutocast {
   int prev_dtype_ = 0;  // at::ScalarType, kept as int to keep ATen out of this header
 };
 
-// The precision of the ResNet trunks on this thread while alive (the trainer sets
-// train.precision): at bf16 each trunk runs under ScopedAutocast and hands back float32 features,
-// so the heads (cost volume, attention, depth distribution) stay float32. The trunks hold nearly
-// all of a step's arithmetic. Autocasting the whole multi-view forward instead was slower (33.4
-// against 35.8 samples/s for the CPU preset's F3Loc_m step: the heads' element-wise ops on
-// bfloat16 and mixed tensors, e.g. aten::add 16.5 ms against 3.2 at float32), and it moved a
-// step's gradient a little more (40 % against 35 % relative norm at random initialization;
-// float32 itself moves 20 % when the images are rounded to bfloat16's precision, see
-// tests/models_parity_test.cpp).
-class ScopedTrunkPrecision {
- public:
-  explicit ScopedTrunkPrecision(Precision p);
-  ~ScopedTrunkPrecision();
-  ScopedTrunkPrecision(const ScopedTrunkPrecision&) = delete;
-  ScopedTrunkPrecision& operator=(const ScopedTrunkPrecision&) = delete;
-
- private:
-  Precision previous_;
-};
-Precision TrunkPrecision();  // this thread's, kFp32 unless a ScopedTrunkPrecision says otherwise
-
 // Whether this CPU has bfloat16 arithmetic (the avx512_bf16 or amx_bf16 flag in /proc/cpuinfo).
 // Without it oneDNN emulates bfloat16 and a bf16 step is slower than float32.
 bool CpuHasBf16();

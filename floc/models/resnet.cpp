@@ -120,24 +120,26 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
   }
 }
 
-// The trunk of BasicBlocks (ResNet-18/34) runs in channels-last layout inside, and hands its
-// outputs back in the usual NCHW layout: oneDNN's convolutions and max pooling are faster so at
-// the CPU preset's shapes (docs/PERFORMANCE.md gives the training steps measured). ResNet-50
-// stays NCHW: at the paper's shapes channels-last made its multi-view training step twice as
-// slow and its single-frame one no faster.
-namespace {
-std::atomic<bool> channels_last_trunks{true};
-}  // namespace
+// The trunk of BasicBlocks (ResNet-18/34) runs in channels-last layout inside (unless
+// trunk.layout says nchw), and hands its outputs back in the usual NCHW layout: oneDNN's
+// convolutions and max pooling are faster so at the CPU preset's shapes (docs/PERFORMANCE.md gives
+// the training steps measured). ResNet-50 stays NCHW: at the paper's shapes channels-last made its
+// multi-view training step twice as slow and its single-frame one no faster.
+bool ResNetImpl::ChannelsLast() const { return options_.depth != 50 && options_.channels_last; }
 
-ScopedTrunkLayout::ScopedTrunkLayout(bool channels_last)
-    : previous_(channels_last_trunks.exchange(channels_last)) {}
-ScopedTrunkLayout::~ScopedTrunkLayout() { channels_last_trunks = previous_; }
-
-bool ResNetImpl::ChannelsLast() const { return options_.depth != 50 && channels_last_trunks; }
+ScopedTrunkPrecision::ScopedTrunkPrecision(torch::nn::Module& model, Precision p) {
+  if (auto* self = model.as<ResNetImpl>()) trunks_.push_back(self);
+  for (const auto& m : model.modules(/*include_self=*/false))
+    if (auto* r = m->as<ResNetImpl>()) trunks_.push_back(r);
+  for (ResNetImpl* r : trunks_) r->set_precision(p);
+}
+ScopedTrunkPrecision::~ScopedTrunkPrecision() {
+  for (ResNetImpl* r : trunks_) r->set_precision(Precision::kFp32);
+}
 
 std::vector<torch::Tensor> ResNetImpl::Layers(torch::Tensor x, bool all) {
   // train.precision bf16: the trunk under autocast, its features handed back in float32.
-  const ScopedAutocast autocast(TrunkPrecision());
+  const ScopedAutocast autocast(precision_);
   if (ChannelsLast()) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
   x = torch::relu(bn1->forward(conv1->forward(x)));
   x = torch::max_pool2d(x, 3, 2, 1);

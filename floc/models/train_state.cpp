@@ -72,66 +72,34 @@ void CheckRunFolder(const std::string& run_dir, bool resume) {
   if (resume && !has_last) throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
 }
 
-void PutRunProgress(const RunProgress& p, double seconds, torch::optim::Optimizer& opt,
-                    TensorDict* d) {
+void PutRunRecord(const RunRecord& r, torch::optim::Optimizer& opt, TensorDict* d) {
   (*d)["meta.optimizer"] = BytesTensor(SerializeOptimizer(opt));
   (*d)["meta.torch_rng"] = BytesTensor(TorchRngState());
-  (*d)["meta.best_val_loss"] = torch::tensor(p.plateau.best, torch::kDouble);
-  (*d)["meta.best_epoch"] = torch::tensor(static_cast<int64_t>(p.plateau.best_epoch));
-  (*d)["meta.train_loss"] = torch::tensor(p.last_train_loss, torch::kDouble);
-  (*d)["meta.images"] = torch::tensor(p.images, torch::kDouble);
-  (*d)["meta.train_seconds"] = torch::tensor(p.train_seconds, torch::kDouble);
-  (*d)["meta.seconds"] = torch::tensor(seconds, torch::kDouble);
+  (*d)["meta.best_val_loss"] = torch::tensor(r.plateau.best, torch::kDouble);
+  (*d)["meta.best_epoch"] = torch::tensor(static_cast<int64_t>(r.plateau.best_epoch));
+  (*d)["meta.train_loss"] = torch::tensor(r.last_train_loss, torch::kDouble);
+  (*d)["meta.images"] = torch::tensor(r.items, torch::kDouble);
+  (*d)["meta.train_seconds"] = torch::tensor(r.train_seconds, torch::kDouble);
+  (*d)["meta.seconds"] = torch::tensor(r.seconds, torch::kDouble);
 }
 
-RunProgress RestoreRunProgress(const TensorDict& d, const std::string& path,
-                               torch::optim::Optimizer& opt) {
+RunRecord RestoreRunRecord(const TensorDict& d, const std::string& path,
+                           torch::optim::Optimizer& opt) {
   auto need = [&](const char* key) -> const torch::Tensor& { return NeedKey(d, key, path); };
   RestoreOptimizer(opt, TensorBytes(need("meta.optimizer")));
   SetTorchRngState(TensorBytes(need("meta.torch_rng")));
-  RunProgress p;
-  p.plateau.best = need("meta.best_val_loss").item<double>();
-  p.plateau.best_epoch = static_cast<int>(need("meta.best_epoch").item<int64_t>());
-  p.plateau.epochs = static_cast<int>(need("meta.epoch").item<int64_t>()) + 1;
-  p.last_train_loss = need("meta.train_loss").item<double>();
-  p.last_val_loss = need("meta.val_loss").item<double>();
-  p.images = need("meta.images").item<double>();
-  p.train_seconds = need("meta.train_seconds").item<double>();
-  p.seconds = need("meta.seconds").item<double>();
-  return p;
-}
-
-RunSummary SummarizeRun(const RunProgress& p, int patience, int max_epochs, double seconds) {
-  RunSummary s;
-  s.epochs_run = p.plateau.epochs;
-  s.best_epoch = p.plateau.best_epoch;
-  s.best_val_loss = p.plateau.best;
-  s.last_train_loss = p.last_train_loss;
-  s.last_val_loss = p.last_val_loss;
-  s.converged = p.plateau.Converged(patience);
-  s.convergence = p.plateau.ConvergenceText(patience, p.last_val_loss);
-  s.stopped_early = p.plateau.ShouldStop(patience) && p.plateau.epochs < max_epochs;
-  s.seconds = seconds;
-  s.items_per_second = p.images / std::max(p.train_seconds, 1e-9);
-  return s;
-}
-
-nlohmann::json RunSummaryJson(const RunSummary& s, const std::string& rate_key) {
-  return {{"epochs_run", s.epochs_run},       {"best_epoch", s.best_epoch},
-          {"best_metric", -s.best_val_loss},  {"best_metric_name", "-val_loss"},
-          {"best_val_loss", s.best_val_loss}, {"converged", s.converged},
-          {"stopped_early", s.stopped_early}, {"last_train_loss", s.last_train_loss},
-          {"last_val_loss", s.last_val_loss}, {"seconds", s.seconds},
-          {rate_key, s.items_per_second}};
-}
-
-std::string RunSummaryLine(const RunSummary& s, const std::string& unit,
-                           const std::string& out_dir) {
-  return fmt::format(
-      "{} epochs in {:.1f} s ({:.1f} {}/s); best val loss {:.4f} at epoch {} (from 0) -> "
-      "{}/best.pt; {}",
-      s.epochs_run, s.seconds, s.items_per_second, unit, s.best_val_loss, s.best_epoch, out_dir,
-      s.convergence);
+  RunRecord r;
+  r.plateau.best = need("meta.best_val_loss").item<double>();
+  r.plateau.best_epoch = static_cast<int>(need("meta.best_epoch").item<int64_t>());
+  r.plateau.epochs = static_cast<int>(need("meta.epoch").item<int64_t>()) + 1;
+  r.best_metric = -r.plateau.best;  // selected by the validation loss
+  r.best_epoch = r.plateau.best_epoch;
+  r.last_train_loss = need("meta.train_loss").item<double>();
+  r.last_val_loss = need("meta.val_loss").item<double>();
+  r.items = need("meta.images").item<double>();
+  r.train_seconds = need("meta.train_seconds").item<double>();
+  r.seconds = need("meta.seconds").item<double>();
+  return r;
 }
 
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "floc/core/plateau.h"
+#include "floc/core/epoch_loop.h"
 #include "floc/models/state_dict.h"
 
 namespace floc::models {
@@ -32,38 +32,13 @@ std::string EngineState(const std::mt19937_64& engine);
 void SetEngineState(std::mt19937_64& engine, const std::string& bytes);
 
 // What the baselines' trainers (PF-net, LASER) keep of a run in last.pt beside the weights and
-// their own engines, and restore on a resume: the validation-loss record, the last epoch's
-// losses, the images trained on, the training and the wall seconds so far. meta.epoch and
-// meta.val_loss are the checkpoint's own keys; the optimizer and LibTorch's default generator
-// travel with the record.
-struct RunProgress {
-  ValLossPlateau plateau;
-  double last_train_loss = 0, last_val_loss = 0, images = 0, train_seconds = 0;
-  double seconds = 0;  // wall seconds of the run up to the checkpoint
-};
-// Adds the record (with `seconds` as its wall time so far), the optimizer and the generator to d.
-void PutRunProgress(const RunProgress& p, double seconds, torch::optim::Optimizer& opt,
-                    TensorDict* d);
-// The record of a last.pt written with PutRunProgress; restores the optimizer and the generator.
-RunProgress RestoreRunProgress(const TensorDict& d, const std::string& path,
-                               torch::optim::Optimizer& opt);
-
-// What the baselines' trainers report at the end, derived from their RunProgress.
-struct RunSummary {
-  int epochs_run = 0, best_epoch = -1;  // best_epoch from 0
-  double best_val_loss = 0, last_train_loss = 0, last_val_loss = 0, seconds = 0;
-  double items_per_second = 0;  // training items (views, chunks) per second of training
-  bool converged = false, stopped_early = false;
-  std::string convergence;  // ValLossPlateau::ConvergenceText
-};
-// `seconds`: the run's wall time; `patience` and `max_epochs` as the trainer ran them.
-RunSummary SummarizeRun(const RunProgress& p, int patience, int max_epochs, double seconds);
-// summary.json of such a run: its fields (best_metric is -val_loss), the rate under `rate_key`.
-nlohmann::json RunSummaryJson(const RunSummary& s, const std::string& rate_key);
-// The last line of such a run's log: epochs, time, rate (`unit` per second), the best epoch
-// (counted from 0, as summary.json) and what the validation loss did.
-std::string RunSummaryLine(const RunSummary& s, const std::string& unit,
-                           const std::string& out_dir);
+// their own engines, and restore on a resume: the epoch loop's record (floc/core/epoch_loop.h;
+// they select best.pt by the validation loss). meta.epoch and meta.val_loss are the checkpoint's
+// own keys; the optimizer and LibTorch's default generator travel with the record.
+void PutRunRecord(const RunRecord& r, torch::optim::Optimizer& opt, TensorDict* d);
+// The record of a last.pt written with PutRunRecord; restores the optimizer and the generator.
+RunRecord RestoreRunRecord(const TensorDict& d, const std::string& path,
+                           torch::optim::Optimizer& opt);
 
 // The run folder check of every trainer: without resume, a folder that holds a last.pt is an
 // error (a run is never overwritten); with resume, one that holds none.

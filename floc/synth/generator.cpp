@@ -35,6 +35,40 @@ GeneratorOptions LoadGeneratorOptions(const ConfigNode& n) {
   return o;
 }
 
+namespace {
+
+// The side rooms' types: a floor kind's four core rooms, then draws from its mix, shuffled.
+// (A uniform_real_distribution keeps no state: drawing here continues the caller's sequence.)
+std::vector<std::string> RoomTypes(const std::string& kind, int side_rooms, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u01(0, 1);
+  // The four core rooms, then draws: the first type whose cumulative share exceeds r.
+  const bool apartment = kind == "apartment";
+  std::vector<std::string> types =
+      apartment ? std::vector<std::string>{"living_room", "kitchen", "bathroom", "bedroom"}
+                : std::vector<std::string>{"office", "meeting_room", "bathroom", "kitchen"};
+  const std::vector<std::pair<double, const char*>> mix =
+      apartment ? std::vector<std::pair<double, const char*>>{{0.5, "bedroom"},
+                                                              {0.7, "bathroom"},
+                                                              {0.85, "storage"},
+                                                              {2.0, "living_room"}}
+                : std::vector<std::pair<double, const char*>>{
+                      {0.6, "office"}, {0.75, "meeting_room"}, {0.9, "storage"}, {2.0, "bathroom"}};
+  while (static_cast<int>(types.size()) < side_rooms) {
+    const double r = u01(rng);
+    for (const auto& [share, type] : mix) {
+      if (r < share) {
+        types.push_back(type);
+        break;
+      }
+    }
+  }
+  types.resize(side_rooms);
+  std::shuffle(types.begin(), types.end(), rng);
+  return types;
+}
+
+}  // namespace
+
 Layout GenerateLayout(uint64_t seed, const GeneratorOptions& o, const std::string& name) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0, 1);
@@ -71,28 +105,7 @@ Layout GenerateLayout(uint64_t seed, const GeneratorOptions& o, const std::strin
   if (!top.empty()) top.back() += length - len_top;
   if (!bottom.empty()) bottom.back() += length - len_bottom;
 
-  std::vector<std::string> types;
-  if (kind == "apartment") {
-    types = {"living_room", "kitchen", "bathroom", "bedroom"};
-    while (static_cast<int>(types.size()) < side_rooms) {
-      const double r = u01(rng);
-      types.push_back(r < 0.5    ? "bedroom"
-                      : r < 0.7  ? "bathroom"
-                      : r < 0.85 ? "storage"
-                                 : "living_room");
-    }
-  } else {
-    types = {"office", "meeting_room", "bathroom", "kitchen"};
-    while (static_cast<int>(types.size()) < side_rooms) {
-      const double r = u01(rng);
-      types.push_back(r < 0.6    ? "office"
-                      : r < 0.75 ? "meeting_room"
-                      : r < 0.9  ? "storage"
-                                 : "bathroom");
-    }
-  }
-  types.resize(side_rooms);
-  std::shuffle(types.begin(), types.end(), rng);
+  const std::vector<std::string> types = RoomTypes(kind, side_rooms, rng);
 
   Layout L;
   L.name = name;

@@ -467,6 +467,121 @@ int WriteGibsonScene(const std::string& dir, const Scene& scene,
   return static_cast<int>(n);
 }
 
+namespace {
+
+// The CSVs of the pre-training captures, filled scene by scene.
+struct CaptureTables {
+  std::string episodes_csv = "scene,episode,difficulty,start_x,start_y,goal_x,goal_y,geodesic_m\n";
+  std::string captures_csv =
+      "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n";
+  std::string captures_eval =
+      "# EVALUATION ONLY: ground-truth rooms of the captures; pre-training must not read "
+      "this.\nimage,room_id,room_type\n";
+};
+
+// One scene of the Structured3D-layout set into dir (its map at 0.02 m, single frames with
+// random roll and pitch, depths, rooms) and its DESDF into desdf_dir; returns the images.
+int WriteS3dScene(const SynthDatasetOptions& o, const Layout& layout, uint64_t seed,
+                  const std::string& dir, const std::string& desdf_dir,
+                  const geometry::DesdfOptions& dopt, std::mt19937_64& rng) {
+  const Scene s3 = BuildScene(layout, seed, 0.02);
+  MakeDirs(dir + "/imgs");
+  s3.floorplan.SavePng(dir + "/map.png");
+  data::SaveRoomRaster(dir, RoomRasterOf(s3));
+  if (o.targets) {
+    MakeDirs(dir + "/depth");
+    MakeDirs(dir + "/classes");
+    WritePngAtomic(dir + "/semantics.png", SemanticRaster(s3));
+  }
+  const auto poses =
+      SampleChunks(s3.floorplan, s3.clearance_m, o.s3d_frames_per_scene, {1, false, 0.25}, rng);
+  std::uniform_real_distribution<double> rp(-o.s3d_max_roll_pitch_deg, o.s3d_max_roll_pitch_deg);
+  std::string lines, rooms;
+  int images = 0;
+  std::vector<std::vector<float>> depths;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    CameraModel cam = o.s3d_camera;
+    cam.roll_rad = rp(rng) * M_PI / 180;
+    cam.pitch_rad = rp(rng) * M_PI / 180;
+    WriteView(dir, "imgs", fmt::format("{:03d}.png", k), s3, poses[k], cam,
+              {o.noise_sigma, seed + 3 + k}, o.targets);
+    lines += fmt::format(
+        "{:.3f} {:.3f} {:.6f} {:.6f} {:.6f}\n", s3.floorplan.WorldToCol(poses[k].x_m),
+        s3.floorplan.WorldToRow(poses[k].y_m), poses[k].yaw_rad, cam.roll_rad, cam.pitch_rad);
+    depths.push_back(geometry::ColumnDepths(s3.floorplan, poses[k], 40, cam.f_w, 15.0));
+    rooms += RoomLine(s3, poses[k].x_m, poses[k].y_m);
+    ++images;
+  }
+  WriteFileAtomic(dir + "/poses_map.txt", lines);
+  data::SaveDepths(dir + "/depth40.txt", depths);
+  WriteFileAtomic(dir + "/rooms_eval_only.txt", rooms);
+  geometry::DesdfOptions d3 = dopt;
+  d3.max_range_m = 20.0;
+  geometry::LoadOrComputeDesdf(s3.floorplan, d3, desdf_dir);
+  return images;
+}
+
+// One training scene's navigation episodes and their captures (episodes/<scene>/N.png), rows
+// added to the capture tables.
+void WriteEpisodeCaptures(const SynthDatasetOptions& o, const Scene& scene, const std::string& name,
+                          uint64_t seed, const std::string& out, std::mt19937_64& rng,
+                          CaptureTables* t, SynthDatasetSummary* sum) {
+  const auto eps = SampleEpisodes(scene, name, o.episodes_per_scene, o.robot_radius_m, rng);
+  if (static_cast<int>(eps.size()) < o.episodes_per_scene) {
+    spdlog::info("synth: {} holds {} of {} episodes (floor too small for some difficulty bins)",
+                 name, eps.size(), o.episodes_per_scene);
+  }
+  MakeDirs(out + "/episodes/" + name);
+  if (o.targets) {
+    MakeDirs(out + "/episodes/depth/" + name);
+    MakeDirs(out + "/episodes/classes/" + name);
+  }
+  struct Shot {
+    std::string image;
+    Pose2 pose;
+    int episode, position_id, heading;
+    std::string difficulty, position;
+  };
+  std::vector<Shot> shots;
+  std::uniform_real_distribution<double> off(0, 2 * M_PI);
+  for (const Episode& e : eps) {
+    t->episodes_csv +=
+        fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", name, e.id, e.difficulty,
+                    e.start_x, e.start_y, e.goal_x, e.goal_y, e.geodesic_m);
+    for (int end = 0; end < 2; ++end) {
+      const double x = end ? e.goal_x : e.start_x, y = end ? e.goal_y : e.start_y;
+      const double base = off(rng);
+      for (int h = 0; h < o.capture_headings; ++h) {
+        const double yaw = geometry::WrapAngle(base + 2 * M_PI * h / o.capture_headings);
+        const std::string img = fmt::format("{}/{:05d}.png", name, static_cast<int>(shots.size()));
+        shots.push_back(
+            {img, {x, y, yaw}, e.id, e.id * 2 + end, h, e.difficulty, end ? "goal" : "start"});
+      }
+    }
+  }
+  const int64_t n = static_cast<int64_t>(shots.size());
+  ParallelFor(
+      n, o.threads,
+      [&](int64_t k) {
+        // Captures: episodes/<scene>/N.png, with targets episodes/depth/<scene>/N.png.
+        WriteView(out + "/episodes", ".", shots[k].image, scene, shots[k].pose, o.capture_camera,
+                  {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)}, o.targets);
+      },
+      4);
+  for (const Shot& s : shots) {
+    t->captures_csv += fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.6f}\n", s.image, name,
+                                   s.episode, s.difficulty, s.position, s.position_id, s.heading,
+                                   s.pose.x_m, s.pose.y_m, s.pose.yaw_rad);
+    const int room = scene.RoomAtWorld(s.pose.x_m, s.pose.y_m);
+    t->captures_eval += fmt::format("{},{},{}\n", s.image, room,
+                                    room >= 0 ? scene.layout.rooms[room].type : "outside");
+  }
+  sum->episodes += static_cast<int>(eps.size());
+  sum->captures += static_cast<int>(shots.size());
+}
+
+}  // namespace
+
 SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::string& out,
                                       const std::string& resolved) {
   namespace fs = std::filesystem;
@@ -488,12 +603,7 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     return i < o.train_scenes ? "train" : i < o.train_scenes + o.val_scenes ? "val" : "test";
   };
   std::vector<std::string> t_train, t_val, t_test;
-  std::string episodes_csv = "scene,episode,difficulty,start_x,start_y,goal_x,goal_y,geodesic_m\n";
-  std::string captures_csv =
-      "image,scene,episode,difficulty,position,position_id,heading,x,y,yaw\n";
-  std::string captures_eval =
-      "# EVALUATION ONLY: ground-truth rooms of the captures; pre-training must not read "
-      "this.\nimage,room_id,room_type\n";
+  CaptureTables captures;
   Progress progress("synth dataset", total);
   for (int i = 0; i < total; ++i) {
     const std::string name = SceneName(i);
@@ -529,100 +639,11 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     dopt.threads = o.threads;
     geometry::LoadOrComputeDesdf(scene.floorplan, dopt, out + "/desdf/" + name);
 
-    if (o.s3d_enabled && o.s3d_frames_per_scene > 0) {
-      const Scene s3 = BuildScene(layout, seed, 0.02);
-      const std::string dir = out + "/synth_s3d/" + name;
-      MakeDirs(dir + "/imgs");
-      s3.floorplan.SavePng(dir + "/map.png");
-      data::SaveRoomRaster(dir, RoomRasterOf(s3));
-      if (o.targets) {
-        MakeDirs(dir + "/depth");
-        MakeDirs(dir + "/classes");
-        WritePngAtomic(dir + "/semantics.png", SemanticRaster(s3));
-      }
-      const auto poses =
-          SampleChunks(s3.floorplan, s3.clearance_m, o.s3d_frames_per_scene, {1, false, 0.25}, rng);
-      std::uniform_real_distribution<double> rp(-o.s3d_max_roll_pitch_deg,
-                                                o.s3d_max_roll_pitch_deg);
-      std::string lines, rooms;
-      std::vector<std::vector<float>> depths;
-      for (size_t k = 0; k < poses.size(); ++k) {
-        CameraModel cam = o.s3d_camera;
-        cam.roll_rad = rp(rng) * M_PI / 180;
-        cam.pitch_rad = rp(rng) * M_PI / 180;
-        WriteView(dir, "imgs", fmt::format("{:03d}.png", k), s3, poses[k], cam,
-                  {o.noise_sigma, seed + 3 + k}, o.targets);
-        lines += fmt::format(
-            "{:.3f} {:.3f} {:.6f} {:.6f} {:.6f}\n", s3.floorplan.WorldToCol(poses[k].x_m),
-            s3.floorplan.WorldToRow(poses[k].y_m), poses[k].yaw_rad, cam.roll_rad, cam.pitch_rad);
-        depths.push_back(geometry::ColumnDepths(s3.floorplan, poses[k], 40, cam.f_w, 15.0));
-        rooms += RoomLine(s3, poses[k].x_m, poses[k].y_m);
-        ++sum.images;
-      }
-      WriteFileAtomic(dir + "/poses_map.txt", lines);
-      data::SaveDepths(dir + "/depth40.txt", depths);
-      WriteFileAtomic(dir + "/rooms_eval_only.txt", rooms);
-      geometry::DesdfOptions d3 = dopt;
-      d3.max_range_m = 20.0;
-      geometry::LoadOrComputeDesdf(s3.floorplan, d3, out + "/desdf_s3d/" + name);
-    }
-
-    if (split == std::string("train") && o.episodes_per_scene > 0) {
-      const auto eps = SampleEpisodes(scene, name, o.episodes_per_scene, o.robot_radius_m, rng);
-      if (static_cast<int>(eps.size()) < o.episodes_per_scene) {
-        spdlog::info("synth: {} holds {} of {} episodes (floor too small for some difficulty bins)",
-                     name, eps.size(), o.episodes_per_scene);
-      }
-      MakeDirs(out + "/episodes/" + name);
-      if (o.targets) {
-        MakeDirs(out + "/episodes/depth/" + name);
-        MakeDirs(out + "/episodes/classes/" + name);
-      }
-      struct Shot {
-        std::string image;
-        Pose2 pose;
-        int episode, position_id, heading;
-        std::string difficulty, position;
-      };
-      std::vector<Shot> shots;
-      std::uniform_real_distribution<double> off(0, 2 * M_PI);
-      for (const Episode& e : eps) {
-        episodes_csv +=
-            fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", name, e.id, e.difficulty,
-                        e.start_x, e.start_y, e.goal_x, e.goal_y, e.geodesic_m);
-        for (int end = 0; end < 2; ++end) {
-          const double x = end ? e.goal_x : e.start_x, y = end ? e.goal_y : e.start_y;
-          const double base = off(rng);
-          for (int h = 0; h < o.capture_headings; ++h) {
-            const double yaw = geometry::WrapAngle(base + 2 * M_PI * h / o.capture_headings);
-            const std::string img =
-                fmt::format("{}/{:05d}.png", name, static_cast<int>(shots.size()));
-            shots.push_back(
-                {img, {x, y, yaw}, e.id, e.id * 2 + end, h, e.difficulty, end ? "goal" : "start"});
-          }
-        }
-      }
-      const int64_t n = static_cast<int64_t>(shots.size());
-      ParallelFor(
-          n, o.threads,
-          [&](int64_t k) {
-            // Captures: episodes/<scene>/N.png, with targets episodes/depth/<scene>/N.png.
-            WriteView(out + "/episodes", ".", shots[k].image, scene, shots[k].pose,
-                      o.capture_camera, {o.noise_sigma, seed + 100 + static_cast<uint64_t>(k)},
-                      o.targets);
-          },
-          4);
-      for (const Shot& s : shots) {
-        captures_csv += fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.6f}\n", s.image, name,
-                                    s.episode, s.difficulty, s.position, s.position_id, s.heading,
-                                    s.pose.x_m, s.pose.y_m, s.pose.yaw_rad);
-        const int room = scene.RoomAtWorld(s.pose.x_m, s.pose.y_m);
-        captures_eval += fmt::format("{},{},{}\n", s.image, room,
-                                     room >= 0 ? scene.layout.rooms[room].type : "outside");
-      }
-      sum.episodes += static_cast<int>(eps.size());
-      sum.captures += static_cast<int>(shots.size());
-    }
+    if (o.s3d_enabled && o.s3d_frames_per_scene > 0)
+      sum.images += WriteS3dScene(o, layout, seed, out + "/synth_s3d/" + name,
+                                  out + "/desdf_s3d/" + name, dopt, rng);
+    if (split == std::string("train") && o.episodes_per_scene > 0)
+      WriteEpisodeCaptures(o, scene, name, seed, out, rng, &captures, &sum);
     progress.Tick();
   }
   progress.Done();
@@ -641,9 +662,9 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     WriteCamera(out + "/synth_s3d", o.s3d_camera);
   }
   if (sum.episodes > 0) {
-    WriteFileAtomic(out + "/episodes/episodes.csv", episodes_csv);
-    WriteFileAtomic(out + "/episodes/captures.csv", captures_csv);
-    WriteFileAtomic(out + "/episodes/captures_eval_only.csv", captures_eval);
+    WriteFileAtomic(out + "/episodes/episodes.csv", captures.episodes_csv);
+    WriteFileAtomic(out + "/episodes/captures.csv", captures.captures_csv);
+    WriteFileAtomic(out + "/episodes/captures_eval_only.csv", captures.captures_eval);
     WriteCamera(out + "/episodes", o.capture_camera);
   }
   if (o.targets) WriteFileAtomic(out + "/classes.yaml", ClassesYaml());

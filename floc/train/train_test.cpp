@@ -170,7 +170,7 @@ TEST_CASE("train.precision bf16: mixed-precision steps train float32 weights, fp
   torch::manual_seed(o.seed);
   models::ObservationModel before(o.model);
   const std::string run = testing::TempDir("run_bf16");
-  const train::TrainSummary s = train::Train(o, run, false, "cfg");
+  const floc::RunSummary s = train::Train(o, run, false, "cfg");
   CHECK(std::isfinite(s.last_train_loss));
   CHECK(s.last_train_loss > 0);
   const models::Checkpoint c = models::LoadCheckpoint(run + "/last.pt");

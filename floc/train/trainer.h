@@ -5,6 +5,7 @@
 // and metrics.jsonl / metrics.csv beside the resolved config in the run folder.
 #include <string>
 
+#include "floc/core/epoch_loop.h"
 #include "floc/data/torch_dataset.h"
 #include "floc/dist/dist_options.h"
 #include "floc/eval/oracle.h"
@@ -65,24 +66,9 @@ struct TrainOptions {
 // Reads `dataset`, `images`, `model`, `optim`, `train` sections (see experiments/models/).
 TrainOptions LoadTrainOptions(const ConfigNode& node);
 
-struct TrainSummary {
-  int epochs_run = 0;   // epochs completed by the run (with those before a resume)
-  int best_epoch = -1;  // the epoch of best.pt (0-based), by best_metric
-  double best_metric = -1;
-  std::string best_metric_name;  // "val_recall_1m", or "-val_loss" without val_recall
-  double best_val_loss = 0;      // the lowest validation loss, at best_val_loss_epoch
-  int best_val_loss_epoch = -1;
-  // The validation loss stopped improving: the last `max(1, patience)` epochs did not improve
-  // on best_val_loss (true when early stopping ended the run). A model whose best epoch is its
-  // last epoch has not converged.
-  bool converged = false;
-  std::string convergence;  // ValLossPlateau::ConvergenceText: what happened, for the log
-  bool stopped_early = false;
-  double last_train_loss = 0, last_val_loss = 0;
-  double seconds = 0, train_images_per_second = 0;
-};
-
-// Trains into run_dir (created). With resume, continues from run_dir/last.pt: the data order,
+// Trains into run_dir (created); the summary's best metric is the validation recall at 1 m (or
+// -val_loss without train.val_recall), its items training images, its extra the precision.
+// With resume, continues from run_dir/last.pt: the data order,
 // augmentation and optimizer state make the result equal to an uninterrupted run.
 //
 // Data parallel (dist.world_size > 1, see distributed.h): train.batch_size is per rank; each
@@ -92,7 +78,7 @@ struct TrainSummary {
 // equals that process's gradient. BatchNorm uses per-rank batch statistics (as PyTorch DDP
 // without SyncBatchNorm; train.freeze_batchnorm keeps them fixed). Validation is sharded and
 // its metrics all-reduced; only rank 0 writes checkpoints and logs.
-TrainSummary Train(const TrainOptions& options, const std::string& run_dir, bool resume,
-                   const std::string& resolved_config_yaml, const dist::DistOptions& dist = {});
+RunSummary Train(const TrainOptions& options, const std::string& run_dir, bool resume,
+                 const std::string& resolved_config_yaml, const dist::DistOptions& dist = {});
 
 }  // namespace floc::train

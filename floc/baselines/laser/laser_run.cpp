@@ -17,6 +17,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
+#include "floc/core/stopwatch.h"
 #include "floc/data/dataset.h"
 #include "floc/data/dataset_section.h"
 #include "floc/geometry/floorplan.h"
@@ -27,12 +28,7 @@ namespace floc::baselines::laser {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 torch::Tensor Unit(const torch::Tensor& x) {
   return torch::nn::functional::normalize(
@@ -45,13 +41,10 @@ LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
   LaserRunOptions o;
   o.method = n.Get<std::string>("method", "");
   const ConfigNode d = n.Child("dataset");
-  const data::DatasetSection ds = data::LoadDatasetSection(d);
-  o.dataset = ds.path;
-  o.train_split = ds.train_split;
-  o.val_split = ds.val_split;
-  o.resolution_m_per_px = ds.resolution_m_per_px;
-  o.max_train_images = d.GetInt("max_train_images", 0, 0, 100000000);
-  o.max_val_images = d.GetInt("max_val_images", 0, 0, 100000000);
+  const data::DatasetSection ds = data::LoadDatasetSection(d, "images");
+  data::ApplyDatasetSection(ds, &o);
+  o.max_train_images = ds.max_train;
+  o.max_val_images = ds.max_val;
   d.Finish();
   o.images = data::LoadImageOptions(n.Child("images"));
   if (o.images.max_roll_deg > 0 || o.images.max_pitch_deg > 0)
@@ -86,6 +79,7 @@ LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
   o.negatives = tr.GetInt("negatives", o.negatives, 3, 100000);
   o.refine_poses = tr.GetInt("refine_poses", o.refine_poses, 0, 100000);
   o.patience = tr.GetInt("patience", o.patience, 0, 100000);
+  o.min_epochs = tr.GetInt("min_epochs", o.min_epochs, 0, 100000);
   o.min_delta = tr.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   o.lr = tr.GetDouble("lr", o.lr, 0.0, 10.0);
   o.margin = tr.GetDouble("margin", o.margin, 0.0, 2.0);
@@ -327,9 +321,38 @@ int64_t LoadLaserWeights(LaserNet& net, const std::string& checkpoint) {
   return it == d.end() ? 0 : it->second.item<int64_t>();
 }
 
-LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml, bool resume) {
-  const auto t_start = Clock::now();
+namespace {
+
+// The validation losses: the same losses on a fixed draw of negatives, no rotation.
+struct LaserValidation {
+  double loss = 0, per_bin = 0, averaged = 0, refine = 0, rank1 = 0;
+};
+LaserValidation Validate(LaserNet& net, const LaserRunOptions& o, const TrainSet& val,
+                         const torch::Tensor& assignment, const torch::Tensor& image_valid) {
+  net->eval();
+  torch::NoGradGuard ng;
+  std::mt19937_64 val_rng(o.seed + 1);
+  LaserValidation v;
+  int64_t n = 0;
+  for (const auto& batch : MakeBatches(val, o, val_rng, /*shuffle=*/false)) {
+    const StepLoss l = RunStep(net, o, val, batch, assignment, image_valid, val_rng, false);
+    const double w = static_cast<double>(batch.size());
+    v.loss += w * l.total.item<double>();
+    v.per_bin += w * l.per_bin.item<double>();
+    v.averaged += w * l.averaged.item<double>();
+    v.refine += w * l.refine.item<double>();
+    v.rank1 += w * l.rank1;
+    n += static_cast<int64_t>(batch.size());
+  }
+  const double d = static_cast<double>(n);
+  return {v.loss / d, v.per_bin / d, v.averaged / d, v.refine / d, v.rank1 / d};
+}
+
+}  // namespace
+
+RunSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
+                      const std::string& resolved_yaml, bool resume) {
+  EpochLoopOptions loop{"laser", o.epochs, o.patience, o.min_epochs, o.min_delta};
   MakeDirs(out_dir);
   const std::string last_path = out_dir + "/last.pt";
   models::CheckRunFolder(out_dir, resume);
@@ -352,30 +375,30 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       {"epoch", "steps", "train_loss", "val_loss", "val_triplet_bin", "val_triplet_avg",
        "val_refine", "val_rank1", "train_seconds", "train_images_per_second", "seconds"},
       resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
-  LaserTrainSummary sum;
   std::mt19937_64 rng(o.seed);
-  models::RunProgress run;
+  RunRecord record;
+  int64_t total_steps = 0;
+  double last_val_rank1 = 0;
   if (resume) {
     const models::TensorDict d = models::ReadTensorDict(last_path);
     auto need = [&](const char* key) -> const torch::Tensor& {
       return models::NeedKey(d, key, last_path);
     };
     models::LoadStateDict(*net, d, "model.", /*strict=*/true, {"meta."}, last_path);
-    run = models::RestoreRunProgress(d, last_path, opt);
+    record = models::RestoreRunRecord(d, last_path, opt);
     models::SetEngineState(rng, models::TensorBytes(need("meta.rng")));
-    sum.steps = need("meta.steps").item<int64_t>();
-    sum.last_val_rank1 = need("meta.val_rank1").item<double>();
-    spdlog::info("laser train: resuming {} after epoch {}", out_dir, run.plateau.epochs);
+    total_steps = need("meta.steps").item<int64_t>();
+    last_val_rank1 = need("meta.val_rank1").item<double>();
+    spdlog::info("laser train: resuming {} after epoch {}", out_dir, record.plateau.epochs);
   }
-  const double seconds_before = run.seconds;
-  // A run stopped early before a resume stays stopped.
-  const bool done = resume && run.plateau.ShouldStop(o.patience);
-  for (int epoch = run.plateau.epochs; epoch < o.epochs && !done; ++epoch) {
+  EpochHooks hooks;
+  hooks.run = [&](int epoch) {
     const auto batches = MakeBatches(train, o, rng, /*shuffle=*/true);
     net->train();
     const auto t_epoch = Clock::now();
     double loss_sum = 0;
     int steps = 0;
+    EpochOutcome e;
     for (const auto& batch : batches) {
       opt.zero_grad();
       const StepLoss l = RunStep(net, o, train, batch, assignment, image_valid, rng, true);
@@ -383,64 +406,47 @@ LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_di
       opt.step();
       loss_sum += l.total.item<double>();
       ++steps;
-      ++sum.steps;
-      run.images += static_cast<double>(batch.size());
+      ++total_steps;
+      e.items += static_cast<double>(batch.size());
       if (steps % o.log_every == 0 || steps == static_cast<int>(batches.size()))
         spdlog::info(
             "laser epoch {} of {} step {}/{} loss {:.4f} (bins {:.4f}, mean {:.4f}, refine "
-            "{:.4f}); "
-            "rank-1 {:.2f}",
+            "{:.4f}); rank-1 {:.2f}",
             epoch, o.epochs, steps, batches.size(), l.total.item<double>(),
             l.per_bin.item<double>(), l.averaged.item<double>(), l.refine.item<double>(), l.rank1);
     }
-    const double epoch_s = SecondsSince(t_epoch);
-    run.train_seconds += epoch_s;
-    // Validation: the same losses on a fixed draw of negatives, no rotation.
-    net->eval();
-    torch::NoGradGuard ng;
-    std::mt19937_64 val_rng(o.seed + 1);
-    double v_total = 0, v_bin = 0, v_avg = 0, v_ref = 0, v_rank = 0;
-    int64_t v_n = 0;
-    for (const auto& batch : MakeBatches(val, o, val_rng, /*shuffle=*/false)) {
-      const StepLoss l = RunStep(net, o, val, batch, assignment, image_valid, val_rng, false);
-      const double w = static_cast<double>(batch.size());
-      v_total += w * l.total.item<double>();
-      v_bin += w * l.per_bin.item<double>();
-      v_avg += w * l.averaged.item<double>();
-      v_ref += w * l.refine.item<double>();
-      v_rank += w * l.rank1;
-      v_n += static_cast<int64_t>(batch.size());
-    }
-    const double val_loss = v_total / v_n;
-    run.last_train_loss = loss_sum / std::max(steps, 1);
-    run.last_val_loss = val_loss;
-    sum.last_val_rank1 = v_rank / v_n;
-    const bool improved = run.plateau.Record(epoch, val_loss, o.min_delta);
-    if (improved) SaveCheckpoint(net, out_dir + "/best.pt", epoch, val_loss, sum.steps);
+    e.train_seconds = SecondsSince(t_epoch);
+    const LaserValidation v = Validate(net, o, val, assignment, image_valid);
+    last_val_rank1 = v.rank1;
+    e.train_loss = loss_sum / std::max(steps, 1);
+    e.val_loss = v.loss;
+    e.row = {{"epoch", epoch},  // from 0, as floc train and best_epoch
+             {"steps", total_steps},
+             {"train_loss", e.train_loss},
+             {"val_loss", v.loss},
+             {"val_triplet_bin", v.per_bin},
+             {"val_triplet_avg", v.averaged},
+             {"val_refine", v.refine},
+             {"val_rank1", v.rank1},
+             {"train_seconds", e.train_seconds},
+             {"train_images_per_second", static_cast<double>(train.items.size()) / e.train_seconds},
+             {"seconds", record.seconds + SecondsSince(loop.started)}};
+    e.text = fmt::format("train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}", e.train_loss,
+                         v.loss, v.rank1);
+    return e;
+  };
+  hooks.save = [&](int epoch, bool improved, const RunRecord& r) {
+    if (improved) SaveCheckpoint(net, out_dir + "/best.pt", epoch, r.last_val_loss, total_steps);
     models::TensorDict resume_state = {
         {"meta.rng", models::BytesTensor(models::EngineState(rng))},
-        {"meta.val_rank1", torch::tensor(sum.last_val_rank1, torch::kDouble)}};
-    models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
-    SaveCheckpoint(net, last_path, epoch, val_loss, sum.steps, resume_state);
-    log.Append({{"epoch", epoch},  // from 0, as floc train and best_epoch
-                {"steps", sum.steps},
-                {"train_loss", run.last_train_loss},
-                {"val_loss", val_loss},
-                {"val_triplet_bin", v_bin / v_n},
-                {"val_triplet_avg", v_avg / v_n},
-                {"val_refine", v_ref / v_n},
-                {"val_rank1", v_rank / v_n},
-                {"train_seconds", epoch_s},
-                {"train_images_per_second", static_cast<double>(train.items.size()) / epoch_s},
-                {"seconds", seconds_before + SecondsSince(t_start)}});
-    spdlog::info("laser epoch {} of {}: train loss {:.4f}, val loss {:.4f}, val rank-1 {:.3f}{}",
-                 epoch, o.epochs, run.last_train_loss, val_loss, v_rank / v_n,
-                 improved ? " (best)" : "");
-    if (run.plateau.ShouldStop(o.patience)) break;
-  }
-  static_cast<models::RunSummary&>(sum) =
-      models::SummarizeRun(run, o.patience, o.epochs, seconds_before + SecondsSince(t_start));
-  return sum;
+        {"meta.val_rank1", torch::tensor(last_val_rank1, torch::kDouble)}};
+    models::PutRunRecord(r, opt, &resume_state);
+    SaveCheckpoint(net, last_path, epoch, r.last_val_loss, total_steps, resume_state);
+  };
+  RunSummary s = RunEpochs(loop, record, hooks, &log);
+  s.extra["steps"] = total_steps;
+  s.extra["last_val_rank1"] = last_val_rank1;
+  return s;
 }
 
 SceneRings RenderScene(LaserNet& net, const LaserRunOptions& o, const eval::SceneMaps& maps) {

@@ -37,6 +37,7 @@ struct LaserRunOptions {
   // the epochs are the preset's).
   int epochs = 8, floors_per_batch = 2, images_per_floor = 4, negatives = 48, refine_poses = 20;
   int patience = 2, log_every = 20;
+  int min_epochs = 0;  // no early stop before this many epochs
   double min_delta = 0.01, lr = 1e-3, margin = 1.0, refine_weight = 1.0;
   double refine_radius_m = 0.5, refine_yaw_deg = 30.0, min_negative_distance_m = 0.5;
   bool rotate_floors = true;  // global rotation augmentation
@@ -58,18 +59,15 @@ std::string LaserLabel(const LaserRunOptions& o, int64_t steps);
 // map's checksum).
 FloorPoints LoadFloorPoints(const geometry::Floorplan& floorplan, const LaserRunOptions& o);
 
-// items_per_second: training views per second.
-struct LaserTrainSummary : models::RunSummary {
-  int64_t steps = 0;
-  double last_val_rank1 = 0;
-};
-// Trains into out_dir: best.pt / last.pt (atomic), metrics.jsonl / .csv, config.yaml. Model
+// Trains into out_dir: best.pt / last.pt (atomic), metrics.jsonl / .csv, config.yaml. The
+// summary's items are training views; its extra holds steps (training iterations) and
+// last_val_rank1. Model
 // selection and early stopping on the validation loss (a fixed draw of negatives). With resume,
 // continues from out_dir/last.pt (weights, optimizer, the engine that orders the data and draws
 // the negatives, the validation-loss record), so that a killed and resumed run ends as an
 // uninterrupted one; without it, a run folder that holds a last.pt is an error.
-LaserTrainSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml, bool resume);
+RunSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
+                      const std::string& resolved_yaml, bool resume);
 // Weights of a checkpoint written by TrainLaser (strict); returns its training steps.
 int64_t LoadLaserWeights(LaserNet& net, const std::string& checkpoint);
 

@@ -243,14 +243,14 @@ TEST_CASE("laser: a killed and resumed training ends with the weights of an unin
   LaserRunOptions first = full;
   first.epochs = 1;  // "killed" after its first epoch: only its checkpoint is there
   const std::string a = floc::testing::TempDir("laser_a"), b = floc::testing::TempDir("laser_b");
-  const LaserTrainSummary sa = TrainLaser(full, a, "cfg", false);
+  const floc::RunSummary sa = TrainLaser(full, a, "cfg", false);
   TrainLaser(first, b, "cfg", false);
-  const LaserTrainSummary sb = TrainLaser(full, b, "cfg", true);
+  const floc::RunSummary sb = TrainLaser(full, b, "cfg", true);
   CHECK(sb.epochs_run == 3);
-  CHECK(sb.steps == sa.steps);
+  CHECK(sb.extra.at("steps") == sa.extra.at("steps"));
   CHECK(sb.best_epoch == sa.best_epoch);
   CHECK(sb.best_val_loss == sa.best_val_loss);
-  CHECK(sb.last_val_rank1 == sa.last_val_rank1);
+  CHECK(sb.extra.at("last_val_rank1") == sa.extra.at("last_val_rank1"));
   int compared = 0;
   CHECK(floc::testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
   CHECK(compared > 10);

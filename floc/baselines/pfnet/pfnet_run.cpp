@@ -18,6 +18,7 @@
 #include "floc/core/file_io.h"
 #include "floc/core/progress.h"
 #include "floc/core/run_log.h"
+#include "floc/core/stopwatch.h"
 #include "floc/data/dataset.h"
 #include "floc/data/dataset_section.h"
 #include "floc/geometry/floorplan.h"
@@ -28,12 +29,7 @@ namespace floc::baselines::pfnet {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -41,13 +37,10 @@ PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   PfNetRunOptions o;
   o.method = n.Get<std::string>("method", "");
   const ConfigNode d = n.Child("dataset");
-  const data::DatasetSection ds = data::LoadDatasetSection(d);
-  o.dataset = ds.path;
-  o.train_split = ds.train_split;
-  o.val_split = ds.val_split;
-  o.resolution_m_per_px = ds.resolution_m_per_px;
-  o.max_train_chunks = d.GetInt("max_train_chunks", 0, 0, 100000000);
-  o.max_val_chunks = d.GetInt("max_val_chunks", 0, 0, 100000000);
+  const data::DatasetSection ds = data::LoadDatasetSection(d, "chunks");
+  data::ApplyDatasetSection(ds, &o);
+  o.max_train_chunks = ds.max_train;
+  o.max_val_chunks = ds.max_val;
   d.Finish();
   const ConfigNode m = n.Child("model");
   o.model.patch_cells = m.GetInt("patch_cells", o.model.patch_cells, 28, 28);
@@ -59,6 +52,7 @@ PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   o.batch_size = t.GetInt("batch_size", o.batch_size, 1, 4096);
   o.train_particles = t.GetInt("particles", o.train_particles, 1, 100000);
   o.patience = t.GetInt("patience", o.patience, 0, 100000);
+  o.min_epochs = t.GetInt("min_epochs", o.min_epochs, 0, 100000);
   o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   o.init_std_m = t.GetDouble("init_std_m", o.init_std_m, 0.0, 100.0);
   o.init_std_deg = t.GetDouble("init_std_deg", o.init_std_deg, 0.0, 360.0);
@@ -217,9 +211,38 @@ void LoadPfNetWeights(PfNetObservationModel& model, const std::string& checkpoin
   models::LoadStateDict(*model, d, "model.", /*strict=*/true, {"meta."}, checkpoint);
 }
 
-PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml, bool resume) {
-  const auto t_start = Clock::now();
+namespace {
+
+// The validation losses: the same segments from a fixed draw of the initial particles.
+struct PfNetValidation {
+  double loss = 0, position = 0, orientation = 0, uniform = 0;
+};
+PfNetValidation Validate(PfNetObservationModel& model, const PfNetRunOptions& o,
+                         const ChunkSet& val) {
+  model->eval();
+  torch::NoGradGuard ng;
+  auto val_gen = at::make_generator<at::CPUGeneratorImpl>(o.seed + 1);
+  PfNetValidation v;
+  for (size_t at = 0; at < val.size(); at += o.batch_size) {
+    std::vector<size_t> batch;
+    for (size_t i = at; i < std::min(val.size(), at + o.batch_size); ++i) batch.push_back(i);
+    PfNetLoss u;
+    const PfNetLoss l = RunSegment(model, o, val, batch, val_gen, &u);
+    const double w = static_cast<double>(batch.size());
+    v.uniform += w * u.total.item<double>();
+    v.loss += w * l.total.item<double>();
+    v.position += w * l.position.item<double>();
+    v.orientation += w * l.orientation.item<double>();
+  }
+  const double n = static_cast<double>(val.size());
+  return {v.loss / n, v.position / n, v.orientation / n, v.uniform / n};
+}
+
+}  // namespace
+
+RunSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
+                      const std::string& resolved_yaml, bool resume) {
+  EpochLoopOptions loop{"pfnet", o.epochs, o.patience, o.min_epochs, o.min_delta};
   MakeDirs(out_dir);
   const std::string last_path = out_dir + "/last.pt";
   models::CheckRunFolder(out_dir, resume);
@@ -235,12 +258,12 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
       torch::optim::RMSpropOptions(o.lr).alpha(o.rmsprop_alpha).weight_decay(o.weight_decay));
   std::mt19937_64 order_rng(o.seed);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(o.seed);
-  models::RunProgress run;
+  RunRecord record;
   double val_loss_uniform = std::numeric_limits<double>::quiet_NaN();
   if (resume) {
     const models::TensorDict d = models::ReadTensorDict(last_path);
     models::LoadStateDict(*model, d, "model.", /*strict=*/true, {"meta."}, last_path);
-    run = models::RestoreRunProgress(d, last_path, opt);
+    record = models::RestoreRunRecord(d, last_path, opt);
     models::SetEngineState(order_rng,
                            models::TensorBytes(models::NeedKey(d, "meta.order_rng", last_path)));
     models::SetGeneratorState(gen,
@@ -248,16 +271,14 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
     // A last.pt of a build before this key: the next validation computes it again.
     if (d.count("meta.val_loss_uniform"))
       val_loss_uniform = d.at("meta.val_loss_uniform").item<double>();
-    spdlog::info("pfnet train: resuming {} after epoch {}", out_dir, run.plateau.epochs);
+    spdlog::info("pfnet train: resuming {} after epoch {}", out_dir, record.plateau.epochs);
   }
-  const double seconds_before = run.seconds;
   const RunLog log(out_dir + "/metrics",
                    {"epoch", "lr", "train_loss", "val_loss", "val_position_m2",
                     "val_orientation_rad2", "val_loss_uniform", "seconds"},
                    resume ? RunLog::Mode::kResume : RunLog::Mode::kFresh);
-  // A run stopped early before a resume stays stopped.
-  const bool done = resume && run.plateau.ShouldStop(o.patience);
-  for (int epoch = run.plateau.epochs; epoch < o.epochs && !done; ++epoch) {
+  EpochHooks hooks;
+  hooks.run = [&](int epoch) {
     const double lr = o.lr * std::pow(o.lr_decay, epoch / o.lr_decay_epochs);
     for (auto& g : opt.param_groups())
       static_cast<torch::optim::RMSpropOptions&>(g.options()).lr(lr);
@@ -278,61 +299,41 @@ PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_di
       opt.step();
       loss_sum += l.total.item<double>();
       ++steps;
-      run.images += static_cast<double>(batch.size());
       if (steps % o.log_every == 0 || steps == n_steps)
         spdlog::info("pfnet epoch {} of {} step {}/{} loss {:.4f}", epoch, o.epochs, steps, n_steps,
                      l.total.item<double>());
     }
-    run.train_seconds += SecondsSince(t_epoch);
-    // Validation: the same segments from a fixed draw of the initial particles.
-    model->eval();
-    torch::NoGradGuard ng;
-    auto val_gen = at::make_generator<at::CPUGeneratorImpl>(o.seed + 1);
-    double v_total = 0, v_pos = 0, v_ori = 0, v_uniform = 0;
-    int v_n = 0;
-    for (size_t at = 0; at < val.size(); at += o.batch_size) {
-      std::vector<size_t> batch;
-      for (size_t i = at; i < std::min(val.size(), at + o.batch_size); ++i) batch.push_back(i);
-      PfNetLoss u;
-      const PfNetLoss l = RunSegment(model, o, val, batch, val_gen, &u);
-      const double w = static_cast<double>(batch.size());
-      v_uniform += w * u.total.item<double>();
-      v_total += w * l.total.item<double>();
-      v_pos += w * l.position.item<double>();
-      v_ori += w * l.orientation.item<double>();
-      v_n += static_cast<int>(batch.size());
-    }
-    const double val_loss = v_total / v_n;
-    val_loss_uniform = v_uniform / v_n;
-    run.last_train_loss = loss_sum / std::max(steps, 1);
-    run.last_val_loss = val_loss;
-    const bool improved = run.plateau.Record(epoch, val_loss, o.min_delta);
-    if (improved) SaveCheckpoint(model, out_dir + "/best.pt", epoch, val_loss);
+    EpochOutcome e;
+    e.train_seconds = SecondsSince(t_epoch);
+    e.items = static_cast<double>(order.size());
+    const PfNetValidation v = Validate(model, o, val);
+    val_loss_uniform = v.uniform;
+    e.train_loss = loss_sum / std::max(steps, 1);
+    e.val_loss = v.loss;
+    e.row = {{"epoch", epoch},  // from 0, as floc train and best_epoch
+             {"lr", lr},
+             {"train_loss", e.train_loss},
+             {"val_loss", v.loss},
+             {"val_position_m2", v.position},
+             {"val_orientation_rad2", v.orientation},
+             {"val_loss_uniform", v.uniform},
+             {"seconds", record.seconds + SecondsSince(loop.started)}};
+    e.text = fmt::format("train loss {:.4f}, val loss {:.4f} (uniform weights {:.4f})",
+                         e.train_loss, v.loss, v.uniform);
+    return e;
+  };
+  hooks.save = [&](int epoch, bool improved, const RunRecord& r) {
+    if (improved) SaveCheckpoint(model, out_dir + "/best.pt", epoch, r.last_val_loss);
     models::TensorDict resume_state = {
         {"meta.order_rng", models::BytesTensor(models::EngineState(order_rng))},
         {"meta.generator", models::BytesTensor(models::GeneratorState(gen))},
         {"meta.val_loss_uniform", torch::tensor(val_loss_uniform, torch::kDouble)}};
-    models::PutRunProgress(run, seconds_before + SecondsSince(t_start), opt, &resume_state);
-    SaveCheckpoint(model, last_path, epoch, val_loss, resume_state);
-    log.Append({{"epoch", epoch},  // from 0, as floc train and best_epoch
-                {"lr", lr},
-                {"train_loss", run.last_train_loss},
-                {"val_loss", val_loss},
-                {"val_position_m2", v_pos / v_n},
-                {"val_orientation_rad2", v_ori / v_n},
-                {"val_loss_uniform", val_loss_uniform},
-                {"seconds", seconds_before + SecondsSince(t_start)}});
-    spdlog::info(
-        "pfnet epoch {} of {}: train loss {:.4f}, val loss {:.4f} (uniform weights {:.4f}){}",
-        epoch, o.epochs, run.last_train_loss, val_loss, val_loss_uniform,
-        improved ? " (best)" : "");
-    if (run.plateau.ShouldStop(o.patience)) break;
-  }
-  PfNetTrainSummary sum;
-  static_cast<models::RunSummary&>(sum) =
-      models::SummarizeRun(run, o.patience, o.epochs, seconds_before + SecondsSince(t_start));
-  sum.val_loss_uniform = val_loss_uniform;
-  return sum;
+    models::PutRunRecord(r, opt, &resume_state);
+    SaveCheckpoint(model, last_path, epoch, r.last_val_loss, resume_state);
+  };
+  RunSummary s = RunEpochs(loop, record, hooks, &log);
+  s.extra["val_loss_uniform"] = val_loss_uniform;  // NaN is written as null
+  return s;
 }
 
 PfNetLocalizer::PfNetLocalizer(PfNetObservationModel model, const PfNetRunOptions& o)

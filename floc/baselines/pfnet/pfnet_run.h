@@ -30,6 +30,7 @@ struct PfNetRunOptions {
   PfNetOptions model;
   // Training (PF-net's train.conf, except the epochs that the preset sets).
   int epochs = 12, batch_size = 24, train_particles = 30, patience = 0, log_every = 20;
+  int min_epochs = 0;  // no early stop before this many epochs
   double min_delta = 0.0;
   double init_std_m = 0.3, init_std_deg = 30.0;
   double lr = 1e-4, lr_decay = 0.5, weight_decay = 4e-6, rmsprop_alpha = 0.9;
@@ -51,19 +52,16 @@ std::string PfNetLabel(const PfNetRunOptions& o, bool single_view);
 // [-1, 1]: [3, size, size]. Throws floc::Error naming the file when it cannot be read.
 torch::Tensor LoadPfNetImage(const std::string& path, int size);
 
-// items_per_second: training chunks per second. val_loss_uniform: the validation loss of the
-// same particles with uniform weights (a filter that ignores the images; NaN if no validation
-// ran in this process and the last.pt predates it).
-struct PfNetTrainSummary : models::RunSummary {
-  double val_loss_uniform = std::numeric_limits<double>::quiet_NaN();
-};
 // Trains into out_dir: best.pt / last.pt (tensor dicts, atomic), metrics.jsonl / .csv,
-// config.yaml (resolved_yaml). Model selection and early stopping on the validation loss. With
+// config.yaml (resolved_yaml). The summary's items are training chunks; its extra holds
+// val_loss_uniform: the validation loss of the same particles with uniform weights (a filter
+// that ignores the images; NaN if no validation ran in this process and the last.pt predates
+// it). Model selection and early stopping on the validation loss. With
 // resume, continues from out_dir/last.pt (weights, optimizer, data order, particle draws and
 // the validation-loss record), so that a killed and resumed run ends as an uninterrupted one;
 // without it, a run folder that holds a last.pt is an error.
-PfNetTrainSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
-                             const std::string& resolved_yaml, bool resume);
+RunSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
+                      const std::string& resolved_yaml, bool resume);
 // Weights of a checkpoint written by TrainPfNet into a model (strict: every key).
 void LoadPfNetWeights(PfNetObservationModel& model, const std::string& checkpoint);
 

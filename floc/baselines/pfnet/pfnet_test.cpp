@@ -334,21 +334,22 @@ TEST_CASE("pfnet: a killed and resumed training ends with the weights of an unin
   PfNetRunOptions first = full;
   first.epochs = 1;  // "killed" after its first epoch: only its checkpoint is there
   const std::string a = floc::testing::TempDir("pfnet_a"), b = floc::testing::TempDir("pfnet_b");
-  const PfNetTrainSummary sa = TrainPfNet(full, a, "cfg", false);
+  const floc::RunSummary sa = TrainPfNet(full, a, "cfg", false);
   TrainPfNet(first, b, "cfg", false);
-  const PfNetTrainSummary sb = TrainPfNet(full, b, "cfg", true);
+  const floc::RunSummary sb = TrainPfNet(full, b, "cfg", true);
   CHECK(sb.epochs_run == 3);
   CHECK(sb.best_epoch == sa.best_epoch);
   CHECK(sb.best_val_loss == sa.best_val_loss);
   CHECK(sb.last_val_loss == sa.last_val_loss);
   // The images-ignored level: the same fixed validation draws every epoch, so one value.
-  CHECK(std::isfinite(sa.val_loss_uniform));
-  CHECK(sb.val_loss_uniform == sa.val_loss_uniform);
+  const double uniform = sa.extra.at("val_loss_uniform").get<double>();
+  CHECK(std::isfinite(uniform));
+  CHECK(sb.extra.at("val_loss_uniform").get<double>() == uniform);
   const floc::data::CsvRows log = floc::data::ReadCsv(a + "/metrics.csv");
   const int col = floc::data::CsvColumn(log, "val_loss_uniform", a);
   REQUIRE(log.rows.size() == 3);
   for (const auto& [line, fields] : log.rows)
-    CHECK(std::stod(fields[static_cast<size_t>(col)]) == Approx(sa.val_loss_uniform));
+    CHECK(std::stod(fields[static_cast<size_t>(col)]) == Approx(uniform));
   int compared = 0;
   CHECK(floc::testing::MaxWeightDifference(a + "/last.pt", b + "/last.pt", &compared) == 0.0);
   CHECK(compared > 10);
