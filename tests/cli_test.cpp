@@ -500,6 +500,24 @@ TEST_CASE("tables: seeds aggregated, long-form CSV, paired comparisons, --strict
   CHECK_THAT(r.output, Contains("have n 100 and 90"));
 }
 
+TEST_CASE("tables: a row whose model never beat its no-image level reads did not learn", "[cli]") {
+  const std::string dir = floc::testing::TempDir("cli_tables_learned"), run = dir + "/run";
+  floc::MakeDirs(run + "/eval");
+  WriteFileAtomic(dir + "/tables.yaml",
+                  "t1:\n  title: T\n  kind: recall\n  sets: {g: G}\n  rows:\n"
+                  "    - {id: p, method: P, result: \"eval/p{seed}_{set}.json\"}\n");
+  for (int s = 0; s < 3; ++s) {
+    nlohmann::json j = FakeEval(100, 4, 20, "c1", true);
+    if (s > 0) j["learned"] = false;  // as PF-net's seeds that stayed at uniform weights
+    WriteFileAtomic(
+        run + "/eval/p" + std::string(s == 0 ? "" : "@" + std::to_string(s)) + "_g.json", j.dump());
+  }
+  const Result r = Run("tables --spec " + dir + "/tables.yaml --run " + run + " --seeds 3");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(ReadFile(run + "/tables/t1.md"), Contains("| P (did not learn: 2 of 3 seeds) | 3 |"));
+}
+
 TEST_CASE("tables: a tracking table reads success after 10 frames from the pieces' history",
           "[cli]") {
   const std::string dir = floc::testing::TempDir("cli_tables_track"), run = dir + "/run";

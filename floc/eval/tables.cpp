@@ -338,10 +338,15 @@ struct TableState {
   std::string md, csv;
 };
 
-// Reads the results of a row on a set; the seeds of which a result has not converged go to
-// `not_converged`.
+// The seeds of a row whose training did not converge, and those whose model never beat its
+// no-image level (a result's "learned": false, e.g. PF-net against uniform weights).
+struct SeedFlags {
+  std::set<int> not_converged, not_learned;
+};
+
+// Reads the results of a row on a set, flagging its seeds.
 Cell ReadCell(const TableRow& row, const std::string& set, int expected, const ResultReader& read,
-              const std::string& table, std::set<int>* not_converged, TablesOutput* out,
+              const std::string& table, SeedFlags* flags, TablesOutput* out,
               std::map<std::string, std::vector<std::string>>* commits) {
   Cell cell;
   if (row.result.empty()) {
@@ -358,7 +363,9 @@ Cell ReadCell(const TableRow& row, const std::string& set, int expected, const R
       continue;
     }
     (*commits)[CommitOf(*r)].push_back(rel);
-    if (r->contains("converged") && !(*r)["converged"].get<bool>()) not_converged->insert(seed);
+    if (r->contains("converged") && !(*r)["converged"].get<bool>())
+      flags->not_converged.insert(seed);
+    if (r->contains("learned") && !(*r)["learned"].get<bool>()) flags->not_learned.insert(seed);
     const int rn = r->value("n", -1);
     if (cell.n >= 0 && rn != cell.n) {
       throw Error(fmt::format("tables: {}: the seeds of '{}' on {} have n {} and {}", table,
@@ -450,12 +457,12 @@ std::string Header(const TableSpec& spec, const std::vector<TableMetric>& metric
 
 void AddRow(TableState* t, const TableRow& row, const ResultReader& read, TablesOutput* out) {
   const int expected = row.Seeded() ? t->seeds : 1;
-  std::set<int> not_converged;
+  SeedFlags flags;
   int seeds_seen = 0;
   std::string cols;
   for (const auto& set : t->spec.sets) {
     Cell& cell = t->cells[row.id][set.first] =
-        ReadCell(row, set.first, expected, read, t->spec.name, &not_converged, out, &t->commits);
+        ReadCell(row, set.first, expected, read, t->spec.name, &flags, out, &t->commits);
     seeds_seen = std::max(seeds_seen, static_cast<int>(cell.results.size()));
     cols += cell.results.empty() ? " - |"
                                  : fmt::format(" {} ({}) |", cell.n,
@@ -473,11 +480,16 @@ void AddRow(TableState* t, const TableRow& row, const ResultReader& read, Tables
     }
   }
   std::string label = row.method;
-  // A model whose val loss still improved at its last epoch is marked where it is read.
-  if (!not_converged.empty()) {
-    label += expected == 1
-                 ? std::string(" (not converged)")
-                 : fmt::format(" (not converged: {} of {} seeds)", not_converged.size(), expected);
+  // A model that never beat its no-image level, or whose val loss still improved at its last
+  // epoch, is marked where it is read.
+  auto mark = [&](const char* what, const std::set<int>& seeds) {
+    return expected == 1 ? fmt::format(" ({})", what)
+                         : fmt::format(" ({}: {} of {} seeds)", what, seeds.size(), expected);
+  };
+  if (!flags.not_learned.empty()) {
+    label += mark("did not learn", flags.not_learned);
+  } else if (!flags.not_converged.empty()) {
+    label += mark("not converged", flags.not_converged);
   }
   t->md += fmt::format("| {} | {} |", label, seeds_seen == 0 ? "-" : std::to_string(seeds_seen)) +
            cols + "\n";
