@@ -567,7 +567,7 @@ TEST_CASE("tables: a tracking table reads success after 10 frames from the piece
              Contains("| R@1 m after 10 frames | +50.0 |"));
 }
 
-TEST_CASE("figure-history: results of one method are its seeds, with a band and a CSV", "[cli]") {
+TEST_CASE("figure-history: NAME@k.json are the seeds of a row, with a band and a CSV", "[cli]") {
   const std::string dir = floc::testing::TempDir("cli_figure_history");
   auto track = [&](const std::string& name, const std::string& method, double miss) {
     nlohmann::json scene = nlohmann::json::array(), h1 = nlohmann::json::array(),
@@ -584,10 +584,13 @@ TEST_CASE("figure-history: results of one method are its seeds, with a band and 
                                           .dump());
   };
   track("a.json", "A", 3.0);
-  track("a1.json", "A", 0.1);
+  track("a@1.json", "A", 0.1);
   track("b.json", "B", 3.0);
-  Result r = Run("figure-history --track " + dir + "/a.json --track " + dir + "/a1.json --track " +
-                 dir + "/b.json --out " + dir + "/fig.png --max-threshold 1");
+  track("c.json", "C", 3.0);  // another row of one method name: its label says its file
+  track("c_exact.json", "C", 0.1);
+  Result r = Run("figure-history --track " + dir + "/a.json --track " + dir + "/a@1.json --track " +
+                 dir + "/b.json --track " + dir + "/c.json --track " + dir +
+                 "/c_exact.json --out " + dir + "/fig.png --max-threshold 1");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   CHECK(floc::FileExists(dir + "/fig.png"));
@@ -598,16 +601,18 @@ TEST_CASE("figure-history: results of one method are its seeds, with a band and 
   CHECK_THAT(csv, Contains(",2,6,2\n"));
   CHECK_THAT(csv, Contains("\"B\",1,1.00,0.8333,"));
   CHECK_THAT(csv, Contains("\"B\",5,1.00,1.0000,1.0000,1.0000,1,6,2\n"));
+  CHECK_THAT(csv, Contains("\"C [c]\",1,1.00,0.8333,"));
+  CHECK_THAT(csv, Contains("\"C [c_exact]\",1,1.00,1.0000,"));
   // A second seed with other pieces is refused, naming the file.
-  WriteFileAtomic(dir + "/bad.json",
+  WriteFileAtomic(dir + "/a@2.json",
                   nlohmann::json{{"method", "A"},
                                  {"history_frames", {1, 5}},
                                  {"history_errors_m", {{"1", {0.1}}, {"5", {0.1}}}}}
                       .dump());
-  r = Run("figure-history --track " + dir + "/a.json --track " + dir + "/bad.json --out " + dir +
+  r = Run("figure-history --track " + dir + "/a.json --track " + dir + "/a@2.json --out " + dir +
           "/fig2.png");
   CHECK(r.exit_code == 1);
-  CHECK_THAT(r.output, Contains("bad.json: another seed of 'A'"));
+  CHECK_THAT(r.output, Contains("a@2.json: another seed of "));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -9,8 +9,10 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "floc/cli/commands.h"
 #include "floc/core/error.h"
@@ -22,9 +24,17 @@ namespace floc::cli {
 
 namespace {
 
-// One tracking result's history errors and the floor of each piece, into the curves of its
-// method (results of one method name are its seeds; they must hold the same pieces).
-void AddHistoryResult(const std::string& path, std::vector<eval::HistoryCurves>* curves) {
+// A result's row: its path without the seed tag ("track_x@2.json" and "track_x.json" are seeds
+// 2 and 0 of one row, as reproduce.sh names them).
+std::string SeedFamily(const std::string& path) {
+  static const std::regex tag("@[0-9]+(\\.json)$");
+  return std::regex_replace(path, tag, "$1");
+}
+
+// One tracking result's history errors and the floor of each piece, into the curves of its row
+// (results whose paths differ only by the seed tag are its seeds; they must hold the same pieces).
+void AddHistoryResult(const std::string& path, std::vector<eval::HistoryCurves>* curves,
+                      std::vector<std::string>* families) {
   const nlohmann::json j = ReadJsonFile(path);
   if (!j.contains("history_frames") || !j.contains("history_errors_m")) {
     throw Error(fmt::format(
@@ -50,15 +60,18 @@ void AddHistoryResult(const std::string& path, std::vector<eval::HistoryCurves>*
       throw Error(fmt::format("{}: {} pieces.scene entries for {} pieces", path, floor.size(),
                               errors[0].size()));
   }
-  for (auto& c : *curves) {
-    if (c.method != method) continue;
+  const std::string family = SeedFamily(path);
+  for (size_t i = 0; i < curves->size(); ++i) {
+    if ((*families)[i] != family) continue;
+    eval::HistoryCurves& c = (*curves)[i];
     if (c.history != history || c.floor != floor || c.pieces() != errors[0].size())
-      throw Error(fmt::format("{}: another seed of '{}' with other pieces or history lengths", path,
-                              method));
+      throw Error(
+          fmt::format("{}: another seed of {} with other pieces or history lengths", path, family));
     c.errors.push_back(std::move(errors));
     return;
   }
   curves->push_back({method, history, {std::move(errors)}, floor});
+  families->push_back(family);
 }
 
 }  // namespace
@@ -68,8 +81,9 @@ Runner AddFigureHistoryCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto csv = std::make_shared<std::string>();
   auto max_t = std::make_shared<double>(2.0);
-  app.add_option("--track", *tracks,
-                 "Tracking result JSON (floc track --out); results of one method are its seeds")
+  app.add_option(
+         "--track", *tracks,
+         "Tracking result JSON (floc track --out); NAME@k.json is seed k of NAME.json's row")
       ->required();
   app.add_option("--out", *out, "PNG to write")->required();
   app.add_option("--csv", *csv, "CSV of the curves and bands (default: --out with .csv)");
@@ -77,7 +91,14 @@ Runner AddFigureHistoryCommand(CLI::App& app) {
       ->check(CLI::Range(0.01, 100.0));
   return [tracks, out, csv, max_t]() {
     std::vector<eval::HistoryCurves> curves;
-    for (const std::string& path : *tracks) AddHistoryResult(path, &curves);
+    std::vector<std::string> families;
+    for (const std::string& path : *tracks) AddHistoryResult(path, &curves, &families);
+    // Rows of one method name (the oracle with exact and with noisy odometry) say their file.
+    std::map<std::string, int> uses;
+    for (const auto& c : curves) ++uses[c.method];
+    for (size_t i = 0; i < curves.size(); ++i)
+      if (uses[curves[i].method] > 1)
+        curves[i].method += " [" + std::filesystem::path(families[i]).stem().string() + "]";
     eval::WriteHistoryRecallPng(*out, curves, *max_t);
     const std::string csv_path = !csv->empty() ? *csv : out->substr(0, out->rfind('.')) + ".csv";
     eval::WriteHistoryRecallCsv(csv_path, curves, *max_t);
