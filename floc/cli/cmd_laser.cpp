@@ -28,13 +28,21 @@ struct LaserArgs {
   ConfigFlags flags;
 };
 
-// The checkpoint's network and the label with its training iterations.
-ls::LaserNet LoadNet(const ls::LaserRunOptions& o, const std::string& checkpoint,
-                     std::string* label) {
-  ls::LaserNet net(o.model);
-  const int64_t steps = ls::LoadLaserWeights(net, checkpoint);
-  *label = ls::LaserLabel(o, steps);
-  return net;
+// What the evaluation commands start from: the config (threads set from it), the checkpoint's
+// network and the label with its training iterations.
+struct LoadedLaser {
+  RunConfig rc;
+  ls::LaserRunOptions o;
+  ls::LaserNet net{nullptr};
+  std::string method;
+};
+LoadedLaser LoadForEval(const LaserArgs& a) {
+  LoadedLaser l{LoadRunConfig(a.config, a.set, a.flags), {}, nullptr, ""};
+  l.o = ls::LoadLaserRunOptions(l.rc.node);
+  torch::set_num_threads(ResolveThreads(l.o.threads));
+  l.net = ls::LaserNet(l.o.model);
+  l.method = ls::LaserLabel(l.o, ls::LoadLaserWeights(l.net, a.checkpoint));
+  return l;
 }
 
 }  // namespace
@@ -63,11 +71,11 @@ Runner AddLaserEvalCommand(CLI::App& app) {
   a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
   AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
   return [a]() {
-    const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
-    ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
-    torch::set_num_threads(ResolveThreads(o.threads));
-    std::string method;
-    ls::LaserNet net = LoadNet(o, a->checkpoint, &method);
+    LoadedLaser l = LoadForEval(*a);
+    const RunConfig& rc = l.rc;
+    ls::LaserRunOptions& o = l.o;
+    ls::LaserNet& net = l.net;
+    const std::string& method = l.method;
     const data::FrameSet set = OpenLocalizerSet(o.dataset, o.resolution_m_per_px, "laser-eval",
                                                 "laser-track runs them", &o.localization);
     ls::LaserLocalizer localizer(net, o, set.camera().f_w);
@@ -92,11 +100,11 @@ Runner AddLaserTrackCommand(CLI::App& app) {
   a->flags.Add(app, "--traj-len", "localization.traj_len", "Frames per piece (default 100)");
   a->flags.Add(app, "--max-scenes", "localization.max_scenes", "At most this many scenes");
   return [a]() {
-    const RunConfig rc = LoadRunConfig(a->config, a->set, a->flags);
-    ls::LaserRunOptions o = ls::LoadLaserRunOptions(rc.node);
-    torch::set_num_threads(ResolveThreads(o.threads));
-    std::string method;
-    ls::LaserNet net = LoadNet(o, a->checkpoint, &method);
+    LoadedLaser l = LoadForEval(*a);
+    const RunConfig& rc = l.rc;
+    ls::LaserRunOptions& o = l.o;
+    ls::LaserNet& net = l.net;
+    const std::string& method = l.method;
     const std::string& traj = a->trajectories;
     // One image per update; the pieces start after L = 3 frames, as those of the observation
     // models (whose multi-view variants need them), so every row of Table 2 scores the same

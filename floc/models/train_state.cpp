@@ -72,6 +72,15 @@ void CheckRunFolder(const std::string& run_dir, bool resume) {
   if (resume && !has_last) throw Error(fmt::format("{}: nothing to resume (no last.pt)", run_dir));
 }
 
+std::string BeginRunFolder(const std::string& run_dir, const std::string& resolved_yaml,
+                           bool resume, uint64_t seed) {
+  MakeDirs(run_dir);
+  CheckRunFolder(run_dir, resume);
+  if (!resume) WriteFileAtomic(run_dir + "/config.yaml", resolved_yaml);
+  torch::manual_seed(seed);
+  return run_dir + "/last.pt";
+}
+
 void PutRunRecord(const RunRecord& r, torch::optim::Optimizer& opt, TensorDict* d) {
   (*d)["meta.optimizer"] = BytesTensor(SerializeOptimizer(opt));
   (*d)["meta.torch_rng"] = BytesTensor(TorchRngState());

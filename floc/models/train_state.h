@@ -44,6 +44,12 @@ RunRecord RestoreRunRecord(const TensorDict& d, const std::string& path,
 // error (a run is never overwritten); with resume, one that holds none.
 void CheckRunFolder(const std::string& run_dir, bool resume);
 
+// The start of a baseline trainer's run (PF-net, LASER): the folder created and checked
+// (CheckRunFolder), the resolved config written for a fresh run, LibTorch's generator seeded.
+// Returns the path of the run's last.pt.
+std::string BeginRunFolder(const std::string& run_dir, const std::string& resolved_yaml,
+                           bool resume, uint64_t seed);
+
 // dict[key], or floc::Error naming the checkpoint and the key (e.g. a last.pt written by a
 // build that did not keep the resume state).
 const torch::Tensor& NeedKey(const TensorDict& dict, const std::string& key,

@@ -353,11 +353,7 @@ LaserValidation Validate(LaserNet& net, const LaserRunOptions& o, const TrainSet
 RunSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
                       const std::string& resolved_yaml, bool resume) {
   EpochLoopOptions loop{"laser", o.epochs, o.patience, o.min_epochs, o.min_delta};
-  MakeDirs(out_dir);
-  const std::string last_path = out_dir + "/last.pt";
-  models::CheckRunFolder(out_dir, resume);
-  if (!resume) WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
-  torch::manual_seed(o.seed);
+  const std::string last_path = models::BeginRunFolder(out_dir, resolved_yaml, resume, o.seed);
   const TrainSet train = LoadTrainSet(o, o.train_split, o.max_train_images);
   const TrainSet val = LoadTrainSet(o, o.val_split, o.max_val_images);
   LaserNet net(o.model);

@@ -243,11 +243,7 @@ PfNetValidation Validate(PfNetObservationModel& model, const PfNetRunOptions& o,
 RunSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
                       const std::string& resolved_yaml, bool resume) {
   EpochLoopOptions loop{"pfnet", o.epochs, o.patience, o.min_epochs, o.min_delta};
-  MakeDirs(out_dir);
-  const std::string last_path = out_dir + "/last.pt";
-  models::CheckRunFolder(out_dir, resume);
-  if (!resume) WriteFileAtomic(out_dir + "/config.yaml", resolved_yaml);
-  torch::manual_seed(o.seed);
+  const std::string last_path = models::BeginRunFolder(out_dir, resolved_yaml, resume, o.seed);
   const ChunkSet train = LoadChunks(o, o.train_split, o.max_train_chunks);
   const ChunkSet val = LoadChunks(o, o.val_split, o.max_val_chunks);
   spdlog::info("pfnet train: {} training chunks, {} validation chunks of {} views, K = {}",
