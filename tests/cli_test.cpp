@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -269,8 +270,12 @@ TEST_CASE("bench-models --json: a training step broken down and set against the 
           "train_gflops", "train_fraction_of_roofline", "train_fraction_of_best_kernel"}) {
       REQUIRE(n.contains(k));
     }
-    // The roofline is the FMA peak of the threads used: no step reaches it.
-    CHECK(n["train_fraction_of_roofline"].get<double>() < 1.0);
+    // The roofline is the FMA peak of the threads used, measured beside the step: a fraction,
+    // not a timed bound (a core shared with other work while the peak is measured lowers it,
+    // so the test does not ask for < 1).
+    const double fraction = n["train_fraction_of_roofline"].get<double>();
+    CHECK(std::isfinite(fraction));
+    CHECK(fraction > 0.0);
     CHECK(n["forward_gflop"].get<double>() > 0.1);  // ResNet-18 layers at 160 x 120
     CHECK(n["train_profile"].size() == 3);
   }

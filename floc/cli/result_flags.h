@@ -87,8 +87,8 @@ inline data::FrameSet OpenLocalizerSet(const std::string& dataset, double resolu
 }
 
 // The training run's convergence, for the tables: converged, epochs_run, best_epoch and learned
-// (whether the model beat its no-image level, where the trainer knows one) from the summary.json
-// beside `checkpoint`, where there is one.
+// (whether the model beat its no-image level, where the trainer says so: PF-net) from the
+// summary.json beside `checkpoint`, where there is one.
 inline void AddTrainingSummary(const std::string& checkpoint, nlohmann::json* j) {
   if (checkpoint.empty()) return;
   const std::string summary =
@@ -97,14 +97,6 @@ inline void AddTrainingSummary(const std::string& checkpoint, nlohmann::json* j)
   const nlohmann::json s = ReadJsonFile(summary);
   for (const char* k : {"converged", "epochs_run", "best_epoch", "learned"}) {
     if (s.contains(k)) (*j)[k] = s[k];
-  }
-  // A PF-net run from before its summary said so: learned when its best validation loss is below
-  // that of uniform particle weights.
-  if (!s.contains("learned") && s.contains("val_loss_uniform") &&
-      s["val_loss_uniform"].is_number() && s.contains("best_val_loss")) {
-    const bool learned = s["best_val_loss"].get<double>() < s["val_loss_uniform"].get<double>();
-    (*j)["learned"] = learned;
-    if (!learned) (*j)["converged"] = false;
   }
 }
 

@@ -329,16 +329,19 @@ RunSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
   };
   RunSummary s = RunEpochs(loop, record, hooks, &log);
   s.extra["val_loss_uniform"] = val_loss_uniform;  // NaN is written as null
-  // A model whose best validation loss is not below that of uniform weights has learned nothing
-  // from the images: it did not converge to anything, whatever its plateau did.
+  // A model whose best validation loss is not below that of uniform weights by more than
+  // min_delta (the plateau's own notion of an improvement) has learned nothing from the images:
+  // it did not converge to anything, whatever its plateau did.
   if (std::isfinite(val_loss_uniform)) {
-    const bool learned = s.best_val_loss < val_loss_uniform;
+    const bool learned = s.best_val_loss < val_loss_uniform * (1.0 - o.min_delta);
     s.extra["learned"] = learned;
     if (!learned) {
       s.converged = false;
       s.convergence = fmt::format(
-          "did not learn (best val loss {:.6f} not below the uniform-weights loss {:.6f})",
-          s.best_val_loss, val_loss_uniform);
+          "did not learn (best val loss {:.6f} not below the uniform-weights loss {:.6f} by "
+          "min_delta "
+          "{})",
+          s.best_val_loss, val_loss_uniform, o.min_delta);
     }
   }
   return s;

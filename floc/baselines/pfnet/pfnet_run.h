@@ -56,11 +56,12 @@ torch::Tensor LoadPfNetImage(const std::string& path, int size);
 // config.yaml (resolved_yaml). The summary's items are training chunks; its extra holds
 // val_loss_uniform: the validation loss of the same particles with uniform weights (a filter
 // that ignores the images; NaN if no validation ran in this process and the last.pt predates
-// it), and learned: whether the best validation loss is below it (a model that is not has not
-// converged, whatever its plateau did). Model selection and early stopping on the validation loss.
-// With resume, continues from out_dir/last.pt (weights, optimizer, data order, particle draws and
-// the validation-loss record), so that a killed and resumed run ends as an uninterrupted one;
-// without it, a run folder that holds a last.pt is an error.
+// it), and learned: whether the best validation loss is below it by more than train.min_delta
+// (relative; a model that is not has not converged, whatever its plateau did). Model selection and
+// early stopping on the validation loss. With resume, continues from out_dir/last.pt (weights,
+// optimizer, data order, particle draws and the validation-loss record), so that a killed and
+// resumed run ends as an uninterrupted one; without it, a run folder that holds a last.pt is an
+// error.
 RunSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
                       const std::string& resolved_yaml, bool resume);
 // Weights of a checkpoint written by TrainPfNet into a model (strict: every key).
