@@ -6,17 +6,27 @@
 #include <algorithm>
 
 #include "floc/core/error.h"
+#include "floc/core/stopwatch.h"
 
 namespace floc {
+
+bool RunRecord::RecordEpoch(int epoch, double val_loss, std::optional<double> metric,
+                            double min_delta) {
+  const bool loss_improved = plateau.Record(epoch, val_loss, min_delta);
+  const bool improved = metric ? (best_epoch < 0 || *metric > best_metric) : loss_improved;
+  if (improved) {
+    best_metric = metric ? *metric : -val_loss;
+    best_epoch = epoch;
+  }
+  last_val_loss = val_loss;
+  return improved;
+}
 
 RunSummary RunEpochs(const EpochLoopOptions& o, RunRecord r, const EpochHooks& hooks,
                      const RunLog* log) {
   FLOC_CHECK(hooks.run && hooks.save, "RunEpochs: both hooks are needed");
   const double before = r.seconds;
-  auto wall = [&] {
-    return before +
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - o.started).count();
-  };
+  auto wall = [&] { return before + SecondsSince(o.started); };
   auto should_stop = [&] {
     return r.plateau.epochs >= o.min_epochs && r.plateau.ShouldStop(o.patience);
   };
@@ -27,14 +37,7 @@ RunSummary RunEpochs(const EpochLoopOptions& o, RunRecord r, const EpochHooks& h
     r.items += e.items;
     r.train_seconds += e.train_seconds;
     r.last_train_loss = e.train_loss;
-    r.last_val_loss = e.val_loss;
-    const bool loss_improved = r.plateau.Record(epoch, e.val_loss, o.min_delta);
-    const bool improved =
-        e.metric ? (r.best_epoch < 0 || *e.metric > r.best_metric) : loss_improved;
-    if (improved) {
-      r.best_metric = e.metric ? *e.metric : -e.val_loss;
-      r.best_epoch = epoch;
-    }
+    const bool improved = r.RecordEpoch(epoch, e.val_loss, e.metric, o.min_delta);
     r.seconds = wall();
     hooks.save(epoch, improved, r);
     if (o.main_rank) {

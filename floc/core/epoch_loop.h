@@ -27,6 +27,11 @@ struct RunRecord {
   double items = 0;          // training items (images, chunks) seen
   double train_seconds = 0;  // seconds spent in training steps (not validation)
   double seconds = 0;        // the run's wall seconds up to the last checkpoint
+
+  // Records epoch `epoch`'s validation loss (the plateau) and its selection metric (strictly
+  // higher is better; without one, best.pt follows the plateau's improvements); returns whether
+  // the epoch improved best.pt.
+  bool RecordEpoch(int epoch, double val_loss, std::optional<double> metric, double min_delta);
 };
 
 // One epoch's figures, as the trainer's hook measured them.

@@ -65,13 +65,8 @@ RunRecord ReadRunRecord(const std::string& jsonl, bool val_recall, double min_de
       const int epoch = j.at("epoch").get<int>();
       if (epoch >= epochs) break;  // a later epoch than the checkpoint: not part of this run
       const double loss = j.at("val_loss").get<double>();
-      const double metric = val_recall ? j.at("val_recall_1m").get<double>() : -loss;
-      if (r.best_epoch < 0 || metric > r.best_metric) {
-        r.best_metric = metric;
-        r.best_epoch = epoch;
-      }
-      r.plateau.Record(epoch, loss, min_delta);
-      r.last_val_loss = loss;
+      r.RecordEpoch(epoch, loss, val_recall ? j.at("val_recall_1m").get<double>() : -loss,
+                    min_delta);
       r.last_train_loss = j.at("train_loss").get<double>();
     } catch (const nlohmann::json::exception& e) {
       throw Error(fmt::format("{}:{}: not a metrics line: {}", jsonl, line_no, e.what()));
