@@ -660,8 +660,9 @@ TEST_CASE("error promise: a failed train leaves no run folder", "[cli]") {
                      {"/nonexistent.pt"});
   ExpectCleanFailure(
       root, train + set + " --set model.trunk_init=", {"no value for key 'model.trunk_init'"});
-  // The set's parent folder instead of the set.
-  ExpectCleanFailure(root, train + root + "/tiny", {"split.yaml"});
+  // The set's parent folder instead of the set: the error lists the sets inside it.
+  ExpectCleanFailure(root, train + root + "/tiny",
+                     {"split.yaml", "is a dataset folder holding the sets", "synth_f"});
 }
 
 TEST_CASE("error promise: synth preview with an unknown scene writes no picture", "[cli]") {
@@ -673,7 +674,13 @@ TEST_CASE("error promise: synth preview with an unknown scene writes no picture"
   std::filesystem::create_directories(root + "/pics");
   ExpectCleanFailure(root,
                      "synth preview --dataset " + out + " --out-dir " + root + "/pics --scene nope",
-                     {"nope"});
+                     {"no scene 'nope'"});
+  // Each command says which folder it takes: preview the dataset folder, info a set.
+  ExpectCleanFailure(root,
+                     "synth preview --dataset " + out + "/synth_f --out-dir " + root + "/pics",
+                     {"a set (it holds split.yaml)", out});
+  ExpectCleanFailure(root, "info --dataset " + out,
+                     {"is a dataset folder holding the sets", "synth_g"});
 }
 
 TEST_CASE("error promise: command-line errors exit 1 and name the culprit", "[cli]") {

@@ -1,8 +1,10 @@
 #include "floc/data/dataset.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
@@ -22,8 +24,32 @@ const std::vector<std::string>& Split::Get(const std::string& name) const {
   throw Error(fmt::format("unknown split '{}' (train, val or test)", name));
 }
 
+// The sets inside `dir` (its sub-folders holding split.yaml), sorted: a dataset folder written by
+// `floc synth dataset` holds synth_f, synth_g, ...; a set is what the commands read.
+static std::vector<std::string> SetsInside(const fs::path& dir) {
+  std::vector<std::string> sets;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory(ec) && fs::exists(e.path() / "split.yaml", ec)) {
+      sets.push_back(e.path().filename().string());
+    }
+  }
+  std::sort(sets.begin(), sets.end());
+  return sets;
+}
+
 Split LoadSplit(const std::string& path) {
-  if (!FileExists(path)) throw Error(fmt::format("{}: split file not found", path));
+  if (!FileExists(path)) {
+    const fs::path dir = fs::path(path).parent_path();
+    const std::vector<std::string> sets = SetsInside(dir);
+    if (!sets.empty()) {
+      throw Error(fmt::format(
+          "{}: split file not found: {} is a dataset folder holding the sets {}; give one set, "
+          "e.g. {}",
+          path, dir.string(), fmt::join(sets, ", "), (dir / sets.front()).string()));
+    }
+    throw Error(fmt::format("{}: split file not found", path));
+  }
   const ConfigNode c = ConfigNode::LoadFile(path);
   Split s;
   auto read = [&](const std::string& key, std::vector<std::string>* out) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -34,7 +35,20 @@ void Save(const std::string& path, const cv::Mat& m) {
 
 }  // namespace
 
+void RequireDatasetFolder(const std::string& dir) {
+  if (std::filesystem::is_directory(dir + "/layouts")) return;
+  if (FileExists(dir + "/split.yaml")) {
+    throw Error(fmt::format(
+        "{}: a set (it holds split.yaml), not a dataset folder: give the folder written by 'floc "
+        "synth dataset' that holds it and layouts/, e.g. {}",
+        dir, std::filesystem::path(dir).parent_path().string()));
+  }
+  throw Error(fmt::format(
+      "{}: not a dataset folder written by 'floc synth dataset' (it has no layouts/)", dir));
+}
+
 void WriteContactSheet(const std::string& dataset_dir, const std::string& out_png, int per_type) {
+  RequireDatasetFolder(dataset_dir);
   const auto set = data::FrameSet::Open(dataset_dir + "/synth_f", "chunks");
   std::map<std::string, std::vector<std::string>> by_type;
   for (const auto& scene : set.AllScenes()) {
@@ -78,7 +92,14 @@ void WriteFloorplanPreview(const std::string& dataset_dir, const std::string& sc
   if (set != "synth_f" && set != "synth_g" && set != "synth_t")
     throw Error(
         fmt::format("preview: the poses come from synth_f, synth_g or synth_t (got '{}')", set));
-  const Layout layout = LoadLayout(dataset_dir + "/layouts/" + scene_name + ".json");
+  RequireDatasetFolder(dataset_dir);
+  const std::string layout_path = dataset_dir + "/layouts/" + scene_name + ".json";
+  if (!FileExists(layout_path)) {
+    throw Error(
+        fmt::format("{}: no scene '{}' (no layouts/{}.json; --scene takes a name from {}/layouts)",
+                    dataset_dir, scene_name, scene_name, dataset_dir));
+  }
+  const Layout layout = LoadLayout(layout_path);
   const std::string dir = dataset_dir + "/" + set + "/" + scene_name;
   if (!FileExists(dir + "/poses.txt"))
     throw Error(fmt::format("{}: no poses.txt (is scene '{}' in {}?)", dir, scene_name, set));

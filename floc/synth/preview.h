@@ -5,6 +5,9 @@
 
 namespace floc::synth {
 
+// Throws naming `dir` unless it is a dataset folder of `floc synth dataset` (it holds layouts/);
+// a set folder (split.yaml) is told to give its parent.
+void RequireDatasetFolder(const std::string& dir);
 // Up to `per_type` reference frames of synth_f per room type, in a grid.
 void WriteContactSheet(const std::string& dataset_dir, const std::string& out_png,
                        int per_type = 2);
