@@ -189,3 +189,81 @@ TEST_CASE("results record the hash of the config that ran: eval --constant-depth
                             cfg, set, dir)) == 0);
   CHECK(r["provenance"]["config_hash"] != ReadFile(dir + "/h0.txt").substr(0, 16));
 }
+
+TEST_CASE("room classifier: labels from the map, its p(t | I) as the room prior in eval and track",
+          "[train]") {
+  const std::string dir = testing::TempDir("room_cls"), bin = FLOC_BINARY;
+  const std::string set = testing::TinyTrainSet();
+  const std::string traj = std::filesystem::path(set).parent_path().string() + "/synth_t";
+  const std::string run = dir + "/run";
+  REQUIRE(Shell(fmt::format("{} {} > {}/train.log 2>&1", bin, TrainArgs(run, 4), dir)) == 0);
+  const std::string fit = fmt::format(
+      "{} room-classifier --config {}/experiments/room_classifier/linear.yaml --dataset {} "
+      "--threads 1 --set encoder.config={}/config.yaml --set encoder.checkpoint={}/best.pt "
+      "--set classifier.steps=30",
+      bin, FLOC_SOURCE_DIR, set, run, run);
+  REQUIRE(Shell(fit + " --out " + dir + "/lin > " + dir + "/lin.log 2>&1") == 0);
+  const auto lin = nlohmann::json::parse(ReadFile(dir + "/lin/summary.json"));
+  const size_t types = lin["types"].size();
+  CHECK(types >= 2);
+  CHECK(lin["train"]["n"].get<int>() > 0);
+  CHECK(lin["test"]["accuracy"].get<double>() >= 0.0);
+  CHECK(lin["test"]["accuracy"].get<double>() <= 1.0);
+  // The confusion matrix: a row per test type, as many columns, summing to the test frames.
+  int total = 0;
+  for (const auto& row : lin["test"]["confusion"]) {
+    CHECK(row.size() == lin["test"]["confusion"].size());
+    for (const auto& v : row) total += v.get<int>();
+  }
+  CHECK(total == lin["test"]["n"].get<int>());
+  CHECK(std::filesystem::exists(dir + "/lin/classifier.pt"));
+  // The clusters kind (the room discriminator's mapping) on the same trunk.
+  REQUIRE(Shell(fit +
+                " --set classifier.kind=clusters --set classifier.width=160 --set "
+                "classifier.min_cluster_size=2 --out " +
+                dir + "/cl > " + dir + "/cl.log 2>&1") == 0);
+  CHECK(nlohmann::json::parse(ReadFile(dir + "/cl/summary.json"))["clusters"].get<int>() >= 1);
+  // eval and track with the classifier's evidence.
+  const std::string prior =
+      " --set localization.room_prior.source=classifier --set localization.room_prior.classifier=";
+  for (const std::string c : {"lin", "cl"}) {
+    REQUIRE(
+        Shell(fmt::format("{} eval --config {}/config.yaml --checkpoint {}/best.pt --split test "
+                          "--threads 1 {}{}/{} --out {}/e_{}.json > {}/e.log 2>&1",
+                          bin, run, run, prior, dir, c, dir, c, dir)) == 0);
+    const auto e = nlohmann::json::parse(ReadFile(dir + "/e_" + c + ".json"));
+    CHECK_THAT(e["method"].get<std::string>(), Contains("room prior (classifier)"));
+    CHECK(e["room_prior_frames"].get<double>() > 0);
+    CHECK(e["room_prior"]["classifier"] == dir + "/" + c);
+  }
+  REQUIRE(Shell(fmt::format("{} track --config {}/config.yaml --checkpoint {}/best.pt --split test "
+                            "--dataset {} --traj-len 20 --threads 1 {}{}/lin --out {}/t.json > "
+                            "{}/t.log 2>&1",
+                            bin, run, run, traj, prior, dir, dir, dir)) == 0);
+  CHECK(nlohmann::json::parse(ReadFile(dir + "/t.json"))["room_prior_frames"].get<double>() > 0);
+  // Errors: no classifier there; the oracle (no images); a classifier path without the source.
+  const std::string out = dir + "/bad.json";
+  auto fails = [&](const std::string& args, const std::string& message) {
+    const std::string log = dir + "/bad.log";
+    CHECK(Shell(fmt::format("{} {} > {} 2>&1", bin, args, log)) == 1);
+    CHECK_THAT(ReadFile(log), Contains(message));
+    CHECK_FALSE(std::filesystem::exists(out));
+  };
+  fails(fmt::format("eval --config {}/config.yaml --checkpoint {}/best.pt --split test {}{}/none "
+                    "--out {}",
+                    run, run, prior, dir, out),
+        "not a room classifier");
+  fails(fmt::format("eval-oracle --dataset {} --split test --set room_prior.source=classifier "
+                    "--set room_prior.classifier={}/lin --out {}",
+                    set, dir, out),
+        "classifier needs images");
+  fails(fmt::format("eval --config {}/config.yaml --checkpoint {}/best.pt --split test --set "
+                    "localization.room_prior.classifier={}/lin --out {}",
+                    run, run, dir, out),
+        "read only with source: classifier");
+  fails(fmt::format("room-classifier --config {}/experiments/room_classifier/clusters.yaml "
+                    "--dataset {} --set encoder.path={}/none.pt --out {}/c2",
+                    FLOC_SOURCE_DIR, set, dir, dir),
+        "none.pt");
+  CHECK_FALSE(std::filesystem::exists(dir + "/c2"));
+}

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
@@ -164,8 +165,17 @@ Runner AddEval(CLI::App& app) {
         return model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
       };
     }
-    const eval::ModelEvalResult r = eval::EvaluateDepths(
-        predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size, o.data_threads);
+    // The room prior's classifier source: p(t | I) of each frame from its image.
+    std::optional<eval::RoomClassifier> classifier;
+    eval::RoomTypeBatchSource room;
+    if (lo.room_prior.source == "classifier") {
+      classifier.emplace(eval::RoomClassifier::Load(lo.room_prior.classifier));
+      room = {classifier->types(),
+              [&classifier](const data::ChunkBatch& b) { return classifier->Predict(b.ref_img); }};
+    }
+    const eval::ModelEvalResult r =
+        eval::EvaluateDepths(predict, o.model.loss_shape_weight, set, ds, lo, cache, o.batch_size,
+                             o.data_threads, classifier ? &room : nullptr);
     if (*localizer.label)
       method += fmt::format(" + {} ({} views)", localizer.label,
                             eval::ChunkFrames(lo, set.source_frames() + 1));
@@ -216,9 +226,16 @@ Runner AddTrack(CLI::App& app) {
     images.max_roll_deg = images.max_pitch_deg = 0;
     const std::string cache = a->cache.empty() ? DefaultDesdfCache(traj) : a->cache;
     const auto provider = eval::ModelRayProvider(*model, set, images, lo, *batch);
+    std::optional<eval::RoomClassifier> classifier;
+    eval::RoomTypeSource room;
+    if (lo.room_prior.source == "classifier") {
+      classifier.emplace(eval::RoomClassifier::Load(lo.room_prior.classifier));
+      room = eval::ClassifierRoomSource(*classifier, set, images, *batch);
+    }
     const auto r = eval::EvaluateTracking(
         set, a->split, lo, cache,
-        a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps), provider);
+        a->figure.empty() ? nullptr : eval::ProbabilityMapRecorder(a->figure, *steps), provider,
+        classifier ? &room : nullptr);
     nlohmann::json j = eval::TrackingResultJson(r);
     // The filter is named where it is not the histogram filter of F3Loc.
     const filters::LocalizerEntry& localizer = filters::FindLocalizer(lo.localizer.method);

@@ -42,8 +42,16 @@ void AddCommon(CLI::App& app, OracleArgs* a) {
 // Flags and --set go through the config, so the loader checks them (and names the flag).
 using ResolvedOracle = Resolved<eval::OracleOptions>;
 ResolvedOracle ResolveOptions(const OracleArgs& a) {
-  return Resolve<eval::OracleOptions>(
-      a.config, a.set, a.flags, [](const ConfigNode& n) { return eval::LoadOracleOptions(n); });
+  return Resolve<eval::OracleOptions>(a.config, a.set, a.flags, [](const ConfigNode& n) {
+    eval::OracleOptions o = eval::LoadOracleOptions(n);
+    // The oracle reads depths, not images: an image classifier has nothing to look at.
+    if (o.room_prior.source == "classifier")
+      n.Child("room_prior")
+          .Fail("source",
+                "classifier needs images: floc eval / floc track run it (the oracle "
+                "takes source: truth)");
+    return o;
+  });
 }
 
 // The result's method ("oracle-<localizer>", with the room prior's suffix and settings where it

@@ -16,6 +16,7 @@ Runner AddSynthCommand(CLI::App& app);
 Runner AddTrainCommand(CLI::App& app);
 Runner AddEvalCommand(CLI::App& app);
 Runner AddTrackCommand(CLI::App& app);
+Runner AddRoomClassifierCommand(CLI::App& app);
 Runner AddBenchModelsCommand(CLI::App& app);
 Runner AddPretrainCommand(CLI::App& app);
 Runner AddBenchClusterCommand(CLI::App& app);

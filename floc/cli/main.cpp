@@ -157,6 +157,10 @@ int main(int argc, char** argv) {
   add("eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand);
   add("track", "Histogram-filter tracking with a trained model along trajectories",
       floc::cli::AddTrackCommand);
+  add("room-classifier",
+      "Image room-type classifier from the map's room labels, for the room prior's classifier "
+      "source",
+      floc::cli::AddRoomClassifierCommand);
   add("bench-models", "Forward latency and training throughput of the observation networks",
       floc::cli::AddBenchModelsCommand);
   add("pretrain",

@@ -6,5 +6,5 @@ floc_module(floc_eval
 
 # Evaluation of learned observation models (LibTorch); the oracle path above stays torch-free.
 floc_module(floc_eval_models
-  SOURCES model_eval.cpp
-  DEPS floc_eval floc_models floc_data_torch)
+  SOURCES model_eval.cpp room_classifier.cpp
+  DEPS floc_eval floc_models floc_data_torch floc_pretrain_core)

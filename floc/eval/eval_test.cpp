@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include "floc/core/file_io.h"
 #include "floc/data/dataset.h"
 #include "floc/eval/figures.h"
+#include "floc/eval/frame_localizer.h"
 #include "floc/eval/image_localizer.h"
 #include "floc/eval/metrics.h"
 #include "floc/eval/oracle.h"
@@ -383,6 +385,90 @@ TEST_CASE("oracle + room prior (true type): on twin rooms of two types at least 
       EvaluateOracleObservation(same_set, "test", o, cache + "_same"),
       Catch::Matchers::Contains("twins") && Catch::Matchers::Contains("no rooms.png"));
   CHECK(EvaluateOracleObservation(same_set, "test", off, cache + "_same").metrics.n == a.metrics.n);
+}
+
+TEST_CASE(
+    "room prior, classifier source: a one-hot classifier at the true type is the truth source",
+    "[eval][room_prior]") {
+  const std::string dir = TwinRoomSet("twins_cls", "corridor", "bedroom", "kitchen");
+  const auto set = floc::data::FrameSet::Open(dir, "chunks");
+  OracleOptions truth, cls;
+  truth.threads = cls.threads = 1;
+  truth.room_prior.source = "truth";
+  cls.room_prior.source = "classifier";
+  truth.room_prior.options = cls.room_prior.options = {0.1, 1.0};
+  const std::string cache = floc::testing::TempDir("twins_cls_cache");
+  const SceneMaps maps = LoadSceneMaps(set.MapPath("twins"), "twins", cls, cache);
+  FrameLocalizer a(truth, set.camera().f_w), b(cls, set.camera().f_w);
+  a.UseMaps(maps);
+  b.UseMaps(maps);
+  // The classifier's types in another order than the scene's ids, with one the floor lacks.
+  const std::vector<std::string> types = {"office", "kitchen", "corridor", "bedroom"};
+  const auto data = set.LoadScene("twins", 0);
+  const std::vector<float> rays(static_cast<size_t>(truth.rays.num_rays), 1.5f);
+  int compared = 0;
+  for (size_t i = 0; i < data.poses.size(); i += 4) {
+    const auto& p = data.poses[i];
+    const int id = maps.rooms.IdAt(static_cast<int>(std::floor(maps.floorplan.WorldToRow(p.y_m))),
+                                   static_cast<int>(std::floor(maps.floorplan.WorldToCol(p.x_m))));
+    if (id == 0) continue;
+    std::vector<float> probs(types.size(), 0.0f);
+    probs[std::find(types.begin(), types.end(), maps.rooms.names.at(id)) - types.begin()] = 1.0f;
+    a.Begin(i);
+    b.Begin(i);
+    a.SetTruePose(p);
+    b.SetTruePose(p);
+    b.SetRoomTypeProbs(probs, types);
+    a.ObserveRays(rays);
+    b.ObserveRays(rays);
+    // Equal up to float rounding (the two evidence vectors are built apart).
+    const auto& pa = a.likelihood().prob;
+    const auto& pb = b.likelihood().prob;
+    REQUIRE(pa.size() == pb.size());
+    double worst = 0;
+    for (size_t q = 0; q < pa.size(); ++q)
+      worst = std::max(worst, std::abs(static_cast<double>(pa[q]) - pb[q]) / (pa[q] + 1e-12));
+    INFO("frame " << i << " (" << maps.rooms.names.at(id) << ")");
+    CHECK(worst < 1e-5);
+    ++compared;
+  }
+  CHECK(compared > 5);
+  CHECK(a.Stats().at("room_prior_frames") == b.Stats().at("room_prior_frames"));
+  // All mass on a type the floor lacks: no evidence, the volume without the prior.
+  OracleOptions plain;
+  plain.threads = 1;
+  FrameLocalizer c(cls, set.camera().f_w), d(plain, set.camera().f_w);
+  c.UseMaps(maps);
+  d.UseMaps(maps);
+  c.Begin(0);
+  d.Begin(0);
+  c.SetTruePose(data.poses[0]);
+  c.SetRoomTypeProbs({1.0f, 0.0f, 0.0f, 0.0f}, types);
+  c.ObserveRays(rays);
+  d.ObserveRays(rays);
+  // (Two likelihood computations of the same rays can differ in the last bit: compared to
+  // float rounding, as above.)
+  const auto& pc = c.likelihood().prob;
+  const auto& pd = d.likelihood().prob;
+  REQUIRE(pc.size() == pd.size());
+  double worst = 0;
+  for (size_t q = 0; q < pc.size(); ++q)
+    worst = std::max(worst, std::abs(static_cast<double>(pc[q]) - pd[q]) / (pd[q] + 1e-12));
+  CHECK(worst < 1e-5);
+  CHECK(c.Stats().at("room_prior_frames") == 0);
+}
+
+TEST_CASE("oracle options: the classifier source needs its folder, and only it reads one",
+          "[eval][room_prior]") {
+  const auto a = floc::ConfigNode::FromString("room_prior: {source: classifier}\n", "o.yaml");
+  CHECK_THROWS_WITH(LoadOracleOptions(a), Catch::Matchers::Contains("room_prior.classifier") &&
+                                              Catch::Matchers::Contains("is required"));
+  const auto b =
+      floc::ConfigNode::FromString("room_prior: {source: truth, classifier: c}\n", "o.yaml");
+  CHECK_THROWS_WITH(LoadOracleOptions(b), Catch::Matchers::Contains("read only with source"));
+  const auto c =
+      floc::ConfigNode::FromString("room_prior: {source: classifier, classifier: c}\n", "o.yaml");
+  CHECK(LoadOracleOptions(c).room_prior.classifier == "c");
 }
 
 TEST_CASE("oracle options: the room prior's keys are range-checked", "[eval][room_prior]") {

@@ -1,5 +1,6 @@
 #include "floc/eval/frame_localizer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -115,6 +116,17 @@ void FrameLocalizer::SetTruePose(const geometry::Pose2& pose) {
   if (id == 0) return;
   room_evidence_.assign(static_cast<size_t>(maps_->rooms.NumIds()), 0.0f);
   room_evidence_[static_cast<size_t>(id)] = 1.0f;
+}
+
+void FrameLocalizer::SetRoomTypeProbs(const std::vector<float>& probs,
+                                      const std::vector<std::string>& types) {
+  FLOC_CHECK(probs.size() == types.size(), "one probability per room type");
+  FLOC_CHECK(maps_ != nullptr && !maps_->room_cells.empty(), "room prior without room types");
+  room_evidence_.assign(static_cast<size_t>(maps_->rooms.NumIds()), 0.0f);
+  for (const auto& [id, name] : maps_->rooms.names) {
+    const auto it = std::find(types.begin(), types.end(), name);
+    if (it != types.end()) room_evidence_[static_cast<size_t>(id)] = probs[it - types.begin()];
+  }
 }
 
 void FrameLocalizer::ApplyRoomEvidence() {

@@ -60,6 +60,10 @@ class FrameLocalizer {
   // The ground-truth pose of the next observed frame. Only the room prior's "truth" source (the
   // upper-bound row) reads it: the room type there becomes that frame's one-hot evidence.
   void SetTruePose(const geometry::Pose2& pose);
+  // The room prior's "classifier" source: the next observed frame's p(t | I) over the type names
+  // `types`, carried to the scene's ids by name (a scene type the classifier does not know gets
+  // 0). Call after SetTruePose, which clears the evidence.
+  void SetRoomTypeProbs(const std::vector<float>& probs, const std::vector<std::string>& types);
   // The odometry from world pose `from` to `to`, as the localizer's prediction.
   void Move(const geometry::Pose2& from, const geometry::Pose2& to);
   // The motion update by an ego-motion in the robot frame (what odometry reports).

@@ -78,7 +78,7 @@ DepthPredictor ConstantDepthPredictor(const data::ChunkDataset& train) {
 ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
                                const data::FrameSet& set, const data::ChunkDataset& ds,
                                const OracleOptions& o, const std::string& cache_dir, int batch_size,
-                               int data_threads) {
+                               int data_threads, const RoomTypeBatchSource* room) {
   torch::NoGradGuard no_grad;
   const int views = set.source_frames() + 1, needed = ChunkFrames(o, views);
   // Episodes: the runs of consecutive samples of one chunk, ending at its reference view (one
@@ -112,6 +112,8 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
     const data::ChunkBatch b = ds.Get(idx, data_threads);
     const auto t0 = Clock::now();
     const torch::Tensor depth = predict(b).contiguous();  // [samples, columns]
+    // The room classifier's p(t | I) per sample (its time counts as the network's).
+    const torch::Tensor room_probs = room ? room->probs(b).contiguous() : torch::Tensor();
     t.net_ms += Ms(t0, Clock::now());
     if (depth.size(1) != b.ref_depth.size(1)) {
       throw Error(fmt::format("eval: the model predicts {} columns but the targets have {}",
@@ -144,6 +146,10 @@ ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_
       filters::CellPose pred;
       for (int64_t row = std::max(begin, ref + 1 - needed); row <= ref; ++row) {
         step.SetTruePose(pose(row));
+        if (room) {
+          const float* p = room_probs[row].data_ptr<float>();
+          step.SetRoomTypeProbs(std::vector<float>(p, p + room_probs.size(1)), room->types);
+        }
         pred = step.Observe(depth[row].data_ptr<float>(), static_cast<int>(depth.size(1)));
         if (row < ref) step.Move(pose(row), pose(row + 1));
       }
@@ -224,6 +230,39 @@ RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::Fr
     return geometry::RaysFromColumnDepths(d.data_ptr<float>(), static_cast<int>(d.size(0)),
                                           rays_opt);
   };
+}
+
+RoomTypeSource ClassifierRoomSource(RoomClassifier& classifier, const data::FrameSet& set,
+                                    const data::ImageOptions& images, int batch) {
+  if (batch < 1) throw Error(fmt::format("tracking: batch {} < 1", batch));
+  // Probabilities of frames [first, first + probs.size()) of scene `name`.
+  struct Cache {
+    std::string name;
+    size_t first = 0;
+    std::vector<std::vector<float>> probs;
+  };
+  auto cache = std::make_shared<Cache>();
+  RoomTypeSource source;
+  source.types = classifier.types();
+  source.probs = [&classifier, &set, images, batch, cache](const data::SceneData& scene, size_t i) {
+    if (cache->name != scene.name || i < cache->first || i >= cache->first + cache->probs.size()) {
+      const size_t end = std::min(scene.poses.size(), i + static_cast<size_t>(batch));
+      std::vector<torch::Tensor> imgs;
+      for (size_t k = i; k < end; ++k)
+        imgs.push_back(
+            data::LoadImageTensor(set.StepImagePath(scene.name, static_cast<int>(k)), images));
+      const torch::Tensor p = classifier.Predict(torch::stack(imgs)).contiguous();
+      cache->name = scene.name;
+      cache->first = i;
+      cache->probs.clear();
+      for (int64_t k = 0; k < p.size(0); ++k) {
+        const float* row = p[k].data_ptr<float>();
+        cache->probs.emplace_back(row, row + p.size(1));
+      }
+    }
+    return cache->probs[i - cache->first];
+  };
+  return source;
 }
 
 }  // namespace floc::eval

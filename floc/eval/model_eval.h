@@ -9,6 +9,7 @@
 
 #include "floc/data/torch_dataset.h"
 #include "floc/eval/oracle.h"
+#include "floc/eval/room_classifier.h"
 #include "floc/models/observation_model.h"
 
 namespace floc::eval {
@@ -32,10 +33,17 @@ using DepthPredictor = std::function<torch::Tensor(const data::ChunkBatch&)>;
 // hold every view of each chunk in order (ChunkSampling every_view; what a single-frame model
 // predicts from each view's own image). Loss, l1_m and shape are those of the reference views;
 // network time per reference frame counts every view's prediction.
+// Room-type probabilities [B, types.size()] for a batch's frames (ref_img), the room prior's
+// "classifier" source in single-frame evaluation.
+struct RoomTypeBatchSource {
+  std::vector<std::string> types;
+  std::function<torch::Tensor(const data::ChunkBatch&)> probs;
+};
 ModelEvalResult EvaluateDepths(const DepthPredictor& predict, double loss_shape_weight,
                                const data::FrameSet& set, const data::ChunkDataset& dataset,
                                const OracleOptions& options, const std::string& cache_dir,
-                               int batch_size, int data_threads);
+                               int batch_size, int data_threads,
+                               const RoomTypeBatchSource* room = nullptr);
 
 // The "constant depth (no image)" baseline: every frame gets the per-column mean of the
 // training targets (`train`: the training split at the model's column count), whatever its
@@ -54,5 +62,10 @@ ModelEvalResult EvaluateModel(models::ObservationModelImpl& model, const data::F
 RayProvider ModelRayProvider(models::ObservationModelImpl& model, const data::FrameSet& set,
                              const data::ImageOptions& images, const OracleOptions& options,
                              int batch = 16);
+
+// The room prior's "classifier" source along trajectories: p(t | I) of each frame of `set` by
+// `classifier` (kept by reference), `batch` frames per forward pass.
+RoomTypeSource ClassifierRoomSource(RoomClassifier& classifier, const data::FrameSet& set,
+                                    const data::ImageOptions& images, int batch);
 
 }  // namespace floc::eval

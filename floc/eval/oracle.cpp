@@ -108,7 +108,14 @@ void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   o.localizer.motion = filters::LoadMotionModelOptions(n.Child("motion"), o.localizer.motion);
   o.localizer.mcl = filters::LoadMclOptions(n.Child("mcl"));
   const ConfigNode rp = n.Child("room_prior");
-  o.room_prior.source = rp.GetChoice("source", o.room_prior.source, {"none", "truth"});
+  o.room_prior.source =
+      rp.GetChoice("source", o.room_prior.source, {"none", "truth", "classifier"});
+  o.room_prior.classifier = rp.Get<std::string>("classifier", o.room_prior.classifier);
+  if (o.room_prior.source == "classifier" && o.room_prior.classifier.empty())
+    rp.Fail("classifier", "is required with source: classifier (a folder of floc room-classifier)");
+  if (o.room_prior.source != "classifier" && !o.room_prior.classifier.empty())
+    rp.Fail("classifier",
+            "is read only with source: classifier (source is " + o.room_prior.source + ")");
   o.room_prior.options = filters::LoadRoomPriorOptions(rp, o.room_prior.options);
   const ConfigNode od = n.Child("odometry");
   o.odometry.noise = od.GetChoice("noise", o.odometry.noise, {"none", "gaussian"});
@@ -341,7 +348,8 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
 
 TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
                                 const OracleOptions& o, const std::string& cache_dir,
-                                const TrackingObserver& observer, const RayProvider& provider) {
+                                const TrackingObserver& observer, const RayProvider& provider,
+                                const RoomTypeSource* room) {
   geometry::RayOptions rays_opt = o.rays;
   rays_opt.f_w = set.camera().f_w;
   return Track(set, split, o, cache_dir, observer, static_cast<bool>(provider),
@@ -355,6 +363,7 @@ TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& sp
                    rays = geometry::RaysFromColumnDepths(depth.data(),
                                                          static_cast<int>(depth.size()), rays_opt);
                  }
+                 if (room) step.SetRoomTypeProbs(room->probs(ctx.data, i), room->types);
                  *ms += Ms(tp, Clock::now());
                  return step.ObserveRays(rays);
                });

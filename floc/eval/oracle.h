@@ -45,9 +45,12 @@ struct OracleOptions {
   filters::LikelihoodOptions likelihood;
   // localization.room_prior: each frame's room-type evidence as a factor on its likelihood
   // (filters/room_prior.h). source "none": off; "truth": one-hot at the room type of the
-  // ground-truth pose (the upper bound of the prior; needs room-labelled floorplans, rooms.png).
+  // ground-truth pose (the upper bound of the prior; needs room-labelled floorplans, rooms.png);
+  // "classifier": p(t | I) of the image room-type classifier in the folder `classifier`
+  // (floc room-classifier; floc eval and floc track only, they have the images).
   struct RoomPrior {
     std::string source = "none";
+    std::string classifier;
     filters::RoomPriorOptions options;
     bool on() const { return source != "none"; }
   } room_prior;
@@ -153,6 +156,13 @@ int ChunkFrames(const OracleOptions& options, int views);
 // depths, a model predicts them from images. Returning them may throw floc::Error.
 using RayProvider = std::function<std::vector<float>(const data::SceneData& scene, size_t index)>;
 
+// Room-type probabilities p(t | I) of frame `index` of a scene, over `types` (the room prior's
+// "classifier" source).
+struct RoomTypeSource {
+  std::vector<std::string> types;
+  std::function<std::vector<float>(const data::SceneData& scene, size_t index)> probs;
+};
+
 // The likelihood volume of frame `index` of a scene on its DESDF grid, for a localizer that
 // scores poses from images without rays (LASER). May throw floc::Error.
 using VolumeProvider = std::function<void(const SceneMaps& maps, const data::SceneData& scene,
@@ -167,10 +177,12 @@ ObservationResult EvaluateOracleObservation(const data::FrameSet& set, const std
 TrackingResult EvaluateOracleTracking(const data::FrameSet& set, const std::string& split,
                                       const OracleOptions& options, const std::string& cache_dir,
                                       const TrackingObserver& observer = nullptr);
-// The same tracking with rays from `rays` (its time is reported as provider_ms_per_frame).
+// The same tracking with rays from `rays` (its time, and the room source's, is reported as
+// provider_ms_per_frame); `room`, when given, is each frame's room-type evidence.
 TrackingResult EvaluateTracking(const data::FrameSet& set, const std::string& split,
                                 const OracleOptions& options, const std::string& cache_dir,
-                                const TrackingObserver& observer, const RayProvider& rays);
+                                const TrackingObserver& observer, const RayProvider& rays,
+                                const RoomTypeSource* room = nullptr);
 // The same tracking with likelihood volumes from `volumes` (their time is provider_ms_per_frame;
 // likelihood_ms_per_frame is 0).
 TrackingResult EvaluateTrackingVolumes(const data::FrameSet& set, const std::string& split,

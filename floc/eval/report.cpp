@@ -112,7 +112,10 @@ void AddRoomPrior(const OracleOptions& o, nlohmann::json* j, std::string* label)
   (*j)["room_prior"] = {{"source", o.room_prior.source},
                         {"eps", o.room_prior.options.eps},
                         {"beta", o.room_prior.options.beta}};
-  *label += o.room_prior.source == "truth" ? " + room prior (true type)" : " + room prior";
+  if (!o.room_prior.classifier.empty()) (*j)["room_prior"]["classifier"] = o.room_prior.classifier;
+  *label += o.room_prior.source == "truth"        ? " + room prior (true type)"
+            : o.room_prior.source == "classifier" ? " + room prior (classifier)"
+                                                  : " + room prior";
 }
 
 void AddOdometry(const OracleOptions& o, nlohmann::json* j, std::string* label) {

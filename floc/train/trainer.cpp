@@ -321,6 +321,10 @@ RunSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
     throw Error(
         "train: model type 'hard' is a fixed rule with nothing to train; train mono and mv, then "
         "evaluate it");
+  if (o.localization.room_prior.source == "classifier")
+    throw Error(
+        "train: localization.room_prior.source classifier is an evaluation setting (floc eval / "
+        "floc track); the training's validation recall runs without the room classifier");
   EpochLoopOptions loop{"train",      o.epochs,    o.patience,
                         o.min_epochs, o.min_delta, o.val_recall ? "val_recall_1m" : "-val_loss"};
   MakeDirs(run_dir);

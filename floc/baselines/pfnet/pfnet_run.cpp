@@ -72,6 +72,12 @@ PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   o.rot_std_deg = f.GetDouble("rot_std_deg", o.rot_std_deg, 0.0, 180.0);
   f.Finish();
   o.localization = eval::LoadModelLocalizationOptions(n.Child("localization"));
+  if (o.localization.room_prior.source == "classifier")
+    n.Child("localization")
+        .Child("room_prior")
+        .Fail("source",
+              "classifier: PF-net scores poses without the room classifier (floc eval / floc "
+              "track run it)");
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
   o.localization.threads = o.threads;
   n.Finish();
