@@ -80,6 +80,32 @@ void CheckSpan() {
   }
 }
 
+TEST_CASE("likelihood: the same cells give the same bits wherever they lie in memory",
+          "[likelihood]") {
+  // Every row of the DESDF holds the same cells, so every row of the volume must hold the same
+  // floats; rows start at offsets of cols * O floats, so with cols = 1..3 and O = 36 or 7 they
+  // start at every alignment to the packet size.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.1f, 6.0f);
+  for (int O : {36, 7}) {
+    for (int cols = 1; cols <= 3; ++cols) {
+      const int rows = 8, V = std::min(O, 11);
+      std::vector<float> row(static_cast<size_t>(cols) * O), desdf, rays(V);
+      for (float& x : row) x = u(rng);
+      for (float& x : rays) x = u(rng);
+      for (int r = 0; r < rows; ++r) desdf.insert(desdf.end(), row.begin(), row.end());
+      floc::filters::LikelihoodVolume vol;
+      floc::filters::ComputeLikelihood(desdf.data(), rows, cols, O, rays.data(), V, {40.0, 1},
+                                       &vol);
+      const size_t n = row.size();
+      for (int r = 1; r < rows; ++r) {
+        INFO("O " << O << " cols " << cols << " row " << r);
+        CHECK(std::equal(vol.prob.begin(), vol.prob.begin() + n, vol.prob.begin() + r * n));
+      }
+    }
+  }
+}
+
 TEST_CASE("packet spans equal plain loops at every tail length", "[likelihood]") {
   CheckSpan<1>();
   CheckSpan<3>();

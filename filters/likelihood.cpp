@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -47,6 +49,45 @@ void MaxOverOrientation(const float* p, int O, float* best, int32_t* best_o) {
   *best_o = mo;
 }
 
+// x[i] = exp(x[i]) for i < n, every element through the packet exp. (Eigen's own vectorized
+// assignment peels the unaligned head and the tail of a map with the scalar exp, whose last bit
+// can differ from the packet exp's: the result would depend on the buffer's address.) The head
+// before the first packet-aligned element and the tail run as one padded packet each, so that
+// the loop between them loads and stores aligned packets.
+void ExpPart(float* x, size_t n) {  // n < one packet's lanes
+  constexpr size_t kLanes = simd::ei::unpacket_traits<simd::Packet>::size;
+  alignas(64) float part[kLanes] = {};
+  std::memcpy(part, x, sizeof(float) * n);
+  simd::ei::pstore(part, simd::ei::pexp(simd::ei::pload<simd::Packet>(part)));
+  std::memcpy(x, part, sizeof(float) * n);
+}
+void ExpInPlace(float* x, size_t n) {
+  constexpr size_t kLanes = simd::ei::unpacket_traits<simd::Packet>::size;
+  constexpr size_t kBytes = kLanes * sizeof(float);
+  const size_t misaligned = reinterpret_cast<uintptr_t>(x) % kBytes;
+  // (A buffer that is not even float-aligned runs unaligned below.)
+  const size_t head = misaligned == 0 || misaligned % sizeof(float) != 0
+                          ? 0
+                          : std::min(n, (kBytes - misaligned) / sizeof(float));
+  if (head > 0) ExpPart(x, head);
+  size_t i = head;
+  if (reinterpret_cast<uintptr_t>(x + i) % kBytes == 0) {
+    // Two packets an iteration: their exps interleave (one exp is a long dependency chain).
+    for (; i + 2 * kLanes <= n; i += 2 * kLanes) {
+      const simd::Packet a = simd::ei::pload<simd::Packet>(x + i);
+      const simd::Packet b = simd::ei::pload<simd::Packet>(x + i + kLanes);
+      simd::ei::pstore(x + i, simd::ei::pexp(a));
+      simd::ei::pstore(x + i + kLanes, simd::ei::pexp(b));
+    }
+    for (; i + kLanes <= n; i += kLanes)
+      simd::ei::pstore(x + i, simd::ei::pexp(simd::ei::pload<simd::Packet>(x + i)));
+  } else {
+    for (; i + kLanes <= n; i += kLanes)
+      simd::ei::pstoreu(x + i, simd::ei::pexp(simd::ei::ploadu<simd::Packet>(x + i)));
+  }
+  if (i < n) ExpPart(x + i, n - i);
+}
+
 // The same for a compile-time orientation count, with packet reductions.
 template <int kO>
 void MaxOverOrientation(const float* p, float* best, int32_t* best_o) {
@@ -74,8 +115,7 @@ void LikelihoodRowGeneric(const float* desdf_row, int cols, int O, const float* 
       cost += (Eigen::Map<const Eigen::ArrayXf>(pad + v, O) - rev[v]).abs();
     cost *= neg_inv_lambda;
   }
-  Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * O);
-  row = row.exp();
+  ExpInPlace(row_prob, static_cast<size_t>(cols) * O);
   for (int c = 0; c < cols; ++c)
     MaxOverOrientation(row_prob + static_cast<size_t>(c) * O, O, &row_2d[c], &row_arg[c]);
 }
@@ -105,8 +145,7 @@ void LikelihoodRow(const float* desdf_row, int cols, const float* rev, int V, fl
     cost.Store(dst);
     simd::Span<kO>::Scale(dst, dst, neg_inv_lambda);
   }
-  Eigen::Map<Eigen::ArrayXf> row(row_prob, static_cast<Eigen::Index>(cols) * kO);
-  row = row.exp();
+  ExpInPlace(row_prob, static_cast<size_t>(cols) * kO);
   for (int c = 0; c < cols; ++c) {
     MaxOverOrientation<kO>(row_prob + static_cast<size_t>(c) * kO, &row_2d[c], &row_arg[c]);
   }
