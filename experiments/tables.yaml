@@ -14,7 +14,11 @@
 # laser@k_<set>) and eval/track_laser[@k]; the prefix roomprior_ (eval/roomprior_<result>,
 # eval/track_roomprior_<model|oracle>) is the same result with the room prior at the true room
 # type (reproduce.sh's ROOM_PRIOR flags), and roomprior0_ the same models' result without it
-# (their own evaluation, paired with the prior's); the prefix track_hard_ (eval/track_hard_<model|
+# (their own evaluation, paired with the prior's); the prefix roomcls_ (eval/roomcls_<model>_<set>,
+# eval/track_roomcls_<model>) is the room prior fed by a linear room-type classifier on the model's
+# trunk and roomdisc_ by the room discriminator (the clusters of the room style encoder of the
+# model's seed), each trained on the map's room labels of synth_f's training frames
+# (reproduce.sh's ROOM_CLS and ROOM_DISC flags); the prefix track_hard_ (eval/track_hard_<model|
 # oracle|laser>, track_hard_exact_oracle, track_hard_roomprior_oracle) is tracking on the hard
 # set (reproduce.sh's HARD_TRACK_CONFIG) with noisy odometry. Paper numbers are copied from the
 # paper's tables.
@@ -47,9 +51,10 @@ table1:
     - {id: oracle_s_prior, method: "Oracle at F3Loc_s's column count + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_oracle_cols_f3loc_s_{set}.json"}
     - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_f3loc_s{seed}_{set}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_f3loc_s{seed}_{set}.json"}
-    - {method: "F3Loc_s + room prior (classifier trained on the map's room labels)", paper: {}, note: "not implemented"}
-    - {method: "Ours_s + room prior (unsupervised room discriminator)", paper: {}, note: "not implemented"}
-  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior]]
+    - {id: f3loc_s_cls, method: "F3Loc_s + room prior (classifier on its trunk, trained on the map's room labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomcls_f3loc_s{seed}_{set}.json"}
+    - {id: ours_s_noprior, method: "Ours_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_ours_s{seed}_{set}.json"}
+    - {id: ours_s_disc, method: "Ours_s + room prior (room discriminator: room style clusters, types from the map's labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomdisc_ours_s{seed}_{set}.json"}
+  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior], [f3loc_s_prior, f3loc_s_cls]]
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
@@ -63,8 +68,11 @@ table2:
     - {id: oracle_prior, method: "Oracle + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomprior_oracle.json"}
     - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/track_roomprior0_f3loc_s{seed}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomprior_f3loc_s{seed}.json"}
+    - {id: f3loc_s_cls, method: "F3Loc_s + room prior (classifier on its trunk, trained on the map's room labels; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomcls_f3loc_s{seed}.json"}
+    - {id: ours_s_noprior, method: "Ours_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/track_roomprior0_ours_s{seed}.json"}
+    - {id: ours_s_disc, method: "Ours_s + room prior (room discriminator: room style clusters, types from the map's labels; needs room-labelled floorplans)", paper: {}, result: "eval/track_roomdisc_ours_s{seed}.json"}
     - {method: "LASER scores + F3Loc histogram filter (re-impl.; ResNet-18, D = 64, no semantics)", paper: {t: [null, 59.5, 0.39, 1.96]}, result: "eval/track_laser{seed}.json"}
-  comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior]]
+  comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior]]
 table2h:
   title: "Table 2 on a harder set: 12-15-room floors with repeated geometry, noisy odometry (not in the paper)"
   kind: tracking
@@ -94,8 +102,9 @@ table3:
     - {id: oracle_prior, method: "Oracle + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_oracle_histogram_{set}.json"}
     - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_s3d_f3loc_s{seed}_{set}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_s3d_f3loc_s{seed}_{set}.json"}
+    - {id: f3loc_s_cls, method: "F3Loc_s + room prior (classifier on its trunk, trained on the map's room labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomcls_s3d_f3loc_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_s3d_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior]]
+  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior]]
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"
   kind: recall

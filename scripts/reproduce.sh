@@ -115,6 +115,13 @@ stage_hash() {
   shift
   for x in "$@"; do
     case "$prev" in --config) cfg="$x" ;; --set) sets+=(--set "$x") ;; --checkpoint) deps+=("$x") ;; esac
+    # The weights a room classifier reads, and the classifier a room-prior result reads.
+    if [ "$prev" = --set ]; then
+      case "$x" in
+        encoder.checkpoint=* | encoder.path=*) deps+=("${x#*=}") ;;
+        localization.room_prior.classifier=*) deps+=("${x#*=}/classifier.pt") ;;
+      esac
+    fi
     if [ -n "$nodeps" ]; then x="${x//"$R_abs"\//<run>/}" x="${x//"$R"\//<run>/}" x="${x//"$here_abs"\//<repo>/}"; fi
     [ "$x" = --resume ] || args+=("$x")
     prev="$x"
@@ -165,7 +172,7 @@ stale() {
 stage_kind() {
   case "$1" in
     data | data_hard | semantics | targets) echo data ;;
-    train_* | pretrain_*) echo run ;;
+    train_* | pretrain_* | room_classifier_*) echo run ;;
     *) echo result ;;
   esac
 }
@@ -444,6 +451,33 @@ MODEL_ROOM_PRIOR=(--set localization.room_prior.source=truth --set "localization
 # with the prior pairs the same weights even where the plain row's result is an archived one made
 # from an earlier training of the same config.
 MODEL_ROOM_PRIOR_OFF=(--set localization.room_prior.source=none)
+# The room prior fed by an image classifier trained on the map's room labels (room_classifier
+# below): roomcls_ (a softmax regression on the model's own trunk) and roomdisc_ (the room
+# discriminator: the clusters of the room style encoder of the model's seed). eps and beta from
+# the validation sweep of seed 0 (scripts/room_classifier_sweep.sh; the grid's best mean
+# validation R@1 m over synth_f and synth_g).
+ROOM_CLS=(--set localization.room_prior.source=classifier --set localization.room_prior.eps=0.8 --set localization.room_prior.beta=0.25)
+ROOM_DISC=(--set localization.room_prior.source=classifier --set localization.room_prior.eps=0.9 --set localization.room_prior.beta=0.5)
+# room_classifier linear|clusters MODEL: the classifier of a roomcls_ (linear: on MODEL's trunk)
+# or roomdisc_ (clusters: of the room style encoder of MODEL's seed) result, fitted on the training
+# frames of MODEL's set, in $R/room_classifier/KIND_MODEL; CLASSIFIER_FLAG is the flag that gives
+# it to floc eval / floc track.
+room_classifier() {
+  local kind="$1" model="$2" tag="" set="$SF" out cmd
+  [[ "$model" != *@* ]] || tag="@${model#*@}"
+  [[ "$model" != s3d_* ]] || set="$SS"
+  out="$R/room_classifier/${kind}_$model"
+  if [ "$kind" = linear ]; then
+    cmd=("$floc" room-classifier --config experiments/room_classifier/linear.yaml --dataset "$set" \
+      --out "$out" --set "encoder.config=$(cfg_of "model/$model")" --set "encoder.checkpoint=$R/models/$model/best.pt")
+  else
+    pretrain "room_style$tag"
+    cmd=("$floc" room-classifier --config experiments/room_classifier/clusters.yaml --dataset "$set" \
+      --out "$out" --set "encoder.path=$R/pretrain/room_style$tag/encoder.pt")
+  fi
+  stage "room_classifier_${kind}_$model" "$out/summary.json" "${cmd[@]}"
+}
+classifier_flag() { echo "localization.room_prior.classifier=$R/room_classifier/$1_$2"; }  # classifier_flag KIND MODEL
 # Table 2h: tracking on the hard set with noisy odometry (the defaults of floc/eval/oracle.h, as
 # experiments/oracle/track_noisy.yaml gives them to the oracle).
 MODEL_ODOMETRY_NOISE=(--set localization.odometry.noise=gaussian)
@@ -468,6 +502,12 @@ evaluate() {
   from_archive "eval_$out" "$R/eval/$out.json" "${cmd[@]}" && return 0
   train "$name"
   [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
+  # NEED_CLASSIFIER="KIND MODEL": the room classifier the result reads, made first.
+  if [ -n "${NEED_CLASSIFIER:-}" ]; then
+    # shellcheck disable=SC2086
+    room_classifier $NEED_CLASSIFIER
+    [ -e "$R/room_classifier/${NEED_CLASSIFIER/ /_}/summary.json" ] || return 0  # --eval-only
+  fi
   stage "eval_$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 track() {  # track NAME [VARIANT FLAG...]: eval/track_NAME.json, or eval/track_VARIANT_NAME.json
@@ -484,6 +524,11 @@ track() {  # track NAME [VARIANT FLAG...]: eval/track_NAME.json, or eval/track_V
   train "$name"
   [ -e "$R/models/$name/summary.json" ] || return 0  # --eval-only and not trained (or its training not finished)
   [ "$dir" = "$ST" ] || hard_set  # the hard set is made only where a result must be
+  if [ -n "${NEED_CLASSIFIER:-}" ]; then
+    # shellcheck disable=SC2086
+    room_classifier $NEED_CLASSIFIER
+    [ -e "$R/room_classifier/${NEED_CLASSIFIER/ /_}/summary.json" ] || return 0  # --eval-only
+  fi
   stage "$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localization
@@ -621,6 +666,12 @@ produce() {
       stage "$b" "$R/eval/$b.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
         --dataset "$ST" --split test --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${flags[@]}" ;;
     track_laser | track_laser@*) laser_track "${b#track_laser}" ;;
+    track_roomcls_*)
+      model="${b#track_roomcls_}"
+      NEED_CLASSIFIER="linear $model" track "$model" roomcls "${ROOM_CLS[@]}" --set "$(classifier_flag linear "$model")" ;;
+    track_roomdisc_*)
+      model="${b#track_roomdisc_}"
+      NEED_CLASSIFIER="clusters $model" track "$model" roomdisc "${ROOM_DISC[@]}" --set "$(classifier_flag clusters "$model")" ;;
     track_roomprior0_*) track "${b#track_roomprior0_}" roomprior0 "${MODEL_ROOM_PRIOR_OFF[@]}" ;;
     track_roomprior_*) track "${b#track_roomprior_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
     track_*) track "${b#track_}" ;;
@@ -630,6 +681,12 @@ produce() {
     roomprior_oracle_*)
       rest="${b#roomprior_oracle_}"; set="${rest##*_}"
       oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "${rest%_*}" "${ORACLE_ROOM_PRIOR[@]}" ;;
+    roomcls_*)
+      rest="${b#roomcls_}" model="${rest%_*}"
+      NEED_CLASSIFIER="linear $model" evaluate "$model" "${rest##*_}" roomcls "${ROOM_CLS[@]}" --set "$(classifier_flag linear "$model")" ;;
+    roomdisc_*)
+      rest="${b#roomdisc_}" model="${rest%_*}"
+      NEED_CLASSIFIER="clusters $model" evaluate "$model" "${rest##*_}" roomdisc "${ROOM_DISC[@]}" --set "$(classifier_flag clusters "$model")" ;;
     roomprior0_*) rest="${b#roomprior0_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior0 "${MODEL_ROOM_PRIOR_OFF[@]}" ;;
     roomprior_*) rest="${b#roomprior_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
     oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
