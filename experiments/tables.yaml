@@ -103,8 +103,10 @@ table3:
     - {id: f3loc_s_noprior, method: "F3Loc_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_s3d_f3loc_s{seed}_{set}.json"}
     - {id: f3loc_s_prior, method: "F3Loc_s + room prior (true type; needs room-labelled floorplans)", paper: {}, result: "eval/roomprior_s3d_f3loc_s{seed}_{set}.json"}
     - {id: f3loc_s_cls, method: "F3Loc_s + room prior (classifier on its trunk, trained on the map's room labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomcls_s3d_f3loc_s{seed}_{set}.json"}
+    - {id: ours_s_noprior, method: "Ours_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_s3d_ours_s{seed}_{set}.json"}
+    - {id: ours_s_disc, method: "Ours_s + room prior (room discriminator: room style clusters, types from the map's labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomdisc_s3d_ours_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_s3d_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior]]
+  comparisons: [[ours_s, f3loc_s], [f3loc_s, constant], [ours_s, constant], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior]]
 table5:
   title: "Table 5: data cleaning x distance refinement (Ours_s)"
   kind: recall

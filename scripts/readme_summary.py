@@ -12,7 +12,8 @@ import csv
 import sys
 
 ROWS = ["F3Loc_s", "Ours_s", "F3Loc_m", "Ours_m", "F3Loc_f", "Ours_f"]
-REFERENCE = ("Constant depth", "Oracle at F3Loc_s", "F3Loc_s + room prior", "F3Loc_s, the weights")
+REFERENCE = ("Constant depth", "Oracle at F3Loc_s", "F3Loc_s + room prior", "F3Loc_s, the weights",
+             "Ours_s + room prior", "Ours_s, the weights")
 PAIRS = [("Ours_s", "F3Loc_s"), ("Ours_m", "F3Loc_m"), ("Ours_f", "F3Loc_f")]
 PRIOR_METRICS = {"recall_1m": "R@1 m", "success_0.2m": "success at 0.2 m",
                  "success_1.0m_h10": "R@1 m after 10 frames"}
@@ -74,7 +75,7 @@ def main():
     prior = [r for r in comp if "room prior" in r["method_a"] and r["metric"] in PRIOR_METRICS]
     if prior:
         print()
-        print("| the room prior (true type), A − B in points | set | metric | A − B [95 % interval] | verdict |")
+        print("| the room prior (true type, or an image classifier's), A − B in points | set | metric | A − B [95 % interval] | verdict |")
         print("|---|---|---|---|---|")
         for r in prior:
             lo, hi = float(r["ci_low"]), float(r["ci_high"])
