@@ -4,7 +4,7 @@
 # the build: pre-train the room style encoder (cleaning, constraints, InfoMap pseudo-labels),
 # fine-tune the single-frame localizer from it (Ours_s) and from scratch (F3Loc_s) with the same
 # budget and seed, evaluate both beside the constant-depth row (no image) and F3Loc_s with the
-# room prior at the true room type on synth_g, track the
+# room prior at the true room type and fed by a room-type classifier on synth_g, track the
 # test trajectories with each, print the tables and the figures' paths, and write
 # <RUN_DIR>/summary.json. The benchmark numbers come from scripts/reproduce.sh --preset bench.
 # Usage: scripts/demo.sh [RUN_DIR]   (default runs/demo)
@@ -53,6 +53,17 @@ echo "== F3Loc_s + room prior (true type)"
 "$floc" track --config "$cfg" --checkpoint "$run/f3loc_s/best.pt" --split test --dataset "$data/synth_t" \
   --out "$run/track_f3loc_s_prior.json" --table "$run/track_f3loc_s_prior.md" --figure "$run/track_f3loc_s_prior.png" \
   "${budget[@]}" "${prior[@]}" > /dev/null
+# The same prior fed by what a deployed system has: a room-type classifier on F3Loc_s's own
+# trunk, trained on the map's room labels of the training frames (no image labelled by a
+# person); eps and beta as the bench's validation sweep chose them.
+echo "== F3Loc_s + room prior (classifier)"
+[ -f "$run/room_classifier/summary.json" ] || "$floc" room-classifier \
+  --config experiments/room_classifier/linear.yaml --dataset "$data/synth_f" --out "$run/room_classifier" \
+  --set "encoder.config=$run/f3loc_s/config.yaml" --set "encoder.checkpoint=$run/f3loc_s/best.pt" > "$run/room_classifier.md"
+"$floc" eval --config "$cfg" --checkpoint "$run/f3loc_s/best.pt" --split test --dataset "$data/synth_g" \
+  --out "$run/eval_f3loc_s_classifier.json" --table "$run/eval_f3loc_s_classifier.md" "${budget[@]}" \
+  --set localization.room_prior.source=classifier --set "localization.room_prior.classifier=$run/room_classifier" \
+  --set localization.room_prior.eps=0.8 --set localization.room_prior.beta=0.25 > /dev/null
 echo "== constant depth (no image)"
 "$floc" eval --config "$cfg" --constant-depth --split test --dataset "$data/synth_g" \
   --out "$run/eval_constant.json" --table "$run/eval_constant.md" "${budget[@]}" > /dev/null
@@ -77,6 +88,7 @@ row() {
   row F3Loc_s "$run/eval_f3loc_s.json"; echo ","
   row Ours_s "$run/eval_ours_s.json"; echo ","
   row F3Loc_s_room_prior "$run/eval_f3loc_s_prior.json"; echo ","
+  row F3Loc_s_room_prior_classifier "$run/eval_f3loc_s_classifier.json"; echo ","
   row constant "$run/eval_constant.json"; echo ","
   echo '  "figures": {"purity": "'"$run/pretrain/purity.png"'", "cleaning": "'"$run/pretrain/cleaning.png"'",'
   echo '              "maps": "'"$run/maps_f3loc_vs_ours.png"'", "history": "'"$run/history_recall.png"'",'
@@ -94,7 +106,11 @@ echo "Single-frame localization on synth_g (test split, recall in %):"
 cat "$run/eval_f3loc_s.md"
 tail -n 1 "$run/eval_ours_s.md"
 tail -n 1 "$run/eval_f3loc_s_prior.md"
+tail -n 1 "$run/eval_f3loc_s_classifier.md"
 tail -n 1 "$run/eval_constant.md"
+echo
+echo "The room classifier (trained on the map's room labels of synth_f's training frames; test split):"
+cat "$run/room_classifier.md"
 echo
 echo "Tracking with the histogram filter on synth_t (pieces of 100 frames, %):"
 cat "$run/track_f3loc_s.md"
