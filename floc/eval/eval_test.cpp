@@ -421,15 +421,8 @@ TEST_CASE(
     b.SetRoomTypeProbs(probs, types);
     a.ObserveRays(rays);
     b.ObserveRays(rays);
-    // Equal up to float rounding (the two evidence vectors are built apart).
-    const auto& pa = a.likelihood().prob;
-    const auto& pb = b.likelihood().prob;
-    REQUIRE(pa.size() == pb.size());
-    double worst = 0;
-    for (size_t q = 0; q < pa.size(); ++q)
-      worst = std::max(worst, std::abs(static_cast<double>(pa[q]) - pb[q]) / (pa[q] + 1e-12));
     INFO("frame " << i << " (" << maps.rooms.names.at(id) << ")");
-    CHECK(worst < 1e-5);
+    CHECK(a.likelihood().prob == b.likelihood().prob);
     ++compared;
   }
   CHECK(compared > 5);
@@ -446,15 +439,7 @@ TEST_CASE(
   c.SetRoomTypeProbs({1.0f, 0.0f, 0.0f, 0.0f}, types);
   c.ObserveRays(rays);
   d.ObserveRays(rays);
-  // (Two likelihood computations of the same rays can differ in the last bit: compared to
-  // float rounding, as above.)
-  const auto& pc = c.likelihood().prob;
-  const auto& pd = d.likelihood().prob;
-  REQUIRE(pc.size() == pd.size());
-  double worst = 0;
-  for (size_t q = 0; q < pc.size(); ++q)
-    worst = std::max(worst, std::abs(static_cast<double>(pc[q]) - pd[q]) / (pd[q] + 1e-12));
-  CHECK(worst < 1e-5);
+  CHECK(c.likelihood().prob == d.likelihood().prob);
   CHECK(c.Stats().at("room_prior_frames") == 0);
 }
 
