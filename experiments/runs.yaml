@@ -28,6 +28,7 @@ pretrain:
   pri3d: {config: pri3d}
   ecl: {config: ecl}
   spa: {config: spa}
+  room_type: {config: room_type}
 models:
   f3loc_s: {variant: mono, data: f}
   f3loc_m: {variant: mv, data: f, trunk_from: f3loc_s, method: "F3Loc_m (trunk from F3Loc_s)"}
@@ -41,6 +42,7 @@ models:
   crl_s: {variant: mono, data: f, init_from: crl, method: "CRL-style_s (no RL)"}
   ecl_s: {variant: mono, data: f, init_from: ecl, method: "ECL-style_s (no RL)"}
   spa_s: {variant: mono, data: f, init_from: spa, method: "SPA-style_s (no teacher)"}
+  room_type_s: {variant: mono, data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels)"}
   pri3d_s: {variant: mono, data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; not the authors' code)"}
   pri3d_m: {variant: mv_3dp, data: f, init_from: pri3d, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling from the encoder)"}
   pri3d_f: {variant: comp_3dp, data: f, branches: {mono: pri3d_s, mv: pri3d_m}, method: "3DP-as-described_f (Pri3D-style)"}
@@ -56,6 +58,7 @@ models:
   probe_ecl: {variant: probe, data: f, init_from: ecl, method: "ECL-style (no RL)"}
   probe_spa: {variant: probe, data: f, init_from: spa, method: "SPA-style (no teacher)"}
   probe_pri3d: {variant: probe, data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style)"}
+  probe_room_type: {variant: probe, data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels)"}
   s3d_f3loc_s: {variant: mono_s3d, data: s3d}
   s3d_ours_s: {variant: mono_s3d, data: s3d, init_from: room_style, method: Ours_s}
   s3d_pri3d_s: {variant: mono_s3d, data: s3d, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style)"}

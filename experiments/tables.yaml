@@ -42,6 +42,7 @@ table1:
     - {id: simclr_s, method: SimCLR_s, paper: {}, result: "eval/simclr_s{seed}_{set}.json"}
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
+    - {id: room_type_s, method: "Room-type supervised_s (positive control; uses room labels)", paper: {}, result: "eval/room_type_s{seed}_{set}.json"}
     - {id: ours_m, method: Ours_m, paper: {f: [15.6, 44.3, 49.5, 47.7], g: [12.8, 37.7, 44.6, 41.9]}, result: "eval/ours_m{seed}_{set}.json"}
     - {method: "Ours_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_ours_m{seed}_{set}.json"}
     - {id: ours_f, method: Ours_f, paper: {f: [16.5, 47.3, 51.7, 50.0], g: [14.3, 42.6, 48.5, 45.9]}, result: "eval/ours_f{seed}_{set}.json"}
@@ -54,7 +55,7 @@ table1:
     - {id: f3loc_s_cls, method: "F3Loc_s + room prior (classifier on its trunk, trained on the map's room labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomcls_f3loc_s{seed}_{set}.json"}
     - {id: ours_s_noprior, method: "Ours_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_ours_s{seed}_{set}.json"}
     - {id: ours_s_disc, method: "Ours_s + room prior (room discriminator: room style clusters, types from the map's labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomdisc_ours_s{seed}_{set}.json"}
-  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior], [f3loc_s_prior, f3loc_s_cls]]
+  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior], [f3loc_s_prior, f3loc_s_cls], [room_type_s, f3loc_s], [ours_s, room_type_s]]
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
@@ -132,8 +133,9 @@ table6:
     - {id: pri3d, method: "3DP-as-described (Pri3D-style: cross-view pixel + 2D-3D point contrast; not the authors' code)", paper: {g: [9.4, 37.4, 43.1, 41.5]}, result: "eval/pri3d_s{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment (3DP-style, ours)", paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours (room style), paper: {g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
+    - {id: room_type, method: "Room-type supervised (positive control; uses room labels)", paper: {}, result: "eval/room_type_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, ecl], [ours_s, spa], [ours_s, pri3d], [ours_s, depth_align], [none, constant]]
+  comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, ecl], [ours_s, spa], [ours_s, pri3d], [ours_s, depth_align], [none, constant], [room_type, none]]
 table6_probe:
   title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
   kind: recall
@@ -148,5 +150,6 @@ table6_probe:
     - {id: ecl, method: "ECL-style, no RL (frozen)", paper: {}, result: "eval/probe_ecl{seed}_{set}.json"}
     - {id: pri3d, method: "3DP-as-described, Pri3D-style (frozen)", paper: {}, result: "eval/probe_pri3d{seed}_{set}.json"}
     - {id: spa, method: "SPA-style, no teacher (frozen)", paper: {}, result: "eval/probe_spa{seed}_{set}.json"}
+    - {id: room_type, method: "Room-type supervised, positive control; uses room labels (frozen)", paper: {}, result: "eval/probe_room_type{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
-  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, ecl], [room_style, spa], [room_style, pri3d], [room_style, depth_align], [none, constant]]
+  comparisons: [[room_style, none], [room_style, simclr], [room_style, crl], [room_style, ego2map], [room_style, ecl], [room_style, spa], [room_style, pri3d], [room_style, depth_align], [none, constant], [room_type, none]]

@@ -9,6 +9,7 @@
 #include "pretrain/methods/ego2map.h"
 #include "pretrain/methods/pri3d.h"
 #include "pretrain/methods/room_style.h"
+#include "pretrain/methods/room_type.h"
 #include "pretrain/methods/simclr.h"
 #include "pretrain/methods/spa.h"
 
@@ -31,6 +32,9 @@ const std::vector<MethodEntry>& PretrainMethods() {
        "windows of captures vs a PointNet of their semantic cloud + inverse dynamics (ECL-style, "
        "no RL)",
        &LoadEcl},
+      {"room_type",
+       "positive control, uses room labels: cross-entropy on each capture's true room type",
+       &LoadRoomType},
       {"spa",
        "multi-view voxel features rendered to RGB + depth, masked input (SPA-style, no teacher)",
        &LoadSpa},

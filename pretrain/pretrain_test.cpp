@@ -515,7 +515,7 @@ TEST_CASE("spa: lifting averages the views that see a point and masking blanks h
   CHECK_FALSE((m[0].equal(m[1]) && m[1].equal(m[2])));
 }
 
-TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their columns") {
+TEST_CASE("crl ego2map pri3d ecl spa and room_type: tiny pre-trainings run and log their columns") {
   const std::string& root = EpisodeData();
   const std::string common = "data: {episodes: " + root + "/episodes, split_file: " + root +
                              "/synth_f/split.yaml}\n"
@@ -532,7 +532,8 @@ TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their c
       {"ecl", "method: ecl\necl: {projection_dim: 16, hidden: 32, points: 64, point_hidden: 16}\n"},
       {"spa",
        "method: spa\nspa: {feature_dim: 8, volume_hidden: 8, voxels_xy: 8, voxels_z: 4, rays: 16, "
-       "samples: 8}\n"}};
+       "samples: 8}\n"},
+      {"room_type", "method: room_type\nroom_type: {}\n"}};
   for (const auto& [name, section] : runs) {
     INFO(name);
     const std::string cfg = testing::TempDir("pretrain_new_cfg") + "/" + name + ".yaml";
@@ -542,16 +543,18 @@ TEST_CASE("crl ego2map pri3d ecl and spa: tiny pre-trainings run and log their c
     CHECK(sum.epochs == 2);
     const std::string text = ReadFile(run + "/metrics.jsonl");
     const auto j = nlohmann::json::parse(text.substr(text.rfind('{')));
-    const std::map<std::string, const char*> columns = {{"crl", "selection_gain"},
-                                                        {"ego2map", "map_top1"},
-                                                        {"pri3d", "match_top1"},
-                                                        {"ecl", "window_top1"},
-                                                        {"spa", "depth_l1"}};
+    const std::map<std::string, const char*> columns = {
+        {"crl", "selection_gain"}, {"ego2map", "map_top1"}, {"pri3d", "match_top1"},
+        {"ecl", "window_top1"},    {"spa", "depth_l1"},     {"room_type", "type_accuracy"}};
     const char* column = columns.at(name);
     CHECK(std::isfinite(j[column].get<double>()));
     if (name == "pri3d") CHECK(std::isfinite(j["point_top1"].get<double>()));
     if (name == "ecl") CHECK(std::isfinite(j["action_acc"].get<double>()));
     if (name == "spa") CHECK(std::isfinite(j["rgb_l1"].get<double>()));
+    if (name == "room_type") {
+      CHECK(j["type_accuracy"].get<double>() >= 0.0);
+      CHECK(j["type_accuracy"].get<double>() <= 1.0);
+    }
     CHECK(std::isfinite(j["loss"].get<double>()));
     CHECK(nlohmann::json::parse(ReadFile(run + "/summary.json"))["method"] == name);
   }

@@ -205,7 +205,9 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"ecl_s", "f3loc_s"},
       {"probe_ecl", "probe_none"},
       {"spa_s", "f3loc_s"},
-      {"probe_spa", "probe_none"}};
+      {"probe_spa", "probe_none"},
+      {"room_type_s", "f3loc_s"},
+      {"probe_room_type", "probe_none"}};
   // 3DP's multi-view network differs from F3Loc's in its trunk and upsampling only.
   std::set<std::string> network_3dp = model_init;
   network_3dp.insert({"model.mv.trunk", "model.mv.upsample"});
