@@ -133,8 +133,8 @@ Runner AddRoomClassifierCommand(CLI::App& app) {
                         {"types", c.types()}};
     if (options.kind == "clusters") j["clusters"] = c.clusters();
     auto score = [&](const std::string& split, const eval::LabelledFrames& f) {
-      const eval::RoomClassifierScore s = eval::ScoreRoomClassifier(
-          c.Predict(f.images), f.labels, static_cast<int>(f.types.size()));
+      const eval::RoomClassifierScore s =
+          eval::ScoreRoomClassifier(c.Predict(f), f.labels, static_cast<int>(f.types.size()));
       j[split] = ScoreJson(s);
       spdlog::info("room-classifier: {} accuracy {:.1f} % over {} frames", split,
                    100.0 * s.accuracy, s.n);

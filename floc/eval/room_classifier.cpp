@@ -23,7 +23,7 @@ constexpr const char* kWeightsFile = "classifier.pt";
 constexpr const char* kTableFile = "classifier.yaml";
 constexpr int64_t kEmbedBatch = 64;
 
-// The (C x N) tensor of a row-major Eigen matrix and back (the clustering is Eigen, torch-free).
+// An [N, C] float tensor as a row-major Eigen matrix (the clustering is Eigen, torch-free).
 pretrain::Embeddings ToEigen(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous().to(torch::kFloat32);
   pretrain::Embeddings e(c.size(0), c.size(1));
@@ -56,6 +56,7 @@ LabelledFrames ReadLabelledFrames(const data::FrameSet& set, const std::string& 
                                   const std::vector<std::string>& known_types) {
   LabelledFrames out;
   out.types = known_types;
+  out.images = images;
   auto type_index = [&out](const std::string& name) {
     const auto it = std::find(out.types.begin(), out.types.end(), name);
     if (it != out.types.end()) return static_cast<int64_t>(it - out.types.begin());
@@ -64,7 +65,6 @@ LabelledFrames ReadLabelledFrames(const data::FrameSet& set, const std::string& 
   };
   const bool trajectory = set.layout() == data::SetLayout::kTrajectory;
   const int views = set.layout() == data::SetLayout::kFrames ? 1 : set.source_frames() + 1;
-  std::vector<torch::Tensor> imgs;
   for (const std::string& scene : set.split().Get(split)) {
     const data::SceneData d = set.LoadScene(scene, 0);
     const auto fp = geometry::Floorplan::LoadPng(set.MapPath(scene), set.resolution_m_per_px());
@@ -78,14 +78,20 @@ LabelledFrames ReadLabelledFrames(const data::FrameSet& set, const std::string& 
       const int chunk = static_cast<int>(i) / views, view = static_cast<int>(i) % views;
       const std::string path = trajectory ? set.StepImagePath(scene, static_cast<int>(i))
                                           : set.ChunkImagePath(scene, chunk, view);
-      imgs.push_back(data::LoadImageTensor(path, images));
+      if (!FileExists(path)) throw Error(fmt::format("{}: image not found", path));
+      out.paths.push_back(path);
       out.labels.push_back(type_index(rooms.names.at(id)));
     }
   }
-  if (imgs.empty())
+  if (out.paths.empty())
     throw Error(fmt::format("{}: no labelled frames in split {}", set.dir(), split));
-  out.images = torch::stack(imgs);
   return out;
+}
+
+torch::Tensor LabelledFrames::Images(size_t begin, size_t end) const {
+  std::vector<torch::Tensor> imgs;
+  for (size_t i = begin; i < end; ++i) imgs.push_back(data::LoadImageTensor(paths[i], images));
+  return torch::stack(imgs);
 }
 
 torch::Tensor RoomClassifier::Features(const torch::Tensor& images) {
@@ -103,6 +109,14 @@ torch::Tensor RoomClassifier::Features(const torch::Tensor& images) {
   return torch::cat(parts);
 }
 
+torch::Tensor RoomClassifier::Features(const LabelledFrames& frames) {
+  std::vector<torch::Tensor> parts;
+  const size_t batch = static_cast<size_t>(kEmbedBatch);
+  for (size_t b = 0; b < frames.size(); b += batch)
+    parts.push_back(Features(frames.Images(b, std::min(frames.size(), b + batch))));
+  return torch::cat(parts);
+}
+
 RoomClassifier RoomClassifier::Fit(models::ResNet trunk, const models::ResNetOptions& trunk_options,
                                    const RoomClassifierOptions& options,
                                    const LabelledFrames& train) {
@@ -113,7 +127,7 @@ RoomClassifier RoomClassifier::Fit(models::ResNet trunk, const models::ResNetOpt
   c.types_ = train.types;
   const int64_t T = static_cast<int64_t>(c.types_.size());
   torch::manual_seed(options.seed);
-  const torch::Tensor f = c.Features(train.images);
+  const torch::Tensor f = c.Features(train);
   const torch::Tensor y = torch::tensor(train.labels, torch::kInt64);
   if (options.kind == "linear") {
     c.mean_ = f.mean(0);
@@ -161,8 +175,15 @@ RoomClassifier RoomClassifier::Fit(models::ResNet trunk, const models::ResNetOpt
 }
 
 torch::Tensor RoomClassifier::Predict(const torch::Tensor& images) {
+  return Probabilities(Features(images));
+}
+
+torch::Tensor RoomClassifier::Predict(const LabelledFrames& frames) {
+  return Probabilities(Features(frames));
+}
+
+torch::Tensor RoomClassifier::Probabilities(const torch::Tensor& f) const {
   torch::NoGradGuard no_grad;
-  const torch::Tensor f = Features(images);
   if (options_.kind == "linear") {
     return torch::softmax(torch::addmm(bias_, (f - mean_) / std_, weight_.t()), 1);
   }

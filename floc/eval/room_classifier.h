@@ -45,13 +45,17 @@ struct RoomClassifierOptions {
 // The `classifier:` map of a room-classifier config (range-checked, unknown keys refused).
 RoomClassifierOptions LoadRoomClassifierOptions(const ConfigNode& node);
 
-// Frames with their map labels: images (ImageNet-normalized [N, 3, H, W]) and, per frame, the
-// index of its room type in `types` (frames on no labelled pixel, e.g. in a door opening, are
-// left out).
+// Frames with their map labels: the image files (read batch by batch, never all at once) and,
+// per frame, the index of its room type in `types` (frames on no labelled pixel, e.g. in a door
+// opening, are left out).
 struct LabelledFrames {
-  torch::Tensor images;
+  std::vector<std::string> paths;
   std::vector<int64_t> labels;
   std::vector<std::string> types;
+  data::ImageOptions images;  // how the files are read (the set's image size)
+  size_t size() const { return paths.size(); }
+  // ImageNet-normalized frames [end - begin, 3, H, W].
+  torch::Tensor Images(size_t begin, size_t end) const;
 };
 // Every view of every chunk (or every step of a trajectory) of the split's scenes, with the
 // room type under its pose; `types` orders the type names of the split's rooms.yaml tables by
@@ -72,6 +76,8 @@ class RoomClassifier {
 
   // p(t | I) over types(), [N, T], for ImageNet-normalized frames [N, 3, H, W] of any size.
   torch::Tensor Predict(const torch::Tensor& images);
+  // The same for labelled frames, read batch by batch.
+  torch::Tensor Predict(const LabelledFrames& frames);
   const std::vector<std::string>& types() const { return types_; }
   const RoomClassifierOptions& options() const { return options_; }
   int clusters() const { return static_cast<int>(centroids_.defined() ? centroids_.size(0) : 0); }
@@ -79,6 +85,8 @@ class RoomClassifier {
  private:
   RoomClassifier() = default;
   torch::Tensor Features(const torch::Tensor& images);  // [N, C]
+  torch::Tensor Features(const LabelledFrames& frames);
+  torch::Tensor Probabilities(const torch::Tensor& features) const;  // [N, T]
 
   RoomClassifierOptions options_;
   models::ResNetOptions trunk_options_;
