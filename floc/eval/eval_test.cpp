@@ -409,8 +409,7 @@ TEST_CASE(
   int compared = 0;
   for (size_t i = 0; i < data.poses.size(); i += 4) {
     const auto& p = data.poses[i];
-    const int id = maps.rooms.IdAt(static_cast<int>(std::floor(maps.floorplan.WorldToRow(p.y_m))),
-                                   static_cast<int>(std::floor(maps.floorplan.WorldToCol(p.x_m))));
+    const int id = RoomIdAt(maps.rooms, maps.floorplan, p);
     if (id == 0) continue;
     std::vector<float> probs(types.size(), 0.0f);
     probs[std::find(types.begin(), types.end(), maps.rooms.names.at(id)) - types.begin()] = 1.0f;

@@ -22,6 +22,12 @@ std::vector<uint8_t> SampleOnCells(const std::vector<uint8_t>& raster, int raste
   return m;
 }
 
+int RoomIdAt(const data::RoomRaster& rooms, const geometry::Floorplan& floorplan,
+             const geometry::Pose2& pose) {
+  return rooms.IdAt(static_cast<int>(std::floor(floorplan.WorldToRow(pose.y_m))),
+                    static_cast<int>(std::floor(floorplan.WorldToCol(pose.x_m))));
+}
+
 SceneMaps LoadSceneMaps(const std::string& map_path, const std::string& name,
                         const OracleOptions& o, const std::string& cache_dir) {
   SceneMaps m;
@@ -109,9 +115,7 @@ void FrameLocalizer::SetTruePose(const geometry::Pose2& pose) {
   room_evidence_.clear();
   if (room_source_ != "truth") return;
   FLOC_CHECK(maps_ != nullptr && !maps_->room_cells.empty(), "room prior without room types");
-  const geometry::Floorplan& fp = maps_->floorplan;
-  const int id = maps_->rooms.IdAt(static_cast<int>(std::floor(fp.WorldToRow(pose.y_m))),
-                                   static_cast<int>(std::floor(fp.WorldToCol(pose.x_m))));
+  const int id = RoomIdAt(maps_->rooms, maps_->floorplan, pose);
   // A pose on no labelled pixel (a door opening) gives no evidence.
   if (id == 0) return;
   room_evidence_.assign(static_cast<size_t>(maps_->rooms.NumIds()), 0.0f);

@@ -30,6 +30,10 @@ struct SceneMaps {
   std::vector<uint8_t> room_cells;    // [rows * cols] of the DESDF: the id at each cell's pixel
   std::vector<uint8_t> room_present;  // [rooms.NumIds()]: the ids that occur in room_cells
 };
+// The room-type id of the map pixel under a world pose (0: no room, e.g. a door opening): the
+// room of a ground-truth pose, for the prior's truth source and for the classifiers' labels.
+int RoomIdAt(const data::RoomRaster& rooms, const geometry::Floorplan& floorplan,
+             const geometry::Pose2& pose);
 // The value of a map-resolution raster at each DESDF cell's pixel, [rows * cols] (0 outside).
 std::vector<uint8_t> SampleOnCells(const std::vector<uint8_t>& raster, int raster_rows,
                                    int raster_cols, const geometry::Desdf& desdf);

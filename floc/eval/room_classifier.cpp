@@ -4,13 +4,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/data/rooms.h"
+#include "floc/eval/frame_localizer.h"
 #include "floc/geometry/floorplan.h"
 #include "floc/models/state_dict.h"
 #include "pretrain/clustering.h"
@@ -71,9 +71,7 @@ LabelledFrames ReadLabelledFrames(const data::FrameSet& set, const std::string& 
     const data::RoomRaster rooms = data::LoadRoomRaster(set.SceneDir(scene), fp.rows(), fp.cols());
     for (const auto& [id, name] : rooms.names) type_index(name);
     for (size_t i = 0; i < d.poses.size(); ++i) {
-      const auto& p = d.poses[i];
-      const int id = rooms.IdAt(static_cast<int>(std::floor(fp.WorldToRow(p.y_m))),
-                                static_cast<int>(std::floor(fp.WorldToCol(p.x_m))));
+      const int id = RoomIdAt(rooms, fp, d.poses[i]);
       if (id == 0) continue;  // a door opening or a wall pixel: no label
       const int chunk = static_cast<int>(i) / views, view = static_cast<int>(i) % views;
       const std::string path = trajectory ? set.StepImagePath(scene, static_cast<int>(i))
