@@ -113,25 +113,39 @@ Collection Subset(const Collection& c, const std::vector<bool>& keep) {
   return out;
 }
 
-std::vector<int> ReadEvalRooms(const Collection& c) {
+std::vector<EvalRoom> ReadEvalRoomTable(const Collection& c) {
   const std::string path = c.dir + "/captures_eval_only.csv";
   if (!FileExists(path)) return {};
   const CsvRows csv = ReadCsv(path);
   const int c_img = data::CsvColumn(csv, "image", path),
-            c_room = data::CsvColumn(csv, "room_id", path);
-  std::map<std::string, int> room_of;
-  for (const auto& [no, f] : csv.rows)
-    room_of[f[c_img]] = data::ParseIntField(f[c_room], fmt::format("{}:{}", path, no));
-  std::map<std::pair<int, int>, int> dense;
-  std::vector<int> rooms(c.size(), -1);
+            c_room = data::CsvColumn(csv, "room_id", path),
+            c_type = data::OptionalCsvColumn(csv, "room_type");
+  std::map<std::string, EvalRoom> room_of;
+  for (const auto& [no, f] : csv.rows) {
+    room_of[f[c_img]] = {data::ParseIntField(f[c_room], fmt::format("{}:{}", path, no)),
+                         c_type >= 0 ? f[c_type] : std::string()};
+  }
+  std::vector<EvalRoom> rooms(c.size());
   for (size_t i = 0; i < c.size(); ++i) {
     const auto it = room_of.find(c.images[i]);
     if (it == room_of.end())
       throw Error(fmt::format("{}: no room for image {}", path, c.images[i]));
-    if (it->second < 0) continue;
-    rooms[i] =
-        dense.emplace(std::make_pair(c.meta[i].scene, it->second), static_cast<int>(dense.size()))
-            .first->second;
+    rooms[i] = it->second;
+  }
+  return rooms;
+}
+
+std::vector<int> ReadEvalRooms(const Collection& c) {
+  const std::vector<EvalRoom> table = ReadEvalRoomTable(c);
+  if (table.empty()) return {};
+  std::map<std::pair<int, int>, int> dense;
+  std::vector<int> rooms(c.size(), -1);
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (table[i].room_id < 0) continue;
+    rooms[i] = dense
+                   .emplace(std::make_pair(c.meta[i].scene, table[i].room_id),
+                            static_cast<int>(dense.size()))
+                   .first->second;
   }
   return rooms;
 }

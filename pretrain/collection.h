@@ -50,6 +50,14 @@ Collection ReadCollection(const CollectionOptions& options);
 // Keeps the images whose flag is set (ids stay dense).
 Collection Subset(const Collection& c, const std::vector<bool>& keep);
 
+// EVALUATION ONLY: each image's row of captures_eval_only.csv beside captures.csv, in the
+// order of `c` (room_id -1 outside any room; room_type empty when the file has no such column).
+// Empty when that file is absent; an image it does not list is an error naming the file.
+struct EvalRoom {
+  int room_id = -1;
+  std::string room_type;
+};
+std::vector<EvalRoom> ReadEvalRoomTable(const Collection& c);
 // EVALUATION ONLY: the ground-truth room of each image of `c`, as one integer per image
 // (rooms of different scenes get different ids; -1 outside any room), from
 // captures_eval_only.csv beside captures.csv. Empty when that file is absent.

@@ -3,13 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <map>
 #include <set>
 
 #include "floc/core/config.h"
 #include "floc/core/error.h"
-#include "floc/core/file_io.h"
-#include "floc/data/text_io.h"
 #include "floc/dist/distributed.h"
 #include "pretrain/embedding.h"
 #include "pretrain/image_bank.h"
@@ -89,32 +86,27 @@ class RoomType final : public PretrainMethod {
 }  // namespace
 
 std::vector<int> ReadEvalRoomTypes(const Collection& c, std::vector<std::string>* types) {
-  const std::string path = c.dir + "/captures_eval_only.csv";
-  if (!FileExists(path))
+  const std::vector<EvalRoom> table = ReadEvalRoomTable(c);
+  if (table.empty())
     throw Error(
-        fmt::format("{}: not found (room_type is the supervised control: it reads each "
-                    "capture's true room type there)",
-                    path));
-  const data::CsvRows csv = data::ReadCsv(path);
-  const int c_img = data::CsvColumn(csv, "image", path),
-            c_room = data::CsvColumn(csv, "room_id", path),
-            c_type = data::CsvColumn(csv, "room_type", path);
+        fmt::format("{}/captures_eval_only.csv: not found (room_type is the supervised "
+                    "control: it reads each capture's true room type there)",
+                    c.dir));
   // A capture outside every room (room_id < 0) has no type.
-  std::map<std::string, std::string> type_of;
   std::set<std::string> names;
-  for (const auto& [no, f] : csv.rows) {
-    const bool inside = data::ParseIntField(f[c_room], fmt::format("{}:{}", path, no)) >= 0;
-    type_of[f[c_img]] = inside ? f[c_type] : "";
-    if (inside) names.insert(f[c_type]);
+  for (const EvalRoom& r : table) {
+    if (r.room_id < 0) continue;
+    if (r.room_type.empty())
+      throw Error(fmt::format("{}/captures_eval_only.csv: no room_type for a capture in room {}",
+                              c.dir, r.room_id));
+    names.insert(r.room_type);
   }
   types->assign(names.begin(), names.end());
   std::vector<int> out(c.size(), -1);
   for (size_t i = 0; i < c.size(); ++i) {
-    const auto it = type_of.find(c.images[i]);
-    if (it == type_of.end())
-      throw Error(fmt::format("{}: no room type for image {}", path, c.images[i]));
-    const auto t = std::find(types->begin(), types->end(), it->second);
-    if (t != types->end()) out[i] = static_cast<int>(t - types->begin());
+    if (table[i].room_id < 0) continue;
+    out[i] = static_cast<int>(std::find(types->begin(), types->end(), table[i].room_type) -
+                              types->begin());
   }
   return out;
 }
