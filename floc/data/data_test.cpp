@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/data/dataset.h"
 #include "floc/data/rooms.h"
+#include "floc/data/s3d_rooms.h"
 #include "floc/data/text_io.h"
 #include "floc/geometry/camera.h"
 #include "floc/synth/builtin_scene.h"
@@ -153,4 +155,77 @@ TEST_CASE("rooms.png and rooms.yaml: round trip, and bad tables or images name t
   CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("id 2 occurs in the image"));
   WriteFileAtomic(yaml, "types:\n  1: bedroom\n  2: kitchen\ncolours: {}\n");
   CHECK_THROWS_WITH(LoadRoomRaster(dir), Contains("colours"));
+}
+
+// tests/fixtures/structured3d/annotation_3d.json, made by hand in Structured3D's format (mm,
+// shifted by (-1234, 567) so that the 0.5 m rounding of the grid matters): a 3 x 2 m bedroom, a
+// 2 x 2 m bathroom beside it, an undefined 2 x 1 m room below the bedroom, a door floor in their
+// shared wall, a window floor reaching 4 m outside (not part of the grid), an outer wall and a
+// ceiling plane (neither drawn). At 0.1 m/px the grid spans x -1.5 .. 4.0 m, y 0.5 .. 4.0 m.
+TEST_CASE("Structured3D annotation_3d.json: room polygons on the viewmap grid and bad files named",
+          "[data]") {
+  const std::string fixture =
+      std::string(FLOC_SOURCE_DIR) + "/tests/fixtures/structured3d/annotation_3d.json";
+  const RoomRaster r = S3dRoomRaster(fixture, 0.1);
+  CHECK(r.cols == 55);
+  CHECK(r.rows == 35);
+  const auto id = [&r](const std::string& name) {
+    for (const auto& [i, n] : r.names)
+      if (n == name) return i;
+    return -1;
+  };
+  REQUIRE(r.names.size() == S3dRoomTypes().size());
+  CHECK(id("living_room") == 1);
+  CHECK(r.IdAt(10, 15) == id("bedroom"));   // x 0.0 m, y 1.5 m
+  CHECK(r.IdAt(10, 42) == id("bathroom"));  // x 2.7 m
+  CHECK(r.IdAt(25, 10) == 0);               // the undefined room
+  CHECK(r.IdAt(12, 32) == 0);               // the door in the shared wall
+  CHECK(r.IdAt(32, 45) == 0);               // outside every room
+  CHECK(r.IdAt(5, 54) == 0);                // under the window: not drawn
+  CHECK(r.IdAt(0, 2) == id("bedroom"));     // the bedroom's corner at pixel (2.66, 0.67)
+  CHECK(r.IdAt(0, 1) == 0);
+  // At F3Loc's 0.02 m/px the grid is 5x finer; a map.png of another size is refused.
+  CHECK(S3dRoomRaster(fixture, 0.02, 175, 275).rows == 175);
+  CHECK_THROWS_WITH(S3dRoomRaster(fixture, 0.02, 175, 274),
+                    Contains(fixture) && Contains("275 x 175") && Contains("274 x 175"));
+
+  // A scene folder without rooms.png reads its annotation; rooms.png, when present, wins.
+  const std::string dir = floc::testing::TempDir("s3d_rooms");
+  std::filesystem::copy_file(fixture, dir + "/annotation_3d.json");
+  REQUIRE(HasRoomRaster(dir));
+  CHECK(LoadRoomRaster(dir, 35, 55, 0.1).ids == r.ids);
+  CHECK_THROWS_WITH(LoadRoomRaster(dir, 35, 56, 0.1), Contains("annotation_3d.json"));
+  RoomRaster tiny;
+  tiny.rows = tiny.cols = 1;
+  tiny.ids = {1};
+  tiny.names = {{1, "bedroom"}};
+  SaveRoomRaster(dir, tiny);
+  CHECK(LoadRoomRaster(dir, 1, 1, 0.1).ids == tiny.ids);
+
+  // Bad files name the file and the entry.
+  const std::string text = floc::ReadFile(fixture);
+  const std::string bad = dir + "/bad.json";
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    WriteFileAtomic(bad, t.replace(at, from.size(), to));
+  };
+  WriteFileAtomic(bad, text.substr(0, text.size() / 2));
+  CHECK_THROWS_WITH(S3dRoomRaster(bad, 0.1), Contains(bad) && Contains("not valid JSON"));
+  with("\"bathroom\"", "\"ballroom\"");
+  CHECK_THROWS_WITH(S3dRoomRaster(bad, 0.1), Contains(bad) && Contains("unknown semantic type "
+                                                                       "'ballroom'"));
+  with("\"planeID\":[1]", "\"planeID\":[70]");
+  CHECK_THROWS_WITH(S3dRoomRaster(bad, 0.1),
+                    Contains("semantics[1].planeID[0] = 70") && Contains("below 7"));
+  with("\"semantics\"", "\"semantic\"");
+  CHECK_THROWS_WITH(S3dRoomRaster(bad, 0.1), Contains("has no 'semantics'"));
+  with("\"coordinate\":[1766,567,0.0]", "\"coordinate\":[1766]");
+  CHECK_THROWS_WITH(S3dRoomRaster(bad, 0.1), Contains("junctions[1].coordinate"));
+  // The bathroom's floor without its last line: the loop does not close.
+  with("[0,0,0,0,1,1,1,1,0", "[0,0,0,0,1,1,1,0,0");
+  CHECK_THROWS_WITH(S3dRoomRaster(bad, 0.1),
+                    Contains("semantics[1] (plane 1)") && Contains("do not close"));
+  CHECK_THROWS_WITH(S3dRoomRaster(dir + "/none.json", 0.1), Contains("none.json"));
 }

@@ -7,10 +7,13 @@
 #include "floc/core/config.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
+#include "floc/data/s3d_rooms.h"
 
 namespace floc::data {
 
-bool HasRoomRaster(const std::string& dir) { return FileExists(dir + "/rooms.png"); }
+bool HasRoomRaster(const std::string& dir) {
+  return FileExists(dir + "/rooms.png") || FileExists(dir + "/annotation_3d.json");
+}
 
 namespace {
 
@@ -47,13 +50,17 @@ std::map<int, std::string> LoadRoomNames(const std::string& path) {
 
 }  // namespace
 
-RoomRaster LoadRoomRaster(const std::string& dir, int expected_rows, int expected_cols) {
+RoomRaster LoadRoomRaster(const std::string& dir, int expected_rows, int expected_cols,
+                          double resolution_m_per_px) {
   const std::string png = dir + "/rooms.png";
+  if (!FileExists(png) && FileExists(dir + "/annotation_3d.json"))
+    return S3dRoomRaster(dir + "/annotation_3d.json", resolution_m_per_px, expected_rows,
+                         expected_cols);
   if (!FileExists(png)) {
     throw Error(fmt::format(
         "{}: no rooms.png (this needs room-labelled floorplans: one room-type id per map pixel "
-        "and rooms.yaml; floc synth writes them, `floc synth rooms --data DIR` adds them to a "
-        "synthetic set written without)",
+        "and rooms.yaml, or a Structured3D scene's annotation_3d.json; floc synth writes them, "
+        "`floc synth rooms --data DIR` adds them to a synthetic set written without)",
         dir));
   }
   RoomRaster r;

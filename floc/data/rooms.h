@@ -7,8 +7,9 @@
 //     1: bedroom
 //     2: bathroom
 //
-// `floc synth` writes both for every scene (the layouts know each room's type); a set without
-// them reads as before, and only what needs room types (the room prior) asks for them.
+// `floc synth` writes both for every scene (the layouts know each room's type); a Structured3D
+// scene without them is read from its own annotation_3d.json (s3d_rooms.h). A set with neither
+// reads as before, and only what needs room types (the room prior) asks for them.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -31,13 +32,15 @@ struct RoomRaster {
   int NumIds() const { return names.empty() ? 1 : names.rbegin()->first + 1; }
 };
 
+// rooms.png, or annotation_3d.json (a Structured3D scene's own room annotation).
 bool HasRoomRaster(const std::string& scene_dir);
-// rooms.png and rooms.yaml of a scene folder. Throws naming the file: a missing file (with what
-// writes it), a malformed table (ids outside 1..255, empty or repeated names, unknown keys), a
-// multi-channel image, an id in the image that the table does not name, or a size other than
-// expected_rows x expected_cols (the map's; 0 skips the check).
+// rooms.png and rooms.yaml of a scene folder; without rooms.png, the scene's annotation_3d.json
+// drawn on the map's grid at resolution_m_per_px (S3dRoomRaster). Throws naming the file: a
+// missing file (with what writes it), a malformed table (ids outside 1..255, empty or repeated
+// names, unknown keys), a multi-channel image, an id in the image that the table does not name,
+// or a size other than expected_rows x expected_cols (the map's; 0 skips the check).
 RoomRaster LoadRoomRaster(const std::string& scene_dir, int expected_rows = 0,
-                          int expected_cols = 0);
+                          int expected_cols = 0, double resolution_m_per_px = 0.02);
 // Writes both files atomically.
 void SaveRoomRaster(const std::string& scene_dir, const RoomRaster& raster);
 

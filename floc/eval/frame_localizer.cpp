@@ -39,7 +39,8 @@ SceneMaps LoadSceneMaps(const std::string& map_path, const std::string& name,
     m.free_cells = FreeCells(m.floorplan, m.desdf);
   if (o.room_prior.on()) {
     const std::string dir = map_path.substr(0, map_path.rfind('/'));
-    m.rooms = data::LoadRoomRaster(dir, m.floorplan.rows(), m.floorplan.cols());
+    m.rooms = data::LoadRoomRaster(dir, m.floorplan.rows(), m.floorplan.cols(),
+                                   m.floorplan.resolution_m_per_px());
     m.room_cells = SampleOnCells(m.rooms.ids, m.rooms.rows, m.rooms.cols, m.desdf);
     m.room_present = filters::PresentRoomTypes(m.room_cells, m.rooms.NumIds());
   }

@@ -68,7 +68,8 @@ LabelledFrames ReadLabelledFrames(const data::FrameSet& set, const std::string& 
   for (const std::string& scene : set.split().Get(split)) {
     const data::SceneData d = set.LoadScene(scene, 0);
     const auto fp = geometry::Floorplan::LoadPng(set.MapPath(scene), set.resolution_m_per_px());
-    const data::RoomRaster rooms = data::LoadRoomRaster(set.SceneDir(scene), fp.rows(), fp.cols());
+    const data::RoomRaster rooms =
+        data::LoadRoomRaster(set.SceneDir(scene), fp.rows(), fp.cols(), fp.resolution_m_per_px());
     for (const auto& [id, name] : rooms.names) type_index(name);
     for (size_t i = 0; i < d.poses.size(); ++i) {
       const int id = RoomIdAt(rooms, fp, d.poses[i]);
