@@ -7,13 +7,12 @@
 # pretrain.<name>: config (experiments/pretrain/<config>.yaml); maps: the set whose map.png
 #   files depth_align casts its targets on, or whose semantics.png ego2map crops (f, g).
 # models.<name>: variant (experiments/models/<variant>.yaml, plus the preset's
-#   presets/<preset>/<variant>.yaml where present); data: the training set (f: *_f, s3d:
-#   *_s3d); init_from: the pre-training whose encoder initializes the trunk; trunk_from: the
-#   model run whose trunk (best.pt) initializes it instead (the multi-view rows start from the
-#   single-frame row of the same initialization: from scratch, the multi-view net stayed at the
-#   no-image floor on the bench, val loss 0.73 after 4 epochs against 0.34 from F3Loc_s's
-#   trunk); branches: the mono
-#   and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
+#   presets/<preset>/<variant>.yaml where present; a list composes several in order); data: the
+#   training set (f: *_f, s3d: *_s3d); init_from: the pre-training whose encoder initializes
+#   the trunk; trunk_from: the model run whose trunk (best.pt) initializes it instead (the
+#   multi-view rows start from the single-frame row of the same initialization: from scratch,
+#   the multi-view net stayed at the no-image floor on the bench, val loss 0.73 after 4 epochs
+#   against 0.34 from F3Loc_s's trunk); branches: the mono and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
 # probe_*: the encoder probe (variant probe: the trunk frozen at the pre-trained encoder, only
 #   the head trains), one per Table 6 pre-training and one for F3Loc's own initialization.
 pretrain:
@@ -59,6 +58,17 @@ models:
   probe_spa: {variant: probe, data: f, init_from: spa, method: "SPA-style (no teacher)"}
   probe_pri3d: {variant: probe, data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style)"}
   probe_room_type: {variant: probe, data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels)"}
+  # Trunk depth 4 (variant overlay deep: the trunk keeps layer3 and layer4; experiments/presets/
+  # <preset>/deep.yaml): the single-frame rows whose comparison asks whether an encoder's
+  # room knowledge survives fine-tuning, fine-tuned and probed.
+  f3loc_s_deep: {variant: [mono, deep], data: f, method: "F3Loc_s (trunk to layer4)"}
+  ours_s_deep: {variant: [mono, deep], data: f, init_from: room_style, method: "Ours_s (trunk to layer4)"}
+  room_type_s_deep: {variant: [mono, deep], data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels; trunk to layer4)"}
+  pri3d_s_deep: {variant: [mono, deep], data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; trunk to layer4)"}
+  probe_none_deep: {variant: [probe, deep], data: f, method: "none (F3Loc's initialization; trunk to layer4)"}
+  probe_room_style_deep: {variant: [probe, deep], data: f, init_from: room_style, method: "room style (ours; trunk to layer4)"}
+  probe_room_type_deep: {variant: [probe, deep], data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels; trunk to layer4)"}
+  probe_pri3d_deep: {variant: [probe, deep], data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style; trunk to layer4)"}
   s3d_f3loc_s: {variant: mono_s3d, data: s3d}
   s3d_ours_s: {variant: mono_s3d, data: s3d, init_from: room_style, method: Ours_s}
   s3d_pri3d_s: {variant: mono_s3d, data: s3d, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style)"}

@@ -136,6 +136,22 @@ table6:
     - {id: room_type, method: "Room-type supervised (positive control; uses room labels)", paper: {}, result: "eval/room_type_s{seed}_{set}.json"}
     - {id: constant, method: "Constant depth (no image; training mean at F3Loc_s's column count)", paper: {}, result: "eval/constant_f3loc_s_{set}.json"}
   comparisons: [[ours_s, none], [ours_s, simclr], [ours_s, crl], [ours_s, ego2map], [ours_s, ecl], [ours_s, spa], [ours_s, pri3d], [ours_s, depth_align], [none, constant], [room_type, none]]
+table1_deep:
+  title: "Trunk depth 4: the single-frame rows with a trunk that keeps layer3 and layer4 (CPU preset: ResNet-18, layer4 dilated, 10 columns), fine-tuned and probed"
+  kind: recall
+  sets: {f: "synth_f (paper: Gibson(f))", g: "synth_g (paper: Gibson(g))"}
+  rows:
+    - {id: none, method: "F3Loc_s (trunk to layer4)", paper: {}, result: "eval/f3loc_s_deep{seed}_{set}.json"}
+    - {id: room_type, method: "Room-type supervised_s (positive control; uses room labels; trunk to layer4)", paper: {}, result: "eval/room_type_s_deep{seed}_{set}.json"}
+    - {id: ours, method: "Ours_s (trunk to layer4)", paper: {}, result: "eval/ours_s_deep{seed}_{set}.json"}
+    - {id: pri3d, method: "3DP-as-described_s (Pri3D-style; trunk to layer4)", paper: {}, result: "eval/pri3d_s_deep{seed}_{set}.json"}
+    - {id: probe_none, method: "probe: none (F3Loc's initialization, frozen; trunk to layer4)", paper: {}, result: "eval/probe_none_deep{seed}_{set}.json"}
+    - {id: probe_room_type, method: "probe: room-type supervised (control; uses room labels; frozen, trunk to layer4)", paper: {}, result: "eval/probe_room_type_deep{seed}_{set}.json"}
+    - {id: probe_room_style, method: "probe: room style (ours, frozen; trunk to layer4)", paper: {}, result: "eval/probe_room_style_deep{seed}_{set}.json"}
+    - {id: probe_pri3d, method: "probe: 3DP-as-described (frozen; trunk to layer4)", paper: {}, result: "eval/probe_pri3d_deep{seed}_{set}.json"}
+    - {id: constant, method: "Constant depth (no image; training mean at 10 columns)", paper: {}, result: "eval/constant_f3loc_s_deep_{set}.json"}
+    - {id: oracle, method: "Oracle at 10 columns (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_s_deep_{set}.json"}
+  comparisons: [[room_type, none], [ours, none], [ours, room_type], [pri3d, none], [ours, pri3d], [probe_room_type, probe_none], [probe_room_style, probe_none], [probe_room_style, probe_room_type], [none, constant]]
 table6_probe:
   title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
   kind: recall

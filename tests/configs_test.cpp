@@ -207,7 +207,13 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"spa_s", "f3loc_s"},
       {"probe_spa", "probe_none"},
       {"room_type_s", "f3loc_s"},
-      {"probe_room_type", "probe_none"}};
+      {"probe_room_type", "probe_none"},
+      {"ours_s_deep", "f3loc_s_deep"},
+      {"room_type_s_deep", "f3loc_s_deep"},
+      {"pri3d_s_deep", "f3loc_s_deep"},
+      {"probe_room_style_deep", "probe_none_deep"},
+      {"probe_room_type_deep", "probe_none_deep"},
+      {"probe_pri3d_deep", "probe_none_deep"}};
   // 3DP's multi-view network differs from F3Loc's in its trunk and upsampling only.
   std::set<std::string> network_3dp = model_init;
   network_3dp.insert({"model.mv.trunk", "model.mv.upsample"});
@@ -318,6 +324,48 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
   in.sets["f"] = TinyData() + "/synth_f";
   in.sets["episodes"] = TinyData() + "/episodes";
   CHECK_THROWS_WITH(plan::MakePlan(in), Catch::Contains("trunk_from"));
+}
+
+TEST_CASE("variant lists compose in order: the deep rows differ from theirs in the trunk alone") {
+  for (const std::string preset : {"cpu", "paper"}) {
+    const auto planned = Planned(preset);
+    for (const auto& [deep, plain] :
+         {std::pair{"f3loc_s_deep", "f3loc_s"}, std::pair{"probe_none_deep", "probe_none"}}) {
+      INFO(preset << ": " << deep << " against " << plain);
+      const auto a =
+          train::LoadTrainOptions(ConfigNode::LoadFile(planned.at(std::string("model/") + deep)));
+      const auto b =
+          train::LoadTrainOptions(ConfigNode::LoadFile(planned.at(std::string("model/") + plain)));
+      CHECK(a.model.mono.trunk.last_layer == 4);
+      CHECK(a.freeze_trunk == b.freeze_trunk);
+      // The CPU preset's deep trunk is ResNet-18 to layer4 with layer4 dilated; the paper
+      // preset's single-frame trunk is that already (ResNet-50), so there the rows are alike.
+      if (preset == "cpu") {
+        CHECK(a.model.mono.trunk.depth == 18);
+        CHECK(a.model.mono.trunk.dilate == std::array<bool, 3>{false, false, true});
+        CHECK(b.model.mono.trunk.last_layer == 2);
+      }
+      const std::set<std::string> trunk = {"method", "model.mono.trunk"};
+      YAML::Node na = ConfigNode::LoadFile(planned.at(std::string("model/") + deep)).node();
+      YAML::Node nb = ConfigNode::LoadFile(planned.at(std::string("model/") + plain)).node();
+      CHECK(Canonical(na, trunk) == Canonical(nb, trunk));
+    }
+  }
+  // An empty list and an unknown member are refused, naming the key.
+  const std::string dir = testing::TempDir("variant_list");
+  plan::PlanInputs in;
+  const std::string src = FLOC_SOURCE_DIR;
+  in.manifest = dir + "/runs.yaml";
+  in.experiments = src + "/experiments";
+  in.preset_dir = src + "/experiments/presets/cpu";
+  in.run_dir = dir + "/run";
+  in.sets["f"] = TinyData() + "/synth_f";
+  in.sets["episodes"] = TinyData() + "/episodes";
+  WriteFileAtomic(in.manifest, "pretrain: {}\nmodels:\n  a: {variant: [mono, dep], data: f}\n");
+  CHECK_THROWS_WITH(plan::MakePlan(in), Catch::Contains("variant") && Catch::Contains("dep.yaml"));
+  WriteFileAtomic(in.manifest, "pretrain: {}\nmodels:\n  a: {variant: [], data: f}\n");
+  CHECK_THROWS_WITH(plan::MakePlan(in),
+                    Catch::Contains("variant") && Catch::Contains("no variant"));
 }
 
 TEST_CASE("plan --seed: runs named @k with train.seed k, reading the @k runs they need") {

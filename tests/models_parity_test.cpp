@@ -145,6 +145,42 @@ TEST_CASE("ResNet-18 trunk: its channels-last run equals the plain NCHW one, val
   }
 }
 
+// Replacing a stride by dilation (a trous): with the same weights, every second row and column
+// of the dilated trunk's output is the strided trunk's output. Holds for BasicBlock trunks, which
+// torchvision refuses to dilate; checked at layer3 and layer4 with BatchNorm in eval mode.
+TEST_CASE("ResNet-18 with dilated layer3 and layer4: its even pixels equal the strided trunk's",
+          "[models]") {
+  torch::manual_seed(11);
+  torch::NoGradGuard ng;
+  ResNet strided(ResNetOptions{18, {false, false, false}, 4, false});
+  for (const auto& d :
+       std::vector<std::array<bool, 3>>{{false, false, true}, {false, true, true}}) {
+    ResNetOptions o = strided->options();
+    o.dilate = d;
+    ResNet dilated(o);
+    const auto src = strided->named_parameters(), dst = dilated->named_parameters();
+    REQUIRE(src.size() == dst.size());
+    for (const auto& kv : src) dst[kv.key()].copy_(kv.value());
+    // Non-trivial running statistics, so that eval-mode BatchNorm is not the identity.
+    for (const auto& kv : strided->named_buffers()) {
+      if (kv.key().find("running_") != std::string::npos) kv.value().uniform_(0.5, 1.5);
+      dilated->named_buffers()[kv.key()].copy_(kv.value());
+    }
+    strided->eval();
+    dilated->eval();
+    const torch::Tensor x = torch::randn({2, 3, 128, 160});
+    const auto a = strided->ForwardLayers(x), b = dilated->ForwardLayers(x);
+    const int factor = d[1] ? 4 : 2;  // output stride 8 or 16 instead of 32
+    CHECK(b[3].size(3) == a[3].size(3) * factor);
+    const torch::Tensor sub =
+        b[3].slice(2, 0, c10::nullopt, factor).slice(3, 0, c10::nullopt, factor);
+    INFO("dilate layer3 " << d[1]);
+    CHECK(RelErr(sub, a[3]) < 1e-5);
+    if (d[1])
+      CHECK(RelErr(b[2].slice(2, 0, c10::nullopt, 2).slice(3, 0, c10::nullopt, 2), a[2]) < 1e-5);
+  }
+}
+
 TEST_CASE("bottleneck_dilated.pt: one dilated Bottleneck with a 1x1 downsample",
           "[parity][models]") {
   torch::NoGradGuard ng;

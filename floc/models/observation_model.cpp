@@ -34,10 +34,6 @@ ResNetOptions LoadResNetOptions(const ConfigNode& n, ResNetOptions o) {
       n.GetChoice("layout", o.channels_last ? "auto" : "nchw", {"auto", "nchw"}) == "auto";
   n.Finish();
   if (o.depth != 18 && o.depth != 34 && o.depth != 50) n.Fail("depth", "must be 18, 34 or 50");
-  if (o.depth != 50 && (o.dilate[0] || o.dilate[1] || o.dilate[2])) {
-    n.Fail("dilate",
-           fmt::format("ResNet-{} (BasicBlock) cannot replace stride with dilation", o.depth));
-  }
   return o;
 }
 

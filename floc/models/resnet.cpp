@@ -23,12 +23,14 @@ nn::Sequential Downsample(int in, int out, int stride) {
 
 }  // namespace
 
+// torchvision refuses dilation in BasicBlock; here both 3x3 convolutions take it (padding =
+// dilation keeps the size), so a ResNet-18/34 can trade a stride for dilation as a ResNet-50 does:
+// the first block of a dilated layer keeps the previous dilation (stride 1), the others dilate.
+// Without dilation the block is torchvision's (same parameter names and shapes).
 BasicBlockImpl::BasicBlockImpl(int inplanes, int planes, int stride, bool ds, int dilation) {
-  if (dilation > 1)
-    throw Error("resnet: BasicBlock (ResNet-18/34) does not support dilation, as in torchvision");
-  conv1 = register_module("conv1", Conv(inplanes, planes, 3, stride, 1, 1));
+  conv1 = register_module("conv1", Conv(inplanes, planes, 3, stride, dilation, dilation));
   bn1 = register_module("bn1", nn::BatchNorm2d(planes));
-  conv2 = register_module("conv2", Conv(planes, planes, 3, 1, 1, 1));
+  conv2 = register_module("conv2", Conv(planes, planes, 3, 1, dilation, dilation));
   bn2 = register_module("bn2", nn::BatchNorm2d(planes));
   if (ds) downsample = register_module("downsample", Downsample(inplanes, planes, stride));
 }
@@ -76,10 +78,6 @@ ResNetImpl::ResNetImpl(const ResNetOptions& o) : options_(o) {
   }
   if (o.last_layer < 1 || o.last_layer > 4)
     throw Error(fmt::format("resnet: last_layer must be 1..4 (got {})", o.last_layer));
-  if (!bottleneck && (o.dilate[0] || o.dilate[1] || o.dilate[2])) {
-    throw Error(
-        fmt::format("resnet: ResNet-{} cannot replace stride with dilation (BasicBlock)", o.depth));
-  }
   conv1 = register_module("conv1", Conv(3, 64, 7, 2, 3, 1));
   bn1 = register_module("bn1", nn::BatchNorm2d(64));
   const int expansion = bottleneck ? 4 : 1;

@@ -90,12 +90,22 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
   }
   for (const std::string& name : model_names) {
     const ConfigNode r = models.Child(name);
-    const std::string variant = r.Require<std::string>("variant");
-    const std::string file = in.experiments + "/models/" + variant + ".yaml";
-    if (!FileExists(file)) r.Fail("variant", fmt::format("{} does not exist", file));
-    std::vector<std::string> bases = {Absolute(preset_model), Absolute(file)};
-    const std::string preset_variant = in.preset_dir + "/" + variant + ".yaml";
-    if (FileExists(preset_variant)) bases.push_back(Absolute(preset_variant));
+    // `variant` is one name or a list, composed in order: each adds models/<v>.yaml and the
+    // preset's <v>.yaml where present (e.g. [mono, deep]: the single-frame net with the trunk
+    // that the preset's deep.yaml sets).
+    const std::vector<std::string> variants =
+        r.Has("variant") && r.node()["variant"].IsSequence()
+            ? r.Require<std::vector<std::string>>("variant")
+            : std::vector<std::string>{r.Require<std::string>("variant")};
+    if (variants.empty()) r.Fail("variant", "lists no variant");
+    std::vector<std::string> bases = {Absolute(preset_model)};
+    for (const std::string& variant : variants) {
+      const std::string file = in.experiments + "/models/" + variant + ".yaml";
+      if (!FileExists(file)) r.Fail("variant", fmt::format("{} does not exist", file));
+      bases.push_back(Absolute(file));
+      const std::string preset_variant = in.preset_dir + "/" + variant + ".yaml";
+      if (FileExists(preset_variant)) bases.push_back(Absolute(preset_variant));
+    }
     YAML::Node overlay;
     std::vector<std::string> needs;
     if (r.Has("method")) overlay["method"] = r.Require<std::string>("method");
