@@ -14,8 +14,9 @@ model:
   source_frames: 3
   loss_shape_weight: 1.0
   mono:
-    # Stride 8: 20 columns (ResNet-18's BasicBlocks cannot trade a stride for dilation, and 40
-    # columns at stride 4 would leave layer1 alone; the oracle at 20 columns is in Table 1).
+    # Stride 8: 20 columns (40 columns at stride 4 would leave layer1 alone; the oracle at 20
+    # columns is in Table 1). Keeping layer3 and layer4 at stride 8 by dilation costs 7.2 times
+    # this trunk's training step; the deep overlay (deep.yaml) keeps them at stride 16.
     trunk: {depth: 18, dilate: [false, false, false], last_layer: 2}
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 128
