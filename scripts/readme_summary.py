@@ -5,7 +5,9 @@ Reads docs/results/<preset>/table1.csv and comparisons.csv (written by `floc tab
 scripts/update_readme_results.sh) and prints a Markdown block: the main rows of Table 1 at R@1 m
 (mean +- std over seeds, n frames and floors), the headline comparisons with their verdicts,
 which follow from each interval (above 0: supported, below: contradicted, else not resolved),
-and the room prior's comparisons (every table, against the same weights without the prior).
+the room prior's comparisons (every table, against the same weights without the prior), and the
+answer to the paper's title question at each trunk depth: the room-type control, Ours and
+scratch compared (Table 1 and table1_deep).
 Usage: scripts/readme_summary.py docs/results/bench
 """
 import csv
@@ -46,6 +48,100 @@ def verdict(lo, hi):
     return "supported" if lo > 0 else "contradicted" if hi < 0 else "not resolved"
 
 
+# The title question: per trunk depth, its table, the scratch row and the Ours row (the control
+# is the row whose label starts with CONTROL).
+DEPTHS = [("table1", "layer2 (20 columns)", "F3Loc_s", "Ours_s"),
+          ("table1_deep", "layer4 (10 columns)", "F3Loc_s (trunk to layer4)",
+           "Ours_s (trunk to layer4)")]
+CONTROL = "Room-type supervised_s"
+
+
+def fmt_diff(r):
+    lo, hi = float(r["ci_low"]), float(r["ci_high"])
+    return f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}]"
+
+
+def title_question(d, comp):
+    """The 'Can room style knowledge help?' block: a table and one generated sentence per depth."""
+    lines = []
+    sentences = []
+    for table, depth, scratch, ours in DEPTHS:
+        try:
+            rows = read_optional(f"{d}/{table}.csv")
+        except FileNotFoundError:
+            continue
+        control = next((r["method"] for r in rows if r["method"].startswith(CONTROL)), None)
+        if control is None:
+            continue
+
+        def seeds(m):
+            hit = [r for r in rows if r["method"] == m and r["metric"] == "recall_1m"]
+            return hit[0]["seeds"] if hit else "0"
+
+        def find(a, b, s, metric):
+            hit = [r for r in comp if r["table"] == table and r["set"] == s and r["metric"] == metric
+                   and r["method_a"] == a and r["method_b"] == b]
+            return hit[0] if hit else None
+
+        pairs = [("control − scratch", control, scratch), ("Ours − scratch", ours, scratch),
+                 ("Ours − control", ours, control)]
+        for name, a, b in pairs:
+            cells = []
+            for s in ("f", "g"):
+                for metric in ("recall_1m", "recall_0.5m"):
+                    r = find(a, b, s, metric)
+                    cells.append(f"{fmt_diff(r)} {verdict(float(r['ci_low']), float(r['ci_high']))}"
+                                 if r else "not run")
+            lines.append(f"| {depth} | {name} | {seeds(a)} / {seeds(b)} | " + " | ".join(cells) + " |")
+        gains = {s: find(control, scratch, s, "recall_1m") for s in ("f", "g")}
+        seen = [s for s, r in gains.items() if r and float(r["ci_low"]) > 0]
+        if not any(gains.values()):
+            sentences.append(f"At the {depth} trunk the control has no result yet.")
+        elif not seen:
+            sentences.append(
+                f"At the {depth} trunk the control's gain over scratch (R@1 m) is not resolved on "
+                f"either set: this bench does not register room knowledge in the encoder at that "
+                f"depth (control at {seeds(control)} of 3 seeds), so Ours' share of it is undefined.")
+        else:
+            parts = []
+            for s in seen:
+                o = find(ours, scratch, s, "recall_1m")
+                share = (f"Ours reaches {100 * float(o['diff_mean']) / float(gains[s]['diff_mean']):.0f} % "
+                         f"of it ({fmt_diff(o)})" if o else "Ours not run")
+                parts.append(f"synth_{s} {fmt_diff(gains[s])}, {share}")
+            sentences.append(f"At the {depth} trunk the control gains over scratch (R@1 m) on "
+                             + "; ".join(parts) + f" (control at {seeds(control)} of 3 seeds).")
+    evidence = [r for r in comp if r["table"] == "table1" and r["metric"] == "recall_1m"
+                and r["method_a"].startswith("Ours_s + room prior (room discriminator")
+                and r["method_b"].startswith("Ours_s, the weights")]
+    if evidence:
+        sentences.append(
+            "Used as evidence in the localizer instead (the room prior fed by the room "
+            "discriminator: room style clusters named by the map's room labels, no labelled image), "
+            "Ours_s − the same weights without the prior (R@1 m): "
+            + ", ".join(f"synth_{r['set']} {fmt_diff(r)} "
+                        f"{verdict(float(r['ci_low']), float(r['ci_high']))}" for r in evidence)
+            + ".")
+    if not lines:
+        return
+    print()
+    print("**Can room style knowledge help?** The room-type supervised pre-training (it uses room "
+          "labels) is the positive control: what room knowledge in the encoder can give on this "
+          "bench. A − B in points, 95 % interval (comparisons.csv).")
+    print()
+    print("| trunk | A − B | seeds A / B | synth_f R@1 m | synth_f R@0.5 m | synth_g R@1 m | synth_g R@0.5 m |")
+    print("|---|---|---|---|---|---|---|")
+    for line in lines:
+        print(line)
+    print()
+    print(" ".join(sentences))
+
+
+def read_optional(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def main():
     if len(sys.argv) != 2:
         fail("usage: readme_summary.py docs/results/<preset>")
@@ -72,6 +168,7 @@ def main():
             lo, hi = float(r["ci_low"]), float(r["ci_high"])
             out.append(f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}]: {verdict(lo, hi)}")
         print(f"| {a} > {b} | {out[0]} | {out[1]} |")
+    title_question(d, comp)
     prior = [r for r in comp if "room prior" in r["method_a"] and r["metric"] in PRIOR_METRICS]
     if prior:
         print()
