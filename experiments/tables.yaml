@@ -39,7 +39,7 @@ table1:
     - {id: pri3d_m, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling, from the encoder)", paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, result: "eval/pri3d_m{seed}_{set}.json"}
     - {method: "3DP-as-described_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_pri3d_m{seed}_{set}.json"}
     - {id: pri3d_f, method: "3DP-as-described_f (Pri3D-style)", paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, result: "eval/pri3d_f{seed}_{set}.json"}
-    - {id: simclr_s, method: SimCLR_s, paper: {}, result: "eval/simclr_s{seed}_{set}.json"}
+    - {id: simclr_s, method: "SimCLR_s (crop, flip, brightness and contrast jitter; no hue, grayscale or blur)", paper: {}, result: "eval/simclr_s{seed}_{set}.json"}
     - {method: DepthAlign_s (3DP-style), paper: {}, result: "eval/depth_align_s{seed}_{set}.json"}
     - {id: ours_s, method: Ours_s, paper: {f: [8.3, 38.5, 45.3, 43.6], g: [10.7, 38.4, 44.3, 42.4]}, result: "eval/ours_s{seed}_{set}.json"}
     - {id: room_type_s, method: "Room-type supervised_s (positive control; uses room labels)", paper: {}, result: "eval/room_type_s{seed}_{set}.json"}
@@ -125,8 +125,8 @@ table6:
   sets: {g: "synth_g (paper: Gibson(g))"}
   rows:
     - {id: none, method: "none (F3Loc_s)", paper: {g: [4.3, 26.7, 33.7, 32.3]}, result: "eval/f3loc_s{seed}_{set}.json"}
-    - {id: simclr, method: SimCLR, paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s{seed}_{set}.json"}
-    - {id: crl, method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s{seed}_{set}.json"}
+    - {id: simclr, method: "SimCLR (crop, flip, brightness and contrast jitter; no hue, grayscale or blur)", paper: {g: [4.7, 28.2, 35.3, 34.6]}, result: "eval/simclr_s{seed}_{set}.json"}
+    - {id: crl, method: "CRL-style (ours: SimCLR on views drawn by their loss; no RL; NT-Xent tau 0.2, CRL 0.07)", paper: {g: [5.0, 29.7, 37.2, 35.8]}, result: "eval/crl_s{seed}_{set}.json"}
     - {id: ego2map, method: "Ego2-Map-style (ours: image / top-down class map InfoNCE; no RL, no language)", paper: {g: [5.7, 30.6, 36.9, 35.2]}, result: "eval/ego2map_s{seed}_{set}.json"}
     - {id: ecl, method: "ECL-style (ours: 4-heading windows vs a PointNet of their semantic cloud + inverse dynamics; no RL, GT classes)", paper: {g: [7.1, 34.8, 40.5, 38.7]}, result: "eval/ecl_s{seed}_{set}.json"}
     - {id: spa, method: "SPA-style (ours: ResNet-18; voxel unprojection; density volume rendering of RGB + depth; no semantic teacher)", paper: {g: [8.3, 35.7, 41.4, 39.5]}, result: "eval/spa_s{seed}_{set}.json"}
@@ -159,8 +159,8 @@ table6_probe:
   rows:
     - {id: none, method: "none (F3Loc's initialization, frozen)", paper: {}, result: "eval/probe_none{seed}_{set}.json"}
     - {id: room_style, method: "room style (ours, frozen)", paper: {}, result: "eval/probe_room_style{seed}_{set}.json"}
-    - {id: simclr, method: "SimCLR (frozen)", paper: {}, result: "eval/probe_simclr{seed}_{set}.json"}
-    - {id: crl, method: "CRL-style, no RL (frozen)", paper: {}, result: "eval/probe_crl{seed}_{set}.json"}
+    - {id: simclr, method: "SimCLR, no hue, grayscale or blur (frozen)", paper: {}, result: "eval/probe_simclr{seed}_{set}.json"}
+    - {id: crl, method: "CRL-style, no RL, tau 0.2 (frozen)", paper: {}, result: "eval/probe_crl{seed}_{set}.json"}
     - {id: ego2map, method: "Ego2-Map-style (frozen)", paper: {}, result: "eval/probe_ego2map{seed}_{set}.json"}
     - {id: depth_align, method: "Image-depth alignment, 3DP-style (frozen)", paper: {}, result: "eval/probe_depth_align{seed}_{set}.json"}
     - {id: ecl, method: "ECL-style, no RL (frozen)", paper: {}, result: "eval/probe_ecl{seed}_{set}.json"}
