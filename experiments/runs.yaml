@@ -69,6 +69,20 @@ models:
   probe_room_style_deep: {variant: [probe, deep], data: f, init_from: room_style, method: "room style (ours; trunk to layer4)"}
   probe_room_type_deep: {variant: [probe, deep], data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels; trunk to layer4)"}
   probe_pri3d_deep: {variant: [probe, deep], data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style; trunk to layer4)"}
+  # Label efficiency at trunk depth 4 (overlays floors_1of8 / 1of4 / 1of2: the first part of the
+  # training floors, as many steps as on all of them): scratch, Ours, the control and 3DP.
+  f3loc_s_deep_1of8: {variant: [mono, deep, floors_1of8], data: f, method: "F3Loc_s (trunk to layer4), 1/8 of the training floors"}
+  ours_s_deep_1of8: {variant: [mono, deep, floors_1of8], data: f, init_from: room_style, method: "Ours_s (trunk to layer4), 1/8 of the training floors"}
+  room_type_s_deep_1of8: {variant: [mono, deep, floors_1of8], data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels; trunk to layer4), 1/8 of the training floors"}
+  pri3d_s_deep_1of8: {variant: [mono, deep, floors_1of8], data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), 1/8 of the training floors"}
+  f3loc_s_deep_1of4: {variant: [mono, deep, floors_1of4], data: f, method: "F3Loc_s (trunk to layer4), 1/4 of the training floors"}
+  ours_s_deep_1of4: {variant: [mono, deep, floors_1of4], data: f, init_from: room_style, method: "Ours_s (trunk to layer4), 1/4 of the training floors"}
+  room_type_s_deep_1of4: {variant: [mono, deep, floors_1of4], data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels; trunk to layer4), 1/4 of the training floors"}
+  pri3d_s_deep_1of4: {variant: [mono, deep, floors_1of4], data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), 1/4 of the training floors"}
+  f3loc_s_deep_1of2: {variant: [mono, deep, floors_1of2], data: f, method: "F3Loc_s (trunk to layer4), 1/2 of the training floors"}
+  ours_s_deep_1of2: {variant: [mono, deep, floors_1of2], data: f, init_from: room_style, method: "Ours_s (trunk to layer4), 1/2 of the training floors"}
+  room_type_s_deep_1of2: {variant: [mono, deep, floors_1of2], data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels; trunk to layer4), 1/2 of the training floors"}
+  pri3d_s_deep_1of2: {variant: [mono, deep, floors_1of2], data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), 1/2 of the training floors"}
   s3d_f3loc_s: {variant: mono_s3d, data: s3d}
   s3d_ours_s: {variant: mono_s3d, data: s3d, init_from: room_style, method: Ours_s}
   s3d_pri3d_s: {variant: mono_s3d, data: s3d, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style)"}

@@ -152,6 +152,28 @@ table1_deep:
     - {id: constant, method: "Constant depth (no image; training mean at 10 columns)", paper: {}, result: "eval/constant_f3loc_s_deep_{set}.json"}
     - {id: oracle, method: "Oracle at 10 columns (ground-truth depths)", paper: {}, result: "eval/oracle_cols_f3loc_s_deep_{set}.json"}
   comparisons: [[room_type, none], [ours, none], [ours, room_type], [pri3d, none], [ours, pri3d], [probe_room_type, probe_none], [probe_room_style, probe_none], [probe_room_style, probe_room_type], [none, constant]]
+label_fractions:
+  title: "Label efficiency at trunk depth 4: fine-tuning on 1/8, 1/4, 1/2 and all of the training floors (as many steps each), single-frame"
+  kind: recall
+  sets: {f: "synth_f", g: "synth_g"}
+  rows:
+    - {id: none_8, method: "F3Loc_s (trunk to layer4), 1/8 of the training floors", paper: {}, result: "eval/f3loc_s_deep_1of8{seed}_{set}.json"}
+    - {id: ctl_8, method: "Room-type supervised_s (positive control; uses room labels; trunk to layer4), 1/8 of the training floors", paper: {}, result: "eval/room_type_s_deep_1of8{seed}_{set}.json"}
+    - {id: ours_8, method: "Ours_s (trunk to layer4), 1/8 of the training floors", paper: {}, result: "eval/ours_s_deep_1of8{seed}_{set}.json"}
+    - {id: pri3d_8, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), 1/8 of the training floors", paper: {}, result: "eval/pri3d_s_deep_1of8{seed}_{set}.json"}
+    - {id: none_4, method: "F3Loc_s (trunk to layer4), 1/4 of the training floors", paper: {}, result: "eval/f3loc_s_deep_1of4{seed}_{set}.json"}
+    - {id: ctl_4, method: "Room-type supervised_s (positive control; uses room labels; trunk to layer4), 1/4 of the training floors", paper: {}, result: "eval/room_type_s_deep_1of4{seed}_{set}.json"}
+    - {id: ours_4, method: "Ours_s (trunk to layer4), 1/4 of the training floors", paper: {}, result: "eval/ours_s_deep_1of4{seed}_{set}.json"}
+    - {id: pri3d_4, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), 1/4 of the training floors", paper: {}, result: "eval/pri3d_s_deep_1of4{seed}_{set}.json"}
+    - {id: none_2, method: "F3Loc_s (trunk to layer4), 1/2 of the training floors", paper: {}, result: "eval/f3loc_s_deep_1of2{seed}_{set}.json"}
+    - {id: ctl_2, method: "Room-type supervised_s (positive control; uses room labels; trunk to layer4), 1/2 of the training floors", paper: {}, result: "eval/room_type_s_deep_1of2{seed}_{set}.json"}
+    - {id: ours_2, method: "Ours_s (trunk to layer4), 1/2 of the training floors", paper: {}, result: "eval/ours_s_deep_1of2{seed}_{set}.json"}
+    - {id: pri3d_2, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), 1/2 of the training floors", paper: {}, result: "eval/pri3d_s_deep_1of2{seed}_{set}.json"}
+    - {id: none_1, method: "F3Loc_s (trunk to layer4), all of the training floors", paper: {}, result: "eval/f3loc_s_deep{seed}_{set}.json"}
+    - {id: ctl_1, method: "Room-type supervised_s (positive control; uses room labels; trunk to layer4), all of the training floors", paper: {}, result: "eval/room_type_s_deep{seed}_{set}.json"}
+    - {id: ours_1, method: "Ours_s (trunk to layer4), all of the training floors", paper: {}, result: "eval/ours_s_deep{seed}_{set}.json"}
+    - {id: pri3d_1, method: "3DP-as-described_s (Pri3D-style; trunk to layer4), all of the training floors", paper: {}, result: "eval/pri3d_s_deep{seed}_{set}.json"}
+  comparisons: [[ctl_8, none_8], [ours_8, none_8], [ours_8, ctl_8], [ctl_4, none_4], [ours_4, none_4], [ours_4, ctl_4], [ctl_2, none_2], [ours_2, none_2], [ours_2, ctl_2], [ctl_1, none_1], [ours_1, none_1], [ours_1, ctl_1]]
 table6_probe:
   title: "Table 6, probe: each pre-trained encoder frozen, only the head trained (single-frame)"
   kind: recall

@@ -43,8 +43,7 @@ PretrainOptions LoadPretrainOptions(const ConfigNode& n) {
   o.init = en.Get<std::string>("init", "");
   o.init_prefix = en.Get<std::string>("init_prefix", "");
   en.Finish();
-  if (!o.init.empty() && !FileExists(o.init))
-    en.Fail("init", fmt::format("'{}' does not exist", o.init));
+  if (!o.init.empty() && !FileExists(o.init)) en.Fail("init", MissingWeightsMessage(o.init));
   const ConfigNode g = n.Child("graph");
   o.knn.k = g.GetInt("k", o.knn.k, 1, 1000);
   o.knn.min_similarity =

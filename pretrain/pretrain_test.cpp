@@ -286,6 +286,11 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
                   "data: {episodes: " + root +
                       "/episodes}\nroom_style: {refinement: {lambda: 0.0, lambda_init: 0.3}}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lambda_init"));
+  // The paper preset's ImageNet file, missing: the message names the script that writes it.
+  WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nencoder: {init: " + root +
+                           "/resnet50_torchvision.pt}\n");
+  CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)),
+                    Contains("encoder.init") && Contains("scripts/export_torchvision_resnet.py"));
 }
 
 namespace {

@@ -50,9 +50,14 @@ def verdict(lo, hi):
 
 # The title question: per trunk depth, its table, the scratch row and the Ours row (the control
 # is the row whose label starts with CONTROL).
-DEPTHS = [("table1", "layer2 (20 columns)", "F3Loc_s", "Ours_s"),
+DEPTHS = [("table1", "layer2 (20 columns)", "F3Loc_s", "Ours_s", ""),
           ("table1_deep", "layer4 (10 columns)", "F3Loc_s (trunk to layer4)",
-           "Ours_s (trunk to layer4)")]
+           "Ours_s (trunk to layer4)", "")]
+# And at trunk depth 4 on a part of the training floors (the label_fractions table).
+for _frac in ("1/8", "1/4", "1/2"):
+    _s = f", {_frac} of the training floors"
+    DEPTHS.append(("label_fractions", f"layer4, {_frac} of the floors",
+                   "F3Loc_s (trunk to layer4)" + _s, "Ours_s (trunk to layer4)" + _s, _s))
 CONTROL = "Room-type supervised_s"
 
 
@@ -65,12 +70,13 @@ def title_question(d, comp):
     """The 'Can room style knowledge help?' block: a table and one generated sentence per depth."""
     lines = []
     sentences = []
-    for table, depth, scratch, ours in DEPTHS:
+    for table, depth, scratch, ours, suffix in DEPTHS:
         try:
             rows = read_optional(f"{d}/{table}.csv")
         except FileNotFoundError:
             continue
-        control = next((r["method"] for r in rows if r["method"].startswith(CONTROL)), None)
+        control = next((r["method"] for r in rows
+                        if r["method"].startswith(CONTROL) and r["method"].endswith(suffix)), None)
         if control is None:
             continue
 
@@ -96,7 +102,7 @@ def title_question(d, comp):
         gains = {s: find(control, scratch, s, "recall_1m") for s in ("f", "g")}
         seen = [s for s, r in gains.items() if r and float(r["ci_low"]) > 0]
         if not any(gains.values()):
-            sentences.append(f"At the {depth} trunk the control has no result yet.")
+            continue  # not run at this depth or fraction yet: no row, no sentence
         elif not seen:
             sentences.append(
                 f"At the {depth} trunk the control's gain over scratch (R@1 m) is not resolved on "

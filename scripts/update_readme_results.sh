@@ -39,6 +39,14 @@ mkdir -p "$csv_dir"
 for t in $tables; do cp "$run/tables/$t.csv" "$csv_dir/$t.csv"; done
 [ -f "$run/tables/comparisons.csv" ] && cp "$run/tables/comparisons.csv" "$csv_dir/comparisons.csv"
 [ -f "$run/pretrain/room_style/cleaning.png" ] && cp "$run/pretrain/room_style/cleaning.png" "$here/docs/results/cleaning.png"
+# The label-efficiency curve: R@1 m against the fraction of the training floors per method and
+# set (label_efficiency.csv, and its figure), from the label_fractions table.
+if [ -f "$csv_dir/label_fractions.csv" ]; then
+  python3 "$here/scripts/label_efficiency.py" "$csv_dir"
+  "${FLOC_BIN:-$here/build/floc/cli/floc}" figure-bands --csv "$csv_dir/label_efficiency_bands.csv" \
+    --out "$here/docs/results/label_efficiency.png" --x-label "fraction of the training floors" \
+    --y-label "R@1 m" --title "Label efficiency at trunk depth 4 (95 % t-interval over seeds)"
+fi
 block="$(mktemp)"
 {
   echo "<!-- results:begin -->"
@@ -114,7 +122,7 @@ block="$(mktemp)"
   echo
   echo "### Figures"
   echo
-  for f in "${shown[@]}"; do
+  for f in "${shown[@]}" label_efficiency.png; do
     [ -f "$here/docs/results/$f" ] && echo "![${f%.png}](results/$f)"
   done
   echo

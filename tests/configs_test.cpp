@@ -213,7 +213,16 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
       {"pri3d_s_deep", "f3loc_s_deep"},
       {"probe_room_style_deep", "probe_none_deep"},
       {"probe_room_type_deep", "probe_none_deep"},
-      {"probe_pri3d_deep", "probe_none_deep"}};
+      {"probe_pri3d_deep", "probe_none_deep"},
+      {"ours_s_deep_1of8", "f3loc_s_deep_1of8"},
+      {"room_type_s_deep_1of8", "f3loc_s_deep_1of8"},
+      {"pri3d_s_deep_1of8", "f3loc_s_deep_1of8"},
+      {"ours_s_deep_1of4", "f3loc_s_deep_1of4"},
+      {"room_type_s_deep_1of4", "f3loc_s_deep_1of4"},
+      {"pri3d_s_deep_1of4", "f3loc_s_deep_1of4"},
+      {"ours_s_deep_1of2", "f3loc_s_deep_1of2"},
+      {"room_type_s_deep_1of2", "f3loc_s_deep_1of2"},
+      {"pri3d_s_deep_1of2", "f3loc_s_deep_1of2"}};
   // 3DP's multi-view network differs from F3Loc's in its trunk and upsampling only.
   std::set<std::string> network_3dp = model_init;
   network_3dp.insert({"model.mv.trunk", "model.mv.upsample"});
@@ -349,6 +358,21 @@ TEST_CASE("variant lists compose in order: the deep rows differ from theirs in t
       YAML::Node na = ConfigNode::LoadFile(planned.at(std::string("model/") + deep)).node();
       YAML::Node nb = ConfigNode::LoadFile(planned.at(std::string("model/") + plain)).node();
       CHECK(Canonical(na, trunk) == Canonical(nb, trunk));
+    }
+  }
+  // The label-efficiency rows: the deep row on the first 1/k of the floors, each sample k times.
+  for (const std::string preset : {"cpu", "paper"}) {
+    const auto planned = Planned(preset);
+    for (const int k : {8, 4, 2}) {
+      const std::string part = "model/f3loc_s_deep_1of" + std::to_string(k);
+      INFO(preset << ": " << part);
+      const auto o = train::LoadTrainOptions(ConfigNode::LoadFile(planned.at(part)));
+      CHECK(o.train_floor_fraction == Approx(1.0 / k));
+      CHECK(o.train_repeat == k);
+      const std::set<std::string> data = {"method", "dataset.train_floor_fraction",
+                                          "dataset.train_repeat"};
+      CHECK(Canonical(ConfigNode::LoadFile(planned.at(part)).node(), data) ==
+            Canonical(ConfigNode::LoadFile(planned.at("model/f3loc_s_deep")).node(), data));
     }
   }
   // An empty list and an unknown member are refused, naming the key.

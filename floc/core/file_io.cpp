@@ -115,4 +115,15 @@ uint64_t Fnv1a64(const void* data, size_t size, uint64_t seed) {
 
 std::string HexU64(uint64_t v) { return fmt::format("{:016x}", v); }
 
+std::string MissingWeightsMessage(const std::string& path) {
+  std::string m = "'" + path + "' does not exist";
+  const size_t slash = path.find_last_of('/');
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (name.find("torchvision") != std::string::npos) {
+    m += " (torchvision's ImageNet weights: python3 scripts/export_torchvision_resnet.py --out " +
+         path + " writes them where torch and torchvision are installed; \"\" trains from scratch)";
+  }
+  return m;
+}
+
 }  // namespace floc

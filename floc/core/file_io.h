@@ -13,6 +13,11 @@ bool FileExists(const std::string& path);
 bool DirExists(const std::string& path);
 void MakeDirs(const std::string& path);
 
+// What to say of a weights file that a config names and that does not exist: the path, and for
+// torchvision's ImageNet weights (a file name with "torchvision", as the paper preset's
+// weights/resnet50_torchvision.pt) the script that writes them and that "" trains from scratch.
+std::string MissingWeightsMessage(const std::string& path);
+
 // 8-bit image as rows x cols x channels (1 or 3, BGR as OpenCV stores it).
 struct Image8 {
   int rows = 0, cols = 0, channels = 0;

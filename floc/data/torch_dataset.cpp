@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <mutex>
@@ -172,6 +173,19 @@ ChunkDataset::ChunkDataset(const FrameSet& set, const std::string& split,
   scenes_ = set.split().Get(split);
   if (scenes_.empty())
     throw Error(fmt::format("{}/split.yaml: split '{}' has no scenes", set.dir(), split));
+  FLOC_CHECK(sampling.floors > 0.0 && sampling.floors <= 1.0 && sampling.repeat >= 1,
+             "floor fraction in (0, 1], repeat >= 1");
+  const size_t keep = static_cast<size_t>(std::ceil(sampling.floors * scenes_.size() - 1e-9));
+  scenes_.resize(std::clamp<size_t>(keep, 1, scenes_.size()));
+  LoadItems(set, columns, resolution, max_samples);
+  const size_t n = items_.size();
+  items_.reserve(n * static_cast<size_t>(sampling.repeat));
+  for (int r = 1; r < sampling.repeat; ++r)
+    for (size_t i = 0; i < n; ++i) items_.push_back(items_[i]);
+}
+
+void ChunkDataset::LoadItems(const FrameSet& set, int columns, double resolution, int max_samples) {
+  const ChunkSampling& sampling = sampling_;
   const int views = L_ + 1;
   for (size_t s = 0; s < scenes_.size(); ++s) {
     const bool have_file =

@@ -57,6 +57,11 @@ struct ChunkSampling {
   // Decode the L source views with their poses (multi-view models); false leaves src_img,
   // src_pose and src_mask undefined, so a single-frame model decodes only what it uses.
   bool sources = true;
+  // Label efficiency: only the first ceil(floors * n) of the split's n floors (in split.yaml's
+  // order, so a smaller fraction's floors are part of a larger one's), each sample listed
+  // `repeat` times, so that an epoch over a fraction 1 / repeat takes as many steps as over all.
+  double floors = 1.0;
+  int repeat = 1;
 };
 
 // Samples of a set in the chunks layout (gibson_f / gibson_g): views 0..L-1 of a chunk are the
@@ -90,6 +95,8 @@ class ChunkDataset {
     std::vector<geometry::Pose2> src;
     std::vector<float> depth;
   };
+  // The samples of scenes_ (every view or the reference; up to max_samples, 0: all).
+  void LoadItems(const FrameSet& set, int columns, double resolution, int max_samples);
   const FrameSet* set_;
   ImageOptions images_;
   int L_ = 3;

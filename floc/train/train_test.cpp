@@ -211,6 +211,38 @@ TEST_CASE("single-frame training takes every labelled view and decodes only it",
                       Contains("dataset.train_views") && Contains("single-frame"));
 }
 
+TEST_CASE("label efficiency: the first part of the training floors, each sample repeated",
+          "[train]") {
+  const train::TrainOptions o =
+      TinyOptions({"dataset.train_floor_fraction=0.5", "dataset.train_repeat=2"});
+  CHECK(o.train_floor_fraction == 0.5);
+  CHECK(o.train_repeat == 2);
+  const data::FrameSet set = data::FrameSet::Open(o.dataset, "chunks");
+  const std::vector<std::string>& all = set.split().train;
+  REQUIRE(all.size() >= 2);
+  const data::ChunkDataset full(set, "train", o.images, 40, 0.01, 0, {true, false});
+  const data::ChunkDataset half(set, "train", o.images, 40, 0.01, 0, {true, false, 0.5, 1});
+  const data::ChunkDataset twice(set, "train", o.images, 40, 0.01, 0, {true, false, 0.5, 2});
+  // The first ceil(n / 2) floors of split.yaml, in its order.
+  const size_t keep = (all.size() + 1) / 2;
+  REQUIRE(half.scenes().size() == keep);
+  for (size_t i = 0; i < keep; ++i) CHECK(half.scenes()[i] == all[i]);
+  CHECK(half.size() < full.size());
+  for (int64_t i = 0; i < half.size(); ++i) CHECK(half.scene_of(static_cast<int>(i)) != all.back());
+  // Repeated: every sample twice, the same sample (image, pose and depth) in each copy.
+  REQUIRE(twice.size() == 2 * half.size());
+  const auto a = twice.Get({1}, 1), b = twice.Get({static_cast<int>(half.size()) + 1}, 1);
+  CHECK(torch::equal(a.ref_img, b.ref_img));
+  CHECK(torch::equal(a.ref_depth, b.ref_depth));
+  // The smallest fraction keeps one floor; 0 and more than 1 are refused naming the key.
+  const data::ChunkDataset one(set, "train", o.images, 40, 0.01, 0, {true, false, 1e-6, 1});
+  CHECK(one.scenes().size() == 1);
+  REQUIRE_THROWS_WITH(TinyOptions({"dataset.train_floor_fraction=0"}),
+                      Contains("dataset.train_floor_fraction"));
+  REQUIRE_THROWS_WITH(TinyOptions({"dataset.train_floor_fraction=1.5"}),
+                      Contains("dataset.train_floor_fraction"));
+}
+
 TEST_CASE("images.cache_mb: a dataset decodes each image once and keeps it for later epochs",
           "[train]") {
   const train::TrainOptions o = TinyOptions();
@@ -361,8 +393,13 @@ TEST_CASE("bad input: wrong image size and a trunk that disagrees with its head"
   REQUIRE_THROWS_WITH(
       TinyOptions({"model.mono.feature_channels=64"}),
       Contains("model.mono") && Contains("feature_channels") && Contains("num_hypotheses"));
-  REQUIRE_THROWS_WITH(TinyOptions({"model.mono.trunk.dilate=[false, false, true]"}),
-                      Contains("dilate") && Contains("ResNet-18"));
+  // A trunk initialization that is not there stops the run before any data is read; for
+  // torchvision's ImageNet weights the message names the script that writes them.
+  REQUIRE_THROWS_WITH(
+      train::Train(TinyOptions({"model.trunk_init=weights/no_resnet50_torchvision.pt"}),
+                   testing::TempDir("run_w"), false, ""),
+      Contains("model.trunk_init") && Contains("weights/no_resnet50_torchvision.pt") &&
+          Contains("scripts/export_torchvision_resnet.py"));
   REQUIRE_THROWS_WITH(TinyOptions({"dataset.path=/nonexistent/set"}),
                       Contains("dataset.path") && Contains("does not exist"));
 }

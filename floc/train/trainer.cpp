@@ -260,6 +260,8 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.max_train_samples = ds.max_train;
   o.max_val_samples = ds.max_val;
   const std::string views = d.GetChoice("train_views", "auto", {"auto", "every", "reference"});
+  o.train_floor_fraction = d.GetDouble("train_floor_fraction", 1.0, 1e-6, 1.0);
+  o.train_repeat = d.GetInt("train_repeat", 1, 1, 1000);
   d.Finish();
   o.images = data::LoadImageOptions(n.Child("images"));
   const data::CameraInfo cam = data::LoadCameraInfo(o.dataset);
@@ -325,6 +327,9 @@ RunSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
     throw Error(
         "train: localization.room_prior.source classifier is an evaluation setting (floc eval / "
         "floc track); the training's validation recall runs without the room classifier");
+  // Before any data is read: a trunk initialization that is not there stops the run at once.
+  if (!o.model.trunk_init.empty() && !FileExists(o.model.trunk_init))
+    throw Error("train: model.trunk_init: " + MissingWeightsMessage(o.model.trunk_init));
   EpochLoopOptions loop{"train",      o.epochs,    o.patience,
                         o.min_epochs, o.min_delta, o.val_recall ? "val_recall_1m" : "-val_loss"};
   MakeDirs(run_dir);
@@ -338,8 +343,13 @@ RunSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
   const int columns = model->OutputColumns(o.images.width);
   // A single-frame model decodes only its own view; it may train on every view of a chunk.
   const bool sources = model->uses_sources();
-  const data::ChunkDataset train_ds(set, o.train_split, o.images, columns, o.resolution_m_per_px,
-                                    o.max_train_samples, {o.train_every_view, sources});
+  const data::ChunkDataset train_ds(
+      set, o.train_split, o.images, columns, o.resolution_m_per_px, o.max_train_samples,
+      {o.train_every_view, sources, o.train_floor_fraction, o.train_repeat});
+  if (o.train_floor_fraction < 1.0 || o.train_repeat > 1) {
+    spdlog::info("train: {} of the {} training floors, each sample {} times an epoch",
+                 train_ds.scenes().size(), set.split().Get(o.train_split).size(), o.train_repeat);
+  }
   data::ImageOptions val_images = o.images;
   val_images.max_roll_deg = val_images.max_pitch_deg = 0;
   const data::ChunkDataset val_ds(set, o.val_split, val_images, columns, o.resolution_m_per_px,

@@ -41,6 +41,10 @@ struct TrainOptions {
   uint64_t seed = 0;
   int log_every = 20;                              // steps between log lines
   int max_train_samples = 0, max_val_samples = 0;  // 0: all
+  // dataset.train_floor_fraction / train_repeat: fine-tune on the first part of the training
+  // floors, each sample `train_repeat` times an epoch (label efficiency; data::ChunkSampling).
+  double train_floor_fraction = 1.0;
+  int train_repeat = 1;
   // dataset.train_views: every labelled view of a chunk is a training sample (single-frame
   // models, the default for mono), or only the reference view (multi-view and fusion models,
   // which need the source views before it). Validation always uses the reference view.

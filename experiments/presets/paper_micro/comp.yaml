@@ -1,0 +1,2 @@
+# The paper preset's comp.yaml, unchanged (paper_micro).
+base: ../paper/comp.yaml

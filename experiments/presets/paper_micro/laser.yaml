@@ -1,0 +1,2 @@
+# The paper preset's laser.yaml, unchanged (paper_micro).
+base: ../paper/laser.yaml
