@@ -99,15 +99,33 @@ def title_question(d, comp):
                     cells.append(f"{fmt_diff(r)} {verdict(float(r['ci_low']), float(r['ci_high']))}"
                                  if r else "not run")
             lines.append(f"| {depth} | {name} | {seeds(a)} / {seeds(b)} | " + " | ".join(cells) + " |")
+        # The headroom: scratch against the oracle at the same column count (R@1 m, synth_f).
+        def mean(m, s="f"):
+            hit = [r for r in rows if r["method"] == m and r["set"] == s and r["metric"] == "recall_1m"]
+            return float(hit[0]["mean"]) if hit else None
+        oracle = next((r["method"] for r in rows if r["method"].startswith("Oracle at")
+                       and "room prior" not in r["method"] and "F3Loc_m" not in r["method"]), None)
+        if oracle and mean(oracle) and mean(scratch) is not None:
+            sentences.append(f"At the {depth} trunk scratch is at {mean(scratch):.1f} % R@1 m on "
+                             f"synth_f, the oracle at its column count at {mean(oracle):.1f} %: "
+                             f"{mean(oracle) - mean(scratch):.1f} points of headroom.")
         gains = {s: find(control, scratch, s, "recall_1m") for s in ("f", "g")}
         seen = [s for s, r in gains.items() if r and float(r["ci_low"]) > 0]
+        below = [s for s, r in gains.items() if r and float(r["ci_high"]) < 0]
+        caveat = (f" (control at {seeds(control)}, scratch at {seeds(scratch)} of 3 seeds"
+                  + ("; with one seed the interval leaves out training noise)"
+                     if "1" in (seeds(control), seeds(scratch)) else ")"))
         if not any(gains.values()):
             continue  # not run at this depth or fraction yet: no row, no sentence
         elif not seen:
+            where = ("below 0 on " + " and ".join(
+                f"synth_{s} ({fmt_diff(gains[s])})" for s in below) + (
+                    " and not resolved on the other set" if len(below) == 1 else "")
+                     if below else "not resolved on either set")
             sentences.append(
-                f"At the {depth} trunk the control's gain over scratch (R@1 m) is not resolved on "
-                f"either set: this bench does not register room knowledge in the encoder at that "
-                f"depth (control at {seeds(control)} of 3 seeds), so Ours' share of it is undefined.")
+                f"At the {depth} trunk, control − scratch (R@1 m) is {where}{caveat}: this bench "
+                f"does not register room knowledge in the encoder there, so Ours' share of it is "
+                f"undefined.")
         else:
             parts = []
             for s in seen:
@@ -116,7 +134,7 @@ def title_question(d, comp):
                          f"of it ({fmt_diff(o)})" if o else "Ours not run")
                 parts.append(f"synth_{s} {fmt_diff(gains[s])}, {share}")
             sentences.append(f"At the {depth} trunk the control gains over scratch (R@1 m) on "
-                             + "; ".join(parts) + f" (control at {seeds(control)} of 3 seeds).")
+                             + "; ".join(parts) + caveat + ".")
     evidence = [r for r in comp if r["table"] == "table1" and r["metric"] == "recall_1m"
                 and r["method_a"].startswith("Ours_s + room prior (room discriminator")
                 and r["method_b"].startswith("Ours_s, the weights")]
