@@ -49,7 +49,7 @@ def main():
             continue
         mean, seeds = float(r["mean"]), int(r["seeds"])
         half = T95.get(seeds - 1, 2.0) * float(r["std"]) / seeds ** 0.5 if seeds > 1 else 0.0
-        bands.append({"x": frac, "series": f"{method} on synth_{r['set']}", "mean": mean / 100,
+        bands.append({"x": frac, "series": f"{method.split(' (')[0]} on synth_{r['set']}", "mean": mean / 100,
                       "low": (mean - half) / 100, "high": (mean + half) / 100})
     for path, data, fields in ((f"{d}/label_efficiency.csv", out,
                                 ["fraction", "method", "set", "metric", "mean", "std", "seeds", "n"]),
