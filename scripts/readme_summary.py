@@ -190,7 +190,7 @@ def main():
                 continue
             r = hit[0]
             lo, hi = float(r["ci_low"]), float(r["ci_high"])
-            out.append(f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}]: {verdict(lo, hi)}")
+            out.append(f"{fmt_diff(r)}: {verdict(lo, hi)}")
         print(f"| {a} > {b} | {out[0]} | {out[1]} |")
     title_question(d, comp)
     prior = [r for r in comp if "room prior" in r["method_a"] and r["metric"] in PRIOR_METRICS]
@@ -201,7 +201,7 @@ def main():
         for r in prior:
             lo, hi = float(r["ci_low"]), float(r["ci_high"])
             print(f"| {r['table']}: {r['method_a']} − {r['method_b']} | {r['set']} | "
-                  f"{PRIOR_METRICS[r['metric']]} | {float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}] | "
+                  f"{PRIOR_METRICS[r['metric']]} | {fmt_diff(r)} | "
                   f"{verdict(lo, hi)} |")
 
     sweep = f"{d}/room_prior/tables/comparisons.csv"
@@ -218,7 +218,7 @@ def main():
                 continue
             lo, hi = float(r["ci_low"]), float(r["ci_high"])
             print(f"| {r['table'].removeprefix('rep_')} | {r['method_a']} − {r['method_b']} | "
-                  f"{float(r['diff_mean']):+.1f} [{lo:+.1f}, {hi:+.1f}] | {verdict(lo, hi)} |")
+                  f"{fmt_diff(r)} | {verdict(lo, hi)} |")
 
 
 main()
