@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
+#include "floc/data/text_io.h"
 #include "floc/models/observation_model.h"
 #include "tests/testing.h"
 #include "tests/train_set.h"
@@ -138,6 +140,26 @@ TEST_CASE(
                                 Contains("key 'localization.method'") &&
                                 Contains("single-frame model"));
   CHECK_FALSE(FileExists(dir + "/r.json"));
+  // --dump-columns: one row per test frame and column, whose |pred - gt| averages to the l1_m of
+  // the result, with each frame's localization error.
+  REQUIRE(Shell(eval + "--dump-columns " + dir + "/cols.csv --json > " + dir + "/e.json 2>" +
+                log) == 0);
+  {
+    const auto e = nlohmann::json::parse(ReadFile(dir + "/e.json"));
+    const auto lines = data::ReadLines(dir + "/cols.csv");
+    REQUIRE(lines.size() == 1 + e["n"].get<size_t>() * e["columns"].get<size_t>());
+    CHECK(lines[0] == "frame,scene,chunk,column,pred_m,gt_m,error_m,yaw_error_deg");
+    double l1 = 0;
+    for (size_t i = 1; i < lines.size(); ++i) {
+      std::vector<std::string> f;
+      std::stringstream ss(lines[i]);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      REQUIRE(f.size() == 8);
+      l1 += std::abs(std::stod(f[4]) - std::stod(f[5]));
+    }
+    CHECK(l1 / static_cast<double>(lines.size() - 1) ==
+          Approx(e["l1_m"].get<double>()).margin(2e-4));
+  }
   // The multi-view diagnostic needs source views.
   CHECK(Shell(eval + "--sources-at-reference > " + log + " 2>&1") == 1);
   CHECK_THAT(ReadFile(log), Contains("has no source views"));

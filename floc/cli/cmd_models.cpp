@@ -10,6 +10,7 @@
 #include "floc/cli/common.h"
 #include "floc/cli/result_flags.h"
 #include "floc/core/error.h"
+#include "floc/core/file_io.h"
 #include "floc/core/log.h"
 #include "floc/eval/figures.h"
 #include "floc/eval/model_eval.h"
@@ -43,6 +44,49 @@ std::string MethodName(const train::TrainOptions& o) {
   if (m.type == models::ModelType::kMv) return "F3Loc_m";
   if (m.type == models::ModelType::kComp) return "F3Loc_f";
   return "F3Loc (hard threshold)";
+}
+
+// eval --dump-columns: per batch, the predicted and true column depths [B, fW] and, for comp /
+// hard models, w_mv [B] and each branch's depth [B, fW].
+struct ColumnDump {
+  std::vector<torch::Tensor> pred, gt, w_mv, mv, mono;
+};
+
+// One row per (frame, column): frame (evaluation order), scene, chunk, column, pred_m, gt_m,
+// then w_mv, mv_m, mono_m where the model fuses two branches, then the frame's localization
+// errors. Written atomically.
+void WriteColumnDump(const std::string& path, const ColumnDump& d,
+                     const eval::ObservationResult& obs) {
+  const torch::Tensor pred = torch::cat(d.pred).to(torch::kFloat).contiguous();
+  const torch::Tensor gt = torch::cat(d.gt).to(torch::kFloat).contiguous();
+  const bool fused = !d.w_mv.empty();
+  FLOC_CHECK(pred.size(0) == static_cast<int64_t>(obs.frames.size()),
+             "--dump-columns: one prediction per evaluated frame");
+  torch::Tensor w, mv, mono;
+  if (fused) {
+    w = torch::cat(d.w_mv).to(torch::kFloat).contiguous();
+    mv = torch::cat(d.mv).to(torch::kFloat).contiguous();
+    mono = torch::cat(d.mono).to(torch::kFloat).contiguous();
+  }
+  const int64_t n = pred.size(0), cols = pred.size(1);
+  std::string out = fmt::format("frame,scene,chunk,column,pred_m,gt_m{},error_m,yaw_error_deg\n",
+                                fused ? ",w_mv,mv_m,mono_m" : "");
+  const float* p = pred.data_ptr<float>();
+  const float* g = gt.data_ptr<float>();
+  for (int64_t i = 0; i < n; ++i) {
+    const eval::FrameRecord& f = obs.frames[static_cast<size_t>(i)];
+    for (int64_t c = 0; c < cols; ++c) {
+      out += fmt::format("{},{},{},{},{:.4f},{:.4f}", i, f.scene, f.index, c, p[i * cols + c],
+                         g[i * cols + c]);
+      if (fused) {
+        out +=
+            fmt::format(",{:.4f},{:.4f},{:.4f}", w.data_ptr<float>()[i],
+                        mv.data_ptr<float>()[i * cols + c], mono.data_ptr<float>()[i * cols + c]);
+      }
+      out += fmt::format(",{:.4f},{:.3f}\n", f.error_m, f.yaw_error_deg);
+    }
+  }
+  WriteFileAtomic(path, out);
 }
 
 // Every eval / track result of a trained model carries its convergence (converged, epochs_run,
@@ -107,13 +151,22 @@ Runner AddEval(CLI::App& app) {
   app.add_flag("--sources-at-reference", *posefree,
                "Diagnostic for multi-view models: every source pose replaced by the reference "
                "pose (a model that uses multi-view geometry gets worse)");
-  return [a, constant, posefree]() {
+  auto dump = std::make_shared<std::string>();
+  app.add_option("--dump-columns", *dump,
+                 "Diagnostic: a CSV of every test frame's predicted and true depth per column, "
+                 "its localization error and, for comp / hard models, the selection weight "
+                 "w_mv and each branch's depth");
+  return [a, constant, posefree, dump]() {
     const ResolvedModelConfig rc = Options(*a);
     const train::TrainOptions& o = rc.options;
     const filters::LocalizerEntry& localizer =
         filters::FindLocalizer(o.localization.localizer.method);
     // A multi-frame localizer (MCL) integrates every view of a chunk.
     const bool multi_frame = localizer.multi_frame;
+    if (multi_frame && !dump->empty())
+      throw Error(
+          "--dump-columns writes one row per reference frame: not with a multi-frame "
+          "localizer");
     if (multi_frame && o.model.type != models::ModelType::kMono) {
       rc.config.node.Child("localization")
           .Fail("method",
@@ -140,6 +193,19 @@ Runner AddEval(CLI::App& app) {
     // What predicts the depths: the no-image baseline, the diagnostic, or the model.
     std::string method = MethodName(o);
     eval::DepthPredictor predict;
+    // --dump-columns: what each batch predicted, in evaluation order (one reference per sample).
+    const auto cols = std::make_shared<ColumnDump>();
+    const bool dumping = !dump->empty();
+    const auto forward = [&model, cols, dumping](const data::ChunkBatch& b,
+                                                 const torch::Tensor& src_pose) {
+      const models::ModelOutput m = model->forward(b.ref_img, b.src_img, b.ref_pose, src_pose);
+      if (dumping && m.weights.defined()) {
+        cols->w_mv.push_back(m.weights.select(1, 0).contiguous());
+        cols->mv.push_back(m.mv_depth.contiguous());
+        cols->mono.push_back(m.mono_depth.contiguous());
+      }
+      return m.depth;
+    };
     if (*constant) {
       // The training targets of the config's own dataset (a --dataset flag names the set to
       // evaluate on, not the one the mean is taken from).
@@ -155,14 +221,19 @@ Runner AddEval(CLI::App& app) {
     } else if (*posefree) {
       if (!model->uses_sources())
         throw Error("--sources-at-reference: model.type mono has no source views");
-      predict = [&model](const data::ChunkBatch& b) {
-        const torch::Tensor at_ref = b.ref_pose.unsqueeze(1).expand_as(b.src_pose).contiguous();
-        return model->forward(b.ref_img, b.src_img, b.ref_pose, at_ref).depth;
+      predict = [forward](const data::ChunkBatch& b) {
+        return forward(b, b.ref_pose.unsqueeze(1).expand_as(b.src_pose).contiguous());
       };
       method += " (diagnostic: source poses at the reference)";
     } else {
-      predict = [&model](const data::ChunkBatch& b) {
-        return model->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose).depth;
+      predict = [forward](const data::ChunkBatch& b) { return forward(b, b.src_pose); };
+    }
+    if (dumping) {
+      predict = [inner = predict, cols](const data::ChunkBatch& b) {
+        torch::Tensor d = inner(b);
+        cols->pred.push_back(d.contiguous());
+        cols->gt.push_back(b.ref_depth.contiguous());
+        return d;
       };
     }
     // The room prior's classifier source: p(t | I) of each frame from its image.
@@ -179,6 +250,7 @@ Runner AddEval(CLI::App& app) {
     if (*localizer.label)
       method += fmt::format(" + {} ({} views)", localizer.label,
                             eval::ChunkFrames(lo, set.source_frames() + 1));
+    if (dumping) WriteColumnDump(*dump, *cols, r.observation);
     nlohmann::json j = eval::ObservationJson(r.observation);
     eval::AddRoomPrior(lo, &j, &method);
     j["method"] = method;

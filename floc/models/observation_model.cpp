@@ -197,9 +197,9 @@ ModelOutput ObservationModelImpl::forward(
     const torch::Tensor use_mono = (var < options_.hard_threshold).to(torch::kFloat);
     weights = torch::stack({1 - use_mono, use_mono}, -1);
   }
-  const auto f = FuseProbabilities(weights, pm.prob.unsqueeze(1), po.prob.unsqueeze(1),
-                                   d_vals_.to(pm.prob.device()));
-  return {f.depth, f.prob};
+  const torch::Tensor d_vals = d_vals_.to(pm.prob.device());
+  const auto f = FuseProbabilities(weights, pm.prob.unsqueeze(1), po.prob.unsqueeze(1), d_vals);
+  return {f.depth, f.prob, weights, pm.depth, (f.prob_mono_resized.squeeze(1) * d_vals).sum(-1)};
 }
 
 void SaveCheckpoint(const std::string& path, const Checkpoint& c) {

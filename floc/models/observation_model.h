@@ -39,6 +39,9 @@ ModelOptions LoadModelOptions(const ConfigNode& node, double f_w);
 struct ModelOutput {
   torch::Tensor depth;  // [B, fW]
   torch::Tensor prob;   // [B, fW, D]
+  // comp / hard only: the selection weights (w_mv, w_mono) [B, 2] and each branch's depth at the
+  // multi-view columns [B, fW] (the mono branch's from its probabilities as they are fused).
+  torch::Tensor weights, mv_depth, mono_depth;
 };
 
 class ObservationModelImpl : public torch::nn::Module {

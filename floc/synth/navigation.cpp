@@ -126,7 +126,8 @@ std::vector<Pose2> SampleChunks(const geometry::Floorplan& fp, const std::vector
                                 int chunks, const ChunkOptions& o, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> ur(0, fp.rows()), uc(0, fp.cols()), uyaw(-M_PI, M_PI),
       u01(0, 1);
-  std::uniform_real_distribution<double> step(0.15, 0.35), turn(-0.2, 0.2), spin(0.25, 0.7);
+  std::uniform_real_distribution<double> step(o.step_min_m, o.step_max_m), turn(-0.2, 0.2),
+      spin(0.25, 0.7);
   std::vector<Pose2> poses;
   int64_t attempts = 0;
   while (static_cast<int>(poses.size()) < chunks * o.views) {

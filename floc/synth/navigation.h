@@ -42,6 +42,9 @@ struct ChunkOptions {
   int views = 4;                // L + 1
   bool general_motion = false;  // synth_g: in-place turns as well as forward steps
   double min_clearance_m = 0.25;
+  // Each forward step is uniform in [step_min_m, step_max_m]: the views' baseline, hence the
+  // parallax the multi-view net's cost volume can use.
+  double step_min_m = 0.15, step_max_m = 0.35;
 };
 // `chunks` chunks of `views` poses each, every pose with clearance.
 std::vector<geometry::Pose2> SampleChunks(const geometry::Floorplan& floorplan,

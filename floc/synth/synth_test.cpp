@@ -1,6 +1,8 @@
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <tuple>
 
 #include "floc/core/config.h"
@@ -351,6 +353,38 @@ TEST_CASE("dataset: targets: true writes depth and classes beside every image", 
   v[v.size() / 2] = v[v.size() / 2] == 255 ? 0 : 255;
   floc::geometry::Floorplan(fp.rows(), fp.cols(), v, 0.01).SavePng(map);
   CHECK_THROWS_WITH(WriteSemantics(a), Contains("differs"));
+}
+
+TEST_CASE("chunks: forward steps within synth_f's step_m, which round-trips and is checked",
+          "[synth]") {
+  auto o = TinyOptions();
+  CHECK(o.f_step_m == std::array<double, 2>{0.15, 0.35});
+  o.f_step_m = {0.5, 0.7};
+  const auto back = LoadSynthDatasetOptions(floc::ConfigNode::FromString(SynthOptionsYaml(o), "y"));
+  CHECK(back.f_step_m == o.f_step_m);
+  CHECK(back.g_step_m == std::array<double, 2>{0.15, 0.35});
+  const Scene scene = BuildScene(SceneLayout(o, 0), 5, 0.01);
+  std::mt19937_64 rng(1);
+  ChunkOptions c;
+  c.step_min_m = 0.5;
+  c.step_max_m = 0.7;
+  const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, 20, c, rng);
+  REQUIRE(poses.size() == 80);
+  for (size_t k = 0; k < poses.size(); k += 4) {
+    for (size_t v = 1; v < 4; ++v) {
+      const double step = std::hypot(poses[k + v].x_m - poses[k + v - 1].x_m,
+                                     poses[k + v].y_m - poses[k + v - 1].y_m);
+      CHECK(step >= 0.5 - 1e-9);
+      CHECK(step <= 0.7 + 1e-9);
+    }
+  }
+  for (const char* bad : {"[0.3]", "[0.4, 0.2]", "[0.0, 0.2]", "[0.2, 9]", "x"}) {
+    INFO(bad);
+    REQUIRE_THROWS_WITH(
+        LoadSynthDatasetOptions(floc::ConfigNode::FromString(
+            std::string("scenes: {train: 1}\nsynth_f: {step_m: ") + bad + "}\n", "bad.yaml")),
+        Contains("step_m"));
+  }
 }
 
 TEST_CASE("episodes: geodesic lengths fall in their difficulty bins", "[synth]") {

@@ -42,6 +42,15 @@ CameraModel LoadCamera(const ConfigNode& n, CameraModel c, bool fov_key) {
   return c;
 }
 
+// step_m: [min, max] of a chunk's forward steps, metres.
+std::array<double, 2> LoadStepRange(const ConfigNode& n, std::array<double, 2> d) {
+  const auto v = n.Get<std::vector<double>>("step_m", {d[0], d[1]});
+  if (v.size() != 2) n.Fail("step_m", "needs two values, [min, max] in metres");
+  if (!(v[0] >= 0.01 && v[0] <= v[1] && v[1] <= 5.0))
+    n.Fail("step_m", fmt::format("[{}, {}]: needs 0.01 <= min <= max <= 5", v[0], v[1]));
+  return {v[0], v[1]};
+}
+
 std::string RoomLine(const Scene& s, double x, double y) {
   const int r = s.RoomAtWorld(x, y);
   return fmt::format("{} {}\n", r, r >= 0 ? s.layout.rooms[r].type : "outside");
@@ -82,9 +91,11 @@ SynthDatasetOptions LoadSynthDatasetOptions(const ConfigNode& n) {
   o.noise_sigma = n.GetDouble("noise_sigma", o.noise_sigma, 0.0, 50.0);
   const ConfigNode f = n.Child("synth_f");
   o.f_chunks_per_scene = f.GetInt("chunks_per_scene", o.f_chunks_per_scene, 0, 1000000);
+  o.f_step_m = LoadStepRange(f, o.f_step_m);
   f.Finish();
   const ConfigNode g = n.Child("synth_g");
   o.g_chunks_per_scene = g.GetInt("chunks_per_scene", o.g_chunks_per_scene, 0, 1000000);
+  o.g_step_m = LoadStepRange(g, o.g_step_m);
   g.Finish();
   const ConfigNode t = n.Child("synth_t");
   o.t_frames = t.GetInt("frames", o.t_frames, 20, 10000000);
@@ -138,8 +149,8 @@ std::string SynthOptionsYaml(const SynthDatasetOptions& o) {
       "max_room_width_m: {}, min_room_depth_m: {}, max_room_depth_m: {}, door_width_m: {}, "
       "internal_door_probability: {}, "
       "wall_thickness_m: {}, ceiling_height_m: {}}}\n"
-      "camera: {}\nnoise_sigma: {}\nsynth_f: {{chunks_per_scene: {}}}\nsynth_g: "
-      "{{chunks_per_scene: {}}}\n"
+      "camera: {}\nnoise_sigma: {}\nsynth_f: {{chunks_per_scene: {}, step_m: [{}, {}]}}\n"
+      "synth_g: {{chunks_per_scene: {}, step_m: [{}, {}]}}\n"
       "synth_t: {{frames: {}, splits: [{}]}}\n"
       "synth_s3d: {{enabled: {}, frames_per_scene: {}, max_roll_pitch_deg: {}, camera: {}}}\n"
       "episodes: {{per_scene: {}, robot_radius_m: {}, headings: {}, camera: {}}}\n"
@@ -148,11 +159,11 @@ std::string SynthOptionsYaml(const SynthDatasetOptions& o) {
       g.min_rooms, g.max_rooms, g.repetition, g.corridor_width_m, g.min_room_width_m,
       g.max_room_width_m, g.min_room_depth_m, g.max_room_depth_m, g.door_width_m,
       g.internal_door_probability, g.wall_thickness_m, g.ceiling_height_m, cam(o.camera),
-      o.noise_sigma, o.f_chunks_per_scene, o.g_chunks_per_scene, o.t_frames, splits,
-      o.s3d_enabled ? "true" : "false", o.s3d_frames_per_scene, o.s3d_max_roll_pitch_deg,
-      cam(o.s3d_camera), o.episodes_per_scene, o.robot_radius_m, o.capture_headings,
-      cam(o.capture_camera), o.desdf.orientations, o.desdf.cell_size_m, o.desdf.max_range_m,
-      o.targets ? "true" : "false");
+      o.noise_sigma, o.f_chunks_per_scene, o.f_step_m[0], o.f_step_m[1], o.g_chunks_per_scene,
+      o.g_step_m[0], o.g_step_m[1], o.t_frames, splits, o.s3d_enabled ? "true" : "false",
+      o.s3d_frames_per_scene, o.s3d_max_roll_pitch_deg, cam(o.s3d_camera), o.episodes_per_scene,
+      o.robot_radius_m, o.capture_headings, cam(o.capture_camera), o.desdf.orientations,
+      o.desdf.cell_size_m, o.desdf.max_range_m, o.targets ? "true" : "false");
 }
 
 std::string SceneName(int index) { return fmt::format("scene_{:05d}", index); }
@@ -614,13 +625,13 @@ SynthDatasetSummary WriteSynthDataset(const SynthDatasetOptions& o, const std::s
     std::mt19937_64 rng(seed ^ 0x5eed);
     if (o.f_chunks_per_scene > 0) {
       const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.f_chunks_per_scene,
-                                      {4, false, 0.25}, rng);
+                                      {4, false, 0.25, o.f_step_m[0], o.f_step_m[1]}, rng);
       sum.images += WriteGibsonScene(out + "/synth_f/" + name, scene, poses, 4, o.camera,
                                      o.noise_sigma, seed, o.threads, o.targets);
     }
     if (o.g_chunks_per_scene > 0) {
       const auto poses = SampleChunks(scene.floorplan, scene.clearance_m, o.g_chunks_per_scene,
-                                      {4, true, 0.25}, rng);
+                                      {4, true, 0.25, o.g_step_m[0], o.g_step_m[1]}, rng);
       sum.images += WriteGibsonScene(out + "/synth_g/" + name, scene, poses, 4, o.camera,
                                      o.noise_sigma, seed + 1, o.threads, o.targets);
     }

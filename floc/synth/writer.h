@@ -3,6 +3,7 @@
 // Gibson Floorplan Localization Dataset (synth_f, synth_g, synth_t), the Structured3D layout of
 // the reference's helper scripts (synth_s3d), DESDFs, and navigation episodes with captures
 // for pre-training.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,10 +25,12 @@ struct SynthDatasetOptions {
   int train_scenes = 4, val_scenes = 1, test_scenes = 1;
   double resolution_m_per_px = 0.01;  // map.png (Gibson)
   GeneratorOptions layout;
-  CameraModel camera;                            // synth_f / synth_g / synth_t images
-  double noise_sigma = 2.0;                      // pixel noise, 0..255 units
-  int f_chunks_per_scene = 10;                   // synth_f
-  int g_chunks_per_scene = 10;                   // synth_g
+  CameraModel camera;           // synth_f / synth_g / synth_t images
+  double noise_sigma = 2.0;     // pixel noise, 0..255 units
+  int f_chunks_per_scene = 10;  // synth_f
+  int g_chunks_per_scene = 10;  // synth_g
+  // Forward step between consecutive views of a chunk, metres (min, max; uniform).
+  std::array<double, 2> f_step_m{0.15, 0.35}, g_step_m{0.15, 0.35};
   int t_frames = 300;                            // synth_t: frames per trajectory
   std::vector<std::string> t_splits = {"test"};  // splits that get a synth_t trajectory
   bool s3d_enabled = true;                       // synth_s3d

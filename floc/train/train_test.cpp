@@ -421,4 +421,17 @@ TEST_CASE("train: gradients reach the trunk, and comp trains only the selector",
   size_t selector = comp->selector->parameters().size();
   CHECK(comp->TrainableParameters().size() == selector);
   for (const auto& p : comp->mono->parameters()) REQUIRE_FALSE(p.requires_grad());
+  // The fused depth is the weighted sum of the branches' depths (the fusion mixes probabilities
+  // over the same hypotheses), which eval --dump-columns reports beside it.
+  torch::NoGradGuard ng;
+  comp->eval();
+  const auto f = comp->forward(b.ref_img, b.src_img, b.ref_pose, b.src_pose);
+  REQUIRE(f.weights.defined());
+  CHECK(f.weights.sizes() == torch::IntArrayRef{2, 2});
+  CHECK(f.mv_depth.sizes() == f.depth.sizes());
+  CHECK(f.mono_depth.sizes() == f.depth.sizes());
+  const torch::Tensor mix = f.weights.select(1, 0).unsqueeze(1) * f.mv_depth +
+                            f.weights.select(1, 1).unsqueeze(1) * f.mono_depth;
+  CHECK((mix - f.depth).abs().max().item<double>() < 1e-4);
+  CHECK_FALSE(out.weights.defined());  // the mono model fuses nothing
 }
