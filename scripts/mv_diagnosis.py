@@ -1,17 +1,27 @@
 #!/usr/bin/env python3
 """Summary of scripts/mv_diagnosis.sh: recall and depth error of each model, the per-column error
-of the multi-view nets against the single-frame net, and what the fusion's selector chose
-against which branch was right. Reads OUT_DIR/eval_*.json, posefree_*.json, columns_*.csv and
-geometry.txt; prints markdown. Standard library only."""
+of the multi-view nets against the single-frame net, what the fusion's selector chose against
+which branch was right, and the chunks' geometry (scripts/mv_geometry.py --json).
+
+  mv_diagnosis.py OUT_DIR [--page FILE.md] [--readme README.md]
+
+prints markdown; --page writes it to a file as well; --readme replaces the block between
+<!-- mv:begin --> and <!-- mv:end --> with a short table and the sentences that follow from the
+figures (at most 12 lines). Standard library only."""
+import argparse
 import csv
 import json
-import math
 import pathlib
+import random
 import sys
 from collections import defaultdict
 
-ROWS = [("s", "F3Loc_s (stride 8)"), ("m_s8", "F3Loc_m, stride 8"), ("m_s4", "F3Loc_m, stride 4"),
-        ("f_s8", "F3Loc_f over s + m stride 8"), ("f_s4", "F3Loc_f over s + m stride 4")]
+ROWS = [("s", "F3Loc_s (stride 8)"), ("m_s8", "F3Loc_m, stride 8 (the bench's)"),
+        ("m_s4", "F3Loc_m, stride 4 (trunk to layer1)"),
+        ("m_s4d", "F3Loc_m, stride 4 (trunk to layer2, layer2 dilated)"),
+        ("f_s8", "F3Loc_f over s + m stride 8"), ("f_s4", "F3Loc_f over s + m stride 4 (layer1)"),
+        ("f_s4d", "F3Loc_f over s + m stride 4 (layer2 dilated)"),
+        ("f_s8_g", "F3Loc_f over s + m stride 8, selector trained on synth_g")]
 
 
 def fail(msg):
@@ -33,12 +43,13 @@ def load_columns(path):
         with path.open() as f:
             for i, r in enumerate(csv.DictReader(f)):
                 try:
-                    fr = frames.setdefault(int(r["frame"]), {"cols": [], "err": float(r["error_m"])})
+                    fr = frames.setdefault(int(r["frame"]), {
+                        "cols": [], "err": float(r["error_m"]), "id": (r["scene"], r["chunk"])})
                     fr["cols"].append((float(r["pred_m"]), float(r["gt_m"]),
                                        float(r["w_mv"]) if "w_mv" in r else None,
                                        float(r["mv_m"]) if "mv_m" in r else None,
                                        float(r["mono_m"]) if "mono_m" in r else None))
-                except (KeyError, ValueError) as e:
+                except (KeyError, ValueError, TypeError) as e:
                     fail(f"{path}:{i + 2}: {e}")
     except OSError as e:
         fail(f"{path}: {e.strerror}")
@@ -49,44 +60,130 @@ def frame_l1(fr, k=0):
     return sum(abs(c[k] - c[1]) for c in fr["cols"]) / len(fr["cols"])
 
 
+def paired(fg, a, b, tag, tau=1.0, resamples=2000):
+    """R@tau difference a - b (points) on one test set from the two dumps, and its 95 %
+    bootstrap interval over floors (frames paired by scene and chunk); None if a dump is missing."""
+    pa, pb = fg.out / f"columns_{a}_{tag}.csv", fg.out / f"columns_{b}_{tag}.csv"
+    if not (pa.is_file() and pb.is_file()):
+        return None
+    fa, fb = load_columns(pa), load_columns(pb)
+    ia = {f["id"]: f["err"] < tau for f in fa.values()}
+    ib = {f["id"]: f["err"] < tau for f in fb.values()}
+    if ia.keys() != ib.keys():
+        fail(f"{pa} and {pb} hold different frames")
+    floors = defaultdict(list)
+    for k in ia:
+        floors[k[0]].append(ia[k] - ib[k])
+    names = sorted(floors)
+    diff = 100 * mean(d for n in names for d in floors[n])
+    rng = random.Random(0)
+    boots = []
+    for _ in range(resamples):
+        pick = [floors[rng.choice(names)] for _ in names]
+        boots.append(100 * mean(d for f in pick for d in f))
+    boots.sort()
+    return diff, boots[int(0.025 * resamples)], boots[int(0.975 * resamples) - 1]
+
+
+def fmt_paired(p):
+    return "not run" if p is None else f"{p[0]:+.1f} [{p[1]:+.1f}, {p[2]:+.1f}]"
+
+
 def mean(xs):
     xs = list(xs)
     return sum(xs) / len(xs) if xs else float("nan")
 
 
-def main():
-    if len(sys.argv) != 2:
-        fail("usage: mv_diagnosis.py OUT_DIR")
-    out = pathlib.Path(sys.argv[1])
-    print("| model | columns | R@1m synth_f | R@1m synth_g | L1 synth_f, m | L1 synth_g, m | "
-          "R@1m synth_f, sources at the reference |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
-    for key, label in ROWS:
-        ev = {s: out / f"eval_{key}_{s}.json" for s in "fg"}
-        if not all(p.is_file() for p in ev.values()):
-            print(f"| {label} | not run | | | | | |")
-            continue
-        j = {s: load_json(p) for s, p in ev.items()}
-        pf = out / f"posefree_{key}_f.json"
-        pf_cell = f"{100 * load_json(pf)['recall_1m']:.1f}" if pf.is_file() else "-"
-        conv = "" if j["f"].get("converged", True) else " (not converged)"
-        print(f"| {label}{conv} | {j['f']['columns']} | {100 * j['f']['recall_1m']:.1f} | "
-              f"{100 * j['g']['recall_1m']:.1f} | {j['f']['l1_m']:.3f} | {j['g']['l1_m']:.3f} | "
-              f"{pf_cell} |")
-    n = load_json(out / "eval_s_f.json")["n"] if (out / "eval_s_f.json").is_file() else "?"
-    print(f"\n{n} test frames per set, one seed.\n")
+def pct(x):
+    return f"{100 * x:.1f}"
 
-    # Per-column error by position in the image (fifths of the width), s against m.
+
+class Figures:
+    """What the diagnosis measured, read from OUT_DIR."""
+
+    def __init__(self, out):
+        self.out = out
+        self.evals = {}
+        for key, _ in ROWS:
+            for s in ("f", "g"):
+                p = out / f"eval_{key}_{s}.json"
+                if p.is_file():
+                    self.evals[(key, s)] = load_json(p)
+        for key, tag in (("s", "wide"), ("m_s4_wide", "wide"), ("s", "320"), ("m320_s4", "320")):
+            p = out / f"eval_{key}_{tag}.json"
+            if p.is_file():
+                self.evals[(key, tag)] = load_json(p)
+        self.posefree = {k: load_json(out / f"posefree_{k}_f.json")
+                         for k in ("m_s8", "m_s4", "m_s4d")
+                         if (out / f"posefree_{k}_f.json").is_file()}
+        self.oracle = {p.stem[len("oracle_"):]: load_json(p) for p in out.glob("oracle_*.json")}
+        g = out / "geometry.json"
+        self.geometry = {x["set"]: x for x in load_json(g)} if g.is_file() else {}
+
+    def r1(self, key, s):
+        e = self.evals.get((key, s))
+        return None if e is None else e["recall_1m"]
+
+
+def model_table(fg):
+    lines = ["| model | columns | R@1m synth_f | R@1m synth_g | L1 synth_f, m | L1 synth_g, m | "
+             "R@1m synth_f, sources at the reference |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for key, label in ROWS:
+        if (key, "f") not in fg.evals or (key, "g") not in fg.evals:
+            lines.append(f"| {label} | not run | | | | | |")
+            continue
+        f, g = fg.evals[(key, "f")], fg.evals[(key, "g")]
+        pf = fg.posefree.get(key)
+        conv = "" if f.get("converged", True) else " (not converged)"
+        lines.append(f"| {label}{conv} | {f['columns']} | {pct(f['recall_1m'])} | "
+                     f"{pct(g['recall_1m'])} | {f['l1_m']:.3f} | {g['l1_m']:.3f} | "
+                     f"{pct(pf['recall_1m']) if pf else '-'} |")
+    for c in (20, 40):
+        of, og = fg.oracle.get(f"{c}_f"), fg.oracle.get(f"{c}_g")
+        if of and og:
+            lines.append(f"| Oracle (true depth) | {c} | {pct(of['recall_1m'])} | "
+                         f"{pct(og['recall_1m'])} | 0 | 0 | |")
+    n = fg.evals[("s", "f")]["n"] if ("s", "f") in fg.evals else "?"
+    lines.append(f"\n{n} test frames per set (12 floors), one seed; the multi-view nets start from "
+                 "F3Loc_s's trunk, as the bench's F3Loc_m does.")
+    return lines
+
+
+def alt_table(fg):
+    """The same nets where the cost volume gets more parallax or more columns."""
+    alt = [("wide", "views twice as far apart (160 x 120)", "m_s4_wide", ("20_wide", "40_wide")),
+           ("320", "320 x 240 images", "m320_s4", ("80_320",))]
+    rows = []
+    for tag, what, m, oracles in alt:
+        js, jm = fg.evals.get(("s", tag)), fg.evals.get((m, tag))
+        if not (js and jm):
+            continue
+        orc = ", ".join(f"{pct(fg.oracle[o]['recall_1m'])} ({o.split('_')[0]} columns)"
+                        for o in oracles if o in fg.oracle)
+        rows.append(f"| synth_f, {what} | {pct(js['recall_1m'])} ({js['l1_m']:.3f} m) | "
+                    f"{pct(jm['recall_1m'])} ({jm['l1_m']:.3f} m, {jm['columns']} columns) | "
+                    f"{orc} |")
+    if not rows:
+        return []
+    return ["| test set | F3Loc_s R@1m (L1) | F3Loc_m stride 4 R@1m (L1) | oracle R@1m |",
+            "|---|---:|---:|---|"] + rows + [
+        "\nF3Loc_s is the bench's (trained on synth_f at 160 x 120; at 320 x 240 its input is "
+        "resized to 160 x 120)."]
+
+
+def column_tables(fg):
+    lines = []
     for s in "fg":
-        dumps = {k: out / f"columns_{k}_{s}.csv" for k in ("s", "m_s8", "m_s4")}
-        if not all(p.is_file() for p in dumps.values()):
+        dumps = {k: fg.out / f"columns_{k}_{s}.csv" for k in ("s", "m_s8", "m_s4", "m_s4d")}
+        dumps = {k: p for k, p in dumps.items() if p.is_file()}
+        if "s" not in dumps or len(dumps) < 2:
             continue
         data = {k: load_columns(p) for k, p in dumps.items()}
-        print(f"Per-column L1 (m) on synth_{s} by position in the image (left to right fifths):\n")
-        print("| model | " + " | ".join(f"{i + 1}/5" for i in range(5)) +
-              " | columns within 10 % | frames where m < s |")
-        print("|---|" + "---:|" * 7)
-        s_frames = data["s"]
+        lines += [f"Per-column L1 (m) on synth_{s} by position in the image (left to right "
+                  "fifths), the share of columns within 10 % of the true depth, and the share of "
+                  "frames where the multi-view net's L1 is below the single-frame net's:", "",
+                  "| model | " + " | ".join(f"{i + 1}/5" for i in range(5)) +
+                  " | columns within 10 % | frames where m < s |", "|---|" + "---:|" * 7]
         for k, fr in data.items():
             bins = defaultdict(list)
             within = mean(abs(c[0] - c[1]) <= 0.1 * c[1] for f in fr.values() for c in f["cols"])
@@ -95,15 +192,18 @@ def main():
                 for c, col in enumerate(f["cols"]):
                     bins[min(4, c * 5 // n_c)].append(abs(col[0] - col[1]))
             better = "-" if k == "s" else (
-                f"{mean(frame_l1(f) < frame_l1(s_frames[i]) for i, f in fr.items()):.2f}")
-            print(f"| {k} | " + " | ".join(f"{mean(bins[b]):.3f}" for b in range(5)) +
-                  f" | {within:.2f} | {better} |")
-        print()
+                f"{mean(frame_l1(f) < frame_l1(data['s'][i]) for i, f in fr.items()):.2f}")
+            lines.append(f"| {k} | " + " | ".join(f"{mean(bins[b]):.3f}" for b in range(5)) +
+                         f" | {within:.2f} | {better} |")
+        lines.append("")
+    return lines
 
-    # The selector against which branch was right (per frame, by L1 over the columns).
-    for key in ("f_s8", "f_s4"):
+
+def selector_lines(fg):
+    lines = []
+    for key in ("f_s8", "f_s4", "f_s4d", "f_s8_g"):
         for s in "fg":
-            p = out / f"columns_{key}_{s}.csv"
+            p = fg.out / f"columns_{key}_{s}.csv"
             if not p.is_file():
                 continue
             fr = load_columns(p)
@@ -114,15 +214,119 @@ def main():
             mv_right = [a < b for a, b in zip(mv_l1, mono_l1)]
             agree = mean((wi > 0.5) == r for wi, r in zip(w, mv_right))
             best = mean(min(a, b) for a, b in zip(mv_l1, mono_l1))
-            print(f"{key} on synth_{s}: mean w_mv {mean(w):.2f} (w_mv > 0.5 in "
-                  f"{mean(wi > 0.5 for wi in w):.2f} of frames); the mv branch has the lower L1 "
-                  f"in {mean(mv_right):.2f}; the selector favours the better branch in "
-                  f"{agree:.2f}; L1 fused {mean(fused):.3f} m, mono {mean(mono_l1):.3f}, "
-                  f"mv {mean(mv_l1):.3f}, per-frame best branch {best:.3f}")
-    geo = out / "geometry.txt"
-    if geo.is_file():
-        print("\nGeometry of the chunks (scripts/mv_geometry.py):\n")
-        print(geo.read_text())
+            lines.append(
+                f"- {key} on synth_{s}: mean w_mv {mean(w):.2f} (above 0.5 in "
+                f"{mean(wi > 0.5 for wi in w):.2f} of frames); the multi-view branch has the lower "
+                f"L1 in {mean(mv_right):.2f} of frames; the selector favours the better branch in "
+                f"{agree:.2f}; L1 fused {mean(fused):.3f} m, mono {mean(mono_l1):.3f}, multi-view "
+                f"{mean(mv_l1):.3f}, the better branch per frame {best:.3f}")
+    return lines
+
+
+def geometry_lines(fg):
+    if not fg.geometry:
+        return []
+    lines = ["| set | median baseline, view 0 / 1 / 2 to the reference, m | median parallax, "
+             "view 0, px | +10 % depth moves (median, feature columns) at 20 / 40 / 160 columns | "
+             "perfect features: columns within 10 % at 20 / 40 / 80 / 160 columns |",
+             "|---|---|---:|---|---|"]
+    for name, g in fg.geometry.items():
+        pc = g["per_columns"]
+        lines.append(
+            f"| {name} | " + " / ".join(f"{b:.2f}" for b in g["baseline_median_m"]) +
+            f" | {g['parallax_median_px'][0]:.1f} at {g['width']} px | " +
+            " / ".join(f"{pc[c]['shift_10pct_median_columns']:.2f}" for c in ("20", "40", "160")
+                       if c in pc) + " | " +
+            " / ".join(f"{pc[c]['perfect_within_10pct']:.2f}" for c in ("20", "40", "80", "160")
+                       if c in pc) + " |")
+    lines.append("\nPerfect features: each source column's feature is the world point its ray hits "
+                 "(interpolated between feature columns), the best of 128 depth hypotheses wins "
+                 "(scripts/mv_geometry.py).")
+    return lines
+
+
+def readme_block(fg):
+    """At most 12 lines: the key rows and the sentences that follow from them."""
+    rows = [("s", "F3Loc_s", "f"), ("m_s8", "F3Loc_m, stride 8 (bench)", "f"),
+            ("m_s4", "F3Loc_m, stride 4", "f"), ("f_s4", "F3Loc_f over s + m stride 4", "f")]
+    lines = ["| one seed, R@1 m (%) | columns | synth_f | synth_g |", "|---|---:|---:|---:|"]
+    for key, label, _ in rows:
+        f, g = fg.evals.get((key, "f")), fg.evals.get((key, "g"))
+        if f and g:
+            lines.append(f"| {label} | {f['columns']} | {pct(f['recall_1m'])} | "
+                         f"{pct(g['recall_1m'])} |")
+    m320, s320 = fg.evals.get(("m320_s4", "320")), fg.evals.get(("s", "320"))
+    if m320 and s320:
+        lines.append(f"| at 320 x 240: F3Loc_m stride 4 (F3Loc_s) | {m320['columns']} | "
+                     f"{pct(m320['recall_1m'])} ({pct(s320['recall_1m'])}) | - |")
+    geo = next((g for n, g in fg.geometry.items() if n == "data/synth_f"), None)
+    text = []
+    if geo:
+        pc = geo["per_columns"]
+        text.append(
+            f"On synth_f a 10 % depth change moves a source projection by a median "
+            f"{pc['20']['shift_10pct_median_columns']:.2f} feature columns at 20 columns and "
+            f"{pc['160']['shift_10pct_median_columns']:.2f} at 160 (F3Loc's count); with perfect "
+            f"features the cost volume puts {pc['20']['perfect_within_10pct']:.0%} of the columns "
+            f"within 10 % at 20 columns and {pc['160']['perfect_within_10pct']:.0%} at 160.")
+    comp = [("F3Loc_m stride 4 − stride 8", "m_s4", "m_s8", "f"),
+            ("F3Loc_m stride 4 − F3Loc_s", "m_s4", "s", "f"),
+            ("F3Loc_f (stride 4) − F3Loc_s", "f_s4", "s", "f"),
+            ("at 320 x 240, F3Loc_m − F3Loc_s", "m320_s4", "s", "320")]
+    parts = [f"{label} {fmt_paired(paired(fg, a, b, tag))}" for label, a, b, tag in comp
+             if paired(fg, a, b, tag) is not None]
+    if parts:
+        text.append("R@1 m on synth_f, points, 95 % interval over floors (one seed): " +
+                    "; ".join(parts) + ". Details: "
+                    "[docs/results/bench/mv_diagnosis.md](docs/results/bench/mv_diagnosis.md).")
+    return lines + ([""] + [" ".join(text)] if text else [])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("out", type=pathlib.Path)
+    ap.add_argument("--page", type=pathlib.Path)
+    ap.add_argument("--readme", type=pathlib.Path)
+    args = ap.parse_args()
+    if not args.out.is_dir():
+        fail(f"{args.out}: not a folder")
+    fg = Figures(args.out)
+    page = ["# Multi-view diagnosis (bench, one seed)", "",
+            "<!-- generated by scripts/mv_diagnosis.sh; do not edit by hand -->", ""]
+    page += model_table(fg) + [""] + alt_table(fg) + [""] + column_tables(fg)
+    page += ["What the fusion's selector chose (per frame; a branch is right where its L1 over "
+             "the columns is lower):", ""] + selector_lines(fg) + [""]
+    page += ["Paired R@1 m differences, points, 95 % bootstrap interval over the test floors "
+             "(one seed each, so training noise is not in it):", ""]
+    for label, a, b, tag in [("F3Loc_m stride 4 − stride 8, synth_f", "m_s4", "m_s8", "f"),
+                             ("F3Loc_m stride 4 − stride 8, synth_g", "m_s4", "m_s8", "g"),
+                             ("F3Loc_m stride 4 − F3Loc_s, synth_f", "m_s4", "s", "f"),
+                             ("F3Loc_f (stride 4) − F3Loc_s, synth_f", "f_s4", "s", "f"),
+                             ("F3Loc_f (stride 4) − F3Loc_s, synth_g", "f_s4", "s", "g"),
+                             ("F3Loc_f (stride 8, selector on synth_g) − F3Loc_s, synth_g",
+                              "f_s8_g", "s", "g"),
+                             ("wide spacing: F3Loc_m stride 4 − F3Loc_s", "m_s4_wide", "s", "wide"),
+                             ("320 x 240: F3Loc_m stride 4 − F3Loc_s", "m320_s4", "s", "320")]:
+        page.append(f"- {label}: {fmt_paired(paired(fg, a, b, tag))}")
+    page += ["", "## Geometry of the chunks", ""] + geometry_lines(fg)
+    text = "\n".join(page) + "\n"
+    print(text)
+    if args.page:
+        tmp = args.page.with_suffix(".tmp")
+        tmp.write_text(text)
+        tmp.replace(args.page)
+    if args.readme:
+        block = readme_block(fg)
+        if len(block) > 12:
+            fail(f"the README block has {len(block)} lines, more than 12")
+        src = args.readme.read_text()
+        b, e = "<!-- mv:begin -->", "<!-- mv:end -->"
+        if b not in src or e not in src:
+            fail(f"{args.readme}: no {b} / {e} markers")
+        new = src[:src.index(b) + len(b)] + "\n" + "\n".join(block) + "\n" + src[src.index(e):]
+        tmp = args.readme.with_suffix(".tmp")
+        tmp.write_text(new)
+        tmp.replace(args.readme)
 
 
 if __name__ == "__main__":

@@ -8,11 +8,20 @@
 # Stages (each skipped when its output exists, so an interrupted run resumes):
 #   m_s8   F3Loc_m as the bench trains it (stride 8, 20 columns)
 #   m_s4   the same net at stride 4 (trunk to layer1, 40 columns; F3Loc's own multi-view trunk)
+#   m_s4d  stride 4 by dilation: the trunk to layer2 with layer2 dilated instead of strided (40
+#          columns from layer2's features)
 #   f_s8   F3Loc_f over F3Loc_s and m_s8
-#   f_s4   F3Loc_f over F3Loc_s and m_s4
+#   f_s4   F3Loc_f over F3Loc_s and m_s4 (f_s4d: over m_s4d)
+#   f_s8_g F3Loc_f over F3Loc_s and m_s8 with the selector trained on synth_g (whose in-place
+#          turns give the multi-view net no baseline; synth_f's chunks always move)
+#   wide   m_s4 trained and tested on synth_f with the views twice as far apart
+#          (experiments/data/mv_wide.yaml, the same floors), F3Loc_s tested there as it is
+#   320    m_s4 on the same chunks rendered at 320 x 240 (80 columns; experiments/data/
+#          mv_320.yaml), F3Loc_s tested there on its own 160 x 120 input (images.resize)
 # then every model evaluated on the test floors of synth_f and synth_g with --dump-columns (and the
-# multi-view nets with --sources-at-reference), and the geometry of the chunks
-# (scripts/mv_geometry.py). Environment: FLOC_BIN (default build/floc/cli/floc), PYTHON.
+# multi-view nets with --sources-at-reference), the ground-truth-depth oracle at each column
+# count, and the geometry of the chunks (scripts/mv_geometry.py). Environment: FLOC_BIN (default
+# build/floc/cli/floc), PYTHON, STAGES (default "bench wide 320": which groups to run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 run=${1:-runs/bench}
@@ -36,14 +45,16 @@ train() {  # name config [--set ...]
   "$floc" train --config "$config" --out "$out/$name" "${resume[@]}" "$@" > "$out/$name.train.log" 2>&1 ||
     { tail -20 "$out/$name.train.log" >&2; exit 1; }
 }
-evaluate() {  # name config checkpoint [--set ...]
-  local name=$1 config=$2 ckpt=$3
+evaluate() {  # name config checkpoint [--set ...]; SETS="f g" (names) and SET_DIRS (folders)
+  local name=$1 config=$2 ckpt=$3 i=0
   shift 3
-  for s in f g; do
-    local res=$out/eval_${name}_$s.json
+  local sets=(${SETS:-f g}) dirs=(${SET_DIRS:-$run/data/synth_f $run/data/synth_g})
+  for s in "${sets[@]}"; do
+    local res=$out/eval_${name}_$s.json dir=${dirs[$i]}
+    i=$((i + 1))
     if [[ -f $res ]]; then echo "[skip] eval $name $s"; continue; fi
     echo "[run ] eval $name $s"
-    "$floc" eval --config "$config" --checkpoint "$ckpt" --dataset "$run/data/synth_$s" \
+    "$floc" eval --config "$config" --checkpoint "$ckpt" --dataset "$dir" \
       --out "$res.tmp" --dump-columns "$out/columns_${name}_$s.csv" "$@" > "$out/eval_${name}_$s.log" 2>&1 ||
       { tail -20 "$out/eval_${name}_$s.log" >&2; exit 1; }
     mv "$res.tmp" "$res"
@@ -60,21 +71,77 @@ posefree() {  # name config checkpoint [--set ...]
   mv "$res.tmp" "$res"
 }
 
+oracle_at() {  # name set_dir columns: ground-truth depth at that column count
+  local res=$out/oracle_$1.json
+  if [[ -f $res ]]; then echo "[skip] oracle $1"; return; fi
+  echo "[run ] oracle $1"
+  "$floc" eval-oracle --config experiments/oracle/default.yaml --dataset "$2" --split test \
+    --depth-source map --set "depth_columns=$3" --out "$res.tmp" > "$out/oracle_$1.log" 2>&1 ||
+    { tail -20 "$out/oracle_$1.log" >&2; exit 1; }
+  mv "$res.tmp" "$res"
+}
+data() {  # name preset: a set of the bench's floors (floc synth dataset)
+  if [[ -f $run/data_$1/dataset.yaml ]]; then echo "[skip] data $1"; return; fi
+  echo "[run ] data $1"
+  "$floc" synth dataset --config "$2" --out "$run/data_$1" > "$out/data_$1.log" 2>&1 ||
+    { tail -20 "$out/data_$1.log" >&2; exit 1; }
+}
+want() { [[ " ${STAGES:-bench 320 wide} " == *" $1 "* ]]; }
+
 s4=(--set model.mv.trunk.last_layer=1)
+s4d=(--set "model.mv.trunk.dilate=[true, false, false]")
+if want bench; then
 train m_s8 "$cfg/f3loc_m.yaml"
 train m_s4 "$cfg/f3loc_m.yaml" "${s4[@]}"
+train m_s4d "$cfg/f3loc_m.yaml" "${s4d[@]}"
 train f_s8 "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s8/best.pt"
 train f_s4 "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s4/best.pt" "${s4[@]}"
+train f_s4d "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s4d/best.pt" "${s4d[@]}"
+train f_s8_g "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s8/best.pt" \
+  --dataset "$run/data/synth_g"
 evaluate s "$cfg/f3loc_s.yaml" "$run/models/f3loc_s/best.pt"
 evaluate m_s8 "$cfg/f3loc_m.yaml" "$out/m_s8/best.pt"
 evaluate m_s4 "$cfg/f3loc_m.yaml" "$out/m_s4/best.pt" "${s4[@]}"
 evaluate f_s8 "$cfg/f3loc_f.yaml" "$out/f_s8/best.pt" --set "model.mv_checkpoint=$out/m_s8/best.pt"
 evaluate f_s4 "$cfg/f3loc_f.yaml" "$out/f_s4/best.pt" --set "model.mv_checkpoint=$out/m_s4/best.pt" \
   "${s4[@]}"
+evaluate m_s4d "$cfg/f3loc_m.yaml" "$out/m_s4d/best.pt" "${s4d[@]}"
+evaluate f_s4d "$cfg/f3loc_f.yaml" "$out/f_s4d/best.pt" --set "model.mv_checkpoint=$out/m_s4d/best.pt" \
+  "${s4d[@]}"
+evaluate f_s8_g "$cfg/f3loc_f.yaml" "$out/f_s8_g/best.pt" \
+  --set "model.mv_checkpoint=$out/m_s8/best.pt"
 posefree m_s8 "$cfg/f3loc_m.yaml" "$out/m_s8/best.pt"
 posefree m_s4 "$cfg/f3loc_m.yaml" "$out/m_s4/best.pt" "${s4[@]}"
-if [[ ! -f $out/geometry.txt ]]; then
-  "$py" scripts/mv_geometry.py "$run/data/synth_f" "$run/data/synth_g" --columns 20,40,80,160 \
+posefree m_s4d "$cfg/f3loc_m.yaml" "$out/m_s4d/best.pt" "${s4d[@]}"
+for c in 20 40; do
+  oracle_at "${c}_f" "$run/data/synth_f" $c
+  oracle_at "${c}_g" "$run/data/synth_g" $c
+done
+fi
+if want 320; then
+  data mv_320 experiments/data/mv_320.yaml
+  hd=$run/data_mv_320/synth_f
+  big=(--set images.width=320 --set images.height=240)
+  train m320_s4 "$cfg/f3loc_m.yaml" --dataset "$hd" "${s4[@]}" "${big[@]}"
+  SETS=320 SET_DIRS=$hd evaluate s "$cfg/f3loc_s.yaml" "$run/models/f3loc_s/best.pt" \
+    --set images.resize=true
+  SETS=320 SET_DIRS=$hd evaluate m320_s4 "$cfg/f3loc_m.yaml" "$out/m320_s4/best.pt" "${s4[@]}" \
+    "${big[@]}"
+  oracle_at 80_320 "$hd" 80
+fi
+if want wide; then
+  data mv_wide experiments/data/mv_wide.yaml
+  wd=$run/data_mv_wide/synth_f
+  train m_s4_wide "$cfg/f3loc_m.yaml" --dataset "$wd" "${s4[@]}"
+  SETS=wide SET_DIRS=$wd evaluate s "$cfg/f3loc_s.yaml" "$run/models/f3loc_s/best.pt"
+  SETS=wide SET_DIRS=$wd evaluate m_s4_wide "$cfg/f3loc_m.yaml" "$out/m_s4_wide/best.pt" "${s4[@]}"
+  oracle_at 20_wide "$wd" 20
+  oracle_at 40_wide "$wd" 40
+fi
+if [[ ! -f $out/geometry.json ]]; then
+  sets=("$run/data/synth_f" "$run/data/synth_g")
+  [[ -f $run/data_mv_wide/dataset.yaml ]] && sets+=("$run/data_mv_wide/synth_f")
+  "$py" scripts/mv_geometry.py "${sets[@]}" --columns 20,40,80,160 --json "$out/geometry.json" \
     > "$out/geometry.txt.tmp" && mv "$out/geometry.txt.tmp" "$out/geometry.txt"
 fi
 "$py" scripts/mv_diagnosis.py "$out"

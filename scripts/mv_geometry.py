@@ -23,7 +23,7 @@ Reads poses.txt and depth160.txt of each scene of the split (Gibson layout, as `
 writes it). numpy only.
 """
 import argparse
-import math
+import json
 import pathlib
 import sys
 
@@ -135,6 +135,8 @@ def pct(a, qs=(10, 50, 90)):
 
 
 def analyse(set_dir, split, columns, views, hyp):
+    """Prints the figures of one set and returns them as a dict (for --json)."""
+    fig = {"set": f"{set_dir.parent.name}/{set_dir.name}", "split": split}
     f_w = read_yaml_scalar(set_dir / "camera.yaml", "F_W")
     width = int(read_yaml_scalar(set_dir / "camera.yaml", "width"))
     scenes = read_split(set_dir / "split.yaml", split)
@@ -151,7 +153,9 @@ def analyse(set_dir, split, columns, views, hyp):
     ref, src = poses[:, -1], poses[:, :-1]  # [N, 3], [N, L, 3]
     L = src.shape[1]
     base = np.linalg.norm(src[..., :2] - ref[:, None, :2], axis=-1)
-    print(f"{set_dir.name} ({split}): {n_chunks} chunks of {views} views over {len(scenes)} floors, "
+    fig.update(chunks=n_chunks, floors=len(scenes), width=width,
+               baseline_median_m=[float(np.median(base[:, v])) for v in range(L)])
+    print(f"{set_dir.parent.name}/{set_dir.name} ({split}): {n_chunks} chunks of {views} views over {len(scenes)} floors, "
           f"images {width} px wide, F_W {f_w}")
     print(f"  baseline source->reference, m (p10 / median / p90): "
           + ", ".join(f"view {v}: {pct(base[:, v])}" for v in range(L)))
@@ -174,8 +178,12 @@ def analyse(set_dir, split, columns, views, hyp):
     for v, par, res, seen in rows:
         print(f"    view {v}: seen {seen:.2f}; parallax {pct(par)}; +10 % depth {pct(res)}")
     allres = np.concatenate([r[2] for r in rows])
+    fig["parallax_median_px"] = [float(np.median(r[1])) for r in rows]
+    fig["per_columns"] = {}
     for n in columns:
         scale = n / width
+        fig["per_columns"][n] = {"shift_10pct_median_columns": float(np.median(allres * scale)),
+                                 "share_under_half_column": float((allres * scale < 0.5).mean())}
         print(f"    at {n} feature columns: +10 % depth moves {pct(allres * scale)} columns; "
               f"share of (column, view) pairs under 0.5 columns: {(allres * scale < 0.5).mean():.2f}")
 
@@ -213,8 +221,13 @@ def analyse(set_dir, split, columns, views, hyp):
         est = d_vals[np.argmin(mean_cost, -1)]
         err = np.abs(est - d_ref)
         within = (err <= 0.1 * d_ref)[seen].mean()
+        fig["per_columns"][n].update(perfect_l1_m=float(err[seen].mean()),
+                                     perfect_median_m=float(np.median(err[seen])),
+                                     perfect_within_10pct=float(within),
+                                     unseen=float(1 - seen.mean()))
         print(f"    {n} columns: L1 {err[seen].mean():.3f} m, median {np.median(err[seen]):.3f} m, "
               f"within 10 % {within:.2f}, unseen {1 - seen.mean():.2f}")
+    return fig
 
 
 def main():
@@ -223,12 +236,18 @@ def main():
     ap.add_argument("--split", default="test")
     ap.add_argument("--columns", default="20,40,160", help="feature column counts")
     ap.add_argument("--views", type=int, default=4)
+    ap.add_argument("--json", type=pathlib.Path, help="also write the figures here")
     args = ap.parse_args()
     cols = [int(c) for c in args.columns.split(",")]
+    results = []
     for s in args.sets:
         if not (s / "camera.yaml").is_file():
             fail(f"{s}: no camera.yaml (not a set folder)")
-        analyse(s, args.split, cols, args.views, (0.1, 15.0, -0.2, 128))
+        results.append(analyse(s, args.split, cols, args.views, (0.1, 15.0, -0.2, 128)))
+    if args.json:
+        tmp = args.json.with_suffix(".tmp")
+        tmp.write_text(json.dumps(results, indent=1) + "\n")
+        tmp.replace(args.json)
 
 
 if __name__ == "__main__":
