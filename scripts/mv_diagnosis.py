@@ -17,6 +17,8 @@ import sys
 from collections import defaultdict
 
 ROWS = [("s", "F3Loc_s (stride 8)"), ("m_s8", "F3Loc_m, stride 8 (the bench's)"),
+        ("m_s8_half", "F3Loc_m, stride 8, half the training floors (each twice)"),
+        ("m_s8_more", "F3Loc_m, stride 8, four times the training chunks"),
         ("m_s4", "F3Loc_m, stride 4 (trunk to layer1)"),
         ("m_s4d", "F3Loc_m, stride 4 (trunk to layer2, layer2 dilated)"),
         ("f_s8", "F3Loc_f over s + m stride 8"), ("f_s4", "F3Loc_f over s + m stride 4 (layer1)"),
@@ -61,16 +63,20 @@ def frame_l1(fr, k=0):
 
 
 def paired(fg, a, b, tag, tau=1.0, resamples=2000):
-    """R@tau difference a - b (points) on one test set from the two dumps, and its 95 %
-    bootstrap interval over floors (frames paired by scene and chunk); None if a dump is missing."""
-    pa, pb = fg.out / f"columns_{a}_{tag}.csv", fg.out / f"columns_{b}_{tag}.csv"
-    if not (pa.is_file() and pb.is_file()):
+    """R@tau difference a - b (points) on one test set from the two results' per-frame errors,
+    and its 95 % bootstrap interval over floors (frames paired by scene and chunk); None if a
+    result is missing."""
+    ea, eb = fg.evals.get((a, tag)), fg.evals.get((b, tag))
+    if ea is None or eb is None:
         return None
-    fa, fb = load_columns(pa), load_columns(pb)
-    ia = {f["id"]: f["err"] < tau for f in fa.values()}
-    ib = {f["id"]: f["err"] < tau for f in fb.values()}
+
+    def hits(e):
+        it = e["items"]
+        return {(sc, i): err < tau for sc, i, err in zip(it["scene"], it["index"], it["error_m"])}
+
+    ia, ib = hits(ea), hits(eb)
     if ia.keys() != ib.keys():
-        fail(f"{pa} and {pb} hold different frames")
+        fail(f"eval_{a}_{tag}.json and eval_{b}_{tag}.json hold different frames")
     floors = defaultdict(list)
     for k in ia:
         floors[k[0]].append(ia[k] - ib[k])
@@ -109,7 +115,7 @@ class Figures:
                 p = out / f"eval_{key}_{s}.json"
                 if p.is_file():
                     self.evals[(key, s)] = load_json(p)
-        for key, tag in (("s", "wide"), ("m_s4_wide", "wide"), ("s", "320"), ("m320_s4", "320")):
+        for key, tag in (("s", "wide"), ("m_s8_wide", "wide"), ("s", "320"), ("m320_s4", "320")):
             p = out / f"eval_{key}_{tag}.json"
             if p.is_file():
                 self.evals[(key, tag)] = load_json(p)
@@ -117,6 +123,8 @@ class Figures:
                          for k in ("m_s8", "m_s4", "m_s4d")
                          if (out / f"posefree_{k}_f.json").is_file()}
         self.oracle = {p.stem[len("oracle_"):]: load_json(p) for p in out.glob("oracle_*.json")}
+        c = out / "columns_summary.json"
+        self.cache = load_json(c) if c.is_file() else {}
         g = out / "geometry.json"
         self.geometry = {x["set"]: x for x in load_json(g)} if g.is_file() else {}
 
@@ -151,8 +159,8 @@ def model_table(fg):
 
 def alt_table(fg):
     """The same nets where the cost volume gets more parallax or more columns."""
-    alt = [("wide", "views twice as far apart (160 x 120)", "m_s4_wide", ("20_wide", "40_wide")),
-           ("320", "320 x 240 images", "m320_s4", ("80_320",))]
+    alt = [("wide", "views twice as far apart (160 x 120)", "m_s8_wide", ("20_wide",)),
+           ("320", "320 x 240 images, m stride 4 (layer1)", "m320_s4", ("80_320",))]
     rows = []
     for tag, what, m, oracles in alt:
         js, jm = fg.evals.get(("s", tag)), fg.evals.get((m, tag))
@@ -165,36 +173,64 @@ def alt_table(fg):
                     f"{orc} |")
     if not rows:
         return []
-    return ["| test set | F3Loc_s R@1m (L1) | F3Loc_m stride 4 R@1m (L1) | oracle R@1m |",
+    return ["| test set | F3Loc_s R@1m (L1) | F3Loc_m R@1m (L1) | oracle R@1m |",
             "|---|---:|---:|---|"] + rows + [
         "\nF3Loc_s is the bench's (trained on synth_f at 160 x 120; at 320 x 240 its input is "
         "resized to 160 x 120)."]
 
 
+def column_stats(fg, key, s):
+    """From one --dump-columns file: mean L1 per fifth of the image, the share of columns within
+    10 % of the true depth, per-frame L1, and for fusion models the selector's figures. Cached in
+    OUT_DIR/columns_summary.json, so that a results archive without the dumps still renders."""
+    name = f"{key}_{s}"
+    p = fg.out / f"columns_{name}.csv"
+    if not p.is_file():
+        return fg.cache.get(name)
+    fr = load_columns(p)
+    bins = defaultdict(list)
+    for f in fr.values():
+        n_c = len(f["cols"])
+        for c, col in enumerate(f["cols"]):
+            bins[min(4, c * 5 // n_c)].append(abs(col[0] - col[1]))
+    st = {"fifths": [mean(bins[b]) for b in range(5)],
+          "within_10pct": mean(abs(c[0] - c[1]) <= 0.1 * c[1] for f in fr.values()
+                               for c in f["cols"]),
+          "frame_l1": {f"{f['id'][0]}/{f['id'][1]}": round(frame_l1(f), 4)
+                       for f in fr.values()}}
+    if fr and next(iter(fr.values()))["cols"][0][2] is not None:
+        w = [f["cols"][0][2] for f in fr.values()]
+        mv_l1 = [frame_l1(f, 3) for f in fr.values()]
+        mono_l1 = [frame_l1(f, 4) for f in fr.values()]
+        mv_right = [x < y for x, y in zip(mv_l1, mono_l1)]
+        st["selector"] = {
+            "w_mv": mean(w), "w_mv_above_half": mean(x > 0.5 for x in w),
+            "mv_right": mean(mv_right),
+            "agree": mean((x > 0.5) == r for x, r in zip(w, mv_right)),
+            "l1_fused": mean(frame_l1(f) for f in fr.values()), "l1_mono": mean(mono_l1),
+            "l1_mv": mean(mv_l1), "l1_best": mean(min(x, y) for x, y in zip(mv_l1, mono_l1))}
+    fg.cache[name] = st
+    return st
+
+
 def column_tables(fg):
     lines = []
     for s in "fg":
-        dumps = {k: fg.out / f"columns_{k}_{s}.csv" for k in ("s", "m_s8", "m_s4", "m_s4d")}
-        dumps = {k: p for k, p in dumps.items() if p.is_file()}
-        if "s" not in dumps or len(dumps) < 2:
+        stats = {k: column_stats(fg, k, s) for k in ("s", "m_s8", "m_s4", "m_s4d")}
+        stats = {k: v for k, v in stats.items() if v}
+        if "s" not in stats or len(stats) < 2:
             continue
-        data = {k: load_columns(p) for k, p in dumps.items()}
         lines += [f"Per-column L1 (m) on synth_{s} by position in the image (left to right "
                   "fifths), the share of columns within 10 % of the true depth, and the share of "
                   "frames where the multi-view net's L1 is below the single-frame net's:", "",
                   "| model | " + " | ".join(f"{i + 1}/5" for i in range(5)) +
                   " | columns within 10 % | frames where m < s |", "|---|" + "---:|" * 7]
-        for k, fr in data.items():
-            bins = defaultdict(list)
-            within = mean(abs(c[0] - c[1]) <= 0.1 * c[1] for f in fr.values() for c in f["cols"])
-            for f in fr.values():
-                n_c = len(f["cols"])
-                for c, col in enumerate(f["cols"]):
-                    bins[min(4, c * 5 // n_c)].append(abs(col[0] - col[1]))
+        s_l1 = stats["s"]["frame_l1"]
+        for k, st in stats.items():
             better = "-" if k == "s" else (
-                f"{mean(frame_l1(f) < frame_l1(data['s'][i]) for i, f in fr.items()):.2f}")
-            lines.append(f"| {k} | " + " | ".join(f"{mean(bins[b]):.3f}" for b in range(5)) +
-                         f" | {within:.2f} | {better} |")
+                f"{mean(v < s_l1[f] for f, v in st['frame_l1'].items()):.2f}")
+            lines.append(f"| {k} | " + " | ".join(f"{x:.3f}" for x in st["fifths"]) +
+                         f" | {st['within_10pct']:.2f} | {better} |")
         lines.append("")
     return lines
 
@@ -203,23 +239,16 @@ def selector_lines(fg):
     lines = []
     for key in ("f_s8", "f_s4", "f_s4d", "f_s8_g"):
         for s in "fg":
-            p = fg.out / f"columns_{key}_{s}.csv"
-            if not p.is_file():
+            st = column_stats(fg, key, s)
+            if not st or "selector" not in st:
                 continue
-            fr = load_columns(p)
-            w = [f["cols"][0][2] for f in fr.values()]
-            mv_l1 = [frame_l1(f, 3) for f in fr.values()]
-            mono_l1 = [frame_l1(f, 4) for f in fr.values()]
-            fused = [frame_l1(f, 0) for f in fr.values()]
-            mv_right = [a < b for a, b in zip(mv_l1, mono_l1)]
-            agree = mean((wi > 0.5) == r for wi, r in zip(w, mv_right))
-            best = mean(min(a, b) for a, b in zip(mv_l1, mono_l1))
+            x = st["selector"]
             lines.append(
-                f"- {key} on synth_{s}: mean w_mv {mean(w):.2f} (above 0.5 in "
-                f"{mean(wi > 0.5 for wi in w):.2f} of frames); the multi-view branch has the lower "
-                f"L1 in {mean(mv_right):.2f} of frames; the selector favours the better branch in "
-                f"{agree:.2f}; L1 fused {mean(fused):.3f} m, mono {mean(mono_l1):.3f}, multi-view "
-                f"{mean(mv_l1):.3f}, the better branch per frame {best:.3f}")
+                f"- {key} on synth_{s}: mean w_mv {x['w_mv']:.2f} (above 0.5 in "
+                f"{x['w_mv_above_half']:.2f} of frames); the multi-view branch has the lower L1 "
+                f"in {x['mv_right']:.2f} of frames; the selector favours the better branch in "
+                f"{x['agree']:.2f}; L1 fused {x['l1_fused']:.3f} m, mono {x['l1_mono']:.3f}, "
+                f"multi-view {x['l1_mv']:.3f}, the better branch per frame {x['l1_best']:.3f}")
     return lines
 
 
@@ -227,57 +256,82 @@ def geometry_lines(fg):
     if not fg.geometry:
         return []
     lines = ["| set | median baseline, view 0 / 1 / 2 to the reference, m | median parallax, "
-             "view 0, px | +10 % depth moves (median, feature columns) at 20 / 40 / 160 columns | "
+             "view 0, px | +10 % depth moves (median px) by fifth of the image, left to right | "
+             "+10 % depth moves (median, feature columns) at 20 / 40 / 160 columns | "
              "perfect features: columns within 10 % at 20 / 40 / 80 / 160 columns |",
-             "|---|---|---:|---|---|"]
+             "|---|---|---:|---|---|---|"]
     for name, g in fg.geometry.items():
         pc = g["per_columns"]
         lines.append(
             f"| {name} | " + " / ".join(f"{b:.2f}" for b in g["baseline_median_m"]) +
             f" | {g['parallax_median_px'][0]:.1f} at {g['width']} px | " +
+            " / ".join(f"{x:.2f}" for x in g.get("shift_10pct_median_px_by_fifth", [])) + " | " +
             " / ".join(f"{pc[c]['shift_10pct_median_columns']:.2f}" for c in ("20", "40", "160")
                        if c in pc) + " | " +
             " / ".join(f"{pc[c]['perfect_within_10pct']:.2f}" for c in ("20", "40", "80", "160")
                        if c in pc) + " |")
     lines.append("\nPerfect features: each source column's feature is the world point its ray hits "
-                 "(interpolated between feature columns), the best of 128 depth hypotheses wins "
-                 "(scripts/mv_geometry.py).")
+                 "(interpolated linearly between feature columns), the best of 128 depth "
+                 "hypotheses wins (scripts/mv_geometry.py). The linear interpolation resolves "
+                 "shifts far below one feature column exactly, which learned features do not: "
+                 "read it as an optimistic bound, the column shifts as what a cost volume of "
+                 "learned features has to work with.")
     return lines
+
+
+def fifth_l1(fg, key, s="f"):
+    """(centre fifth, the two edge fifths) mean column L1 of a dump, or None."""
+    st = column_stats(fg, key, s)
+    if not st:
+        return None
+    f = st["fifths"]
+    return f[2], (f[0] + f[4]) / 2
 
 
 def readme_block(fg):
     """At most 12 lines: the key rows and the sentences that follow from them."""
-    rows = [("s", "F3Loc_s", "f"), ("m_s8", "F3Loc_m, stride 8 (bench)", "f"),
-            ("m_s4", "F3Loc_m, stride 4", "f"), ("f_s4", "F3Loc_f over s + m stride 4", "f")]
-    lines = ["| one seed, R@1 m (%) | columns | synth_f | synth_g |", "|---|---:|---:|---:|"]
+    rows = [("s", "F3Loc_s", "f"), ("m_s8", "F3Loc_m, stride 8 (the bench's)", "f"),
+            ("m_s4d", "F3Loc_m, stride 4 (layer2 dilated)", "f"),
+            ("f_s8", "F3Loc_f over F3Loc_s and F3Loc_m stride 8", "f")]
+    lines = ["| one seed | columns | R@1 m synth_f | R@1 m synth_g | L1 synth_f, centre / edge "
+             "fifths of the image |", "|---|---:|---:|---:|---|"]
     for key, label, _ in rows:
         f, g = fg.evals.get((key, "f")), fg.evals.get((key, "g"))
         if f and g:
+            fl = fifth_l1(fg, key)
             lines.append(f"| {label} | {f['columns']} | {pct(f['recall_1m'])} | "
-                         f"{pct(g['recall_1m'])} |")
+                         f"{pct(g['recall_1m'])} | " +
+                         (f"{fl[0]:.3f} / {fl[1]:.3f} m" if fl else "-") + " |")
     m320, s320 = fg.evals.get(("m320_s4", "320")), fg.evals.get(("s", "320"))
     if m320 and s320:
-        lines.append(f"| at 320 x 240: F3Loc_m stride 4 (F3Loc_s) | {m320['columns']} | "
-                     f"{pct(m320['recall_1m'])} ({pct(s320['recall_1m'])}) | - |")
-    geo = next((g for n, g in fg.geometry.items() if n == "data/synth_f"), None)
+        lines.append(f"| 320 x 240: F3Loc_m stride 4 (F3Loc_s at 160 x 120) | {m320['columns']} | "
+                     f"{pct(m320['recall_1m'])} ({pct(s320['recall_1m'])}) | - | - |")
     text = []
-    if geo:
-        pc = geo["per_columns"]
+    geo = fg.geometry.get("data/synth_f")
+    if geo and "shift_10pct_median_px_by_fifth" in geo:
+        pc, by = geo["per_columns"], geo["shift_10pct_median_px_by_fifth"]
+        unresolved = pc["20"]["share_under_half_column"]
         text.append(
-            f"On synth_f a 10 % depth change moves a source projection by a median "
-            f"{pc['20']['shift_10pct_median_columns']:.2f} feature columns at 20 columns and "
-            f"{pc['160']['shift_10pct_median_columns']:.2f} at 160 (F3Loc's count); with perfect "
-            f"features the cost volume puts {pc['20']['perfect_within_10pct']:.0%} of the columns "
-            f"within 10 % at 20 columns and {pc['160']['perfect_within_10pct']:.0%} at 160.")
-    comp = [("F3Loc_m stride 4 − stride 8", "m_s4", "m_s8", "f"),
-            ("F3Loc_m stride 4 − F3Loc_s", "m_s4", "s", "f"),
-            ("F3Loc_f (stride 4) − F3Loc_s", "f_s4", "s", "f"),
+            f"On synth_f's chunks a 10 % depth change moves a source projection by a median "
+            f"{by[2]:.2f} px (of {geo['width']}) in the centre fifth of the image and "
+            f"{(by[0] + by[4]) / 2:.2f} px in the edge fifths: "
+            f"{pc['20']['shift_10pct_median_columns']:.2f} feature columns at 20 columns, "
+            f"{pc['40']['shift_10pct_median_columns']:.2f} at 40 and "
+            f"{pc['160']['shift_10pct_median_columns']:.2f} at 160 (F3Loc's count); "
+            f"{unresolved:.0%} of (column, view) pairs move under half a column at 20 columns "
+            f"({pc['160']['share_under_half_column']:.0%} at 160).")
+    comp = [("stride 4 (layer2 dilated) − stride 8", "m_s4d", "m_s8", "f"),
+            ("F3Loc_m − F3Loc_s", "m_s8", "s", "f"),
+            ("F3Loc_f − F3Loc_s", "f_s8", "s", "f"),
             ("at 320 x 240, F3Loc_m − F3Loc_s", "m320_s4", "s", "320")]
-    parts = [f"{label} {fmt_paired(paired(fg, a, b, tag))}" for label, a, b, tag in comp
-             if paired(fg, a, b, tag) is not None]
+    parts = []
+    for label, a, b, tag in comp:
+        p = paired(fg, a, b, tag)
+        if p is not None:
+            parts.append(f"{label} {fmt_paired(p)}")
     if parts:
         text.append("R@1 m on synth_f, points, 95 % interval over floors (one seed): " +
-                    "; ".join(parts) + ". Details: "
+                    "; ".join(parts) + ". All runs, the fusion's choices, the geometry: "
                     "[docs/results/bench/mv_diagnosis.md](docs/results/bench/mv_diagnosis.md).")
     return lines + ([""] + [" ".join(text)] if text else [])
 
@@ -305,12 +359,19 @@ def main():
                              ("F3Loc_f (stride 4) − F3Loc_s, synth_g", "f_s4", "s", "g"),
                              ("F3Loc_f (stride 8, selector on synth_g) − F3Loc_s, synth_g",
                               "f_s8_g", "s", "g"),
-                             ("wide spacing: F3Loc_m stride 4 − F3Loc_s", "m_s4_wide", "s", "wide"),
+                             ("F3Loc_m, 4 x the chunks − F3Loc_m, synth_f", "m_s8_more", "m_s8", "f"),
+                             ("F3Loc_m, 4 x the chunks − F3Loc_s, synth_f", "m_s8_more", "s", "f"),
+                             ("F3Loc_m, half the floors − F3Loc_m, synth_f", "m_s8_half", "m_s8", "f"),
+                             ("wide spacing: F3Loc_m − F3Loc_s", "m_s8_wide", "s", "wide"),
                              ("320 x 240: F3Loc_m stride 4 − F3Loc_s", "m320_s4", "s", "320")]:
         page.append(f"- {label}: {fmt_paired(paired(fg, a, b, tag))}")
     page += ["", "## Geometry of the chunks", ""] + geometry_lines(fg)
     text = "\n".join(page) + "\n"
     print(text)
+    if fg.cache:
+        tmp = args.out / "columns_summary.json.tmp"
+        tmp.write_text(json.dumps(fg.cache, sort_keys=True) + "\n")
+        tmp.replace(args.out / "columns_summary.json")
     if args.page:
         tmp = args.page.with_suffix(".tmp")
         tmp.write_text(text)

@@ -10,14 +10,19 @@
 #   m_s4   the same net at stride 4 (trunk to layer1, 40 columns; F3Loc's own multi-view trunk)
 #   m_s4d  stride 4 by dilation: the trunk to layer2 with layer2 dilated instead of strided (40
 #          columns from layer2's features)
+#   m_s8_half  m_s8 on half the training floors, each chunk twice (the same steps): how much the
+#          multi-view net gains from more chunks (it has one labelled view per chunk, F3Loc_s four)
 #   f_s8   F3Loc_f over F3Loc_s and m_s8
 #   f_s4   F3Loc_f over F3Loc_s and m_s4 (f_s4d: over m_s4d)
 #   f_s8_g F3Loc_f over F3Loc_s and m_s8 with the selector trained on synth_g (whose in-place
 #          turns give the multi-view net no baseline; synth_f's chunks always move)
-#   wide   m_s4 trained and tested on synth_f with the views twice as far apart
+#   more   m_s8 trained on four times the chunks of the same floors (experiments/data/
+#          mv_more.yaml), tested on the bench's test sets
+#   320    m_s4 (F3Loc's own multi-view trunk, to layer1) on the same chunks rendered at
+#          320 x 240 (80 columns; experiments/data/mv_320.yaml), F3Loc_s tested there on its own
+#          160 x 120 input (images.resize)
+#   wide   m_s8 trained and tested on synth_f with the views twice as far apart
 #          (experiments/data/mv_wide.yaml, the same floors), F3Loc_s tested there as it is
-#   320    m_s4 on the same chunks rendered at 320 x 240 (80 columns; experiments/data/
-#          mv_320.yaml), F3Loc_s tested there on its own 160 x 120 input (images.resize)
 # then every model evaluated on the test floors of synth_f and synth_g with --dump-columns (and the
 # multi-view nets with --sources-at-reference), the ground-truth-depth oracle at each column
 # count, and the geometry of the chunks (scripts/mv_geometry.py). Environment: FLOC_BIN (default
@@ -86,37 +91,44 @@ data() {  # name preset: a set of the bench's floors (floc synth dataset)
   "$floc" synth dataset --config "$2" --out "$run/data_$1" > "$out/data_$1.log" 2>&1 ||
     { tail -20 "$out/data_$1.log" >&2; exit 1; }
 }
-want() { [[ " ${STAGES:-bench 320 wide} " == *" $1 "* ]]; }
+want() { [[ " ${STAGES:-bench more 320 wide} " == *" $1 "* ]]; }
 
 s4=(--set model.mv.trunk.last_layer=1)
 s4d=(--set "model.mv.trunk.dilate=[true, false, false]")
 if want bench; then
-train m_s8 "$cfg/f3loc_m.yaml"
-train m_s4 "$cfg/f3loc_m.yaml" "${s4[@]}"
-train m_s4d "$cfg/f3loc_m.yaml" "${s4d[@]}"
-train f_s8 "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s8/best.pt"
-train f_s4 "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s4/best.pt" "${s4[@]}"
-train f_s4d "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s4d/best.pt" "${s4d[@]}"
-train f_s8_g "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s8/best.pt" \
-  --dataset "$run/data/synth_g"
-evaluate s "$cfg/f3loc_s.yaml" "$run/models/f3loc_s/best.pt"
-evaluate m_s8 "$cfg/f3loc_m.yaml" "$out/m_s8/best.pt"
-evaluate m_s4 "$cfg/f3loc_m.yaml" "$out/m_s4/best.pt" "${s4[@]}"
-evaluate f_s8 "$cfg/f3loc_f.yaml" "$out/f_s8/best.pt" --set "model.mv_checkpoint=$out/m_s8/best.pt"
-evaluate f_s4 "$cfg/f3loc_f.yaml" "$out/f_s4/best.pt" --set "model.mv_checkpoint=$out/m_s4/best.pt" \
-  "${s4[@]}"
-evaluate m_s4d "$cfg/f3loc_m.yaml" "$out/m_s4d/best.pt" "${s4d[@]}"
-evaluate f_s4d "$cfg/f3loc_f.yaml" "$out/f_s4d/best.pt" --set "model.mv_checkpoint=$out/m_s4d/best.pt" \
-  "${s4d[@]}"
-evaluate f_s8_g "$cfg/f3loc_f.yaml" "$out/f_s8_g/best.pt" \
-  --set "model.mv_checkpoint=$out/m_s8/best.pt"
-posefree m_s8 "$cfg/f3loc_m.yaml" "$out/m_s8/best.pt"
-posefree m_s4 "$cfg/f3loc_m.yaml" "$out/m_s4/best.pt" "${s4[@]}"
-posefree m_s4d "$cfg/f3loc_m.yaml" "$out/m_s4d/best.pt" "${s4d[@]}"
-for c in 20 40; do
-  oracle_at "${c}_f" "$run/data/synth_f" $c
-  oracle_at "${c}_g" "$run/data/synth_g" $c
-done
+  train m_s8 "$cfg/f3loc_m.yaml"
+  train m_s4 "$cfg/f3loc_m.yaml" "${s4[@]}"
+  train m_s4d "$cfg/f3loc_m.yaml" "${s4d[@]}"
+  train m_s8_half "$cfg/f3loc_m.yaml" --set dataset.train_floor_fraction=0.5 --set dataset.train_repeat=2
+  train f_s8 "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s8/best.pt"
+  train f_s4 "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s4/best.pt" "${s4[@]}"
+  train f_s4d "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s4d/best.pt" "${s4d[@]}"
+  train f_s8_g "$cfg/f3loc_f.yaml" --set "model.mv_checkpoint=$out/m_s8/best.pt" \
+    --dataset "$run/data/synth_g"
+  evaluate s "$cfg/f3loc_s.yaml" "$run/models/f3loc_s/best.pt"
+  evaluate m_s8 "$cfg/f3loc_m.yaml" "$out/m_s8/best.pt"
+  evaluate m_s4 "$cfg/f3loc_m.yaml" "$out/m_s4/best.pt" "${s4[@]}"
+  evaluate f_s8 "$cfg/f3loc_f.yaml" "$out/f_s8/best.pt" --set "model.mv_checkpoint=$out/m_s8/best.pt"
+  evaluate f_s4 "$cfg/f3loc_f.yaml" "$out/f_s4/best.pt" --set "model.mv_checkpoint=$out/m_s4/best.pt" \
+    "${s4[@]}"
+  evaluate m_s4d "$cfg/f3loc_m.yaml" "$out/m_s4d/best.pt" "${s4d[@]}"
+  evaluate m_s8_half "$cfg/f3loc_m.yaml" "$out/m_s8_half/best.pt"
+  evaluate f_s4d "$cfg/f3loc_f.yaml" "$out/f_s4d/best.pt" --set "model.mv_checkpoint=$out/m_s4d/best.pt" \
+    "${s4d[@]}"
+  evaluate f_s8_g "$cfg/f3loc_f.yaml" "$out/f_s8_g/best.pt" \
+    --set "model.mv_checkpoint=$out/m_s8/best.pt"
+  posefree m_s8 "$cfg/f3loc_m.yaml" "$out/m_s8/best.pt"
+  posefree m_s4 "$cfg/f3loc_m.yaml" "$out/m_s4/best.pt" "${s4[@]}"
+  posefree m_s4d "$cfg/f3loc_m.yaml" "$out/m_s4d/best.pt" "${s4d[@]}"
+  for c in 20 40; do
+    oracle_at "${c}_f" "$run/data/synth_f" $c
+    oracle_at "${c}_g" "$run/data/synth_g" $c
+  done
+fi
+if want more; then
+  data mv_more experiments/data/mv_more.yaml
+  train m_s8_more "$cfg/f3loc_m.yaml" --dataset "$run/data_mv_more/synth_f"
+  evaluate m_s8_more "$cfg/f3loc_m.yaml" "$out/m_s8_more/best.pt"
 fi
 if want 320; then
   data mv_320 experiments/data/mv_320.yaml
@@ -132,11 +144,10 @@ fi
 if want wide; then
   data mv_wide experiments/data/mv_wide.yaml
   wd=$run/data_mv_wide/synth_f
-  train m_s4_wide "$cfg/f3loc_m.yaml" --dataset "$wd" "${s4[@]}"
+  train m_s8_wide "$cfg/f3loc_m.yaml" --dataset "$wd"
   SETS=wide SET_DIRS=$wd evaluate s "$cfg/f3loc_s.yaml" "$run/models/f3loc_s/best.pt"
-  SETS=wide SET_DIRS=$wd evaluate m_s4_wide "$cfg/f3loc_m.yaml" "$out/m_s4_wide/best.pt" "${s4[@]}"
+  SETS=wide SET_DIRS=$wd evaluate m_s8_wide "$cfg/f3loc_m.yaml" "$out/m_s8_wide/best.pt"
   oracle_at 20_wide "$wd" 20
-  oracle_at 40_wide "$wd" 40
 fi
 if [[ ! -f $out/geometry.json ]]; then
   sets=("$run/data/synth_f" "$run/data/synth_g")
@@ -144,4 +155,10 @@ if [[ ! -f $out/geometry.json ]]; then
   "$py" scripts/mv_geometry.py "${sets[@]}" --columns 20,40,80,160 --json "$out/geometry.json" \
     > "$out/geometry.txt.tmp" && mv "$out/geometry.txt.tmp" "$out/geometry.txt"
 fi
-"$py" scripts/mv_diagnosis.py "$out"
+# The page and the README block; the JSON results archived beside the page (the dumps stay in
+# the run folder: columns_summary.json keeps what the page reads from them).
+"$py" scripts/mv_diagnosis.py "$out" > /dev/null
+mkdir -p docs/results/bench/mvdiag
+cp "$out"/*.json docs/results/bench/mvdiag/
+"$py" scripts/mv_diagnosis.py docs/results/bench/mvdiag --page docs/results/bench/mv_diagnosis.md \
+  --readme README.md

@@ -172,13 +172,22 @@ def analyse(set_dir, split, columns, views, hyp):
         near = world_points(ref, d_img * 1.1, f_w)
         w_10, _ = project(s, near, width, f_w)
         ok = (fwd_d > 0.1) & (w_d > -0.5) & (w_d < width - 0.5)
-        rows.append((v, np.abs(w_d - w_inf)[ok], np.abs(w_10 - w_d)[ok], ok.mean()))
+        rows.append((v, np.abs(w_d - w_inf)[ok], np.abs(w_10 - w_d)[ok], ok.mean(),
+                     np.where(ok, np.abs(w_10 - w_d), np.nan)))
     print(f"  reference columns seen by the source (share), parallax in px at {width} wide and "
           f"shift for +10 % depth in px (p10 / median / p90):")
-    for v, par, res, seen in rows:
+    for v, par, res, seen, _ in rows:
         print(f"    view {v}: seen {seen:.2f}; parallax {pct(par)}; +10 % depth {pct(res)}")
     allres = np.concatenate([r[2] for r in rows])
     fig["parallax_median_px"] = [float(np.median(r[1])) for r in rows]
+    # By position in the image (fifths of the width, left to right): forward motion leaves the
+    # centre, near the direction of travel, with the least parallax.
+    by_col = np.concatenate([r[4] for r in rows], 0)  # [N L, W]
+    fifth = np.minimum(4, np.arange(width) * 5 // width)
+    fig["shift_10pct_median_px_by_fifth"] = [float(np.nanmedian(by_col[:, fifth == q]))
+                                             for q in range(5)]
+    print("    +10 % depth, median px by fifth of the width (left to right): " +
+          " / ".join(f"{x:.2f}" for x in fig["shift_10pct_median_px_by_fifth"]))
     fig["per_columns"] = {}
     for n in columns:
         scale = n / width

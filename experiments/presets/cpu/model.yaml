@@ -25,7 +25,8 @@ model:
     position_code_quirk: false
   mv:
     # Stride 8 (20 columns, as the single-frame net): layer2's features give the cost volume
-    # something to match; at stride 4 (40 columns) the trunk would be conv1 and layer1 only.
+    # something to match. At stride 4 (40 columns: a layer1 trunk, or layer2 dilated) the net is
+    # no better on the bench (docs/results/bench/mv_diagnosis.md).
     trunk: {depth: 18, dilate: [false, false, false], last_layer: 2}
     depth: {d_min: 0.1, d_max: 15.0, d_hyp: -0.2, num_hypotheses: 128}
     feature_channels: 64
