@@ -55,7 +55,7 @@ table1:
     - {id: f3loc_s_cls, method: "F3Loc_s + room prior (classifier on its trunk, trained on the map's room labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomcls_f3loc_s{seed}_{set}.json"}
     - {id: ours_s_noprior, method: "Ours_s, the weights of the room-prior row (without the prior)", paper: {}, result: "eval/roomprior0_ours_s{seed}_{set}.json"}
     - {id: ours_s_disc, method: "Ours_s + room prior (room discriminator: room style clusters, types from the map's labels; needs room-labelled floorplans)", paper: {}, result: "eval/roomdisc_ours_s{seed}_{set}.json"}
-  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior], [f3loc_s_prior, f3loc_s_cls], [room_type_s, f3loc_s], [ours_s, room_type_s]]
+  comparisons: [[ours_s, f3loc_s], [ours_m, f3loc_m], [ours_f, f3loc_f], [f3loc_m, f3loc_s], [f3loc_f, f3loc_s], [f3loc_f, f3loc_m], [ours_s, pri3d_s], [ours_m, pri3d_m], [ours_f, pri3d_f], [f3loc_s, constant], [ours_s, constant], [oracle_s_prior, oracle_s], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior], [f3loc_s_prior, f3loc_s_cls], [room_type_s, f3loc_s], [ours_s, room_type_s]]
 table2:
   title: "Table 2: long-sequence tracking with the histogram filter"
   kind: tracking
