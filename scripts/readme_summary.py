@@ -16,7 +16,8 @@ import sys
 ROWS = ["F3Loc_s", "Ours_s", "F3Loc_m", "Ours_m", "F3Loc_f", "Ours_f"]
 REFERENCE = ("Constant depth", "Oracle at F3Loc_s", "F3Loc_s + room prior", "F3Loc_s, the weights",
              "Ours_s + room prior", "Ours_s, the weights")
-PAIRS = [("Ours_s", "F3Loc_s"), ("Ours_m", "F3Loc_m"), ("Ours_f", "F3Loc_f")]
+PAIRS = [("Ours_s", "F3Loc_s"), ("Ours_m", "F3Loc_m"), ("Ours_f", "F3Loc_f"),
+         ("F3Loc_m", "F3Loc_s"), ("F3Loc_f", "F3Loc_s")]  # the last two: F3Loc's own ordering
 PRIOR_METRICS = {"recall_1m": "R@1 m", "success_0.2m": "success at 0.2 m",
                  "success_1.0m_h10": "R@1 m after 10 frames"}
 
