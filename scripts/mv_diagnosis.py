@@ -375,16 +375,16 @@ def main():
     page += ["", "## Geometry of the chunks", ""] + geometry_lines(fg)
     text = "\n".join(page) + "\n"
     print(text)
-    if fg.cache:
-        tmp = args.out / "columns_summary.json.tmp"
-        tmp.write_text(json.dumps(fg.cache, sort_keys=True) + "\n")
-        tmp.replace(args.out / "columns_summary.json")
     if args.page:
         tmp = args.page.with_suffix(".tmp")
         tmp.write_text(text)
         tmp.replace(args.page)
+    block = readme_block(fg)  # (reads the dumps it needs into the cache)
+    if fg.cache:
+        tmp = args.out / "columns_summary.json.tmp"
+        tmp.write_text(json.dumps(fg.cache, sort_keys=True) + "\n")
+        tmp.replace(args.out / "columns_summary.json")
     if args.readme:
-        block = readme_block(fg)
         if len(block) > 12:
             fail(f"the README block has {len(block)} lines, more than 12")
         src = args.readme.read_text()
