@@ -39,14 +39,14 @@ def load_json(path):
 
 
 def load_columns(path):
-    """{frame: {"cols": [(pred, gt, w_mv, mv, mono)], "err": m}} of one dump."""
+    """{frame: {"cols": [(pred, gt, w_mv, mv, mono)], "id": (scene, chunk)}} of one dump."""
     frames = {}
     try:
         with path.open() as f:
             for i, r in enumerate(csv.DictReader(f)):
                 try:
                     fr = frames.setdefault(int(r["frame"]), {
-                        "cols": [], "err": float(r["error_m"]), "id": (r["scene"], r["chunk"])})
+                        "cols": [], "id": (r["scene"], r["chunk"])})
                     fr["cols"].append((float(r["pred_m"]), float(r["gt_m"]),
                                        float(r["w_mv"]) if "w_mv" in r else None,
                                        float(r["mv_m"]) if "mv_m" in r else None,
@@ -128,9 +128,6 @@ class Figures:
         g = out / "geometry.json"
         self.geometry = {x["set"]: x for x in load_json(g)} if g.is_file() else {}
 
-    def r1(self, key, s):
-        e = self.evals.get((key, s))
-        return None if e is None else e["recall_1m"]
 
 
 def model_table(fg):
