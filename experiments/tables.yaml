@@ -3,9 +3,12 @@
 # (runs/<preset>); "{set}" is each column group's key, "{seed}" the training seed ("" for seed 0,
 # "@k" for seed k: the runs reproduce.sh --seeds makes). A row without `result` says why in
 # `note`. `id` names a row for `comparisons`: pairs [A, B] whose recall difference the table
-# tests on their shared test items (floc tables: bootstrap interval and McNemar's p).
+# tests on their shared test items (floc tables: bootstrap interval and McNemar's p). `kind` picks
+# the columns (floc/eval/tables.h, TableMetrics): recall (single-frame), tracking (the paper's
+# Table 2) or tracking_detail (also success after 5, 10 and 20 updates and the updates to 0.5 m).
 # scripts/reproduce.sh produces exactly the result files these rows name (floc tables --results),
-# by the name: eval/<model>_<set> (the model of experiments/runs.yaml evaluated on the set),
+# each by the stage that floc plan --results reads from its name (floc/plan/result_stage.h, which
+# refuses a name outside this grammar or a run that runs.yaml does not have): eval/<model>_<set> (the model of experiments/runs.yaml evaluated on the set),
 # eval/<variant>_<model>_<set> (variant mcl: MCL on the model's rays; posefree: source poses at
 # the reference; constant: the no-image baseline at the model's column count),
 # eval/oracle_<histogram|mcl>_<set>, eval/oracle_cols_<model>_<set> (ground-truth depths at the
@@ -76,7 +79,7 @@ table2:
   comparisons: [[ours_s, f3loc_s], [ours_s, pri3d_s], [oracle_prior, oracle], [f3loc_s_prior, f3loc_s_noprior], [f3loc_s_cls, f3loc_s_noprior], [ours_s_disc, ours_s_noprior]]
 table2h:
   title: "Table 2 on a harder set: 12-15-room floors with repeated geometry, noisy odometry (not in the paper)"
-  kind: tracking
+  kind: tracking_detail
   sets: {t: "synth_t hard (experiments/data/track_hard.yaml; odometry: experiments/oracle/track_noisy.yaml)"}
   rows:
     - {id: f3loc_s, method: "F3Loc_s (noisy odometry)", paper: {}, result: "eval/track_hard_f3loc_s{seed}.json"}

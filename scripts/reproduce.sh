@@ -488,14 +488,12 @@ hard_set() {
   stage data_hard "$R/data_hard/dataset.yaml" "$floc" synth dataset --config "$HARD_TRACK_CONFIG" --out "$R/data_hard"
 }
 set_dir() { case "$1" in f) echo "$SF" ;; g) echo "$SG" ;; s3d) echo "$SS" ;; esac; }  # set_dir f|g|s3d
-# evaluate NAME f|g [VARIANT FLAG...]: eval/NAME_SET.json, or with a variant (its FLAGs given to
-# floc eval) eval/VARIANT_NAME_SET.json: mcl (MCL on the rays a single-frame NAME predicts for
-# each view), posefree (the multi-view diagnostic, every source pose at the reference).
+# evaluate NAME f|g|s3d [OUT FLAG...]: eval/OUT.json (default NAME_SET), floc eval of run NAME
+# with the FLAGs of the result's variant (variant_flags).
 evaluate() {
-  local name="$1" s="$2" variant="${3:-}" cfg out
+  local name="$1" s="$2" out="${3:-$1_$2}" cfg
   shift 2
   if [ $# -gt 0 ]; then shift; fi
-  out="${variant:+${variant}_}${name}_$s"
   cfg=$(cfg_of "model/$name")
   local cmd=("$floc" eval --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
     --split test --dataset "$(set_dir "$s")" --out "$R/eval/$out.json" "$@")
@@ -510,13 +508,11 @@ evaluate() {
   fi
   stage "eval_$out" "$R/eval/$out.json" "${cmd[@]}"
 }
-track() {  # track NAME [VARIANT FLAG...]: eval/track_NAME.json, or eval/track_VARIANT_NAME.json
-  # (variant hard: on the hard set, $SH; the FLAGs then give the noisy odometry)
-  local name="$1" variant="${2:-}" cfg out dir="$ST"
-  shift
-  if [ $# -gt 0 ]; then shift; fi
-  out="track_${variant:+${variant}_}$name"
-  [ "$variant" = hard ] && dir="$SH"
+track() {  # track NAME t|hard OUT [FLAG...]: eval/OUT.json, floc track of run NAME on synth_t
+  # or the hard set ($SH; the FLAGs then give the noisy odometry)
+  local name="$1" out="$3" cfg dir="$ST"
+  [ "$2" = hard ] && dir="$SH"
+  shift 3
   cfg=$(cfg_of "model/$name")
   local cmd=("$floc" track --config "$cfg" --checkpoint "$R/models/$name/best.pt" \
     --split test --dataset "$dir" --out "$R/eval/$out.json" --figure "$R/figures/$out.png" "${TRACK_SET[@]}" "$@")
@@ -541,19 +537,16 @@ oracle() {  # oracle NAME SET_DIR CONFIG [flags]: ground-truth-depth localizatio
 oracle_config() { if [ "$1" = s3d ]; then echo experiments/oracle/s3d.yaml; else echo experiments/oracle/default.yaml; fi; }
 
 # The ground-truth-depth oracle at the column count a model outputs (what its rays can reach):
-# oracle_cols MODEL SET [PREFIX FLAG...], after MODEL's evaluation on that set: eval/
-# oracle_cols_MODEL_SET.json, or with a prefix (its FLAGs given to eval-oracle)
-# eval/PREFIX_oracle_cols_MODEL_SET.json.
+# oracle_cols MODEL SET OUT [FLAG...], after MODEL's evaluation on that set: eval/OUT.json, the
+# FLAGs (of the result's variant) given to eval-oracle.
 oracle_cols() {
-  local json="$R/eval/$1_$2.json" cols model="$1" s="$2" prefix="${3:-}"
-  shift 2
-  if [ $# -gt 0 ]; then shift; fi
-  evaluate "$model" "$s"
+  local json="$R/eval/$1_$2.json" cols model="$1" s="$2" out="$3"
+  shift 3
+  NEED_CLASSIFIER="" evaluate "$model" "$s"
   [ -f "$json" ] || return 0  # --eval-only and not trained (or not archived)
   cols=$(sed -n 's/^ *"columns": *\([0-9]*\).*/\1/p' "$json")
   [ -n "$cols" ] || { echo "reproduce.sh: $json has no 'columns'" >&2; exit 1; }
-  oracle "${prefix:+${prefix}_}oracle_cols_${model}_$s" "$(set_dir "$s")" "$(oracle_config "$s")" \
-    --depth-source map --set "depth_columns=$cols" "$@"
+  oracle "$out" "$(set_dir "$s")" "$(oracle_config "$s")" --depth-source map --set "depth_columns=$cols" "$@"
 }
 
 # The no-image baseline at MODEL's column count: the per-column mean depth of the training
@@ -628,10 +621,12 @@ laser_set() {  # the per-set settings: map resolution and image height (s3d: and
     echo --set dataset.resolution_m_per_px=0.01
   fi
 }
-laser_track() {  # laser_track [@k] [hard]: eval/track_laser[@k].json, the f run's scores in the histogram filter on synth_t (hard: eval/track_hard_laser[@k].json on $SH, noisy odometry)
-  local cfg tag="${1:-}" out dir="$ST" extra=()
+# laser_track @k|"" t|hard: eval/track_laser[@k].json, the f run's scores in the histogram filter
+# on synth_t (hard: eval/track_hard_laser[@k].json on $SH, noisy odometry)
+laser_track() {
+  local cfg tag="$1" out dir="$ST" extra=()
   out="track_laser$tag"
-  if [ "${2:-}" = hard ]; then
+  if [ "$2" = hard ]; then
     out="track_hard_laser$tag" dir="$SH" extra=("${MODEL_ODOMETRY_NOISE[@]}")
   fi
   cfg=$(baseline_config laser)
@@ -645,60 +640,70 @@ laser_track() {  # laser_track [@k] [hard]: eval/track_laser[@k].json, the f run
   stage "$out" "$R/eval/$out.json" "${cmd[@]}"
 }
 
-# produce eval/NAME.json: the stage that writes a result file a table row reads, from its name
-# (the convention at the top of experiments/tables.yaml).
+# variant_flags VARIANT RUN: the flags a result's variant gives floc eval / floc track of RUN
+# (VARIANT_FLAGS) and the room classifier it reads (NEED_CLASSIFIER, "KIND RUN", made first).
+variant_flags() {
+  VARIANT_FLAGS=() NEED_CLASSIFIER=""
+  case "$1" in
+    -) ;;
+    mcl) VARIANT_FLAGS=(--set localization.method=mcl) ;;  # MCL on the rays of each view
+    posefree) VARIANT_FLAGS=(--sources-at-reference) ;;    # the multi-view diagnostic
+    roomprior) VARIANT_FLAGS=("${MODEL_ROOM_PRIOR[@]}") ;;
+    roomprior0) VARIANT_FLAGS=("${MODEL_ROOM_PRIOR_OFF[@]}") ;;
+    roomcls) VARIANT_FLAGS=("${ROOM_CLS[@]}" --set "$(classifier_flag linear "$2")") NEED_CLASSIFIER="linear $2" ;;
+    roomdisc) VARIANT_FLAGS=("${ROOM_DISC[@]}" --set "$(classifier_flag clusters "$2")") NEED_CLASSIFIER="clusters $2" ;;
+    *) echo "reproduce.sh: variant '$1' of a run's result has no flags here" >&2; exit 2 ;;
+  esac
+}
+# oracle_flags VARIANT: the flags of an oracle result's variant (ORACLE_FLAGS).
+oracle_flags() {
+  ORACLE_FLAGS=()
+  case "$1" in
+    -) ;;
+    roomprior) ORACLE_FLAGS=("${ORACLE_ROOM_PRIOR[@]}") ;;
+    *) echo "reproduce.sh: variant '$1' of an oracle result has no flags here" >&2; exit 2 ;;
+  esac
+}
+
+# produce FILE KIND SUBJECT SET VARIANT TAG: the stage that writes a result file a table row
+# reads, from its line of `floc plan --results` (floc/plan/result_stage.h: the stage's kind, the
+# run or method, the set, the variant, a baseline's seed tag; "-" where empty). A stage's name is
+# the file's (eval_ before a floc eval's), as the archive's keys know it.
 produce() {
-  local b="${1#eval/}" rest set model
-  b="${b%.json}"
-  case "$b" in
-    track_hard_oracle | track_hard_exact_oracle | track_hard_roomprior_oracle)
-      local hflags=() hcfg=experiments/oracle/track_noisy.yaml
-      [ "$b" = track_hard_exact_oracle ] && hcfg=experiments/oracle/default.yaml
-      [ "$b" = track_hard_roomprior_oracle ] && hflags=("${ORACLE_ROOM_PRIOR[@]}")
-      local hcmd=("$floc" track-oracle --config "$hcfg" --dataset "$SH" --split test \
-        --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${hflags[@]}")
-      from_archive "$b" "$R/eval/$b.json" "${hcmd[@]}" || { hard_set; stage "$b" "$R/eval/$b.json" "${hcmd[@]}"; } ;;
-    track_hard_laser | track_hard_laser@*) laser_track "${b#track_hard_laser}" hard ;;
-    track_hard_*) track "${b#track_hard_}" hard "${MODEL_ODOMETRY_NOISE[@]}" ;;
-    track_oracle | track_roomprior_oracle)
-      local flags=()
-      [ "$b" = track_oracle ] || flags=("${ORACLE_ROOM_PRIOR[@]}")
-      stage "$b" "$R/eval/$b.json" "$floc" track-oracle --config experiments/oracle/default.yaml \
-        --dataset "$ST" --split test --out "$R/eval/$b.json" "${TRACK_SET[@]}" "${flags[@]}" ;;
-    track_laser | track_laser@*) laser_track "${b#track_laser}" ;;
-    track_roomcls_*)
-      model="${b#track_roomcls_}"
-      NEED_CLASSIFIER="linear $model" track "$model" roomcls "${ROOM_CLS[@]}" --set "$(classifier_flag linear "$model")" ;;
-    track_roomdisc_*)
-      model="${b#track_roomdisc_}"
-      NEED_CLASSIFIER="clusters $model" track "$model" roomdisc "${ROOM_DISC[@]}" --set "$(classifier_flag clusters "$model")" ;;
-    track_roomprior0_*) track "${b#track_roomprior0_}" roomprior0 "${MODEL_ROOM_PRIOR_OFF[@]}" ;;
-    track_roomprior_*) track "${b#track_roomprior_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
-    track_*) track "${b#track_}" ;;
-    roomprior_oracle_cols_*)
-      rest="${b#roomprior_oracle_cols_}"
-      oracle_cols "${rest%_*}" "${rest##*_}" roomprior "${ORACLE_ROOM_PRIOR[@]}" ;;
-    roomprior_oracle_*)
-      rest="${b#roomprior_oracle_}"; set="${rest##*_}"
-      oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "${rest%_*}" "${ORACLE_ROOM_PRIOR[@]}" ;;
-    roomcls_*)
-      rest="${b#roomcls_}" model="${rest%_*}"
-      NEED_CLASSIFIER="linear $model" evaluate "$model" "${rest##*_}" roomcls "${ROOM_CLS[@]}" --set "$(classifier_flag linear "$model")" ;;
-    roomdisc_*)
-      rest="${b#roomdisc_}" model="${rest%_*}"
-      NEED_CLASSIFIER="clusters $model" evaluate "$model" "${rest##*_}" roomdisc "${ROOM_DISC[@]}" --set "$(classifier_flag clusters "$model")" ;;
-    roomprior0_*) rest="${b#roomprior0_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior0 "${MODEL_ROOM_PRIOR_OFF[@]}" ;;
-    roomprior_*) rest="${b#roomprior_}"; evaluate "${rest%_*}" "${rest##*_}" roomprior "${MODEL_ROOM_PRIOR[@]}" ;;
-    oracle_cols_*) rest="${b#oracle_cols_}"; oracle_cols "${rest%_*}" "${rest##*_}" ;;
-    oracle_*)
-      rest="${b#oracle_}"; set="${rest##*_}"
-      oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "${rest%_*}" ;;
-    constant_*) rest="${b#constant_}"; constant "${rest%_*}" "${rest##*_}" ;;
-    mcl_*) rest="${b#mcl_}"; evaluate "${rest%_*}" "${rest##*_}" mcl --set localization.method=mcl ;;
-    posefree_*) rest="${b#posefree_}"; evaluate "${rest%_*}" "${rest##*_}" posefree --sources-at-reference ;;
-    pfnet_* | pfnet@*) rest="${b#pfnet}"; baseline_eval pfnet "${rest##*_}" "${rest%_*}" ;;
-    laser_* | laser@*) rest="${b#laser}"; baseline_eval laser "${rest##*_}" "${rest%_*}" ;;
-    *) evaluate "${b%_*}" "${b##*_}" ;;
+  local file="$1" kind="$2" subject="$3" set="$4" variant="$5" tag="$6" b
+  b="${file#eval/}" b="${b%.json}"
+  [ "$tag" != - ] || tag=""
+  NEED_CLASSIFIER=""
+  case "$kind" in
+    eval) variant_flags "$variant" "$subject"; evaluate "$subject" "$set" "$b" "${VARIANT_FLAGS[@]}" ;;
+    track)
+      variant_flags "$variant" "$subject"
+      [ "$set" != hard ] || VARIANT_FLAGS+=("${MODEL_ODOMETRY_NOISE[@]}")
+      track "$subject" "$set" "$b" "${VARIANT_FLAGS[@]}" ;;
+    constant) constant "$subject" "$set" ;;
+    oracle)
+      oracle_flags "$variant"
+      oracle "$b" "$(set_dir "$set")" "$(oracle_config "$set")" --method "$subject" "${ORACLE_FLAGS[@]}" ;;
+    oracle_cols) oracle_flags "$variant"; oracle_cols "$subject" "$set" "$b" "${ORACLE_FLAGS[@]}" ;;
+    track_oracle)
+      # noisy odometry on the hard set (exact: the diagnostic with exact odometry)
+      local tcfg=experiments/oracle/default.yaml dir="$ST"
+      if [ "$set" = hard ]; then
+        dir="$SH"
+        [ "$variant" = exact ] || tcfg=experiments/oracle/track_noisy.yaml
+      fi
+      [ "$variant" = exact ] && variant=-
+      oracle_flags "$variant"
+      local tcmd=("$floc" track-oracle --config "$tcfg" --dataset "$dir" --split test \
+        --out "$R/$file" "${TRACK_SET[@]}" "${ORACLE_FLAGS[@]}")
+      if [ "$set" = hard ]; then
+        from_archive "$b" "$R/$file" "${tcmd[@]}" || { hard_set; stage "$b" "$R/$file" "${tcmd[@]}"; }
+      else
+        stage "$b" "$R/$file" "${tcmd[@]}"
+      fi ;;
+    baseline) baseline_eval "$subject" "$set" "$tag" ;;
+    baseline_track) laser_track "$tag" "$set" ;;
+    *) echo "reproduce.sh: floc plan --results gave an unknown stage kind '$kind' for $file" >&2; exit 2 ;;
   esac
 }
 
@@ -718,17 +723,27 @@ wanted() {
 declare -A produced=()
 n_wanted=0
 for t in ${only//,/ }; do
-  results=$("$floc" tables --results "$t" --seeds "$seeds")
+  # Each result file with its stage (floc plan --results: a name that the grammar or the manifest
+  # does not know stops here, before anything runs).
+  mapfile -t lines < <("$floc" plan --preset-dir "$PRESET_DIR" --run "$R" --out "$R/configs" \
+    --set-dir "f=$SF" --set-dir "g=$SG" --set-dir "t=$ST" --set-dir "s3d=$SS" \
+    --set-dir "episodes=$D/episodes" --results "$t" --seeds "$seeds"; echo "rc=$?")
+  [ "${lines[-1]}" = rc=0 ] || { echo "reproduce.sh: floc plan --results $t failed (see above)" >&2; exit 2; }
+  unset 'lines[-1]'
+  results=""
+  for line in "${lines[@]}"; do results+="${line%%$'\t'*} "; done
   case "$t" in
     table2) [ -d "$ST" ] || { echo "reproduce.sh: $ST does not exist (tracking set)" >&2; exit 2; } ;;
     table3) [ -d "$SS" ] || { echo "[note] $SS does not exist: Table 3 rows say 'not run'"; continue; } ;;
     table2h) [ -n "${HARD_TRACK_CONFIG:-}" ] || { echo "[note] preset $preset has no hard tracking set: Table 2h rows say 'not run'"; continue; } ;;
   esac
-  for r in $results; do
+  for line in "${lines[@]}"; do
+    IFS=$'\t' read -ra fields <<< "$line"
+    r="${fields[0]}"
     [ -n "${produced[$r]:-}" ] && continue
     wanted "$r" || continue
     n_wanted=$((n_wanted + 1))
-    produce "$r"
+    produce "${fields[@]}"
     produced[$r]=1
   done
   if [ "$t" = table2 ] || [ "$t" = table2h ]; then

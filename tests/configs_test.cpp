@@ -2,6 +2,7 @@
 // each preset (unknown keys, bad values and broken `base:` references fail here rather than an
 // hour into a reproduction), and the rows that the tables compare get the same budget. Data
 // paths point at a tiny generated set; nothing trains.
+#include <array>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -11,7 +12,9 @@
 #include "floc/core/config.h"
 #include "floc/core/file_io.h"
 #include "floc/eval/oracle.h"
+#include "floc/eval/tables.h"
 #include "floc/plan/plan.h"
+#include "floc/plan/result_stage.h"
 #include "floc/synth/writer.h"
 #include "floc/train/trainer.h"
 #include "pretrain/method_registry.h"
@@ -416,4 +419,121 @@ TEST_CASE("plan --seed: runs named @k with train.seed k, reading the @k runs the
       if (a["model"] && a["model"][k]) a["model"][k] = b["model"][k];
     CHECK(YAML::Dump(a) == YAML::Dump(b));
   }
+}
+
+TEST_CASE("result stages: each result name of the grammar gives its stage's fields") {
+  const std::set<std::string> runs = {"f3loc_s",       "f3loc_s@1",           "f3loc_m",
+                                      "s3d_f3loc_s@2", "f3loc_s_deep_1of8@1", "ours_s_refine_only"};
+  const auto is_run = [&](const std::string& n) { return runs.count(n) > 0; };
+  // file -> kind, subject, set, variant, seed tag
+  const std::vector<std::array<std::string, 6>> cases = {
+      {"eval/f3loc_s@1_f.json", "eval", "f3loc_s@1", "f", "", ""},
+      {"eval/ours_s_refine_only_g.json", "eval", "ours_s_refine_only", "g", "", ""},
+      {"eval/f3loc_s_deep_1of8@1_g.json", "eval", "f3loc_s_deep_1of8@1", "g", "", ""},
+      {"eval/mcl_s3d_f3loc_s@2_s3d.json", "eval", "s3d_f3loc_s@2", "s3d", "mcl", ""},
+      {"eval/posefree_f3loc_m_g.json", "eval", "f3loc_m", "g", "posefree", ""},
+      {"eval/roomprior_f3loc_s_f.json", "eval", "f3loc_s", "f", "roomprior", ""},
+      {"eval/roomprior0_f3loc_s@1_f.json", "eval", "f3loc_s@1", "f", "roomprior0", ""},
+      {"eval/roomcls_f3loc_s_g.json", "eval", "f3loc_s", "g", "roomcls", ""},
+      {"eval/roomdisc_f3loc_s_g.json", "eval", "f3loc_s", "g", "roomdisc", ""},
+      {"eval/constant_f3loc_s_f.json", "constant", "f3loc_s", "f", "", ""},
+      {"eval/oracle_cols_f3loc_m_f.json", "oracle_cols", "f3loc_m", "f", "", ""},
+      {"eval/roomprior_oracle_cols_f3loc_s_g.json", "oracle_cols", "f3loc_s", "g", "roomprior", ""},
+      {"eval/oracle_mcl_f.json", "oracle", "mcl", "f", "", ""},
+      {"eval/roomprior_oracle_histogram_s3d.json", "oracle", "histogram", "s3d", "roomprior", ""},
+      {"eval/pfnet_f.json", "baseline", "pfnet", "f", "", ""},
+      {"eval/laser@2_s3d.json", "baseline", "laser", "s3d", "", "@2"},
+      {"eval/track_f3loc_s@1.json", "track", "f3loc_s@1", "t", "", ""},
+      {"eval/track_roomprior0_f3loc_s.json", "track", "f3loc_s", "t", "roomprior0", ""},
+      {"eval/track_hard_f3loc_s@1.json", "track", "f3loc_s@1", "hard", "", ""},
+      {"eval/track_oracle.json", "track_oracle", "", "t", "", ""},
+      {"eval/track_roomprior_oracle.json", "track_oracle", "", "t", "roomprior", ""},
+      {"eval/track_hard_exact_oracle.json", "track_oracle", "", "hard", "exact", ""},
+      {"eval/track_hard_laser@1.json", "baseline_track", "laser", "hard", "", "@1"},
+      {"eval/track_laser.json", "baseline_track", "laser", "t", "", ""},
+  };
+  for (const auto& c : cases) {
+    INFO(c[0]);
+    const plan::ResultStage s = plan::StageOfResult(c[0], is_run);
+    CHECK(s.file == c[0]);
+    CHECK(s.kind == c[1]);
+    CHECK(s.subject == c[2]);
+    CHECK(s.set == c[3]);
+    CHECK(s.variant == c[4]);
+    CHECK(s.seed_tag == c[5]);
+  }
+  CHECK(plan::StageLine(plan::StageOfResult("eval/track_oracle.json", is_run)) ==
+        "eval/track_oracle.json\ttrack_oracle\t-\tt\t-\t-");
+  CHECK(plan::StageLine(plan::StageOfResult("eval/laser@2_g.json", is_run)) ==
+        "eval/laser@2_g.json\tbaseline\tlaser\tg\t-\t@2");
+}
+
+TEST_CASE("result stages: a name outside the grammar is an error naming the file and the part") {
+  const auto is_run = [](const std::string& n) { return n == "f3loc_s" || n == "f3loc_m"; };
+  using Catch::Contains;
+  // A run the manifest does not have (a typo in tables.yaml), with and without a variant.
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/f3lco_s_f.json", is_run),
+                    Contains("eval/f3lco_s_f.json") && Contains("'f3lco_s' is no run"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/roomprior_f3lco_s_f.json", is_run),
+                    Contains("'f3lco_s' is no run"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/track_f3loc_x.json", is_run),
+                    Contains("'f3loc_x' is no run"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/oracle_cols_f3loc_x_f.json", is_run),
+                    Contains("'f3loc_x' is no run"));
+  // Unknown set, oracle method; not eval/NAME.json.
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/f3loc_s_h.json", is_run),
+                    Contains("unknown set 'h'"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/oracle_particle_f.json", is_run),
+                    Contains("unknown oracle method 'particle'"));
+  CHECK_THROWS_WITH(plan::StageOfResult("results/f3loc_s_f.json", is_run),
+                    Contains("expected eval/NAME.json"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/f3loc_s_f.csv", is_run),
+                    Contains("expected eval/NAME.json"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/f3loc.json", is_run), Contains("expected NAME_SET"));
+  // A variant its kind does not take.
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/posefree_oracle_mcl_f.json", is_run),
+                    Contains("oracle result takes no variant 'posefree'"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/constant_pfnet_f.json", is_run),
+                    Contains("baseline result takes no variant 'constant'"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/track_exact_oracle.json", is_run),
+                    Contains("hard set's diagnostic"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/track_pfnet.json", is_run),
+                    Contains("only LASER's scores are tracked"));
+  CHECK_THROWS_WITH(plan::StageOfResult("eval/laser@x_f.json", is_run), Contains("laser@x"));
+}
+
+TEST_CASE(
+    "result stages: every result of experiments/tables.yaml names a stage and a run of "
+    "runs.yaml") {
+  std::set<std::string> runs;
+  for (int seed = 0; seed < 3; ++seed)
+    for (const auto& [run, path] : Planned("cpu", seed))
+      if (run.rfind("model/", 0) == 0) runs.insert(run.substr(6));
+  const auto is_run = [&](const std::string& n) { return runs.count(n) > 0; };
+  size_t n = 0;
+  for (const auto& t :
+       eval::LoadTableSpecs(std::string(FLOC_SOURCE_DIR) + "/experiments/tables.yaml")) {
+    for (const auto& file : eval::TableResultFiles(t, 3)) {
+      INFO(t.name << ": " << file);
+      CHECK_NOTHROW(plan::StageOfResult(file, is_run));
+      ++n;
+    }
+  }
+  CHECK(n > 300);
+}
+
+TEST_CASE("the trainer checks the localization's rules again with the model's source frames") {
+  const auto planned = Planned("cpu");
+  const std::string m = planned.at("model/f3loc_m");
+  // model.source_frames 3: a piece needs more than 3 + 9 frames.
+  CHECK_THROWS_WITH(
+      train::LoadTrainOptions(ConfigNode::LoadFile(m, {"localization.traj_len=12"})),
+      Catch::Contains("localization.traj_len") && Catch::Contains("source_frames + 9 = 12"));
+  CHECK(train::LoadTrainOptions(ConfigNode::LoadFile(m, {"localization.traj_len=13"}))
+            .localization.traj_len == 13);
+  // The other rules of the localization hold there too.
+  CHECK_THROWS_WITH(train::LoadTrainOptions(
+                        ConfigNode::LoadFile(m, {"localization.room_prior.source=classifier"})),
+                    Catch::Contains("localization.room_prior.classifier") &&
+                        Catch::Contains("is required with source: classifier"));
 }

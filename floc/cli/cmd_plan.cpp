@@ -1,13 +1,18 @@
 // floc plan: the reproduction's runs (experiments/runs.yaml) composed for a preset.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
+#include <set>
+#include <sstream>
 
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
 #include "floc/core/error.h"
 #include "floc/core/provenance.h"
+#include "floc/eval/tables.h"
 #include "floc/plan/plan.h"
+#include "floc/plan/result_stage.h"
 
 namespace floc::cli {
 
@@ -16,6 +21,8 @@ Runner AddPlanCommand(CLI::App& app) {
     plan::PlanInputs in;
     std::vector<std::string> sets;
     std::string out;
+    std::string results, spec = "experiments/tables.yaml";
+    int seeds = 1;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--manifest", a->in.manifest, "The runs (default experiments/runs.yaml)");
@@ -33,12 +40,43 @@ Runner AddPlanCommand(CLI::App& app) {
                  "names)")
       ->check(CLI::Range(0, 1000000));
   app.add_option("--out", a->out, "Where the composed configs go (default <run>/configs)");
+  app.add_option("--results", a->results,
+                 "Instead of the configs: for each result file of these tables (comma-separated, "
+                 "as `floc tables --results` lists them), the stage that makes it, one line each: "
+                 "file, kind, subject, set, variant, seed tag ('-' when empty); a result naming "
+                 "no run of the manifest is an error");
+  app.add_option("--spec", a->spec, "The tables, for --results (default experiments/tables.yaml)");
+  app.add_option("--seeds", a->seeds, "For --results: training seeds 0..N-1 (default 1)")
+      ->check(CLI::Range(1, 1000));
   return [a]() {
     for (const std::string& s : a->sets) {
       const size_t eq = s.find('=');
       if (eq == std::string::npos || eq == 0)
         throw Error(fmt::format("--set-dir {}: expected KEY=DIR", s));
       a->in.sets[s.substr(0, eq)] = s.substr(eq + 1);
+    }
+    if (!a->results.empty()) {
+      // The runs of every seed: a result's run carries its seed tag (f3loc_s@2).
+      std::set<std::string> runs;
+      for (int k = 0; k < a->seeds; ++k) {
+        plan::PlanInputs in = a->in;
+        in.seed = k;
+        for (const auto& r : plan::MakePlan(in))
+          if (r.kind == "model") runs.insert(r.name);
+      }
+      const auto is_run = [&](const std::string& n) { return runs.count(n) > 0; };
+      const auto specs = eval::LoadTableSpecs(a->spec);
+      std::set<std::string> printed;
+      std::istringstream tables(a->results);
+      for (std::string t; std::getline(tables, t, ',');) {
+        const auto it = std::find_if(specs.begin(), specs.end(),
+                                     [&](const eval::TableSpec& s) { return s.name == t; });
+        if (it == specs.end()) throw Error(fmt::format("{}: no table '{}'", a->spec, t));
+        for (const auto& file : eval::TableResultFiles(*it, a->seeds))
+          if (printed.insert(file).second)
+            std::cout << plan::StageLine(plan::StageOfResult(file, is_run)) << '\n';
+      }
+      return 0;
     }
     const auto runs = plan::MakePlan(a->in);
     const auto paths = plan::WritePlan(runs, a->out.empty() ? a->in.run_dir + "/configs" : a->out);

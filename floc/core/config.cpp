@@ -231,6 +231,16 @@ void ConfigNode::Fail(const std::string& key, const std::string& message) const 
   throw Error(Where(key) + " " + message);
 }
 
+void ConfigNode::Check(const std::vector<OptionProblem>& problems) const {
+  if (problems.empty()) return;
+  // A dotted key names the nested map's key, so that the message gives its line.
+  ConfigNode node = *this;
+  std::string key = problems.front().key;
+  for (size_t dot; (dot = key.find('.')) != std::string::npos; key = key.substr(dot + 1))
+    node = node.Child(key.substr(0, dot));
+  node.Fail(key, problems.front().message);
+}
+
 void ConfigNode::Refuse(const std::string& key, const std::string& decided_by) const {
   if (Has(key)) Fail(key, "is not a setting here: " + decided_by);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "floc/core/error.h"
+#include "floc/core/option_problem.h"
 #include "floc/core/parallel.h"  // ResolveThreads, for the loaders' callers
 
 namespace floc {
@@ -72,6 +73,9 @@ class ConfigNode {
   // "file:line: key 'a.b'" for messages about a key.
   std::string Where(const std::string& key) const;
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  // Fails on the first of `problems` (a Validate's, floc/core/option_problem.h), naming its
+  // key at its line; nothing when empty.
+  void Check(const std::vector<OptionProblem>& problems) const;
   // Refuses a key that is not a setting of this map because something else decides its value
   // (`decided_by` says what): "f_w ... is set by the dataset's camera.yaml (F_W)".
   void Refuse(const std::string& key, const std::string& decided_by) const;

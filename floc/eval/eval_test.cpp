@@ -67,6 +67,27 @@ TEST_CASE("oracle options: unknown nested keys are rejected with their path", "[
   REQUIRE_THROWS_WITH(LoadOracleOptions(d), Catch::Matchers::Contains("traj_len"));
 }
 
+TEST_CASE("oracle options: Validate holds the rules between fields, the loaders name the line",
+          "[eval]") {
+  OracleOptions o;
+  CHECK(Validate(o).empty());
+  o.source_frames = 3;
+  o.traj_len = 12;
+  REQUIRE(Validate(o).size() == 1);
+  CHECK(Validate(o)[0].key == "traj_len");
+  CHECK_THAT(Validate(o)[0].message, Catch::Matchers::Contains("source_frames + 9 = 12"));
+  o.traj_len = 13;
+  CHECK(Validate(o).empty());
+  o.room_prior.source = "classifier";
+  REQUIRE(Validate(o).size() == 1);
+  CHECK(Validate(o)[0].key == "room_prior.classifier");
+  // A dotted key is reported at its own line of the file.
+  const auto c =
+      floc::ConfigNode::FromString("traj_len: 50\nroom_prior:\n  source: classifier\n", "o.yaml");
+  CHECK_THROWS_WITH(LoadOracleOptions(c),
+                    Catch::Matchers::Contains("o.yaml:3: key 'room_prior.classifier'"));
+}
+
 TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the builtin floor",
           "[eval]") {
   const std::string root = floc::testing::TempDir("oracle");

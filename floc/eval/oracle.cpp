@@ -111,11 +111,6 @@ void LoadLocalizationKeys(const ConfigNode& n, OracleOptions* out) {
   o.room_prior.source =
       rp.GetChoice("source", o.room_prior.source, {"none", "truth", "classifier"});
   o.room_prior.classifier = rp.Get<std::string>("classifier", o.room_prior.classifier);
-  if (o.room_prior.source == "classifier" && o.room_prior.classifier.empty())
-    rp.Fail("classifier", "is required with source: classifier (a folder of floc room-classifier)");
-  if (o.room_prior.source != "classifier" && !o.room_prior.classifier.empty())
-    rp.Fail("classifier",
-            "is read only with source: classifier (source is " + o.room_prior.source + ")");
   o.room_prior.options = filters::LoadRoomPriorOptions(rp, o.room_prior.options);
   const ConfigNode od = n.Child("odometry");
   o.odometry.noise = od.GetChoice("noise", o.odometry.noise, {"none", "gaussian"});
@@ -140,8 +135,6 @@ OracleOptions LoadModelLocalizationOptions(const ConfigNode& n) {
   n.Refuse("max_depth_m", "the model's depth range (model.d_max) caps its depths");
   o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
   LoadLocalizationKeys(n, &o);
-  // Checked with the default source_frames here; the trainer checks it again with the model's.
-  if (const std::string p = TrajLenProblem(o); !p.empty()) n.Fail("traj_len", p);
   n.Finish();
   return o;
 }
@@ -159,7 +152,7 @@ OracleOptions LoadOracleOptions(const ConfigNode& n) {
   o.mcl_frames = n.GetInt("mcl_frames", o.mcl_frames, 1, 100);
   o.threads = n.GetInt("threads", o.threads, 0, 4096);
   LoadLocalizationKeys(n, &o);
-  if (const std::string p = TrajLenProblem(o); !p.empty()) n.Fail("traj_len", p);
+  n.Check(Validate(o));
   n.Finish();
   return o;
 }
@@ -177,12 +170,20 @@ geometry::Pose2 OdometryMotion(const OracleOptions::Odometry& o, const geometry:
   return m;
 }
 
-std::string TrajLenProblem(const OracleOptions& o) {
-  if (o.traj_len > o.source_frames + 9) return "";
-  return fmt::format(
-      "must exceed source_frames + 9 = {} so that 10 frames are scored after the {} "
-      "source frames (got {})",
-      o.source_frames + 9, o.source_frames, o.traj_len);
+std::vector<OptionProblem> Validate(const OracleOptions& o) {
+  std::vector<OptionProblem> out;
+  if (o.traj_len <= o.source_frames + 9)
+    out.push_back({"traj_len", fmt::format("must exceed source_frames + 9 = {} so that 10 frames "
+                                           "are scored after the {} source frames (got {})",
+                                           o.source_frames + 9, o.source_frames, o.traj_len)});
+  const auto& rp = o.room_prior;
+  if (rp.source == "classifier" && rp.classifier.empty())
+    out.push_back({"room_prior.classifier",
+                   "is required with source: classifier (a folder of floc room-classifier)"});
+  if (rp.source != "classifier" && !rp.classifier.empty())
+    out.push_back({"room_prior.classifier",
+                   "is read only with source: classifier (source is " + rp.source + ")"});
+  return out;
 }
 
 int ChunkFrames(const OracleOptions& o, int views) {
@@ -277,7 +278,7 @@ TrackingResult Track(const data::FrameSet& set, const std::string& split, const 
   if (set.layout() != data::SetLayout::kTrajectory) {
     throw Error(fmt::format("{}: tracking needs trajectory scenes (gibson_t layout)", set.dir()));
   }
-  if (const std::string p = TrajLenProblem(o); !p.empty()) throw Error("tracking: traj_len " + p);
+  ThrowIfProblem(Validate(o), "tracking");
   FrameLocalizer step(o, set.camera().f_w);
   const int L = o.source_frames, window = 10;
   TrackingResult result;

@@ -11,6 +11,7 @@
 #include "filters/likelihood.h"
 #include "filters/localizer.h"
 #include "filters/room_prior.h"
+#include "floc/core/option_problem.h"
 #include "floc/data/dataset.h"
 #include "floc/eval/frame_localizer.h"
 #include "floc/eval/metrics.h"
@@ -82,7 +83,7 @@ geometry::Pose2 OdometryMotion(const OracleOptions::Odometry& o, const geometry:
 // rays, likelihood, motion, mcl. The keys that the model, its dataset or train.threads decide
 // (resolution_m_per_px, layout, source_frames, depth_columns, depth_source, max_depth_m,
 // threads) are refused, naming what decides each. `source_frames` stays at its
-// default here; the trainer replaces it (and traj_len is checked again against it there).
+// default here: the caller (the trainer) sets it from the model and then checks Validate.
 OracleOptions LoadModelLocalizationOptions(const ConfigNode& node);
 
 struct FrameRecord {
@@ -142,10 +143,14 @@ void CheckPosesInside(const geometry::Floorplan& floorplan, const data::SceneDat
 double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a,
                   const filters::CellPose& b);
 
-// The rule of tracking pieces, in one place: a piece scores its last 10 frames after its L =
-// source_frames source frames, so traj_len must exceed L + 9. Empty when `options` keeps it,
-// else what is wrong ("must exceed source_frames + 9 = 12 ..."), for a loader's Fail or an Error.
-std::string TrajLenProblem(const OracleOptions& options);
+// The rules between the fields of `options` (floc/core/config.h, OptionProblem), keys relative
+// to the map it is read from (an oracle config, or a model config's `localization:`):
+// - traj_len: a tracking piece scores its last 10 frames after its L = source_frames source
+//   frames, so traj_len must exceed L + 9;
+// - room_prior.classifier: required with room_prior.source classifier, read only with it.
+// LoadOracleOptions checks them; the loaders of a model config's localization (the trainer's,
+// PF-net's, LASER's) once they have set what the model decides (source_frames).
+std::vector<OptionProblem> Validate(const OracleOptions& options);
 
 // How many views of a chunk of `views` feed the localizer: the reference alone for a
 // single-frame one (the histogram filter: F3Loc's single-frame localization), the last

@@ -20,7 +20,8 @@ struct TableMetric {
   bool percent = true;
   bool optional = false;  // results without the key (oracle rows) show "-"
 };
-// The columns of a table kind: "recall" (single-frame) or "tracking".
+// The columns of a table kind: "recall" (single-frame), "tracking" or "tracking_detail" (the
+// tracking results with success after 5, 10 and 20 updates and the updates to 0.5 m).
 const std::vector<TableMetric>& TableMetrics(const std::string& kind);
 
 struct TableRow {
@@ -42,6 +43,8 @@ struct TableSpec {
   std::vector<TableRow> rows;
   std::vector<std::pair<std::string, std::string>> comparisons;  // row ids A, B
   const TableRow* Row(const std::string& id) const;
+  // tracking or tracking_detail (the same results, more columns): its items are pieces.
+  bool Tracking() const { return kind.rfind("tracking", 0) == 0; }
 };
 
 // The tables of a specification file, in file order.

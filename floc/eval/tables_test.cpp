@@ -115,3 +115,66 @@ TEST_CASE("tables.yaml is read strictly: unknown keys, sets and ids name the fil
   fails("t:\n  sets: {f: F}\n  rows: []\n", "title", "is required");
   fails(head + "    - {method: A}\n  colour: red\n", "colour", "tables.yaml");
 }
+
+namespace {
+
+// A tracking result of `n` pieces on two floors: the first `good` pieces within 0.1 m over their
+// scored frames and after every history length, the rest at 3 m; `converged` of them reach
+// 0.5 m after a mean of `updates` filter updates.
+nlohmann::json TrackResult(int n, int good, int converged, double updates) {
+  nlohmann::json pieces = {{"scene", {}}, {"worst_last_m", {}}};
+  nlohmann::json hist = nlohmann::json::object();
+  for (int i = 0; i < n; ++i) {
+    pieces["scene"].push_back(i % 2 ? "s1" : "s0");
+    pieces["worst_last_m"].push_back(i < good ? 0.1 : 3.0);
+    for (const char* k : {"5", "10", "20"}) hist[k].push_back(i < good ? 0.1 : 3.0);
+  }
+  const double r = static_cast<double>(good) / n;
+  return {{"n", n},
+          {"floors", 2},
+          {"success_0.2m", r},
+          {"success_0.5m", r},
+          {"success_1.0m", r},
+          {"rmse_s_m", 0.1},
+          {"rmse_a_m", 1.0},
+          {"pieces", pieces},
+          {"history_errors_m", hist},
+          {"frames_to_convergence",
+           {{"threshold_m", 0.5}, {"converged", converged}, {"mean_frames", updates}}},
+          {"provenance", {{"git_commit", "abc"}}}};
+}
+
+}  // namespace
+
+TEST_CASE(
+    "tables: the tracking_detail kind shows success after 5, 10 and 20 updates and the "
+    "updates to 0.5 m, without paper columns where the paper has no numbers",
+    "[eval][tables]") {
+  const auto specs = ParseTableSpecs(R"(t2:
+  title: "Hard tracking"
+  kind: tracking_detail
+  sets: {t: "set t"}
+  rows:
+    - {id: a, method: A, result: "eval/track_a.json"}
+    - {id: b, method: B, result: "eval/track_b.json"}
+  comparisons: [[a, b]]
+)",
+                                     "tables.yaml");
+  const auto out = MakeTables(specs,
+                              MapReader({{"eval/track_a.json", TrackResult(20, 15, 18, 4.5)},
+                                         {"eval/track_b.json", TrackResult(20, 5, 0, 0)}}),
+                              "runs/x", 1);
+  const std::string& md = out.tables[0].md;
+  CHECK_THAT(md, Contains("| t R@0.2 m measured | t R@0.5 m measured |"));
+  CHECK_THAT(md, Contains("t R@1 m after 20 measured | t updates to 0.5 m measured |"));
+  CHECK_FALSE(Contains("paper |").match(md));
+  // 15 of 20 pieces in every success column, 4.50 updates to 0.5 m; B never gets there.
+  CHECK_THAT(md, Contains("| A | 1 | 20 (2) | 75.0 [53.1, 88.8] |"));
+  CHECK_THAT(md, Contains("| 4.50 | 0.10 | 1.00 |"));
+  CHECK_THAT(md, Contains("| n/a (no success) | 0.10 | 1.00 |"));
+  CHECK_THAT(out.tables[0].csv, Contains("t2,A,t,success_0.5m_h5,75,"));
+  CHECK_THAT(out.tables[0].csv, Contains("t2,A,t,frames_to_0.5m,4.5,"));
+  // The paired comparisons are over pieces.
+  CHECK_THAT(md, Contains("seed-paired pieces"));
+  CHECK_THAT(out.comparisons_csv, Contains("t2,t,success_0.2m,A,B,50,"));
+}

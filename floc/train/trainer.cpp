@@ -310,9 +310,8 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
   o.localization.source_frames = o.model.source_frames;
   o.localization.threads = o.threads;
-  // The tracking rule again, now with the model's source frames.
-  if (const std::string p = eval::TrajLenProblem(o.localization); !p.empty())
-    loc.Fail("traj_len", p + " (source_frames: model.source_frames)");
+  // The localization's rules again, now with the model's source frames (model.source_frames).
+  loc.Check(eval::Validate(o.localization));
   n.Finish();
   return o;
 }

@@ -107,6 +107,7 @@ LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
               "track run it)");
   o.localization.resolution_m_per_px = o.resolution_m_per_px;
   o.localization.threads = o.threads;
+  n.Child("localization").Check(eval::Validate(o.localization));
   n.Finish();
   return o;
 }
