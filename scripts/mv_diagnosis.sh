@@ -18,6 +18,9 @@
 #          turns give the multi-view net no baseline; synth_f's chunks always move)
 #   more   m_s8 trained on four times the chunks of the same floors (experiments/data/
 #          mv_more.yaml), tested on the bench's test sets
+#   more_s F3Loc_s trained on the same four times the chunks (s_more: whether the single-frame
+#          net gains as much, the comparison at equal data) and F3Loc_f over s_more and
+#          m_s8_more (f_more)
 #   320    m_s4 (F3Loc's own multi-view trunk, to layer1) on the same chunks rendered at
 #          320 x 240 (80 columns; experiments/data/mv_320.yaml), F3Loc_s tested there on its own
 #          160 x 120 input (images.resize)
@@ -26,7 +29,8 @@
 # then every model evaluated on the test floors of synth_f and synth_g with --dump-columns (and the
 # multi-view nets with --sources-at-reference), the ground-truth-depth oracle at each column
 # count, and the geometry of the chunks (scripts/mv_geometry.py). Environment: FLOC_BIN (default
-# build/floc/cli/floc), PYTHON, STAGES (default "bench wide 320": which groups to run).
+# build/floc/cli/floc), PYTHON, STAGES (default "bench more 320 wide": which groups to run;
+# more_s only when named).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 run=${1:-runs/bench}
@@ -129,6 +133,15 @@ if want more; then
   data mv_more experiments/data/mv_more.yaml
   train m_s8_more "$cfg/f3loc_m.yaml" --dataset "$run/data_mv_more/synth_f"
   evaluate m_s8_more "$cfg/f3loc_m.yaml" "$out/m_s8_more/best.pt"
+fi
+if want more_s; then
+  data mv_more experiments/data/mv_more.yaml
+  train s_more "$cfg/f3loc_s.yaml" --dataset "$run/data_mv_more/synth_f"
+  evaluate s_more "$cfg/f3loc_s.yaml" "$out/s_more/best.pt"
+  [[ -f $out/m_s8_more/best.pt ]] || { echo "mv_diagnosis.sh: more_s needs the more stage's m_s8_more" >&2; exit 2; }
+  more_f=(--set "model.mono_checkpoint=$out/s_more/best.pt" --set "model.mv_checkpoint=$out/m_s8_more/best.pt")
+  train f_more "$cfg/f3loc_f.yaml" --dataset "$run/data_mv_more/synth_f" "${more_f[@]}"
+  evaluate f_more "$cfg/f3loc_f.yaml" "$out/f_more/best.pt" "${more_f[@]}"
 fi
 if want 320; then
   data mv_320 experiments/data/mv_320.yaml
