@@ -139,6 +139,41 @@ Runner AddTrain(CLI::App& app) {
   };
 }
 
+// The no-image baseline's predictor: the per-column mean depth of the training targets of the
+// config's own dataset (a --dataset flag names the set to evaluate on, not the one the mean is
+// taken from).
+eval::DepthPredictor ConstantPredictor(const ModelArgs& a, const data::ImageOptions& images,
+                                       int columns) {
+  const train::TrainOptions t = train::LoadTrainOptions(LoadRunConfig(a.config, a.set, {}).node);
+  const data::FrameSet train_set =
+      data::FrameSet::Open(t.dataset, "chunks", t.model.source_frames, t.resolution_m_per_px);
+  const data::ChunkDataset train_ds(train_set, t.train_split, images, columns,
+                                    t.resolution_m_per_px, t.max_train_samples,
+                                    {t.train_every_view, false});
+  return eval::ConstantDepthPredictor(train_ds);
+}
+
+// floc eval's result: the observation metrics, the room prior (which completes `method`), the
+// localizer's statistics, the depth errors and timings.
+nlohmann::json EvalJson(const eval::ModelEvalResult& r, const train::TrainOptions& o,
+                        const std::string& split, int columns, std::string* method) {
+  const eval::OracleOptions& lo = o.localization;
+  nlohmann::json j = eval::ObservationJson(r.observation);
+  eval::AddRoomPrior(lo, &j, method);
+  j["method"] = *method;
+  j["localizer"] = lo.localizer.method;
+  for (const auto& [k, v] : r.observation.localizer_stats) j[k] = v;
+  j["dataset"] = o.dataset;
+  j["split"] = split;
+  j["columns"] = columns;
+  j["loss"] = r.loss;
+  j["l1_m"] = r.l1_m;
+  j["shape"] = r.shape;
+  j["network_ms_per_frame"] = r.network_ms_per_frame;
+  j["matching_ms_per_frame"] = r.matching_ms_per_frame;
+  return j;
+}
+
 Runner AddEval(CLI::App& app) {
   auto a = std::make_shared<ModelArgs>();
   AddEvaluationFlags(app, a.get());
@@ -207,16 +242,7 @@ Runner AddEval(CLI::App& app) {
       return m.depth;
     };
     if (*constant) {
-      // The training targets of the config's own dataset (a --dataset flag names the set to
-      // evaluate on, not the one the mean is taken from).
-      const train::TrainOptions t =
-          train::LoadTrainOptions(LoadRunConfig(a->config, a->set, {}).node);
-      const data::FrameSet train_set =
-          data::FrameSet::Open(t.dataset, "chunks", t.model.source_frames, t.resolution_m_per_px);
-      const data::ChunkDataset train_ds(train_set, t.train_split, images, columns,
-                                        t.resolution_m_per_px, t.max_train_samples,
-                                        {t.train_every_view, false});
-      predict = eval::ConstantDepthPredictor(train_ds);
+      predict = ConstantPredictor(*a, images, columns);
       method = fmt::format("Constant depth (no image, {} columns)", columns);
     } else if (*posefree) {
       if (!model->uses_sources())
@@ -251,20 +277,8 @@ Runner AddEval(CLI::App& app) {
       method += fmt::format(" + {} ({} views)", localizer.label,
                             eval::ChunkFrames(lo, set.source_frames() + 1));
     if (dumping) WriteColumnDump(*dump, *cols, r.observation);
-    nlohmann::json j = eval::ObservationJson(r.observation);
-    eval::AddRoomPrior(lo, &j, &method);
-    j["method"] = method;
+    nlohmann::json j = EvalJson(r, o, a->split, columns, &method);
     j["architecture"] = *constant ? "constant" : model->Architecture();
-    j["localizer"] = lo.localizer.method;
-    for (const auto& [k, v] : r.observation.localizer_stats) j[k] = v;
-    j["dataset"] = o.dataset;
-    j["split"] = a->split;
-    j["columns"] = columns;
-    j["loss"] = r.loss;
-    j["l1_m"] = r.l1_m;
-    j["shape"] = r.shape;
-    j["network_ms_per_frame"] = r.network_ms_per_frame;
-    j["matching_ms_per_frame"] = r.matching_ms_per_frame;
     Emit(*a, j, eval::RecallTableHeader() + eval::RecallTableRow(method, r.observation.metrics),
          rc.config);
     return 0;
