@@ -88,6 +88,25 @@ TEST_CASE("oracle options: Validate holds the rules between fields, the loaders 
                     Catch::Matchers::Contains("o.yaml:3: key 'room_prior.classifier'"));
 }
 
+TEST_CASE(
+    "oracle options: a baseline scorer's localization refuses the classifier source and "
+    "takes its run's resolution and threads",
+    "[eval]") {
+  const auto c = floc::ConfigNode::FromString("room_prior: {source: classifier, classifier: c}\n",
+                                              "pfnet.yaml");
+  CHECK_THROWS_WITH(LoadScorerLocalizationOptions(c, "PF-net", 0.01, 2),
+                    Catch::Matchers::Contains("room_prior.source") &&
+                        Catch::Matchers::Contains("PF-net scores poses without"));
+  const auto t = floc::ConfigNode::FromString("traj_len: 12\n", "laser.yaml");
+  CHECK_THROWS_WITH(LoadScorerLocalizationOptions(t, "LASER", 0.01, 2),
+                    Catch::Matchers::Contains("laser.yaml:1: key 'traj_len' must exceed"));
+  const OracleOptions o = LoadScorerLocalizationOptions(
+      floc::ConfigNode::FromString("room_prior: {source: truth}\n", "l.yaml"), "LASER", 0.02, 3);
+  CHECK(o.resolution_m_per_px == 0.02);
+  CHECK(o.threads == 3);
+  CHECK(o.room_prior.on());
+}
+
 TEST_CASE("oracle: map-cast and file depths agree, and tracking localizes on the builtin floor",
           "[eval]") {
   const std::string root = floc::testing::TempDir("oracle");

@@ -139,6 +139,20 @@ OracleOptions LoadModelLocalizationOptions(const ConfigNode& n) {
   return o;
 }
 
+OracleOptions LoadScorerLocalizationOptions(const ConfigNode& n, const std::string& who,
+                                            double resolution_m_per_px, int threads) {
+  OracleOptions o = LoadModelLocalizationOptions(n);
+  if (o.room_prior.source == "classifier")
+    n.Child("room_prior")
+        .Fail("source", "classifier: " + who +
+                            " scores poses without the room classifier (floc eval / floc track "
+                            "run it)");
+  o.resolution_m_per_px = resolution_m_per_px;
+  o.threads = threads;
+  n.Check(Validate(o));
+  return o;
+}
+
 OracleOptions LoadOracleOptions(const ConfigNode& n) {
   OracleOptions o;
   o.resolution_m_per_px = n.GetDouble("resolution_m_per_px", o.resolution_m_per_px, 1e-5, 10.0);

@@ -85,6 +85,12 @@ geometry::Pose2 OdometryMotion(const OracleOptions::Odometry& o, const geometry:
 // threads) are refused, naming what decides each. `source_frames` stays at its
 // default here: the caller (the trainer) sets it from the model and then checks Validate.
 OracleOptions LoadModelLocalizationOptions(const ConfigNode& node);
+// The `localization:` map of a learned scorer that is not an observation model (PF-net, LASER,
+// named by `who`): as LoadModelLocalizationOptions, without the room prior's classifier source
+// (the scorer rates poses itself; floc eval / floc track run the classifier), with the map
+// resolution and threads its run decides, checked with Validate.
+OracleOptions LoadScorerLocalizationOptions(const ConfigNode& node, const std::string& who,
+                                            double resolution_m_per_px, int threads);
 
 struct FrameRecord {
   std::string scene;

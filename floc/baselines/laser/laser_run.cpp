@@ -98,16 +98,8 @@ LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
   o.temperature = f.GetDouble("temperature", o.temperature, 1e-4, 100.0);
   o.grid_batch = f.GetInt("grid_batch", o.grid_batch, 1, 10000000);
   f.Finish();
-  o.localization = eval::LoadModelLocalizationOptions(n.Child("localization"));
-  if (o.localization.room_prior.source == "classifier")
-    n.Child("localization")
-        .Child("room_prior")
-        .Fail("source",
-              "classifier: LASER scores poses without the room classifier (floc eval / floc "
-              "track run it)");
-  o.localization.resolution_m_per_px = o.resolution_m_per_px;
-  o.localization.threads = o.threads;
-  n.Child("localization").Check(eval::Validate(o.localization));
+  o.localization = eval::LoadScorerLocalizationOptions(n.Child("localization"), "LASER",
+                                                       o.resolution_m_per_px, o.threads);
   n.Finish();
   return o;
 }

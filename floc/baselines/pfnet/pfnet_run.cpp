@@ -71,16 +71,8 @@ PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   o.trans_std_m = f.GetDouble("trans_std_m", o.trans_std_m, 0.0, 10.0);
   o.rot_std_deg = f.GetDouble("rot_std_deg", o.rot_std_deg, 0.0, 180.0);
   f.Finish();
-  o.localization = eval::LoadModelLocalizationOptions(n.Child("localization"));
-  if (o.localization.room_prior.source == "classifier")
-    n.Child("localization")
-        .Child("room_prior")
-        .Fail("source",
-              "classifier: PF-net scores poses without the room classifier (floc eval / floc "
-              "track run it)");
-  o.localization.resolution_m_per_px = o.resolution_m_per_px;
-  o.localization.threads = o.threads;
-  n.Child("localization").Check(eval::Validate(o.localization));
+  o.localization = eval::LoadScorerLocalizationOptions(n.Child("localization"), "PF-net",
+                                                       o.resolution_m_per_px, o.threads);
   n.Finish();
   return o;
 }
