@@ -1,7 +1,6 @@
 // floc plan: the reproduction's runs (experiments/runs.yaml) composed for a preset.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -69,10 +68,8 @@ Runner AddPlanCommand(CLI::App& app) {
       std::set<std::string> printed;
       std::istringstream tables(a->results);
       for (std::string t; std::getline(tables, t, ',');) {
-        const auto it = std::find_if(specs.begin(), specs.end(),
-                                     [&](const eval::TableSpec& s) { return s.name == t; });
-        if (it == specs.end()) throw Error(fmt::format("{}: no table '{}'", a->spec, t));
-        for (const auto& file : eval::TableResultFiles(*it, a->seeds))
+        for (const auto& file :
+             eval::TableResultFiles(eval::FindTable(specs, t, a->spec), a->seeds))
           if (printed.insert(file).second)
             std::cout << plan::StageLine(plan::StageOfResult(file, is_run)) << '\n';
       }

@@ -41,10 +41,8 @@ Runner AddTables(CLI::App& app) {
       return 0;
     }
     if (!a->results.empty()) {
-      const auto it = std::find_if(specs.begin(), specs.end(),
-                                   [&](const eval::TableSpec& t) { return t.name == a->results; });
-      if (it == specs.end()) throw Error(fmt::format("{}: no table '{}'", a->spec, a->results));
-      for (const auto& path : eval::TableResultFiles(*it, a->seeds)) std::cout << path << "\n";
+      const eval::TableSpec& t = eval::FindTable(specs, a->results, a->spec);
+      for (const auto& path : eval::TableResultFiles(t, a->seeds)) std::cout << path << "\n";
       return 0;
     }
     if (a->run.empty()) throw Error("floc tables: --run is required (or --list, --results)");

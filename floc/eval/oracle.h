@@ -149,7 +149,7 @@ void CheckPosesInside(const geometry::Floorplan& floorplan, const data::SceneDat
 double CellErrorM(const geometry::Desdf& desdf, const filters::CellPose& a,
                   const filters::CellPose& b);
 
-// The rules between the fields of `options` (floc/core/config.h, OptionProblem), keys relative
+// The rules between the fields of `options` (floc/core/option_problem.h), keys relative
 // to the map it is read from (an oracle config, or a model config's `localization:`):
 // - traj_len: a tracking piece scores its last 10 frames after its L = source_frames source
 //   frames, so traj_len must exceed L + 9;

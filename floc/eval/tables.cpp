@@ -185,6 +185,14 @@ std::vector<TableSpec> ParseTableSpecs(const std::string& text, const std::strin
   return ParseSpecs(ConfigNode::FromString(text, name));
 }
 
+const TableSpec& FindTable(const std::vector<TableSpec>& specs, const std::string& name,
+                           const std::string& spec_path) {
+  const auto it =
+      std::find_if(specs.begin(), specs.end(), [&](const TableSpec& t) { return t.name == name; });
+  if (it == specs.end()) throw Error(fmt::format("{}: no table '{}'", spec_path, name));
+  return *it;
+}
+
 std::vector<std::string> TableResultFiles(const TableSpec& t, int seeds) {
   std::vector<std::string> out;
   for (int seed = 0; seed < seeds; ++seed) {
@@ -357,9 +365,21 @@ std::string CommitOf(const nlohmann::json& r) {
 
 // ---- one table -----------------------------------------------------------------------------
 
+// The sets for which some row of `spec` has a paper number: a set without one (a bench-only
+// table) gets no paper columns.
+std::set<std::string> PaperSets(const TableSpec& spec) {
+  std::set<std::string> out;
+  for (const auto& row : spec.rows)
+    for (const auto& [set, numbers] : row.paper)
+      for (const auto& v : numbers)
+        if (v) out.insert(set);
+  return out;
+}
+
 struct TableState {
   const TableSpec& spec;
   const std::vector<TableMetric>& metrics;
+  const std::set<std::string>& paper_sets;  // PaperSets(spec)
   int seeds = 1;
   std::map<std::string, std::map<std::string, Cell>> cells;  // row id -> set -> cell
   std::map<std::string, std::vector<std::string>> commits;   // commit -> result paths
@@ -458,20 +478,8 @@ std::pair<std::string, std::string> MetricCell(const TableState& t, const TableR
   return {v, csv};
 }
 
-// Whether any row of `spec` has a paper number for `set`: a set without one (a bench-only table)
-// gets no paper columns.
-bool HasPaper(const TableSpec& spec, const std::string& set) {
-  for (const auto& row : spec.rows) {
-    const auto p = row.paper.find(set);
-    if (p == row.paper.end()) continue;
-    for (const auto& v : p->second)
-      if (v) return true;
-  }
-  return false;
-}
-
 std::string Header(const TableSpec& spec, const std::vector<TableMetric>& metrics,
-                   const std::string& run_label) {
+                   const std::set<std::string>& paper_sets, const std::string& run_label) {
   const std::string unit = spec.Tracking() ? "pieces" : "frames";
   std::string md = fmt::format(
       "# {}\n\nFor each metric: the paper's number (on the dataset named below) and the one "
@@ -487,7 +495,7 @@ std::string Header(const TableSpec& spec, const std::vector<TableMetric>& metric
   for (const auto& set : spec.sets) {
     head += fmt::format(" {} n (floors) |", set.first);
     rule += "---:|";
-    const bool paper = HasPaper(spec, set.first);
+    const bool paper = paper_sets.count(set.first) > 0;
     for (const auto& m : metrics) {
       if (paper) {
         head += fmt::format(" {} {} paper |", set.first, m.header);
@@ -513,7 +521,7 @@ void AddRow(TableState* t, const TableRow& row, const ResultReader& read, Tables
                                  : fmt::format(" {} ({}) |", cell.n,
                                                cell.floors < 0 ? "?" : std::to_string(cell.floors));
     const auto paper = row.paper.find(set.first);
-    const bool paper_cols = HasPaper(t->spec, set.first);
+    const bool paper_cols = t->paper_sets.count(set.first) > 0;
     for (size_t k = 0; k < t->metrics.size(); ++k) {
       const TableMetric& m = t->metrics[k];
       std::string p = "-";
@@ -605,12 +613,14 @@ TablesOutput MakeTables(const std::vector<TableSpec>& specs, const ResultReader&
       "n (floors) | verdict |\n|---|---|---|---|---|---:|---|---:|---:|---:|---|\n";
   for (const TableSpec& spec : specs) {
     const std::vector<TableMetric>& metrics = TableMetrics(spec.kind);
+    const std::set<std::string> paper_sets = PaperSets(spec);
     TableState t{spec,
                  metrics,
+                 paper_sets,
                  seeds,
                  {},
                  {},
-                 Header(spec, metrics, run_label),
+                 Header(spec, metrics, paper_sets, run_label),
                  "table,method,set,metric,mean,std,min,max,seeds,n,floors,converged\n"};
     for (const TableRow& row : spec.rows) AddRow(&t, row, read, &out);
     if (t.commits.size() > 1) {

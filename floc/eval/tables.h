@@ -51,6 +51,10 @@ struct TableSpec {
 std::vector<TableSpec> LoadTableSpecs(const std::string& path);
 std::vector<TableSpec> ParseTableSpecs(const std::string& yaml_text, const std::string& name);
 
+// The table named `name` of `specs`, or an error naming the spec file (`spec_path`) and the name.
+const TableSpec& FindTable(const std::vector<TableSpec>& specs, const std::string& name,
+                           const std::string& spec_path);
+
 // The result files the rows of `table` read for seeds 0..seeds-1 (unseeded rows once), in row
 // then set order, without repeats.
 std::vector<std::string> TableResultFiles(const TableSpec& table, int seeds);

@@ -12,12 +12,6 @@ namespace {
 
 bool StartsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
 
-std::string Joined(const std::vector<std::string>& v) {
-  std::string out;
-  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
-  return out;
-}
-
 // The grammar of a result name (eval/NAME.json), as the top of experiments/tables.yaml gives it:
 //   tracking:     track_[hard_][VARIANT_](oracle | laser[@k] | RUN)
 //   single-frame: [VARIANT_](oracle_cols_RUN | oracle_METHOD | pfnet[@k] | laser[@k] | RUN)_SET
@@ -64,7 +58,7 @@ ResultStage StageOfResult(const std::string& file,
   auto takes = [&](ResultStage& s, const std::vector<std::string>& allowed) {
     if (std::find(allowed.begin(), allowed.end(), s.variant) == allowed.end())
       fail(fmt::format("a {} result takes no variant '{}' (it takes: {})", s.kind, s.variant,
-                       Joined(allowed)));
+                       fmt::join(allowed, ", ")));
   };
   const std::string pre = "eval/", post = ".json";
   if (!StartsWith(file, pre) || file.size() <= pre.size() + post.size() ||
@@ -105,11 +99,12 @@ ResultStage StageOfResult(const std::string& file,
   }
 
   const size_t us = name.rfind('_');
-  if (us == std::string::npos) fail("expected NAME_SET (a set of: " + Joined(kSets) + ")");
+  if (us == std::string::npos)
+    fail(fmt::format("expected NAME_SET (a set of: {})", fmt::join(kSets, ", ")));
   s.set = name.substr(us + 1);
   name = name.substr(0, us);
   if (std::find(kSets.begin(), kSets.end(), s.set) == kSets.end())
-    fail(fmt::format("unknown set '{}' (one of: {})", s.set, Joined(kSets)));
+    fail(fmt::format("unknown set '{}' (one of: {})", s.set, fmt::join(kSets, ", ")));
   s.variant = TakeVariant(name, kFrameVariants, is_run);
   if (StartsWith(name, "oracle_cols_") && !is_run(name)) {
     s.kind = "oracle_cols";
@@ -122,7 +117,7 @@ ResultStage StageOfResult(const std::string& file,
     s.subject = name.substr(7);
     if (std::find(kOracleMethods.begin(), kOracleMethods.end(), s.subject) == kOracleMethods.end())
       fail(fmt::format("unknown oracle method '{}' (one of: {})", s.subject,
-                       Joined(kOracleMethods)));
+                       fmt::join(kOracleMethods, ", ")));
     takes(s, {"", "roomprior"});
   } else if (!is_run(name) && IsBaseline(name, file, s)) {
     s.kind = "baseline";
