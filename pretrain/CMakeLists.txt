@@ -11,7 +11,7 @@ floc_module(floc_pretrain
   SOURCES networks.cpp image_bank.cpp embedding.cpp pretrain_options.cpp method_registry.cpp
           pretrainer.cpp ${FLOC_PRETRAIN_METHODS}
   DEPS floc_pretrain_core floc_dist floc_data floc_models nlohmann_json::nlohmann_json
-  TEST_DEPS floc_synth
+  TEST_DEPS floc_synth floc_testing_train_set
   TESTS pretrain_test.cpp)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 GEMM kernels.
 set_source_files_properties(constraints.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

@@ -20,7 +20,6 @@
 #include "floc/models/observation_model.h"
 #include "floc/models/resnet.h"
 #include "floc/models/state_dict.h"
-#include "floc/synth/writer.h"
 #include "pretrain/methods/crl.h"
 #include "pretrain/methods/ecl.h"
 #include "pretrain/methods/ego2map.h"
@@ -30,6 +29,7 @@
 #include "pretrain/networks.h"
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
+#include "tests/train_set.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -42,17 +42,12 @@ namespace {
 // Two training scenes with navigation episodes (6 positions x 4 headings at 48 x 48), written
 // once per test binary run; the tests only read it.
 const std::string& EpisodeData() {
-  static const std::string root = [] {
-    const std::string r = testing::TempDir("pretrain_data") + "/data";
-    const auto c = ConfigNode::FromString(
-        "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-        "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
-        "splits: []}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: "
-        "{width: 48, height: 48, fov_deg: 90}}\ntargets: true\n",
-        "pretrain-test.yaml");
-    synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), r, "");
-    return r;
-  }();
+  static const std::string root = testing::WriteSynthSet(
+      "pretrain_data",
+      "seed: 2\nscenes: {train: 2, val: 1, test: 0}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
+      "splits: []}\nsynth_s3d: {enabled: false}\nepisodes: {per_scene: 6, headings: 4, camera: "
+      "{width: 48, height: 48, fov_deg: 90}}\ntargets: true\n");
   return root;
 }
 

@@ -5,10 +5,9 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-command -v clang-format >/dev/null || {
-  echo "format.sh: clang-format is not installed (apt-get install clang-format)" >&2
-  exit 2
-}
+# shellcheck source=scripts/need_tool.sh
+source scripts/need_tool.sh
+need_tool format.sh clang-format
 mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.h' '*.hpp' '*.cc')
 if [ "${1:-}" = "--check" ]; then
   clang-format --style=file --dry-run -Werror "${files[@]}"

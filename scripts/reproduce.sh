@@ -52,8 +52,10 @@ if [ -n "$data" ] && [ ! -d "$data" ]; then
   echo "reproduce.sh: data folder '$data' does not exist" >&2
   exit 2
 fi
+# The preset's variables, as a preset that does not set them has them.
+PRETRAIN_SET=() TRAIN_SET=() TRACK_SET=() PFNET_SET=() LASER_SET=() PFNET_S3D_SET=()
+LASER_S3D_SET=() SEEDS=1 ARCHIVE=""
 # shellcheck source=/dev/null
-PFNET_SET=() LASER_SET=() PFNET_S3D_SET=() LASER_S3D_SET=() SEEDS=1 ARCHIVE=""
 source "$preset_file"
 [ -n "$seeds" ] || seeds="$SEEDS"
 [ -n "$archive" ] || archive="$ARCHIVE"

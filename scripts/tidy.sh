@@ -5,10 +5,9 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-command -v clang-tidy >/dev/null || {
-  echo "tidy.sh: clang-tidy is not installed (apt-get install clang-tidy)" >&2
-  exit 2
-}
+# shellcheck source=scripts/need_tool.sh
+source scripts/need_tool.sh
+need_tool tidy.sh clang-tidy
 [ -f build/compile_commands.json ] || {
   echo "tidy.sh: build/compile_commands.json is missing: run scripts/setup.sh first" >&2
   exit 2

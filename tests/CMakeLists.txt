@@ -36,6 +36,6 @@ floc_discover_tests(models_parity_test "models_parity:")
 # Every config under experiments/ loads with its loader.
 add_executable(configs_test configs_test.cpp)
 target_link_libraries(configs_test PRIVATE floc_plan floc_pfnet floc_laser floc_train floc_pretrain floc_synth floc_testing
-                      floc_catch_main)
+                      floc_testing_train_set floc_catch_main)
 target_compile_definitions(configs_test PRIVATE FLOC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 floc_discover_tests(configs_test "configs:")

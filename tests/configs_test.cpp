@@ -20,6 +20,7 @@
 #include "pretrain/method_registry.h"
 #include "pretrain/pretrainer.h"
 #include "tests/testing.h"
+#include "tests/train_set.h"
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -39,17 +40,11 @@ std::vector<std::string> Yamls(const std::string& sub) {
 }
 
 const std::string& TinyData() {
-  static const std::string root = [] {
-    const std::string r = testing::TempDir("configs_data") + "/data";
-    const auto c = ConfigNode::FromString(
-        "seed: 1\nscenes: {train: 1, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 4}\n"
-        "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
-        "splits: []}\n"
-        "synth_s3d: {enabled: true, frames_per_scene: 2}\nepisodes: {per_scene: 1}\n",
-        "configs-test.yaml");
-    synth::WriteSynthDataset(synth::LoadSynthDatasetOptions(c), r, "");
-    return r;
-  }();
+  static const std::string root = testing::WriteSynthSet(
+      "configs_data",
+      "seed: 1\nscenes: {train: 1, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 4}\n"
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\nsynth_t: {frames: 20, "
+      "splits: []}\nsynth_s3d: {enabled: true, frames_per_scene: 2}\nepisodes: {per_scene: 1}\n");
   return root;
 }
 

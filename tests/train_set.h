@@ -6,6 +6,11 @@
 
 namespace floc::testing {
 
+// Writes the synthetic benchmark that `yaml` (a `floc synth` data config) describes into a new
+// temporary folder named after `tag`; returns the folder (its sets under it: synth_f, ...).
+// Callers keep it in a function-local static: written once per test binary run.
+std::string WriteSynthSet(const std::string& tag, const std::string& yaml);
+
 // synth_f at 160 x 120 (2 train, 1 val, 1 test scenes, 4 chunks each) and a 30-frame trajectory
 // of the test scene in synth_t, written once per test binary run; returns the synth_f folder.
 const std::string& TinyTrainSet();

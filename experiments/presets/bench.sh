@@ -1,9 +1,6 @@
 # Preset "bench": the whole set on this 2-core machine (the CPU preset, experiments/presets/cpu, as it is).
 DATA_CONFIG=experiments/data/bench.yaml
 PRESET_DIR=experiments/presets/cpu
-PRETRAIN_SET=()
-TRAIN_SET=()
-TRACK_SET=()
 SEEDS=3  # training seeds per learned row (reproduce.sh --seeds overrides)
 ARCHIVE=docs/results/bench/run  # results and summaries kept in the repository (reproduce.sh --archive)
 # synth_s3d trains on 480 frames (24 floors x 20): the baselines' Table 3 runs get as many

@@ -4,9 +4,6 @@
 # --data /datasets/gibson. Without --data it generates experiments/data/paper.yaml instead.
 DATA_CONFIG=experiments/data/paper.yaml
 PRESET_DIR=experiments/presets/paper
-PRETRAIN_SET=()
-TRAIN_SET=()
-TRACK_SET=()
 SEEDS=3  # training seeds per learned row (reproduce.sh --seeds overrides)
 # The trunks start from torchvision's ImageNet weights: without them the run stops here, before
 # any stage (evaluating runs that exist, --eval-only, does not need them).

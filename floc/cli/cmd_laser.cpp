@@ -71,11 +71,7 @@ Runner AddLaserEvalCommand(CLI::App& app) {
   a->flags.Add(app, "--dataset", "dataset.path", "Evaluate on this set instead of the config's");
   AddResultFlags(app, {&a->out, &a->table, &a->json, &a->cache, &a->set, &a->flags});
   return [a]() {
-    LoadedLaser l = LoadForEval(*a);
-    const RunConfig& rc = l.rc;
-    ls::LaserRunOptions& o = l.o;
-    ls::LaserNet& net = l.net;
-    const std::string& method = l.method;
+    auto [rc, o, net, method] = LoadForEval(*a);
     const data::FrameSet set = OpenLocalizerSet(o.dataset, o.resolution_m_per_px, "laser-eval",
                                                 "laser-track runs them", &o.localization);
     ls::LaserLocalizer localizer(net, o, set.camera().f_w);
@@ -100,11 +96,7 @@ Runner AddLaserTrackCommand(CLI::App& app) {
   a->flags.Add(app, "--traj-len", "localization.traj_len", "Frames per piece (default 100)");
   a->flags.Add(app, "--max-scenes", "localization.max_scenes", "At most this many scenes");
   return [a]() {
-    LoadedLaser l = LoadForEval(*a);
-    const RunConfig& rc = l.rc;
-    ls::LaserRunOptions& o = l.o;
-    ls::LaserNet& net = l.net;
-    const std::string& method = l.method;
+    auto [rc, o, net, method] = LoadForEval(*a);
     const std::string& traj = a->trajectories;
     // One image per update; the pieces start after L = 3 frames, as those of the observation
     // models (whose multi-view variants need them), so every row of Table 2 scores the same

@@ -3,9 +3,7 @@
 // folder, which must exist, the training and validation splits and the maps' resolution.
 #include <string>
 
-namespace floc {
-class ConfigNode;
-}
+#include "floc/core/config.h"
 
 namespace floc::data {
 
@@ -27,6 +25,21 @@ void ApplyDatasetSection(const DatasetSection& s, RunOptions* o) {
   o->train_split = s.train_split;
   o->val_split = s.val_split;
   o->resolution_m_per_px = s.resolution_m_per_px;
+}
+
+// A run config's head, as every trainer reads it: its `method` label and its `dataset:` section
+// into `o` (ApplyDatasetSection), the section's limits into *max_train and *max_val. Returns the
+// section for the caller's own keys; the caller calls its Finish().
+template <class RunOptions>
+ConfigNode LoadRunHead(const ConfigNode& run, const std::string& items, RunOptions* o,
+                       int* max_train, int* max_val) {
+  o->method = run.Get<std::string>("method", "");
+  ConfigNode section = run.Child("dataset");
+  const DatasetSection s = LoadDatasetSection(section, items);
+  ApplyDatasetSection(s, o);
+  *max_train = s.max_train;
+  *max_val = s.max_val;
+  return section;
 }
 
 }  // namespace floc::data

@@ -13,6 +13,7 @@
 
 #include "floc/core/config.h"
 #include "floc/core/epoch_loop.h"
+#include "floc/core/epoch_loop_keys.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/log.h"
@@ -253,12 +254,8 @@ void LogMixedPrecision() {
 
 TrainOptions LoadTrainOptions(const ConfigNode& n) {
   TrainOptions o;
-  o.method = n.Get<std::string>("method", "");
-  const ConfigNode d = n.Child("dataset");
-  const data::DatasetSection ds = data::LoadDatasetSection(d, "samples");
-  data::ApplyDatasetSection(ds, &o);
-  o.max_train_samples = ds.max_train;
-  o.max_val_samples = ds.max_val;
+  const ConfigNode d =
+      data::LoadRunHead(n, "samples", &o, &o.max_train_samples, &o.max_val_samples);
   const std::string views = d.GetChoice("train_views", "auto", {"auto", "every", "reference"});
   o.train_floor_fraction = d.GetDouble("train_floor_fraction", 1.0, 1e-6, 1.0);
   o.train_repeat = d.GetInt("train_repeat", 1, 1, 1000);
@@ -285,21 +282,15 @@ TrainOptions LoadTrainOptions(const ConfigNode& n) {
   o.lr_step_epochs = op.GetInt("lr_step_epochs", o.lr_step_epochs, 1, 100000);
   op.Finish();
   const ConfigNode t = n.Child("train");
-  o.epochs = t.GetInt("epochs", o.epochs, 1, 100000);
+  ReadEpochLoopKeys(t, &o);
   o.batch_size = t.GetInt("batch_size", o.batch_size, 1, 4096);
-  o.threads = t.GetInt("threads", o.threads, 0, 4096);
   o.data_threads = t.GetInt("data_threads", o.data_threads, 1, 256);
-  o.seed = static_cast<uint64_t>(t.Get<int64_t>("seed", 0));
-  o.log_every = t.GetInt("log_every", o.log_every, 1, 1000000);
   o.val_recall = t.Get<bool>("val_recall", o.val_recall);
   o.max_steps_per_epoch = t.GetInt("max_steps_per_epoch", 0, 0, 100000000);
   o.freeze_batchnorm = t.Get<bool>("freeze_batchnorm", o.freeze_batchnorm);
   o.freeze_trunk = t.Get<bool>("freeze_trunk", o.freeze_trunk);
   if (o.freeze_trunk && o.model.type != models::ModelType::kMono)
     t.Fail("freeze_trunk", "the encoder probe is of the single-frame model (model.type mono)");
-  o.patience = t.GetInt("patience", o.patience, 0, 100000);
-  o.min_epochs = t.GetInt("min_epochs", o.min_epochs, 0, 100000);
-  o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   o.precision = t.GetChoice("precision", "fp32", {"fp32", "bf16"}) == "bf16"
                     ? models::Precision::kBf16
                     : models::Precision::kFp32;
@@ -329,8 +320,8 @@ RunSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
   // Before any data is read: a trunk initialization that is not there stops the run at once.
   if (!o.model.trunk_init.empty() && !FileExists(o.model.trunk_init))
     throw Error("train: model.trunk_init: " + MissingWeightsMessage(o.model.trunk_init));
-  EpochLoopOptions loop{"train",      o.epochs,    o.patience,
-                        o.min_epochs, o.min_delta, o.val_recall ? "val_recall_1m" : "-val_loss"};
+  EpochLoopOptions loop = EpochLoopOptionsOf("train", o);
+  loop.best_metric_name = o.val_recall ? "val_recall_1m" : "-val_loss";
   MakeDirs(run_dir);
   dist::Distributed dd(dist);
   loop.main_rank = dd.main();

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "floc/core/config.h"
+#include "floc/core/epoch_loop_keys.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/progress.h"
@@ -39,13 +40,7 @@ torch::Tensor Unit(const torch::Tensor& x) {
 
 LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
   LaserRunOptions o;
-  o.method = n.Get<std::string>("method", "");
-  const ConfigNode d = n.Child("dataset");
-  const data::DatasetSection ds = data::LoadDatasetSection(d, "images");
-  data::ApplyDatasetSection(ds, &o);
-  o.max_train_images = ds.max_train;
-  o.max_val_images = ds.max_val;
-  d.Finish();
+  data::LoadRunHead(n, "images", &o, &o.max_train_images, &o.max_val_images).Finish();
   o.images = data::LoadImageOptions(n.Child("images"));
   if (o.images.max_roll_deg > 0 || o.images.max_pitch_deg > 0)
     n.Child("images").Fail("max_roll_deg", "LASER trains without roll / pitch augmentation");
@@ -73,14 +68,11 @@ LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
   o.max_points = m.GetInt("max_points", o.max_points, 16, 1000000);
   m.Finish();
   const ConfigNode tr = n.Child("train");
-  o.epochs = tr.GetInt("epochs", o.epochs, 1, 100000);
+  ReadEpochLoopKeys(tr, &o);
   o.floors_per_batch = tr.GetInt("floors_per_batch", o.floors_per_batch, 1, 1024);
   o.images_per_floor = tr.GetInt("images_per_floor", o.images_per_floor, 1, 1024);
   o.negatives = tr.GetInt("negatives", o.negatives, 3, 100000);
   o.refine_poses = tr.GetInt("refine_poses", o.refine_poses, 0, 100000);
-  o.patience = tr.GetInt("patience", o.patience, 0, 100000);
-  o.min_epochs = tr.GetInt("min_epochs", o.min_epochs, 0, 100000);
-  o.min_delta = tr.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   o.lr = tr.GetDouble("lr", o.lr, 0.0, 10.0);
   o.margin = tr.GetDouble("margin", o.margin, 0.0, 2.0);
   o.refine_weight = tr.GetDouble("refine_weight", o.refine_weight, 0.0, 1000.0);
@@ -89,9 +81,6 @@ LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
   o.min_negative_distance_m =
       tr.GetDouble("min_negative_distance_m", o.min_negative_distance_m, 0.0, 100.0);
   o.rotate_floors = tr.Get<bool>("rotate_floors", o.rotate_floors);
-  o.seed = static_cast<uint64_t>(tr.Get<int64_t>("seed", 0));
-  o.threads = tr.GetInt("threads", o.threads, 0, 4096);
-  o.log_every = tr.GetInt("log_every", o.log_every, 1, 1000000);
   tr.Finish();
   const ConfigNode f = n.Child("filter");
   o.refine_iterations = f.GetInt("refine_iterations", o.refine_iterations, 0, 100);
@@ -351,7 +340,7 @@ LaserValidation Validate(LaserNet& net, const LaserRunOptions& o, const TrainSet
 
 RunSummary TrainLaser(const LaserRunOptions& o, const std::string& out_dir,
                       const std::string& resolved_yaml, bool resume) {
-  EpochLoopOptions loop{"laser", o.epochs, o.patience, o.min_epochs, o.min_delta};
+  EpochLoopOptions loop = EpochLoopOptionsOf("laser", o);
   const std::string last_path = models::BeginRunFolder(out_dir, resolved_yaml, resume, o.seed);
   const TrainSet train = LoadTrainSet(o, o.train_split, o.max_train_images);
   const TrainSet val = LoadTrainSet(o, o.val_split, o.max_val_images);

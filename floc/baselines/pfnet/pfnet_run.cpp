@@ -14,6 +14,7 @@
 #include <random>
 
 #include "floc/core/config.h"
+#include "floc/core/epoch_loop_keys.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"
 #include "floc/core/progress.h"
@@ -35,25 +36,16 @@ constexpr double kDeg = M_PI / 180.0;
 
 PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   PfNetRunOptions o;
-  o.method = n.Get<std::string>("method", "");
-  const ConfigNode d = n.Child("dataset");
-  const data::DatasetSection ds = data::LoadDatasetSection(d, "chunks");
-  data::ApplyDatasetSection(ds, &o);
-  o.max_train_chunks = ds.max_train;
-  o.max_val_chunks = ds.max_val;
-  d.Finish();
+  data::LoadRunHead(n, "chunks", &o, &o.max_train_chunks, &o.max_val_chunks).Finish();
   const ConfigNode m = n.Child("model");
   o.model.patch_cells = m.GetInt("patch_cells", o.model.patch_cells, 28, 28);
   o.model.image_size = m.GetInt("image_size", o.model.image_size, 56, 56);
   o.model.cell_m = m.GetDouble("cell_m", o.model.cell_m, 0.01, 2.0);
   m.Finish();
   const ConfigNode t = n.Child("train");
-  o.epochs = t.GetInt("epochs", o.epochs, 1, 100000);
+  ReadEpochLoopKeys(t, &o);
   o.batch_size = t.GetInt("batch_size", o.batch_size, 1, 4096);
   o.train_particles = t.GetInt("particles", o.train_particles, 1, 100000);
-  o.patience = t.GetInt("patience", o.patience, 0, 100000);
-  o.min_epochs = t.GetInt("min_epochs", o.min_epochs, 0, 100000);
-  o.min_delta = t.GetDouble("min_delta", o.min_delta, 0.0, 1.0);
   o.init_std_m = t.GetDouble("init_std_m", o.init_std_m, 0.0, 100.0);
   o.init_std_deg = t.GetDouble("init_std_deg", o.init_std_deg, 0.0, 360.0);
   o.lr = t.GetDouble("lr", o.lr, 0.0, 10.0);
@@ -61,9 +53,6 @@ PfNetRunOptions LoadPfNetRunOptions(const ConfigNode& n) {
   o.lr_decay_epochs = t.GetInt("lr_decay_epochs", o.lr_decay_epochs, 1, 100000);
   o.weight_decay = t.GetDouble("weight_decay", o.weight_decay, 0.0, 1.0);
   o.rmsprop_alpha = t.GetDouble("rmsprop_alpha", o.rmsprop_alpha, 0.0, 1.0);
-  o.seed = static_cast<uint64_t>(t.Get<int64_t>("seed", 0));
-  o.threads = t.GetInt("threads", o.threads, 0, 4096);
-  o.log_every = t.GetInt("log_every", o.log_every, 1, 1000000);
   t.Finish();
   const ConfigNode f = n.Child("filter");
   o.particles = f.GetInt("particles", o.particles, 1, 10000000);
@@ -241,7 +230,7 @@ PfNetValidation Validate(PfNetObservationModel& model, const PfNetRunOptions& o,
 
 RunSummary TrainPfNet(const PfNetRunOptions& o, const std::string& out_dir,
                       const std::string& resolved_yaml, bool resume) {
-  EpochLoopOptions loop{"pfnet", o.epochs, o.patience, o.min_epochs, o.min_delta};
+  EpochLoopOptions loop = EpochLoopOptionsOf("pfnet", o);
   const std::string last_path = models::BeginRunFolder(out_dir, resolved_yaml, resume, o.seed);
   const ChunkSet train = LoadChunks(o, o.train_split, o.max_train_chunks);
   const ChunkSet val = LoadChunks(o, o.val_split, o.max_val_chunks);
