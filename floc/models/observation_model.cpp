@@ -210,6 +210,7 @@ void SaveCheckpoint(const std::string& path, const Checkpoint& c) {
   d["meta.epoch"] = torch::tensor({c.epoch}, torch::kInt64);
   d["meta.best_metric"] = torch::tensor({c.best_metric}, torch::kFloat64);
   if (!c.torch_rng.empty()) d["meta.torch_rng"] = BytesTensor(c.torch_rng);
+  d["meta.seconds"] = torch::tensor({c.seconds}, torch::kFloat64);
   WriteTensorDict(path, d);
 }
 
@@ -229,6 +230,8 @@ Checkpoint LoadCheckpoint(const std::string& path) {
   c.best_metric = need("meta.best_metric").item<double>();
   if (d.count("optimizer")) c.optimizer = TensorBytes(d.at("optimizer"));
   if (d.count("meta.torch_rng")) c.torch_rng = TensorBytes(d.at("meta.torch_rng"));
+  // Checkpoints written before the key existed count their run's time as 0.
+  if (d.count("meta.seconds")) c.seconds = d.at("meta.seconds").item<double>();
   return c;
 }
 

@@ -81,6 +81,7 @@ struct Checkpoint {
   int64_t epoch = -1;
   double best_metric = -1;
   std::string torch_rng;
+  double seconds = 0;  // the run's wall seconds up to this checkpoint (a resume adds to them)
 };
 void SaveCheckpoint(const std::string& path, const Checkpoint& c);
 Checkpoint LoadCheckpoint(const std::string& path);

@@ -1,6 +1,7 @@
 // LibTorch pulls in glog, whose CHECK macro would shadow Catch's: Catch comes last.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -89,8 +90,17 @@ TEST_CASE("train: a killed and resumed run ends with the weights of an uninterru
   train::TrainOptions first = full;
   first.epochs = 1;
   train::Train(first, b, false, "cfg");
+  const double saved = models::LoadCheckpoint(b + "/last.pt").seconds;  // the first part's time
+  CHECK(saved > 0);
+  const auto resumed_at = std::chrono::steady_clock::now();
   const auto s = train::Train(full, b, true, "cfg");
+  const double resumed_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - resumed_at).count();
   CHECK(s.epochs_run == 3);  // with the epoch before the resume
+  // The run's time is the first part's (kept in last.pt) plus the resumed part's.
+  INFO("first part " << saved << " s, resumed part " << resumed_seconds << " s");
+  CHECK(s.seconds > resumed_seconds);
+  CHECK(s.seconds <= saved + resumed_seconds);
   const auto s_full = train::Train(full, testing::TempDir("run_a2"), false, "cfg");
   CHECK(s.best_epoch == s_full.best_epoch);  // model selection continues across the resume
   CHECK(s.best_val_loss_epoch == s_full.best_val_loss_epoch);

@@ -52,7 +52,8 @@ void SetTrainMode(models::ObservationModelImpl& m, bool freeze_batchnorm, bool f
 }
 
 // The epochs of a run before a resume, from its metrics.jsonl (the checkpoint holds only the
-// best metric), so that model selection and early stopping go on as in an uninterrupted run.
+// best metric), so that model selection and early stopping go on as in an uninterrupted run, and
+// its training images and seconds, so that the summary's rate covers every epoch.
 RunRecord ReadRunRecord(const std::string& jsonl, bool val_recall, double min_delta, int epochs) {
   RunRecord r;
   std::istringstream lines(FileExists(jsonl) ? ReadFile(jsonl) : "");
@@ -69,6 +70,9 @@ RunRecord ReadRunRecord(const std::string& jsonl, bool val_recall, double min_de
       r.RecordEpoch(epoch, loss, val_recall ? j.at("val_recall_1m").get<double>() : -loss,
                     min_delta);
       r.last_train_loss = j.at("train_loss").get<double>();
+      const double seconds = j.at("train_seconds").get<double>();
+      r.train_seconds += seconds;
+      r.items += std::round(j.at("train_images_per_second").get<double>() * seconds);
     } catch (const nlohmann::json::exception& e) {
       throw Error(fmt::format("{}:{}: not a metrics line: {}", jsonl, line_no, e.what()));
     }
@@ -236,6 +240,7 @@ RunRecord ResumeRun(const TrainOptions& o, const std::string& run_dir,
     record.plateau.epochs = static_cast<int>(c.epoch) + 1;
   }
   record.best_metric = c.best_metric;
+  record.seconds = c.seconds;
   spdlog::info("train: resuming {} after epoch {}", run_dir, c.epoch);
   return record;
 }
@@ -401,6 +406,7 @@ RunSummary Train(const TrainOptions& o, const std::string& run_dir, bool resume,
     c.epoch = epoch;
     c.best_metric = r.best_metric;
     c.torch_rng = models::TorchRngState();
+    c.seconds = r.seconds;
     if (dd.main()) {
       if (improved) models::SaveCheckpoint(best_path, c);
       models::SaveCheckpoint(last_path, c);
