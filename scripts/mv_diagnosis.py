@@ -291,8 +291,10 @@ def readme_block(fg):
     """At most 12 lines: the key rows and the sentences that follow from them."""
     rows = [("s", "F3Loc_s", "f"), ("m_s8", "F3Loc_m, stride 8 (the bench's)", "f"),
             ("m_s4d", "F3Loc_m, stride 4 (layer2 dilated)", "f"),
+            ("f_s8", "F3Loc_f over F3Loc_s and F3Loc_m stride 8", "f"),
+            ("s_more", "F3Loc_s, 4 x the training chunks", "f"),
             ("m_s8_more", "F3Loc_m, stride 8, 4 x the training chunks", "f"),
-            ("f_s8", "F3Loc_f over F3Loc_s and F3Loc_m stride 8", "f")]
+            ("f_more", "F3Loc_f over both, 4 x the training chunks", "f")]
     lines = ["| one seed | columns | R@1 m synth_f | R@1 m synth_g | L1 synth_f, centre / edge "
              "fifths of the image |", "|---|---:|---:|---:|---|"]
     for key, label, _ in rows:
@@ -322,9 +324,11 @@ def readme_block(fg):
             f"({pc['160']['share_under_half_column']:.0%} at 160).")
     comp = [("stride 4 (layer2 dilated) − stride 8", "m_s4d", "m_s8", "f"),
             ("F3Loc_m − F3Loc_s", "m_s8", "s", "f"),
-            ("4 x the chunks − the bench's F3Loc_m", "m_s8_more", "m_s8", "f"),
-            ("F3Loc_m on 4 x the chunks − F3Loc_s", "m_s8_more", "s", "f"),
             ("F3Loc_f − F3Loc_s", "f_s8", "s", "f"),
+            ("4 x the chunks − the bench's data: F3Loc_m", "m_s8_more", "m_s8", "f"),
+            ("F3Loc_s", "s_more", "s", "f"),
+            ("both on 4 x the chunks: F3Loc_m − F3Loc_s", "m_s8_more", "s_more", "f"),
+            ("F3Loc_f − F3Loc_s", "f_more", "s_more", "f"),
             ("at 320 x 240, F3Loc_m − F3Loc_s", "m320_s4", "s", "320")]
     parts = []
     for label, a, b, tag in comp:
