@@ -94,11 +94,16 @@ def title_question(d, comp):
                  ("Ours − control", ours, control)]
         for name, a, b in pairs:
             cells = []
+            # With one seed on a side the interval leaves out training noise: a resolved verdict
+            # says so.
+            one_seed = "1" in (seeds(a), seeds(b))
             for s in ("f", "g"):
                 for metric in ("recall_1m", "recall_0.5m"):
                     r = find(a, b, s, metric)
-                    cells.append(f"{fmt_diff(r)} {verdict(float(r['ci_low']), float(r['ci_high']))}"
-                                 if r else "not run")
+                    v = verdict(float(r["ci_low"]), float(r["ci_high"])) if r else ""
+                    if one_seed and v != "not resolved":
+                        v += " at one seed"
+                    cells.append(f"{fmt_diff(r)} {v}" if r else "not run")
             lines.append(f"| {depth} | {name} | {seeds(a)} / {seeds(b)} | " + " | ".join(cells) + " |")
         # The headroom: scratch against the oracle at the same column count (R@1 m, synth_f).
         def mean(m, s="f"):
