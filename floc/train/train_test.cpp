@@ -16,7 +16,6 @@
 #include "floc/eval/figures.h"
 #include "floc/eval/model_eval.h"
 #include "floc/models/observation_model.h"
-#include "floc/synth/writer.h"
 #include "floc/train/trainer.h"
 #include "tests/testing.h"
 #include "tests/train_set.h"
@@ -329,16 +328,13 @@ TEST_CASE("MCL on predicted depths equals the oracle's MCL when the predictions 
 
 TEST_CASE("train and evaluate on a Structured3D-layout set of single frames with map-pixel poses",
           "[train]") {
-  const std::string root = testing::TempDir("s3d_data") + "/data";
-  synth::WriteSynthDataset(
-      synth::LoadSynthDatasetOptions(ConfigNode::FromString(
-          "seed: 3\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
-          "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\n"
-          "synth_t: {frames: 20, splits: []}\nepisodes: {per_scene: 0}\n"
-          "synth_s3d: {enabled: true, frames_per_scene: 4, max_roll_pitch_deg: 0.0, camera: "
-          "{width: 160, height: 90, fov_deg: 80, height_m: 1.5}}\n",
-          "s3d-train.yaml")),
-      root, "");
+  const std::string root = testing::WriteSynthSet(
+      "s3d_data",
+      "seed: 3\nscenes: {train: 2, val: 1, test: 1}\nlayout: {min_rooms: 4, max_rooms: 5}\n"
+      "synth_f: {chunks_per_scene: 1}\nsynth_g: {chunks_per_scene: 0}\n"
+      "synth_t: {frames: 20, splits: []}\nepisodes: {per_scene: 0}\n"
+      "synth_s3d: {enabled: true, frames_per_scene: 4, max_roll_pitch_deg: 0.0, camera: "
+      "{width: 160, height: 90, fov_deg: 80, height_m: 1.5}}\n");
   const std::string set_dir = root + "/synth_s3d";
   // The reader converts the map-pixel poses to world poses once.
   const data::FrameSet set = data::FrameSet::Open(set_dir, "chunks", 3, 0.02);
