@@ -15,6 +15,16 @@ option(FLOC_BUILD_TESTS "Build the Catch2 test binaries" ON)
 set(FLOC_GOLDEN_DIR "${CMAKE_SOURCE_DIR}/tests/golden" CACHE PATH
     "Folder holding the reference parity fixtures (f3loc/*.pt)")
 
+# A unity build compiles each target's sources in batches of 8 as one translation unit: LibTorch's
+# headers cost most of a torch-using file's compile time, and a batch parses them once (four of
+# the pre-training methods: 69 s of CPU apart, 21 s as one unit). Turn it off to find which file a
+# build error's name clash comes from, or to recompile single files while editing.
+option(FLOC_UNITY "Unity build: compile each target's sources in batches of 8" ON)
+if(FLOC_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")

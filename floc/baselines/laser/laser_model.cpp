@@ -17,13 +17,13 @@ torch::nn::Conv1d Circular3(int64_t in, int64_t out) {
       torch::nn::Conv1dOptions(in, out, 3).padding(1).padding_mode(torch::kCircular));
 }
 
-torch::Tensor Unit(const torch::Tensor& x) {
-  return F::normalize(x, F::NormalizeFuncOptions().dim(-1).eps(1e-8));
-}
-
 torch::Tensor Wrap(const torch::Tensor& a) { return torch::remainder(a + M_PI, 2 * M_PI) - M_PI; }
 
 }  // namespace
+
+torch::Tensor Unit(const torch::Tensor& x) {
+  return F::normalize(x, F::NormalizeFuncOptions().dim(-1).eps(1e-8));
+}
 
 LaserPointNetImpl::LaserPointNetImpl(const LaserOptions& o) : o_(o) {
   const int64_t W = o.point_width, C = o.render.angle_codes + o.render.distance_codes;

@@ -21,6 +21,9 @@ struct LaserOptions {
   int point_width = 256;  // the PointNet's global feature and head width
 };
 
+// x scaled to unit length along its last dimension (descriptors are compared by cosine).
+torch::Tensor Unit(const torch::Tensor& x);
+
 class LaserPointNetImpl : public torch::nn::Module {
  public:
   explicit LaserPointNetImpl(const LaserOptions& o);

@@ -31,11 +31,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-torch::Tensor Unit(const torch::Tensor& x) {
-  return torch::nn::functional::normalize(
-      x, torch::nn::functional::NormalizeFuncOptions().dim(-1).eps(1e-8));
-}
-
 }  // namespace
 
 LaserRunOptions LoadLaserRunOptions(const ConfigNode& n) {
