@@ -19,14 +19,16 @@ set(FLOC_GOLDEN_DIR "${CMAKE_SOURCE_DIR}/tests/golden" CACHE PATH
 # headers cost most of a torch-using file's compile time, and a batch parses them once (four of
 # the pre-training methods: 69 s of CPU apart, 21 s as one unit). Turn it off to find which file a
 # build error's name clash comes from, or to recompile single files while editing.
-option(FLOC_UNITY "Unity build: compile each target's sources in batches of 8" ON)
+option(FLOC_UNITY "Unity build: compile each target's sources in batches" ON)
+set(FLOC_UNITY_BATCH 8 CACHE STRING "Sources per unity batch (0: a target's sources in one)")
 if(FLOC_UNITY)
   set(CMAKE_UNITY_BUILD ON)
-  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${FLOC_UNITY_BATCH})
 endif()
 
+# ccache unless a launcher was given (-DCMAKE_CXX_COMPILER_LAUNCHER=..., e.g. a timing wrapper).
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
