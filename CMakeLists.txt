@@ -15,10 +15,11 @@ option(FLOC_BUILD_TESTS "Build the Catch2 test binaries" ON)
 set(FLOC_GOLDEN_DIR "${CMAKE_SOURCE_DIR}/tests/golden" CACHE PATH
     "Folder holding the reference parity fixtures (f3loc/*.pt)")
 
-# A unity build compiles each target's sources in batches of 8 as one translation unit: LibTorch's
-# headers cost most of a torch-using file's compile time, and a batch parses them once (four of
-# the pre-training methods: 69 s of CPU apart, 21 s as one unit). Turn it off to find which file a
-# build error's name clash comes from, or to recompile single files while editing.
+# A unity build compiles each target's sources in batches (FLOC_UNITY_BATCH) as one translation
+# unit: LibTorch's headers cost most of a torch-using file's compile time, and a batch parses and
+# instantiates them once (four of the pre-training methods: 69 s of CPU apart, 21 s as one unit).
+# Turn it off to find which file a build error's name clash comes from, or to recompile single
+# files while editing.
 option(FLOC_UNITY "Unity build: compile each target's sources in batches" ON)
 set(FLOC_UNITY_BATCH 8 CACHE STRING "Sources per unity batch (0: a target's sources in one)")
 if(FLOC_UNITY)
@@ -29,7 +30,9 @@ endif()
 # ccache unless a launcher was given (-DCMAKE_CXX_COMPILER_LAUNCHER=..., e.g. a timing wrapper).
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  # ccache caches a compile that uses a precompiled header only with this sloppiness.
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      "${CMAKE_COMMAND};-E;env;CCACHE_SLOPPINESS=pch_defines,time_macros;${CCACHE_PROGRAM}")
 endif()
 
 if(FLOC_NATIVE)
@@ -122,4 +125,53 @@ add_subdirectory(pretrain)
 add_subdirectory(floc/cli)
 if(FLOC_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+
+# A precompiled <torch/torch.h> for every target that uses LibTorch: parsing it is 5 of a torch
+# file's 14 s (crl.cpp: 14.4 s of CPU, 9.2 with the header precompiled; the header itself 22 s,
+# compiled once). The targets share one precompiled header (REUSE_FROM), so they share its
+# flags; their definitions differ only in macros the header does not read. FLOC_TORCH_PCH=OFF
+# turns it off.
+function(floc_links_torch out tgt)
+  set(${out} FALSE PARENT_SCOPE)
+  get_target_property(libs ${tgt} LINK_LIBRARIES)
+  foreach(lib IN LISTS libs)
+    if(lib MATCHES "torch")
+      set(${out} TRUE PARENT_SCOPE)
+      return()
+    endif()
+    if(TARGET ${lib} AND lib MATCHES "^floc_")
+      floc_links_torch(found ${lib})
+      if(found)
+        set(${out} TRUE PARENT_SCOPE)
+        return()
+      endif()
+    endif()
+  endforeach()
+endfunction()
+option(FLOC_TORCH_PCH "Precompile <torch/torch.h> for the LibTorch-using targets" ON)
+if(FLOC_TORCH_PCH)
+  add_library(floc_torch_pch STATIC floc/core/pch_anchor.cpp)
+  # Linked as floc_models is, so that its compile flags (-fopenmp, definitions) are theirs.
+  target_link_libraries(floc_torch_pch PUBLIC floc_core "${TORCH_LIBRARIES}")
+  target_precompile_headers(floc_torch_pch PRIVATE <torch/torch.h>)
+  set(floc_dirs floc/core floc/geometry floc/plan filters floc/data floc/synth floc/models
+      floc/baselines/pfnet floc/baselines/laser floc/dist floc/eval floc/train pretrain floc/cli)
+  if(FLOC_BUILD_TESTS)
+    list(APPEND floc_dirs tests .)
+  endif()
+  foreach(dir IN LISTS floc_dirs)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(tgt IN LISTS targets)
+      get_target_property(type ${tgt} TYPE)
+      if(tgt STREQUAL "floc_torch_pch" OR NOT type MATCHES "LIBRARY|EXECUTABLE")
+        continue()
+      endif()
+      floc_links_torch(uses ${tgt})
+      if(uses)
+        target_precompile_headers(${tgt} REUSE_FROM floc_torch_pch)
+        target_compile_options(${tgt} PRIVATE -Winvalid-pch)  # say so if it goes unused
+      endif()
+    endforeach()
+  endforeach()
 endif()

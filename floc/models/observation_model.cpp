@@ -176,11 +176,11 @@ ModelOutput ObservationModelImpl::forward(
     const torch::Tensor& src_pose, const torch::Tensor& ref_mask, const torch::Tensor& src_mask) {
   if (options_.type == ModelType::kMono) {
     const auto p = mono->forward(ref_img, ref_mask);
-    return {p.depth, p.prob};
+    return {p.depth, p.prob, {}, {}, {}};
   }
   if (options_.type == ModelType::kMv) {
     const auto p = mv->forward(ref_img, src_img, ref_pose, src_pose, ref_mask, src_mask);
-    return {p.depth, p.prob};
+    return {p.depth, p.prob, {}, {}, {}};
   }
   const auto pm = mv->forward(ref_img, src_img, ref_pose, src_pose, ref_mask, src_mask);
   const auto po = mono->forward(ref_img, ref_mask);
