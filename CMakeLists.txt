@@ -109,23 +109,15 @@ if(FLOC_BUILD_TESTS)
   target_link_libraries(floc_testing_train_set PUBLIC floc_testing floc_synth floc_models)
 endif()
 
-add_subdirectory(floc/core)
-add_subdirectory(floc/geometry)
-add_subdirectory(floc/plan)
-add_subdirectory(filters)
-add_subdirectory(floc/data)
-add_subdirectory(floc/synth)
-add_subdirectory(floc/models)
-add_subdirectory(floc/baselines/pfnet)
-add_subdirectory(floc/baselines/laser)
-add_subdirectory(floc/dist)
-add_subdirectory(floc/eval)
-add_subdirectory(floc/train)
-add_subdirectory(pretrain)
-add_subdirectory(floc/cli)
+# The modules, each a folder with its CMakeLists.txt, in dependency order.
+set(floc_dirs floc/core floc/geometry floc/plan filters floc/data floc/synth floc/models
+    floc/baselines/pfnet floc/baselines/laser floc/dist floc/eval floc/train pretrain floc/cli)
 if(FLOC_BUILD_TESTS)
-  add_subdirectory(tests)
+  list(APPEND floc_dirs tests)
 endif()
+foreach(dir IN LISTS floc_dirs)
+  add_subdirectory(${dir})
+endforeach()
 
 # A precompiled <torch/torch.h> for every target that uses LibTorch: parsing it is 5 of a torch
 # file's 14 s (crl.cpp: 14.4 s of CPU, 9.2 with the header precompiled; the header itself 22 s,
@@ -155,12 +147,7 @@ if(FLOC_TORCH_PCH)
   # Linked as floc_models is, so that its compile flags (-fopenmp, definitions) are theirs.
   target_link_libraries(floc_torch_pch PUBLIC floc_core "${TORCH_LIBRARIES}")
   target_precompile_headers(floc_torch_pch PRIVATE <torch/torch.h>)
-  set(floc_dirs floc/core floc/geometry floc/plan filters floc/data floc/synth floc/models
-      floc/baselines/pfnet floc/baselines/laser floc/dist floc/eval floc/train pretrain floc/cli)
-  if(FLOC_BUILD_TESTS)
-    list(APPEND floc_dirs tests .)
-  endif()
-  foreach(dir IN LISTS floc_dirs)
+  foreach(dir IN LISTS floc_dirs ITEMS .)  # the modules' targets and the test support here
     get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
     foreach(tgt IN LISTS targets)
       get_target_property(type ${tgt} TYPE)
