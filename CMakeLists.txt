@@ -143,7 +143,7 @@ function(floc_links_torch out tgt)
 endfunction()
 option(FLOC_TORCH_PCH "Precompile <torch/torch.h> for the LibTorch-using targets" ON)
 if(FLOC_TORCH_PCH)
-  add_library(floc_torch_pch STATIC floc/core/pch_anchor.cpp)
+  add_library(floc_torch_pch STATIC cmake/pch_anchor.cpp)
   # Linked as floc_models is, so that its compile flags (-fopenmp, definitions) are theirs.
   target_link_libraries(floc_torch_pch PUBLIC floc_core "${TORCH_LIBRARIES}")
   target_precompile_headers(floc_torch_pch PRIVATE <torch/torch.h>)
