@@ -100,10 +100,13 @@ def title_question(d, comp):
             for s in ("f", "g"):
                 for metric in ("recall_1m", "recall_0.5m"):
                     r = find(a, b, s, metric)
-                    v = verdict(float(r["ci_low"]), float(r["ci_high"])) if r else ""
+                    if not r:
+                        cells.append("not run")
+                        continue
+                    v = verdict(float(r["ci_low"]), float(r["ci_high"]))
                     if one_seed and v != "not resolved":
                         v += " at one seed"
-                    cells.append(f"{fmt_diff(r)} {v}" if r else "not run")
+                    cells.append(f"{fmt_diff(r)} {v}")
             lines.append(f"| {depth} | {name} | {seeds(a)} / {seeds(b)} | " + " | ".join(cells) + " |")
         # The headroom: scratch against the oracle at the same column count (R@1 m, synth_f).
         def mean(m, s="f"):

@@ -9,9 +9,9 @@ cd "$here"
 source scripts/need_tool.sh
 need_tool tidy.sh clang-tidy
 # A unity build's compile_commands.json names its batches, not the files: build/tidy is
-# configured file by file (configured only, nothing compiled) for the per-file flags.
-[ -f build/tidy/compile_commands.json ] ||
-  cmake -S "$here" -B build/tidy -DCMAKE_BUILD_TYPE=Release -DFLOC_UNITY=OFF \
-    -DFLOC_TORCH_PCH=OFF > /dev/null
+# configured file by file (configured only, nothing compiled) for the per-file flags, again on
+# every run so that files added since are in it.
+cmake -S "$here" -B build/tidy -DCMAKE_BUILD_TYPE=Release -DFLOC_UNITY=OFF \
+  -DFLOC_TORCH_PCH=OFF > /dev/null
 if [ $# -gt 0 ]; then files=("$@"); else mapfile -t files < <(git ls-files '*.cpp'); fi
 clang-tidy -p build/tidy --quiet "${files[@]}"
