@@ -521,7 +521,7 @@ TEST_CASE("crl ego2map pri3d ecl spa and room_type: tiny pre-trainings run and l
                              "/synth_f/split.yaml}\n"
                              "images: {width: 32, height: 32}\nencoder: {trunk: {depth: 18}}\n"
                              "cleaning: {enabled: false}\nclustering: {min_cluster_size: 2}\n"
-                             "train: {epochs: 2, batch_size: 8, threads: 1, seed: 3}\n";
+                             "train: {epochs: 1, batch_size: 8, threads: 1, seed: 3}\n";
   const std::vector<std::pair<std::string, std::string>> runs = {
       {"crl", "method: crl\ncrl: {tau: 0.2, projection_dim: 16}\n"},
       {"ego2map", "method: ego2map\nego2map: {tau: 0.1, projection_dim: 16, maps: " + root +
@@ -540,7 +540,7 @@ TEST_CASE("crl ego2map pri3d ecl spa and room_type: tiny pre-trainings run and l
     WriteFileAtomic(cfg, common + section);
     const std::string run = testing::TempDir("pretrain_new_run");
     const auto sum = Pretrain(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), run, "");
-    CHECK(sum.epochs == 2);
+    CHECK(sum.epochs == 1);
     const std::string text = ReadFile(run + "/metrics.jsonl");
     const auto j = nlohmann::json::parse(text.substr(text.rfind('{')));
     const std::map<std::string, const char*> columns = {

@@ -66,7 +66,8 @@ R="$runs/$preset"
 # The absolute forms floc plan writes into composed configs (the working folder's physical path).
 here_abs="$(pwd -P)"
 case "$R" in /*) R_abs="$R" ;; *) R_abs="$here_abs/$R" ;; esac
-# FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
+# FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run;
+# a copy floc-x needs floc-torch copied beside it as floc-x-torch).
 if [ -n "${FLOC_BIN:-}" ]; then
   floc="$FLOC_BIN"
 else

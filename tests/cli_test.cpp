@@ -699,6 +699,39 @@ TEST_CASE("error promise: command-line errors exit 1 and name the culprit", "[cl
   CHECK(Run("eval --help").exit_code == 0);
 }
 
+TEST_CASE("floc runs the commands that need no LibTorch itself and hands the others over",
+          "[cli]") {
+  // floc does not link LibTorch (its start costs a fraction of floc-torch's).
+  CHECK(RunShell(std::string("readelf -d ") + FLOC_BINARY + " | grep -q 'NEEDED.*libtorch'")
+            .exit_code == 1);
+  CHECK(RunShell(std::string("readelf -d ") + FLOC_BINARY + "-torch | grep -q 'NEEDED.*libtorch'")
+            .exit_code == 0);
+  // A copy without its floc-torch runs the others, and a LibTorch command fails naming the file.
+  const std::string root = floc::testing::TempDir("handover");
+  const std::string copy = root + "/floc-copy";
+  std::filesystem::copy_file(FLOC_BINARY, copy);
+  const Result list =
+      RunShell(copy + " tables --list --spec " FLOC_SOURCE_DIR "/experiments/tables.yaml 2>&1");
+  INFO(list.output);
+  CHECK(list.exit_code == 0);
+  CHECK_THAT(list.output, Contains("table1"));
+  const Result train = RunShell(copy + " -v train --config x.yaml --out " + root + "/o 2>&1");
+  INFO(train.output);
+  CHECK(train.exit_code == 1);
+  CHECK_THAT(train.output, Contains("floc train: this command needs LibTorch"));
+  CHECK_THAT(train.output, Contains(root + "/floc-copy-torch"));
+  CHECK_FALSE(FileExists(root + "/o"));
+  // Handed over, a command's flags and exit status are floc-torch's.
+  const Result bogus = Run("train --config x.yaml --out " + root + "/o2 --bogus");
+  CHECK(bogus.exit_code == 1);
+  CHECK_THAT(bogus.output, Contains("floc train:"));
+  CHECK_THAT(bogus.output, Contains("--bogus"));
+  const Result help = Run("--help");
+  CHECK(help.exit_code == 0);
+  for (const char* c : {"train", "pretrain", "laser-track", "tables", "synth"})
+    CHECK_THAT(help.output, Contains(c));
+}
+
 TEST_CASE("error promise: errors in a config with base name the file and line", "[cli]") {
   const std::string set = MakeSet("err_base");
   const std::string root = set + "/..";

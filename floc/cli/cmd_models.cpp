@@ -8,6 +8,7 @@
 
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/cli/dist_flags.h"
 #include "floc/cli/result_flags.h"
 #include "floc/core/error.h"
 #include "floc/core/file_io.h"

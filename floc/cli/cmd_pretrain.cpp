@@ -10,6 +10,7 @@
 
 #include "floc/cli/commands.h"
 #include "floc/cli/common.h"
+#include "floc/cli/dist_flags.h"
 #include "floc/core/log.h"
 #include "pretrain/clustering.h"
 #include "pretrain/pretrainer.h"

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "floc/core/config.h"
-#include "floc/dist/dist_options.h"
 
 namespace CLI {
 class App;
@@ -71,16 +70,6 @@ void WriteJson(const std::string& path, const nlohmann::json& j, const RunConfig
 // table to table_path (each when not empty), and on stdout the JSON (print_json) or the table.
 void EmitResults(const std::string& json_path, const std::string& table_path, bool print_json,
                  const nlohmann::json& j, const std::string& table, const RunConfig& ran);
-
-// Data-parallel flags (--rank, --world-size, --master-addr, --master-port); unset flags take
-// the launcher environment (RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT).
-struct DistFlags {
-  int rank = -1, world_size = -1, master_port = -1;
-  std::string master_addr;
-};
-void AddDistFlags(CLI::App& app, DistFlags* flags);
-// Also tags this process's log lines with its rank when there are several.
-dist::DistOptions ResolveDist(const DistFlags& flags);
 
 // --figure-steps of track / track-oracle: the filter updates after which the tracking figure
 // gets a row (default 1, 10, 20).

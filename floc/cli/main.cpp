@@ -1,11 +1,16 @@
-// The floc executable: thin subcommands that parse flags, load configs and call libraries.
+// The floc executables: thin subcommands that parse flags, load configs and call libraries.
+// One main, two executables: floc (no LibTorch) and floc-torch (every command). floc hands a
+// LibTorch command's command line to floc-torch unchanged.
 // Errors are one clear line on stderr and a non-zero exit: 1 for bad input (floc::Error: the
 // line names the file, line or key), 2 for an internal error (a bug: a failed FLOC_CHECK, or an
 // exception that no floc code turned into a message).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -127,12 +132,112 @@ class OutputGuard {
   std::vector<Output> outputs_;
 };
 
+// The commands. Those that need LibTorch are linked into floc-torch only (commands.h); the
+// floc executable, which does not link LibTorch, hands them over to floc-torch, so that the
+// commands that need none (synth, the oracles, tables, plan, config-hash, ...) start in a
+// fraction of the 0.4-0.5 s of CPU that loading LibTorch costs every process.
+struct Command {
+  const char* name;
+  const char* help;
+  floc::cli::Runner (*add)(CLI::App&);  // null where not linked: the command runs in floc-torch
+};
+const Command kCommands[] = {
+    {"desdf", "Compute (or load from cache) the DESDF of a map.png", floc::cli::AddDesdfCommand},
+    {"eval-oracle", "Single-frame localization from ground-truth depths over a split",
+     floc::cli::AddEvalOracleCommand},
+    {"track-oracle", "Histogram-filter tracking from ground-truth depths and odometry",
+     floc::cli::AddTrackOracleCommand},
+    {"info", "Describe a dataset folder (Gibson layout)", floc::cli::AddInfoCommand},
+    {"bench-core", "Time the CPU core: DESDF, likelihood, motion update",
+     floc::cli::AddBenchCoreCommand},
+    {"train", "Train an observation model (mono / mv / comp) from a YAML config",
+     floc::cli::AddTrainCommand},
+    {"eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand},
+    {"track", "Histogram-filter tracking with a trained model along trajectories",
+     floc::cli::AddTrackCommand},
+    {"room-classifier",
+     "Image room-type classifier from the map's room labels, for the room prior's classifier "
+     "source",
+     floc::cli::AddRoomClassifierCommand},
+    {"bench-models", "Forward latency and training throughput of the observation networks",
+     floc::cli::AddBenchModelsCommand},
+    {"pretrain",
+     "Room style pre-training (or SimCLR, depth alignment) of the trunk encoder from a YAML config",
+     floc::cli::AddPretrainCommand},
+    {"bench-cluster", "Time the pre-training clustering step (kNN + InfoMap) and its peak memory",
+     floc::cli::AddBenchClusterCommand},
+    {"tables", "Write the paper's tables (Markdown + CSV) from a run folder's results",
+     floc::cli::AddTablesCommand},
+    {"plan", "Compose the reproduction's run configs (experiments/runs.yaml) for a preset",
+     floc::cli::AddPlanCommand},
+    {"config-hash",
+     "Print the hash of a config as resolved (the provenance.config_hash of results)",
+     floc::cli::AddConfigHashCommand},
+    {"machine",
+     "Print the machine as results record it (provenance.machine, stages.tsv): CPU, its family and "
+     "model, cores, AVX-512",
+     floc::cli::AddMachineCommand},
+    {"figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
+     floc::cli::AddFigureHistoryCommand},
+    {"figure-curves",
+     "Training curves (val and train loss per epoch, seeds overlaid) of learned run folders",
+     floc::cli::AddFigureCurvesCommand},
+    {"figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",
+     floc::cli::AddFigureCompareCommand},
+    {"figure-bands", "Lines with interval bands from a CSV (x, series, mean, low, high)",
+     floc::cli::AddFigureBandsCommand},
+    {"pfnet-train", "Train the PF-net baseline (re-implemented) end to end on 4-view chunks",
+     floc::cli::AddPfNetTrainCommand},
+    {"pfnet-eval", "Evaluate a PF-net checkpoint as a localizer (global initialization)",
+     floc::cli::AddPfNetEvalCommand},
+    {"laser-train", "Train the LASER baseline (re-implemented) on single views of the floors",
+     floc::cli::AddLaserTrainCommand},
+    {"laser-eval", "Evaluate a LASER checkpoint as a single-frame localizer (grid + refinement)",
+     floc::cli::AddLaserEvalCommand},
+    {"laser-track", "Track trajectories with LASER's score volumes in the histogram filter",
+     floc::cli::AddLaserTrackCommand},
+    {"synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews",
+     floc::cli::AddSynthCommand},
+    {"builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder",
+     floc::cli::AddBuiltinDataCommand},
+};
+
+// The command a command line names: its first word that is not a flag (the top level has only
+// flags without values: -v, --help), or nullptr.
+const Command* NamedCommand(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '-') continue;
+    for (const Command& c : kCommands)
+      if (c.name == std::string(argv[i])) return &c;
+    return nullptr;
+  }
+  return nullptr;
+}
+
+// Runs the command line in the LibTorch commands' executable, the file beside this one named
+// as this one with "-torch" appended (floc -> floc-torch; a copy floc-x -> floc-x-torch).
+// Returns only when it could not be started.
+int HandOverToTorch(char** argv, const Command& c) {
+  std::error_code ec;
+  fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) self = fs::absolute(argv[0], ec);
+  const fs::path exe = self.parent_path() / (self.filename().string() + "-torch");
+  execv(exe.c_str(), argv);
+  spdlog::error(
+      "floc {}: this command needs LibTorch and runs in {}, which could not be "
+      "started: {} (it is built with floc; a copy of floc needs its -torch beside it)",
+      c.name, exe.string(), std::strerror(errno));
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("floc");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  if (const Command* c = NamedCommand(argc, argv); c != nullptr && c->add == nullptr)
+    return HandOverToTorch(argv, *c);
   if (!floc::RetainFreedMemory()) spdlog::warn("glibc refused the allocator settings (mallopt)");
 
   CLI::App app{"floc: visual floorplan localization (F3Loc + room style knowledge)"};
@@ -140,69 +245,10 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Debug logging");
   std::map<CLI::App*, floc::cli::Runner> runners;
-  auto add = [&](const char* name, const char* help, floc::cli::Runner (*fn)(CLI::App&)) {
-    CLI::App* sub = app.add_subcommand(name, help);
-    runners[sub] = fn(*sub);
-  };
-  add("desdf", "Compute (or load from cache) the DESDF of a map.png", floc::cli::AddDesdfCommand);
-  add("eval-oracle", "Single-frame localization from ground-truth depths over a split",
-      floc::cli::AddEvalOracleCommand);
-  add("track-oracle", "Histogram-filter tracking from ground-truth depths and odometry",
-      floc::cli::AddTrackOracleCommand);
-  add("info", "Describe a dataset folder (Gibson layout)", floc::cli::AddInfoCommand);
-  add("bench-core", "Time the CPU core: DESDF, likelihood, motion update",
-      floc::cli::AddBenchCoreCommand);
-  add("train", "Train an observation model (mono / mv / comp) from a YAML config",
-      floc::cli::AddTrainCommand);
-  add("eval", "Observation evaluation of a trained model on a split", floc::cli::AddEvalCommand);
-  add("track", "Histogram-filter tracking with a trained model along trajectories",
-      floc::cli::AddTrackCommand);
-  add("room-classifier",
-      "Image room-type classifier from the map's room labels, for the room prior's classifier "
-      "source",
-      floc::cli::AddRoomClassifierCommand);
-  add("bench-models", "Forward latency and training throughput of the observation networks",
-      floc::cli::AddBenchModelsCommand);
-  add("pretrain",
-      "Room style pre-training (or SimCLR, depth alignment) of the trunk encoder from a YAML "
-      "config",
-      floc::cli::AddPretrainCommand);
-  add("bench-cluster", "Time the pre-training clustering step (kNN + InfoMap) and its peak memory",
-      floc::cli::AddBenchClusterCommand);
-  add("tables", "Write the paper's tables (Markdown + CSV) from a run folder's results",
-      floc::cli::AddTablesCommand);
-  add("plan", "Compose the reproduction's run configs (experiments/runs.yaml) for a preset",
-      floc::cli::AddPlanCommand);
-  add("config-hash",
-      "Print the hash of a config as resolved (the provenance.config_hash of results)",
-      floc::cli::AddConfigHashCommand);
-  add("machine",
-      "Print the machine as results record it (provenance.machine, stages.tsv): CPU, its family "
-      "and model, cores, AVX-512",
-      floc::cli::AddMachineCommand);
-  add("figure-history", "Figure 3: tracking recall vs accuracy threshold per history length",
-      floc::cli::AddFigureHistoryCommand);
-  add("figure-curves",
-      "Training curves (val and train loss per epoch, seeds overlaid) of learned run folders",
-      floc::cli::AddFigureCurvesCommand);
-  add("figure-compare", "PNG images side by side under labels (e.g. F3Loc beside Ours)",
-      floc::cli::AddFigureCompareCommand);
-  add("figure-bands", "Lines with interval bands from a CSV (x, series, mean, low, high)",
-      floc::cli::AddFigureBandsCommand);
-  add("pfnet-train", "Train the PF-net baseline (re-implemented) end to end on 4-view chunks",
-      floc::cli::AddPfNetTrainCommand);
-  add("pfnet-eval", "Evaluate a PF-net checkpoint as a localizer (global initialization)",
-      floc::cli::AddPfNetEvalCommand);
-  add("laser-train", "Train the LASER baseline (re-implemented) on single views of the floors",
-      floc::cli::AddLaserTrainCommand);
-  add("laser-eval", "Evaluate a LASER checkpoint as a single-frame localizer (grid + refinement)",
-      floc::cli::AddLaserEvalCommand);
-  add("laser-track", "Track trajectories with LASER's score volumes in the histogram filter",
-      floc::cli::AddLaserTrackCommand);
-  add("synth", "Synthetic indoor benchmark: layouts, rendering, datasets, previews",
-      floc::cli::AddSynthCommand);
-  add("builtin-data", "Write the small built-in benchmark (Gibson layout) to a folder",
-      floc::cli::AddBuiltinDataCommand);
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    if (c.add != nullptr) runners[sub] = c.add(*sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
