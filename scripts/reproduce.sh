@@ -66,8 +66,7 @@ R="$runs/$preset"
 # The absolute forms floc plan writes into composed configs (the working folder's physical path).
 here_abs="$(pwd -P)"
 case "$R" in /*) R_abs="$R" ;; *) R_abs="$here_abs/$R" ;; esac
-# FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run;
-# a copy floc-x needs floc-torch copied beside it as floc-x-torch).
+# FLOC_BIN: an already built floc binary (e.g. a copy, so that rebuilding does not touch a long run).
 if [ -n "${FLOC_BIN:-}" ]; then
   floc="$FLOC_BIN"
 else
