@@ -2,6 +2,7 @@
 // each preset (unknown keys, bad values and broken `base:` references fail here rather than an
 // hour into a reproduction), and the rows that the tables compare get the same budget. Data
 // paths point at a tiny generated set; nothing trains.
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <map>
@@ -13,6 +14,7 @@
 #include "floc/core/file_io.h"
 #include "floc/eval/oracle.h"
 #include "floc/eval/tables.h"
+#include "floc/models/observation_model.h"
 #include "floc/plan/plan.h"
 #include "floc/plan/result_stage.h"
 #include "floc/synth/writer.h"
@@ -315,7 +317,8 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
     CHECK(n["model"]["trunk_init_prefix"].as<std::string>() ==
           "model.mono.depth_feature.resnet.0.");
   }
-  // A trunk from both a pre-training and a model run is refused, naming the key.
+  // With a pre-training too, the encoder initializes the trunk and the run's trunk goes over
+  // it (trunk_overlay: the layers it has); without a trunk_init an overlay is refused.
   const std::string dir = testing::TempDir("trunk_from");
   const std::string manifest = dir + "/runs.yaml";
   WriteFileAtomic(manifest,
@@ -330,7 +333,18 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
   in.run_dir = dir + "/run";
   in.sets["f"] = TinyData() + "/synth_f";
   in.sets["episodes"] = TinyData() + "/episodes";
-  CHECK_THROWS_WITH(plan::MakePlan(in), Catch::Contains("trunk_from"));
+  const auto runs = plan::MakePlan(in);
+  const auto b = std::find_if(runs.begin(), runs.end(), [](const auto& r) { return r.name == "b"; });
+  REQUIRE(b != runs.end());
+  const YAML::Node bm = YAML::Load(b->config)["model"];
+  CHECK(bm["trunk_init"].as<std::string>().find("/pretrain/room_style/encoder.pt") !=
+        std::string::npos);
+  CHECK(bm["trunk_overlay"].as<std::string>().find("/models/a/best.pt") != std::string::npos);
+  CHECK(bm["trunk_overlay_prefix"].as<std::string>() == "model.mono.depth_feature.resnet.0.");
+  CHECK(std::count(b->needs.begin(), b->needs.end(), "model/a") == 1);
+  CHECK_THROWS_WITH(models::LoadModelOptions(
+                        ConfigNode::FromString("type: mv\ntrunk_overlay: x.pt\n", "m"), 1.0),
+                    Catch::Contains("trunk_overlay"));
 }
 
 TEST_CASE("variant lists compose in order: the deep rows differ from theirs in the trunk alone") {

@@ -504,6 +504,29 @@ TEST_CASE("mv net with 3DP's upsampling: full trunk, transposed convolutions bac
   REQUIRE(reps.size() == 1);
   CHECK(torch::equal(model->mv->depth_feature->resnet->layers[3]->named_parameters()[0].value(),
                      enc->layers[3]->named_parameters()[0].value()));
+  // A single-frame run's trunk to layer2 (under its checkpoint prefix) goes over it: conv1 to
+  // layer2 from the run, layer3 and layer4 stay the encoder's (3DP_m from 3DP_s).
+  ResNetOptions s_o = enc_o;
+  s_o.last_layer = 2;
+  ResNet s_trunk(s_o);
+  TensorDict run;
+  const std::string prefix = "model.mono.depth_feature.resnet.0.";
+  for (const auto& p : s_trunk->named_parameters())
+    run[prefix + p.key()] = p.value().detach().clone();
+  for (const auto& b : s_trunk->named_buffers()) run[prefix + b.key()] = b.value().detach().clone();
+  run["model.mono.head.weight"] = torch::zeros({3});  // other keys of the checkpoint: not read
+  const auto over = model->InitTrunks(run, prefix, /*partial=*/true);
+  REQUIRE(over.size() == 1);
+  CHECK(over[0].loaded == static_cast<int>(run.size()) - 1);
+  const auto& trunk = model->mv->depth_feature->resnet;
+  CHECK(torch::equal(trunk->layers[1]->named_parameters()[0].value(),
+                     s_trunk->layers[1]->named_parameters()[0].value()));
+  CHECK_FALSE(torch::equal(trunk->layers[1]->named_parameters()[0].value(),
+                           enc->layers[1]->named_parameters()[0].value()));
+  CHECK(torch::equal(trunk->layers[3]->named_parameters()[0].value(),
+                     enc->layers[3]->named_parameters()[0].value()));
+  // Without partial, the same weights are refused: layer3 and layer4 are missing.
+  CHECK_THROWS_WITH(model->InitTrunks(run, prefix), Catch::Contains("layer3"));
 }
 
 TEST_CASE("mixed precision: a bf16 training step stays near float32, in float32 weights and grads",

@@ -99,6 +99,10 @@ ModelOptions LoadModelOptions(const ConfigNode& n, double f_w) {
   o.mv_checkpoint = n.Get<std::string>("mv_checkpoint", "");
   o.trunk_init = n.Get<std::string>("trunk_init", "");
   o.trunk_init_prefix = n.Get<std::string>("trunk_init_prefix", "");
+  o.trunk_overlay = n.Get<std::string>("trunk_overlay", "");
+  o.trunk_overlay_prefix = n.Get<std::string>("trunk_overlay_prefix", "");
+  if (!o.trunk_overlay.empty() && o.trunk_init.empty())
+    n.Fail("trunk_overlay", "goes over a trunk_init (without one, give it as trunk_init)");
   o.loss_shape_weight = n.GetDouble("loss_shape_weight", o.loss_shape_weight, 0.0, 1e3);
   if ((o.type == ModelType::kComp || o.type == ModelType::kHard) &&
       o.mono.depth.num_hypotheses != o.mv.depth.num_hypotheses) {
@@ -157,13 +161,24 @@ std::vector<torch::Tensor> ObservationModelImpl::TrainableParameters() {
 }
 
 std::vector<StateDictReport> ObservationModelImpl::InitTrunks(const TensorDict& w,
-                                                              const std::string& prefix) {
+                                                              const std::string& prefix,
+                                                              bool partial) {
   std::vector<StateDictReport> reps;
   // A trunk keeps only the layers it uses, so later layers and the classifier are ignored.
   std::vector<std::string> ignore = {"fc."};
+  int last_given = 4;  // partial: the deepest layer the weights hold
+  if (partial) {
+    last_given = 0;
+    for (const auto& [key, value] : w) {
+      if (key.rfind(prefix, 0) != 0) continue;
+      for (int l = 4; l > last_given; --l)
+        if (key.compare(prefix.size(), 6, fmt::format("layer{}", l)) == 0) last_given = l;
+    }
+  }
   auto load = [&](ResNetImpl& t) {
     std::vector<std::string> ig = ignore;
-    for (int l = t.options().last_layer + 1; l <= 4; ++l) ig.push_back(fmt::format("layer{}.", l));
+    for (int l = std::min(t.options().last_layer, last_given) + 1; l <= 4; ++l)
+      ig.push_back(fmt::format("layer{}.", l));
     reps.push_back(LoadStateDict(t, w, prefix, true, ig, "trunk_init"));
   };
   if (mono) load(*mono->depth_feature->trunk);

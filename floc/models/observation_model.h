@@ -29,6 +29,9 @@ struct ModelOptions {
   std::string mono_checkpoint, mv_checkpoint;  // comp / hard: trained branches (frozen)
   std::string trunk_init;          // optional: weights for the trunk(s) (torchvision names)
   std::string trunk_init_prefix;   // key prefix inside that file ("" for a torchvision state dict)
+  // optional: a trained trunk loaded over trunk_init, layer by layer as far as it goes (3DP_m:
+  // conv1..layer2 from 3DP_s's best.pt, layer3-4 from the pre-trained encoder)
+  std::string trunk_overlay, trunk_overlay_prefix;
   double loss_shape_weight = 1.0;  // L1 + w (1 - cosine)
 };
 // A `trunk` section ({depth, dilate, last_layer}) over the given defaults.
@@ -58,7 +61,10 @@ class ObservationModelImpl : public torch::nn::Module {
   // What the optimizer trains: everything, or only the selector for comp.
   std::vector<torch::Tensor> TrainableParameters();
   // Loads the trunk initialization (trunk_init) into every trunk; returns a report per trunk.
-  std::vector<StateDictReport> InitTrunks(const TensorDict& weights, const std::string& prefix);
+  // partial: the weights may stop at an earlier layer than a trunk (layerK the last under
+  // `prefix`): that trunk's layers after K keep what they have; the ones before are all loaded.
+  std::vector<StateDictReport> InitTrunks(const TensorDict& weights, const std::string& prefix,
+                                          bool partial = false);
   const ModelOptions& options() const { return options_; }
   bool uses_sources() const { return options_.type != ModelType::kMono; }
 

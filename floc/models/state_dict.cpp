@@ -78,14 +78,17 @@ StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict,
                               const std::vector<std::string>& ignore, const std::string& source) {
   StateDictReport r;
   TensorDict own = StateDict(module);
+  auto ignored = [&](const std::string& name) {
+    for (const auto& ig : ignore)
+      if (name.compare(0, ig.size(), ig) == 0) return true;
+    return false;
+  };
   std::set<std::string> seen;
   torch::NoGradGuard no_grad;
   for (const auto& [key, t] : dict) {
     if (key.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string name = key.substr(prefix.size());
-    bool skip = false;
-    for (const auto& ig : ignore) skip = skip || name.compare(0, ig.size(), ig) == 0;
-    if (skip) continue;
+    if (ignored(name)) continue;
     auto it = own.find(name);
     if (it == own.end()) {
       r.unexpected.push_back(name);
@@ -101,7 +104,7 @@ StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict,
     ++r.loaded;
   }
   for (const auto& [name, t] : own) {
-    if (!seen.count(name)) r.missing.push_back(name);
+    if (!seen.count(name) && !ignored(name)) r.missing.push_back(name);
   }
   if (strict && !r.ok()) {
     throw Error(fmt::format("{}: does not fit the model:{}", source, r.Describe()));

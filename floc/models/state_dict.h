@@ -31,7 +31,8 @@ struct StateDictReport {
 // Copies every tensor of `dict` whose name, after stripping `prefix` (only keys starting with
 // it are considered), names a parameter or buffer of `module` with the same shape. With
 // strict, any missing, unexpected or mis-shaped key throws floc::Error listing them; keys
-// starting with one of `ignore` are skipped silently (e.g. "fc." of a classifier).
+// starting with one of `ignore` are skipped silently on both sides (e.g. "fc." of a classifier
+// in the file, or layers of the module that the file does not hold and are not to be loaded).
 StateDictReport LoadStateDict(torch::nn::Module& module, const TensorDict& dict,
                               const std::string& prefix, bool strict,
                               const std::vector<std::string>& ignore = {},

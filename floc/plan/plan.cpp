@@ -120,15 +120,15 @@ std::vector<PlannedRun> MakePlan(const PlanInputs& in) {
     }
     if (r.Has("trunk_from")) {
       // The trunk of another model run of the manifest (a single-frame run's best.pt): the
-      // multi-view rows start from the single-frame row of the same initialization.
+      // multi-view rows start from the single-frame row of the same initialization. With an
+      // init_from as well, the encoder initializes the whole trunk first and the run's trunk
+      // replaces the layers it has (a deeper multi-view trunk than the single-frame one).
       const std::string from = r.Require<std::string>("trunk_from");
       if (!has(model_names, from) || from == name)
         r.Fail("trunk_from", fmt::format("'{}' is not another model of the manifest", from));
-      if (r.Has("init_from"))
-        r.Fail("trunk_from", "a trunk comes from init_from or from trunk_from, not both");
-      overlay["model"]["trunk_init"] =
-          in.run_dir + "/models/" + SeededName(from, seed) + "/best.pt";
-      overlay["model"]["trunk_init_prefix"] = "model.mono.depth_feature.resnet.0.";
+      const std::string key = r.Has("init_from") ? "trunk_overlay" : "trunk_init";
+      overlay["model"][key] = in.run_dir + "/models/" + SeededName(from, seed) + "/best.pt";
+      overlay["model"][key + "_prefix"] = "model.mono.depth_feature.resnet.0.";
       needs.push_back("model/" + SeededName(from, seed));
     }
     if (r.Has("branches")) {

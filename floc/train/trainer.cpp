@@ -206,6 +206,13 @@ void PrepareModel(const TrainOptions& o, models::ObservationModel& model, dist::
     for (const auto& r : reps)
       spdlog::info("train: trunk initialized from {} ({} tensors)", o.model.trunk_init, r.loaded);
   }
+  if (!o.model.trunk_overlay.empty()) {
+    const auto reps = model->InitTrunks(models::ReadTensorDict(o.model.trunk_overlay),
+                                        o.model.trunk_overlay_prefix, /*partial=*/true);
+    for (const auto& r : reps)
+      spdlog::info("train: {} tensors of the trunk replaced from {}", r.loaded,
+                   o.model.trunk_overlay);
+  }
   if (o.model.type == models::ModelType::kComp)
     models::LoadBranchCheckpoints(*model);  // the selector trains on top of them
   if (dd.active()) {
