@@ -66,6 +66,13 @@ PretrainOptions LoadPretrainOptions(const ConfigNode& n) {
   o.embed_batch = t.GetInt("embed_batch", o.embed_batch, 1, 100000);
   o.threads = t.GetInt("threads", o.threads, 0, 4096);
   o.seed = static_cast<uint64_t>(t.Get<int64_t>("seed", 0));
+  o.snapshot_epochs = t.Get<std::vector<int>>("snapshot_epochs", {});
+  for (size_t i = 0; i < o.snapshot_epochs.size(); ++i) {
+    const int e = o.snapshot_epochs[i];
+    if (e < 1 || e > o.epochs || (i > 0 && e <= o.snapshot_epochs[i - 1]))
+      t.Fail("snapshot_epochs", fmt::format("{} is not an ascending epoch in 1..{} (train.epochs)",
+                                            e, o.epochs));
+  }
   t.Finish();
   o.knn.threads = o.cleaning.threads = o.threads;
   o.clustering.seed = o.seed;

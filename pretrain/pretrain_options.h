@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "floc/models/resnet.h"
 #include "pretrain/cleaning.h"
@@ -46,6 +47,9 @@ struct PretrainOptions {
   int embed_batch = 128;
   int threads = 0;
   uint64_t seed = 0;
+  // After these epochs (1-based, ascending, at most `epochs`) the encoder is also kept as
+  // encoder_e<N>.pt: the probe of a pre-training against its length reads them.
+  std::vector<int> snapshot_epochs;
 };
 // Reads the shared sections and the method's section; refuses the section of a method that is
 // not the chosen one, so that no key is silently ignored.

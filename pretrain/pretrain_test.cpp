@@ -200,7 +200,8 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
                       "cleaning: {enabled: true, min_segments: 2}\n"
                       "encoder: {trunk: {depth: 18}}\n"
                       "clustering: {min_cluster_size: 2}\nroom_style: {instances_per_cluster: 2}\n"
-                      "train: {epochs: 2, batch_size: 8, threads: 1, seed: 3}\n");
+                      "train: {epochs: 2, batch_size: 8, threads: 1, seed: 3, "
+                      "snapshot_epochs: [1]}\n");
   const std::string run = testing::TempDir("pretrain_run");
   const auto o = LoadPretrainOptions(ConfigNode::LoadFile(cfg));
   CHECK(o.method == "room_style");
@@ -221,6 +222,11 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
   for (const char* f : {"encoder.pt", "style_net.pt", "metrics.csv", "summary.json", "config.yaml"})
     CHECK(FileExists(run + "/" + f));
   CHECK(models::ReadTensorDict(run + "/encoder.pt").count("layer4.1.bn2.running_var") == 1);
+  // snapshot_epochs: the encoder after epoch 1 kept beside the final one, and no other.
+  REQUIRE(FileExists(run + "/encoder_e1.pt"));
+  CHECK_FALSE(FileExists(run + "/encoder_e2.pt"));
+  CHECK_FALSE(torch::equal(models::ReadTensorDict(run + "/encoder_e1.pt").at("conv1.weight"),
+                           models::ReadTensorDict(run + "/encoder.pt").at("conv1.weight")));
 
   // The cross-modal alternative: images aligned with the depths cast on the maps at their poses.
   const std::string dcfg = testing::TempDir("pretrain_cfg") + "/tiny-depth.yaml";
@@ -281,6 +287,13 @@ TEST_CASE("a tiny room style pre-training runs end to end and writes its logs an
                   "data: {episodes: " + root +
                       "/episodes}\nroom_style: {refinement: {lambda: 0.0, lambda_init: 0.3}}\n");
   CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)), Contains("lambda_init"));
+  for (const char* bad : {"[3]", "[2, 1]", "[0]"}) {
+    INFO(bad);
+    WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\ntrain: {epochs: 2, " +
+                             "snapshot_epochs: " + bad + "}\n");
+    CHECK_THROWS_WITH(LoadPretrainOptions(ConfigNode::LoadFile(cfg)),
+                      Contains("snapshot_epochs") && Contains("1..2"));
+  }
   // The paper preset's ImageNet file, missing: the message names the script that writes it.
   WriteFileAtomic(cfg, "data: {episodes: " + root + "/episodes}\nencoder: {init: " + root +
                            "/resnet50_torchvision.pt}\n");

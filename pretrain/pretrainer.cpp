@@ -222,6 +222,44 @@ void WritePretrainSummary(const PretrainOptions& o, const PretrainSummary& sum,
   WriteFileAtomic(run_dir + "/summary.json", s.dump(2) + "\n");
 }
 
+// One epoch's figures, as metrics.csv / .jsonl and the log line show them.
+struct EpochLine {
+  int epoch, epochs;  // 1-based
+  const Clustering& cl;
+  const ClusterQuality& q;
+  double lambda, loss;
+  int64_t images, knn_edges;
+  double cluster_seconds, seconds;
+};
+
+void LogEpoch(const RunLog& log, const EpochLine& e, const std::vector<std::string>& columns,
+              const std::vector<double>& extra) {
+  FLOC_CHECK(extra.size() == columns.size(), "a value per method column");
+  nlohmann::json row = {{"epoch", e.epoch},
+                        {"clusters", e.cl.clusters},
+                        {"outliers", e.cl.outliers},
+                        {"purity", e.q.purity},
+                        {"nmi", e.q.nmi},
+                        {"lambda", e.lambda},
+                        {"loss", e.loss},
+                        {"images", e.images},
+                        {"knn_edges", e.knn_edges},
+                        {"cluster_seconds", e.cluster_seconds},
+                        {"seconds", e.seconds}};
+  std::string extra_text;
+  for (size_t k = 0; k < extra.size(); ++k) {
+    row[columns[k]] = extra[k];
+    extra_text += fmt::format(", {} {}", columns[k],
+                              std::isfinite(extra[k]) ? fmt::format("{:.3f}", extra[k]) : "-");
+  }
+  log.Append(row);
+  spdlog::info(
+      "pretrain: epoch {}/{}: {} clusters ({} outliers), purity {:.3f}, NMI {:.3f}, lambda "
+      "{:.3f}, loss {:.4f}{}, clustering {:.1f} s, epoch {:.1f} s",
+      e.epoch, e.epochs, e.cl.clusters, e.cl.outliers, e.q.purity, e.q.nmi, e.lambda, e.loss,
+      extra_text, e.cluster_seconds, e.seconds);
+}
+
 }  // namespace
 
 PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
@@ -308,32 +346,15 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
         rows.held, rows.held_rooms, rows.held_scenes,
         [&](const std::vector<int64_t>& r) { return EmbedAll(enc, bank, r, o.embed_batch, dd); }};
     const std::vector<double> extra = method->EndEpoch(enc, end, dd, rng);
-    FLOC_CHECK(extra.size() == method->LogColumns().size(), "a value per method column");
-    nlohmann::json row = {{"epoch", epoch + 1},
-                          {"clusters", cl.clusters},
-                          {"outliers", cl.outliers},
-                          {"purity", q.purity},
-                          {"nmi", q.nmi},
-                          {"lambda", lambda_used},
-                          {"loss", loss_sum / std::max(1, steps_done)},
-                          {"images", static_cast<int64_t>(rows.train.size())},
-                          {"knn_edges", static_cast<int64_t>(graph.edges())},
-                          {"cluster_seconds", cluster_s},
-                          {"seconds", SecondsSince(te)}};
-    std::string extra_text;
-    for (size_t k = 0; k < extra.size(); ++k) {
-      row[method->LogColumns()[k]] = extra[k];
-      extra_text += fmt::format(", {} {}", method->LogColumns()[k],
-                                std::isfinite(extra[k]) ? fmt::format("{:.3f}", extra[k]) : "-");
-    }
-    if (main_rank) log.Append(row);
-    spdlog::info(
-        "pretrain: epoch {}/{}: {} clusters ({} outliers), purity {:.3f}, NMI {:.3f}, lambda "
-        "{:.3f}, loss {:.4f}{}, clustering {:.1f} s, epoch {:.1f} s",
-        epoch + 1, o.epochs, cl.clusters, cl.outliers, q.purity, q.nmi, lambda_used,
-        loss_sum / std::max(1, steps_done), extra_text, cluster_s, SecondsSince(te));
     if (main_rank) {
+      LogEpoch(log, {epoch + 1, o.epochs, cl, q, lambda_used, loss_sum / std::max(1, steps_done),
+                     static_cast<int64_t>(rows.train.size()),
+                     static_cast<int64_t>(graph.edges()), cluster_s, SecondsSince(te)},
+               method->LogColumns(), extra);
       models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
+      if (std::count(o.snapshot_epochs.begin(), o.snapshot_epochs.end(), epoch + 1))
+        models::WriteTensorDict(fmt::format("{}/encoder_e{}.pt", run_dir, epoch + 1),
+                                models::StateDict(*enc->trunk));
       method->Save(run_dir);
     }
     sum.epochs = epoch + 1;
