@@ -116,6 +116,9 @@ with open(tmp, "w", newline="") as f:
     o = csv.writer(f)
     o.writerow(["x", "series", "mean", "low", "high"])
     for r in rows:
+        # Every fifth epoch (and the snapshots): a readable axis on a long run.
+        if int(r["epoch"]) % 5 and int(r["epoch"]) not in probe:
+            continue
         x = int(r["epoch"]) * steps
         for name in ("purity", "nmi"):
             v = float(r[name])
