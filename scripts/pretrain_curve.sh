@@ -3,8 +3,8 @@
 # localizer: one pre-training of a method run long with encoder snapshots (train.snapshot_epochs),
 # the frozen-trunk probe at trunk depth 4 (the runs.yaml row probe_<method>_deep, 4 epochs) on
 # each snapshot, scored on synth_f's test split, beside the pre-training's own per-epoch purity
-# and NMI (its clusters against the true rooms). Writes <out>/<tag>.csv (epoch, steps, purity,
-# nmi, probe R@1 m and R@0.5 m on synth_f, n) and <tag>.png (purity, NMI and probe R@1 m
+# and NMI (its clusters against the true rooms). Writes <out>/<tag>.csv (epochs trained, steps,
+# purity, nmi, probe R@1 m and R@0.5 m on synth_f, n) and <tag>.png (purity, NMI and probe R@1 m
 # against the steps). Every stage whose output exists is skipped, so a stopped run continues.
 #
 # Usage: scripts/pretrain_curve.sh --method room_style|room_type|pri3d|... [--seed K]
@@ -100,14 +100,18 @@ probe = {}
 for e in snaps:
     r = json.load(open(os.path.join(w, f"probe_e{e}", "eval_f.json")))
     probe[int(e)] = r
+# metrics.csv's row of epoch e holds the clustering made before that epoch trained (after e - 1
+# epochs); summary.json the one after the last epoch. Keyed by the epochs trained.
+summary = json.load(open(os.path.join(w, "pretrain", "summary.json")))
+clusters = {int(r["epoch"]) - 1: (float(r["purity"]), float(r["nmi"])) for r in rows}
+clusters[int(summary["epochs"])] = (summary["final_purity"], summary["final_nmi"])
 tmp = out_csv + ".tmp"
 with open(tmp, "w", newline="") as f:
     o = csv.writer(f)
-    o.writerow(["epoch", "steps", "purity", "nmi", "probe_recall_1m_f", "probe_recall_0.5m_f", "n"])
-    for r in rows:
-        e = int(r["epoch"])
+    o.writerow(["epochs", "steps", "purity", "nmi", "probe_recall_1m_f", "probe_recall_0.5m_f", "n"])
+    for e, (pur, nmi) in sorted(clusters.items()):
         p = probe.get(e)
-        o.writerow([e, e * steps, r["purity"], r["nmi"],
+        o.writerow([e, e * steps, pur, nmi,
                     "" if p is None else p["recall_1m"], "" if p is None else p["recall_0.5m"],
                     "" if p is None else p["n"]])
 os.replace(tmp, out_csv)
@@ -115,14 +119,12 @@ tmp = bands_csv + ".tmp"
 with open(tmp, "w", newline="") as f:
     o = csv.writer(f)
     o.writerow(["x", "series", "mean", "low", "high"])
-    for r in rows:
+    for e, (pur, nmi) in sorted(clusters.items()):
         # Every fifth epoch (and the snapshots): a readable axis on a long run.
-        if int(r["epoch"]) % 5 and int(r["epoch"]) not in probe:
+        if e % 5 and e not in probe:
             continue
-        x = int(r["epoch"]) * steps
-        for name in ("purity", "nmi"):
-            v = float(r[name])
-            o.writerow([x, name + " (clusters vs rooms)", v, v, v])
+        for name, v in (("purity", pur), ("nmi", nmi)):
+            o.writerow([e * steps, name + " (clusters vs rooms)", v, v, v])
     for e, p in sorted(probe.items()):
         v = p["recall_1m"]
         o.writerow([e * steps, "probe R@1 m synth_f (frozen trunk to layer4)", v, v, v])
