@@ -70,8 +70,8 @@ PretrainOptions LoadPretrainOptions(const ConfigNode& n) {
   for (size_t i = 0; i < o.snapshot_epochs.size(); ++i) {
     const int e = o.snapshot_epochs[i];
     if (e < 1 || e > o.epochs || (i > 0 && e <= o.snapshot_epochs[i - 1]))
-      t.Fail("snapshot_epochs", fmt::format("{} is not an ascending epoch in 1..{} (train.epochs)",
-                                            e, o.epochs));
+      t.Fail("snapshot_epochs",
+             fmt::format("{} is not an ascending epoch in 1..{} (train.epochs)", e, o.epochs));
   }
   t.Finish();
   o.knn.threads = o.cleaning.threads = o.threads;

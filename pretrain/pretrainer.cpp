@@ -347,9 +347,10 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
         [&](const std::vector<int64_t>& r) { return EmbedAll(enc, bank, r, o.embed_batch, dd); }};
     const std::vector<double> extra = method->EndEpoch(enc, end, dd, rng);
     if (main_rank) {
-      LogEpoch(log, {epoch + 1, o.epochs, cl, q, lambda_used, loss_sum / std::max(1, steps_done),
-                     static_cast<int64_t>(rows.train.size()),
-                     static_cast<int64_t>(graph.edges()), cluster_s, SecondsSince(te)},
+      LogEpoch(log,
+               {epoch + 1, o.epochs, cl, q, lambda_used, loss_sum / std::max(1, steps_done),
+                static_cast<int64_t>(rows.train.size()), static_cast<int64_t>(graph.edges()),
+                cluster_s, SecondsSince(te)},
                method->LogColumns(), extra);
       models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
       if (std::count(o.snapshot_epochs.begin(), o.snapshot_epochs.end(), epoch + 1))

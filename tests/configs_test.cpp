@@ -334,7 +334,8 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
   in.sets["f"] = TinyData() + "/synth_f";
   in.sets["episodes"] = TinyData() + "/episodes";
   const auto runs = plan::MakePlan(in);
-  const auto b = std::find_if(runs.begin(), runs.end(), [](const auto& r) { return r.name == "b"; });
+  const auto b =
+      std::find_if(runs.begin(), runs.end(), [](const auto& r) { return r.name == "b"; });
   REQUIRE(b != runs.end());
   const YAML::Node bm = YAML::Load(b->config)["model"];
   CHECK(bm["trunk_init"].as<std::string>().find("/pretrain/room_style/encoder.pt") !=
@@ -342,9 +343,9 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
   CHECK(bm["trunk_overlay"].as<std::string>().find("/models/a/best.pt") != std::string::npos);
   CHECK(bm["trunk_overlay_prefix"].as<std::string>() == "model.mono.depth_feature.resnet.0.");
   CHECK(std::count(b->needs.begin(), b->needs.end(), "model/a") == 1);
-  CHECK_THROWS_WITH(models::LoadModelOptions(
-                        ConfigNode::FromString("type: mv\ntrunk_overlay: x.pt\n", "m"), 1.0),
-                    Catch::Contains("trunk_overlay"));
+  CHECK_THROWS_WITH(
+      models::LoadModelOptions(ConfigNode::FromString("type: mv\ntrunk_overlay: x.pt\n", "m"), 1.0),
+      Catch::Contains("trunk_overlay"));
 }
 
 TEST_CASE("variant lists compose in order: the deep rows differ from theirs in the trunk alone") {

@@ -27,8 +27,8 @@ struct ModelOptions {
   double hard_threshold = 0.005;  // hard: mono when the variance of the L+1 positions is below
   int source_frames = 3;          // L
   std::string mono_checkpoint, mv_checkpoint;  // comp / hard: trained branches (frozen)
-  std::string trunk_init;          // optional: weights for the trunk(s) (torchvision names)
-  std::string trunk_init_prefix;   // key prefix inside that file ("" for a torchvision state dict)
+  std::string trunk_init;         // optional: weights for the trunk(s) (torchvision names)
+  std::string trunk_init_prefix;  // key prefix inside that file ("" for a torchvision state dict)
   // optional: a trained trunk loaded over trunk_init, layer by layer as far as it goes (3DP_m:
   // conv1..layer2 from 3DP_s's best.pt, layer3-4 from the pre-trained encoder)
   std::string trunk_overlay, trunk_overlay_prefix;
