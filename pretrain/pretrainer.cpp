@@ -352,10 +352,10 @@ PretrainSummary Pretrain(const PretrainOptions& o, const std::string& run_dir,
                 static_cast<int64_t>(rows.train.size()), static_cast<int64_t>(graph.edges()),
                 cluster_s, SecondsSince(te)},
                method->LogColumns(), extra);
-      models::WriteTensorDict(run_dir + "/encoder.pt", models::StateDict(*enc->trunk));
+      const models::TensorDict weights = models::StateDict(*enc->trunk);
+      models::WriteTensorDict(run_dir + "/encoder.pt", weights);
       if (std::count(o.snapshot_epochs.begin(), o.snapshot_epochs.end(), epoch + 1))
-        models::WriteTensorDict(fmt::format("{}/encoder_e{}.pt", run_dir, epoch + 1),
-                                models::StateDict(*enc->trunk));
+        models::WriteTensorDict(fmt::format("{}/encoder_e{}.pt", run_dir, epoch + 1), weights);
       method->Save(run_dir);
     }
     sum.epochs = epoch + 1;
