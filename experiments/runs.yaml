@@ -12,7 +12,8 @@
 #   the trunk; trunk_from: the model run whose trunk (best.pt) initializes it instead (the
 #   multi-view rows start from the single-frame row of the same initialization: from scratch,
 #   the multi-view net stayed at the no-image floor on the bench, val loss 0.73 after 4 epochs
-#   against 0.34 from F3Loc_s's trunk); branches: the mono and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
+#   against 0.34 from F3Loc_s's trunk), or, with init_from too, goes over the encoder as far as
+#   it reaches (3DP_m's trunk to layer4: conv1-layer2 from 3DP_s, layer3-4 from the encoder); branches: the mono and mv runs a fusion model loads; method: the table label (default: F3Loc_<variant>).
 # probe_*: the encoder probe (variant probe: the trunk frozen at the pre-trained encoder, only
 #   the head trains), one per Table 6 pre-training and one for F3Loc's own initialization.
 pretrain:
@@ -43,7 +44,7 @@ models:
   spa_s: {variant: mono, data: f, init_from: spa, method: "SPA-style_s (no teacher)"}
   room_type_s: {variant: mono, data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels)"}
   pri3d_s: {variant: mono, data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; not the authors' code)"}
-  pri3d_m: {variant: mv_3dp, data: f, init_from: pri3d, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling from the encoder)"}
+  pri3d_m: {variant: mv_3dp, data: f, init_from: pri3d, trunk_from: pri3d_s, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling; conv1-layer2 from 3DP-as-described_s, layer3-4 from the encoder)"}
   pri3d_f: {variant: comp_3dp, data: f, branches: {mono: pri3d_s, mv: pri3d_m}, method: "3DP-as-described_f (Pri3D-style)"}
   ours_s_clean_only: {variant: mono, data: f, init_from: clean_only, method: "Ours_s (cleaning, no refinement)"}
   ours_s_refine_only: {variant: mono, data: f, init_from: refine_only, method: "Ours_s (refinement, no cleaning)"}

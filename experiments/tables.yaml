@@ -39,7 +39,7 @@ table1:
     - {method: "F3Loc_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_f3loc_m{seed}_{set}.json"}
     - {id: f3loc_f, method: F3Loc_f, paper: {f: [14.3, 42.1, 47.4, 45.6], g: [12.2, 39.4, 44.5, 43.2]}, result: "eval/f3loc_f{seed}_{set}.json"}
     - {id: pri3d_s, method: "3DP-as-described_s (Pri3D-style pre-training; not the authors' code)", paper: {f: [5.3, 33.2, 39.8, 38.4], g: [9.4, 37.4, 43.1, 41.5]}, result: "eval/pri3d_s{seed}_{set}.json"}
-    - {id: pri3d_m, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling, from the encoder)", paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, result: "eval/pri3d_m{seed}_{set}.json"}
+    - {id: pri3d_m, method: "3DP-as-described_m (Pri3D-style; 3DP's full trunk + upsampling; conv1-layer2 from 3DP-as-described_s, layer3-4 from the encoder)", paper: {f: [15.3, 42.5, 47.4, 45.9], g: [11.2, 36.3, 41.6, 39.8]}, result: "eval/pri3d_m{seed}_{set}.json"}
     - {method: "3DP-as-described_m, source poses at the reference (diagnostic)", paper: {}, result: "eval/posefree_pri3d_m{seed}_{set}.json"}
     - {id: pri3d_f, method: "3DP-as-described_f (Pri3D-style)", paper: {f: [16.0, 45.2, 50.0, 48.7], g: [13.7, 41.5, 46.4, 44.5]}, result: "eval/pri3d_f{seed}_{set}.json"}
     - {id: simclr_s, method: "SimCLR_s (crop, flip, brightness and contrast jitter; no hue, grayscale or blur)", paper: {}, result: "eval/simclr_s{seed}_{set}.json"}

@@ -181,6 +181,7 @@ TEST_CASE("compared rows get the same budget: configs differ only in their initi
   // Fine-tuned rows (Tables 1, 3, 5, 6): each pre-trained row against the F3Loc row of its
   // variant and data (the manifest row without a method label), on both presets.
   const std::set<std::string> model_init = {"model.trunk_init", "model.trunk_init_prefix",
+                                            "model.trunk_overlay", "model.trunk_overlay_prefix",
                                             "model.mono_checkpoint", "model.mv_checkpoint"};
   const std::vector<std::pair<std::string, std::string>> models = {
       {"ours_s", "f3loc_s"},
@@ -317,6 +318,14 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
     CHECK(n["model"]["trunk_init_prefix"].as<std::string>() ==
           "model.mono.depth_feature.resnet.0.");
   }
+  // 3DP_m: its trunk to layer4 from the pri3d encoder, conv1..layer2 then from 3DP_s.
+  {
+    const YAML::Node n = ConfigNode::LoadFile(planned.at("model/pri3d_m")).node();
+    CHECK(n["model"]["trunk_init"].as<std::string>().find("/pretrain/pri3d/encoder.pt") !=
+          std::string::npos);
+    CHECK(n["model"]["trunk_overlay"].as<std::string>().find("/models/pri3d_s/best.pt") !=
+          std::string::npos);
+  }
   // With a pre-training too, the encoder initializes the trunk and the run's trunk goes over
   // it (trunk_overlay: the layers it has); without a trunk_init an overlay is refused.
   const std::string dir = testing::TempDir("trunk_from");
@@ -422,10 +431,12 @@ TEST_CASE("plan --seed: runs named @k with train.seed k, reading the @k runs the
       const size_t slash = t.rfind('/');
       CHECK(u == t.substr(0, slash) + "@2" + t.substr(slash));
     }
+    if (a["model"] && a["model"]["trunk_overlay"])
+      CHECK(b["model"]["trunk_overlay"].as<std::string>().find("@2/best.pt") != std::string::npos);
     // Apart from the seed and the @2 paths, the configs are the same.
     a["train"]["seed"] = 2;
     if (a["model"] && a["model"]["trunk_init"]) a["model"]["trunk_init"] = b["model"]["trunk_init"];
-    for (const char* k : {"mono_checkpoint", "mv_checkpoint"})
+    for (const char* k : {"mono_checkpoint", "mv_checkpoint", "trunk_overlay"})
       if (a["model"] && a["model"][k]) a["model"][k] = b["model"][k];
     CHECK(YAML::Dump(a) == YAML::Dump(b));
   }
