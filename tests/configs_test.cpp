@@ -180,8 +180,8 @@ std::string Budget(const std::string& file, const std::set<std::string>& init_ke
 TEST_CASE("compared rows get the same budget: configs differ only in their initialization") {
   // Fine-tuned rows (Tables 1, 3, 5, 6): each pre-trained row against the F3Loc row of its
   // variant and data (the manifest row without a method label), on both presets.
-  const std::set<std::string> model_init = {"model.trunk_init", "model.trunk_init_prefix",
-                                            "model.trunk_overlay", "model.trunk_overlay_prefix",
+  const std::set<std::string> model_init = {"model.trunk_init",      "model.trunk_init_prefix",
+                                            "model.trunk_overlay",   "model.trunk_overlay_prefix",
                                             "model.mono_checkpoint", "model.mv_checkpoint"};
   const std::vector<std::pair<std::string, std::string>> models = {
       {"ours_s", "f3loc_s"},
