@@ -322,6 +322,11 @@ def readme_block(fg):
             f"{pc['160']['shift_10pct_median_columns']:.2f} at 160 (F3Loc's count); "
             f"{unresolved:.0%} of (column, view) pairs move under half a column at 20 columns "
             f"({pc['160']['share_under_half_column']:.0%} at 160).")
+        wide = fg.geometry.get("data_mv_wide/synth_f")
+        if wide and "shift_10pct_median_px_by_fifth" in wide:
+            wb = wide["shift_10pct_median_px_by_fifth"]
+            text.append(f"With the views twice as far apart (experiments/data/mv_wide.yaml) it is "
+                        f"{wb[2]:.2f} px and {(wb[0] + wb[4]) / 2:.2f} px.")
     comp = [("stride 4 (layer2 dilated) − stride 8", "m_s4d", "m_s8", "f"),
             ("F3Loc_m − F3Loc_s", "m_s8", "s", "f"),
             ("F3Loc_f − F3Loc_s", "f_s8", "s", "f"),
@@ -329,6 +334,7 @@ def readme_block(fg):
             ("F3Loc_s", "s_more", "s", "f"),
             ("both on 4 x the chunks: F3Loc_m − F3Loc_s", "m_s8_more", "s_more", "f"),
             ("F3Loc_f − F3Loc_s", "f_more", "s_more", "f"),
+            ("views twice as far apart, F3Loc_m − F3Loc_s", "m_s8_wide", "s", "wide"),
             ("at 320 x 240, F3Loc_m − F3Loc_s", "m320_s4", "s", "320")]
     parts = []
     for label, a, b, tag in comp:

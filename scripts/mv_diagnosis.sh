@@ -42,6 +42,17 @@ for f in "$cfg/f3loc_m.yaml" "$cfg/f3loc_f.yaml" "$cfg/f3loc_s.yaml" "$run/model
   [[ -f $f ]] || { echo "mv_diagnosis.sh: $f missing (run the bench's table1 first)" >&2; exit 1; }
 done
 [[ -x $floc ]] || { echo "mv_diagnosis.sh: no floc binary at $floc (set FLOC_BIN)" >&2; exit 1; }
+# scripts/mv_geometry.py needs NumPy: Debian's python3-numpy is installed for the system python3,
+# before anything is trained, so that the geometry stage at the end cannot fail for want of it.
+if ! "$py" -c 'import numpy' 2>/dev/null; then
+  sudo_cmd=""
+  [[ $(id -u) -eq 0 ]] || sudo_cmd=sudo
+  echo "mv_diagnosis.sh: installing python3-numpy (scripts/mv_geometry.py needs it)"
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends python3-numpy \
+    > /dev/null || true
+  "$py" -c 'import numpy' 2>/dev/null ||
+    { echo "mv_diagnosis.sh: $py has no NumPy (apt-get install python3-numpy, or set PYTHON)" >&2; exit 1; }
+fi
 mkdir -p "$out"
 
 train() {  # name config [--set ...]
@@ -165,8 +176,10 @@ fi
 if [[ ! -f $out/geometry.json ]]; then
   sets=("$run/data/synth_f" "$run/data/synth_g")
   [[ -f $run/data_mv_wide/dataset.yaml ]] && sets+=("$run/data_mv_wide/synth_f")
+  # (two commands, not an && list: set -e stops the script where the geometry fails)
   "$py" scripts/mv_geometry.py "${sets[@]}" --columns 20,40,80,160 --json "$out/geometry.json" \
-    > "$out/geometry.txt.tmp" && mv "$out/geometry.txt.tmp" "$out/geometry.txt"
+    > "$out/geometry.txt.tmp"
+  mv "$out/geometry.txt.tmp" "$out/geometry.txt"
 fi
 # The page and the README block; the JSON results archived beside the page (the dumps stay in
 # the run folder: columns_summary.json keeps what the page reads from them).
