@@ -42,16 +42,16 @@ for f in "$cfg/f3loc_m.yaml" "$cfg/f3loc_f.yaml" "$cfg/f3loc_s.yaml" "$run/model
   [[ -f $f ]] || { echo "mv_diagnosis.sh: $f missing (run the bench's table1 first)" >&2; exit 1; }
 done
 [[ -x $floc ]] || { echo "mv_diagnosis.sh: no floc binary at $floc (set FLOC_BIN)" >&2; exit 1; }
-# scripts/mv_geometry.py needs NumPy: Debian's python3-numpy is installed for the system python3,
-# before anything is trained, so that the geometry stage at the end cannot fail for want of it.
-if ! "$py" -c 'import numpy' 2>/dev/null; then
-  sudo_cmd=""
-  [[ $(id -u) -eq 0 ]] || sudo_cmd=sudo
-  echo "mv_diagnosis.sh: installing python3-numpy (scripts/mv_geometry.py needs it)"
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends python3-numpy \
-    > /dev/null || true
-  "$py" -c 'import numpy' 2>/dev/null ||
-    { echo "mv_diagnosis.sh: $py has no NumPy (apt-get install python3-numpy, or set PYTHON)" >&2; exit 1; }
+# The geometry stage at the end (run where $out/geometry.json is absent, which nothing before it
+# writes) needs NumPy for scripts/mv_geometry.py: installed up front by setup.sh (Debian's
+# python3-numpy, for the system python3), so that it cannot fail after the trainings.
+if [[ ! -f $out/geometry.json ]] && ! "$py" -c 'import numpy' 2>/dev/null; then
+  scripts/setup.sh --deps-only --package python3-numpy || true
+  if ! "$py" -c 'import numpy' 2>/dev/null; then
+    echo "mv_diagnosis.sh: $py has no NumPy (Debian's python3-numpy serves /usr/bin/python3:" \
+      "set PYTHON=/usr/bin/python3, or install NumPy for $py)" >&2
+    exit 1
+  fi
 fi
 mkdir -p "$out"
 

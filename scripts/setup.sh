@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
 # Installs the Debian packages floc needs (idempotent, non-interactive) and
 # configures + builds the project in build/ (Release).
-# Usage: scripts/setup.sh [--deps-only] [--jobs N] [--target T]
+# Usage: scripts/setup.sh [--deps-only] [--jobs N] [--target T] [--package P ...]
+#   --package  one more Debian package to install (repeatable), for a script that needs one
+#              beyond floc's own (e.g. mv_diagnosis.sh: python3-numpy)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 deps_only=0
 jobs="$(nproc)"
 target=""
+extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --deps-only) deps_only=1 ;;
     --jobs) jobs="$2"; shift ;;
     --target) target="$2"; shift ;;
+    --package) extra+=("$2"); shift ;;
     *) echo "setup.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -27,6 +31,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   catch2 libigraph-dev libgloo-dev libcli11-dev nlohmann-json3-dev
+  "${extra[@]}"
 )
 
 missing=()
