@@ -45,7 +45,8 @@ if [ -f "$csv_dir/label_fractions.csv" ]; then
   python3 "$here/scripts/label_efficiency.py" "$csv_dir"
   "${FLOC_BIN:-$here/build/floc/cli/floc}" figure-bands --csv "$csv_dir/label_efficiency_bands.csv" \
     --out "$here/docs/results/label_efficiency.png" --x-label "fraction of the training floors" \
-    --y-label "R@1 m" --title "Label efficiency at trunk depth 4 (95 % t-interval over seeds)"
+    --y-label "R@1 m (%)" --log-x \
+    --title "Label efficiency at trunk depth 4 (95 % t-interval over seeds)"
 fi
 block="$(mktemp)"
 {

@@ -147,6 +147,7 @@ Runner AddFigureCurvesCommand(CLI::App& app) {
 Runner AddFigureBandsCommand(CLI::App& app) {
   struct Args {
     std::string csv, out, title, x_label = "x", y_label = "%";
+    bool log_x = false;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--csv", a->csv, "CSV with columns x, series, mean, low, high (fractions)")
@@ -155,9 +156,10 @@ Runner AddFigureBandsCommand(CLI::App& app) {
   app.add_option("--title", a->title, "Title above the plot");
   app.add_option("--x-label", a->x_label, "Label of the x axis");
   app.add_option("--y-label", a->y_label, "Label of the y axis");
+  app.add_flag("--log-x", a->log_x, "Space the x axis by the logarithm of x (every x > 0)");
   return [a]() {
     const auto series = eval::LoadBandSeriesCsv(a->csv);
-    eval::WriteBandPlotPng(a->out, a->title, a->x_label, a->y_label, series);
+    eval::WriteBandPlotPng(a->out, a->title, a->x_label, a->y_label, series, a->log_x);
     spdlog::info("figure-bands: {} series -> {}", series.size(), a->out);
     return 0;
   };

@@ -527,6 +527,39 @@ TEST_CASE("band plots: series from a CSV, and bad lines name the file and line",
                     Catch::Matchers::Contains("r.csv:3") && Catch::Matchers::Contains("twice"));
   floc::WriteFileAtomic(csv, "x,series,mean,low\n0,a,0.5,0.4\n");
   CHECK_THROWS_WITH(LoadBandSeriesCsv(csv), Catch::Matchers::Contains("high"));
+  // A logarithmic x axis: x = 0 has no logarithm, and nothing is written.
+  CHECK_THROWS_WITH(WriteBandPlotPng(dir + "/l.png", "t", "x", "%", s, true),
+                    Catch::Matchers::Contains("x = 0") && Catch::Matchers::Contains("oracle"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/l.png"));
+  floc::WriteFileAtomic(csv,
+                        "x,series,mean,low,high\n0.125,a on f,0.2,0.1,0.3\n1,a on f,0.3,0.2,"
+                        "0.4\n0.125,a on g,0.2,0.1,0.3\n1,b on f,0.3,0.25,0.35\n");
+  WriteBandPlotPng(dir + "/l.png", "t", "fraction", "%", LoadBandSeriesCsv(csv), true);
+  CHECK(floc::ReadPng(dir + "/l.png").cols > 0);
+}
+
+TEST_CASE("band plots: the y axis is the smallest round range in [0, 1] that holds the values",
+          "[eval]") {
+  auto same = [](const BandAxis& a, double lo, double hi, double step) {
+    return std::abs(a.lo - lo) < 1e-12 && std::abs(a.hi - hi) < 1e-12 &&
+           std::abs(a.step - step) < 1e-12;
+  };
+  CHECK(same(BandPlotAxis(0.11, 0.45), 0.1, 0.45, 0.05));
+  CHECK(same(BandPlotAxis(0.233, 0.287), 0.23, 0.29, 0.01));
+  CHECK(same(BandPlotAxis(0.0, 1.0), 0.0, 1.0, 0.2));
+  CHECK(same(BandPlotAxis(-0.3, 1.4), 0.0, 1.0, 0.2));   // intervals past [0, 1] are cut
+  CHECK(same(BandPlotAxis(0.5, 0.5), 0.49, 0.5, 0.01));  // one value: a step below it
+  CHECK(same(BandPlotAxis(0.0, 0.0), 0.0, 0.01, 0.01));
+  for (double lo = 0; lo <= 1; lo += 0.07)
+    for (double hi = lo; hi <= 1; hi += 0.05) {
+      const BandAxis a = BandPlotAxis(lo, hi);
+      CHECK(a.lo <= lo + 1e-12);
+      CHECK(a.hi >= hi - 1e-12);
+      CHECK(std::round((a.hi - a.lo) / a.step) <= 8);
+      CHECK(a.lo >= 0);
+      CHECK(a.hi <= 1 + 1e-12);
+    }
+  CHECK_THROWS(BandPlotAxis(0.5, 0.4));
 }
 
 TEST_CASE("figure 3 bands: seed-mean recall, a floor bootstrap that is tight where floors agree",

@@ -552,27 +552,98 @@ TrackingObserver ProbabilityMapRecorder(const std::string& path, std::vector<int
   };
 }
 
+BandAxis BandPlotAxis(double min_value, double max_value) {
+  FLOC_CHECK(std::isfinite(min_value) && std::isfinite(max_value) && min_value <= max_value,
+             "a band plot's values are finite, the smallest first");
+  const double lo = std::clamp(min_value, 0.0, 1.0), hi = std::clamp(max_value, 0.0, 1.0);
+  for (const double step : {0.01, 0.02, 0.05, 0.1, 0.2}) {
+    BandAxis a;
+    a.step = step;
+    a.lo = std::floor(lo / step + 1e-9) * step;
+    a.hi = std::min(1.0, std::ceil(hi / step - 1e-9) * step);
+    if (a.hi - a.lo < step * 0.5) {  // one value: widen the range by a step inside [0, 1]
+      if (a.lo > 0)
+        a.lo -= step;
+      else
+        a.hi += step;
+    }
+    if (std::round((a.hi - a.lo) / step) <= 8) return a;
+  }
+  return {};  // [0, 1] in steps of 0.2 holds anything
+}
+
+namespace {
+
+// A segment in one of three styles: solid, dashed, dotted (OpenCV draws only solid lines).
+void StyledLine(cv::Mat* img, cv::Point a, cv::Point b, const cv::Scalar& colour, int style) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  if (style % 3 == 0 || len < 1) {
+    cv::line(*img, a, b, colour, 2, cv::LINE_AA);
+    return;
+  }
+  const double on = style % 3 == 1 ? 9 : 3, off = style % 3 == 1 ? 6 : 4;
+  auto at = [&](double d) {
+    return cv::Point(cvRound(a.x + (b.x - a.x) * d / len), cvRound(a.y + (b.y - a.y) * d / len));
+  };
+  for (double d = 0; d < len; d += on + off)
+    cv::line(*img, at(d), at(std::min(len, d + on)), colour, 2, cv::LINE_AA);
+}
+
+}  // namespace
+
 void WriteBandPlotPng(const std::string& path, const std::string& title, const std::string& x_label,
-                      const std::string& y_label, const std::vector<BandSeries>& series) {
+                      const std::string& y_label, const std::vector<BandSeries>& series,
+                      bool log_x) {
   if (series.empty()) throw Error(fmt::format("{}: no series to draw", path));
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& s : series) {
     FLOC_CHECK(!s.x.empty() && s.x.size() == s.mean.size() && s.x.size() == s.low.size() &&
                    s.x.size() == s.high.size(),
                "a band series has one mean, low and high per x");
+    if (log_x && s.x.front() <= 0)
+      throw Error(fmt::format("{}: series '{}' has x = {:g}; a logarithmic x axis needs x > 0",
+                              path, s.name, s.x.front()));
     x0 = std::min(x0, s.x.front());
     x1 = std::max(x1, s.x.back());
+    y0 = std::min(y0, *std::min_element(s.low.begin(), s.low.end()));
+    y1 = std::max(y1, *std::max_element(s.high.begin(), s.high.end()));
   }
-  if (x1 <= x0) x1 = x0 + 1;
-  const cv::Scalar colours[] = {{200, 80, 0},   {0, 120, 230}, {40, 160, 40},
-                                {160, 40, 160}, {0, 0, 0},     {120, 120, 0}};
+  auto xv = [&](double v) { return log_x ? std::log(v) : v; };
+  double xs0 = xv(x0), xs1 = xv(x1);
+  if (xs1 <= xs0) xs1 = xs0 + 1;
+  const BandAxis axis = BandPlotAxis(y0, y1);
+  // A colour per family (the name before " on "), a line style per member (the name after it).
+  std::map<std::string, int> family_of, member_of;
+  std::vector<std::pair<int, int>> look;
+  for (const auto& s : series) {
+    const size_t on = s.name.rfind(" on ");
+    const std::string family = on == std::string::npos ? s.name : s.name.substr(0, on);
+    const std::string member = on == std::string::npos ? "" : s.name.substr(on + 4);
+    const int f = family_of.emplace(family, static_cast<int>(family_of.size())).first->second;
+    const int m = member.empty()
+                      ? 0
+                      : member_of.emplace(member, static_cast<int>(member_of.size())).first->second;
+    look.emplace_back(f, m);
+  }
+  // Ten distinguishable colours (BGR), in the order of matplotlib's "tab10".
+  const cv::Scalar colours[] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
+                                {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {127, 127, 127},
+                                {34, 189, 188},  {207, 190, 23}};
   const int w = 680, h = 400, l = 56, r = 28, t = 56, b = 50, legend = 20 * series.size() + 8;
   cv::Mat img(h + static_cast<int>(legend), w, CV_8UC3, cv::Scalar(255, 255, 255));
-  auto px = [&](double v) { return static_cast<int>(l + (v - x0) / (x1 - x0) * (w - l - r)); };
-  auto py = [&](double v) { return static_cast<int>(h - b - v * (h - t - b)); };
-  for (int g = 0; g <= 5; ++g) {
-    cv::line(img, {l, py(g / 5.0)}, {w - r, py(g / 5.0)}, {225, 225, 225}, 1);
-    cv::putText(img, fmt::format("{:.0f}", 20.0 * g), {20, py(g / 5.0) + 4},
+  const int pad = 14;  // the first and last points stand clear of the frame
+  auto px = [&](double v) {
+    return static_cast<int>(l + pad + (xv(v) - xs0) / (xs1 - xs0) * (w - l - r - 2 * pad));
+  };
+  auto py = [&](double v) {
+    const double u = (std::clamp(v, axis.lo, axis.hi) - axis.lo) / (axis.hi - axis.lo);
+    return static_cast<int>(h - b - u * (h - t - b));
+  };
+  const int steps = static_cast<int>(std::round((axis.hi - axis.lo) / axis.step));
+  for (int g = 0; g <= steps; ++g) {
+    const double v = axis.lo + g * axis.step;
+    cv::line(img, {l, py(v)}, {w - r, py(v)}, {225, 225, 225}, 1);
+    cv::putText(img, fmt::format("{:g}", std::round(v * 1000) / 10), {20, py(v) + 4},
                 cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
   }
   std::vector<double> ticks;
@@ -584,27 +655,28 @@ void WriteBandPlotPng(const std::string& path, const std::string& title, const s
                 {0, 0, 0}, 1, cv::LINE_AA);
   cv::rectangle(img, {l, t}, {w - r, h - b}, {0, 0, 0}, 1);
   cv::putText(img, title, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, x_label, {w / 2 - 60, h - 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
-              cv::LINE_AA);
+  cv::putText(img, log_x ? x_label + " (log scale)" : x_label, {w / 2 - 60, h - 14},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, y_label, {4, t - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
   for (size_t k = 0; k < series.size(); ++k) {
     const BandSeries& s = series[k];
-    const cv::Scalar c = colours[k % 6];
+    const cv::Scalar c = colours[look[k].first % 10];
+    const int style = look[k].second;
     // The band: the polygon of the upper bounds left to right, then the lower ones back.
     std::vector<cv::Point> band;
     for (size_t i = 0; i < s.x.size(); ++i) band.emplace_back(px(s.x[i]), py(s.high[i]));
     for (size_t i = s.x.size(); i-- > 0;) band.emplace_back(px(s.x[i]), py(s.low[i]));
     cv::Mat layer = img.clone();
     cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, c, cv::LINE_AA);
-    cv::addWeighted(layer, 0.18, img, 0.82, 0, img);
+    cv::addWeighted(layer, 0.15, img, 0.85, 0, img);
     for (size_t i = 0; i < s.x.size(); ++i) {
       const cv::Point p(px(s.x[i]), py(s.mean[i]));
       cv::circle(img, p, 3, c, cv::FILLED, cv::LINE_AA);
-      if (i > 0) cv::line(img, {px(s.x[i - 1]), py(s.mean[i - 1])}, p, c, 2, cv::LINE_AA);
+      if (i > 0) StyledLine(&img, {px(s.x[i - 1]), py(s.mean[i - 1])}, p, c, style);
     }
     const int y = h + 14 + 20 * static_cast<int>(k);
-    cv::line(img, {l, y - 4}, {l + 24, y - 4}, c, 2, cv::LINE_AA);
-    cv::putText(img, s.name, {l + 32, y}, cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1,
+    StyledLine(&img, {l, y - 4}, {l + 30, y - 4}, c, style);
+    cv::putText(img, s.name, {l + 38, y}, cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1,
                 cv::LINE_AA);
   }
   std::vector<uint8_t> buf;

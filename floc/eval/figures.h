@@ -96,8 +96,18 @@ struct BandSeries {
   std::string name;
   std::vector<double> x, mean, low, high;  // one entry per point, x ascending
 };
+// The y axis of a band plot: [lo, hi] in steps of `step` (1, 2 or 5 times a power of ten), the
+// smallest such range in [0, 1] that holds every value, with at most 8 steps.
+struct BandAxis {
+  double lo = 0, hi = 1, step = 0.2;
+};
+BandAxis BandPlotAxis(double min_value, double max_value);
+// Series named "A on B" share a colour per A and a line style per B (solid for the first B,
+// dashed for the next), so that a method's sets read as one family; other names get a colour
+// each. log_x spaces x by its logarithm (every x must be > 0), e.g. for fractions 1/8 ... 1.
 void WriteBandPlotPng(const std::string& path, const std::string& title, const std::string& x_label,
-                      const std::string& y_label, const std::vector<BandSeries>& series);
+                      const std::string& y_label, const std::vector<BandSeries>& series,
+                      bool log_x = false);
 // Reads the series from a CSV with columns x, series, mean, low, high (fractions), one row per
 // point; errors name the file and line (a non-number, low > mean or mean > high, a point given
 // twice).
