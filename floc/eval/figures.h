@@ -103,8 +103,9 @@ struct BandAxis {
 };
 BandAxis BandPlotAxis(double min_value, double max_value);
 // Series named "A on B" share a colour per A and a line style per B (solid for the first B,
-// dashed for the next), so that a method's sets read as one family; other names get a colour
-// each. log_x spaces x by its logarithm (every x must be > 0), e.g. for fractions 1/8 ... 1.
+// dashed for the second, dotted for the third, then round again), so that a method's sets read
+// as one family; other names get a colour each, solid. log_x spaces x by its logarithm (every x
+// must be > 0), e.g. for fractions 1/8 ... 1.
 void WriteBandPlotPng(const std::string& path, const std::string& title, const std::string& x_label,
                       const std::string& y_label, const std::vector<BandSeries>& series,
                       bool log_x = false);
