@@ -61,15 +61,16 @@ models:
   probe_room_type: {variant: probe, data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels)"}
   # Trunk depth 4 (variant overlay deep: the trunk keeps layer3 and layer4; experiments/presets/
   # <preset>/deep.yaml): the single-frame rows whose comparison asks whether an encoder's
-  # room knowledge survives fine-tuning, fine-tuned and probed.
+  # room knowledge survives fine-tuning, fine-tuned and probed (the probes on the fine-tuning's
+  # schedule: overlay probe_long).
   f3loc_s_deep: {variant: [mono, deep], data: f, method: "F3Loc_s (trunk to layer4)"}
   ours_s_deep: {variant: [mono, deep], data: f, init_from: room_style, method: "Ours_s (trunk to layer4)"}
   room_type_s_deep: {variant: [mono, deep], data: f, init_from: room_type, method: "Room-type supervised_s (control; uses room labels; trunk to layer4)"}
   pri3d_s_deep: {variant: [mono, deep], data: f, init_from: pri3d, method: "3DP-as-described_s (Pri3D-style; trunk to layer4)"}
-  probe_none_deep: {variant: [probe, deep], data: f, method: "none (F3Loc's initialization; trunk to layer4)"}
-  probe_room_style_deep: {variant: [probe, deep], data: f, init_from: room_style, method: "room style (ours; trunk to layer4)"}
-  probe_room_type_deep: {variant: [probe, deep], data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels; trunk to layer4)"}
-  probe_pri3d_deep: {variant: [probe, deep], data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style; trunk to layer4)"}
+  probe_none_deep: {variant: [probe, deep, probe_long], data: f, method: "none (F3Loc's initialization; trunk to layer4)"}
+  probe_room_style_deep: {variant: [probe, deep, probe_long], data: f, init_from: room_style, method: "room style (ours; trunk to layer4)"}
+  probe_room_type_deep: {variant: [probe, deep, probe_long], data: f, init_from: room_type, method: "Room-type supervised (control; uses room labels; trunk to layer4)"}
+  probe_pri3d_deep: {variant: [probe, deep, probe_long], data: f, init_from: pri3d, method: "3DP-as-described (Pri3D-style; trunk to layer4)"}
   # Label efficiency at trunk depth 4 (overlays floors_1of8 / 1of4 / 1of2: the first part of the
   # training floors, as many steps as on all of them): scratch, Ours, the control and 3DP.
   f3loc_s_deep_1of8: {variant: [mono, deep, floors_1of8], data: f, method: "F3Loc_s (trunk to layer4), 1/8 of the training floors"}

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # How long a pre-training must run, and at which image size, for what it learns to reach the
 # localizer: one pre-training of a method run long with encoder snapshots (train.snapshot_epochs),
-# the frozen-trunk probe at trunk depth 4 (the runs.yaml row probe_<method>_deep, 4 epochs) on
-# each snapshot, scored on synth_f's test split, beside the pre-training's own per-epoch purity
-# and NMI (its clusters against the true rooms). Writes <out>/<tag>.csv (epochs trained, steps,
-# purity, nmi, probe R@1 m and R@0.5 m on synth_f, n) and <tag>.png (purity, NMI and probe R@1 m
-# against the steps). Every stage whose output exists is skipped, so a stopped run continues.
+# a quick frozen-trunk probe at trunk depth 4 (the runs.yaml row probe_<method>_deep, cut to 4
+# epochs) on each snapshot, scored on synth_f's test split, beside the pre-training's own
+# per-epoch purity and NMI (its clusters against the true rooms). Writes <out>/<tag>.csv (epochs
+# trained, steps, purity, nmi, probe R@1 m and R@0.5 m on synth_f, n) and <tag>.png (purity, NMI
+# and probe R@1 m against the steps). Every stage whose output exists is skipped, so a stopped run continues.
 #
 # Usage: scripts/pretrain_curve.sh --method room_style|room_type|pri3d|... [--seed K]
 #          [--size 160x120] [--epochs 40] [--snapshots 5,10,20,40] [--run runs/bench]
@@ -67,7 +67,10 @@ if [ ! -f "$W/pretrain/summary.json" ]; then
     --set "train.snapshot_epochs=[$snapshots]" > "$W/pretrain.log" 2>&1 ||
     die "the pre-training failed (see $W/pretrain.log)"
 fi
-# The probe on each snapshot.
+# The probe on each snapshot: the row's network and frozen trunk on a 4-epoch budget (the learning
+# rate dropped after the third epoch), not the row's longer one: the curve compares snapshots of
+# one pre-training with one another, for which a short probe suffices.
+QUICK_PROBE=(--set train.epochs=4 --set train.min_epochs=4 --set optim.lr_step_epochs=3)
 IFS=, read -r -a snaps <<< "$snapshots"
 for e in "${snaps[@]}"; do
   enc="$W/pretrain/encoder_e$e.pt"
@@ -76,6 +79,7 @@ for e in "${snaps[@]}"; do
   if [ ! -f "$p/summary.json" ]; then
     echo "[run ] probe at epoch $e"
     "$floc" train --config "$probe_cfg" --out "$p" --set "model.trunk_init=$enc" \
+      "${QUICK_PROBE[@]}" \
       > "$W/probe_e$e.log" 2>&1 || die "the probe at epoch $e failed (see $W/probe_e$e.log)"
   fi
   if [ ! -f "$p/eval_f.json" ]; then

@@ -357,7 +357,8 @@ TEST_CASE("the multi-view rows start from their single-frame row's trunk (trunk_
       Catch::Contains("trunk_overlay"));
 }
 
-TEST_CASE("variant lists compose in order: the deep rows differ from theirs in the trunk alone") {
+TEST_CASE(
+    "variant lists compose in order: deep rows differ in the trunk alone (probes in budget too)") {
   for (const std::string preset : {"cpu", "paper"}) {
     const auto planned = Planned(preset);
     for (const auto& [deep, plain] :
@@ -376,11 +377,30 @@ TEST_CASE("variant lists compose in order: the deep rows differ from theirs in t
         CHECK(a.model.mono.trunk.dilate == std::array<bool, 3>{false, false, true});
         CHECK(b.model.mono.trunk.last_layer == 2);
       }
-      const std::set<std::string> trunk = {"method", "model.mono.trunk"};
+      // The depth-4 probes train on the fine-tuning's schedule (overlay probe_long), the
+      // layer2 probes on probe.yaml's: for the probes the budget may differ too.
+      std::set<std::string> trunk = {"method", "model.mono.trunk"};
+      if (a.freeze_trunk)
+        trunk.insert({"train.epochs", "train.min_epochs", "optim.lr_step_epochs"});
       YAML::Node na = ConfigNode::LoadFile(planned.at(std::string("model/") + deep)).node();
       YAML::Node nb = ConfigNode::LoadFile(planned.at(std::string("model/") + plain)).node();
       CHECK(Canonical(na, trunk) == Canonical(nb, trunk));
     }
+    // On the CPU preset the depth-4 probe's budget is the depth-4 fine-tuning's: epochs,
+    // minimum, early stopping and the learning-rate schedule (the paper preset's probes train
+    // 20 epochs at every depth; it has no probe_long.yaml).
+    if (preset != "cpu") continue;
+    const auto probe =
+        train::LoadTrainOptions(ConfigNode::LoadFile(planned.at("model/probe_none_deep")));
+    const auto tuned =
+        train::LoadTrainOptions(ConfigNode::LoadFile(planned.at("model/f3loc_s_deep")));
+    INFO(preset << ": probe_none_deep's budget against f3loc_s_deep's");
+    CHECK(probe.freeze_trunk);
+    CHECK(probe.epochs == tuned.epochs);
+    CHECK(probe.min_epochs == tuned.min_epochs);
+    CHECK(probe.patience == tuned.patience);
+    CHECK(probe.min_delta == tuned.min_delta);
+    CHECK(probe.lr_step_epochs == tuned.lr_step_epochs);
   }
   // The label-efficiency rows: the deep row on the first 1/k of the floors, each sample k times.
   for (const std::string preset : {"cpu", "paper"}) {
