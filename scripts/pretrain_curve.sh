@@ -5,7 +5,8 @@
 # epochs) on each snapshot, scored on synth_f's test split, beside the pre-training's own
 # per-epoch purity and NMI (its clusters against the true rooms). Writes <out>/<tag>.csv (epochs
 # trained, steps, purity, nmi, probe R@1 m and R@0.5 m on synth_f, n) and <tag>.png (purity, NMI
-# and probe R@1 m against the steps). Every stage whose output exists is skipped, so a stopped run continues.
+# and probe R@1 m against the steps). Every stage whose output exists is skipped, so a stopped
+# run continues.
 #
 # Usage: scripts/pretrain_curve.sh --method room_style|room_type|pri3d|... [--seed K]
 #          [--size 160x120] [--epochs 40] [--snapshots 5,10,20,40] [--run runs/bench]
