@@ -6,8 +6,9 @@ scripts/update_readme_results.sh) and prints a Markdown block: the main rows of 
 (mean +- std over seeds, n frames and floors), the headline comparisons with their verdicts,
 which follow from each interval (above 0: supported, below: contradicted, else not resolved),
 the room prior's comparisons (every table, against the same weights without the prior), and the
-answer to the paper's title question at each trunk depth: the room-type control, Ours and
-scratch compared (Table 1 and table1_deep).
+answer to the paper's title question at each trunk depth and fraction of the training floors: the
+room-type control, Ours and scratch compared (Table 1, table1_deep and label_fractions), in at
+most 15 lines whatever the number of settings.
 Usage: scripts/readme_summary.py docs/results/bench
 """
 import csv
@@ -51,13 +52,13 @@ def verdict(lo, hi):
 
 # The title question: per trunk depth, its table, the scratch row and the Ours row (the control
 # is the row whose label starts with CONTROL).
-DEPTHS = [("table1", "layer2 (20 columns)", "F3Loc_s", "Ours_s", ""),
-          ("table1_deep", "layer4 (10 columns)", "F3Loc_s (trunk to layer4)",
+DEPTHS = [("table1", "layer2 (20 columns), all", "F3Loc_s", "Ours_s", ""),
+          ("table1_deep", "layer4 (10 columns), all", "F3Loc_s (trunk to layer4)",
            "Ours_s (trunk to layer4)", "")]
 # And at trunk depth 4 on a part of the training floors (the label_fractions table).
 for _frac in ("1/8", "1/4", "1/2"):
     _s = f", {_frac} of the training floors"
-    DEPTHS.append(("label_fractions", f"layer4, {_frac} of the floors",
+    DEPTHS.append(("label_fractions", f"layer4, {_frac}",
                    "F3Loc_s (trunk to layer4)" + _s, "Ours_s (trunk to layer4)" + _s, _s))
 CONTROL = "Room-type supervised_s"
 
@@ -68,9 +69,13 @@ def fmt_diff(r):
 
 
 def title_question(d, comp):
-    """The 'Can room style knowledge help?' block: a table and one generated sentence per depth."""
-    lines = []
-    sentences = []
+    """The 'Can room style knowledge help?' block: one table row per trunk depth and fraction of the
+    training floors (R@1 m on both sets; comparisons.csv has R@0.5 m too) and generated sentences
+    that group the settings by what the control shows. Kept short: the README's block is at most
+    15 lines whatever the number of settings."""
+    rows_out = []
+    groups = {"seen": [], "below": [], "open": []}
+    shares = []
     for table, depth, scratch, ours, suffix in DEPTHS:
         try:
             rows = read_optional(f"{d}/{table}.csv")
@@ -85,65 +90,68 @@ def title_question(d, comp):
             hit = [r for r in rows if r["method"] == m and r["metric"] == "recall_1m"]
             return hit[0]["seeds"] if hit else "0"
 
-        def find(a, b, s, metric):
+        def find(a, b, s, metric="recall_1m"):
             hit = [r for r in comp if r["table"] == table and r["set"] == s and r["metric"] == metric
                    and r["method_a"] == a and r["method_b"] == b]
             return hit[0] if hit else None
 
-        pairs = [("control − scratch", control, scratch), ("Ours − scratch", ours, scratch),
-                 ("Ours − control", ours, control)]
-        for name, a, b in pairs:
-            cells = []
-            # With one seed on a side the interval leaves out training noise: a resolved verdict
-            # says so.
-            one_seed = "1" in (seeds(a), seeds(b))
-            for s in ("f", "g"):
-                for metric in ("recall_1m", "recall_0.5m"):
-                    r = find(a, b, s, metric)
-                    if not r:
-                        cells.append("not run")
-                        continue
-                    v = verdict(float(r["ci_low"]), float(r["ci_high"]))
-                    if one_seed and v != "not resolved":
-                        v += " at one seed"
-                    cells.append(f"{fmt_diff(r)} {v}")
-            lines.append(f"| {depth} | {name} | {seeds(a)} / {seeds(b)} | " + " | ".join(cells) + " |")
-        # The headroom: scratch against the oracle at the same column count (R@1 m, synth_f).
         def mean(m, s="f"):
             hit = [r for r in rows if r["method"] == m and r["set"] == s and r["metric"] == "recall_1m"]
             return float(hit[0]["mean"]) if hit else None
-        oracle = next((r["method"] for r in rows if r["method"].startswith("Oracle at")
-                       and "room prior" not in r["method"] and "F3Loc_m" not in r["method"]), None)
-        if oracle and mean(oracle) and mean(scratch) is not None:
-            sentences.append(f"At the {depth} trunk scratch is at {mean(scratch):.1f} % R@1 m on "
-                             f"synth_f, the oracle at its column count at {mean(oracle):.1f} %: "
-                             f"{mean(oracle) - mean(scratch):.1f} points of headroom.")
-        gains = {s: find(control, scratch, s, "recall_1m") for s in ("f", "g")}
-        seen = [s for s, r in gains.items() if r and float(r["ci_low"]) > 0]
-        below = [s for s, r in gains.items() if r and float(r["ci_high"]) < 0]
-        caveat = (f" (control at {seeds(control)}, scratch at {seeds(scratch)} of 3 seeds"
-                  + ("; with one seed the interval leaves out training noise)"
-                     if "1" in (seeds(control), seeds(scratch)) else ")"))
+
+        gains = {s: find(control, scratch, s) for s in ("f", "g")}
         if not any(gains.values()):
             continue  # not run at this depth or fraction yet: no row, no sentence
-        elif not seen:
-            where = ("below 0 on " + " and ".join(
-                f"synth_{s} ({fmt_diff(gains[s])})" for s in below) + (
-                    " and not resolved on the other set" if len(below) == 1 else "")
-                     if below else "not resolved on either set")
-            sentences.append(
-                f"At the {depth} trunk, control − scratch (R@1 m) is {where}{caveat}: this bench "
-                f"does not register room knowledge in the encoder there, so Ours' share of it is "
-                f"undefined.")
-        else:
-            parts = []
+        # With one seed on a side the interval leaves out training noise: a resolved verdict says so.
+        one_seed = "1" in (seeds(control), seeds(scratch), seeds(ours))
+        cells = []
+        for a, b in ((control, scratch), (ours, scratch), (ours, control)):
+            for s in ("f", "g"):
+                r = find(a, b, s)
+                if not r:
+                    cells.append("not run")
+                    continue
+                v = verdict(float(r["ci_low"]), float(r["ci_high"]))
+                mark = "" if v == "not resolved" else f" **{v}{' at one seed' if one_seed else ''}**"
+                cells.append(fmt_diff(r) + mark)
+        # The headroom: scratch against the oracle at the same column count (R@1 m, synth_f).
+        # The label fractions share table1_deep's test sets and column count, hence its oracle.
+        oracle_rows = rows if table != "label_fractions" else read_optional(f"{d}/table1_deep.csv")
+        oracle = next((float(r["mean"]) for r in oracle_rows if r["method"].startswith("Oracle at")
+                       and "room prior" not in r["method"] and "F3Loc_m" not in r["method"]
+                       and r["set"] == "f" and r["metric"] == "recall_1m"), None)
+        base = f"{mean(scratch):.1f}" if mean(scratch) is not None else "-"
+        if oracle is not None:
+            base += f" / {oracle:.1f}"
+        rows_out.append(f"| {depth} | {seeds(scratch)} / {seeds(control)} / {seeds(ours)} | {base} | "
+                        + " | ".join(cells) + " |")
+        seen = [s for s, r in gains.items() if r and float(r["ci_low"]) > 0]
+        below = [s for s, r in gains.items() if r and float(r["ci_high"]) < 0]
+        if seen:
+            groups["seen"].append(depth)
             for s in seen:
-                o = find(ours, scratch, s, "recall_1m")
-                share = (f"Ours reaches {100 * float(o['diff_mean']) / float(gains[s]['diff_mean']):.0f} % "
-                         f"of it ({fmt_diff(o)})" if o else "Ours not run")
-                parts.append(f"synth_{s} {fmt_diff(gains[s])}, {share}")
-            sentences.append(f"At the {depth} trunk the control gains over scratch (R@1 m) on "
-                             + "; ".join(parts) + caveat + ".")
+                o = find(ours, scratch, s)
+                if o:
+                    shares.append(f"{depth}, synth_{s}: "
+                                  f"{100 * float(o['diff_mean']) / float(gains[s]['diff_mean']):.0f} %")
+        elif below:
+            groups["below"].append(depth)
+        else:
+            groups["open"].append(depth)
+    if not rows_out:
+        return
+    sentences = []
+    if groups["seen"]:
+        sentences.append("The control gains over scratch (R@1 m, interval above 0 on a set) at: "
+                         + "; ".join(groups["seen"]) + ". Ours' share of that gain: "
+                         + ("; ".join(shares) if shares else "Ours not run") + ".")
+    if groups["below"]:
+        sentences.append("The control is below scratch (and above it on neither set) at: "
+                         + "; ".join(groups["below"]) + ".")
+    if groups["open"]:
+        sentences.append("Control − scratch is not resolved on either set at: "
+                         + "; ".join(groups["open"]) + ": there this bench does not register room "
+                         "knowledge in the encoder, so Ours' share of it is undefined.")
     evidence = [r for r in comp if r["table"] == "table1" and r["metric"] == "recall_1m"
                 and r["method_a"].startswith("Ours_s + room prior (room discriminator")
                 and r["method_b"].startswith("Ours_s, the weights")]
@@ -155,19 +163,21 @@ def title_question(d, comp):
             + ", ".join(f"synth_{r['set']} {fmt_diff(r)} "
                         f"{verdict(float(r['ci_low']), float(r['ci_high']))}" for r in evidence)
             + ".")
-    if not lines:
-        return
     print()
     print("**Can room style knowledge help?** The room-type supervised pre-training (it uses room "
           "labels) is the positive control: what room knowledge in the encoder can give on this "
-          "bench. A − B in points, 95 % interval (comparisons.csv).")
+          "bench. R@1 m, A − B in points with its 95 % interval over test floors and seeds "
+          "(R@0.5 m: comparisons.csv); an interval that excludes 0 is marked.")
     print()
-    print("| trunk | A − B | seeds A / B | synth_f R@1 m | synth_f R@0.5 m | synth_g R@1 m | synth_g R@0.5 m |")
-    print("|---|---|---|---|---|---|---|")
-    for line in lines:
+    print("| trunk, training floors | seeds scratch / control / Ours | scratch / oracle, synth_f (%) "
+          "| control − scratch, synth_f | synth_g | Ours − scratch, synth_f | synth_g "
+          "| Ours − control, synth_f | synth_g |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for line in rows_out:
         print(line)
     print()
-    print(" ".join(sentences))
+    for sentence in sentences:
+        print(sentence)
 
 
 def read_optional(path):
