@@ -5,9 +5,10 @@ Reads docs/results/<preset>/label_fractions.csv, the table `floc tables` writes
 (label_fractions in experiments/tables.yaml: one row per method and fraction of the training
 floors, its label ending in ", <fraction> of the training floors"), and writes
   <dir>/label_efficiency.csv        fraction,method,set,metric,mean,std,seeds,n
-  <dir>/label_efficiency_bands.csv  x,series,mean,low,high for `floc figure-bands` (R@1 m on
-                                    synth_f and synth_g; the band is the 95 % t-interval of the
-                                    mean over seeds, a point for one seed)
+  <dir>/label_efficiency_bands_<set>.csv  x,series,mean,low,high for `floc figure-bands`, one
+                                    file (one figure) per test set, synth_f and synth_g, so that
+                                    each figure has one line per method (R@1 m; the band is the
+                                    95 % t-interval of the mean over seeds, a point for one seed)
 Rows without a result are left out. Usage: scripts/label_efficiency.py docs/results/bench
 """
 import csv
@@ -35,7 +36,7 @@ def main():
         rows = list(csv.DictReader(open(src, newline="")))
     except OSError as e:
         fail(f"{src}: {e.strerror}")
-    out, bands = [], []
+    out, bands = [], {"f": [], "g": []}
     for r in rows:
         m = LABEL.match(r["method"])
         if not m:
@@ -49,18 +50,22 @@ def main():
             continue
         mean, seeds = float(r["mean"]), int(r["seeds"])
         half = T95.get(seeds - 1, 2.0) * float(r["std"]) / seeds ** 0.5 if seeds > 1 else 0.0
-        bands.append({"x": frac, "series": f"{method.split(' (')[0]} on synth_{r['set']}", "mean": mean / 100,
-                      "low": (mean - half) / 100, "high": (mean + half) / 100})
-    for path, data, fields in ((f"{d}/label_efficiency.csv", out,
-                                ["fraction", "method", "set", "metric", "mean", "std", "seeds", "n"]),
-                               (f"{d}/label_efficiency_bands.csv", bands,
-                                ["x", "series", "mean", "low", "high"])):
+        if r["set"] not in bands:
+            fail(f"{src}: row '{r['method']}' has set '{r['set']}', not f or g")
+        bands[r["set"]].append({"x": frac, "series": method.split(" (")[0], "mean": mean / 100,
+                                "low": (mean - half) / 100, "high": (mean + half) / 100})
+    files = [(f"{d}/label_efficiency.csv", out,
+              ["fraction", "method", "set", "metric", "mean", "std", "seeds", "n"])]
+    files += [(f"{d}/label_efficiency_bands_{s}.csv", b, ["x", "series", "mean", "low", "high"])
+              for s, b in bands.items()]
+    for path, data, fields in files:
         with open(path + ".tmp", "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=fields)
             w.writeheader()
             w.writerows(data)
         os.replace(path + ".tmp", path)
-    print(f"label_efficiency.py: {len(out)} rows, {len(bands)} band points -> {d}/label_efficiency.csv")
+    points = sum(len(b) for b in bands.values())
+    print(f"label_efficiency.py: {len(out)} rows, {points} band points -> {d}/label_efficiency.csv")
 
 
 main()

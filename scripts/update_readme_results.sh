@@ -43,10 +43,13 @@ for t in $tables; do cp "$run/tables/$t.csv" "$csv_dir/$t.csv"; done
 # set (label_efficiency.csv, and its figure), from the label_fractions table.
 if [ -f "$csv_dir/label_fractions.csv" ]; then
   python3 "$here/scripts/label_efficiency.py" "$csv_dir"
-  "${FLOC_BIN:-$here/build/floc/cli/floc}" figure-bands --csv "$csv_dir/label_efficiency_bands.csv" \
-    --out "$here/docs/results/label_efficiency.png" --x-label "fraction of the training floors" \
-    --y-label "R@1 m (%)" --log-x \
-    --title "Label efficiency at trunk depth 4 (95 % t-interval over seeds)"
+  rm -f "$csv_dir/label_efficiency_bands.csv" "$here/docs/results/label_efficiency.png"
+  for s in f g; do
+    "${FLOC_BIN:-$here/build/floc/cli/floc}" figure-bands --csv "$csv_dir/label_efficiency_bands_$s.csv" \
+      --out "$here/docs/results/label_efficiency_$s.png" --x-label "fraction of the training floors" \
+      --y-label "R@1 m (%)" --log-x \
+      --title "Label efficiency on synth_$s, trunk depth 4 (95 % t-interval over seeds)"
+  done
 fi
 block="$(mktemp)"
 {
@@ -123,7 +126,7 @@ block="$(mktemp)"
   echo
   echo "### Figures"
   echo
-  for f in "${shown[@]}" label_efficiency.png; do
+  for f in "${shown[@]}" label_efficiency_f.png label_efficiency_g.png; do
     [ -f "$here/docs/results/$f" ] && echo "![${f%.png}](results/$f)"
   done
   echo
