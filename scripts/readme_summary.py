@@ -76,10 +76,20 @@ def title_question(d, comp):
     rows_out = []
     groups = {"seen": [], "below": [], "open": []}
     shares = []
+    cache = {}
+
+    def table_rows(name):
+        """A table's CSV rows, read once (None when the table was not written)."""
+        if name not in cache:
+            try:
+                cache[name] = read_optional(f"{d}/{name}.csv")
+            except FileNotFoundError:
+                cache[name] = None
+        return cache[name]
+
     for table, depth, scratch, ours, suffix in DEPTHS:
-        try:
-            rows = read_optional(f"{d}/{table}.csv")
-        except FileNotFoundError:
+        rows = table_rows(table)
+        if rows is None:
             continue
         control = next((r["method"] for r in rows
                         if r["method"].startswith(CONTROL) and r["method"].endswith(suffix)), None)
@@ -102,10 +112,11 @@ def title_question(d, comp):
         gains = {s: find(control, scratch, s) for s in ("f", "g")}
         if not any(gains.values()):
             continue  # not run at this depth or fraction yet: no row, no sentence
-        # With one seed on a side the interval leaves out training noise: a resolved verdict says so.
-        one_seed = "1" in (seeds(control), seeds(scratch), seeds(ours))
         cells = []
         for a, b in ((control, scratch), (ours, scratch), (ours, control)):
+            # With one seed on a side the interval leaves out training noise: a resolved verdict
+            # says so.
+            one_seed = "1" in (seeds(a), seeds(b))
             for s in ("f", "g"):
                 r = find(a, b, s)
                 if not r:
@@ -116,7 +127,7 @@ def title_question(d, comp):
                 cells.append(fmt_diff(r) + mark)
         # The headroom: scratch against the oracle at the same column count (R@1 m, synth_f).
         # The label fractions share table1_deep's test sets and column count, hence its oracle.
-        oracle_rows = rows if table != "label_fractions" else read_optional(f"{d}/table1_deep.csv")
+        oracle_rows = (rows if table != "label_fractions" else table_rows("table1_deep")) or []
         oracle = next((float(r["mean"]) for r in oracle_rows if r["method"].startswith("Oracle at")
                        and "room prior" not in r["method"] and "F3Loc_m" not in r["method"]
                        and r["set"] == "f" and r["metric"] == "recall_1m"), None)

@@ -43,7 +43,6 @@ for t in $tables; do cp "$run/tables/$t.csv" "$csv_dir/$t.csv"; done
 # set (label_efficiency.csv, and its figure), from the label_fractions table.
 if [ -f "$csv_dir/label_fractions.csv" ]; then
   python3 "$here/scripts/label_efficiency.py" "$csv_dir"
-  rm -f "$csv_dir/label_efficiency_bands.csv" "$here/docs/results/label_efficiency.png"
   for s in f g; do
     "${FLOC_BIN:-$here/build/floc/cli/floc}" figure-bands --csv "$csv_dir/label_efficiency_bands_$s.csv" \
       --out "$here/docs/results/label_efficiency_$s.png" --x-label "fraction of the training floors" \
