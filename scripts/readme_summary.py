@@ -81,10 +81,7 @@ def title_question(d, comp):
     def table_rows(name):
         """A table's CSV rows, read once (None when the table was not written)."""
         if name not in cache:
-            try:
-                cache[name] = read_optional(f"{d}/{name}.csv")
-            except FileNotFoundError:
-                cache[name] = None
+            cache[name] = read_optional(f"{d}/{name}.csv")
         return cache[name]
 
     for table, depth, scratch, ours, suffix in DEPTHS:
@@ -192,8 +189,12 @@ def title_question(d, comp):
 
 
 def read_optional(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    """A CSV's rows, or None when the file does not exist (a table or sweep not run yet)."""
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except FileNotFoundError:
+        return None
 
 
 def main():
@@ -235,10 +236,7 @@ def main():
                   f"{verdict(lo, hi)} |")
 
     sweep = f"{d}/room_prior/tables/comparisons.csv"
-    try:
-        rows = list(csv.DictReader(open(sweep, newline="")))
-    except OSError:
-        rows = []
+    rows = read_optional(sweep) or []
     if rows:
         print()
         print("| layout.repetition of the test floors | A − B | R@1 m, A − B [95 % interval] | verdict |")
