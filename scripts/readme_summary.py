@@ -135,17 +135,22 @@ def title_question(d, comp):
                         + " | ".join(cells) + " |")
         seen = [s for s, r in gains.items() if r and float(r["ci_low"]) > 0]
         below = [s for s, r in gains.items() if r and float(r["ci_high"]) < 0]
+        # A setting whose scratch or control has fewer seeds than the table's fullest row says so
+        # in the sentences, so that a verdict at one seed is not read as one at all of them.
+        full = max(int(r["seeds"]) for r in rows if r["metric"] == "recall_1m")
+        have = min(int(seeds(scratch)), int(seeds(control)))
+        label = depth if have >= full else f"{depth} ({have} of {full} seeds so far)"
         if seen:
-            groups["seen"].append(depth)
+            groups["seen"].append(label)
             for s in seen:
                 o = find(ours, scratch, s)
                 if o:
-                    shares.append(f"{depth}, synth_{s}: "
+                    shares.append(f"{label}, synth_{s}: "
                                   f"{100 * float(o['diff_mean']) / float(gains[s]['diff_mean']):.0f} %")
         elif below:
-            groups["below"].append(depth)
+            groups["below"].append(label)
         else:
-            groups["open"].append(depth)
+            groups["open"].append(label)
     if not rows_out:
         return
     sentences = []
